@@ -1,0 +1,54 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "shared.h"
+
+layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
+layout(set = 1, binding = 0) uniform sampler2D diffuse_texture;  // sRGB format: decoded here
+layout(set = 1, binding = 1) uniform sampler2D ambient_texture;  // UNORM: linear data
+layout(push_constant) uniform Push { MaterialUniforms material; };
+
+#include "common.glsl"
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec2 in_uv;
+layout(location = 3) in float in_curvature_weight;
+
+// The G-buffer; src/passes/gbuffer.rs documents the formats.
+layout(location = 0) out vec4 out_normal;   // shading normal, k_v
+layout(location = 1) out vec4 out_facet;    // facet normal, material id
+layout(location = 2) out vec2 out_surface;  // linear depth, k_a
+layout(location = 3) out vec4 out_albedo;   // c_d sRGB-encoded, coverage
+
+void main() {
+    // The triangle's plane from screen-space derivatives of the view-space position: exact for
+    // a planar triangle whatever the vertex normals say, and it always faces the viewer
+    // (x right, y down on screen).
+    vec3 facet = cross(dFdy(in_position), dFdx(in_position));
+    float facet_length = length(facet);
+    facet = facet_length > 0.0 ? facet / facet_length : vec3(0.0, 0.0, 1.0);
+
+    vec3 normal = in_normal;
+    float normal_length = length(normal);
+    normal = normal_length > 0.0 ? normal / normal_length : facet;
+    // The back of an open surface is lit as its front.
+    if (!gl_FrontFacing) {
+        normal = -normal;
+    }
+
+    float reflectance = 1.0;
+    if (material.has_ambient_texture != 0u) {
+        reflectance = dot(texture(ambient_texture, in_uv).rgb, LUMA);
+    }
+    float ambient_factor = clamp(material.ambient_factor * reflectance, 0.0, 1.0);
+
+    vec3 diffuse = material.diffuse.rgb;
+    if (material.has_diffuse_texture != 0u) {
+        diffuse *= texture(diffuse_texture, in_uv).rgb;
+    }
+
+    out_normal = vec4(normal, in_curvature_weight);
+    out_facet = vec4(facet, float(material.index));
+    out_surface = vec2(-in_position.z, ambient_factor);
+    out_albedo = vec4(linear_to_srgb(diffuse), 1.0);
+}

@@ -1,0 +1,28 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "shared.h"
+
+layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
+layout(push_constant) uniform Push { MaterialUniforms material; };
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec2 in_uv;
+layout(location = 3) in float in_curvature;
+
+layout(location = 0) out vec3 out_position;  // view space
+layout(location = 1) out vec3 out_normal;    // view space, not normalised
+layout(location = 2) out vec2 out_uv;
+layout(location = 3) out float out_curvature_weight;
+
+void main() {
+    vec4 position = frame.view * vec4(in_position, 1.0);
+    out_position = position.xyz;
+    // The view matrix is rigid, so its upper 3x3 maps normals too.
+    out_normal = mat3(frame.view) * in_normal;
+    out_uv = in_uv;
+    // k_v in [1 - strength, 1]: only concave curvature (negative H) darkens.
+    float concavity = clamp(-in_curvature / CURVATURE_SATURATION, 0.0, 1.0);
+    out_curvature_weight = 1.0 - frame.curvature_strength * concavity;
+    gl_Position = frame.proj * position;
+}

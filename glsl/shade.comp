@@ -1,0 +1,70 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// The stepped-shading pass: SPEC section 3, the paper's formula 15, per G-buffer pixel.
+// src/reference.rs is the CPU reference of the same arithmetic.
+#include "shared.h"
+
+layout(local_size_x = SHADING_GROUP_SIZE, local_size_y = SHADING_GROUP_SIZE) in;
+
+layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
+layout(set = 0, binding = 1, rgba16f) uniform readonly image2D gbuffer_normal;
+layout(set = 0, binding = 2, rg32f) uniform readonly image2D gbuffer_surface;
+layout(set = 0, binding = 3, rgba8) uniform readonly image2D gbuffer_albedo;
+// rgb: L_o, linear; a: the step level index, or -1 for background.
+layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D shaded;
+
+#include "common.glsl"
+
+const float PI = 3.14159265358979;
+
+void main() {
+    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+    if (any(greaterThanEqual(pixel, ivec2(frame.extent)))) {
+        return;
+    }
+    vec2 surface = imageLoad(gbuffer_surface, pixel).xy;
+    if (surface.x <= 0.0) {
+        imageStore(shaded, pixel, vec4(0.0, 0.0, 0.0, -1.0));
+        return;
+    }
+    vec4 normal_kv = imageLoad(gbuffer_normal, pixel);
+    float normal_length = length(normal_kv.xyz);
+    vec3 n = normal_length > 0.0 ? normal_kv.xyz / normal_length : vec3(0.0);
+    float k_v = normal_kv.w;
+    float k_a = surface.y;
+    vec3 c_d = srgb_to_linear(imageLoad(gbuffer_albedo, pixel).rgb);
+
+    float l_s = frame.ambient.a;
+    vec3 c_l = frame.ambient.rgb;
+
+    uint index;
+    vec3 radiance;
+    if (frame.step_input == STEP_INPUT_REFLECTANCE) {
+        // Formula 15 literally: k_s = k_s(k_a), the lighting stays continuous.
+        index = step_index(k_a);
+        float k_s = level_at(index);
+        radiance = k_s * c_d * (l_s * c_l);
+        for (uint j = 0u; j < frame.light_count; ++j) {
+            float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
+            vec3 light = frame.light_color[j].a * frame.light_color[j].rgb;
+            radiance += (k_s * c_d / PI) * light * cosine * k_v;
+        }
+    } else {
+        // Lit: the scalar exposure E is stepped; colour comes from the mean light colour.
+        float exposure = l_s;
+        vec3 light_sum = l_s * c_l;
+        float intensity_sum = l_s;
+        for (uint j = 0u; j < frame.light_count; ++j) {
+            float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
+            float l_j = frame.light_color[j].a;
+            exposure += (l_j / PI) * cosine * k_v;
+            light_sum += l_j * frame.light_color[j].rgb;
+            intensity_sum += l_j;
+        }
+        exposure = clamp(k_a * exposure, 0.0, 1.0);
+        vec3 mean_light = intensity_sum > 0.0 ? light_sum / intensity_sum : vec3(0.0);
+        index = step_index(exposure);
+        radiance = level_at(index) * c_d * mean_light;
+    }
+    imageStore(shaded, pixel, vec4(radiance, float(index)));
+}

@@ -1,0 +1,78 @@
+// Constants and struct layouts shared by the GLSL and the Rust (src/gpu_types.rs mirrors every
+// struct here with #[repr(C)], and a test checks that the sizes agree).
+
+#ifndef GONGBI_SHARED_H
+#define GONGBI_SHARED_H
+
+#define MAX_STEP_LEVELS 16
+#define MAX_DIRECTIONAL_LIGHTS 8
+
+// Scale-free mean curvature (H times the bounding-box diagonal) at which the curvature
+// weight k_v reaches its floor 1 - curvature_strength.
+#define CURVATURE_SATURATION 8.0
+
+#define STEP_INPUT_REFLECTANCE 0u
+#define STEP_INPUT_LIT 1u
+
+#define VIEW_FINAL 0u
+#define VIEW_NORMAL 1u
+#define VIEW_FACET_NORMAL 2u
+#define VIEW_DEPTH 3u
+#define VIEW_AMBIENT 4u
+#define VIEW_CURVATURE 5u
+#define VIEW_STEPS 6u
+
+#define SHADING_GROUP_SIZE 8
+
+// The colours of the steps view, level 0 upward, sRGB 0xRRGGBB: distinct hues light to dark
+// neighbours so adjacent levels never look alike.
+#define STEP_COLOR_0 0x2B1B5Eu
+#define STEP_COLOR_1 0x1F78B4u
+#define STEP_COLOR_2 0x33A02Cu
+#define STEP_COLOR_3 0xFFD92Fu
+#define STEP_COLOR_4 0xE31A1Cu
+#define STEP_COLOR_5 0xFF7F00u
+#define STEP_COLOR_6 0x6A3D9Au
+#define STEP_COLOR_7 0xB15928u
+#define STEP_COLOR_8 0xA6CEE3u
+#define STEP_COLOR_9 0xB2DF8Au
+#define STEP_COLOR_10 0xFB9A99u
+#define STEP_COLOR_11 0xFDBF6Fu
+#define STEP_COLOR_12 0xCAB2D6u
+#define STEP_COLOR_13 0x8DD3C7u
+#define STEP_COLOR_14 0x666666u
+#define STEP_COLOR_15 0xFFFFFFu
+
+// One frame's inputs, updated inside the command buffer (vkCmdUpdateBuffer), std140.
+struct FrameUniforms {
+    mat4 view;             // world -> view (right-handed, camera looks down -z)
+    mat4 proj;             // view -> Vulkan clip space (y down, depth 0..1)
+    vec4 ambient;          // rgb: c_l, a: l_s
+    vec4 light_dir[MAX_DIRECTIONAL_LIGHTS];   // xyz: unit direction towards the light, view space
+    vec4 light_color[MAX_DIRECTIONAL_LIGHTS]; // rgb: c_{l,j}, a: l_{s,j}
+    vec4 thresholds[MAX_STEP_LEVELS / 4];     // step thresholds, 4 per vec4, strictly increasing
+    vec4 levels[MAX_STEP_LEVELS / 4];         // step levels k_s, 4 per vec4
+    vec4 paper;            // rgb: ground colour, linear
+    vec4 depth_range;      // x, y: linear depth shown as black and white by the depth view
+    vec2 extent;           // output size in pixels
+    vec2 tan_half_fov;     // tan(fov_x / 2), tan(fov_y / 2): pixel -> view ray
+    uint light_count;
+    uint level_count;      // thresholds: level_count - 1
+    uint step_input;       // STEP_INPUT_*
+    uint debug_view;       // VIEW_*
+    float curvature_strength;
+    float _pad0;
+    float _pad1;
+    float _pad2;
+};
+
+// Per material, in a uniform buffer bound with the material's textures.
+struct MaterialUniforms {
+    vec4 diffuse;          // rgb: Kd (linear), a: unused
+    float ambient_factor;  // m.k_a
+    uint has_diffuse_texture;
+    uint has_ambient_texture;
+    uint index;            // material id written to the G-buffer
+};
+
+#endif

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Installs what gongbi needs on Debian/Ubuntu and is missing, saying what it does:
+# the Vulkan loader, lavapipe (Mesa's CPU Vulkan driver), the validation layers and glslang.
+# Safe to run again: it installs nothing that is already there.
+set -euo pipefail
+
+packages=(
+  libvulkan1          # the Vulkan loader
+  mesa-vulkan-drivers # lavapipe: Vulkan 1.3 on the CPU, so no GPU is needed
+  vulkan-validationlayers # VK_LAYER_KHRONOS_validation, used by every test
+  glslang-tools       # glslangValidator: build.rs compiles glsl/ to SPIR-V with it
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$package")
+  fi
+done
+
+if ! command -v cargo >/dev/null; then
+  echo "setup: cargo is missing: install Rust first (https://rustup.rs)" >&2
+  exit 1
+fi
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: Vulkan loader, lavapipe, validation layers and glslang are installed"
+  exit 0
+fi
+
+if ! command -v apt-get >/dev/null; then
+  echo "setup: missing ${missing[*]}, and this is not a Debian/Ubuntu system: install them by hand" >&2
+  exit 1
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  sudo="sudo"
+fi
+echo "setup: installing ${missing[*]} (apt-get)"
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup: done"

@@ -1,0 +1,63 @@
+//! `gongbi bench`: per-pass GPU time from timestamp queries, medians over many frames.
+
+use gongbi::renderer::PassTimings;
+use gongbi::{Camera, Renderer};
+
+/// Frames rendered and thrown away first: lavapipe compiles each pipeline on its first draw.
+const WARM_UP_FRAMES: usize = 3;
+
+/// The median and the spread (min, max) of one quantity.
+pub struct Stat {
+    pub median: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+fn stat(mut values: Vec<f64>) -> Stat {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    let median = if n % 2 == 1 { values[n / 2] } else { (values[n / 2 - 1] + values[n / 2]) / 2.0 };
+    Stat { median, min: values[0], max: values[n - 1] }
+}
+
+/// The per-pass statistics of a run.
+pub struct Report {
+    pub passes: Vec<(&'static str, Stat)>,
+    pub frame: Stat,
+    pub cpu_frame: Stat,
+}
+
+/// Renders `frames` frames after a warm-up and collects their timestamps.
+pub fn run(renderer: &mut Renderer, camera: &Camera, frames: usize) -> Result<Report, String> {
+    let frames = frames.max(1);
+    let mut timings: Vec<PassTimings> = Vec::with_capacity(frames);
+    let mut cpu = Vec::with_capacity(frames);
+    let show_progress = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    for i in 0..WARM_UP_FRAMES + frames {
+        let start = std::time::Instant::now();
+        renderer.render(camera).map_err(|e| e.to_string())?;
+        let elapsed = start.elapsed().as_secs_f64() * 1e3;
+        let timing = renderer.timings().map_err(|e| e.to_string())?;
+        let timing = timing.ok_or("the device's queue has no timestamps")?;
+        if i >= WARM_UP_FRAMES {
+            timings.push(timing);
+            cpu.push(elapsed);
+        }
+        if show_progress {
+            eprint!("\rgongbi: bench frame {}/{}", i + 1, WARM_UP_FRAMES + frames);
+        }
+    }
+    if show_progress {
+        eprintln!();
+    }
+    let of = |f: fn(&PassTimings) -> f64| stat(timings.iter().map(f).collect());
+    Ok(Report {
+        passes: vec![
+            ("gbuffer", of(|t| t.gbuffer_ms)),
+            ("shading", of(|t| t.shading_ms)),
+            ("composite", of(|t| t.composite_ms)),
+        ],
+        frame: of(|t| t.frame_ms),
+        cpu_frame: stat(cpu),
+    })
+}

@@ -1,0 +1,258 @@
+//! `gongbi`: render models to PNG in the gongbi style, headless, time the passes, and report
+//! on the device.
+
+mod bench;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use ash::vk;
+use clap::{Parser, Subcommand};
+use gongbi::{Camera, Context, ContextDesc, Renderer, RendererDesc, Scene, Style, View};
+
+#[derive(Parser)]
+#[command(
+    name = "gongbi",
+    version,
+    about = "Chinese meticulous painting (工笔) rendering on Vulkan"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a model (or the built-in scene) to a PNG.
+    Render(RenderArgs),
+    /// Time each pass on the GPU (timestamp queries), median over many frames.
+    Bench(BenchArgs),
+    /// Show the Vulkan device gongbi would use, its limits and what gongbi enables.
+    Info,
+}
+
+#[derive(clap::Args)]
+struct BenchArgs {
+    /// An OBJ file. Without one: the built-in scene.
+    model: Option<PathBuf>,
+    /// Output width in pixels.
+    #[arg(long, default_value_t = 1920)]
+    width: u32,
+    /// Output height in pixels.
+    #[arg(long, default_value_t = 1080)]
+    height: u32,
+    /// Frames to time (after 3 warm-up frames).
+    #[arg(long, default_value_t = 30)]
+    frames: usize,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Read the camera from a JSON file (as written by `render --camera-out`).
+    #[arg(long)]
+    camera: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// An OBJ file (with its MTL and textures beside it). Without one: the built-in scene.
+    model: Option<PathBuf>,
+    /// The PNG to write.
+    #[arg(short, long, default_value = "gongbi.png")]
+    output: PathBuf,
+    /// Output width in pixels.
+    #[arg(long, default_value_t = 1920)]
+    width: u32,
+    /// Output height in pixels.
+    #[arg(long, default_value_t = 1080)]
+    height: u32,
+    /// A style preset: gongbi (default) or paper.
+    #[arg(long, default_value = "gongbi")]
+    style: String,
+    /// What to show: final, normal, facet-normal, depth, ambient, curvature or steps.
+    #[arg(long, default_value = "final")]
+    view: String,
+    /// Read the camera from a JSON file (as written by --camera-out).
+    #[arg(long)]
+    camera: Option<PathBuf>,
+    /// Write the camera used to a JSON file.
+    #[arg(long)]
+    camera_out: Option<PathBuf>,
+}
+
+/// Prints the `log` crate's warnings and errors on stderr, one line each.
+struct StderrLog;
+
+impl log::Log for StderrLog {
+    fn enabled(&self, metadata: &log::Metadata) -> bool {
+        metadata.level() <= log::Level::Warn
+    }
+
+    fn log(&self, record: &log::Record) {
+        if self.enabled(record.metadata()) {
+            let level = record.level().to_string().to_lowercase();
+            eprintln!("gongbi: {level}: {}", record.args());
+        }
+    }
+
+    fn flush(&self) {}
+}
+
+fn main() -> ExitCode {
+    static LOGGER: StderrLog = StderrLog;
+    let _ = log::set_logger(&LOGGER).map(|()| log::set_max_level(log::LevelFilter::Warn));
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render(&args),
+        Command::Bench(args) => run_bench(&args),
+        Command::Info => info(),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("gongbi: error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn context() -> Result<Arc<Context>, String> {
+    Context::new(&ContextDesc::from_env()).map(Arc::new).map_err(|e| e.to_string())
+}
+
+fn load_scene(model: Option<&Path>) -> Result<Scene, String> {
+    let loaded = match model {
+        Some(path) => gongbi::obj::load_obj(path),
+        None => gongbi::default_scene::load(),
+    };
+    loaded.map(|(scene, _report)| scene).map_err(|e| e.to_string())
+}
+
+/// The camera from `--camera`, or one that frames the scene.
+fn camera(file: Option<&Path>, scene: &Scene, width: u32, height: u32) -> Result<Camera, String> {
+    match file {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("{}: cannot read camera file: {e}", path.display()))?;
+            Camera::from_json(&text, path).map_err(|e| e.to_string())
+        }
+        None => {
+            let aspect = width as f32 / height.max(1) as f32;
+            Camera::framing_scene(scene, aspect).ok_or_else(|| "the scene has no vertices".into())
+        }
+    }
+}
+
+fn run_bench(args: &BenchArgs) -> Result<(), String> {
+    let scene = load_scene(args.model.as_deref())?;
+    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
+    let ctx = context()?;
+    let desc = RendererDesc {
+        extent: vk::Extent2D { width: args.width, height: args.height },
+        target_format: vk::Format::R8G8B8A8_SRGB,
+        style: Style::default(),
+    };
+    let mut renderer = Renderer::new(ctx.clone(), &desc).map_err(|e| e.to_string())?;
+    renderer.set_scene(&scene).map_err(|e| e.to_string())?;
+    let report = bench::run(&mut renderer, &camera, args.frames)?;
+    let device = &ctx.info().name;
+    let triangles = renderer.triangle_count();
+    if args.json {
+        let passes: serde_json::Map<_, _> =
+            report.passes.iter().map(|(name, s)| (name.to_string(), s.median.into())).collect();
+        let json = serde_json::json!({
+            "device": device,
+            "width": args.width,
+            "height": args.height,
+            "triangles": triangles,
+            "frames": args.frames,
+            "frame_ms": report.frame.median,
+            "cpu_frame_ms": report.cpu_frame.median,
+            "passes": passes,
+            // The plain Lambert forward baseline is not implemented yet.
+            "baseline_forward_ms": null,
+        });
+        println!("{json}");
+    } else {
+        println!(
+            "device {device}, {}x{}, {triangles} triangles, {} frames",
+            args.width, args.height, args.frames
+        );
+        println!("{:<12} {:>10} {:>10} {:>10}", "pass", "median ms", "min ms", "max ms");
+        let frame = [("frame (GPU)", &report.frame), ("frame (CPU)", &report.cpu_frame)];
+        for (name, s) in report.passes.iter().map(|(n, s)| (*n, s)).chain(frame) {
+            println!("{name:<12} {:>10.3} {:>10.3} {:>10.3}", s.median, s.min, s.max);
+        }
+    }
+    Ok(())
+}
+
+fn render(args: &RenderArgs) -> Result<(), String> {
+    if matches!(args.view.as_str(), "lines" | "distance") {
+        return Err(format!(
+            "the {} view is not implemented yet: it comes with the ink-line passes",
+            args.view
+        ));
+    }
+    let view = View::from_name(&args.view).ok_or_else(|| {
+        let names: Vec<_> = View::ALL.iter().map(|(_, n)| *n).collect();
+        format!("unknown view {:?} (views: {})", args.view, names.join(", "))
+    })?;
+    let style = Style::preset(&args.style).map_err(|e| e.to_string())?;
+    let scene = load_scene(args.model.as_deref())?;
+    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
+    let ctx = context()?;
+    let desc = RendererDesc {
+        extent: vk::Extent2D { width: args.width, height: args.height },
+        target_format: vk::Format::R8G8B8A8_SRGB,
+        style,
+    };
+    let validation = ctx.validation();
+    let image = {
+        let mut renderer = Renderer::new(ctx.clone(), &desc).map_err(|e| e.to_string())?;
+        renderer.set_scene(&scene).map_err(|e| e.to_string())?;
+        renderer.set_view(view);
+        renderer.render(&camera).map_err(|e| e.to_string())?
+    };
+    drop(ctx);
+    image
+        .save(&args.output)
+        .map_err(|e| format!("{}: cannot write PNG: {e}", args.output.display()))?;
+    if let Some(path) = &args.camera_out {
+        let json = serde_json::to_string_pretty(&camera.to_file(args.width, args.height))
+            .map_err(|e| e.to_string())?;
+        std::fs::write(path, json + "\n")
+            .map_err(|e| format!("{}: cannot write camera file: {e}", path.display()))?;
+    }
+    if validation.count() > 0 {
+        return Err(format!("{} validation messages (see above)", validation.count()));
+    }
+    Ok(())
+}
+
+fn info() -> Result<(), String> {
+    let ctx = context()?;
+    let info = ctx.info();
+    let version = |v: u32| {
+        format!(
+            "{}.{}.{}",
+            vk::api_version_major(v),
+            vk::api_version_minor(v),
+            vk::api_version_patch(v)
+        )
+    };
+    println!("device:      {} ({:?})", info.name, info.device_type);
+    println!("driver:      {}", info.driver);
+    println!("vulkan:      {}", version(info.api_version));
+    println!("max image:   {} px", info.max_image_dimension_2d);
+    match info.timestamps {
+        true => println!("timestamps:  yes, {} ns per tick", info.timestamp_period_ns),
+        false => println!("timestamps:  no (per-pass GPU times unavailable)"),
+    }
+    println!("features:    {}", info.enabled_features.join(", "));
+    println!(
+        "validation:  {}",
+        if info.validation { "on" } else { "off (GONGBI_VALIDATION=1 turns it on)" }
+    );
+    Ok(())
+}

@@ -1,0 +1,234 @@
+//! The camera: where it is, what it looks at, and its projection (Vulkan clip space).
+
+use glam::{Mat4, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::scene::Bounds;
+
+/// A perspective camera in the scene's own coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    /// The eye position.
+    pub eye: Vec3,
+    /// The point looked at.
+    pub target: Vec3,
+    /// Which way is up (need not be orthogonal to the view direction).
+    pub up: Vec3,
+    /// Vertical field of view in degrees, in (0, 180).
+    pub fov_y_deg: f32,
+    /// Near plane distance (> 0).
+    pub near: f32,
+    /// Far plane distance (> near).
+    pub far: f32,
+}
+
+/// The default vertical field of view.
+pub const DEFAULT_FOV_Y_DEG: f32 = 30.0;
+
+impl Camera {
+    /// A camera that frames `bounds` for an image of `aspect` = width / height: a three-quarter
+    /// view from the front (+z), a little to the right and above, at the distance where every
+    /// corner of the box falls inside the central 90 % of the image.
+    pub fn framing(bounds: &Bounds, aspect: f32) -> Camera {
+        Self::framing_points(bounds, corners(bounds), aspect)
+    }
+
+    /// Like [`Camera::framing`], but fits the scene's vertices rather than its box's corners:
+    /// tighter for shapes that fill their box poorly.
+    pub fn framing_scene(scene: &crate::scene::Scene, aspect: f32) -> Option<Camera> {
+        let bounds = scene.bounds()?;
+        let points =
+            scene.meshes.iter().flat_map(|m| m.vertices.iter().map(|v| Vec3::from(v.position)));
+        Some(Self::framing_points(&bounds, points, aspect))
+    }
+
+    /// Looks at the centre of `bounds` from the default direction, from where every point of
+    /// `points` falls inside the central 90 % of the image.
+    fn framing_points(bounds: &Bounds, points: impl Iterator<Item = Vec3>, aspect: f32) -> Camera {
+        const MARGIN: f32 = 0.9;
+        let center = bounds.center();
+        let radius = (bounds.diagonal() * 0.5).max(1e-6);
+        let tan_y = (DEFAULT_FOV_Y_DEG.to_radians() * 0.5).tan() * MARGIN;
+        let tan_x = tan_y * aspect.max(1e-3);
+        let (azimuth, elevation) = (20f32.to_radians(), 15f32.to_radians());
+        let back = Vec3::new(
+            azimuth.sin() * elevation.cos(),
+            elevation.sin(),
+            azimuth.cos() * elevation.cos(),
+        );
+        let right = Vec3::Y.cross(back).normalize();
+        let up = back.cross(right);
+        // A corner at offset p from the centre is inside the frustum of a camera at distance d
+        // when |p·right| ≤ tan_x (d − p·back) and |p·up| ≤ tan_y (d − p·back).
+        let distance = points
+            .map(|point| {
+                let p = point - center;
+                let depth = p.dot(back);
+                (depth + p.dot(right).abs() / tan_x).max(depth + p.dot(up).abs() / tan_y)
+            })
+            .fold(radius * 1e-3, f32::max);
+        Camera {
+            eye: center + back * distance,
+            target: center,
+            up: Vec3::Y,
+            fov_y_deg: DEFAULT_FOV_Y_DEG,
+            near: (distance - radius * 1.5).max(distance * 0.01),
+            far: distance + radius * 1.5,
+        }
+    }
+
+    /// Checks that the camera can make a view and a projection.
+    pub fn validate(&self) -> Result<()> {
+        let finite = [self.eye, self.target, self.up].iter().all(|v| v.is_finite());
+        let forward = self.target - self.eye;
+        if !finite
+            || forward.length() <= 0.0
+            || forward.cross(self.up).length() <= 1e-6 * forward.length() * self.up.length()
+        {
+            return Err(Error::invalid(
+                "camera",
+                "eye, target and up must be finite, eye ≠ target, and up not along the view",
+            ));
+        }
+        if !(self.fov_y_deg > 0.0 && self.fov_y_deg < 180.0) {
+            return Err(Error::invalid(
+                "camera.fov_y_deg",
+                format!("{} (allowed: 0 < fov < 180)", self.fov_y_deg),
+            ));
+        }
+        if !(self.near > 0.0 && self.far > self.near && self.far.is_finite()) {
+            return Err(Error::invalid(
+                "camera.near/far",
+                format!("near {} far {} (need 0 < near < far)", self.near, self.far),
+            ));
+        }
+        Ok(())
+    }
+
+    /// World → view: right-handed, looking down −z.
+    pub fn view(&self) -> Mat4 {
+        glam::camera::rh::view::look_at_mat4(self.eye, self.target, self.up)
+    }
+
+    /// View → Vulkan clip space (y down, depth 0..1) for an image of `aspect` = width / height.
+    pub fn proj(&self, aspect: f32) -> Mat4 {
+        glam::camera::rh::proj::vulkan::perspective(
+            self.fov_y_deg.to_radians(),
+            aspect,
+            self.near,
+            self.far,
+        )
+    }
+
+    /// The camera as written by `--camera-out`, for an output of `width` × `height`.
+    pub fn to_file(&self, width: u32, height: u32) -> CameraFile {
+        let aspect = width as f32 / height.max(1) as f32;
+        CameraFile {
+            width,
+            height,
+            eye: self.eye.to_array(),
+            target: self.target.to_array(),
+            up: self.up.to_array(),
+            fov_y_deg: self.fov_y_deg,
+            near: self.near,
+            far: self.far,
+            view: self.view().to_cols_array(),
+            proj: self.proj(aspect).to_cols_array(),
+        }
+    }
+
+    /// Reads a camera file (`--camera`): eye, target, up, fov and planes are used; the matrices
+    /// are recomputed for the output size.
+    pub fn from_json(text: &str, path: &std::path::Path) -> Result<Camera> {
+        let file: CameraFile = serde_json::from_str(text).map_err(|e| Error::Asset {
+            path: path.into(),
+            line: Some(e.line()),
+            reason: format!("not a gongbi camera file: {e}"),
+        })?;
+        let camera = Camera {
+            eye: file.eye.into(),
+            target: file.target.into(),
+            up: file.up.into(),
+            fov_y_deg: file.fov_y_deg,
+            near: file.near,
+            far: file.far,
+        };
+        camera.validate().map_err(|e| Error::asset(path, e.to_string()))?;
+        Ok(camera)
+    }
+}
+
+/// The eight corners of a box.
+pub fn corners(bounds: &Bounds) -> impl Iterator<Item = Vec3> + '_ {
+    (0..8).map(|i| {
+        Vec3::new(
+            if i & 1 == 0 { bounds.min.x } else { bounds.max.x },
+            if i & 2 == 0 { bounds.min.y } else { bounds.max.y },
+            if i & 4 == 0 { bounds.min.z } else { bounds.max.z },
+        )
+    })
+}
+
+/// The JSON camera file of SPEC §8; matrices column-major, `proj` in Vulkan clip space.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CameraFile {
+    /// The output width it was written for.
+    pub width: u32,
+    /// The output height it was written for.
+    pub height: u32,
+    /// The eye position.
+    pub eye: [f32; 3],
+    /// The point looked at.
+    pub target: [f32; 3],
+    /// Which way is up.
+    pub up: [f32; 3],
+    /// Vertical field of view in degrees.
+    pub fov_y_deg: f32,
+    /// Near plane distance.
+    pub near: f32,
+    /// Far plane distance.
+    pub far: f32,
+    /// World → view, column-major.
+    #[serde(default)]
+    pub view: [f32; 16],
+    /// View → clip, column-major.
+    #[serde(default)]
+    pub proj: [f32; 16],
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn framing_puts_the_box_inside_the_frustum() {
+        let bounds = Bounds { min: Vec3::new(-1.0, 0.0, -0.5), max: Vec3::new(1.0, 3.0, 0.5) };
+        for aspect in [0.5, 1.0, 16.0 / 9.0] {
+            let camera = Camera::framing(&bounds, aspect);
+            camera.validate().unwrap();
+            let clip = camera.proj(aspect) * camera.view();
+            let mut extent = 0f32;
+            for corner in corners(&bounds) {
+                let p = clip.project_point3(corner);
+                assert!(
+                    p.x.abs() <= 0.9001 && p.y.abs() <= 0.9001 && (0.0..1.0).contains(&p.z),
+                    "{p}"
+                );
+                extent = extent.max(p.x.abs()).max(p.y.abs());
+            }
+            assert!(extent > 0.899, "the box should touch the margin, reaches {extent}");
+        }
+    }
+
+    #[test]
+    fn camera_file_round_trips() {
+        let bounds = Bounds { min: Vec3::splat(-1.0), max: Vec3::splat(1.0) };
+        let camera = Camera::framing(&bounds, 1.5);
+        let json = serde_json::to_string(&camera.to_file(300, 200)).unwrap();
+        let back = Camera::from_json(&json, std::path::Path::new("c.json")).unwrap();
+        assert_eq!(back, camera);
+        let err = Camera::from_json("{\"eye\": 1}", std::path::Path::new("c.json")).unwrap_err();
+        assert!(err.to_string().starts_with("c.json:1: not a gongbi camera file"), "{err}");
+    }
+}

@@ -1,0 +1,112 @@
+//! Descriptor set layouts, pools and writes.
+
+use ash::vk;
+
+use crate::error::{Result, VkContext};
+
+/// One binding of a set layout: its number, type and the stages that read it.
+pub type Binding = (u32, vk::DescriptorType, vk::ShaderStageFlags);
+
+/// Creates a descriptor set layout.
+pub fn set_layout(device: &ash::Device, bindings: &[Binding]) -> Result<vk::DescriptorSetLayout> {
+    let bindings: Vec<_> = bindings
+        .iter()
+        .map(|&(binding, ty, stages)| {
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(binding)
+                .descriptor_type(ty)
+                .descriptor_count(1)
+                .stage_flags(stages)
+        })
+        .collect();
+    let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
+    // SAFETY: a valid create info.
+    unsafe { device.create_descriptor_set_layout(&info, None) }.vk("vkCreateDescriptorSetLayout")
+}
+
+/// Creates a pool with room for `sets` sets of `bindings` each.
+pub fn pool(device: &ash::Device, bindings: &[Binding], sets: u32) -> Result<vk::DescriptorPool> {
+    let mut sizes: Vec<vk::DescriptorPoolSize> = Vec::new();
+    for &(_, ty, _) in bindings {
+        match sizes.iter_mut().find(|s| s.ty == ty) {
+            Some(size) => size.descriptor_count += sets,
+            None => sizes.push(vk::DescriptorPoolSize { ty, descriptor_count: sets }),
+        }
+    }
+    let info = vk::DescriptorPoolCreateInfo::default().max_sets(sets.max(1)).pool_sizes(&sizes);
+    // SAFETY: a valid create info.
+    unsafe { device.create_descriptor_pool(&info, None) }.vk("vkCreateDescriptorPool")
+}
+
+/// Allocates `count` sets of one layout.
+pub fn allocate(
+    device: &ash::Device,
+    pool: vk::DescriptorPool,
+    layout: vk::DescriptorSetLayout,
+    count: usize,
+) -> Result<Vec<vk::DescriptorSet>> {
+    let layouts = vec![layout; count];
+    let info = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&layouts);
+    // SAFETY: the pool was sized for these sets.
+    unsafe { device.allocate_descriptor_sets(&info) }.vk("vkAllocateDescriptorSets")
+}
+
+/// What one binding of a set points at.
+pub enum Resource {
+    /// A uniform buffer, whole.
+    UniformBuffer(vk::Buffer),
+    /// A storage image in `GENERAL` layout.
+    StorageImage(vk::ImageView),
+    /// A sampled image in `SHADER_READ_ONLY_OPTIMAL` layout with its sampler.
+    SampledImage(vk::ImageView, vk::Sampler),
+}
+
+/// Points the bindings of `set` at `resources` (binding number, resource).
+pub fn write(device: &ash::Device, set: vk::DescriptorSet, resources: &[(u32, Resource)]) {
+    let buffers: Vec<_> = resources
+        .iter()
+        .map(|(_, r)| match r {
+            Resource::UniformBuffer(buffer) => {
+                [vk::DescriptorBufferInfo { buffer: *buffer, offset: 0, range: vk::WHOLE_SIZE }]
+            }
+            _ => [vk::DescriptorBufferInfo::default()],
+        })
+        .collect();
+    let images: Vec<_> = resources
+        .iter()
+        .map(|(_, r)| match r {
+            Resource::StorageImage(view) => [vk::DescriptorImageInfo {
+                sampler: vk::Sampler::null(),
+                image_view: *view,
+                image_layout: vk::ImageLayout::GENERAL,
+            }],
+            Resource::SampledImage(view, sampler) => [vk::DescriptorImageInfo {
+                sampler: *sampler,
+                image_view: *view,
+                image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            }],
+            Resource::UniformBuffer(_) => [vk::DescriptorImageInfo::default()],
+        })
+        .collect();
+    let writes: Vec<_> = resources
+        .iter()
+        .enumerate()
+        .map(|(i, (binding, resource))| {
+            let write = vk::WriteDescriptorSet::default().dst_set(set).dst_binding(*binding);
+            match resource {
+                Resource::UniformBuffer(_) => write
+                    .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                    .buffer_info(&buffers[i]),
+                Resource::StorageImage(_) => {
+                    write.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i])
+                }
+                Resource::SampledImage(..) => write
+                    .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                    .image_info(&images[i]),
+            }
+        })
+        .collect();
+    // SAFETY: every handle is valid and not in use by a pending command buffer (the caller
+    // updates sets only when the device is idle or the set is new).
+    unsafe { device.update_descriptor_sets(&writes, &[]) };
+}

@@ -1,0 +1,321 @@
+//! A [`Scene`] on the GPU: one vertex and one index buffer for all meshes, the textures, and a
+//! descriptor set and push-constant block per material.
+
+use ash::vk;
+
+use crate::context::Context;
+use crate::descriptors::{self, Resource};
+use crate::error::{Error, Result};
+use crate::gpu_types::{slice_bytes, MaterialUniforms};
+use crate::memory::{Buffer, Image, ImageDesc};
+use crate::scene::{Filter, Scene};
+use crate::style::Style;
+
+/// One indexed draw of one mesh.
+pub struct Draw {
+    /// The first index in the shared index buffer.
+    pub first_index: u32,
+    /// How many indices.
+    pub index_count: u32,
+    /// Added to each index: where the mesh's vertices start.
+    pub vertex_offset: i32,
+    /// Index into [`GpuScene::materials`].
+    pub material: usize,
+}
+
+/// A material's GPU state.
+pub struct GpuMaterial {
+    /// Its descriptor set (diffuse, ambient textures).
+    pub set: vk::DescriptorSet,
+    /// Its push constants.
+    pub uniforms: MaterialUniforms,
+}
+
+/// The uploaded scene.
+pub struct GpuScene {
+    /// Every mesh's vertices.
+    pub vertices: Buffer,
+    /// Every mesh's indices.
+    pub indices: Buffer,
+    /// The draws, one per non-empty mesh.
+    pub draws: Vec<Draw>,
+    /// The materials.
+    pub materials: Vec<GpuMaterial>,
+    textures: Vec<Image>,
+    white: Image,
+    samplers: [vk::Sampler; 2],
+    pool: vk::DescriptorPool,
+}
+
+/// The most materials a scene may have: the G-buffer stores the id in a half float.
+pub const MAX_MATERIALS: usize = 2048;
+
+/// Checks a scene for what would make the GPU read out of bounds or draw garbage.
+pub fn validate(scene: &Scene) -> Result<()> {
+    if scene.materials.len() > MAX_MATERIALS {
+        return Err(Error::invalid(
+            "scene.materials",
+            format!("{} materials (at most {MAX_MATERIALS})", scene.materials.len()),
+        ));
+    }
+    for (i, mesh) in scene.meshes.iter().enumerate() {
+        let what = || format!("mesh {i} ({})", mesh.name);
+        if mesh.indices.len() % 3 != 0 {
+            return Err(Error::invalid(what(), "index count is not a multiple of 3"));
+        }
+        if let Some(&bad) = mesh.indices.iter().find(|&&ix| ix as usize >= mesh.vertices.len()) {
+            return Err(Error::invalid(
+                what(),
+                format!("index {bad} out of range ({} vertices)", mesh.vertices.len()),
+            ));
+        }
+        if mesh.material >= scene.materials.len() {
+            return Err(Error::invalid(
+                what(),
+                format!("material {} does not exist", mesh.material),
+            ));
+        }
+        let finite = mesh.vertices.iter().all(|v| {
+            v.position.iter().chain(&v.normal).chain(&v.uv).all(|c| c.is_finite())
+                && v.curvature.is_finite()
+        });
+        if !finite {
+            return Err(Error::invalid(what(), "a vertex has a NaN or infinite value"));
+        }
+    }
+    for (i, material) in scene.materials.iter().enumerate() {
+        for texture in [material.diffuse_texture, material.ambient_texture].into_iter().flatten() {
+            if texture >= scene.textures.len() {
+                return Err(Error::invalid(
+                    format!("material {i} ({})", material.name),
+                    format!("texture {texture} does not exist"),
+                ));
+            }
+        }
+    }
+    for texture in &scene.textures {
+        let expected = texture.width as usize * texture.height as usize * 4;
+        if texture.width == 0 || texture.height == 0 || texture.rgba8.len() != expected {
+            return Err(Error::invalid(
+                format!("texture {}", texture.name),
+                format!("{}x{} with {} bytes", texture.width, texture.height, texture.rgba8.len()),
+            ));
+        }
+    }
+    Ok(())
+}
+
+impl GpuScene {
+    /// Uploads `scene`; `material_layout` is the G-buffer pass's material set layout.
+    pub fn new(
+        ctx: &Context,
+        scene: &Scene,
+        style: &Style,
+        material_layout: vk::DescriptorSetLayout,
+    ) -> Result<Self> {
+        validate(scene)?;
+        let mut vertices = Vec::new();
+        let mut indices = Vec::new();
+        let mut draws = Vec::new();
+        for mesh in scene.meshes.iter().filter(|m| !m.indices.is_empty()) {
+            draws.push(Draw {
+                first_index: indices.len() as u32,
+                index_count: mesh.indices.len() as u32,
+                vertex_offset: vertices.len() as i32,
+                material: mesh.material,
+            });
+            vertices.extend_from_slice(&mesh.vertices);
+            indices.extend_from_slice(&mesh.indices);
+        }
+        if draws.is_empty() {
+            return Err(Error::invalid("scene", "no triangles to draw"));
+        }
+        let max_dimension = ctx.info().max_image_dimension_2d;
+        for texture in &scene.textures {
+            if texture.width > max_dimension || texture.height > max_dimension {
+                return Err(Error::unsupported(format!(
+                    "a {}x{} texture ({}; the device allows {max_dimension})",
+                    texture.width, texture.height, texture.name
+                )));
+            }
+        }
+
+        // Built step by step; on any failure `partial` destroys what exists.
+        let mut partial = Partial::default();
+        let result = (|| {
+            let vertex_usage = vk::BufferUsageFlags::VERTEX_BUFFER;
+            partial.vertices =
+                Some(ctx.upload_buffer("vertices", slice_bytes(&vertices), vertex_usage)?);
+            let index_usage = vk::BufferUsageFlags::INDEX_BUFFER;
+            partial.indices =
+                Some(ctx.upload_buffer("indices", slice_bytes(&indices), index_usage)?);
+            partial.white =
+                Some(upload_texture(ctx, "white", vk::Format::R8G8B8A8_UNORM, 1, 1, &[255; 4])?);
+            // The same texel data may serve as sRGB colour (map_Kd) and as linear data (map_Ka):
+            // each use gets an image of the right format.
+            let mut uses: Vec<(usize, vk::Format)> = Vec::new();
+            for m in &scene.materials {
+                if let Some(t) = m.diffuse_texture {
+                    uses.push((t, vk::Format::R8G8B8A8_SRGB));
+                }
+                if let Some(t) = m.ambient_texture {
+                    uses.push((t, vk::Format::R8G8B8A8_UNORM));
+                }
+            }
+            uses.sort_by_key(|&(t, f)| (t, f.as_raw()));
+            uses.dedup();
+            for &(t, format) in &uses {
+                let texture = &scene.textures[t];
+                let image = upload_texture(
+                    ctx,
+                    &texture.name,
+                    format,
+                    texture.width,
+                    texture.height,
+                    &texture.rgba8,
+                )?;
+                partial.textures.push(image);
+            }
+            for filter in [vk::Filter::LINEAR, vk::Filter::NEAREST] {
+                partial.samplers.push(create_sampler(ctx.device(), filter)?);
+            }
+            let count = scene.materials.len().max(1) as u32;
+            partial.pool =
+                descriptors::pool(ctx.device(), &crate::passes::gbuffer::MATERIAL_BINDINGS, count)?;
+            let sets = descriptors::allocate(
+                ctx.device(),
+                partial.pool,
+                material_layout,
+                scene.materials.len(),
+            )?;
+            let white = partial.white.as_ref().map(|w| w.view).unwrap_or_default();
+            let mut materials = Vec::new();
+            for (index, (material, set)) in scene.materials.iter().zip(sets).enumerate() {
+                let binding = |texture: Option<usize>, format: vk::Format| match texture {
+                    Some(t) => {
+                        let slot = uses.iter().position(|&u| u == (t, format)).unwrap_or(0);
+                        let sampler = match scene.textures[t].filter {
+                            Filter::Linear => partial.samplers[0],
+                            Filter::Nearest => partial.samplers[1],
+                        };
+                        Resource::SampledImage(partial.textures[slot].view, sampler)
+                    }
+                    None => Resource::SampledImage(white, partial.samplers[1]),
+                };
+                descriptors::write(
+                    ctx.device(),
+                    set,
+                    &[
+                        (0, binding(material.diffuse_texture, vk::Format::R8G8B8A8_SRGB)),
+                        (1, binding(material.ambient_texture, vk::Format::R8G8B8A8_UNORM)),
+                    ],
+                );
+                let [r, g, b] = material.diffuse;
+                materials.push(GpuMaterial {
+                    set,
+                    uniforms: MaterialUniforms {
+                        diffuse: [r, g, b, 1.0],
+                        ambient_factor: style.ambient_factor(material).clamp(0.0, 1.0),
+                        has_diffuse_texture: material.diffuse_texture.is_some() as u32,
+                        has_ambient_texture: material.ambient_texture.is_some() as u32,
+                        index: index as u32,
+                    },
+                });
+            }
+            Ok(materials)
+        })();
+        match (result, partial.vertices.take(), partial.indices.take(), partial.white.take()) {
+            (Ok(materials), Some(vertices), Some(indices), Some(white)) => Ok(GpuScene {
+                vertices,
+                indices,
+                draws,
+                materials,
+                textures: std::mem::take(&mut partial.textures),
+                white,
+                samplers: [partial.samplers[0], partial.samplers[1]],
+                pool: partial.pool,
+            }),
+            (result, vertices, indices, white) => {
+                partial.vertices = vertices;
+                partial.indices = indices;
+                partial.white = white;
+                partial.destroy(ctx);
+                Err(result.err().unwrap_or_else(|| Error::invalid("scene", "upload incomplete")))
+            }
+        }
+    }
+
+    /// Updates the materials' push constants for a new style (ambient-factor overrides).
+    pub fn restyle(&mut self, materials: &[crate::scene::Material], style: &Style) {
+        for (gpu, material) in self.materials.iter_mut().zip(materials) {
+            gpu.uniforms.ambient_factor = style.ambient_factor(material).clamp(0.0, 1.0);
+        }
+    }
+
+    /// Destroys the scene's GPU objects. The GPU must be done with them.
+    pub fn destroy(self, ctx: &Context) {
+        Partial {
+            vertices: Some(self.vertices),
+            indices: Some(self.indices),
+            textures: self.textures,
+            white: Some(self.white),
+            samplers: self.samplers.to_vec(),
+            pool: self.pool,
+        }
+        .destroy(ctx);
+    }
+}
+
+#[derive(Default)]
+struct Partial {
+    vertices: Option<Buffer>,
+    indices: Option<Buffer>,
+    textures: Vec<Image>,
+    white: Option<Image>,
+    samplers: Vec<vk::Sampler>,
+    pool: vk::DescriptorPool,
+}
+
+impl Partial {
+    fn destroy(self, ctx: &Context) {
+        // SAFETY: created on this device; the GPU is done with them (callers' contract).
+        unsafe {
+            ctx.device().destroy_descriptor_pool(self.pool, None);
+            for sampler in self.samplers {
+                ctx.device().destroy_sampler(sampler, None);
+            }
+        }
+        self.textures.into_iter().chain(self.white).for_each(|t| ctx.destroy_image(t));
+        self.vertices.into_iter().chain(self.indices).for_each(|b| ctx.destroy_buffer(b));
+    }
+}
+
+fn upload_texture(
+    ctx: &Context,
+    name: &str,
+    format: vk::Format,
+    width: u32,
+    height: u32,
+    rgba8: &[u8],
+) -> Result<Image> {
+    ctx.require_format(
+        format,
+        vk::FormatFeatureFlags::SAMPLED_IMAGE | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR,
+        "textures",
+    )?;
+    ctx.upload_image(name, ImageDesc::new_2d(format, vk::Extent2D { width, height }), rgba8)
+}
+
+fn create_sampler(device: &ash::Device, filter: vk::Filter) -> Result<vk::Sampler> {
+    let info = vk::SamplerCreateInfo::default()
+        .mag_filter(filter)
+        .min_filter(filter)
+        .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
+        .address_mode_u(vk::SamplerAddressMode::REPEAT)
+        .address_mode_v(vk::SamplerAddressMode::REPEAT)
+        .address_mode_w(vk::SamplerAddressMode::REPEAT)
+        .max_lod(0.0);
+    // SAFETY: a valid create info.
+    unsafe { device.create_sampler(&info, None) }
+        .map_err(|result| Error::Vulkan { call: "vkCreateSampler", result })
+}

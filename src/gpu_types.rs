@@ -1,0 +1,90 @@
+//! `#[repr(C)]` mirrors of the structs in `glsl/shared.h` (std140 / push-constant layout).
+
+use crate::shaders::shared::{MAX_DIRECTIONAL_LIGHTS, MAX_STEP_LEVELS};
+
+/// `FrameUniforms` of `glsl/shared.h`: one frame's inputs.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FrameUniforms {
+    /// World → view.
+    pub view: [[f32; 4]; 4],
+    /// View → Vulkan clip space.
+    pub proj: [[f32; 4]; 4],
+    /// rgb: ambient colour, a: ambient intensity.
+    pub ambient: [f32; 4],
+    /// xyz: unit direction towards each light, view space.
+    pub light_dir: [[f32; 4]; MAX_DIRECTIONAL_LIGHTS as usize],
+    /// rgb: colour, a: intensity of each light.
+    pub light_color: [[f32; 4]; MAX_DIRECTIONAL_LIGHTS as usize],
+    /// Step thresholds, four per vec4.
+    pub thresholds: [[f32; 4]; MAX_STEP_LEVELS as usize / 4],
+    /// Step levels, four per vec4.
+    pub levels: [[f32; 4]; MAX_STEP_LEVELS as usize / 4],
+    /// rgb: ground colour, linear.
+    pub paper: [f32; 4],
+    /// x, y: the linear depths the depth view shows as black and white.
+    pub depth_range: [f32; 4],
+    /// Output size in pixels.
+    pub extent: [f32; 2],
+    /// tan(fov_x / 2), tan(fov_y / 2).
+    pub tan_half_fov: [f32; 2],
+    /// Number of directional lights.
+    pub light_count: u32,
+    /// Number of step levels.
+    pub level_count: u32,
+    /// `STEP_INPUT_*`.
+    pub step_input: u32,
+    /// `VIEW_*`.
+    pub debug_view: u32,
+    /// The style's curvature strength σ.
+    pub curvature_strength: f32,
+    /// Padding.
+    pub _pad: [f32; 3],
+}
+
+/// `MaterialUniforms` of `glsl/shared.h`: per-draw push constants.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MaterialUniforms {
+    /// rgb: diffuse colour (linear).
+    pub diffuse: [f32; 4],
+    /// The scalar ambient factor.
+    pub ambient_factor: f32,
+    /// 1 when the diffuse texture is bound.
+    pub has_diffuse_texture: u32,
+    /// 1 when the ambient-factor texture is bound.
+    pub has_ambient_texture: u32,
+    /// The material id written to the G-buffer.
+    pub index: u32,
+}
+
+/// The bytes of a `#[repr(C)]` value of plain numbers.
+pub(crate) fn bytes_of<T: Copy>(value: &T) -> &[u8] {
+    // SAFETY: T is a padding-free repr(C) struct of f32/u32 fields (checked by the layout
+    // tests), so every byte is initialised.
+    unsafe {
+        std::slice::from_raw_parts((value as *const T).cast::<u8>(), std::mem::size_of::<T>())
+    }
+}
+
+/// The bytes of a slice of `#[repr(C)]` plain-number values.
+pub(crate) fn slice_bytes<T: Copy>(values: &[T]) -> &[u8] {
+    // SAFETY: as for `bytes_of`.
+    unsafe {
+        std::slice::from_raw_parts(values.as_ptr().cast::<u8>(), std::mem::size_of_val(values))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layouts_match_std140_sizes_in_shared_h() {
+        // std140: mat4 64 + vec4 16 + 2 × 8 vec4 + 2 × 4 vec4 + 2 vec4 + 2 vec2 + 4 uint + 4 float.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 16 + 256 + 128 + 32 + 16 + 16 + 16);
+        assert_eq!(std::mem::size_of::<MaterialUniforms>(), 32);
+        assert_eq!(std::mem::size_of::<crate::scene::Vertex>(), 40);
+        assert_eq!(MAX_STEP_LEVELS % 4, 0);
+    }
+}

@@ -1,0 +1,361 @@
+//! The G-buffer pass (graphics, dynamic rendering): per pixel, the shading normal, the facet
+//! normal, linear depth, the ambient factor `k_a`, the curvature weight `k_v`, the diffuse
+//! colour `c_d` and the material id.
+//!
+//! Formats, chosen for what lavapipe (and every desktop driver) can both render to and read as
+//! a storage image with a declared format (lavapipe has no `shaderStorageImageReadWithoutFormat`):
+//!
+//! | image | format | contents |
+//! |---|---|---|
+//! | `normal` | `R16G16B16A16_SFLOAT` | xyz: shading normal, view space, unit; w: `k_v` |
+//! | `facet` | `R16G16B16A16_SFLOAT` | xyz: facet normal, view space, facing the viewer; w: material id (−1: background; exact up to 2048) |
+//! | `surface` | `R32G32_SFLOAT` | x: linear view depth (0: background); y: `k_a` in full f32, so `k_s(k_a)` matches the CPU reference for every 8-bit texel |
+//! | `albedo` | `R8G8B8A8_UNORM` | rgb: `c_d` sRGB-encoded (8 bits where the eye needs them); a: coverage |
+//! | `depth` | `D32_SFLOAT` | the depth test |
+
+use ash::vk;
+
+use crate::context::Context;
+use crate::descriptors::{self, Resource};
+use crate::error::{Error, Result};
+use crate::gpu_scene::GpuScene;
+use crate::gpu_types::bytes_of;
+use crate::memory::{Image, ImageDesc};
+use crate::pipeline;
+use crate::scene::Vertex;
+use crate::shaders::spirv;
+use crate::sync::{self, Access};
+
+/// The colour targets, in attachment order.
+pub const COLOR_FORMATS: [vk::Format; 4] = [
+    vk::Format::R16G16B16A16_SFLOAT,
+    vk::Format::R16G16B16A16_SFLOAT,
+    vk::Format::R32G32_SFLOAT,
+    vk::Format::R8G8B8A8_UNORM,
+];
+
+/// The depth buffer's format.
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+/// What each colour target is cleared to: "background" in every channel.
+const CLEAR: [[f32; 4]; 4] =
+    [[0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, -1.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]];
+
+/// The G-buffer images, read by the later passes as storage images in `GENERAL` layout.
+pub struct GBuffer {
+    /// Shading normal and `k_v`.
+    pub normal: Image,
+    /// Facet normal and material id.
+    pub facet: Image,
+    /// Linear depth and `k_a`.
+    pub surface: Image,
+    /// `c_d` (sRGB-encoded) and coverage.
+    pub albedo: Image,
+    /// The depth buffer.
+    pub depth: Image,
+}
+
+impl GBuffer {
+    fn colors(&self) -> [&Image; 4] {
+        [&self.normal, &self.facet, &self.surface, &self.albedo]
+    }
+}
+
+/// The G-buffer pass: pipeline, layouts, its frame descriptor set and its images.
+pub struct GBufferPass {
+    frame_layout: vk::DescriptorSetLayout,
+    /// The layout of each material's set (diffuse and ambient textures).
+    pub material_layout: vk::DescriptorSetLayout,
+    pool: vk::DescriptorPool,
+    frame_set: vk::DescriptorSet,
+    layout: vk::PipelineLayout,
+    pipeline: vk::Pipeline,
+    /// The images written, sized to the output.
+    pub images: GBuffer,
+}
+
+const FRAME_BINDINGS: [descriptors::Binding; 1] = [(
+    0,
+    vk::DescriptorType::UNIFORM_BUFFER,
+    vk::ShaderStageFlags::from_raw(
+        vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::FRAGMENT.as_raw(),
+    ),
+)];
+
+/// The bindings of a material's set.
+pub const MATERIAL_BINDINGS: [descriptors::Binding; 2] = [
+    (0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
+    (1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
+];
+
+impl GBufferPass {
+    /// Creates the pass for outputs of `extent`, reading frame uniforms from `frame_uniforms`.
+    pub fn new(ctx: &Context, extent: vk::Extent2D, frame_uniforms: vk::Buffer) -> Result<Self> {
+        let usage = vk::FormatFeatureFlags::COLOR_ATTACHMENT
+            | vk::FormatFeatureFlags::STORAGE_IMAGE
+            | vk::FormatFeatureFlags::TRANSFER_SRC;
+        for format in COLOR_FORMATS {
+            ctx.require_format(format, usage, "the G-buffer")?;
+        }
+        ctx.require_format(
+            DEPTH_FORMAT,
+            vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT,
+            "the depth buffer",
+        )?;
+        let device = ctx.device();
+        let frame_layout = descriptors::set_layout(device, &FRAME_BINDINGS)?;
+        let mut pass = GBufferPass {
+            frame_layout,
+            material_layout: vk::DescriptorSetLayout::null(),
+            pool: vk::DescriptorPool::null(),
+            frame_set: vk::DescriptorSet::null(),
+            layout: vk::PipelineLayout::null(),
+            pipeline: vk::Pipeline::null(),
+            images: create_images(ctx, extent)?,
+        };
+        // Every handle above is destroyed by `destroy` if a later step fails.
+        let built = (|| {
+            pass.material_layout = descriptors::set_layout(device, &MATERIAL_BINDINGS)?;
+            pass.pool = descriptors::pool(device, &FRAME_BINDINGS, 1)?;
+            pass.frame_set = descriptors::allocate(device, pass.pool, frame_layout, 1)?[0];
+            descriptors::write(
+                device,
+                pass.frame_set,
+                &[(0, Resource::UniformBuffer(frame_uniforms))],
+            );
+            let push = vk::PushConstantRange::default()
+                .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT)
+                .size(std::mem::size_of::<crate::gpu_types::MaterialUniforms>() as u32);
+            pass.layout =
+                pipeline::pipeline_layout(device, &[frame_layout, pass.material_layout], &[push])?;
+            pass.pipeline = create_pipeline(device, pass.layout)?;
+            Ok(())
+        })();
+        match built {
+            Ok(()) => Ok(pass),
+            Err(e) => {
+                pass.destroy(ctx);
+                Err(e)
+            }
+        }
+    }
+
+    /// Recreates the images for a new output size. The GPU must be done with the old ones.
+    pub fn resize(&mut self, ctx: &Context, extent: vk::Extent2D) -> Result<()> {
+        let images = create_images(ctx, extent)?;
+        destroy_images(ctx, std::mem::replace(&mut self.images, images));
+        Ok(())
+    }
+
+    /// Records the pass: transitions the images to attachments, draws every mesh, and leaves
+    /// the colour images in `GENERAL` for the compute and fragment reads that follow.
+    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, scene: Option<&GpuScene>) {
+        let extent = self.images.normal.desc.extent;
+        // The previous frame's readers (shading, composite, readback copies) must finish before
+        // the images are overwritten; their old contents are discarded.
+        let earlier_reads =
+            Access::COMPUTE_READ.and(Access::FRAGMENT_READ).and(Access::TRANSFER_READ);
+        let mut barriers: Vec<_> = self
+            .images
+            .colors()
+            .iter()
+            .map(|image| {
+                sync::image_barrier_info(
+                    image.raw,
+                    image.range(),
+                    earlier_reads,
+                    Access::COLOR_ATTACHMENT_WRITE,
+                    vk::ImageLayout::UNDEFINED,
+                    vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+                )
+            })
+            .collect();
+        barriers.push(sync::image_barrier_info(
+            self.images.depth.raw,
+            self.images.depth.range(),
+            Access::DEPTH_ATTACHMENT,
+            Access::DEPTH_ATTACHMENT,
+            vk::ImageLayout::UNDEFINED,
+            vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
+        ));
+        sync::image_barriers(device, cmd, &barriers);
+
+        let color_attachments: Vec<_> = self
+            .images
+            .colors()
+            .iter()
+            .zip(CLEAR)
+            .map(|(image, clear)| {
+                vk::RenderingAttachmentInfo::default()
+                    .image_view(image.view)
+                    .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+                    .load_op(vk::AttachmentLoadOp::CLEAR)
+                    .store_op(vk::AttachmentStoreOp::STORE)
+                    .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })
+            })
+            .collect();
+        let depth_attachment = vk::RenderingAttachmentInfo::default()
+            .image_view(self.images.depth.view)
+            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .clear_value(vk::ClearValue {
+                depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 },
+            });
+        let rendering = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .layer_count(1)
+            .color_attachments(&color_attachments)
+            .depth_attachment(&depth_attachment);
+        // SAFETY: a command buffer in the recording state; every handle belongs to this device
+        // and lives until the frame completes (owners wait for the device before destroying).
+        unsafe {
+            device.cmd_begin_rendering(cmd, &rendering);
+            if let Some(scene) = scene {
+                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
+                pipeline::set_viewport(device, cmd, extent);
+                device.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    self.layout,
+                    0,
+                    &[self.frame_set],
+                    &[],
+                );
+                device.cmd_bind_vertex_buffers(cmd, 0, &[scene.vertices.raw], &[0]);
+                device.cmd_bind_index_buffer(cmd, scene.indices.raw, 0, vk::IndexType::UINT32);
+                for draw in &scene.draws {
+                    let material = &scene.materials[draw.material];
+                    device.cmd_bind_descriptor_sets(
+                        cmd,
+                        vk::PipelineBindPoint::GRAPHICS,
+                        self.layout,
+                        1,
+                        &[material.set],
+                        &[],
+                    );
+                    device.cmd_push_constants(
+                        cmd,
+                        self.layout,
+                        vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+                        0,
+                        bytes_of(&material.uniforms),
+                    );
+                    device.cmd_draw_indexed(
+                        cmd,
+                        draw.index_count,
+                        1,
+                        draw.first_index,
+                        draw.vertex_offset,
+                        0,
+                    );
+                }
+            }
+            device.cmd_end_rendering(cmd);
+        }
+
+        let barriers: Vec<_> = self
+            .images
+            .colors()
+            .iter()
+            .map(|image| {
+                sync::image_barrier_info(
+                    image.raw,
+                    image.range(),
+                    Access::COLOR_ATTACHMENT_WRITE,
+                    Access::COMPUTE_READ.and(Access::FRAGMENT_READ),
+                    vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+                    vk::ImageLayout::GENERAL,
+                )
+            })
+            .collect();
+        sync::image_barriers(device, cmd, &barriers);
+    }
+
+    /// Destroys everything the pass created. The GPU must be done with it.
+    pub fn destroy(self, ctx: &Context) {
+        let device = ctx.device();
+        // SAFETY: created by this pass on this device; null handles are ignored by Vulkan.
+        unsafe {
+            device.destroy_pipeline(self.pipeline, None);
+            device.destroy_pipeline_layout(self.layout, None);
+            device.destroy_descriptor_pool(self.pool, None);
+            device.destroy_descriptor_set_layout(self.material_layout, None);
+            device.destroy_descriptor_set_layout(self.frame_layout, None);
+        }
+        destroy_images(ctx, self.images);
+    }
+}
+
+fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<vk::Pipeline> {
+    let bindings = [vk::VertexInputBindingDescription::default()
+        .binding(0)
+        .stride(std::mem::size_of::<Vertex>() as u32)
+        .input_rate(vk::VertexInputRate::VERTEX)];
+    let attribute = |location: u32, format: vk::Format, offset: usize| {
+        vk::VertexInputAttributeDescription::default()
+            .location(location)
+            .binding(0)
+            .format(format)
+            .offset(offset as u32)
+    };
+    let attributes = [
+        attribute(0, vk::Format::R32G32B32_SFLOAT, std::mem::offset_of!(Vertex, position)),
+        attribute(1, vk::Format::R32G32B32_SFLOAT, std::mem::offset_of!(Vertex, normal)),
+        attribute(2, vk::Format::R32G32_SFLOAT, std::mem::offset_of!(Vertex, uv)),
+        attribute(3, vk::Format::R32_SFLOAT, std::mem::offset_of!(Vertex, curvature)),
+    ];
+    pipeline::graphics_pipeline(
+        device,
+        &pipeline::GraphicsDesc {
+            vertex: spirv::GBUFFER_VERT,
+            fragment: spirv::GBUFFER_FRAG,
+            fragment_specialization: None,
+            vertex_bindings: &bindings,
+            vertex_attributes: &attributes,
+            color_formats: &COLOR_FORMATS,
+            depth_format: Some(DEPTH_FORMAT),
+            layout,
+        },
+    )
+}
+
+fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<GBuffer> {
+    let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
+        | vk::ImageUsageFlags::STORAGE
+        | vk::ImageUsageFlags::TRANSFER_SRC;
+    let names = ["gbuffer normal", "gbuffer facet", "gbuffer surface", "gbuffer albedo"];
+    let mut made = Vec::new();
+    for (name, format) in names.iter().zip(COLOR_FORMATS) {
+        match ctx.create_image(name, ImageDesc::new_2d(format, extent).usage(usage)) {
+            Ok(image) => made.push(image),
+            Err(e) => {
+                made.into_iter().for_each(|image| ctx.destroy_image(image));
+                return Err(e);
+            }
+        }
+    }
+    let depth = ctx.create_image(
+        "gbuffer depth",
+        ImageDesc::new_2d(DEPTH_FORMAT, extent)
+            .usage(vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT)
+            .aspect(vk::ImageAspectFlags::DEPTH),
+    );
+    let depth = match depth {
+        Ok(depth) => depth,
+        Err(e) => {
+            made.into_iter().for_each(|image| ctx.destroy_image(image));
+            return Err(e);
+        }
+    };
+    let mut made = made.into_iter();
+    let mut next = || made.next().ok_or_else(|| Error::invalid("gbuffer", "missing image"));
+    Ok(GBuffer { normal: next()?, facet: next()?, surface: next()?, albedo: next()?, depth })
+}
+
+fn destroy_images(ctx: &Context, images: GBuffer) {
+    let GBuffer { normal, facet, surface, albedo, depth } = images;
+    for image in [normal, facet, surface, albedo, depth] {
+        ctx.destroy_image(image);
+    }
+}

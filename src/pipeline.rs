@@ -1,0 +1,171 @@
+//! Shader modules, pipeline layouts and pipelines (dynamic rendering, no render passes).
+
+use ash::vk;
+
+use crate::error::{Error, Result, VkContext};
+
+/// Creates a shader module from SPIR-V bytes (as embedded by `build.rs`).
+pub fn shader_module(device: &ash::Device, spirv: &[u8]) -> Result<vk::ShaderModule> {
+    let words = ash::util::read_spv(&mut std::io::Cursor::new(spirv))
+        .map_err(|e| Error::invalid("embedded SPIR-V", e.to_string()))?;
+    let info = vk::ShaderModuleCreateInfo::default().code(&words);
+    // SAFETY: valid SPIR-V produced by glslang at build time.
+    unsafe { device.create_shader_module(&info, None) }.vk("vkCreateShaderModule")
+}
+
+/// Creates a pipeline layout.
+pub fn pipeline_layout(
+    device: &ash::Device,
+    set_layouts: &[vk::DescriptorSetLayout],
+    push_constants: &[vk::PushConstantRange],
+) -> Result<vk::PipelineLayout> {
+    let info = vk::PipelineLayoutCreateInfo::default()
+        .set_layouts(set_layouts)
+        .push_constant_ranges(push_constants);
+    // SAFETY: valid handles from this device.
+    unsafe { device.create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")
+}
+
+/// Creates a compute pipeline from one shader.
+pub fn compute_pipeline(
+    device: &ash::Device,
+    spirv: &[u8],
+    layout: vk::PipelineLayout,
+) -> Result<vk::Pipeline> {
+    let module = shader_module(device, spirv)?;
+    let stage = vk::PipelineShaderStageCreateInfo::default()
+        .stage(vk::ShaderStageFlags::COMPUTE)
+        .module(module)
+        .name(c"main");
+    let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout);
+    // SAFETY: valid module and layout; the module is no longer needed once the pipeline exists.
+    let pipeline = unsafe {
+        let result = device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None);
+        device.destroy_shader_module(module, None);
+        result
+    };
+    pipeline
+        .map(|p| p[0])
+        .map_err(|(_, result)| Error::Vulkan { call: "vkCreateComputePipelines", result })
+}
+
+/// What a graphics pipeline draws with and into.
+pub struct GraphicsDesc<'a> {
+    /// The vertex shader.
+    pub vertex: &'a [u8],
+    /// The fragment shader.
+    pub fragment: &'a [u8],
+    /// Specialization of the fragment shader.
+    pub fragment_specialization: Option<&'a vk::SpecializationInfo<'a>>,
+    /// Vertex buffer bindings.
+    pub vertex_bindings: &'a [vk::VertexInputBindingDescription],
+    /// Vertex attributes.
+    pub vertex_attributes: &'a [vk::VertexInputAttributeDescription],
+    /// The colour attachments' formats.
+    pub color_formats: &'a [vk::Format],
+    /// The depth attachment's format, with depth test and write on.
+    pub depth_format: Option<vk::Format>,
+    /// The layout.
+    pub layout: vk::PipelineLayout,
+}
+
+/// Creates a graphics pipeline for dynamic rendering: triangle lists, no culling (open
+/// meshes show their backs), counter-clockwise front faces, dynamic viewport and scissor.
+pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Result<vk::Pipeline> {
+    let vertex = shader_module(device, desc.vertex)?;
+    let fragment = match shader_module(device, desc.fragment) {
+        Ok(m) => m,
+        Err(e) => {
+            // SAFETY: created above, unused.
+            unsafe { device.destroy_shader_module(vertex, None) };
+            return Err(e);
+        }
+    };
+    let mut fragment_stage = vk::PipelineShaderStageCreateInfo::default()
+        .stage(vk::ShaderStageFlags::FRAGMENT)
+        .module(fragment)
+        .name(c"main");
+    if let Some(spec) = desc.fragment_specialization {
+        fragment_stage = fragment_stage.specialization_info(spec);
+    }
+    let stages = [
+        vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::VERTEX)
+            .module(vertex)
+            .name(c"main"),
+        fragment_stage,
+    ];
+    let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+        .vertex_binding_descriptions(desc.vertex_bindings)
+        .vertex_attribute_descriptions(desc.vertex_attributes);
+    let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
+        .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    let viewport =
+        vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+    let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
+        .polygon_mode(vk::PolygonMode::FILL)
+        .cull_mode(vk::CullModeFlags::NONE)
+        .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+        .line_width(1.0);
+    let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+        .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+    let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+        .depth_test_enable(desc.depth_format.is_some())
+        .depth_write_enable(desc.depth_format.is_some())
+        .depth_compare_op(vk::CompareOp::LESS);
+    let blend_attachments: Vec<_> = desc
+        .color_formats
+        .iter()
+        .map(|_| {
+            vk::PipelineColorBlendAttachmentState::default()
+                .color_write_mask(vk::ColorComponentFlags::RGBA)
+        })
+        .collect();
+    let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+    let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+    let mut rendering = vk::PipelineRenderingCreateInfo::default()
+        .color_attachment_formats(desc.color_formats)
+        .depth_attachment_format(desc.depth_format.unwrap_or(vk::Format::UNDEFINED));
+    let info = vk::GraphicsPipelineCreateInfo::default()
+        .stages(&stages)
+        .vertex_input_state(&vertex_input)
+        .input_assembly_state(&input_assembly)
+        .viewport_state(&viewport)
+        .rasterization_state(&rasterization)
+        .multisample_state(&multisample)
+        .depth_stencil_state(&depth)
+        .color_blend_state(&blend)
+        .dynamic_state(&dynamic)
+        .layout(desc.layout)
+        .push_next(&mut rendering);
+    // SAFETY: every pointer in `info` lives until the call returns; the modules are not needed
+    // after pipeline creation.
+    let pipeline = unsafe {
+        let result = device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None);
+        device.destroy_shader_module(vertex, None);
+        device.destroy_shader_module(fragment, None);
+        result
+    };
+    pipeline
+        .map(|p| p[0])
+        .map_err(|(_, result)| Error::Vulkan { call: "vkCreateGraphicsPipelines", result })
+}
+
+/// Sets a full-target viewport and scissor.
+pub fn set_viewport(device: &ash::Device, cmd: vk::CommandBuffer, extent: vk::Extent2D) {
+    let viewport = vk::Viewport {
+        x: 0.0,
+        y: 0.0,
+        width: extent.width as f32,
+        height: extent.height as f32,
+        min_depth: 0.0,
+        max_depth: 1.0,
+    };
+    let scissor = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+    // SAFETY: a command buffer in the recording state.
+    unsafe {
+        device.cmd_set_viewport(cmd, 0, &[viewport]);
+        device.cmd_set_scissor(cmd, 0, &[scissor]);
+    }
+}

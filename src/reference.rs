@@ -1,0 +1,253 @@
+//! The CPU reference: SPEC §3's formulas in plain Rust, used by the conformance tests on the
+//! GPU's own G-buffer readbacks, and by anyone who wants to check a pixel.
+
+use glam::{Mat4, Vec3};
+
+use crate::scene::Lights;
+use crate::shaders::shared::CURVATURE_SATURATION;
+use crate::style::{StepInput, Style};
+
+/// sRGB transfer function, decode (IEC 61966-2-1), input clamped to [0, 1].
+pub fn srgb_to_linear(c: f32) -> f32 {
+    let c = c.clamp(0.0, 1.0);
+    if c > 0.04045 {
+        ((c + 0.055) / 1.055).powf(2.4)
+    } else {
+        c / 12.92
+    }
+}
+
+/// sRGB transfer function, encode, input clamped to [0, 1].
+pub fn linear_to_srgb(c: f32) -> f32 {
+    let c = c.clamp(0.0, 1.0);
+    if c > 0.0031308 {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    } else {
+        c * 12.92
+    }
+}
+
+/// Linear RGB → 8-bit sRGB bytes, rounded to nearest.
+pub fn linear_to_srgb8(rgb: Vec3) -> [u8; 3] {
+    rgb.to_array().map(|c| (linear_to_srgb(c) * 255.0).round() as u8)
+}
+
+/// The curvature weight `k_v` from a vertex's scale-free mean curvature `h` (see
+/// [`crate::scene::Vertex::curvature`]): `1 − σ · clamp(−h / CURVATURE_SATURATION, 0, 1)`, so
+/// convex and flat regions keep 1 and concave folds darken down to `1 − σ`.
+pub fn curvature_weight(h: f32, strength: f32) -> f32 {
+    1.0 - strength * (-h / CURVATURE_SATURATION).clamp(0.0, 1.0)
+}
+
+/// The Rec. 709 luminance of a linear RGB texel: how a `map_Ka` texel becomes `t(uv)`.
+pub fn luminance(rgb: Vec3) -> f32 {
+    rgb.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
+/// A directional light as the shading pass sees it: direction in view space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViewLight {
+    /// Unit direction towards the light, view space.
+    pub direction: Vec3,
+    /// Intensity `l_{s,j}`.
+    pub intensity: f32,
+    /// Colour `c_{l,j}`.
+    pub color: Vec3,
+}
+
+/// Everything formula 15 needs besides the pixel: the lights in view space and the style.
+#[derive(Clone, Debug)]
+pub struct ShadingInputs {
+    /// Ambient intensity `l_s`.
+    pub ambient_intensity: f32,
+    /// Ambient colour `c_l`.
+    pub ambient_color: Vec3,
+    /// Directional lights in view space.
+    pub lights: Vec<ViewLight>,
+    /// The style (step input and step function).
+    pub style: Style,
+}
+
+impl ShadingInputs {
+    /// The lights of a scene seen from a camera with world → view matrix `view`.
+    pub fn new(lights: &Lights, view: Mat4, style: &Style) -> Self {
+        ShadingInputs {
+            ambient_intensity: lights.ambient.intensity,
+            ambient_color: lights.ambient.color.into(),
+            lights: lights
+                .directional
+                .iter()
+                .map(|l| ViewLight {
+                    direction: view.transform_vector3(Vec3::from(l.direction)).normalize_or_zero(),
+                    intensity: l.intensity,
+                    color: l.color.into(),
+                })
+                .collect(),
+            style: style.clone(),
+        }
+    }
+}
+
+/// One G-buffer texel, as the shading pass reads it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadingTexel {
+    /// Shading normal (need not be unit: it is normalised here, as on the GPU).
+    pub normal: Vec3,
+    /// Curvature weight `k_v`.
+    pub curvature_weight: f32,
+    /// Ambient factor `k_a`.
+    pub ambient_factor: f32,
+    /// Diffuse colour `c_d`, linear.
+    pub diffuse: Vec3,
+}
+
+/// Formula 15 for one pixel: the step level index and the outgoing radiance `L_o`, linear.
+///
+/// `Reflectance`: `L_o = k_s c_d ⊙ (l_s c_l) + Σ_j (k_s c_d / π) ⊙ (l_{s,j} c_{l,j})
+/// max(0, n·l_j) k_v` with `k_s = k_s(k_a)`.
+///
+/// `Lit`: `E = clamp(k_a (l_s + Σ_j (l_{s,j} / π) max(0, n·l_j) k_v), 0, 1)`,
+/// `L_o = k_s(E) c_d ⊙ c̄_l` with `c̄_l` the intensity-weighted mean light colour.
+pub fn shade(inputs: &ShadingInputs, texel: &ShadingTexel) -> (usize, Vec3) {
+    let n = texel.normal.normalize_or_zero();
+    let k_v = texel.curvature_weight;
+    let k_a = texel.ambient_factor;
+    let c_d = texel.diffuse;
+    let l_s = inputs.ambient_intensity;
+    let c_l = inputs.ambient_color;
+    let steps = &inputs.style.steps;
+    let pi = std::f32::consts::PI;
+    match inputs.style.step_input {
+        StepInput::Reflectance => {
+            let index = steps.index(k_a);
+            let k_s = steps.levels[index];
+            let mut radiance = k_s * c_d * (l_s * c_l);
+            for light in &inputs.lights {
+                let cosine = n.dot(light.direction).max(0.0);
+                radiance += (k_s * c_d / pi) * (light.intensity * light.color) * cosine * k_v;
+            }
+            (index, radiance)
+        }
+        StepInput::Lit => {
+            let mut exposure = l_s;
+            let mut light_sum = l_s * c_l;
+            let mut intensity_sum = l_s;
+            for light in &inputs.lights {
+                let cosine = n.dot(light.direction).max(0.0);
+                exposure += (light.intensity / pi) * cosine * k_v;
+                light_sum += light.intensity * light.color;
+                intensity_sum += light.intensity;
+            }
+            let exposure = (k_a * exposure).clamp(0.0, 1.0);
+            let mean_light =
+                if intensity_sum > 0.0 { light_sum / intensity_sum } else { Vec3::ZERO };
+            let index = steps.index(exposure);
+            (index, steps.levels[index] * c_d * mean_light)
+        }
+    }
+}
+
+/// The exposure `E` the `Lit` input steps (for tests that need its distance to a threshold).
+pub fn exposure(inputs: &ShadingInputs, texel: &ShadingTexel) -> f32 {
+    let n = texel.normal.normalize_or_zero();
+    let mut e = inputs.ambient_intensity;
+    for light in &inputs.lights {
+        e += (light.intensity / std::f32::consts::PI)
+            * n.dot(light.direction).max(0.0)
+            * texel.curvature_weight;
+    }
+    (texel.ambient_factor * e).clamp(0.0, 1.0)
+}
+
+/// IEEE 754 half → f32 (for reading back 16-bit float images).
+pub fn f16_to_f32(bits: u16) -> f32 {
+    let sign = if bits & 0x8000 != 0 { -1.0 } else { 1.0 };
+    let exponent = ((bits >> 10) & 0x1f) as i32;
+    let mantissa = (bits & 0x3ff) as f32;
+    match exponent {
+        0 => sign * mantissa * 2f32.powi(-24),
+        31 if mantissa == 0.0 => sign * f32::INFINITY,
+        31 => f32::NAN,
+        e => sign * (1.0 + mantissa / 1024.0) * 2f32.powi(e - 15),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn srgb_round_trips_every_byte() {
+        for v in 0..=255u8 {
+            let c = v as f32 / 255.0;
+            assert_eq!((linear_to_srgb(srgb_to_linear(c)) * 255.0).round() as u8, v);
+        }
+    }
+
+    #[test]
+    fn half_floats_decode() {
+        assert_eq!(f16_to_f32(0x3c00), 1.0);
+        assert_eq!(f16_to_f32(0xc000), -2.0);
+        assert_eq!(f16_to_f32(0x3555), 0.333_251_95);
+        assert_eq!(f16_to_f32(0x0001), 2f32.powi(-24));
+        assert!(f16_to_f32(0x7e00).is_nan());
+    }
+
+    #[test]
+    fn curvature_weight_darkens_only_concave() {
+        assert_eq!(curvature_weight(5.0, 0.4), 1.0);
+        assert_eq!(curvature_weight(0.0, 0.4), 1.0);
+        assert!((curvature_weight(-CURVATURE_SATURATION, 0.4) - 0.6).abs() < 1e-6);
+        assert!((curvature_weight(-100.0, 0.4) - 0.6).abs() < 1e-6);
+        assert_eq!(curvature_weight(-100.0, 0.0), 1.0);
+    }
+
+    #[test]
+    fn lit_exposure_with_white_lights_is_stepped_diffuse() {
+        let style = Style::gongbi();
+        let inputs = ShadingInputs {
+            ambient_intensity: 0.2,
+            ambient_color: Vec3::ONE,
+            lights: vec![ViewLight {
+                direction: Vec3::Z,
+                intensity: 0.8 * std::f32::consts::PI,
+                color: Vec3::ONE,
+            }],
+            style,
+        };
+        let texel = |nz: f32| ShadingTexel {
+            normal: Vec3::new((1.0 - nz * nz).sqrt(), 0.0, nz),
+            curvature_weight: 1.0,
+            ambient_factor: 1.0,
+            diffuse: Vec3::new(0.5, 0.25, 1.0),
+        };
+        // E = 0.2 + 0.8 cos: 1.0 → level 4, 0.5 (E 0.6) → 2, 0 (E 0.2) → 1.
+        for (nz, level) in [(1.0, 4), (0.5, 2), (0.0, 1)] {
+            let (index, radiance) = shade(&inputs, &texel(nz));
+            assert_eq!(index, level);
+            let k_s = inputs.style.steps.levels[level];
+            assert!((radiance - k_s * Vec3::new(0.5, 0.25, 1.0)).length() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn reflectance_is_formula_15() {
+        let inputs = ShadingInputs {
+            ambient_intensity: 0.5,
+            ambient_color: Vec3::new(1.0, 0.5, 0.25),
+            lights: vec![ViewLight { direction: Vec3::Y, intensity: 2.0, color: Vec3::ONE }],
+            style: Style::paper(),
+        };
+        let texel = ShadingTexel {
+            normal: Vec3::Y * 3.0,
+            curvature_weight: 0.5,
+            ambient_factor: 0.5,
+            diffuse: Vec3::ONE,
+        };
+        let (index, radiance) = shade(&inputs, &texel);
+        assert_eq!(index, 2); // k_a 0.5 → k_s 0.6
+        let expected =
+            0.6 * Vec3::new(0.5, 0.25, 0.125) + Vec3::splat(0.6 / std::f32::consts::PI * 2.0 * 0.5);
+        assert!((radiance - expected).length() < 1e-6);
+    }
+}

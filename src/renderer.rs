@@ -1,0 +1,763 @@
+//! The renderer: owns the passes and the uploaded scene, records a whole frame into a command
+//! buffer and image of the caller's, or renders offscreen into an [`image::RgbaImage`].
+
+use std::sync::Arc;
+
+use ash::vk;
+use glam::Mat4;
+use gpu_allocator::MemoryLocation;
+
+use crate::camera::Camera;
+use crate::context::Context;
+use crate::error::{Error, Result, VkContext};
+use crate::gpu_scene::GpuScene;
+use crate::gpu_types::{bytes_of, FrameUniforms};
+use crate::memory::{Buffer, Image, ImageDesc};
+use crate::passes::{composite::CompositePass, gbuffer::GBufferPass, shading::ShadingPass};
+use crate::reference::{f16_to_f32, srgb_to_linear, ShadingInputs};
+use crate::scene::{Bounds, Lights, Material, Scene};
+use crate::shaders::shared;
+use crate::style::{StepInput, Style};
+use crate::sync::{self, Access};
+
+/// What the composite shows: the painting or one channel of a pass (SPEC §2 "debug views").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum View {
+    /// The painting.
+    #[default]
+    Final,
+    /// Shading normal, view space, as `n · 0.5 + 0.5`.
+    Normal,
+    /// Facet normal, view space, as `n · 0.5 + 0.5`.
+    FacetNormal,
+    /// Linear view depth, black at the nearest point of the scene's bounds, white at the
+    /// farthest.
+    Depth,
+    /// The ambient factor `k_a` as grey.
+    Ambient,
+    /// The curvature weight `k_v` as grey.
+    Curvature,
+    /// The step level of each pixel, each level its own flat colour ([`step_color`]).
+    Steps,
+}
+
+impl View {
+    /// Every view, with its command-line name.
+    pub const ALL: [(View, &'static str); 7] = [
+        (View::Final, "final"),
+        (View::Normal, "normal"),
+        (View::FacetNormal, "facet-normal"),
+        (View::Depth, "depth"),
+        (View::Ambient, "ambient"),
+        (View::Curvature, "curvature"),
+        (View::Steps, "steps"),
+    ];
+
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        View::ALL.iter().find(|(v, _)| *v == self).map_or("final", |(_, n)| n)
+    }
+
+    /// The view of a command-line name.
+    pub fn from_name(name: &str) -> Option<View> {
+        View::ALL.iter().find(|(_, n)| *n == name).map(|(v, _)| *v)
+    }
+
+    fn shader_value(self) -> u32 {
+        match self {
+            View::Final => shared::VIEW_FINAL,
+            View::Normal => shared::VIEW_NORMAL,
+            View::FacetNormal => shared::VIEW_FACET_NORMAL,
+            View::Depth => shared::VIEW_DEPTH,
+            View::Ambient => shared::VIEW_AMBIENT,
+            View::Curvature => shared::VIEW_CURVATURE,
+            View::Steps => shared::VIEW_STEPS,
+        }
+    }
+}
+
+/// The sRGB colour the steps view paints level `index` with (levels above 15 share the last).
+pub fn step_color(index: usize) -> [u8; 3] {
+    const COLORS: [u32; 16] = [
+        shared::STEP_COLOR_0,
+        shared::STEP_COLOR_1,
+        shared::STEP_COLOR_2,
+        shared::STEP_COLOR_3,
+        shared::STEP_COLOR_4,
+        shared::STEP_COLOR_5,
+        shared::STEP_COLOR_6,
+        shared::STEP_COLOR_7,
+        shared::STEP_COLOR_8,
+        shared::STEP_COLOR_9,
+        shared::STEP_COLOR_10,
+        shared::STEP_COLOR_11,
+        shared::STEP_COLOR_12,
+        shared::STEP_COLOR_13,
+        shared::STEP_COLOR_14,
+        shared::STEP_COLOR_15,
+    ];
+    let rgb = COLORS[index.min(15)];
+    [(rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8]
+}
+
+/// The image a frame is recorded into: the caller's, described by its handles.
+#[derive(Clone, Copy, Debug)]
+pub struct Target {
+    /// The image.
+    pub image: vk::Image,
+    /// A 2D colour view of its first mip and layer.
+    pub view: vk::ImageView,
+    /// Its size; must equal the renderer's extent.
+    pub extent: vk::Extent2D,
+    /// Its format; must equal the renderer's target format.
+    pub format: vk::Format,
+    /// Its layout when the frame begins (`UNDEFINED` to discard its contents).
+    pub layout_before: vk::ImageLayout,
+    /// The layout the frame leaves it in.
+    pub layout_after: vk::ImageLayout,
+}
+
+/// How to create a [`Renderer`].
+#[derive(Clone, Debug)]
+pub struct RendererDesc {
+    /// Output size in pixels.
+    pub extent: vk::Extent2D,
+    /// The target images' format; `R8G8B8A8_SRGB` for [`Renderer::render`].
+    pub target_format: vk::Format,
+    /// The look.
+    pub style: Style,
+}
+
+/// GPU milliseconds per pass of the last frame, from timestamp queries.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PassTimings {
+    /// The G-buffer pass.
+    pub gbuffer_ms: f64,
+    /// The stepped-shading pass.
+    pub shading_ms: f64,
+    /// The composite.
+    pub composite_ms: f64,
+    /// The whole frame, from the first pass's start to the composite's end.
+    pub frame_ms: f64,
+}
+
+/// The G-buffer of the last frame read back to the host, decoded to f32 (one `[f32; 4]` per
+/// pixel, rows top to bottom), for tests and pixel checks.
+#[derive(Clone, Debug)]
+pub struct GBufferReadback {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// xyz shading normal, w `k_v`.
+    pub normal: Vec<[f32; 4]>,
+    /// xyz facet normal, w material id (−1 background).
+    pub facet: Vec<[f32; 4]>,
+    /// x linear depth (0 background), y `k_a`.
+    pub surface: Vec<[f32; 2]>,
+    /// rgb `c_d` linear (decoded from the stored sRGB bytes), a coverage.
+    pub albedo: Vec<[f32; 4]>,
+}
+
+const TIMESTAMPS: u32 = 4;
+
+/// What the renderer keeps of the scene besides its GPU copy.
+struct SceneState {
+    gpu: GpuScene,
+    lights: Lights,
+    materials: Vec<Material>,
+    bounds: Bounds,
+    triangles: usize,
+}
+
+/// The offscreen target of [`Renderer::render`], kept between frames of one size.
+struct Offscreen {
+    target: Image,
+    readback: Buffer,
+    pool: vk::CommandPool,
+    cmd: vk::CommandBuffer,
+    fence: vk::Fence,
+}
+
+/// Renders scenes in the gongbi style: G-buffer → stepped shading → composite.
+pub struct Renderer {
+    ctx: Arc<Context>,
+    extent: vk::Extent2D,
+    style: Style,
+    view: View,
+    frame_uniforms: Option<Buffer>,
+    gbuffer: Option<GBufferPass>,
+    shading: Option<ShadingPass>,
+    composite: Option<CompositePass>,
+    scene: Option<SceneState>,
+    timestamps: vk::QueryPool,
+    offscreen: Option<Offscreen>,
+}
+
+fn check_extent(ctx: &Context, extent: vk::Extent2D) -> Result<()> {
+    let max = ctx.info().max_image_dimension_2d;
+    if extent.width == 0 || extent.height == 0 || extent.width > max || extent.height > max {
+        return Err(Error::invalid(
+            "output size",
+            format!("{}x{} (each side 1 to {max})", extent.width, extent.height),
+        ));
+    }
+    Ok(())
+}
+
+impl Renderer {
+    /// Creates the passes for outputs of `desc.extent` in `desc.target_format`.
+    pub fn new(ctx: Arc<Context>, desc: &RendererDesc) -> Result<Self> {
+        check_extent(&ctx, desc.extent)?;
+        desc.style.validate()?;
+        let mut renderer = Renderer {
+            ctx: ctx.clone(),
+            extent: desc.extent,
+            style: desc.style.clone(),
+            view: View::Final,
+            frame_uniforms: None,
+            gbuffer: None,
+            shading: None,
+            composite: None,
+            scene: None,
+            timestamps: vk::QueryPool::null(),
+            offscreen: None,
+        };
+        // On failure, Drop destroys whatever was made.
+        let uniforms = ctx.create_buffer(
+            "frame uniforms",
+            std::mem::size_of::<FrameUniforms>() as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuOnly,
+        )?;
+        let uniforms_raw = uniforms.raw;
+        renderer.frame_uniforms = Some(uniforms);
+        let gbuffer = GBufferPass::new(&ctx, desc.extent, uniforms_raw)?;
+        let shading = ShadingPass::new(&ctx, &gbuffer.images, uniforms_raw);
+        renderer.gbuffer = Some(gbuffer);
+        let shading = shading?;
+        let gbuffer = renderer.gbuffer.as_ref().map(|g| &g.images);
+        let composite = gbuffer
+            .map(|g| CompositePass::new(&ctx, desc.target_format, g, &shading, uniforms_raw));
+        renderer.shading = Some(shading);
+        renderer.composite = composite.transpose()?;
+        let query_info = vk::QueryPoolCreateInfo::default()
+            .query_type(vk::QueryType::TIMESTAMP)
+            .query_count(TIMESTAMPS);
+        // SAFETY: a valid create info.
+        renderer.timestamps =
+            unsafe { ctx.device().create_query_pool(&query_info, None) }.vk("vkCreateQueryPool")?;
+        Ok(renderer)
+    }
+
+    /// The context the renderer draws with.
+    pub fn context(&self) -> &Arc<Context> {
+        &self.ctx
+    }
+
+    /// The output size.
+    pub fn extent(&self) -> vk::Extent2D {
+        self.extent
+    }
+
+    /// The current style.
+    pub fn style(&self) -> &Style {
+        &self.style
+    }
+
+    /// The bounds of the current scene.
+    pub fn scene_bounds(&self) -> Option<Bounds> {
+        self.scene.as_ref().map(|s| s.bounds)
+    }
+
+    /// The number of triangles of the current scene.
+    pub fn triangle_count(&self) -> usize {
+        self.scene.as_ref().map_or(0, |s| s.triangles)
+    }
+
+    /// Uploads a scene, replacing the previous one. Waits for the GPU to finish using the old.
+    pub fn set_scene(&mut self, scene: &Scene) -> Result<()> {
+        let bounds = scene.bounds().ok_or_else(|| Error::invalid("scene", "no vertices"))?;
+        let layout = self.gbuffer.as_ref().map(|g| g.material_layout).unwrap_or_default();
+        let gpu = GpuScene::new(&self.ctx, scene, &self.style, layout)?;
+        self.wait_idle()?;
+        if let Some(old) = self.scene.take() {
+            old.gpu.destroy(&self.ctx);
+        }
+        self.scene = Some(SceneState {
+            gpu,
+            lights: scene.lights.clone(),
+            materials: scene.materials.clone(),
+            bounds,
+            triangles: scene.triangle_count(),
+        });
+        Ok(())
+    }
+
+    /// Replaces the scene's lights (no upload).
+    pub fn set_lights(&mut self, lights: &Lights) {
+        if let Some(scene) = &mut self.scene {
+            scene.lights = lights.clone();
+        }
+    }
+
+    /// Changes the style for the next frame (no pipeline is rebuilt).
+    pub fn set_style(&mut self, style: Style) -> Result<()> {
+        style.validate()?;
+        if let Some(scene) = &mut self.scene {
+            scene.gpu.restyle(&scene.materials, &style);
+        }
+        self.style = style;
+        Ok(())
+    }
+
+    /// Chooses what the next frames show.
+    pub fn set_view(&mut self, view: View) {
+        self.view = view;
+    }
+
+    /// Recreates the size-dependent images for a new output size. Waits for the GPU.
+    pub fn resize(&mut self, extent: vk::Extent2D) -> Result<()> {
+        check_extent(&self.ctx, extent)?;
+        if extent == self.extent {
+            return Ok(());
+        }
+        self.wait_idle()?;
+        let ctx = &self.ctx;
+        let uniforms = self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default();
+        if let (Some(g), Some(s), Some(c)) = (&mut self.gbuffer, &mut self.shading, &self.composite)
+        {
+            g.resize(ctx, extent)?;
+            s.resize(ctx, &g.images, uniforms)?;
+            c.write_set(ctx.device(), &g.images, s, uniforms);
+        }
+        if let Some(offscreen) = self.offscreen.take() {
+            destroy_offscreen(ctx, offscreen);
+        }
+        self.extent = extent;
+        Ok(())
+    }
+
+    /// The shading inputs of a frame seen by `camera`: what the shading pass computes with.
+    pub fn shading_inputs(&self, camera: &Camera) -> ShadingInputs {
+        let lights = self.scene.as_ref().map(|s| s.lights.clone()).unwrap_or_default();
+        ShadingInputs::new(&lights, camera.view(), &self.style)
+    }
+
+    fn frame_uniforms(&self, camera: &Camera) -> FrameUniforms {
+        let aspect = self.extent.width as f32 / self.extent.height as f32;
+        let view = camera.view();
+        let inputs = self.shading_inputs(camera);
+        let mut u = FrameUniforms {
+            view: view.to_cols_array_2d(),
+            proj: camera.proj(aspect).to_cols_array_2d(),
+            ambient: [
+                inputs.ambient_color.x,
+                inputs.ambient_color.y,
+                inputs.ambient_color.z,
+                inputs.ambient_intensity,
+            ],
+            extent: [self.extent.width as f32, self.extent.height as f32],
+            light_count: inputs.lights.len().min(shared::MAX_DIRECTIONAL_LIGHTS as usize) as u32,
+            level_count: self.style.steps.levels.len() as u32,
+            step_input: match self.style.step_input {
+                StepInput::Reflectance => shared::STEP_INPUT_REFLECTANCE,
+                StepInput::Lit => shared::STEP_INPUT_LIT,
+            },
+            debug_view: self.view.shader_value(),
+            curvature_strength: self.style.curvature_strength,
+            ..Default::default()
+        };
+        let tan_y = (camera.fov_y_deg.to_radians() * 0.5).tan();
+        u.tan_half_fov = [tan_y * aspect, tan_y];
+        for (j, light) in inputs.lights.iter().take(u.light_count as usize).enumerate() {
+            u.light_dir[j] = light.direction.extend(0.0).to_array();
+            u.light_color[j] = light.color.extend(light.intensity).to_array();
+        }
+        for (i, t) in self.style.steps.thresholds.iter().enumerate() {
+            u.thresholds[i / 4][i % 4] = *t;
+        }
+        for (i, l) in self.style.steps.levels.iter().enumerate() {
+            u.levels[i / 4][i % 4] = *l;
+        }
+        let paper = self.style.paper_color.map(srgb_to_linear);
+        u.paper = [paper[0], paper[1], paper[2], 1.0];
+        let (near, far) = self.scene.as_ref().map_or((0.0, 1.0), |s| depth_range(&s.bounds, view));
+        u.depth_range = [near, far.max(near + 1e-6), 0.0, 0.0];
+        u
+    }
+
+    /// Records a whole frame into `cmd`, drawing into `target`; submits nothing.
+    ///
+    /// The frame's uniforms travel inside the command buffer (`vkCmdUpdateBuffer`), so several
+    /// recorded frames may be pending on the queue at once. Timestamps are written for
+    /// [`Renderer::timings`]. Descriptor sets and images are shared by all frames: call
+    /// [`Renderer::set_scene`] and [`Renderer::resize`] only between frames (they wait for the
+    /// device).
+    ///
+    /// # Safety
+    /// - `cmd` is a primary command buffer of this renderer's device, in the recording state,
+    ///   outside a render pass, for a queue of [`Context::queue_family`];
+    /// - `target.image`/`target.view` are a live 2D colour image and view of this device with
+    ///   `COLOR_ATTACHMENT` usage, in `target.layout_before` when the commands execute;
+    /// - the command buffer is submitted before the renderer is dropped or changed, and the
+    ///   renderer outlives its execution.
+    pub unsafe fn record(
+        &self,
+        cmd: vk::CommandBuffer,
+        target: &Target,
+        camera: &Camera,
+    ) -> Result<()> {
+        camera.validate()?;
+        if target.extent != self.extent {
+            return Err(Error::invalid(
+                "target",
+                format!(
+                    "extent {}x{} differs from the renderer's {}x{} (call resize first)",
+                    target.extent.width,
+                    target.extent.height,
+                    self.extent.width,
+                    self.extent.height
+                ),
+            ));
+        }
+        let (Some(uniforms), Some(gbuffer), Some(shading), Some(composite)) =
+            (&self.frame_uniforms, &self.gbuffer, &self.shading, &self.composite)
+        else {
+            return Err(Error::invalid("renderer", "not fully created"));
+        };
+        if target.format != composite.target_format {
+            return Err(Error::invalid(
+                "target",
+                format!(
+                    "format {:?} differs from the renderer's {:?}",
+                    target.format, composite.target_format
+                ),
+            ));
+        }
+        let device = self.ctx.device();
+        let frame = self.frame_uniforms(camera);
+        let timestamp = |index: u32| {
+            // SAFETY: the pool has TIMESTAMPS queries, reset below before the first write.
+            unsafe {
+                device.cmd_write_timestamp2(
+                    cmd,
+                    vk::PipelineStageFlags2::ALL_COMMANDS,
+                    self.timestamps,
+                    index,
+                )
+            }
+        };
+        // SAFETY: the caller's contract covers `cmd`; the buffer and pool are ours.
+        unsafe {
+            device.cmd_reset_query_pool(cmd, self.timestamps, 0, TIMESTAMPS);
+            // The previous frame's uniform reads finish before the update overwrites them.
+            sync::memory_barrier(device, cmd, Access::UNIFORM_READ, Access::TRANSFER_WRITE);
+            device.cmd_update_buffer(cmd, uniforms.raw, 0, bytes_of(&frame));
+            sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, Access::UNIFORM_READ);
+        }
+        timestamp(0);
+        gbuffer.record(device, cmd, self.scene.as_ref().map(|s| &s.gpu));
+        timestamp(1);
+        shading.record(device, cmd);
+        timestamp(2);
+        let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
+        sync::image_barrier(
+            device,
+            cmd,
+            target.image,
+            range,
+            Access::ANY,
+            Access::COLOR_ATTACHMENT_WRITE,
+            target.layout_before,
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+        );
+        composite.record(device, cmd, target.view, target.extent);
+        sync::image_barrier(
+            device,
+            cmd,
+            target.image,
+            range,
+            Access::COLOR_ATTACHMENT_WRITE,
+            Access::ANY,
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+            target.layout_after,
+        );
+        timestamp(3);
+        Ok(())
+    }
+
+    /// Renders one frame offscreen and returns it as 8-bit sRGB RGBA. Needs a renderer created
+    /// with `target_format = R8G8B8A8_SRGB`. Keeps its target between calls of the same size.
+    pub fn render(&mut self, camera: &Camera) -> Result<image::RgbaImage> {
+        let format = self.composite.as_ref().map(|c| c.target_format);
+        if format != Some(vk::Format::R8G8B8A8_SRGB) {
+            return Err(Error::invalid("renderer", "render() needs target_format R8G8B8A8_SRGB"));
+        }
+        if self.offscreen.is_none() {
+            self.offscreen = Some(create_offscreen(&self.ctx, self.extent)?);
+        }
+        let Some(offscreen) = &self.offscreen else {
+            return Err(Error::invalid("renderer", "no offscreen target"));
+        };
+        let device = self.ctx.device();
+        let vk::Extent2D { width, height } = self.extent;
+        let target = Target {
+            image: offscreen.target.raw,
+            view: offscreen.target.view,
+            extent: self.extent,
+            format: vk::Format::R8G8B8A8_SRGB,
+            layout_before: vk::ImageLayout::UNDEFINED,
+            layout_after: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+        };
+        let cmd = offscreen.cmd;
+        // SAFETY: our own command buffer, fence and images; the fence wait below makes the
+        // command buffer idle before it is reset next time.
+        unsafe {
+            device
+                .reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty())
+                .vk("vkResetCommandBuffer")?;
+            let begin = vk::CommandBufferBeginInfo::default()
+                .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+            device.begin_command_buffer(cmd, &begin).vk("vkBeginCommandBuffer")?;
+            let recorded = self.record(cmd, &target, camera);
+            if recorded.is_ok() {
+                let region = vk::BufferImageCopy::default()
+                    .image_subresource(
+                        vk::ImageSubresourceLayers::default()
+                            .aspect_mask(vk::ImageAspectFlags::COLOR)
+                            .layer_count(1),
+                    )
+                    .image_extent(vk::Extent3D { width, height, depth: 1 });
+                device.cmd_copy_image_to_buffer(
+                    cmd,
+                    offscreen.target.raw,
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    offscreen.readback.raw,
+                    &[region],
+                );
+                sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, Access::HOST_READ);
+            }
+            device.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
+            recorded?;
+            device.reset_fences(&[offscreen.fence]).vk("vkResetFences")?;
+            let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
+            let submit = vk::SubmitInfo2::default().command_buffer_infos(&buffers);
+            device
+                .queue_submit2(self.ctx.queue(), &[submit], offscreen.fence)
+                .vk("vkQueueSubmit2")?;
+            device.wait_for_fences(&[offscreen.fence], true, u64::MAX).vk("vkWaitForFences")?;
+        }
+        let bytes = offscreen.readback.mapped().map(|m| m.to_vec()).unwrap_or_default();
+        image::RgbaImage::from_raw(width, height, bytes)
+            .ok_or_else(|| Error::unsupported("host-visible readback memory"))
+    }
+
+    /// GPU time per pass of the last completed frame (waits for its timestamps), or `None`
+    /// where the queue has no timestamps.
+    pub fn timings(&self) -> Result<Option<PassTimings>> {
+        if !self.ctx.info().timestamps {
+            return Ok(None);
+        }
+        let mut ticks = [0u64; TIMESTAMPS as usize];
+        // SAFETY: our own pool; WAIT blocks until the last recorded frame wrote them.
+        unsafe {
+            self.ctx
+                .device()
+                .get_query_pool_results(
+                    self.timestamps,
+                    0,
+                    &mut ticks,
+                    vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
+                )
+                .vk("vkGetQueryPoolResults")?;
+        }
+        let period = self.ctx.info().timestamp_period_ns as f64 * 1e-6;
+        let ms = |a: usize, b: usize| ticks[b].saturating_sub(ticks[a]) as f64 * period;
+        Ok(Some(PassTimings {
+            gbuffer_ms: ms(0, 1),
+            shading_ms: ms(1, 2),
+            composite_ms: ms(2, 3),
+            frame_ms: ms(0, 3),
+        }))
+    }
+
+    /// Reads back the G-buffer of the last completed frame.
+    pub fn read_gbuffer(&self) -> Result<GBufferReadback> {
+        let Some(gbuffer) = &self.gbuffer else {
+            return Err(Error::invalid("renderer", "not fully created"));
+        };
+        let images = &gbuffer.images;
+        let read = |image: &Image, bytes: u32| {
+            self.ctx.read_image(
+                image,
+                bytes,
+                Access::COMPUTE_READ.and(Access::FRAGMENT_READ),
+                vk::ImageLayout::GENERAL,
+            )
+        };
+        let halves = |bytes: Vec<u8>| -> Vec<[f32; 4]> {
+            bytes
+                .chunks_exact(8)
+                .map(|t| {
+                    let h = |i: usize| f16_to_f32(u16::from_le_bytes([t[2 * i], t[2 * i + 1]]));
+                    [h(0), h(1), h(2), h(3)]
+                })
+                .collect()
+        };
+        let surface = read(&images.surface, 8)?
+            .chunks_exact(8)
+            .map(|t| {
+                let f = |i: usize| f32::from_le_bytes([t[i], t[i + 1], t[i + 2], t[i + 3]]);
+                [f(0), f(4)]
+            })
+            .collect();
+        let albedo = read(&images.albedo, 4)?
+            .chunks_exact(4)
+            .map(|t| {
+                let c = |i: usize| srgb_to_linear(t[i] as f32 / 255.0);
+                [c(0), c(1), c(2), t[3] as f32 / 255.0]
+            })
+            .collect();
+        Ok(GBufferReadback {
+            width: self.extent.width,
+            height: self.extent.height,
+            normal: halves(read(&images.normal, 8)?),
+            facet: halves(read(&images.facet, 8)?),
+            surface,
+            albedo,
+        })
+    }
+
+    /// Reads back the shading pass's output of the last completed frame: rgb `L_o` linear,
+    /// a the step level index (−1 background).
+    pub fn read_shaded(&self) -> Result<Vec<[f32; 4]>> {
+        let Some(shading) = &self.shading else {
+            return Err(Error::invalid("renderer", "not fully created"));
+        };
+        let bytes = self.ctx.read_image(
+            &shading.shaded,
+            8,
+            Access::FRAGMENT_READ,
+            vk::ImageLayout::GENERAL,
+        )?;
+        Ok(bytes
+            .chunks_exact(8)
+            .map(|t| {
+                let h = |i: usize| f16_to_f32(u16::from_le_bytes([t[2 * i], t[2 * i + 1]]));
+                [h(0), h(1), h(2), h(3)]
+            })
+            .collect())
+    }
+
+    fn wait_idle(&self) -> Result<()> {
+        // SAFETY: a valid device.
+        unsafe { self.ctx.device().device_wait_idle() }.vk("vkDeviceWaitIdle")
+    }
+}
+
+impl Drop for Renderer {
+    fn drop(&mut self) {
+        let ctx = self.ctx.clone();
+        // Whatever the result, the objects must go; a lost device destroys fine.
+        let _ = self.wait_idle();
+        if let Some(offscreen) = self.offscreen.take() {
+            destroy_offscreen(&ctx, offscreen);
+        }
+        if let Some(scene) = self.scene.take() {
+            scene.gpu.destroy(&ctx);
+        }
+        if let Some(pass) = self.composite.take() {
+            pass.destroy(&ctx);
+        }
+        if let Some(pass) = self.shading.take() {
+            pass.destroy(&ctx);
+        }
+        if let Some(pass) = self.gbuffer.take() {
+            pass.destroy(&ctx);
+        }
+        // SAFETY: our own pool, idle.
+        unsafe { ctx.device().destroy_query_pool(self.timestamps, None) };
+        if let Some(buffer) = self.frame_uniforms.take() {
+            ctx.destroy_buffer(buffer);
+        }
+    }
+}
+
+/// The nearest and farthest view depth of a box's corners.
+fn depth_range(bounds: &Bounds, view: Mat4) -> (f32, f32) {
+    let mut range = (f32::MAX, f32::MIN);
+    for corner in crate::camera::corners(bounds) {
+        let depth = -view.transform_point3(corner).z;
+        range = (range.0.min(depth), range.1.max(depth));
+    }
+    (range.0.max(0.0), range.1)
+}
+
+fn create_offscreen(ctx: &Context, extent: vk::Extent2D) -> Result<Offscreen> {
+    ctx.require_format(
+        vk::Format::R8G8B8A8_SRGB,
+        vk::FormatFeatureFlags::COLOR_ATTACHMENT | vk::FormatFeatureFlags::TRANSFER_SRC,
+        "the offscreen target",
+    )?;
+    let target = ctx.create_image(
+        "offscreen target",
+        ImageDesc::new_2d(vk::Format::R8G8B8A8_SRGB, extent)
+            .usage(vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC),
+    )?;
+    let size = extent.width as u64 * extent.height as u64 * 4;
+    let readback = match ctx.create_buffer(
+        "offscreen readback",
+        size,
+        vk::BufferUsageFlags::TRANSFER_DST,
+        MemoryLocation::GpuToCpu,
+    ) {
+        Ok(b) => b,
+        Err(e) => {
+            ctx.destroy_image(target);
+            return Err(e);
+        }
+    };
+    let device = ctx.device();
+    // SAFETY: plain object creation; partial results are destroyed on failure.
+    unsafe {
+        let pool_info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(ctx.queue_family())
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        let made = device.create_command_pool(&pool_info, None).and_then(|pool| {
+            let allocate = vk::CommandBufferAllocateInfo::default()
+                .command_pool(pool)
+                .level(vk::CommandBufferLevel::PRIMARY)
+                .command_buffer_count(1);
+            let cmd = device.allocate_command_buffers(&allocate).map(|b| b[0]);
+            let fence = cmd.and_then(|cmd| {
+                device.create_fence(&vk::FenceCreateInfo::default(), None).map(|f| (cmd, f))
+            });
+            match fence {
+                Ok((cmd, fence)) => Ok((pool, cmd, fence)),
+                Err(e) => {
+                    device.destroy_command_pool(pool, None);
+                    Err(e)
+                }
+            }
+        });
+        match made {
+            Ok((pool, cmd, fence)) => Ok(Offscreen { target, readback, pool, cmd, fence }),
+            Err(result) => {
+                ctx.destroy_buffer(readback);
+                ctx.destroy_image(target);
+                Err(Error::Vulkan { call: "offscreen command buffer", result })
+            }
+        }
+    }
+}
+
+fn destroy_offscreen(ctx: &Context, offscreen: Offscreen) {
+    // SAFETY: ours and idle (callers wait for the device first).
+    unsafe {
+        ctx.device().destroy_fence(offscreen.fence, None);
+        ctx.device().destroy_command_pool(offscreen.pool, None);
+    }
+    ctx.destroy_buffer(offscreen.readback);
+    ctx.destroy_image(offscreen.target);
+}

@@ -1,0 +1,195 @@
+//! Scene input as plain data: what a caller fills, with or without the OBJ loader.
+//!
+//! Colours are linear RGB. Directions are in the scene's own (world) coordinates, right-handed,
+//! any "up" (the camera says which way is up).
+
+use glam::Vec3;
+
+/// One vertex of a [`Mesh`], as the G-buffer pass reads it (`#[repr(C)]`, 40 bytes).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Vertex {
+    /// Position in world coordinates.
+    pub position: [f32; 3],
+    /// Unit shading normal.
+    pub normal: [f32; 3],
+    /// Texture coordinate; (0, 0) is the top-left texel (Vulkan's convention, so an OBJ `vt`
+    /// is stored here as `(u, 1 - v)`).
+    pub uv: [f32; 2],
+    /// Scale-free mean curvature `H · d` at the vertex (`d` = the mesh's bounding-box diagonal;
+    /// positive on convex, negative on concave regions). The renderer maps it to the paper's
+    /// curvature weight `k_v` with the style's `curvature_strength` (see [`crate::reference::curvature_weight`]).
+    pub curvature: f32,
+    /// Padding to a multiple of 8 bytes; always 0.
+    pub _pad: f32,
+}
+
+/// A triangle mesh drawn with one material.
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    /// A name for error messages and debugging (the OBJ object or group name).
+    pub name: String,
+    /// The vertices.
+    pub vertices: Vec<Vertex>,
+    /// Three indices per triangle, counter-clockwise when seen from the front.
+    pub indices: Vec<u32>,
+    /// Index into [`Scene::materials`].
+    pub material: usize,
+}
+
+/// How a texture is sampled.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Filter {
+    /// Bilinear filtering with mipmaps off (the default).
+    #[default]
+    Linear,
+    /// Nearest texel: exact texel values, for data textures and tests.
+    Nearest,
+}
+
+/// An 8-bit RGBA image. How its values are read depends on where a material uses it: a
+/// diffuse texture is sRGB-encoded colour, an ambient-factor texture is linear data.
+#[derive(Clone, Debug)]
+pub struct Texture {
+    /// A name for error messages (usually the file it came from).
+    pub name: String,
+    /// Width in texels (≥ 1).
+    pub width: u32,
+    /// Height in texels (≥ 1).
+    pub height: u32,
+    /// `width · height · 4` bytes, rows top to bottom.
+    pub rgba8: Vec<u8>,
+    /// How the texture is sampled.
+    pub filter: Filter,
+}
+
+/// A surface's paint: SPEC §3's `c_d` and `k_a`.
+#[derive(Clone, Debug)]
+pub struct Material {
+    /// The material's name (the MTL `newmtl`); styles override `ambient_factor` by it.
+    pub name: String,
+    /// Diffuse colour `c_d`, linear RGB (MTL `Kd`).
+    pub diffuse: [f32; 3],
+    /// Diffuse texture (MTL `map_Kd`, sRGB-encoded), index into [`Scene::textures`]; its texel
+    /// (decoded to linear) multiplies `diffuse`.
+    pub diffuse_texture: Option<usize>,
+    /// The material's scalar ambient factor `m.k_a` in [0, 1] (MTL: the mean of `Ka` when
+    /// non-zero, else 1).
+    pub ambient_factor: f32,
+    /// Ambient-factor texture (MTL `map_Ka`), index into [`Scene::textures`]; the luminance of
+    /// its texel (linear data, Rec. 709 weights) multiplies `ambient_factor`.
+    pub ambient_texture: Option<usize>,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material {
+            name: "default".into(),
+            diffuse: [0.8, 0.8, 0.8],
+            diffuse_texture: None,
+            ambient_factor: 1.0,
+            ambient_texture: None,
+        }
+    }
+}
+
+/// The ambient light: SPEC §3's `l_s` and `c_l`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AmbientLight {
+    /// Intensity `l_s` ≥ 0.
+    pub intensity: f32,
+    /// Colour `c_l`, linear RGB.
+    pub color: [f32; 3],
+}
+
+/// A directional light: SPEC §3's `l_{s,j}`, `c_{l,j}`, `l_j`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DirectionalLight {
+    /// Unit vector from the surface towards the light, world coordinates.
+    pub direction: [f32; 3],
+    /// Intensity `l_{s,j}` ≥ 0 (radiance-like: the Lambert term divides it by π).
+    pub intensity: f32,
+    /// Colour `c_{l,j}`, linear RGB.
+    pub color: [f32; 3],
+}
+
+/// The lights of a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lights {
+    /// The ambient light.
+    pub ambient: AmbientLight,
+    /// Directional lights (at most [`crate::MAX_DIRECTIONAL_LIGHTS`]).
+    pub directional: Vec<DirectionalLight>,
+}
+
+impl Default for Lights {
+    /// The default rig: a dim white ambient and one white key light from the upper left front,
+    /// strong enough that `Lit` exposure spans all five paper levels on a unit-`k_a` surface.
+    fn default() -> Self {
+        let key = Vec3::new(-0.45, 0.75, 0.5).normalize();
+        Lights {
+            ambient: AmbientLight { intensity: 0.12, color: [1.0; 3] },
+            directional: vec![DirectionalLight {
+                direction: key.to_array(),
+                intensity: 0.92 * std::f32::consts::PI,
+                color: [1.0; 3],
+            }],
+        }
+    }
+}
+
+/// Everything the renderer draws.
+#[derive(Clone, Debug, Default)]
+pub struct Scene {
+    /// The meshes.
+    pub meshes: Vec<Mesh>,
+    /// The materials the meshes refer to.
+    pub materials: Vec<Material>,
+    /// The textures the materials refer to.
+    pub textures: Vec<Texture>,
+    /// The lights.
+    pub lights: Lights,
+}
+
+/// An axis-aligned bounding box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    /// The minimum corner.
+    pub min: Vec3,
+    /// The maximum corner.
+    pub max: Vec3,
+}
+
+impl Bounds {
+    /// The box's centre.
+    pub fn center(&self) -> Vec3 {
+        (self.min + self.max) * 0.5
+    }
+
+    /// The length of the box's diagonal.
+    pub fn diagonal(&self) -> f32 {
+        (self.max - self.min).length()
+    }
+
+    /// The bounds of a set of points, or `None` when there are none.
+    pub fn of_points(points: impl IntoIterator<Item = Vec3>) -> Option<Bounds> {
+        let mut it = points.into_iter();
+        let first = it.next()?;
+        let (min, max) = it.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
+        Some(Bounds { min, max })
+    }
+}
+
+impl Scene {
+    /// The bounds of every vertex of every mesh, or `None` for an empty scene.
+    pub fn bounds(&self) -> Option<Bounds> {
+        Bounds::of_points(
+            self.meshes.iter().flat_map(|m| m.vertices.iter().map(|v| Vec3::from(v.position))),
+        )
+    }
+
+    /// The number of triangles in the scene.
+    pub fn triangle_count(&self) -> usize {
+        self.meshes.iter().map(|m| m.indices.len() / 3).sum()
+    }
+}

@@ -1,0 +1,206 @@
+//! The style: every knob of the look, with the paper's numbers as defaults.
+
+use crate::error::{Error, Result};
+use crate::shaders::shared::MAX_STEP_LEVELS;
+
+/// What the step function is applied to (SPEC §3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepInput {
+    /// The paper literally: `k_s = k_s(k_a)`, the lighting term stays continuous.
+    Reflectance,
+    /// The layered-wash look: the scalar exposure `E` (ambient plus Lambert, times `k_a`) is
+    /// stepped, so light falls off in flat bands.
+    Lit,
+}
+
+/// The step function `k_s`: `levels[i]` for inputs above `thresholds[i - 1]` and at most
+/// `thresholds[i]` (an input equal to a threshold takes the lower level).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepFunction {
+    /// Strictly increasing thresholds, one fewer than the levels.
+    pub thresholds: Vec<f32>,
+    /// The levels, darkest band first.
+    pub levels: Vec<f32>,
+}
+
+impl StepFunction {
+    /// The paper's five steps: 0.1, 0.3, 0.6, 0.8, 1.0 at 0.18, 0.46, 0.71, 0.84.
+    pub fn paper() -> Self {
+        StepFunction {
+            thresholds: vec![0.18, 0.46, 0.71, 0.84],
+            levels: vec![0.1, 0.3, 0.6, 0.8, 1.0],
+        }
+    }
+
+    /// Checks the counts (1 to [`MAX_STEP_LEVELS`] levels) and that the thresholds are finite
+    /// and strictly increasing and the levels finite and non-negative.
+    pub fn validate(&self) -> Result<()> {
+        let n = self.levels.len();
+        if n == 0 || n > MAX_STEP_LEVELS as usize {
+            return Err(Error::invalid(
+                "steps.levels",
+                format!("{n} levels (allowed: 1 to {MAX_STEP_LEVELS})"),
+            ));
+        }
+        if self.thresholds.len() + 1 != n {
+            return Err(Error::invalid(
+                "steps.thresholds",
+                format!("{} thresholds for {n} levels (need {})", self.thresholds.len(), n - 1),
+            ));
+        }
+        if self.thresholds.iter().any(|t| !t.is_finite())
+            || self.thresholds.windows(2).any(|w| w[0] >= w[1])
+        {
+            return Err(Error::invalid(
+                "steps.thresholds",
+                format!("{:?} (must be finite and strictly increasing)", self.thresholds),
+            ));
+        }
+        if self.levels.iter().any(|l| !l.is_finite() || *l < 0.0) {
+            return Err(Error::invalid(
+                "steps.levels",
+                format!("{:?} (must be finite and ≥ 0)", self.levels),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The index of the band `x` falls in: the number of thresholds strictly below `x`.
+    /// NaN falls in band 0, as on the GPU.
+    pub fn index(&self, x: f32) -> usize {
+        self.thresholds.iter().filter(|&&t| x > t).count()
+    }
+
+    /// `k_s(x)`.
+    pub fn level(&self, x: f32) -> f32 {
+        self.levels[self.index(x)]
+    }
+}
+
+impl Default for StepFunction {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+/// The look of a frame. `Style::default()` is the `gongbi` preset.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Style {
+    /// What the step function is applied to.
+    pub step_input: StepInput,
+    /// The step function.
+    pub steps: StepFunction,
+    /// σ: the curvature weight `k_v` spans `[1 − σ, 1]`, darkening concave folds; 0 turns it
+    /// off. Range [0, 1], default 0.35.
+    pub curvature_strength: f32,
+    /// The ground colour behind the model, sRGB in [0, 1]. Default a warm raw-silk tone.
+    pub paper_color: [f32; 3],
+    /// Per-material overrides of the ambient factor `m.k_a`: (material name, value in [0, 1]).
+    pub ambient_overrides: Vec<(String, f32)>,
+}
+
+impl Default for Style {
+    fn default() -> Self {
+        Self::gongbi()
+    }
+}
+
+/// The names [`Style::preset`] accepts.
+pub const PRESETS: &[&str] = &["gongbi", "paper"];
+
+impl Style {
+    /// The default look: `Lit` steps with the paper's levels.
+    pub fn gongbi() -> Self {
+        Style {
+            step_input: StepInput::Lit,
+            steps: StepFunction::paper(),
+            curvature_strength: 0.35,
+            paper_color: [0.925, 0.886, 0.800],
+            ambient_overrides: Vec::new(),
+        }
+    }
+
+    /// Formula 15 literally: `Reflectance` steps with the paper's thresholds.
+    pub fn paper() -> Self {
+        Style { step_input: StepInput::Reflectance, ..Self::gongbi() }
+    }
+
+    /// A preset by name (see [`PRESETS`]).
+    pub fn preset(name: &str) -> Result<Self> {
+        match name {
+            "gongbi" => Ok(Self::gongbi()),
+            "paper" => Ok(Self::paper()),
+            _ => Err(Error::invalid(
+                "style",
+                format!("unknown preset {name:?} (presets: {})", PRESETS.join(", ")),
+            )),
+        }
+    }
+
+    /// Checks every value against its allowed range.
+    pub fn validate(&self) -> Result<()> {
+        self.steps.validate()?;
+        if !(0.0..=1.0).contains(&self.curvature_strength) {
+            return Err(Error::invalid(
+                "curvature_strength",
+                format!("{} (allowed: 0 to 1)", self.curvature_strength),
+            ));
+        }
+        if self.paper_color.iter().any(|c| !(0.0..=1.0).contains(c)) {
+            return Err(Error::invalid(
+                "paper_color",
+                format!("{:?} (each channel 0 to 1)", self.paper_color),
+            ));
+        }
+        for (name, value) in &self.ambient_overrides {
+            if !(0.0..=1.0).contains(value) {
+                return Err(Error::invalid(
+                    format!("ambient_overrides.{name}"),
+                    format!("{value} (allowed: 0 to 1)"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The ambient factor for a material: the style's override, else the material's own.
+    pub fn ambient_factor(&self, material: &crate::scene::Material) -> f32 {
+        self.ambient_overrides
+            .iter()
+            .find(|(name, _)| *name == material.name)
+            .map_or(material.ambient_factor, |(_, v)| *v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_steps_match_the_paper_table() {
+        let steps = StepFunction::paper();
+        steps.validate().unwrap();
+        for (x, k) in [(0.0, 0.1), (0.18, 0.1), (0.181, 0.3), (0.46, 0.3), (0.47, 0.6), (0.71, 0.6)]
+        {
+            assert_eq!(steps.level(x), k, "k_s({x})");
+        }
+        for (x, k) in [(0.711, 0.8), (0.84, 0.8), (0.841, 1.0), (1.0, 1.0), (f32::NAN, 0.1)] {
+            assert_eq!(steps.level(x), k, "k_s({x})");
+        }
+    }
+
+    #[test]
+    fn invalid_steps_are_rejected_with_the_key() {
+        let mut steps = StepFunction::paper();
+        steps.thresholds[2] = 0.2;
+        let message = steps.validate().unwrap_err().to_string();
+        assert!(message.contains("steps.thresholds"), "{message}");
+        let steps = StepFunction { thresholds: vec![0.5], levels: vec![1.0] };
+        assert!(steps.validate().unwrap_err().to_string().contains("1 thresholds for 1 levels"));
+        let steps =
+            StepFunction { thresholds: (0..16).map(|i| i as f32).collect(), levels: vec![0.5; 17] };
+        assert!(steps.validate().is_err());
+        assert!(Style { curvature_strength: 1.5, ..Style::gongbi() }.validate().is_err());
+        assert!(Style::preset("watercolour").unwrap_err().to_string().contains("gongbi, paper"));
+    }
+}

@@ -1,0 +1,64 @@
+//! Shared test set-up: a validated context per test, scenes, and validation checks.
+
+#![allow(dead_code)]
+
+use std::sync::Arc;
+
+use ash::vk;
+use glam::Vec3;
+use gongbi::context::ValidationLog;
+use gongbi::scene::{Lights, Material, Scene};
+use gongbi::{Camera, Context, ContextDesc, Renderer, RendererDesc, Style};
+
+/// A context with validation and synchronization validation on. `GONGBI_DEVICE` picks the
+/// device as for the CLI.
+pub fn context() -> Arc<Context> {
+    let desc = ContextDesc { validation: true, ..ContextDesc::from_env() };
+    Arc::new(Context::new(&desc).unwrap_or_else(|e| panic!("cannot create a Vulkan context: {e}")))
+}
+
+/// Fails the test on any validation message.
+pub fn assert_silent(log: &ValidationLog) {
+    let messages = log.messages();
+    assert!(
+        messages.is_empty(),
+        "{} validation messages:\n{}",
+        messages.len(),
+        messages.join("\n")
+    );
+}
+
+/// A renderer for `scene` at `width` × `height` with `style`.
+pub fn renderer(
+    ctx: &Arc<Context>,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    style: Style,
+) -> Renderer {
+    let desc = RendererDesc {
+        extent: vk::Extent2D { width, height },
+        target_format: vk::Format::R8G8B8A8_SRGB,
+        style,
+    };
+    let mut renderer = Renderer::new(ctx.clone(), &desc).expect("renderer");
+    renderer.set_scene(scene).expect("scene");
+    renderer
+}
+
+/// A camera on +z looking at the origin, y up.
+pub fn front_camera(distance: f32, fov_y_deg: f32) -> Camera {
+    Camera {
+        eye: Vec3::new(0.0, 0.0, distance),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg,
+        near: distance * 0.1,
+        far: distance * 10.0,
+    }
+}
+
+/// A scene of one mesh and one material.
+pub fn one_mesh_scene(mesh: gongbi::scene::Mesh, material: Material, lights: Lights) -> Scene {
+    Scene { meshes: vec![mesh], materials: vec![material], textures: Vec::new(), lights }
+}

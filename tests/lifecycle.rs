@@ -1,0 +1,63 @@
+//! Creation, change and teardown: nothing leaks, nothing is reported.
+
+mod common;
+
+use ash::vk;
+use glam::Vec3;
+use gongbi::scene::{Lights, Material};
+use gongbi::{shapes, Style, View};
+
+#[test]
+fn resize_restyle_rescene_and_teardown_leave_nothing_behind() {
+    let ctx = common::context();
+    let log = ctx.validation();
+    let cube = shapes::cuboid(Vec3::splat(-0.5), Vec3::splat(0.5));
+    let scene = common::one_mesh_scene(
+        shapes::mesh("cube", &cube, 0).unwrap(),
+        Material::default(),
+        Lights::default(),
+    );
+    let camera = common::front_camera(3.0, 40.0);
+    {
+        let mut renderer = common::renderer(&ctx, &scene, 64, 48, Style::gongbi());
+        let first = renderer.render(&camera).unwrap();
+        assert_eq!(first.dimensions(), (64, 48));
+        // Steady state: the same frame again gives the same pixels.
+        assert_eq!(renderer.render(&camera).unwrap(), first);
+        renderer.resize(vk::Extent2D { width: 40, height: 30 }).unwrap();
+        assert_eq!(renderer.render(&camera).unwrap().dimensions(), (40, 30));
+        renderer.set_style(Style::paper()).unwrap();
+        renderer.set_view(View::Steps);
+        renderer.render(&camera).unwrap();
+        let sphere = shapes::uv_sphere(Vec3::ZERO, 0.7, 16, 8);
+        let other = common::one_mesh_scene(
+            shapes::mesh("s", &sphere, 0).unwrap(),
+            Material::default(),
+            Lights::default(),
+        );
+        renderer.set_scene(&other).unwrap();
+        renderer.render(&camera).unwrap();
+        let timings = renderer.timings().unwrap().expect("lavapipe has timestamps");
+        assert!(timings.frame_ms > 0.0 && timings.frame_ms >= timings.gbuffer_ms);
+    }
+    drop(ctx);
+    // After the context is gone the layer has reported any object left alive, and the
+    // allocator any allocation left live.
+    common::assert_silent(&log);
+}
+
+#[test]
+fn a_renderer_without_a_scene_paints_the_ground() {
+    let ctx = common::context();
+    let desc = gongbi::RendererDesc {
+        extent: vk::Extent2D { width: 16, height: 16 },
+        target_format: vk::Format::R8G8B8A8_SRGB,
+        style: Style::gongbi(),
+    };
+    let mut renderer = gongbi::Renderer::new(ctx.clone(), &desc).unwrap();
+    let image = renderer.render(&common::front_camera(2.0, 30.0)).unwrap();
+    let paper = Style::gongbi().paper_color.map(|c| (c * 255.0).round() as u8);
+    assert!(image.pixels().all(|p| (0..3).all(|c| (p[c] as i32 - paper[c] as i32).abs() <= 1)));
+    drop(renderer);
+    common::assert_silent(&ctx.validation());
+}

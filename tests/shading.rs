@@ -1,0 +1,181 @@
+//! Conformance of the stepped-shading pass against the CPU reference (SPEC §3), on the GPU's
+//! own G-buffer readbacks, on lavapipe with validation.
+
+mod common;
+
+use glam::Vec3;
+use gongbi::reference::{self, linear_to_srgb8, ShadingTexel};
+use gongbi::scene::{AmbientLight, DirectionalLight, Filter, Lights, Material, Scene, Texture};
+use gongbi::style::{StepInput, Style};
+use gongbi::{shapes, Renderer};
+
+/// Lights whose exposure on a camera-facing surface is exactly `k_a`: ambient 0.12 plus a
+/// light from the camera contributing 0.88.
+fn frontal_lights() -> Lights {
+    Lights {
+        ambient: AmbientLight { intensity: 0.12, color: [1.0; 3] },
+        directional: vec![DirectionalLight {
+            direction: [0.0, 0.0, 1.0],
+            intensity: 0.88 * std::f32::consts::PI,
+            color: [1.0; 3],
+        }],
+    }
+}
+
+const RAMP_W: u32 = 256;
+const RAMP_H: u32 = 8;
+
+/// A camera-facing quad that exactly fills a 256 × 8 view, textured with a 256-texel grey
+/// ramp as its ambient-factor map (nearest filtering): pixel column x has k_a = x / 255.
+fn ramp_scene() -> (Scene, gongbi::Camera) {
+    let camera = common::front_camera(2.0, 10.0);
+    let half_h = 2.0 * (camera.fov_y_deg.to_radians() * 0.5).tan();
+    let half_w = half_h * RAMP_W as f32 / RAMP_H as f32;
+    let quad = shapes::quad(
+        Vec3::new(-half_w, -half_h, 0.0),
+        Vec3::new(2.0 * half_w, 0.0, 0.0),
+        Vec3::new(0.0, 2.0 * half_h, 0.0),
+    );
+    let ramp: Vec<u8> = (0..=255u8).flat_map(|v| [v, v, v, 255]).collect();
+    let texture = Texture {
+        name: "ramp".into(),
+        width: 256,
+        height: 1,
+        rgba8: ramp,
+        filter: Filter::Nearest,
+    };
+    let material = Material {
+        name: "ramp".into(),
+        diffuse: [1.0, 0.5, 0.25],
+        ambient_texture: Some(0),
+        ..Material::default()
+    };
+    let mut scene =
+        common::one_mesh_scene(shapes::mesh("quad", &quad, 0).unwrap(), material, frontal_lights());
+    scene.textures.push(texture);
+    (scene, camera)
+}
+
+fn texel(g: &gongbi::renderer::GBufferReadback, i: usize) -> ShadingTexel {
+    let [nx, ny, nz, k_v] = g.normal[i];
+    let [r, gg, b, _] = g.albedo[i];
+    ShadingTexel {
+        normal: Vec3::new(nx, ny, nz),
+        curvature_weight: k_v,
+        ambient_factor: g.surface[i][1],
+        diffuse: Vec3::new(r, gg, b),
+    }
+}
+
+/// Compares every geometry pixel's level and colour with the reference; returns the levels
+/// seen. Pixels whose `Lit` exposure lies within `band` of a threshold may differ in level by
+/// float rounding (GPU and CPU evaluate dot products in different orders); they are counted,
+/// and must be rare.
+fn compare(renderer: &mut Renderer, camera: &gongbi::Camera, band: f32) -> [usize; 16] {
+    let image = renderer.render(camera).expect("render");
+    let gbuffer = renderer.read_gbuffer().expect("gbuffer");
+    let shaded = renderer.read_shaded().expect("shaded");
+    let inputs = renderer.shading_inputs(camera);
+    let mut levels = [0usize; 16];
+    let (mut geometry, mut near_threshold) = (0, 0);
+    for (i, pixel) in image.pixels().enumerate() {
+        if gbuffer.surface[i][0] <= 0.0 {
+            assert_eq!(shaded[i][3], -1.0, "pixel {i}: background must have level -1");
+            continue;
+        }
+        geometry += 1;
+        let texel = texel(&gbuffer, i);
+        let (level, radiance) = reference::shade(&inputs, &texel);
+        let gpu_level = shaded[i][3] as usize;
+        if gpu_level != level {
+            let e = reference::exposure(&inputs, &texel);
+            let close = inputs.style.step_input == StepInput::Lit
+                && inputs.style.steps.thresholds.iter().any(|t| (e - t).abs() < band);
+            assert!(close, "pixel {i}: GPU level {gpu_level}, reference {level} ({texel:?})");
+            near_threshold += 1;
+            continue;
+        }
+        levels[level] += 1;
+        let expected = linear_to_srgb8(radiance);
+        for c in 0..3 {
+            let diff = (pixel[c] as i32 - expected[c] as i32).abs();
+            assert!(diff <= 1, "pixel {i} channel {c}: GPU {pixel:?}, reference {expected:?}");
+        }
+    }
+    assert!(geometry > 0, "nothing was drawn");
+    assert!(near_threshold * 1000 <= geometry, "{near_threshold} of {geometry} pixels off");
+    common::assert_silent(&renderer.context().validation());
+    levels
+}
+
+#[test]
+fn ramp_steps_match_the_reference_for_every_byte_in_both_step_inputs() {
+    let ctx = common::context();
+    let (scene, camera) = ramp_scene();
+    for style in [Style::paper(), Style::gongbi()] {
+        let mut renderer = common::renderer(&ctx, &scene, RAMP_W, RAMP_H, style.clone());
+        let levels = compare(&mut renderer, &camera, 1e-5);
+        assert!(levels[..5].iter().all(|&n| n > 0), "{:?}: levels {levels:?}", style.step_input);
+
+        // k_a is stored exactly: every column holds its texel's byte, and the level is k_s of
+        // the byte itself, not just of the readback.
+        let gbuffer = renderer.read_gbuffer().unwrap();
+        let shaded = renderer.read_shaded().unwrap();
+        for y in 0..RAMP_H as usize {
+            for x in 0..RAMP_W as usize {
+                let i = y * RAMP_W as usize + x;
+                let byte = x as f32 / 255.0;
+                let k_a = gbuffer.surface[i][1];
+                assert!((k_a - byte).abs() <= 1e-6, "column {x}: k_a {k_a}, texel {byte}");
+                if style.step_input == StepInput::Reflectance {
+                    assert_eq!(shaded[i][3] as usize, style.steps.index(byte), "column {x}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn lit_sphere_matches_the_reference_and_shows_all_five_levels() {
+    let ctx = common::context();
+    let sphere = shapes::uv_sphere(Vec3::ZERO, 1.0, 64, 32);
+    let material = Material { diffuse: [0.6, 0.3, 0.2], ..Material::default() };
+    let scene = common::one_mesh_scene(
+        shapes::mesh("sphere", &sphere, 0).unwrap(),
+        material,
+        Lights::default(),
+    );
+    let camera = common::front_camera(4.0, 35.0);
+    let mut renderer = common::renderer(&ctx, &scene, 160, 120, Style::gongbi());
+    let levels = compare(&mut renderer, &camera, 1e-4);
+    assert!(levels[..5].iter().all(|&n| n > 20), "levels {levels:?}");
+
+    let mut renderer = common::renderer(&ctx, &scene, 160, 120, Style::paper());
+    compare(&mut renderer, &camera, 1e-4);
+}
+
+#[test]
+fn custom_step_lists_are_used() {
+    let ctx = common::context();
+    let (scene, camera) = ramp_scene();
+    let mut style = Style::paper();
+    style.steps =
+        gongbi::style::StepFunction { thresholds: vec![0.25, 0.5], levels: vec![0.2, 0.5, 0.9] };
+    let mut renderer = common::renderer(&ctx, &scene, RAMP_W, RAMP_H, style);
+    let levels = compare(&mut renderer, &camera, 1e-5);
+    assert!(
+        levels[..3].iter().all(|&n| n > 0) && levels[3..].iter().all(|&n| n == 0),
+        "{levels:?}"
+    );
+}
+
+#[test]
+fn default_scene_shows_all_five_levels() {
+    let ctx = common::context();
+    let (scene, _) = gongbi::default_scene::load().expect("default scene");
+    let bounds = scene.bounds().unwrap();
+    let camera = gongbi::Camera::framing(&bounds, 16.0 / 9.0);
+    let mut renderer = common::renderer(&ctx, &scene, 320, 180, Style::gongbi());
+    let levels = compare(&mut renderer, &camera, 1e-4);
+    assert!(levels[..5].iter().all(|&n| n >= 50), "levels {levels:?}");
+}
