@@ -16,22 +16,24 @@ vec3 linear_to_srgb(vec3 c) {
     return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, greaterThan(c, vec3(0.0031308)));
 }
 
-float threshold_at(uint i) {
-    return frame.thresholds[i / 4u][i % 4u];
-}
-
-float level_at(uint i) {
-    return frame.levels[i / 4u][i % 4u];
-}
-
-// The step function k_s: the index of the level x falls in, i.e. the number of thresholds
-// strictly below x (x <= threshold stays in the lower level). NaN counts as below everything.
+// The step function k_s: the index of the band x falls in, i.e. the number of thresholds
+// strictly below x (x <= threshold stays in the lower band; NaN counts as below everything).
+// Constant trip counts and constant indices keep it branch-free: unused thresholds are +inf.
 uint step_index(float x) {
-    uint index = 0u;
-    for (uint i = 0u; i + 1u < frame.level_count; ++i) {
-        index += uint(x > threshold_at(i));
+    float index = 0.0;
+    for (uint i = 0u; i < MAX_STEP_LEVELS / 4u; ++i) {
+        index += dot(vec4(greaterThan(vec4(x), frame.thresholds[i])), vec4(1.0));
     }
-    return index;
+    return uint(index);
+}
+
+// The level of band `index`, selected with constant indices (exactly the level, no sums).
+float step_level(uint index) {
+    float level = frame.levels[0].x;
+    for (uint i = 1u; i < MAX_STEP_LEVELS; ++i) {
+        level = index >= i ? frame.levels[i / 4u][i % 4u] : level;
+    }
+    return level;
 }
 
 #endif

@@ -6,6 +6,9 @@
 #include "shared.h"
 
 layout(constant_id = 0) const bool TARGET_IS_SRGB = true;
+// The view is a specialization constant, not a uniform: CPU drivers execute every arm of a
+// switch under a mask, so a uniform switch costs all views at once.
+layout(constant_id = 1) const uint VIEW = VIEW_FINAL;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, rgba16f) uniform readonly image2D gbuffer_normal;
@@ -39,7 +42,7 @@ void main() {
         out_color = color_output(frame.paper.rgb);
         return;
     }
-    switch (frame.debug_view) {
+    switch (VIEW) {
     case VIEW_NORMAL:
         out_color = data_output(imageLoad(gbuffer_normal, pixel).xyz * 0.5 + 0.5);
         break;

@@ -15,6 +15,8 @@ layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D shaded;
 
 #include "common.glsl"
 
+layout(constant_id = 0) const uint STEP_INPUT = STEP_INPUT_LIT;
+
 const float PI = 3.14159265358979;
 
 void main() {
@@ -23,10 +25,6 @@ void main() {
         return;
     }
     vec2 surface = imageLoad(gbuffer_surface, pixel).xy;
-    if (surface.x <= 0.0) {
-        imageStore(shaded, pixel, vec4(0.0, 0.0, 0.0, -1.0));
-        return;
-    }
     vec4 normal_kv = imageLoad(gbuffer_normal, pixel);
     float normal_length = length(normal_kv.xyz);
     vec3 n = normal_length > 0.0 ? normal_kv.xyz / normal_length : vec3(0.0);
@@ -37,34 +35,31 @@ void main() {
     float l_s = frame.ambient.a;
     vec3 c_l = frame.ambient.rgb;
 
+    // All MAX_DIRECTIONAL_LIGHTS slots are summed (unused ones have zero intensity): a constant
+    // trip count unrolls, which matters on SIMD CPU drivers where loops cost per lane.
     uint index;
     vec3 radiance;
-    if (frame.step_input == STEP_INPUT_REFLECTANCE) {
+    if (STEP_INPUT == STEP_INPUT_REFLECTANCE) {
         // Formula 15 literally: k_s = k_s(k_a), the lighting stays continuous.
         index = step_index(k_a);
-        float k_s = level_at(index);
-        radiance = k_s * c_d * (l_s * c_l);
-        for (uint j = 0u; j < frame.light_count; ++j) {
+        float k_s = step_level(index);
+        vec3 light = l_s * c_l;
+        for (uint j = 0u; j < MAX_DIRECTIONAL_LIGHTS; ++j) {
             float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
-            vec3 light = frame.light_color[j].a * frame.light_color[j].rgb;
-            radiance += (k_s * c_d / PI) * light * cosine * k_v;
+            light += (frame.light_color[j].a * frame.light_color[j].rgb) * (cosine * k_v / PI);
         }
+        radiance = k_s * c_d * light;
     } else {
         // Lit: the scalar exposure E is stepped; colour comes from the mean light colour.
         float exposure = l_s;
-        vec3 light_sum = l_s * c_l;
-        float intensity_sum = l_s;
-        for (uint j = 0u; j < frame.light_count; ++j) {
+        for (uint j = 0u; j < MAX_DIRECTIONAL_LIGHTS; ++j) {
             float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
-            float l_j = frame.light_color[j].a;
-            exposure += (l_j / PI) * cosine * k_v;
-            light_sum += l_j * frame.light_color[j].rgb;
-            intensity_sum += l_j;
+            exposure += (frame.light_color[j].a / PI) * cosine * k_v;
         }
         exposure = clamp(k_a * exposure, 0.0, 1.0);
-        vec3 mean_light = intensity_sum > 0.0 ? light_sum / intensity_sum : vec3(0.0);
         index = step_index(exposure);
-        radiance = level_at(index) * c_d * mean_light;
+        radiance = step_level(index) * c_d * frame.mean_light.rgb;
     }
-    imageStore(shaded, pixel, vec4(radiance, float(index)));
+    bool background = surface.x <= 0.0;
+    imageStore(shaded, pixel, background ? vec4(0.0, 0.0, 0.0, -1.0) : vec4(radiance, float(index)));
 }

@@ -5,15 +5,19 @@
 #define GONGBI_SHARED_H
 
 #define MAX_STEP_LEVELS 16
-#define MAX_DIRECTIONAL_LIGHTS 8
+// Every slot is evaluated for every pixel (a constant loop unrolls; a dynamic one costs more
+// on SIMD CPU drivers), so the cap is small: key, fill and rim light, plus one.
+#define MAX_DIRECTIONAL_LIGHTS 4
 
 // Scale-free mean curvature (H times the bounding-box diagonal) at which the curvature
 // weight k_v reaches its floor 1 - curvature_strength.
 #define CURVATURE_SATURATION 8.0
 
+// The shading pass's specialization constant: both variants are built, chosen per frame.
 #define STEP_INPUT_REFLECTANCE 0u
 #define STEP_INPUT_LIT 1u
 
+// The composite's views (a specialization constant).
 #define VIEW_FINAL 0u
 #define VIEW_NORMAL 1u
 #define VIEW_FACET_NORMAL 2u
@@ -22,7 +26,7 @@
 #define VIEW_CURVATURE 5u
 #define VIEW_STEPS 6u
 
-#define SHADING_GROUP_SIZE 8
+#define SHADING_GROUP_SIZE 16
 
 // The colours of the steps view, level 0 upward, sRGB 0xRRGGBB: distinct hues light to dark
 // neighbours so adjacent levels never look alike.
@@ -49,17 +53,14 @@ struct FrameUniforms {
     mat4 proj;             // view -> Vulkan clip space (y down, depth 0..1)
     vec4 ambient;          // rgb: c_l, a: l_s
     vec4 light_dir[MAX_DIRECTIONAL_LIGHTS];   // xyz: unit direction towards the light, view space
-    vec4 light_color[MAX_DIRECTIONAL_LIGHTS]; // rgb: c_{l,j}, a: l_{s,j}
-    vec4 thresholds[MAX_STEP_LEVELS / 4];     // step thresholds, 4 per vec4, strictly increasing
+    vec4 light_color[MAX_DIRECTIONAL_LIGHTS]; // rgb: c_{l,j}, a: l_{s,j}; unused lights: 0
+    vec4 thresholds[MAX_STEP_LEVELS / 4];     // step thresholds, 4 per vec4, increasing; unused +inf
     vec4 levels[MAX_STEP_LEVELS / 4];         // step levels k_s, 4 per vec4
+    vec4 mean_light;       // rgb: the intensity-weighted mean light colour (Lit steps)
     vec4 paper;            // rgb: ground colour, linear
     vec4 depth_range;      // x, y: linear depth shown as black and white by the depth view
     vec2 extent;           // output size in pixels
     vec2 tan_half_fov;     // tan(fov_x / 2), tan(fov_y / 2): pixel -> view ray
-    uint light_count;
-    uint level_count;      // thresholds: level_count - 1
-    uint step_input;       // STEP_INPUT_*
-    uint debug_view;       // VIEW_*
     float curvature_strength;
     float _pad0;
     float _pad1;

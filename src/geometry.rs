@@ -16,8 +16,9 @@
 //!    it gets an *auto-smooth* normal: the **angle-weighted** average (Thürmer & Wüthrich 1998) of
 //!    the normals of the faces around the vertex whose normal is within the smoothing angle of
 //!    this face's normal. Angle weighting, rather than area weighting, makes the result independent
-//!    of how the surface around a vertex happens to be split into triangles (a quad split along
-//!    either diagonal gives the same normals). With the default of
+//!    of how the surface around a vertex happens to be split into triangles (splitting a face at
+//!    the vertex splits its angle, not its weight), and lets neither a long thin triangle nor a
+//!    large one dominate. With the default of
 //!    [`DEFAULT_SMOOTH_ANGLE_DEG`] a cube keeps flat faces and a finely tessellated sphere is smooth.
 //! 4. **Mean curvature.** The discrete Laplace–Beltrami operator with cotangent weights and the
 //!    *mixed Voronoi area* of Meyer, Desbrun, Schröder & Barr (2003):
@@ -31,7 +32,8 @@
 //!    - *Boundary vertices* (on an edge that only one triangle uses) have half a one-ring, so the
 //!      formula gives a large, meaningless value there; they take instead the mean `H` of their
 //!      interior neighbours (0 when they have none), which continues the surface's curvature up to
-//!      the hole or seam instead of drawing a dark or bright line along it.
+//!      the hole or seam instead of drawing a dark or bright line along it. Non-manifold edges
+//!      (three or more triangles) are treated as interior: the sums simply include every triangle.
 //!    - *Clamping.* Cotangents are clamped to ±[`MAX_COTANGENT`] (a sliver's cotangent is huge and
 //!      dominated by rounding), the result to ±[`CURVATURE_LIMIT`], and anything non-finite
 //!      becomes 0. All of it runs in `f64`, so thin triangles do not lose the sign.
@@ -71,9 +73,9 @@ pub const MAX_COTANGENT: f64 = 1000.0;
 const DEGENERATE_RATIO: f64 = 1e-6;
 
 /// A small multiplicative hasher (the rustc/Firefox "Fx" hash) for the welding and
-/// deduplication maps, whose keys are a few `u32`s: about three times faster than the default
-/// SipHash, which guards against adversarial keys that a mesh loader need not fear (the worst
-/// case is a slow load, not a security problem).
+/// deduplication maps, whose keys are a few `u32`s. The default SipHash guards against
+/// adversarial keys, which a mesh loader need not fear (the worst case is a slow load), and costs
+/// about a fifth of the bunny's preprocessing time.
 #[derive(Default)]
 struct FxHasher(u64);
 
@@ -204,7 +206,9 @@ fn corner_angle(p: DVec3, q: DVec3, r: DVec3) -> f64 {
 /// Clipping starts at the second corner, so a convex polygon comes out as the fan from its first
 /// corner (what the file's author most likely saw in their modeller). When no ear can be found
 /// (a self-intersecting polygon, or one whose area is zero), the rest is triangulated as a fan;
-/// the degenerate triangles this may produce are then dropped by [`build_mesh`].
+/// the degenerate triangles this may produce are then dropped by [`build_mesh`]. Convex polygons
+/// take a linear-time shortcut to the same fan, and a huge concave one (tens of thousands of
+/// corners) is fanned once a fixed amount of ear-clipping work is spent, so no input hangs.
 pub fn triangulate_polygon(points: &[Vec3]) -> Vec<[usize; 3]> {
     let n = points.len();
     if n < 3 {
@@ -245,19 +249,34 @@ pub fn triangulate_polygon(points: &[Vec3]) -> Vec<[usize; 3]> {
     let eps = 1e-12 * scale * scale;
     let cross = |a: DVec2, b: DVec2, c: DVec2| (b - a).perp_dot(c - a);
 
+    // Convex (no corner turns right): the fan, in linear time. Most polygons in files are.
+    if (0..n).all(|k| cross(q[(k + n - 1) % n], q[k], q[(k + 1) % n]) >= -eps) {
+        fan(&all, &mut out);
+        return out;
+    }
     let mut rest = all;
     let mut i = 1;
     let mut misses = 0;
+    // Ear clipping is quadratic to cubic in the corner count; past this many containment tests
+    // (a fraction of a second) a huge polygon's remainder is fanned instead.
+    let mut budget: usize = 50_000_000;
     while rest.len() > 3 {
         let m = rest.len();
         let (ia, ib, ic) = (rest[(i + m - 1) % m], rest[i % m], rest[(i + 1) % m]);
         let (a, b, c) = (q[ia], q[ib], q[ic]);
+        budget = budget.saturating_sub(m);
+        // Only a corner that does not turn left can lie inside an ear (Meisters' two-ears
+        // argument), so the convex ones need no containment test.
         let is_ear = cross(a, b, c) > eps
-            && rest.iter().all(|&k| {
-                if k == ia || k == ib || k == ic || q[k] == a || q[k] == b || q[k] == c {
+            && (0..m).all(|j| {
+                let k = rest[j];
+                let x = q[k];
+                if k == ia || k == ib || k == ic || x == a || x == b || x == c {
                     return true;
                 }
-                let x = q[k];
+                if cross(q[rest[(j + m - 1) % m]], x, q[rest[(j + 1) % m]]) > eps {
+                    return true;
+                }
                 // Outside (or on the boundary of) the ear: a point on its edge would be cut off.
                 cross(a, b, x) < -eps || cross(b, c, x) < -eps || cross(c, a, x) < -eps
             });
@@ -268,8 +287,8 @@ pub fn triangulate_polygon(points: &[Vec3]) -> Vec<[usize; 3]> {
             misses = 0;
         } else {
             misses += 1;
-            if misses > m {
-                // A full round without an ear: not a simple polygon.
+            if misses > m || budget == 0 {
+                // A full round without an ear (not a simple polygon), or out of time.
                 fan(&rest, &mut out);
                 return out;
             }
@@ -356,7 +375,7 @@ pub fn build_mesh(
         .collect();
     let rings = Rings::new(welded.len(), &tris);
 
-    // 4. (before 3, which needs nothing from it) Curvature per welded vertex.
+    // 4. Curvature per welded vertex (it does not depend on the shading normals).
     let curvature = mean_curvature(&welded, &tris, &face_normals, &angles, &rings, &mut stats);
 
     // 3 and 5. Shading normal per corner, then deduplicated render vertices.
@@ -713,10 +732,10 @@ mod tests {
     }
 
     #[test]
-    fn uv_sphere_curvature_away_from_the_poles() {
-        // A latitude/longitude sphere has slivers and obtuse triangles near the poles, the case
-        // the mixed area exists for. Away from the two pole vertices the estimate stays within
-        // 1 % (measured 0.4 % with 48 × 24 quads).
+    fn uv_sphere_curvature_with_slivers_at_the_poles() {
+        // A latitude/longitude sphere has slivers and obtuse triangles near the poles (and
+        // valence-48 pole vertices), the case the mixed area exists for. Measured worst error with
+        // 48 × 24 quads: 0.17 %; the test allows 1 %.
         let (slices, stacks, r) = (48u32, 24u32, 3.0f32);
         let mut pos = vec![Vec3::Y * r, -Vec3::Y * r];
         for i in 1..stacks {
@@ -744,12 +763,8 @@ mod tests {
         assert_eq!(stats, MeshStats::default());
         let expected = diagonal(&mesh) / r;
         for v in &mesh.vertices {
-            if Vec3::from(v.position).y.abs() < r * 0.999 {
-                let rel = (v.curvature - expected).abs() / expected;
-                assert!(rel < 0.01, "H·d = {} vs {expected} at {:?}", v.curvature, v.position);
-            } else {
-                assert!(v.curvature > 0.0);
-            }
+            let rel = (v.curvature - expected).abs() / expected;
+            assert!(rel < 0.01, "H·d = {} vs {expected} at {:?}", v.curvature, v.position);
         }
     }
 
@@ -1013,6 +1028,14 @@ mod tests {
         // Degenerate polygons fall back to the fan, without panicking.
         assert_eq!(triangulate_polygon(&[Vec3::ZERO; 5]).len(), 3);
         assert_eq!(triangulate_polygon(&[Vec3::ZERO, Vec3::X]), Vec::<[usize; 3]>::new());
+        // A huge concave polygon (a comb of 20,000 teeth) finishes quickly.
+        let comb: Vec<Vec3> = (0..40_000)
+            .map(|i| Vec3::new(i as f32, if i % 2 == 0 { 0.0 } else { 1.0 }, 0.0))
+            .chain([Vec3::new(40_000.0, -1.0, 0.0), Vec3::new(-1.0, -1.0, 0.0)])
+            .collect();
+        let start = std::time::Instant::now();
+        assert_eq!(triangulate_polygon(&comb).len(), comb.len() - 2);
+        assert!(start.elapsed().as_secs_f32() < 5.0);
         let bowtie: Vec<Vec3> = [[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]
             .map(|[x, y]| Vec3::new(x, y, 0.0))
             .into();

@@ -8,7 +8,7 @@ use crate::descriptors::{self, Resource};
 use crate::error::{Error, Result};
 use crate::gpu_types::{slice_bytes, MaterialUniforms};
 use crate::memory::{Buffer, Image, ImageDesc};
-use crate::scene::{Filter, Scene};
+use crate::scene::{Filter, Lights, Scene};
 use crate::style::Style;
 
 /// One indexed draw of one mesh.
@@ -50,8 +50,42 @@ pub struct GpuScene {
 /// The most materials a scene may have: the G-buffer stores the id in a half float.
 pub const MAX_MATERIALS: usize = 2048;
 
+/// Checks the light count (at most [`crate::MAX_DIRECTIONAL_LIGHTS`]) and that every value is
+/// finite and every intensity non-negative.
+pub fn validate_lights(lights: &Lights) -> Result<()> {
+    let max = crate::MAX_DIRECTIONAL_LIGHTS;
+    if lights.directional.len() > max {
+        return Err(Error::invalid(
+            "lights",
+            format!("{} directional lights (at most {max})", lights.directional.len()),
+        ));
+    }
+    let ambient = &lights.ambient;
+    let bad = |i: f32, c: &[f32; 3]| {
+        !(i.is_finite() && i >= 0.0 && c.iter().all(|v| v.is_finite() && *v >= 0.0))
+    };
+    if bad(ambient.intensity, &ambient.color) {
+        return Err(Error::invalid(
+            "lights.ambient",
+            "intensity and colour must be finite and ≥ 0",
+        ));
+    }
+    for (j, light) in lights.directional.iter().enumerate() {
+        let direction = glam::Vec3::from(light.direction);
+        if bad(light.intensity, &light.color) || !direction.is_finite() || direction.length() < 1e-6
+        {
+            return Err(Error::invalid(
+                format!("lights.directional[{j}]"),
+                "intensity and colour must be finite and ≥ 0, direction finite and non-zero",
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Checks a scene for what would make the GPU read out of bounds or draw garbage.
 pub fn validate(scene: &Scene) -> Result<()> {
+    validate_lights(&scene.lights)?;
     if scene.materials.len() > MAX_MATERIALS {
         return Err(Error::invalid(
             "scene.materials",

@@ -20,6 +20,8 @@ pub struct FrameUniforms {
     pub thresholds: [[f32; 4]; MAX_STEP_LEVELS as usize / 4],
     /// Step levels, four per vec4.
     pub levels: [[f32; 4]; MAX_STEP_LEVELS as usize / 4],
+    /// rgb: the intensity-weighted mean light colour.
+    pub mean_light: [f32; 4],
     /// rgb: ground colour, linear.
     pub paper: [f32; 4],
     /// x, y: the linear depths the depth view shows as black and white.
@@ -28,14 +30,6 @@ pub struct FrameUniforms {
     pub extent: [f32; 2],
     /// tan(fov_x / 2), tan(fov_y / 2).
     pub tan_half_fov: [f32; 2],
-    /// Number of directional lights.
-    pub light_count: u32,
-    /// Number of step levels.
-    pub level_count: u32,
-    /// `STEP_INPUT_*`.
-    pub step_input: u32,
-    /// `VIEW_*`.
-    pub debug_view: u32,
     /// The style's curvature strength σ.
     pub curvature_strength: f32,
     /// Padding.
@@ -81,8 +75,8 @@ mod tests {
 
     #[test]
     fn layouts_match_std140_sizes_in_shared_h() {
-        // std140: mat4 64 + vec4 16 + 2 × 8 vec4 + 2 × 4 vec4 + 2 vec4 + 2 vec2 + 4 uint + 4 float.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 16 + 256 + 128 + 32 + 16 + 16 + 16);
+        // std140: 2 mat4 + vec4 + 2 × 4 vec4 + 2 × 4 vec4 + 3 vec4 + 2 vec2 + 4 float.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 16 + 128 + 128 + 48 + 16 + 16);
         assert_eq!(std::mem::size_of::<MaterialUniforms>(), 32);
         assert_eq!(std::mem::size_of::<crate::scene::Vertex>(), 40);
         assert_eq!(MAX_STEP_LEVELS % 4, 0);

@@ -5,7 +5,7 @@
 //!
 //! The frame: a G-buffer pass ([`passes::gbuffer`]) → the stepped-shading pass
 //! ([`passes::shading`], the paper's formula 15) → the composite ([`passes::composite`]) into
-//! the caller's image. [`reference`] is the CPU reference of the same formulas.
+//! the caller's image. [`reference`](mod@reference) is the CPU reference of the same formulas.
 //!
 //! ```no_run
 //! use std::sync::Arc;

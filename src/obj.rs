@@ -3,7 +3,7 @@
 //! One way to fill a [`Scene`]; callers with their own data build it directly (or through
 //! [`crate::geometry::build_mesh`]).
 //!
-//! - **Meshes.** One [`Mesh`] per `tobj` model, which is one per (object or group, material):
+//! - **Meshes.** One [`Mesh`](crate::scene::Mesh) per `tobj` model, which is one per (object or group, material):
 //!   `tobj` starts a new model at every `o`, `g` and material change. Each is preprocessed by
 //!   [`build_mesh`] at [`DEFAULT_SMOOTH_ANGLE_DEG`] (welding, normals, curvature); smoothing
 //!   groups (`s`) are ignored in favour of that angle. Points and lines (`p`, `l`, faces with
@@ -397,6 +397,7 @@ fn scan_obj(bytes: &[u8]) -> std::result::Result<ObjScan, (Option<usize>, String
         let mut copy = true;
         match keyword {
             "v" => {
+                let coordinates = words.clone();
                 let [x, y, z] = floats::<3>(&mut words)
                     .ok_or_else(|| err("malformed vertex: expected `v x y z`".into()))?;
                 let extra: Vec<&str> = words.collect();
@@ -412,6 +413,16 @@ fn scan_obj(bytes: &[u8]) -> std::result::Result<ObjScan, (Option<usize>, String
                 }
                 if !(x / w).is_finite() || !(y / w).is_finite() || !(z / w).is_finite() {
                     return Err(err(format!("vertex coordinate not finite: {rest}")));
+                }
+                if extra.len() == 3 {
+                    // Vertex colours are not used; dropping them also spares tobj's failure on
+                    // files where only some vertices have one.
+                    scan.text.push('v');
+                    for c in coordinates.take(3) {
+                        scan.text.push(' ');
+                        scan.text.push_str(c);
+                    }
+                    copy = false;
                 }
                 v.count += 1;
             }
@@ -454,8 +465,10 @@ fn scan_obj(bytes: &[u8]) -> std::result::Result<ObjScan, (Option<usize>, String
                     corners += 1;
                 }
                 if corners < 3 {
+                    // Not handed to tobj, which would count an empty `f` as a face.
                     scan.corner_flags.truncate(start);
                     scan.non_faces += 1;
+                    copy = false;
                 } else {
                     scan.faces += 1;
                 }
@@ -928,6 +941,15 @@ mod tests {
             assert_eq!(at, Some(line), "{obj:?}: {reason}");
             assert!(!reason.contains('\n'));
         }
+    }
+
+    #[test]
+    fn vertex_colours_on_some_vertices_only() {
+        let obj = "v 0 0 0 1 0 0\nv 1 0 0\nv 1 1 0 0 0 1\nv 0 1 0 2\nf 1 2 3 4\nf\n";
+        let (scene, _) = load_str(obj).unwrap();
+        assert_eq!(scene.triangle_count(), 2);
+        // The `w` of the fourth vertex divides it.
+        assert!(scene.meshes[0].vertices.iter().any(|v| v.position == [0.0, 0.5, 0.0]));
     }
 
     #[test]

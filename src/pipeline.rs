@@ -26,17 +26,28 @@ pub fn pipeline_layout(
     unsafe { device.create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")
 }
 
-/// Creates a compute pipeline from one shader.
+/// The specialization of one 32-bit constant (`constant_id = 0`).
+pub fn specialize_u32(value: &u32) -> (vk::SpecializationMapEntry, &[u8]) {
+    let entry = vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 };
+    (entry, crate::gpu_types::bytes_of(value))
+}
+
+/// Creates a compute pipeline from one shader, with `constant_id = 0` set to `constant`.
 pub fn compute_pipeline(
     device: &ash::Device,
     spirv: &[u8],
     layout: vk::PipelineLayout,
+    constant: u32,
 ) -> Result<vk::Pipeline> {
     let module = shader_module(device, spirv)?;
+    let (entry, data) = specialize_u32(&constant);
+    let entries = [entry];
+    let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
     let stage = vk::PipelineShaderStageCreateInfo::default()
         .stage(vk::ShaderStageFlags::COMPUTE)
         .module(module)
-        .name(c"main");
+        .name(c"main")
+        .specialization_info(&specialization);
     let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout);
     // SAFETY: valid module and layout; the module is no longer needed once the pipeline exists.
     let pipeline = unsafe {

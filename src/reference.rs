@@ -88,6 +88,24 @@ impl ShadingInputs {
     }
 }
 
+impl ShadingInputs {
+    /// `c̄_l`: the mean of the ambient and directional light colours, weighted by their
+    /// intensities (black when every intensity is 0).
+    pub fn mean_light_color(&self) -> Vec3 {
+        let mut sum = self.ambient_intensity * self.ambient_color;
+        let mut weight = self.ambient_intensity;
+        for light in &self.lights {
+            sum += light.intensity * light.color;
+            weight += light.intensity;
+        }
+        if weight > 0.0 {
+            sum / weight
+        } else {
+            Vec3::ZERO
+        }
+    }
+}
+
 /// One G-buffer texel, as the shading pass reads it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShadingTexel {
@@ -121,12 +139,12 @@ pub fn shade(inputs: &ShadingInputs, texel: &ShadingTexel) -> (usize, Vec3) {
         StepInput::Reflectance => {
             let index = steps.index(k_a);
             let k_s = steps.levels[index];
-            let mut radiance = k_s * c_d * (l_s * c_l);
-            for light in &inputs.lights {
-                let cosine = n.dot(light.direction).max(0.0);
-                radiance += (k_s * c_d / pi) * (light.intensity * light.color) * cosine * k_v;
+            let mut light = l_s * c_l;
+            for l in &inputs.lights {
+                let cosine = n.dot(l.direction).max(0.0);
+                light += (l.intensity * l.color) * (cosine * k_v / pi);
             }
-            (index, radiance)
+            (index, k_s * c_d * light)
         }
         StepInput::Lit => {
             let mut exposure = l_s;

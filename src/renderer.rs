@@ -13,92 +13,13 @@ use crate::error::{Error, Result, VkContext};
 use crate::gpu_scene::GpuScene;
 use crate::gpu_types::{bytes_of, FrameUniforms};
 use crate::memory::{Buffer, Image, ImageDesc};
+pub use crate::passes::composite::{step_color, View};
 use crate::passes::{composite::CompositePass, gbuffer::GBufferPass, shading::ShadingPass};
 use crate::reference::{f16_to_f32, srgb_to_linear, ShadingInputs};
 use crate::scene::{Bounds, Lights, Material, Scene};
 use crate::shaders::shared;
-use crate::style::{StepInput, Style};
+use crate::style::Style;
 use crate::sync::{self, Access};
-
-/// What the composite shows: the painting or one channel of a pass (SPEC §2 "debug views").
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum View {
-    /// The painting.
-    #[default]
-    Final,
-    /// Shading normal, view space, as `n · 0.5 + 0.5`.
-    Normal,
-    /// Facet normal, view space, as `n · 0.5 + 0.5`.
-    FacetNormal,
-    /// Linear view depth, black at the nearest point of the scene's bounds, white at the
-    /// farthest.
-    Depth,
-    /// The ambient factor `k_a` as grey.
-    Ambient,
-    /// The curvature weight `k_v` as grey.
-    Curvature,
-    /// The step level of each pixel, each level its own flat colour ([`step_color`]).
-    Steps,
-}
-
-impl View {
-    /// Every view, with its command-line name.
-    pub const ALL: [(View, &'static str); 7] = [
-        (View::Final, "final"),
-        (View::Normal, "normal"),
-        (View::FacetNormal, "facet-normal"),
-        (View::Depth, "depth"),
-        (View::Ambient, "ambient"),
-        (View::Curvature, "curvature"),
-        (View::Steps, "steps"),
-    ];
-
-    /// The command-line name.
-    pub fn name(self) -> &'static str {
-        View::ALL.iter().find(|(v, _)| *v == self).map_or("final", |(_, n)| n)
-    }
-
-    /// The view of a command-line name.
-    pub fn from_name(name: &str) -> Option<View> {
-        View::ALL.iter().find(|(_, n)| *n == name).map(|(v, _)| *v)
-    }
-
-    fn shader_value(self) -> u32 {
-        match self {
-            View::Final => shared::VIEW_FINAL,
-            View::Normal => shared::VIEW_NORMAL,
-            View::FacetNormal => shared::VIEW_FACET_NORMAL,
-            View::Depth => shared::VIEW_DEPTH,
-            View::Ambient => shared::VIEW_AMBIENT,
-            View::Curvature => shared::VIEW_CURVATURE,
-            View::Steps => shared::VIEW_STEPS,
-        }
-    }
-}
-
-/// The sRGB colour the steps view paints level `index` with (levels above 15 share the last).
-pub fn step_color(index: usize) -> [u8; 3] {
-    const COLORS: [u32; 16] = [
-        shared::STEP_COLOR_0,
-        shared::STEP_COLOR_1,
-        shared::STEP_COLOR_2,
-        shared::STEP_COLOR_3,
-        shared::STEP_COLOR_4,
-        shared::STEP_COLOR_5,
-        shared::STEP_COLOR_6,
-        shared::STEP_COLOR_7,
-        shared::STEP_COLOR_8,
-        shared::STEP_COLOR_9,
-        shared::STEP_COLOR_10,
-        shared::STEP_COLOR_11,
-        shared::STEP_COLOR_12,
-        shared::STEP_COLOR_13,
-        shared::STEP_COLOR_14,
-        shared::STEP_COLOR_15,
-    ];
-    let rgb = COLORS[index.min(15)];
-    [(rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8]
-}
 
 /// The image a frame is recorded into: the caller's, described by its handles.
 #[derive(Clone, Copy, Debug)]
@@ -295,10 +216,12 @@ impl Renderer {
     }
 
     /// Replaces the scene's lights (no upload).
-    pub fn set_lights(&mut self, lights: &Lights) {
+    pub fn set_lights(&mut self, lights: &Lights) -> Result<()> {
+        crate::gpu_scene::validate_lights(lights)?;
         if let Some(scene) = &mut self.scene {
             scene.lights = lights.clone();
         }
+        Ok(())
     }
 
     /// Changes the style for the next frame (no pipeline is rebuilt).
@@ -311,9 +234,13 @@ impl Renderer {
         Ok(())
     }
 
-    /// Chooses what the next frames show.
-    pub fn set_view(&mut self, view: View) {
+    /// Chooses what the next frames show. The first use of a debug view builds its pipeline.
+    pub fn set_view(&mut self, view: View) -> Result<()> {
+        if let Some(composite) = &mut self.composite {
+            composite.prepare(self.ctx.device(), view)?;
+        }
         self.view = view;
+        Ok(())
     }
 
     /// Recreates the size-dependent images for a new output size. Waits for the GPU.
@@ -358,22 +285,18 @@ impl Renderer {
                 inputs.ambient_intensity,
             ],
             extent: [self.extent.width as f32, self.extent.height as f32],
-            light_count: inputs.lights.len().min(shared::MAX_DIRECTIONAL_LIGHTS as usize) as u32,
-            level_count: self.style.steps.levels.len() as u32,
-            step_input: match self.style.step_input {
-                StepInput::Reflectance => shared::STEP_INPUT_REFLECTANCE,
-                StepInput::Lit => shared::STEP_INPUT_LIT,
-            },
-            debug_view: self.view.shader_value(),
             curvature_strength: self.style.curvature_strength,
             ..Default::default()
         };
         let tan_y = (camera.fov_y_deg.to_radians() * 0.5).tan();
         u.tan_half_fov = [tan_y * aspect, tan_y];
-        for (j, light) in inputs.lights.iter().take(u.light_count as usize).enumerate() {
+        for (j, light) in inputs.lights.iter().enumerate() {
             u.light_dir[j] = light.direction.extend(0.0).to_array();
             u.light_color[j] = light.color.extend(light.intensity).to_array();
         }
+        u.mean_light = inputs.mean_light_color().extend(1.0).to_array();
+        // Unused thresholds are +inf: the shader compares against all of them.
+        u.thresholds = [[f32::INFINITY; 4]; shared::MAX_STEP_LEVELS as usize / 4];
         for (i, t) in self.style.steps.thresholds.iter().enumerate() {
             u.thresholds[i / 4][i % 4] = *t;
         }
@@ -459,7 +382,7 @@ impl Renderer {
         timestamp(0);
         gbuffer.record(device, cmd, self.scene.as_ref().map(|s| &s.gpu));
         timestamp(1);
-        shading.record(device, cmd);
+        shading.record(device, cmd, self.style.step_input);
         timestamp(2);
         let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
         sync::image_barrier(
@@ -472,7 +395,7 @@ impl Renderer {
             target.layout_before,
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
-        composite.record(device, cmd, target.view, target.extent);
+        composite.record(device, cmd, target.view, target.extent, self.view);
         sync::image_barrier(
             device,
             cmd,

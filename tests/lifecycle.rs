@@ -27,7 +27,7 @@ fn resize_restyle_rescene_and_teardown_leave_nothing_behind() {
         renderer.resize(vk::Extent2D { width: 40, height: 30 }).unwrap();
         assert_eq!(renderer.render(&camera).unwrap().dimensions(), (40, 30));
         renderer.set_style(Style::paper()).unwrap();
-        renderer.set_view(View::Steps);
+        renderer.set_view(View::Steps).unwrap();
         renderer.render(&camera).unwrap();
         let sphere = shapes::uv_sphere(Vec3::ZERO, 0.7, 16, 8);
         let other = common::one_mesh_scene(

@@ -42,7 +42,7 @@ fn every_view_shows_its_channel() {
     let mut renderer = common::renderer(&ctx, &scene, W, H, style);
 
     for (view, name) in View::ALL {
-        renderer.set_view(view);
+        renderer.set_view(view).unwrap();
         let image = renderer.render(&camera).unwrap();
         let g = renderer.read_gbuffer().unwrap();
         let shaded = renderer.read_shaded().unwrap();

@@ -8,7 +8,88 @@ use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::passes::{gbuffer::GBuffer, shading::ShadingPass};
 use crate::pipeline;
-use crate::shaders::spirv;
+use crate::shaders::{shared, spirv};
+
+/// What the composite shows: the painting or one channel of a pass (SPEC §2 "debug views").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum View {
+    /// The painting.
+    #[default]
+    Final,
+    /// Shading normal, view space, as `n · 0.5 + 0.5`.
+    Normal,
+    /// Facet normal, view space, as `n · 0.5 + 0.5`.
+    FacetNormal,
+    /// Linear view depth, black at the nearest point of the scene's bounds, white at the
+    /// farthest.
+    Depth,
+    /// The ambient factor `k_a` as grey.
+    Ambient,
+    /// The curvature weight `k_v` as grey.
+    Curvature,
+    /// The step level of each pixel, each level its own flat colour ([`step_color`]).
+    Steps,
+}
+
+impl View {
+    /// Every view, with its command-line name.
+    pub const ALL: [(View, &'static str); 7] = [
+        (View::Final, "final"),
+        (View::Normal, "normal"),
+        (View::FacetNormal, "facet-normal"),
+        (View::Depth, "depth"),
+        (View::Ambient, "ambient"),
+        (View::Curvature, "curvature"),
+        (View::Steps, "steps"),
+    ];
+
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        View::ALL.iter().find(|(v, _)| *v == self).map_or("final", |(_, n)| n)
+    }
+
+    /// The view of a command-line name.
+    pub fn from_name(name: &str) -> Option<View> {
+        View::ALL.iter().find(|(_, n)| *n == name).map(|(v, _)| *v)
+    }
+
+    /// The `VIEW_*` constant of `glsl/shared.h`.
+    pub fn shader_value(self) -> u32 {
+        match self {
+            View::Final => shared::VIEW_FINAL,
+            View::Normal => shared::VIEW_NORMAL,
+            View::FacetNormal => shared::VIEW_FACET_NORMAL,
+            View::Depth => shared::VIEW_DEPTH,
+            View::Ambient => shared::VIEW_AMBIENT,
+            View::Curvature => shared::VIEW_CURVATURE,
+            View::Steps => shared::VIEW_STEPS,
+        }
+    }
+}
+
+/// The sRGB colour the steps view paints level `index` with (levels above 15 share the last).
+pub fn step_color(index: usize) -> [u8; 3] {
+    const COLORS: [u32; 16] = [
+        shared::STEP_COLOR_0,
+        shared::STEP_COLOR_1,
+        shared::STEP_COLOR_2,
+        shared::STEP_COLOR_3,
+        shared::STEP_COLOR_4,
+        shared::STEP_COLOR_5,
+        shared::STEP_COLOR_6,
+        shared::STEP_COLOR_7,
+        shared::STEP_COLOR_8,
+        shared::STEP_COLOR_9,
+        shared::STEP_COLOR_10,
+        shared::STEP_COLOR_11,
+        shared::STEP_COLOR_12,
+        shared::STEP_COLOR_13,
+        shared::STEP_COLOR_14,
+        shared::STEP_COLOR_15,
+    ];
+    let rgb = COLORS[index.min(15)];
+    [(rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8]
+}
 
 const BINDINGS: [descriptors::Binding; 5] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::FRAGMENT),
@@ -36,7 +117,8 @@ pub struct CompositePass {
     pool: vk::DescriptorPool,
     set: vk::DescriptorSet,
     layout: vk::PipelineLayout,
-    pipeline: vk::Pipeline,
+    /// One per view, indexed by [`View::shader_value`]; null until first used.
+    pipelines: [vk::Pipeline; View::ALL.len()],
     /// The target format the pipeline was built for.
     pub target_format: vk::Format,
 }
@@ -61,31 +143,14 @@ impl CompositePass {
             pool: vk::DescriptorPool::null(),
             set: vk::DescriptorSet::null(),
             layout: vk::PipelineLayout::null(),
-            pipeline: vk::Pipeline::null(),
+            pipelines: [vk::Pipeline::null(); View::ALL.len()],
             target_format,
         };
         let built = (|| {
             pass.pool = descriptors::pool(device, &BINDINGS, 1)?;
             pass.set = descriptors::allocate(device, pass.pool, pass.set_layout, 1)?[0];
             pass.layout = pipeline::pipeline_layout(device, &[pass.set_layout], &[])?;
-            let srgb = vk::Bool32::from(is_srgb(target_format));
-            let entries = [vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 }];
-            let data = srgb.to_ne_bytes();
-            let specialization =
-                vk::SpecializationInfo::default().map_entries(&entries).data(&data);
-            pass.pipeline = pipeline::graphics_pipeline(
-                device,
-                &pipeline::GraphicsDesc {
-                    vertex: spirv::FULLSCREEN_VERT,
-                    fragment: spirv::COMPOSITE_FRAG,
-                    fragment_specialization: Some(&specialization),
-                    vertex_bindings: &[],
-                    vertex_attributes: &[],
-                    color_formats: &[target_format],
-                    depth_format: None,
-                    layout: pass.layout,
-                },
-            )?;
+            pass.prepare(device, View::Final)?;
             pass.write_set(device, gbuffer, shading, frame_uniforms);
             Ok(())
         })();
@@ -96,6 +161,35 @@ impl CompositePass {
                 Err(e)
             }
         }
+    }
+
+    /// Builds the pipeline of `view` if it does not exist yet.
+    pub fn prepare(&mut self, device: &ash::Device, view: View) -> Result<()> {
+        let slot = view.shader_value() as usize;
+        if self.pipelines[slot] != vk::Pipeline::null() {
+            return Ok(());
+        }
+        let constants = [vk::Bool32::from(is_srgb(self.target_format)), view.shader_value()];
+        let entries = [
+            vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 },
+            vk::SpecializationMapEntry { constant_id: 1, offset: 4, size: 4 },
+        ];
+        let data = crate::gpu_types::slice_bytes(&constants);
+        let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
+        self.pipelines[slot] = pipeline::graphics_pipeline(
+            device,
+            &pipeline::GraphicsDesc {
+                vertex: spirv::FULLSCREEN_VERT,
+                fragment: spirv::COMPOSITE_FRAG,
+                fragment_specialization: Some(&specialization),
+                vertex_bindings: &[],
+                vertex_attributes: &[],
+                color_formats: &[self.target_format],
+                depth_format: None,
+                layout: self.layout,
+            },
+        )?;
+        Ok(())
     }
 
     /// Points the pass at (resized) inputs. The GPU must be done with the old ones.
@@ -119,13 +213,15 @@ impl CompositePass {
         );
     }
 
-    /// Records the pass into `target_view` (in `COLOR_ATTACHMENT_OPTIMAL`) of `extent`.
+    /// Records the pass into `target_view` (in `COLOR_ATTACHMENT_OPTIMAL`) of `extent`, showing
+    /// `view` (prepared with [`CompositePass::prepare`]; an unprepared view shows the painting).
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
         target_view: vk::ImageView,
         extent: vk::Extent2D,
+        view: View,
     ) {
         let attachment = vk::RenderingAttachmentInfo::default()
             .image_view(target_view)
@@ -140,7 +236,11 @@ impl CompositePass {
         // caller's target view.
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
+            let mut pipeline = self.pipelines[view.shader_value() as usize];
+            if pipeline == vk::Pipeline::null() {
+                pipeline = self.pipelines[View::Final.shader_value() as usize];
+            }
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
             pipeline::set_viewport(device, cmd, extent);
             device.cmd_bind_descriptor_sets(
                 cmd,
@@ -160,7 +260,9 @@ impl CompositePass {
         let device = ctx.device();
         // SAFETY: created by this pass; null handles are ignored.
         unsafe {
-            device.destroy_pipeline(self.pipeline, None);
+            for pipeline in self.pipelines {
+                device.destroy_pipeline(pipeline, None);
+            }
             device.destroy_pipeline_layout(self.layout, None);
             device.destroy_descriptor_pool(self.pool, None);
             device.destroy_descriptor_set_layout(self.set_layout, None);

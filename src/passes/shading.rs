@@ -1,6 +1,7 @@
 //! The stepped-shading pass (compute): SPEC §3's formula 15 with the step function, per
 //! G-buffer pixel, into `shaded` (`R16G16B16A16_SFLOAT`: rgb = `L_o` linear, a = the step
-//! level index, −1 for background).
+//! level index, −1 for background). The step input is a specialization constant; both
+//! variants are built up front, so switching styles rebuilds nothing.
 
 use ash::vk;
 
@@ -10,7 +11,9 @@ use crate::error::Result;
 use crate::memory::{Image, ImageDesc};
 use crate::passes::gbuffer::GBuffer;
 use crate::pipeline;
-use crate::shaders::{shared::SHADING_GROUP_SIZE, spirv};
+use crate::shaders::shared::{SHADING_GROUP_SIZE, STEP_INPUT_LIT, STEP_INPUT_REFLECTANCE};
+use crate::shaders::spirv;
+use crate::style::StepInput;
 use crate::sync::{self, Access};
 
 /// The format of the shaded image.
@@ -30,7 +33,8 @@ pub struct ShadingPass {
     pool: vk::DescriptorPool,
     set: vk::DescriptorSet,
     layout: vk::PipelineLayout,
-    pipeline: vk::Pipeline,
+    /// Indexed by [`variant`].
+    pipelines: [vk::Pipeline; 2],
     /// The shaded colour and step index, sized to the output.
     pub shaded: Image,
 }
@@ -49,14 +53,21 @@ impl ShadingPass {
             pool: vk::DescriptorPool::null(),
             set: vk::DescriptorSet::null(),
             layout: vk::PipelineLayout::null(),
-            pipeline: vk::Pipeline::null(),
+            pipelines: [vk::Pipeline::null(); 2],
             shaded: create_shaded(ctx, gbuffer.normal.desc.extent)?,
         };
         let built = (|| {
             pass.pool = descriptors::pool(device, &BINDINGS, 1)?;
             pass.set = descriptors::allocate(device, pass.pool, pass.set_layout, 1)?[0];
             pass.layout = pipeline::pipeline_layout(device, &[pass.set_layout], &[])?;
-            pass.pipeline = pipeline::compute_pipeline(device, spirv::SHADE_COMP, pass.layout)?;
+            for input in [StepInput::Reflectance, StepInput::Lit] {
+                let constant = match input {
+                    StepInput::Reflectance => STEP_INPUT_REFLECTANCE,
+                    StepInput::Lit => STEP_INPUT_LIT,
+                };
+                pass.pipelines[variant(input)] =
+                    pipeline::compute_pipeline(device, spirv::SHADE_COMP, pass.layout, constant)?;
+            }
             pass.write_set(device, gbuffer, frame_uniforms);
             Ok(())
         })();
@@ -100,7 +111,7 @@ impl ShadingPass {
     /// Records the pass. The G-buffer must be in `GENERAL`, written before a barrier to compute
     /// reads (the G-buffer pass records that barrier); leaves `shaded` in `GENERAL` ready for
     /// fragment and transfer reads.
-    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer) {
+    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, step_input: StepInput) {
         let extent = self.shaded.desc.extent;
         sync::image_barrier(
             device,
@@ -115,7 +126,8 @@ impl ShadingPass {
         let groups = |n: u32| n.div_ceil(SHADING_GROUP_SIZE);
         // SAFETY: a command buffer in the recording state; handles owned by this pass.
         unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline);
+            let pipeline = self.pipelines[variant(step_input)];
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
             device.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::COMPUTE,
@@ -143,12 +155,22 @@ impl ShadingPass {
         let device = ctx.device();
         // SAFETY: created by this pass; null handles are ignored.
         unsafe {
-            device.destroy_pipeline(self.pipeline, None);
+            for pipeline in self.pipelines {
+                device.destroy_pipeline(pipeline, None);
+            }
             device.destroy_pipeline_layout(self.layout, None);
             device.destroy_descriptor_pool(self.pool, None);
             device.destroy_descriptor_set_layout(self.set_layout, None);
         }
         ctx.destroy_image(self.shaded);
+    }
+}
+
+/// The index of a step input's pipeline.
+fn variant(input: StepInput) -> usize {
+    match input {
+        StepInput::Reflectance => 0,
+        StepInput::Lit => 1,
     }
 }
 

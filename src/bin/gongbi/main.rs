@@ -211,7 +211,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     let image = {
         let mut renderer = Renderer::new(ctx.clone(), &desc).map_err(|e| e.to_string())?;
         renderer.set_scene(&scene).map_err(|e| e.to_string())?;
-        renderer.set_view(view);
+        renderer.set_view(view).map_err(|e| e.to_string())?;
         renderer.render(&camera).map_err(|e| e.to_string())?
     };
     drop(ctx);
