@@ -110,3 +110,45 @@ pub fn write(device: &ash::Device, set: vk::DescriptorSet, resources: &[(u32, Re
     // updates sets only when the device is idle or the set is new).
     unsafe { device.update_descriptor_sets(&writes, &[]) };
 }
+
+/// A pass's own descriptor set with its layout and pool: the common case of one set that is
+/// rewritten (on resize) but never reallocated.
+pub struct OwnedSet {
+    /// The layout.
+    pub layout: vk::DescriptorSetLayout,
+    pool: vk::DescriptorPool,
+    /// The set.
+    pub set: vk::DescriptorSet,
+}
+
+impl OwnedSet {
+    /// Creates the layout, a pool for one set, and the set.
+    pub fn new(device: &ash::Device, bindings: &[Binding]) -> Result<Self> {
+        let layout = set_layout(device, bindings)?;
+        let mut owned =
+            OwnedSet { layout, pool: vk::DescriptorPool::null(), set: vk::DescriptorSet::null() };
+        let made = pool(device, bindings, 1).and_then(|p| {
+            owned.pool = p;
+            allocate(device, p, layout, 1)
+        });
+        match made {
+            Ok(sets) => {
+                owned.set = sets[0];
+                Ok(owned)
+            }
+            Err(e) => {
+                owned.destroy(device);
+                Err(e)
+            }
+        }
+    }
+
+    /// Destroys the pool (freeing the set) and the layout.
+    pub fn destroy(&self, device: &ash::Device) {
+        // SAFETY: created by `new` on this device; null handles are ignored.
+        unsafe {
+            device.destroy_descriptor_pool(self.pool, None);
+            device.destroy_descriptor_set_layout(self.layout, None);
+        }
+    }
+}

@@ -97,6 +97,25 @@ fn allocation_error(name: &str, e: gpu_allocator::AllocationError) -> Error {
 }
 
 impl Context {
+    /// Allocates memory for `requirements`, named for leak reports and error messages.
+    fn allocate(
+        &self,
+        name: &str,
+        requirements: vk::MemoryRequirements,
+        location: MemoryLocation,
+        linear: bool,
+    ) -> Result<Allocation> {
+        self.allocator()
+            .allocate(&AllocationCreateDesc {
+                name,
+                requirements,
+                location,
+                linear,
+                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+            })
+            .map_err(|e| allocation_error(name, e))
+    }
+
     /// Creates a buffer; `location` says where its memory lives (`CpuToGpu` and `GpuToCpu`
     /// buffers are mapped).
     pub fn create_buffer(
@@ -115,18 +134,11 @@ impl Context {
         unsafe {
             let raw = device.create_buffer(&info, None).vk("vkCreateBuffer")?;
             let requirements = device.get_buffer_memory_requirements(raw);
-            let allocation = self.allocator().allocate(&AllocationCreateDesc {
-                name,
-                requirements,
-                location,
-                linear: true,
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            });
-            let allocation = match allocation {
+            let allocation = match self.allocate(name, requirements, location, true) {
                 Ok(a) => a,
                 Err(e) => {
                     device.destroy_buffer(raw, None);
-                    return Err(allocation_error(name, e));
+                    return Err(e);
                 }
             };
             let buffer = Buffer { raw, size, allocation: Some(allocation) };
@@ -211,18 +223,12 @@ impl Context {
         unsafe {
             let raw = device.create_image(&info, None).vk("vkCreateImage")?;
             let requirements = device.get_image_memory_requirements(raw);
-            let allocation = self.allocator().allocate(&AllocationCreateDesc {
-                name,
-                requirements,
-                location: MemoryLocation::GpuOnly,
-                linear: false,
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            });
-            let allocation = match allocation {
+            let allocation = match self.allocate(name, requirements, MemoryLocation::GpuOnly, false)
+            {
                 Ok(a) => a,
                 Err(e) => {
                     device.destroy_image(raw, None);
-                    return Err(allocation_error(name, e));
+                    return Err(e);
                 }
             };
             let mut image =

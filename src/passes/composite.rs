@@ -113,9 +113,7 @@ pub fn is_srgb(format: vk::Format) -> bool {
 
 /// The composite pass, built for one target format.
 pub struct CompositePass {
-    set_layout: vk::DescriptorSetLayout,
-    pool: vk::DescriptorPool,
-    set: vk::DescriptorSet,
+    set: Option<descriptors::OwnedSet>,
     layout: vk::PipelineLayout,
     /// One per view, indexed by [`View::shader_value`]; null until first used.
     pipelines: [vk::Pipeline; View::ALL.len()],
@@ -139,17 +137,14 @@ impl CompositePass {
         )?;
         let device = ctx.device();
         let mut pass = CompositePass {
-            set_layout: descriptors::set_layout(device, &BINDINGS)?,
-            pool: vk::DescriptorPool::null(),
-            set: vk::DescriptorSet::null(),
+            set: None,
             layout: vk::PipelineLayout::null(),
             pipelines: [vk::Pipeline::null(); View::ALL.len()],
             target_format,
         };
         let built = (|| {
-            pass.pool = descriptors::pool(device, &BINDINGS, 1)?;
-            pass.set = descriptors::allocate(device, pass.pool, pass.set_layout, 1)?[0];
-            pass.layout = pipeline::pipeline_layout(device, &[pass.set_layout], &[])?;
+            let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
+            pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
             pass.prepare(device, View::Final)?;
             pass.write_set(device, gbuffer, shading, frame_uniforms);
             Ok(())
@@ -200,9 +195,10 @@ impl CompositePass {
         shading: &ShadingPass,
         frame_uniforms: vk::Buffer,
     ) {
+        let Some(set) = &self.set else { return };
         descriptors::write(
             device,
-            self.set,
+            set.set,
             &[
                 (0, Resource::UniformBuffer(frame_uniforms)),
                 (1, Resource::StorageImage(gbuffer.normal.view)),
@@ -247,7 +243,7 @@ impl CompositePass {
                 vk::PipelineBindPoint::GRAPHICS,
                 self.layout,
                 0,
-                &[self.set],
+                &[self.set.as_ref().map(|s| s.set).unwrap_or_default()],
                 &[],
             );
             device.cmd_draw(cmd, 3, 1, 0, 0);
@@ -264,8 +260,9 @@ impl CompositePass {
                 device.destroy_pipeline(pipeline, None);
             }
             device.destroy_pipeline_layout(self.layout, None);
-            device.destroy_descriptor_pool(self.pool, None);
-            device.destroy_descriptor_set_layout(self.set_layout, None);
+        }
+        if let Some(set) = &self.set {
+            set.destroy(device);
         }
     }
 }

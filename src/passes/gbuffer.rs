@@ -63,11 +63,9 @@ impl GBuffer {
 
 /// The G-buffer pass: pipeline, layouts, its frame descriptor set and its images.
 pub struct GBufferPass {
-    frame_layout: vk::DescriptorSetLayout,
+    frame_set: Option<descriptors::OwnedSet>,
     /// The layout of each material's set (diffuse and ambient textures).
     pub material_layout: vk::DescriptorSetLayout,
-    pool: vk::DescriptorPool,
-    frame_set: vk::DescriptorSet,
     layout: vk::PipelineLayout,
     pipeline: vk::Pipeline,
     /// The images written, sized to the output.
@@ -103,12 +101,9 @@ impl GBufferPass {
             "the depth buffer",
         )?;
         let device = ctx.device();
-        let frame_layout = descriptors::set_layout(device, &FRAME_BINDINGS)?;
         let mut pass = GBufferPass {
-            frame_layout,
+            frame_set: None,
             material_layout: vk::DescriptorSetLayout::null(),
-            pool: vk::DescriptorPool::null(),
-            frame_set: vk::DescriptorSet::null(),
             layout: vk::PipelineLayout::null(),
             pipeline: vk::Pipeline::null(),
             images: create_images(ctx, extent)?,
@@ -116,13 +111,14 @@ impl GBufferPass {
         // Every handle above is destroyed by `destroy` if a later step fails.
         let built = (|| {
             pass.material_layout = descriptors::set_layout(device, &MATERIAL_BINDINGS)?;
-            pass.pool = descriptors::pool(device, &FRAME_BINDINGS, 1)?;
-            pass.frame_set = descriptors::allocate(device, pass.pool, frame_layout, 1)?[0];
+            let frame_set =
+                pass.frame_set.insert(descriptors::OwnedSet::new(device, &FRAME_BINDINGS)?);
             descriptors::write(
                 device,
-                pass.frame_set,
+                frame_set.set,
                 &[(0, Resource::UniformBuffer(frame_uniforms))],
             );
+            let frame_layout = frame_set.layout;
             let push = vk::PushConstantRange::default()
                 .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT)
                 .size(std::mem::size_of::<crate::gpu_types::MaterialUniforms>() as u32);
@@ -219,7 +215,7 @@ impl GBufferPass {
                     vk::PipelineBindPoint::GRAPHICS,
                     self.layout,
                     0,
-                    &[self.frame_set],
+                    &[self.frame_set.as_ref().map(|s| s.set).unwrap_or_default()],
                     &[],
                 );
                 device.cmd_bind_vertex_buffers(cmd, 0, &[scene.vertices.raw], &[0]);
@@ -279,9 +275,10 @@ impl GBufferPass {
         unsafe {
             device.destroy_pipeline(self.pipeline, None);
             device.destroy_pipeline_layout(self.layout, None);
-            device.destroy_descriptor_pool(self.pool, None);
             device.destroy_descriptor_set_layout(self.material_layout, None);
-            device.destroy_descriptor_set_layout(self.frame_layout, None);
+        }
+        if let Some(set) = &self.frame_set {
+            set.destroy(device);
         }
         destroy_images(ctx, self.images);
     }

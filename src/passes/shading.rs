@@ -29,9 +29,7 @@ const BINDINGS: [descriptors::Binding; 5] = [
 
 /// The stepped-shading pass.
 pub struct ShadingPass {
-    set_layout: vk::DescriptorSetLayout,
-    pool: vk::DescriptorPool,
-    set: vk::DescriptorSet,
+    set: Option<descriptors::OwnedSet>,
     layout: vk::PipelineLayout,
     /// Indexed by [`variant`].
     pipelines: [vk::Pipeline; 2],
@@ -49,17 +47,14 @@ impl ShadingPass {
         )?;
         let device = ctx.device();
         let mut pass = ShadingPass {
-            set_layout: descriptors::set_layout(device, &BINDINGS)?,
-            pool: vk::DescriptorPool::null(),
-            set: vk::DescriptorSet::null(),
+            set: None,
             layout: vk::PipelineLayout::null(),
             pipelines: [vk::Pipeline::null(); 2],
             shaded: create_shaded(ctx, gbuffer.normal.desc.extent)?,
         };
         let built = (|| {
-            pass.pool = descriptors::pool(device, &BINDINGS, 1)?;
-            pass.set = descriptors::allocate(device, pass.pool, pass.set_layout, 1)?[0];
-            pass.layout = pipeline::pipeline_layout(device, &[pass.set_layout], &[])?;
+            let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
+            pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
             for input in [StepInput::Reflectance, StepInput::Lit] {
                 let constant = match input {
                     StepInput::Reflectance => STEP_INPUT_REFLECTANCE,
@@ -81,9 +76,10 @@ impl ShadingPass {
     }
 
     fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) {
+        let Some(set) = &self.set else { return };
         descriptors::write(
             device,
-            self.set,
+            set.set,
             &[
                 (0, Resource::UniformBuffer(frame_uniforms)),
                 (1, Resource::StorageImage(gbuffer.normal.view)),
@@ -133,7 +129,7 @@ impl ShadingPass {
                 vk::PipelineBindPoint::COMPUTE,
                 self.layout,
                 0,
-                &[self.set],
+                &[self.set.as_ref().map(|s| s.set).unwrap_or_default()],
                 &[],
             );
             device.cmd_dispatch(cmd, groups(extent.width), groups(extent.height), 1);
@@ -159,8 +155,9 @@ impl ShadingPass {
                 device.destroy_pipeline(pipeline, None);
             }
             device.destroy_pipeline_layout(self.layout, None);
-            device.destroy_descriptor_pool(self.pool, None);
-            device.destroy_descriptor_set_layout(self.set_layout, None);
+        }
+        if let Some(set) = &self.set {
+            set.destroy(device);
         }
         ctx.destroy_image(self.shaded);
     }

@@ -143,17 +143,37 @@ fn camera(file: Option<&Path>, scene: &Scene, width: u32, height: u32) -> Result
     }
 }
 
+/// An offscreen renderer with `scene` uploaded.
+fn renderer(
+    ctx: &Arc<Context>,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    style: Style,
+) -> Result<Renderer, String> {
+    let desc = RendererDesc {
+        extent: vk::Extent2D { width, height },
+        target_format: vk::Format::R8G8B8A8_SRGB,
+        style,
+    };
+    let mut renderer = Renderer::new(ctx.clone(), &desc).map_err(|e| e.to_string())?;
+    renderer.set_scene(scene).map_err(|e| e.to_string())?;
+    Ok(renderer)
+}
+
+/// Fails a run whose validation layer spoke (only with `GONGBI_VALIDATION=1`).
+fn check_validation(log: &gongbi::context::ValidationLog) -> Result<(), String> {
+    match log.count() {
+        0 => Ok(()),
+        n => Err(format!("{n} validation messages (see above)")),
+    }
+}
+
 fn run_bench(args: &BenchArgs) -> Result<(), String> {
     let scene = load_scene(args.model.as_deref())?;
     let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
     let ctx = context()?;
-    let desc = RendererDesc {
-        extent: vk::Extent2D { width: args.width, height: args.height },
-        target_format: vk::Format::R8G8B8A8_SRGB,
-        style: Style::default(),
-    };
-    let mut renderer = Renderer::new(ctx.clone(), &desc).map_err(|e| e.to_string())?;
-    renderer.set_scene(&scene).map_err(|e| e.to_string())?;
+    let mut renderer = renderer(&ctx, &scene, args.width, args.height, Style::default())?;
     let report = bench::run(&mut renderer, &camera, args.frames)?;
     let device = &ctx.info().name;
     let triangles = renderer.triangle_count();
@@ -184,7 +204,8 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
             println!("{name:<12} {:>10.3} {:>10.3} {:>10.3}", s.median, s.min, s.max);
         }
     }
-    Ok(())
+    drop(renderer);
+    check_validation(&ctx.validation())
 }
 
 fn render(args: &RenderArgs) -> Result<(), String> {
@@ -202,15 +223,9 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     let scene = load_scene(args.model.as_deref())?;
     let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
     let ctx = context()?;
-    let desc = RendererDesc {
-        extent: vk::Extent2D { width: args.width, height: args.height },
-        target_format: vk::Format::R8G8B8A8_SRGB,
-        style,
-    };
     let validation = ctx.validation();
     let image = {
-        let mut renderer = Renderer::new(ctx.clone(), &desc).map_err(|e| e.to_string())?;
-        renderer.set_scene(&scene).map_err(|e| e.to_string())?;
+        let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
         renderer.set_view(view).map_err(|e| e.to_string())?;
         renderer.render(&camera).map_err(|e| e.to_string())?
     };
@@ -224,10 +239,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         std::fs::write(path, json + "\n")
             .map_err(|e| format!("{}: cannot write camera file: {e}", path.display()))?;
     }
-    if validation.count() > 0 {
-        return Err(format!("{} validation messages (see above)", validation.count()));
-    }
-    Ok(())
+    check_validation(&validation)
 }
 
 fn info() -> Result<(), String> {
