@@ -26,7 +26,7 @@
 #define VIEW_CURVATURE 5u
 #define VIEW_STEPS 6u
 
-#define SHADING_GROUP_SIZE 16
+#define SHADING_GROUP_SIZE 8
 
 // The colours of the steps view, level 0 upward, sRGB 0xRRGGBB: distinct hues light to dark
 // neighbours so adjacent levels never look alike.
