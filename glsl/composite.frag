@@ -9,12 +9,15 @@ layout(constant_id = 0) const bool TARGET_IS_SRGB = true;
 // The view is a specialization constant, not a uniform: CPU drivers execute every arm of a
 // switch under a mask, so a uniform switch costs all views at once.
 layout(constant_id = 1) const uint VIEW = VIEW_FINAL;
+// How far around a pixel the ink coverage looks: ceil(width / 2 + 0.5) - 1 for the widest line.
+layout(constant_id = 2) const int INK_RADIUS = 1;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, rgba16f) uniform readonly image2D gbuffer_normal;
 layout(set = 0, binding = 2, rgba16f) uniform readonly image2D gbuffer_facet;
 layout(set = 0, binding = 3, rg32f) uniform readonly image2D gbuffer_surface;
 layout(set = 0, binding = 4, rgba16f) uniform readonly image2D shaded;
+layout(set = 0, binding = 5, r32ui) uniform readonly uimage2D edges;
 
 #include "common.glsl"
 
@@ -23,6 +26,40 @@ layout(location = 0) out vec4 out_color;
 const uint STEP_COLORS[16] = uint[](STEP_COLOR_0, STEP_COLOR_1, STEP_COLOR_2, STEP_COLOR_3,
     STEP_COLOR_4, STEP_COLOR_5, STEP_COLOR_6, STEP_COLOR_7, STEP_COLOR_8, STEP_COLOR_9,
     STEP_COLOR_10, STEP_COLOR_11, STEP_COLOR_12, STEP_COLOR_13, STEP_COLOR_14, STEP_COLOR_15);
+
+vec3 unpack_srgb(uint rgb) {
+    return vec3((rgb >> 16) & 0xFFu, (rgb >> 8) & 0xFFu, rgb & 0xFFu) / 255.0;
+}
+
+// Each line type's coverage of this pixel (silhouette, crease, material) and whether the
+// nearest crease is concave: 1 within half the width of a pixel carrying the line, falling
+// off linearly over one pixel (coverage from distance, not a hard mask).
+vec3 ink_coverage(ivec2 pixel, out bool concave) {
+    ivec2 last = ivec2(frame.extent) - 1;
+    vec3 nearest = vec3(1e9);
+    float concave_distance = 1e9;
+    for (int dy = -INK_RADIUS; dy <= INK_RADIUS; ++dy) {
+        for (int dx = -INK_RADIUS; dx <= INK_RADIUS; ++dx) {
+            uint bits = imageLoad(edges, clamp(pixel + ivec2(dx, dy), ivec2(0), last)).r;
+            float d2 = float(dx * dx + dy * dy);
+            nearest.x = (bits & EDGE_SILHOUETTE) != 0u ? min(nearest.x, d2) : nearest.x;
+            nearest.y = (bits & EDGE_CREASE) != 0u ? min(nearest.y, d2) : nearest.y;
+            nearest.z = (bits & EDGE_MATERIAL) != 0u ? min(nearest.z, d2) : nearest.z;
+            concave_distance = (bits & EDGE_CONCAVE) != 0u ? min(concave_distance, d2) : concave_distance;
+        }
+    }
+    concave = concave_distance <= nearest.y;
+    vec3 width = vec3(frame.ink[0].a, frame.ink[1].a, frame.ink[2].a);
+    vec3 coverage = clamp(0.5 * width + 0.5 - sqrt(nearest), 0.0, 1.0);
+    return mix(vec3(0.0), coverage, greaterThan(width, vec3(0.0)));
+}
+
+// Ink over a colour: material boundaries first, creases over them, silhouettes on top.
+vec3 ink_over(vec3 color, vec3 coverage, vec3 silhouette, vec3 crease, vec3 material) {
+    color = mix(color, material, coverage.z);
+    color = mix(color, crease, coverage.y);
+    return mix(color, silhouette, coverage.x);
+}
 
 // Colour in linear RGB: what the output should show, encoded as the target needs.
 vec4 color_output(vec3 linear) {
@@ -38,6 +75,23 @@ void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     vec2 surface = imageLoad(gbuffer_surface, pixel).xy;
     bool geometry = surface.x > 0.0;
+    if (VIEW == VIEW_FINAL || VIEW == VIEW_LINES) {
+        bool concave;
+        vec3 coverage = ink_coverage(pixel, concave);
+        if (VIEW == VIEW_FINAL) {
+            vec3 color = geometry ? imageLoad(shaded, pixel).rgb : frame.paper.rgb;
+            color = ink_over(color, coverage, frame.ink[0].rgb, frame.ink[1].rgb, frame.ink[2].rgb);
+            out_color = color_output(color);
+        } else {
+            uint crease = concave ? LINE_COLOR_CONCAVE : LINE_COLOR_CONVEX;
+            vec3 color = ink_over(frame.paper.rgb, coverage,
+                srgb_to_linear(unpack_srgb(LINE_COLOR_SILHOUETTE)),
+                srgb_to_linear(unpack_srgb(crease)),
+                srgb_to_linear(unpack_srgb(LINE_COLOR_MATERIAL)));
+            out_color = color_output(color);
+        }
+        return;
+    }
     if (!geometry) {
         out_color = color_output(frame.paper.rgb);
         return;
@@ -62,13 +116,10 @@ void main() {
         break;
     case VIEW_STEPS: {
         uint index = uint(max(imageLoad(shaded, pixel).a, 0.0));
-        uint rgb = STEP_COLORS[min(index, 15u)];
-        vec3 srgb = vec3((rgb >> 16) & 0xFFu, (rgb >> 8) & 0xFFu, rgb & 0xFFu) / 255.0;
-        out_color = data_output(srgb);
+        out_color = data_output(unpack_srgb(STEP_COLORS[min(index, 15u)]));
         break;
     }
     default:
-        out_color = color_output(imageLoad(shaded, pixel).rgb);
         break;
     }
 }

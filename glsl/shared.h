@@ -25,6 +25,25 @@
 #define VIEW_AMBIENT 4u
 #define VIEW_CURVATURE 5u
 #define VIEW_STEPS 6u
+#define VIEW_LINES 7u
+
+// The edge-detection pass's per-pixel flags (r32ui): which lines this pixel carries. A pixel
+// carries a line when it is the nearer side of a line-making pair with a 4-neighbour.
+#define EDGE_SILHOUETTE 1u
+#define EDGE_CREASE 2u
+#define EDGE_MATERIAL 4u
+#define EDGE_CONCAVE 8u
+#define EDGE_GROUP_SIZE 8
+
+// The composite's ink window: coverage looks this many pixels around (a specialization
+// constant from 1 up to this), so lines are at most 2 * MAX_INK_RADIUS + 1 px wide.
+#define MAX_INK_RADIUS 3
+
+// The lines view, sRGB: silhouette, convex crease, concave crease, material boundary.
+#define LINE_COLOR_SILHOUETTE 0x1F3A93u
+#define LINE_COLOR_CONVEX 0xC0392Bu
+#define LINE_COLOR_CONCAVE 0xE67E22u
+#define LINE_COLOR_MATERIAL 0x27AE60u
 
 #define SHADING_GROUP_SIZE 8
 
@@ -58,6 +77,8 @@ struct FrameUniforms {
     vec4 levels[MAX_STEP_LEVELS / 4];         // step levels k_s, 4 per vec4
     vec4 mean_light;       // rgb: the intensity-weighted mean light colour (Lit steps)
     vec4 paper;            // rgb: ground colour, linear
+    vec4 ink[3];           // silhouette, crease, material: rgb ink (linear), a: width in px (0: off)
+    vec4 edge_params;      // x: cos limit convex, y: cos limit concave, z: tau_z, w: pixel angle
     vec4 depth_range;      // x, y: linear depth shown as black and white by the depth view
     vec2 extent;           // output size in pixels
     vec2 tan_half_fov;     // tan(fov_x / 2), tan(fov_y / 2): pixel -> view ray

@@ -24,6 +24,11 @@ pub struct FrameUniforms {
     pub mean_light: [f32; 4],
     /// rgb: ground colour, linear.
     pub paper: [f32; 4],
+    /// Silhouette, crease, material: rgb ink (linear), a: width in pixels (0: off).
+    pub ink: [[f32; 4]; 3],
+    /// x, y: the facet-normal dot below which a convex / concave pair is a crease; z: τ_z;
+    /// w: the angle one pixel subtends vertically (radians).
+    pub edge_params: [f32; 4],
     /// x, y: the linear depths the depth view shows as black and white.
     pub depth_range: [f32; 4],
     /// Output size in pixels.
@@ -75,8 +80,8 @@ mod tests {
 
     #[test]
     fn layouts_match_std140_sizes_in_shared_h() {
-        // std140: 2 mat4 + vec4 + 2 × 4 vec4 + 2 × 4 vec4 + 3 vec4 + 2 vec2 + 4 float.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 16 + 128 + 128 + 48 + 16 + 16);
+        // std140: 2 mat4 + vec4 + 2 × 4 vec4 + 2 × 4 vec4 + 3 vec4 + 4 vec4 + 2 vec2 + 4 float.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 16 + 128 + 128 + 48 + 64 + 16 + 16);
         assert_eq!(std::mem::size_of::<MaterialUniforms>(), 32);
         assert_eq!(std::mem::size_of::<crate::scene::Vertex>(), 40);
         assert_eq!(MAX_STEP_LEVELS % 4, 0);

@@ -177,6 +177,199 @@ pub fn exposure(inputs: &ShadingInputs, texel: &ShadingTexel) -> f32 {
     (texel.ambient_factor * e).clamp(0.0, 1.0)
 }
 
+/// What the edge-detection pass needs besides the G-buffer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeParams {
+    /// Output size in pixels.
+    pub width: u32,
+    /// Output size in pixels.
+    pub height: u32,
+    /// tan(fov_x / 2), tan(fov_y / 2).
+    pub tan_half_fov: [f32; 2],
+    /// A convex pair of facet normals with a dot product below this is a crease:
+    /// `cos(180° − convex_crease_deg)`.
+    pub convex_limit: f32,
+    /// The same for concave pairs.
+    pub concave_limit: f32,
+    /// τ_z.
+    pub depth_threshold: f32,
+    /// The angle one pixel subtends vertically, radians (`2 tan(fov_y / 2) / height`).
+    pub pixel_angle: f32,
+}
+
+impl EdgeParams {
+    /// The parameters of `lines` for a frame of `extent` seen by `camera`.
+    pub fn new(
+        lines: &crate::style::Lines,
+        camera: &crate::Camera,
+        extent: ash::vk::Extent2D,
+    ) -> Self {
+        let aspect = extent.width as f32 / extent.height.max(1) as f32;
+        let tan_y = (camera.fov_y_deg.to_radians() * 0.5).tan();
+        let limit = |deg: f32| (180.0 - deg).to_radians().cos();
+        EdgeParams {
+            width: extent.width,
+            height: extent.height,
+            tan_half_fov: [tan_y * aspect, tan_y],
+            convex_limit: limit(lines.convex_crease_deg),
+            concave_limit: limit(lines.concave_crease_deg),
+            depth_threshold: lines.depth_threshold,
+            pixel_angle: 2.0 * tan_y / extent.height.max(1) as f32,
+        }
+    }
+}
+
+/// One pixel of the G-buffer as the edge tests see it.
+struct EdgeTexel {
+    geometry: bool,
+    depth: f32,
+    position: Vec3,
+    n_dot_v: f32,
+    facet: Vec3,
+    grazing: f32,
+    material: f32,
+}
+
+fn edge_texel(
+    g: &crate::renderer::GBufferReadback,
+    params: &EdgeParams,
+    x: u32,
+    y: u32,
+) -> EdgeTexel {
+    let i = (y * g.width + x) as usize;
+    let depth = g.surface[i][0];
+    let ndc_x = (x as f32 + 0.5) / params.width as f32 * 2.0 - 1.0;
+    let ndc_y = (y as f32 + 0.5) / params.height as f32 * 2.0 - 1.0;
+    let ray = Vec3::new(ndc_x * params.tan_half_fov[0], -ndc_y * params.tan_half_fov[1], -1.0);
+    let view = -ray.normalize();
+    let [nx, ny, nz, _] = g.normal[i];
+    let normal = Vec3::new(nx, ny, nz);
+    let normal_length = normal.length();
+    let n_dot_v = if normal_length > 0.5 { normal.dot(view) / normal_length } else { 0.0 };
+    let [fx, fy, fz, material] = g.facet[i];
+    let facet = Vec3::new(fx, fy, fz);
+    let facet_length = facet.length();
+    let facet_ok = facet_length > 0.5 && facet_length < 2.0;
+    let facet = if facet_ok { facet / facet_length } else { Vec3::ZERO };
+    let c = facet.dot(view).abs();
+    let grazing =
+        if facet_ok { ((1.0 - c * c).max(0.0).sqrt() / c.max(1e-3)).min(1e3) } else { 0.0 };
+    EdgeTexel {
+        geometry: depth > 0.0,
+        depth,
+        position: ray * depth,
+        n_dot_v,
+        facet,
+        grazing,
+        material,
+    }
+}
+
+fn pair_edges(p: &EdgeTexel, q: &EdgeTexel, q_after_p: bool, params: &EdgeParams) -> u32 {
+    use crate::shaders::shared::{EDGE_CONCAVE, EDGE_CREASE, EDGE_MATERIAL, EDGE_SILHOUETTE};
+    if !p.geometry {
+        return 0;
+    }
+    if !q.geometry {
+        return EDGE_SILHOUETTE;
+    }
+    let nearer = p.depth < q.depth || (p.depth == q.depth && q_after_p);
+    if !nearer {
+        return 0;
+    }
+    let mut bits = 0;
+    if p.n_dot_v * q.n_dot_v < 0.0 {
+        bits |= EDGE_SILHOUETTE;
+    }
+    let tau = params.depth_threshold + 2.0 * params.pixel_angle * p.grazing.min(q.grazing);
+    if (p.depth - q.depth).abs() > tau * p.depth.min(q.depth) {
+        bits |= EDGE_SILHOUETTE;
+    } else if p.facet != Vec3::ZERO && q.facet != Vec3::ZERO {
+        let concave = (q.position - p.position).dot(p.facet) > 0.0;
+        let limit = if concave { params.concave_limit } else { params.convex_limit };
+        if p.facet.dot(q.facet) < limit {
+            bits |= EDGE_CREASE | if concave { EDGE_CONCAVE } else { 0 };
+        }
+    }
+    if p.material != q.material {
+        bits |= EDGE_MATERIAL;
+    }
+    bits
+}
+
+/// SPEC §4's line tests on a G-buffer readback: per pixel, the `EDGE_*` bits of
+/// `glsl/shared.h` — what the edge-detection pass writes.
+///
+/// For a pixel p and each 4-neighbour q inside the image, with the pair's line on its nearer
+/// pixel (ties: on p when q is to the right or below): a silhouette where q is background,
+/// n·v changes sign, or the linear depths differ by more than
+/// `(τ_z + 2 · pixel angle · tan θ) · min(z_p, z_q)` (θ the larger angle between a facet and
+/// its view ray: a plane seen edge-on steps by about `z · pixel angle · tan θ` a pixel);
+/// otherwise a crease where the facet normals' dot product is below the limit for the pair's
+/// kind (concave when q lies above p's plane); and a material boundary where the ids differ.
+pub fn edge_flags(g: &crate::renderer::GBufferReadback, params: &EdgeParams) -> Vec<u32> {
+    let (w, h) = (g.width, g.height);
+    let mut flags = vec![0u32; (w * h) as usize];
+    for y in 0..h {
+        for x in 0..w {
+            let p = edge_texel(g, params, x, y);
+            let mut bits = 0;
+            let neighbours = [(1i64, 0i64, true), (0, 1, true), (-1, 0, false), (0, -1, false)];
+            for (dx, dy, after) in neighbours {
+                let (qx, qy) = (x as i64 + dx, y as i64 + dy);
+                if qx < 0 || qy < 0 || qx >= w as i64 || qy >= h as i64 {
+                    continue;
+                }
+                let q = edge_texel(g, params, qx as u32, qy as u32);
+                bits |= pair_edges(&p, &q, after, params);
+            }
+            flags[(y * w + x) as usize] = bits;
+        }
+    }
+    flags
+}
+
+/// The composite's ink coverage per pixel (silhouette, crease, material) from edge flags:
+/// `clamp(w / 2 + 0.5 − d, 0, 1)` with `d` the distance to the nearest pixel carrying the line
+/// within `radius` pixels (per axis) and `w` its width in pixels (0: off).
+pub fn ink_coverage(
+    flags: &[u32],
+    width: u32,
+    height: u32,
+    widths: [f32; 3],
+    radius: u32,
+) -> Vec<[f32; 3]> {
+    use crate::shaders::shared::{EDGE_CREASE, EDGE_MATERIAL, EDGE_SILHOUETTE};
+    let r = radius as i64;
+    let mut coverage = vec![[0.0; 3]; flags.len()];
+    for y in 0..height as i64 {
+        for x in 0..width as i64 {
+            let mut nearest = [1e9f32; 3];
+            for dy in -r..=r {
+                for dx in -r..=r {
+                    let qx = (x + dx).clamp(0, width as i64 - 1);
+                    let qy = (y + dy).clamp(0, height as i64 - 1);
+                    let bits = flags[(qy * width as i64 + qx) as usize];
+                    let d2 = (dx * dx + dy * dy) as f32;
+                    for (t, bit) in [EDGE_SILHOUETTE, EDGE_CREASE, EDGE_MATERIAL].iter().enumerate()
+                    {
+                        if bits & bit != 0 {
+                            nearest[t] = nearest[t].min(d2);
+                        }
+                    }
+                }
+            }
+            let c = &mut coverage[(y * width as i64 + x) as usize];
+            for t in 0..3 {
+                if widths[t] > 0.0 {
+                    c[t] = (0.5 * widths[t] + 0.5 - nearest[t].sqrt()).clamp(0.0, 1.0);
+                }
+            }
+        }
+    }
+    coverage
+}
+
 /// IEEE 754 half → f32 (for reading back 16-bit float images).
 pub fn f16_to_f32(bits: u16) -> f32 {
     let sign = if bits & 0x8000 != 0 { -1.0 } else { 1.0 };

@@ -13,9 +13,10 @@ use crate::error::{Error, Result, VkContext};
 use crate::gpu_scene::GpuScene;
 use crate::gpu_types::{bytes_of, FrameUniforms};
 use crate::memory::{Buffer, Image, ImageDesc};
-pub use crate::passes::composite::{step_color, View};
-use crate::passes::{composite::CompositePass, gbuffer::GBufferPass, shading::ShadingPass};
-use crate::reference::{f16_to_f32, srgb_to_linear, ShadingInputs};
+use crate::passes::composite::{ink_radius, CompositeInputs, CompositePass};
+pub use crate::passes::composite::{line_colors, step_color, View};
+use crate::passes::{edges::EdgePass, gbuffer::GBufferPass, shading::ShadingPass};
+use crate::reference::{f16_to_f32, srgb_to_linear, EdgeParams, ShadingInputs};
 use crate::scene::{Bounds, Lights, Material, Scene};
 use crate::shaders::shared;
 use crate::style::Style;
@@ -56,6 +57,8 @@ pub struct PassTimings {
     pub gbuffer_ms: f64,
     /// The stepped-shading pass.
     pub shading_ms: f64,
+    /// The edge-detection pass.
+    pub edges_ms: f64,
     /// The composite.
     pub composite_ms: f64,
     /// The whole frame, from the first pass's start to the composite's end.
@@ -80,7 +83,7 @@ pub struct GBufferReadback {
     pub albedo: Vec<[f32; 4]>,
 }
 
-const TIMESTAMPS: u32 = 4;
+const TIMESTAMPS: u32 = 5;
 
 /// What the renderer keeps of the scene besides its GPU copy.
 struct SceneState {
@@ -100,7 +103,7 @@ struct Offscreen {
     fence: vk::Fence,
 }
 
-/// Renders scenes in the gongbi style: G-buffer → stepped shading → composite.
+/// Renders scenes in the gongbi style: G-buffer → stepped shading → edge detection → composite.
 pub struct Renderer {
     ctx: Arc<Context>,
     extent: vk::Extent2D,
@@ -109,6 +112,7 @@ pub struct Renderer {
     frame_uniforms: Option<Buffer>,
     gbuffer: Option<GBufferPass>,
     shading: Option<ShadingPass>,
+    edges: Option<EdgePass>,
     composite: Option<CompositePass>,
     scene: Option<SceneState>,
     timestamps: vk::QueryPool,
@@ -139,6 +143,7 @@ impl Renderer {
             frame_uniforms: None,
             gbuffer: None,
             shading: None,
+            edges: None,
             composite: None,
             scene: None,
             timestamps: vk::QueryPool::null(),
@@ -153,15 +158,18 @@ impl Renderer {
         )?;
         let uniforms_raw = uniforms.raw;
         renderer.frame_uniforms = Some(uniforms);
-        let gbuffer = GBufferPass::new(&ctx, desc.extent, uniforms_raw)?;
-        let shading = ShadingPass::new(&ctx, &gbuffer.images, uniforms_raw);
-        renderer.gbuffer = Some(gbuffer);
-        let shading = shading?;
-        let gbuffer = renderer.gbuffer.as_ref().map(|g| &g.images);
-        let composite = gbuffer
-            .map(|g| CompositePass::new(&ctx, desc.target_format, g, &shading, uniforms_raw));
-        renderer.shading = Some(shading);
-        renderer.composite = composite.transpose()?;
+        let gbuffer = renderer.gbuffer.insert(GBufferPass::new(&ctx, desc.extent, uniforms_raw)?);
+        let shading =
+            renderer.shading.insert(ShadingPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
+        let edges = renderer.edges.insert(EdgePass::new(&ctx, &gbuffer.images, uniforms_raw)?);
+        let inputs = CompositeInputs {
+            gbuffer: &gbuffer.images,
+            shading,
+            edges,
+            frame_uniforms: uniforms_raw,
+        };
+        let radius = ink_radius(desc.style.lines.scaled_widths(desc.extent.height));
+        renderer.composite = Some(CompositePass::new(&ctx, desc.target_format, &inputs, radius)?);
         let query_info = vk::QueryPoolCreateInfo::default()
             .query_type(vk::QueryType::TIMESTAMP)
             .query_count(TIMESTAMPS);
@@ -224,9 +232,11 @@ impl Renderer {
         Ok(())
     }
 
-    /// Changes the style for the next frame (no pipeline is rebuilt).
+    /// Changes the style for the next frame. Only line widths that need a wider ink window
+    /// than any used before build a pipeline (once).
     pub fn set_style(&mut self, style: Style) -> Result<()> {
         style.validate()?;
+        self.prepare_composite(self.view, &style, self.extent)?;
         if let Some(scene) = &mut self.scene {
             scene.gpu.restyle(&scene.materials, &style);
         }
@@ -236,11 +246,18 @@ impl Renderer {
 
     /// Chooses what the next frames show. The first use of a debug view builds its pipeline.
     pub fn set_view(&mut self, view: View) -> Result<()> {
-        if let Some(composite) = &mut self.composite {
-            composite.prepare(self.ctx.device(), view)?;
-        }
+        self.prepare_composite(view, &self.style.clone(), self.extent)?;
         self.view = view;
         Ok(())
+    }
+
+    /// Builds the composite pipeline a frame with these settings needs, if it is new.
+    fn prepare_composite(&mut self, view: View, style: &Style, extent: vk::Extent2D) -> Result<()> {
+        let radius = ink_radius(style.lines.scaled_widths(extent.height));
+        match &mut self.composite {
+            Some(composite) => composite.prepare(self.ctx.device(), view, radius),
+            None => Ok(()),
+        }
     }
 
     /// Recreates the size-dependent images for a new output size. Waits for the GPU.
@@ -249,14 +266,23 @@ impl Renderer {
         if extent == self.extent {
             return Ok(());
         }
+        self.prepare_composite(self.view, &self.style.clone(), extent)?;
         self.wait_idle()?;
         let ctx = &self.ctx;
         let uniforms = self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default();
-        if let (Some(g), Some(s), Some(c)) = (&mut self.gbuffer, &mut self.shading, &self.composite)
+        if let (Some(g), Some(s), Some(e), Some(c)) =
+            (&mut self.gbuffer, &mut self.shading, &mut self.edges, &self.composite)
         {
             g.resize(ctx, extent)?;
             s.resize(ctx, &g.images, uniforms)?;
-            c.write_set(ctx.device(), &g.images, s, uniforms);
+            e.resize(ctx, &g.images, uniforms)?;
+            let inputs = CompositeInputs {
+                gbuffer: &g.images,
+                shading: s,
+                edges: e,
+                frame_uniforms: uniforms,
+            };
+            c.write_set(ctx.device(), &inputs);
         }
         if let Some(offscreen) = self.offscreen.take() {
             destroy_offscreen(ctx, offscreen);
@@ -269,6 +295,11 @@ impl Renderer {
     pub fn shading_inputs(&self, camera: &Camera) -> ShadingInputs {
         let lights = self.scene.as_ref().map(|s| s.lights.clone()).unwrap_or_default();
         ShadingInputs::new(&lights, camera.view(), &self.style)
+    }
+
+    /// The edge-detection inputs of a frame seen by `camera`.
+    pub fn edge_params(&self, camera: &Camera) -> EdgeParams {
+        EdgeParams::new(&self.style.lines, camera, self.extent)
     }
 
     fn frame_uniforms(&self, camera: &Camera) -> FrameUniforms {
@@ -290,11 +321,23 @@ impl Renderer {
         };
         let tan_y = (camera.fov_y_deg.to_radians() * 0.5).tan();
         u.tan_half_fov = [tan_y * aspect, tan_y];
-        for (j, light) in inputs.lights.iter().enumerate() {
+        for (j, light) in
+            inputs.lights.iter().take(shared::MAX_DIRECTIONAL_LIGHTS as usize).enumerate()
+        {
             u.light_dir[j] = light.direction.extend(0.0).to_array();
             u.light_color[j] = light.color.extend(light.intensity).to_array();
         }
         u.mean_light = inputs.mean_light_color().extend(1.0).to_array();
+        let lines = &self.style.lines;
+        let widths = lines.scaled_widths(self.extent.height);
+        for (i, line) in [lines.silhouette, lines.crease, lines.material].iter().enumerate() {
+            let ink = line.ink.map(srgb_to_linear);
+            let width = if line.enabled { widths[i] } else { 0.0 };
+            u.ink[i] = [ink[0], ink[1], ink[2], width];
+        }
+        let edges = self.edge_params(camera);
+        u.edge_params =
+            [edges.convex_limit, edges.concave_limit, edges.depth_threshold, edges.pixel_angle];
         // Unused thresholds are +inf: the shader compares against all of them.
         u.thresholds = [[f32::INFINITY; 4]; shared::MAX_STEP_LEVELS as usize / 4];
         for (i, t) in self.style.steps.thresholds.iter().enumerate() {
@@ -384,6 +427,11 @@ impl Renderer {
         timestamp(1);
         shading.record(device, cmd, self.style.step_input);
         timestamp(2);
+        let Some(edges) = &self.edges else {
+            return Err(Error::invalid("renderer", "not fully created"));
+        };
+        edges.record(device, cmd);
+        timestamp(3);
         let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
         sync::image_barrier(
             device,
@@ -395,7 +443,8 @@ impl Renderer {
             target.layout_before,
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
-        composite.record(device, cmd, target.view, target.extent, self.view);
+        let radius = ink_radius(self.style.lines.scaled_widths(self.extent.height));
+        composite.record(device, cmd, target.view, target.extent, self.view, radius);
         sync::image_barrier(
             device,
             cmd,
@@ -406,7 +455,7 @@ impl Renderer {
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             target.layout_after,
         );
-        timestamp(3);
+        timestamp(4);
         Ok(())
     }
 
@@ -500,8 +549,9 @@ impl Renderer {
         Ok(Some(PassTimings {
             gbuffer_ms: ms(0, 1),
             shading_ms: ms(1, 2),
-            composite_ms: ms(2, 3),
-            frame_ms: ms(0, 3),
+            edges_ms: ms(2, 3),
+            composite_ms: ms(3, 4),
+            frame_ms: ms(0, 4),
         }))
     }
 
@@ -573,6 +623,21 @@ impl Renderer {
             .collect())
     }
 
+    /// Reads back the edge-detection pass's flags of the last completed frame (the `EDGE_*`
+    /// bits of `glsl/shared.h`, one `u32` per pixel).
+    pub fn read_edges(&self) -> Result<Vec<u32>> {
+        let Some(edges) = &self.edges else {
+            return Err(Error::invalid("renderer", "not fully created"));
+        };
+        let bytes = self.ctx.read_image(
+            &edges.edges,
+            4,
+            Access::FRAGMENT_READ,
+            vk::ImageLayout::GENERAL,
+        )?;
+        Ok(bytes.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect())
+    }
+
     fn wait_idle(&self) -> Result<()> {
         // SAFETY: a valid device.
         unsafe { self.ctx.device().device_wait_idle() }.vk("vkDeviceWaitIdle")
@@ -591,6 +656,9 @@ impl Drop for Renderer {
             scene.gpu.destroy(&ctx);
         }
         if let Some(pass) = self.composite.take() {
+            pass.destroy(&ctx);
+        }
+        if let Some(pass) = self.edges.take() {
             pass.destroy(&ctx);
         }
         if let Some(pass) = self.shading.take() {

@@ -83,6 +83,108 @@ impl Default for StepFunction {
     }
 }
 
+/// One kind of ink line: whether it is drawn, how wide, in which ink.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LineType {
+    /// Drawn or not.
+    pub enabled: bool,
+    /// Width in pixels at a 1080-pixel-high output; scales with the output height. Range
+    /// (0, 4] at 1080 p; the scaled width is capped at [`MAX_LINE_WIDTH_PX`].
+    pub width: f32,
+    /// The ink, sRGB in [0, 1].
+    pub ink: [f32; 3],
+}
+
+/// The widest a line may be on the output, in pixels, after scaling with the output height.
+pub const MAX_LINE_WIDTH_PX: f32 = crate::shaders::shared::MAX_INK_RADIUS as f32 * 2.0 + 1.0;
+
+/// The ink outlines (SPEC §4): three line types and the thresholds that find them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lines {
+    /// Silhouettes: n·v changes sign, geometry meets background, or depth jumps.
+    pub silhouette: LineType,
+    /// Creases: the angle between two faces (Blender's convention, 180° = flat) is below the
+    /// threshold for its kind.
+    pub crease: LineType,
+    /// Material boundaries.
+    pub material: LineType,
+    /// Convex pairs of faces meeting at less than this are creases, degrees in (0, 180).
+    /// Default 134.43° (Blender Freestyle's).
+    pub convex_crease_deg: f32,
+    /// Concave pairs (valleys) meeting at less than this are creases, degrees in (0, 180).
+    /// Default 75° (the paper's valley rule).
+    pub concave_crease_deg: f32,
+    /// τ_z: neighbours whose linear depths differ by more than τ_z times the nearer one are a
+    /// silhouette (scaled up at grazing angles). Range (0, 1], default 0.02.
+    pub depth_threshold: f32,
+}
+
+impl Default for Lines {
+    /// Dark brown-black ink (a little warm, like pine-soot ink on silk), silhouettes a little
+    /// heavier than creases.
+    fn default() -> Self {
+        let ink = [0.16, 0.12, 0.10];
+        Lines {
+            silhouette: LineType { enabled: true, width: 1.6, ink },
+            crease: LineType { enabled: true, width: 1.1, ink },
+            material: LineType { enabled: true, width: 1.1, ink },
+            convex_crease_deg: 134.43,
+            concave_crease_deg: 75.0,
+            depth_threshold: 0.02,
+        }
+    }
+}
+
+impl Lines {
+    /// Checks every value against its range.
+    pub fn validate(&self) -> Result<()> {
+        for (name, line) in [
+            ("silhouette", &self.silhouette),
+            ("crease", &self.crease),
+            ("material", &self.material),
+        ] {
+            if !(line.width > 0.0 && line.width <= 4.0) {
+                return Err(Error::invalid(
+                    format!("lines.{name}.width"),
+                    format!("{} (allowed: 0 < width ≤ 4 px at 1080 p)", line.width),
+                ));
+            }
+            if line.ink.iter().any(|c| !(0.0..=1.0).contains(c)) {
+                return Err(Error::invalid(
+                    format!("lines.{name}.ink"),
+                    format!("{:?} (each channel 0 to 1)", line.ink),
+                ));
+            }
+        }
+        for (name, deg) in [
+            ("convex_crease_deg", self.convex_crease_deg),
+            ("concave_crease_deg", self.concave_crease_deg),
+        ] {
+            if !(deg > 0.0 && deg < 180.0) {
+                return Err(Error::invalid(
+                    format!("lines.{name}"),
+                    format!("{deg} (allowed: 0 < deg < 180)"),
+                ));
+            }
+        }
+        if !(self.depth_threshold > 0.0 && self.depth_threshold <= 1.0) {
+            return Err(Error::invalid(
+                "lines.depth_threshold",
+                format!("{} (allowed: 0 < τ ≤ 1)", self.depth_threshold),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Each line type's width in pixels on an output `height` pixels high, capped at
+    /// [`MAX_LINE_WIDTH_PX`].
+    pub fn scaled_widths(&self, height: u32) -> [f32; 3] {
+        let scale = height as f32 / 1080.0;
+        [self.silhouette, self.crease, self.material]
+            .map(|l| (l.width * scale).min(MAX_LINE_WIDTH_PX))
+    }
+}
+
 /// The look of a frame. `Style::default()` is the `gongbi` preset.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Style {
@@ -97,6 +199,8 @@ pub struct Style {
     pub paper_color: [f32; 3],
     /// Per-material overrides of the ambient factor `m.k_a`: (material name, value in [0, 1]).
     pub ambient_overrides: Vec<(String, f32)>,
+    /// The ink outlines.
+    pub lines: Lines,
 }
 
 impl Default for Style {
@@ -117,6 +221,7 @@ impl Style {
             curvature_strength: 0.35,
             paper_color: [0.925, 0.886, 0.800],
             ambient_overrides: Vec::new(),
+            lines: Lines::default(),
         }
     }
 
@@ -140,6 +245,7 @@ impl Style {
     /// Checks every value against its allowed range.
     pub fn validate(&self) -> Result<()> {
         self.steps.validate()?;
+        self.lines.validate()?;
         if !(0.0..=1.0).contains(&self.curvature_strength) {
             return Err(Error::invalid(
                 "curvature_strength",

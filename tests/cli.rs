@@ -65,7 +65,9 @@ fn render_writes_the_default_scene_and_its_camera() {
 #[test]
 fn every_view_renders() {
     let dir = scratch("views");
-    for view in ["final", "normal", "facet-normal", "depth", "ambient", "curvature", "steps"] {
+    for view in
+        ["final", "normal", "facet-normal", "depth", "ambient", "curvature", "steps", "lines"]
+    {
         let png = dir.join(format!("{view}.png"));
         let args = [
             "render",
@@ -105,7 +107,7 @@ fn bad_input_is_one_clear_line() {
     );
     assert_one_line_error(&gongbi(&["render", "--width", "0", "-o", out]), "0x1080");
     assert_one_line_error(
-        &gongbi(&["render", "--view", "lines", "-o", out]),
+        &gongbi(&["render", "--view", "distance", "-o", out]),
         "not implemented yet",
     );
     assert_one_line_error(&gongbi(&["render", "--view", "sepia", "-o", out]), "unknown view");

@@ -9,6 +9,14 @@ use gongbi::scene::{AmbientLight, DirectionalLight, Filter, Lights, Material, Sc
 use gongbi::style::{StepInput, Style};
 use gongbi::{shapes, Renderer};
 
+/// `style` without ink lines: these tests check the shading alone in the final image.
+fn unlined(mut style: Style) -> Style {
+    for line in [&mut style.lines.silhouette, &mut style.lines.crease, &mut style.lines.material] {
+        line.enabled = false;
+    }
+    style
+}
+
 /// Lights whose exposure on a camera-facing surface is exactly `k_a`: ambient 0.12 plus a
 /// light from the camera contributing 0.88.
 fn frontal_lights() -> Lights {
@@ -112,7 +120,7 @@ fn compare(renderer: &mut Renderer, camera: &gongbi::Camera, band: f32) -> [usiz
 fn ramp_steps_match_the_reference_for_every_byte_in_both_step_inputs() {
     let ctx = common::context();
     let (scene, camera) = ramp_scene();
-    for style in [Style::paper(), Style::gongbi()] {
+    for style in [unlined(Style::paper()), unlined(Style::gongbi())] {
         let mut renderer = common::renderer(&ctx, &scene, RAMP_W, RAMP_H, style.clone());
         let levels = compare(&mut renderer, &camera, 1e-5);
         assert!(levels[..5].iter().all(|&n| n > 0), "{:?}: levels {levels:?}", style.step_input);
@@ -146,11 +154,11 @@ fn lit_sphere_matches_the_reference_and_shows_all_five_levels() {
         Lights::default(),
     );
     let camera = common::front_camera(4.0, 35.0);
-    let mut renderer = common::renderer(&ctx, &scene, 160, 120, Style::gongbi());
+    let mut renderer = common::renderer(&ctx, &scene, 160, 120, unlined(Style::gongbi()));
     let levels = compare(&mut renderer, &camera, 1e-4);
     assert!(levels[..5].iter().all(|&n| n > 20), "levels {levels:?}");
 
-    let mut renderer = common::renderer(&ctx, &scene, 160, 120, Style::paper());
+    let mut renderer = common::renderer(&ctx, &scene, 160, 120, unlined(Style::paper()));
     compare(&mut renderer, &camera, 1e-4);
 }
 
@@ -158,7 +166,7 @@ fn lit_sphere_matches_the_reference_and_shows_all_five_levels() {
 fn custom_step_lists_are_used() {
     let ctx = common::context();
     let (scene, camera) = ramp_scene();
-    let mut style = Style::paper();
+    let mut style = unlined(Style::paper());
     style.steps =
         gongbi::style::StepFunction { thresholds: vec![0.25, 0.5], levels: vec![0.2, 0.5, 0.9] };
     let mut renderer = common::renderer(&ctx, &scene, RAMP_W, RAMP_H, style);
@@ -175,7 +183,7 @@ fn default_scene_shows_all_five_levels() {
     let (scene, _) = gongbi::default_scene::load().expect("default scene");
     let bounds = scene.bounds().unwrap();
     let camera = gongbi::Camera::framing(&bounds, 16.0 / 9.0);
-    let mut renderer = common::renderer(&ctx, &scene, 320, 180, Style::gongbi());
+    let mut renderer = common::renderer(&ctx, &scene, 320, 180, unlined(Style::gongbi()));
     let levels = compare(&mut renderer, &camera, 1e-4);
     assert!(levels[..5].iter().all(|&n| n >= 50), "levels {levels:?}");
 }

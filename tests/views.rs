@@ -50,7 +50,11 @@ fn every_view_shows_its_channel() {
         for (i, pixel) in image.pixels().enumerate() {
             let what = format!("view {name}, pixel ({}, {})", i as u32 % W, i as u32 / W);
             if g.surface[i][0] <= 0.0 {
-                assert_close(&pixel.0, paper.map(i32::from), &format!("{what} (background)"));
+                // The painting and the lines view ink the ground next to silhouettes: they
+                // are checked against the ink reference in tests/lines.rs.
+                if !matches!(view, View::Final | View::Lines) {
+                    assert_close(&pixel.0, paper.map(i32::from), &format!("{what} (background)"));
+                }
                 continue;
             }
             let data = |v: [f32; 3]| v.map(byte);
@@ -70,7 +74,7 @@ fn every_view_shows_its_channel() {
                     assert_close(&pixel.0, step_color(level).map(i32::from), &what)
                 }
                 View::Depth => depth_pairs.push((g.surface[i][0], pixel[0])),
-                View::Final => {}
+                View::Final | View::Lines => {}
             }
         }
         if view == View::Depth {

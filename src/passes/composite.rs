@@ -1,12 +1,14 @@
-//! The composite (graphics, one full-screen triangle): the shaded colour over the paper ground,
-//! or a debug view, into the caller's target image, whatever its colour-attachment format.
+//! The composite (graphics, one full-screen triangle): the shaded colour over the paper ground
+//! with the ink lines over it, or a debug view, into the caller's target image, whatever its
+//! colour-attachment format. Line coverage comes from the distance to the nearest pixel that
+//! carries the line (`ceil(w/2 + 0.5) - 1` pixels around, a specialization constant).
 
 use ash::vk;
 
 use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::Result;
-use crate::passes::{gbuffer::GBuffer, shading::ShadingPass};
+use crate::passes::{edges::EdgePass, gbuffer::GBuffer, shading::ShadingPass};
 use crate::pipeline;
 use crate::shaders::{shared, spirv};
 
@@ -29,11 +31,13 @@ pub enum View {
     Curvature,
     /// The step level of each pixel, each level its own flat colour ([`step_color`]).
     Steps,
+    /// The ink lines alone on the ground, each type in its own colour ([`line_colors`]).
+    Lines,
 }
 
 impl View {
     /// Every view, with its command-line name.
-    pub const ALL: [(View, &'static str); 7] = [
+    pub const ALL: [(View, &'static str); 8] = [
         (View::Final, "final"),
         (View::Normal, "normal"),
         (View::FacetNormal, "facet-normal"),
@@ -41,6 +45,7 @@ impl View {
         (View::Ambient, "ambient"),
         (View::Curvature, "curvature"),
         (View::Steps, "steps"),
+        (View::Lines, "lines"),
     ];
 
     /// The command-line name.
@@ -63,6 +68,7 @@ impl View {
             View::Ambient => shared::VIEW_AMBIENT,
             View::Curvature => shared::VIEW_CURVATURE,
             View::Steps => shared::VIEW_STEPS,
+            View::Lines => shared::VIEW_LINES,
         }
     }
 }
@@ -91,13 +97,37 @@ pub fn step_color(index: usize) -> [u8; 3] {
     [(rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8]
 }
 
-const BINDINGS: [descriptors::Binding; 5] = [
+/// The sRGB colours of the lines view: silhouette, convex crease, concave crease, material
+/// boundary.
+pub fn line_colors() -> [[u8; 3]; 4] {
+    [
+        shared::LINE_COLOR_SILHOUETTE,
+        shared::LINE_COLOR_CONVEX,
+        shared::LINE_COLOR_CONCAVE,
+        shared::LINE_COLOR_MATERIAL,
+    ]
+    .map(|rgb| [(rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8])
+}
+
+/// The ink window radius for lines of `widths` pixels: the composite looks
+/// `ceil(width / 2 + 0.5) - 1` pixels around for the widest, at least 1, at most
+/// `MAX_INK_RADIUS`.
+pub fn ink_radius(widths: [f32; 3]) -> u32 {
+    let widest = widths.iter().copied().fold(0.0, f32::max);
+    ((widest * 0.5 + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_INK_RADIUS)
+}
+
+const BINDINGS: [descriptors::Binding; 6] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::FRAGMENT),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (4, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (5, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
 ];
+
+/// How many ink radii get a pipeline slot per view.
+const RADII: usize = shared::MAX_INK_RADIUS as usize;
 
 /// Whether a format stores sRGB-encoded values (the hardware encodes on write).
 pub fn is_srgb(format: vk::Format) -> bool {
@@ -111,12 +141,29 @@ pub fn is_srgb(format: vk::Format) -> bool {
     )
 }
 
+/// What the composite reads.
+pub struct CompositeInputs<'a> {
+    /// The G-buffer.
+    pub gbuffer: &'a GBuffer,
+    /// The shaded colour.
+    pub shading: &'a ShadingPass,
+    /// The edge flags.
+    pub edges: &'a EdgePass,
+    /// The frame uniforms.
+    pub frame_uniforms: vk::Buffer,
+}
+
+fn slot(view: View, ink_radius: u32) -> usize {
+    let radius = ink_radius.clamp(1, shared::MAX_INK_RADIUS) as usize - 1;
+    view.shader_value() as usize * RADII + radius
+}
+
 /// The composite pass, built for one target format.
 pub struct CompositePass {
     set: Option<descriptors::OwnedSet>,
     layout: vk::PipelineLayout,
-    /// One per view, indexed by [`View::shader_value`]; null until first used.
-    pipelines: [vk::Pipeline; View::ALL.len()],
+    /// One per (view, ink radius), indexed by [`slot`]; null until first used.
+    pipelines: [vk::Pipeline; View::ALL.len() * RADII],
     /// The target format the pipeline was built for.
     pub target_format: vk::Format,
 }
@@ -126,9 +173,8 @@ impl CompositePass {
     pub fn new(
         ctx: &Context,
         target_format: vk::Format,
-        gbuffer: &GBuffer,
-        shading: &ShadingPass,
-        frame_uniforms: vk::Buffer,
+        inputs: &CompositeInputs<'_>,
+        ink_radius: u32,
     ) -> Result<Self> {
         ctx.require_format(
             target_format,
@@ -139,14 +185,14 @@ impl CompositePass {
         let mut pass = CompositePass {
             set: None,
             layout: vk::PipelineLayout::null(),
-            pipelines: [vk::Pipeline::null(); View::ALL.len()],
+            pipelines: [vk::Pipeline::null(); View::ALL.len() * RADII],
             target_format,
         };
         let built = (|| {
             let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
             pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
-            pass.prepare(device, View::Final)?;
-            pass.write_set(device, gbuffer, shading, frame_uniforms);
+            pass.prepare(device, View::Final, ink_radius)?;
+            pass.write_set(device, inputs);
             Ok(())
         })();
         match built {
@@ -158,16 +204,19 @@ impl CompositePass {
         }
     }
 
-    /// Builds the pipeline of `view` if it does not exist yet.
-    pub fn prepare(&mut self, device: &ash::Device, view: View) -> Result<()> {
-        let slot = view.shader_value() as usize;
+    /// Builds the pipeline of `view` with `ink_radius` if it does not exist yet.
+    pub fn prepare(&mut self, device: &ash::Device, view: View, ink_radius: u32) -> Result<()> {
+        let slot = slot(view, ink_radius);
         if self.pipelines[slot] != vk::Pipeline::null() {
             return Ok(());
         }
-        let constants = [vk::Bool32::from(is_srgb(self.target_format)), view.shader_value()];
+        let radius = ink_radius.clamp(1, shared::MAX_INK_RADIUS);
+        let constants =
+            [vk::Bool32::from(is_srgb(self.target_format)), view.shader_value(), radius];
         let entries = [
             vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 },
             vk::SpecializationMapEntry { constant_id: 1, offset: 4, size: 4 },
+            vk::SpecializationMapEntry { constant_id: 2, offset: 8, size: 4 },
         ];
         let data = crate::gpu_types::slice_bytes(&constants);
         let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
@@ -188,29 +237,25 @@ impl CompositePass {
     }
 
     /// Points the pass at (resized) inputs. The GPU must be done with the old ones.
-    pub fn write_set(
-        &self,
-        device: &ash::Device,
-        gbuffer: &GBuffer,
-        shading: &ShadingPass,
-        frame_uniforms: vk::Buffer,
-    ) {
+    pub fn write_set(&self, device: &ash::Device, inputs: &CompositeInputs<'_>) {
         let Some(set) = &self.set else { return };
         descriptors::write(
             device,
             set.set,
             &[
-                (0, Resource::UniformBuffer(frame_uniforms)),
-                (1, Resource::StorageImage(gbuffer.normal.view)),
-                (2, Resource::StorageImage(gbuffer.facet.view)),
-                (3, Resource::StorageImage(gbuffer.surface.view)),
-                (4, Resource::StorageImage(shading.shaded.view)),
+                (0, Resource::UniformBuffer(inputs.frame_uniforms)),
+                (1, Resource::StorageImage(inputs.gbuffer.normal.view)),
+                (2, Resource::StorageImage(inputs.gbuffer.facet.view)),
+                (3, Resource::StorageImage(inputs.gbuffer.surface.view)),
+                (4, Resource::StorageImage(inputs.shading.shaded.view)),
+                (5, Resource::StorageImage(inputs.edges.edges.view)),
             ],
         );
     }
 
     /// Records the pass into `target_view` (in `COLOR_ATTACHMENT_OPTIMAL`) of `extent`, showing
-    /// `view` (prepared with [`CompositePass::prepare`]; an unprepared view shows the painting).
+    /// `view` with `ink_radius` (prepared with [`CompositePass::prepare`]; an unprepared pair
+    /// falls back to a prepared one).
     pub fn record(
         &self,
         device: &ash::Device,
@@ -218,6 +263,7 @@ impl CompositePass {
         target_view: vk::ImageView,
         extent: vk::Extent2D,
         view: View,
+        ink_radius: u32,
     ) {
         let attachment = vk::RenderingAttachmentInfo::default()
             .image_view(target_view)
@@ -232,9 +278,14 @@ impl CompositePass {
         // caller's target view.
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
-            let mut pipeline = self.pipelines[view.shader_value() as usize];
+            let mut pipeline = self.pipelines[slot(view, ink_radius)];
             if pipeline == vk::Pipeline::null() {
-                pipeline = self.pipelines[View::Final.shader_value() as usize];
+                pipeline = self
+                    .pipelines
+                    .iter()
+                    .copied()
+                    .find(|p| *p != vk::Pipeline::null())
+                    .unwrap_or_default();
             }
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
             pipeline::set_viewport(device, cmd, extent);

@@ -69,7 +69,7 @@ struct RenderArgs {
     /// A style preset: gongbi (default) or paper.
     #[arg(long, default_value = "gongbi")]
     style: String,
-    /// What to show: final, normal, facet-normal, depth, ambient, curvature or steps.
+    /// What to show: final, normal, facet-normal, depth, ambient, curvature, steps or lines.
     #[arg(long, default_value = "final")]
     view: String,
     /// Read the camera from a JSON file (as written by --camera-out).
@@ -209,9 +209,9 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
 }
 
 fn render(args: &RenderArgs) -> Result<(), String> {
-    if matches!(args.view.as_str(), "lines" | "distance") {
+    if args.view == "distance" {
         return Err(format!(
-            "the {} view is not implemented yet: it comes with the ink-line passes",
+            "the {} view is not implemented yet: it comes with the distance-field pass",
             args.view
         ));
     }

@@ -1,0 +1,100 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// The edge-detection pass: SPEC section 4. Per pixel, the line types it carries, from its
+// 4-neighbours in the G-buffer. src/reference.rs (edge_flags) is the CPU reference.
+#include "shared.h"
+
+layout(local_size_x = EDGE_GROUP_SIZE, local_size_y = EDGE_GROUP_SIZE) in;
+
+layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
+layout(set = 0, binding = 1, rgba16f) uniform readonly image2D gbuffer_normal;
+layout(set = 0, binding = 2, rgba16f) uniform readonly image2D gbuffer_facet;
+layout(set = 0, binding = 3, rg32f) uniform readonly image2D gbuffer_surface;
+layout(set = 0, binding = 4, r32ui) uniform writeonly uimage2D edges;
+
+struct Texel {
+    bool geometry;
+    float depth;     // linear view depth
+    vec3 position;   // view space
+    float n_dot_v;   // shading normal · view vector; 0 when the normal is degenerate
+    vec3 facet;      // unit facet normal, or 0 when degenerate
+    float grazing;   // tan of the angle between the facet and the view ray, capped
+    float material;
+};
+
+Texel fetch(ivec2 pixel) {
+    Texel t;
+    vec2 surface = imageLoad(gbuffer_surface, pixel).xy;
+    vec4 facet = imageLoad(gbuffer_facet, pixel);
+    vec3 normal = imageLoad(gbuffer_normal, pixel).xyz;
+    t.depth = surface.x;
+    t.geometry = surface.x > 0.0;
+    vec2 ndc = (vec2(pixel) + 0.5) / frame.extent * 2.0 - 1.0;
+    t.position = vec3(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y, -1.0) * surface.x;
+    vec3 view = -normalize(vec3(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y, -1.0));
+    float normal_length = length(normal);
+    t.n_dot_v = normal_length > 0.5 ? dot(normal, view) / normal_length : 0.0;
+    float facet_length = length(facet.xyz);
+    bool facet_ok = facet_length > 0.5 && facet_length < 2.0;
+    t.facet = facet_ok ? facet.xyz / facet_length : vec3(0.0);
+    float c = abs(dot(t.facet, view));
+    t.grazing = facet_ok ? min(sqrt(max(1.0 - c * c, 0.0)) / max(c, 1e-3), 1e3) : 0.0;
+    t.material = facet.w;
+    return t;
+}
+
+// The lines the pair (p, q) makes on p: none unless p is geometry and the nearer of the two
+// (ties go to p when q comes after it, right or below).
+uint pair_edges(Texel p, Texel q, bool q_after_p) {
+    if (!p.geometry) {
+        return 0u;
+    }
+    if (!q.geometry) {
+        return EDGE_SILHOUETTE;
+    }
+    bool nearer = p.depth < q.depth || (p.depth == q.depth && q_after_p);
+    if (!nearer) {
+        return 0u;
+    }
+    uint bits = 0u;
+    if (p.n_dot_v * q.n_dot_v < 0.0) {
+        bits |= EDGE_SILHOUETTE;
+    }
+    // A plane seen at a grazing angle steps in depth by about depth * pixel angle * tan(angle)
+    // per pixel: twice that is allowed on top of tau_z.
+    float tau = frame.edge_params.z + 2.0 * frame.edge_params.w * min(p.grazing, q.grazing);
+    bool jump = abs(p.depth - q.depth) > tau * min(p.depth, q.depth);
+    if (jump) {
+        bits |= EDGE_SILHOUETTE;
+    } else if (dot(p.facet, p.facet) > 0.0 && dot(q.facet, q.facet) > 0.0) {
+        // A crease between continuous surfaces: concave when q lies above p's plane.
+        bool concave = dot(q.position - p.position, p.facet) > 0.0;
+        float limit = concave ? frame.edge_params.y : frame.edge_params.x;
+        if (dot(p.facet, q.facet) < limit) {
+            bits |= EDGE_CREASE | (concave ? EDGE_CONCAVE : 0u);
+        }
+    }
+    if (p.material != q.material) {
+        bits |= EDGE_MATERIAL;
+    }
+    return bits;
+}
+
+void main() {
+    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 size = ivec2(frame.extent);
+    if (any(greaterThanEqual(pixel, size))) {
+        return;
+    }
+    Texel p = fetch(pixel);
+    uint bits = 0u;
+    // Neighbours outside the image make no lines: the frame's edge is not a silhouette.
+    const ivec2 offsets[4] = ivec2[](ivec2(1, 0), ivec2(0, 1), ivec2(-1, 0), ivec2(0, -1));
+    for (int i = 0; i < 4; ++i) {
+        ivec2 neighbour = pixel + offsets[i];
+        bool inside = all(greaterThanEqual(neighbour, ivec2(0))) && all(lessThan(neighbour, size));
+        Texel q = fetch(clamp(neighbour, ivec2(0), size - 1));
+        bits |= inside ? pair_edges(p, q, i < 2) : 0u;
+    }
+    imageStore(edges, pixel, uvec4(bits));
+}

@@ -1,0 +1,156 @@
+//! The edge-detection pass (compute): SPEC §4's silhouette, crease and material-boundary tests
+//! between each pixel and its 4-neighbours in the G-buffer, into `edges` (`R32_UINT`, the
+//! `EDGE_*` bits of `glsl/shared.h`). A pair's line goes on its nearer pixel; the composite
+//! turns the bits into anti-aliased ink. [`crate::reference::edge_flags`] is its CPU reference.
+
+use ash::vk;
+
+use crate::context::Context;
+use crate::descriptors::{self, Resource};
+use crate::error::Result;
+use crate::memory::{Image, ImageDesc};
+use crate::passes::gbuffer::GBuffer;
+use crate::pipeline;
+use crate::shaders::{shared::EDGE_GROUP_SIZE, spirv};
+use crate::sync::{self, Access};
+
+/// The format of the edge flags.
+pub const EDGES_FORMAT: vk::Format = vk::Format::R32_UINT;
+
+const BINDINGS: [descriptors::Binding; 5] = [
+    (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+    (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+    (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+    (4, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+];
+
+/// The edge-detection pass.
+pub struct EdgePass {
+    set: Option<descriptors::OwnedSet>,
+    layout: vk::PipelineLayout,
+    pipeline: vk::Pipeline,
+    /// The per-pixel line flags, sized to the output.
+    pub edges: Image,
+}
+
+impl EdgePass {
+    /// Creates the pass reading `gbuffer` and the frame uniforms.
+    pub fn new(ctx: &Context, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) -> Result<Self> {
+        ctx.require_format(
+            EDGES_FORMAT,
+            vk::FormatFeatureFlags::STORAGE_IMAGE | vk::FormatFeatureFlags::TRANSFER_SRC,
+            "the edge flags",
+        )?;
+        let device = ctx.device();
+        let mut pass = EdgePass {
+            set: None,
+            layout: vk::PipelineLayout::null(),
+            pipeline: vk::Pipeline::null(),
+            edges: create_edges(ctx, gbuffer.normal.desc.extent)?,
+        };
+        let built = (|| {
+            let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
+            pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
+            pass.pipeline = pipeline::compute_pipeline(device, spirv::EDGES_COMP, pass.layout, 0)?;
+            pass.write_set(device, gbuffer, frame_uniforms);
+            Ok(())
+        })();
+        match built {
+            Ok(()) => Ok(pass),
+            Err(e) => {
+                pass.destroy(ctx);
+                Err(e)
+            }
+        }
+    }
+
+    fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) {
+        let Some(set) = &self.set else { return };
+        descriptors::write(
+            device,
+            set.set,
+            &[
+                (0, Resource::UniformBuffer(frame_uniforms)),
+                (1, Resource::StorageImage(gbuffer.normal.view)),
+                (2, Resource::StorageImage(gbuffer.facet.view)),
+                (3, Resource::StorageImage(gbuffer.surface.view)),
+                (4, Resource::StorageImage(self.edges.view)),
+            ],
+        );
+    }
+
+    /// Recreates the flags image for the (already resized) G-buffer. The GPU must be done
+    /// with the old images.
+    pub fn resize(
+        &mut self,
+        ctx: &Context,
+        gbuffer: &GBuffer,
+        frame_uniforms: vk::Buffer,
+    ) -> Result<()> {
+        let edges = create_edges(ctx, gbuffer.normal.desc.extent)?;
+        ctx.destroy_image(std::mem::replace(&mut self.edges, edges));
+        self.write_set(ctx.device(), gbuffer, frame_uniforms);
+        Ok(())
+    }
+
+    /// Records the pass. The G-buffer must be in `GENERAL`, its writes made visible to compute
+    /// reads (the G-buffer pass does that); leaves `edges` in `GENERAL` for fragment reads.
+    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer) {
+        let extent = self.edges.desc.extent;
+        sync::image_barrier(
+            device,
+            cmd,
+            self.edges.raw,
+            self.edges.range(),
+            Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
+            Access::COMPUTE_WRITE,
+            vk::ImageLayout::UNDEFINED,
+            vk::ImageLayout::GENERAL,
+        );
+        let groups = |n: u32| n.div_ceil(EDGE_GROUP_SIZE);
+        let set = self.set.as_ref().map(|s| s.set).unwrap_or_default();
+        // SAFETY: a command buffer in the recording state; handles owned by this pass.
+        unsafe {
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                self.layout,
+                0,
+                &[set],
+                &[],
+            );
+            device.cmd_dispatch(cmd, groups(extent.width), groups(extent.height), 1);
+        }
+        sync::image_barrier(
+            device,
+            cmd,
+            self.edges.raw,
+            self.edges.range(),
+            Access::COMPUTE_WRITE,
+            Access::FRAGMENT_READ,
+            vk::ImageLayout::GENERAL,
+            vk::ImageLayout::GENERAL,
+        );
+    }
+
+    /// Destroys everything the pass created. The GPU must be done with it.
+    pub fn destroy(self, ctx: &Context) {
+        let device = ctx.device();
+        // SAFETY: created by this pass; null handles are ignored.
+        unsafe {
+            device.destroy_pipeline(self.pipeline, None);
+            device.destroy_pipeline_layout(self.layout, None);
+        }
+        if let Some(set) = &self.set {
+            set.destroy(device);
+        }
+        ctx.destroy_image(self.edges);
+    }
+}
+
+fn create_edges(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
+    let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
+    ctx.create_image("edges", ImageDesc::new_2d(EDGES_FORMAT, extent).usage(usage))
+}
