@@ -32,8 +32,8 @@ vec3 unpack_srgb(uint rgb) {
 }
 
 // Each line type's coverage of this pixel (silhouette, crease, material) and whether the
-// nearest crease is concave: 1 within half the width of a pixel carrying the line, falling
-// off linearly over one pixel (coverage from distance, not a hard mask).
+// nearest crease is concave, from the distance d to the nearest pixel carrying the line
+// (coverage from distance, not a hard mask).
 vec3 ink_coverage(ivec2 pixel, out bool concave) {
     ivec2 last = ivec2(frame.extent) - 1;
     vec3 nearest = vec3(1e9);
@@ -50,7 +50,10 @@ vec3 ink_coverage(ivec2 pixel, out bool concave) {
     }
     concave = concave_distance <= nearest.y;
     vec3 width = vec3(frame.ink[0].a, frame.ink[1].a, frame.ink[2].a);
-    vec3 coverage = clamp(0.5 * width + 0.5 - sqrt(nearest), 0.0, 1.0);
+    // The overlap of the pixel [-0.5, 0.5] with the line's cross-section [d - w/2, d + w/2]:
+    // w for a thin line through the pixel centre, 1 inside a wide one.
+    vec3 d = sqrt(nearest);
+    vec3 coverage = clamp(min(d + 0.5 * width, 0.5) - max(d - 0.5 * width, -0.5), 0.0, 1.0);
     return mix(vec3(0.0), coverage, greaterThan(width, vec3(0.0)));
 }
 

@@ -329,9 +329,10 @@ pub fn edge_flags(g: &crate::renderer::GBufferReadback, params: &EdgeParams) -> 
     flags
 }
 
-/// The composite's ink coverage per pixel (silhouette, crease, material) from edge flags:
-/// `clamp(w / 2 + 0.5 − d, 0, 1)` with `d` the distance to the nearest pixel carrying the line
-/// within `radius` pixels (per axis) and `w` its width in pixels (0: off).
+/// The composite's ink coverage per pixel (silhouette, crease, material) from edge flags: the
+/// overlap of the pixel `[−0.5, 0.5]` with the line's cross-section `[d − w/2, d + w/2]`, with
+/// `d` the distance to the nearest pixel carrying the line within `radius` pixels (per axis)
+/// and `w` its width in pixels (0: off).
 pub fn ink_coverage(
     flags: &[u32],
     width: u32,
@@ -362,7 +363,8 @@ pub fn ink_coverage(
             let c = &mut coverage[(y * width as i64 + x) as usize];
             for t in 0..3 {
                 if widths[t] > 0.0 {
-                    c[t] = (0.5 * widths[t] + 0.5 - nearest[t].sqrt()).clamp(0.0, 1.0);
+                    let (d, half) = (nearest[t].sqrt(), 0.5 * widths[t]);
+                    c[t] = ((d + half).min(0.5) - (d - half).max(-0.5)).clamp(0.0, 1.0);
                 }
             }
         }
