@@ -30,15 +30,18 @@ Texel fetch(ivec2 pixel) {
     t.depth = surface.x;
     t.geometry = surface.x > 0.0;
     vec2 ndc = (vec2(pixel) + 0.5) / frame.extent * 2.0 - 1.0;
-    t.position = vec3(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y, -1.0) * surface.x;
-    vec3 view = -normalize(vec3(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y, -1.0));
-    float normal_length = length(normal);
-    t.n_dot_v = normal_length > 0.5 ? dot(normal, view) / normal_length : 0.0;
+    // The view ray through the pixel centre, scaled to depth 1: position = ray * depth.
+    vec3 ray = vec3(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y, -1.0);
+    t.position = ray * surface.x;
+    // Only the sign of n·v is used, so neither vector needs normalising (v = -ray).
+    t.n_dot_v = dot(normal, normal) > 0.25 ? -dot(normal, ray) : 0.0;
     float facet_length = length(facet.xyz);
     bool facet_ok = facet_length > 0.5 && facet_length < 2.0;
     t.facet = facet_ok ? facet.xyz / facet_length : vec3(0.0);
-    float c = abs(dot(t.facet, view));
-    t.grazing = facet_ok ? min(sqrt(max(1.0 - c * c, 0.0)) / max(c, 1e-3), 1e3) : 0.0;
+    // cos² of the angle between facet and ray, then tan = sqrt(1 - cos²) / cos.
+    float f_dot_ray = dot(t.facet, ray);
+    float cos2 = f_dot_ray * f_dot_ray / dot(ray, ray);
+    t.grazing = facet_ok ? min(sqrt(max(1.0 - cos2, 0.0) / max(cos2, 1e-6)), 1e3) : 0.0;
     t.material = facet.w;
     return t;
 }

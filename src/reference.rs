@@ -230,39 +230,27 @@ struct EdgeTexel {
     material: f32,
 }
 
-fn edge_texel(
-    g: &crate::renderer::GBufferReadback,
-    params: &EdgeParams,
-    x: u32,
-    y: u32,
-) -> EdgeTexel {
+fn edge_texel(g: &crate::renderer::GBufferReadback, params: &EdgeParams, x: u32, y: u32) -> EdgeTexel {
     let i = (y * g.width + x) as usize;
     let depth = g.surface[i][0];
     let ndc_x = (x as f32 + 0.5) / params.width as f32 * 2.0 - 1.0;
     let ndc_y = (y as f32 + 0.5) / params.height as f32 * 2.0 - 1.0;
+    // The view ray through the pixel centre at depth 1; v = −ray, and only the sign of n·v
+    // matters, so neither is normalised.
     let ray = Vec3::new(ndc_x * params.tan_half_fov[0], -ndc_y * params.tan_half_fov[1], -1.0);
-    let view = -ray.normalize();
     let [nx, ny, nz, _] = g.normal[i];
     let normal = Vec3::new(nx, ny, nz);
-    let normal_length = normal.length();
-    let n_dot_v = if normal_length > 0.5 { normal.dot(view) / normal_length } else { 0.0 };
+    let n_dot_v = if normal.dot(normal) > 0.25 { -normal.dot(ray) } else { 0.0 };
     let [fx, fy, fz, material] = g.facet[i];
     let facet = Vec3::new(fx, fy, fz);
     let facet_length = facet.length();
     let facet_ok = facet_length > 0.5 && facet_length < 2.0;
     let facet = if facet_ok { facet / facet_length } else { Vec3::ZERO };
-    let c = facet.dot(view).abs();
+    let f_dot_ray = facet.dot(ray);
+    let cos2 = f_dot_ray * f_dot_ray / ray.dot(ray);
     let grazing =
-        if facet_ok { ((1.0 - c * c).max(0.0).sqrt() / c.max(1e-3)).min(1e3) } else { 0.0 };
-    EdgeTexel {
-        geometry: depth > 0.0,
-        depth,
-        position: ray * depth,
-        n_dot_v,
-        facet,
-        grazing,
-        material,
-    }
+        if facet_ok { ((1.0 - cos2).max(0.0) / cos2.max(1e-6)).sqrt().min(1e3) } else { 0.0 };
+    EdgeTexel { geometry: depth > 0.0, depth, position: ray * depth, n_dot_v, facet, grazing, material }
 }
 
 fn pair_edges(p: &EdgeTexel, q: &EdgeTexel, q_after_p: bool, params: &EdgeParams) -> u32 {

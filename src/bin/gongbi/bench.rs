@@ -55,6 +55,7 @@ pub fn run(renderer: &mut Renderer, camera: &Camera, frames: usize) -> Result<Re
         passes: vec![
             ("gbuffer", of(|t| t.gbuffer_ms)),
             ("shading", of(|t| t.shading_ms)),
+            ("edges", of(|t| t.edges_ms)),
             ("composite", of(|t| t.composite_ms)),
         ],
         frame: of(|t| t.frame_ms),
