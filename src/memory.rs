@@ -435,3 +435,54 @@ fn copy_into(buffer: &mut Buffer, data: &[u8], name: &str) -> Result<()> {
     mapped[..data.len()].copy_from_slice(data);
     Ok(())
 }
+
+impl Context {
+    /// This device's buffer-to-buffer copy bandwidth in GB/s (bytes read plus bytes written,
+    /// per second): the wall time of a submitted `vkCmdCopyBuffer` of `bytes` bytes, less that
+    /// of an empty submission, best of `repeats`. (Wall time, not timestamps: lavapipe's
+    /// timestamps around transfers and compute are wrong.) The floor of a pass is the bytes it
+    /// must read and write over this.
+    pub fn copy_bandwidth(&self, bytes: u64, repeats: u32) -> Result<f64> {
+        let usage = vk::BufferUsageFlags::TRANSFER_SRC | vk::BufferUsageFlags::TRANSFER_DST;
+        let src = self.create_buffer("bandwidth source", bytes, usage, MemoryLocation::GpuOnly)?;
+        let dst =
+            self.create_buffer("bandwidth destination", bytes, usage, MemoryLocation::GpuOnly);
+        let dst = match dst {
+            Ok(dst) => dst,
+            Err(e) => {
+                self.destroy_buffer(src);
+                return Err(e);
+            }
+        };
+        let timed = |copy: bool| -> Result<f64> {
+            let mut best = f64::INFINITY;
+            for _ in 0..repeats.max(1) {
+                let start = std::time::Instant::now();
+                self.submit_once(|cmd| {
+                    if copy {
+                        let region = vk::BufferCopy::default().size(bytes);
+                        // SAFETY: our own buffers of `bytes` bytes, not in use elsewhere.
+                        unsafe { self.device().cmd_copy_buffer(cmd, src.raw, dst.raw, &[region]) };
+                    }
+                })?;
+                best = best.min(start.elapsed().as_secs_f64());
+            }
+            Ok(best)
+        };
+        // Touch every page of both buffers first, so the timing sees memory, not page faults.
+        let warmed = self.submit_once(|cmd| {
+            // SAFETY: our own buffers, not in use elsewhere.
+            unsafe {
+                self.device().cmd_fill_buffer(cmd, src.raw, 0, vk::WHOLE_SIZE, 0x5a5a_5a5a);
+                self.device().cmd_fill_buffer(cmd, dst.raw, 0, vk::WHOLE_SIZE, 0);
+            }
+        });
+        let result = warmed.and_then(|()| timed(false)).and_then(|empty| {
+            let copy = timed(true)?;
+            Ok(2.0 * bytes as f64 / (copy - empty).max(1e-9) / 1e9)
+        });
+        self.destroy_buffer(dst);
+        self.destroy_buffer(src);
+        result
+    }
+}

@@ -230,7 +230,12 @@ struct EdgeTexel {
     material: f32,
 }
 
-fn edge_texel(g: &crate::renderer::GBufferReadback, params: &EdgeParams, x: u32, y: u32) -> EdgeTexel {
+fn edge_texel(
+    g: &crate::renderer::GBufferReadback,
+    params: &EdgeParams,
+    x: u32,
+    y: u32,
+) -> EdgeTexel {
     let i = (y * g.width + x) as usize;
     let depth = g.surface[i][0];
     let ndc_x = (x as f32 + 0.5) / params.width as f32 * 2.0 - 1.0;
@@ -250,7 +255,15 @@ fn edge_texel(g: &crate::renderer::GBufferReadback, params: &EdgeParams, x: u32,
     let cos2 = f_dot_ray * f_dot_ray / ray.dot(ray);
     let grazing =
         if facet_ok { ((1.0 - cos2).max(0.0) / cos2.max(1e-6)).sqrt().min(1e3) } else { 0.0 };
-    EdgeTexel { geometry: depth > 0.0, depth, position: ray * depth, n_dot_v, facet, grazing, material }
+    EdgeTexel {
+        geometry: depth > 0.0,
+        depth,
+        position: ray * depth,
+        n_dot_v,
+        facet,
+        grazing,
+        material,
+    }
 }
 
 fn pair_edges(p: &EdgeTexel, q: &EdgeTexel, q_after_p: bool, params: &EdgeParams) -> u32 {

@@ -20,6 +20,17 @@ fn stat(mut values: Vec<f64>) -> Stat {
     Stat { median, min: values[0], max: values[n - 1] }
 }
 
+/// Bytes each screen-space pass must read and write per pixel: its G-buffer inputs and its
+/// outputs, each once (the formats in src/passes/*.rs). The G-buffer pass rasterises: no floor.
+pub const PASS_BYTES_PER_PIXEL: &[(&str, u32)] = &[
+    // normal 8 + surface 8 + albedo 4 in, shaded 8 out.
+    ("shading", 28),
+    // normal 8 + facet 8 + surface 8 in, flags 4 out.
+    ("edges", 28),
+    // surface 8 + shaded 8 + flags 4 in, target 4 out.
+    ("composite", 24),
+];
+
 /// The per-pass statistics of a run.
 pub struct Report {
     pub passes: Vec<(&'static str, Stat)>,

@@ -177,9 +177,23 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
     let report = bench::run(&mut renderer, &camera, args.frames)?;
     let device = &ctx.info().name;
     let triangles = renderer.triangle_count();
+    let bandwidth = ctx.copy_bandwidth(256 << 20, 5).map_err(|e| e.to_string())?;
+    let pixels = args.width as f64 * args.height as f64;
+    // The floor of a pass: the bytes it must move over the copy bandwidth, in ms.
+    let floor = |name: &str| {
+        bench::PASS_BYTES_PER_PIXEL
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, bytes)| *bytes as f64 * pixels / (bandwidth * 1e9) * 1e3)
+    };
     if args.json {
         let passes: serde_json::Map<_, _> =
             report.passes.iter().map(|(name, s)| (name.to_string(), s.median.into())).collect();
+        let floors: serde_json::Map<_, _> = report
+            .passes
+            .iter()
+            .filter_map(|(name, _)| floor(name).map(|f| (name.to_string(), f.into())))
+            .collect();
         let json = serde_json::json!({
             "device": device,
             "width": args.width,
@@ -189,18 +203,32 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
             "frame_ms": report.frame.median,
             "cpu_frame_ms": report.cpu_frame.median,
             "passes": passes,
+            "copy_bandwidth_gb_s": bandwidth,
+            "floor_ms": floors,
             // The plain Lambert forward baseline is not implemented yet.
             "baseline_forward_ms": null,
         });
         println!("{json}");
     } else {
         println!(
-            "device {device}, {}x{}, {triangles} triangles, {} frames",
+            "device {device}, {}x{}, {triangles} triangles, {} frames, copy bandwidth {bandwidth:.1} GB/s",
             args.width, args.height, args.frames
         );
-        println!("{:<12} {:>10} {:>10} {:>10}", "pass", "median ms", "min ms", "max ms");
-        let frame = [("frame (GPU)", &report.frame), ("frame (CPU)", &report.cpu_frame)];
-        for (name, s) in report.passes.iter().map(|(n, s)| (*n, s)).chain(frame) {
+        println!(
+            "{:<12} {:>10} {:>10} {:>10} {:>10} {:>8}",
+            "pass", "median ms", "min ms", "max ms", "floor ms", "ratio"
+        );
+        for (name, s) in &report.passes {
+            let (f, ratio) = match floor(name) {
+                Some(f) => (format!("{f:.2}"), format!("{:.1}x", s.median / f)),
+                None => ("-".into(), "-".into()),
+            };
+            println!(
+                "{name:<12} {:>10.3} {:>10.3} {:>10.3} {f:>10} {ratio:>8}",
+                s.median, s.min, s.max
+            );
+        }
+        for (name, s) in [("frame (GPU)", &report.frame), ("frame (CPU)", &report.cpu_frame)] {
             println!("{name:<12} {:>10.3} {:>10.3} {:>10.3}", s.median, s.min, s.max);
         }
     }
