@@ -38,6 +38,7 @@ pub mod error;
 pub mod geometry;
 pub mod gpu_scene;
 pub mod gpu_types;
+pub mod ground_truth;
 pub mod memory;
 pub mod obj;
 pub mod passes;

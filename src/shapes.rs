@@ -16,7 +16,14 @@ pub fn uv_sphere(center: Vec3, radius: f32, segments: u32, rings: u32) -> Indexe
         for segment in 0..=segments {
             let u = segment as f32 / segments as f32;
             let phi = u * std::f32::consts::TAU;
-            let normal = Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin());
+            // Exact poles and an exact seam: f32 sin(π) and sin(2π) are not 0, and positions
+            // that differ by 1e-7 would not weld, leaving the sphere open.
+            let phi = if segment == segments { 0.0 } else { phi };
+            let normal = match ring {
+                0 => Vec3::Y,
+                r if r == rings => -Vec3::Y,
+                _ => Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin()),
+            };
             mesh.positions.push(center + radius * normal);
             mesh.normals.push(normal);
             mesh.uvs.push(Vec2::new(u, 1.0 - v));

@@ -28,8 +28,30 @@ enum Command {
     Render(RenderArgs),
     /// Time each pass on the GPU (timestamp queries), median over many frames.
     Bench(BenchArgs),
+    /// Score the ink lines against the object-space truth: precision and recall of the
+    /// screen-space silhouettes and creases against the mesh's visible silhouette and crease
+    /// edges, depth-tested against the frame's own depth buffer.
+    LineQuality(LineQualityArgs),
     /// Show the Vulkan device gongbi would use, its limits and what gongbi enables.
     Info,
+}
+
+#[derive(clap::Args)]
+struct LineQualityArgs {
+    /// An OBJ file. Without one: the built-in scene.
+    model: Option<PathBuf>,
+    /// Output width in pixels.
+    #[arg(long, default_value_t = 1920)]
+    width: u32,
+    /// Output height in pixels.
+    #[arg(long, default_value_t = 1080)]
+    height: u32,
+    /// A line pixel counts as found (or as true) within this many pixels of the other set.
+    #[arg(long, default_value_t = 1.5)]
+    tolerance: f32,
+    /// Read the camera from a JSON file (as written by `render --camera-out`).
+    #[arg(long)]
+    camera: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -105,6 +127,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render(&args),
         Command::Bench(args) => run_bench(&args),
+        Command::LineQuality(args) => line_quality(&args),
         Command::Info => info(),
     };
     match result {
@@ -268,6 +291,35 @@ fn render(args: &RenderArgs) -> Result<(), String> {
             .map_err(|e| format!("{}: cannot write camera file: {e}", path.display()))?;
     }
     check_validation(&validation)
+}
+
+fn line_quality(args: &LineQualityArgs) -> Result<(), String> {
+    let scene = load_scene(args.model.as_deref())?;
+    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
+    let ctx = context()?;
+    let mut renderer = renderer(&ctx, &scene, args.width, args.height, Style::default())?;
+    let quality =
+        gongbi::ground_truth::line_quality(&mut renderer, &scene, &camera, args.tolerance)
+            .map_err(|e| e.to_string())?;
+    println!(
+        "{}x{}, {} triangles, tolerance {} px",
+        args.width,
+        args.height,
+        scene.triangle_count(),
+        args.tolerance
+    );
+    println!(
+        "{:<11} {:>9} {:>7} {:>12} {:>11}",
+        "line", "precision", "recall", "found px", "truth px"
+    );
+    for (name, pr) in [("silhouette", quality.silhouette), ("crease", quality.crease)] {
+        println!(
+            "{name:<11} {:>9.3} {:>7.3} {:>12} {:>11}",
+            pr.precision, pr.recall, pr.found, pr.truth
+        );
+    }
+    drop(renderer);
+    check_validation(&ctx.validation())
 }
 
 fn info() -> Result<(), String> {
