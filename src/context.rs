@@ -144,6 +144,19 @@ struct Candidate {
     queue_family: u32,
 }
 
+/// What a context that presents to a window needs besides a [`ContextDesc`]: the window
+/// system's instance extensions, and the surface (made once the instance exists) that the
+/// chosen queue family must be able to present to. The device then gets `VK_KHR_swapchain`.
+pub(crate) struct Presentation<'a> {
+    /// Instance extensions for the surface (`VK_KHR_surface` and the platform's).
+    pub instance_extensions: Vec<&'static CStr>,
+    /// Creates the surface from the new instance.
+    pub create_surface: &'a mut dyn FnMut(&ash::Entry, &ash::Instance) -> Result<vk::SurfaceKHR>,
+}
+
+/// The device extensions a presenting context enables.
+pub const PRESENT_DEVICE_EXTENSIONS: &[&CStr] = &[ash::khr::swapchain::NAME];
+
 impl Context {
     /// Loads Vulkan, creates an instance (with validation when asked), picks a device and
     /// creates it with the features gongbi needs.
@@ -151,21 +164,49 @@ impl Context {
     /// Errors: [`Error::Loader`] without a Vulkan loader, [`Error::Unsupported`] naming what
     /// no device (or the named device) offers, [`Error::Vulkan`] for a failed call.
     pub fn new(desc: &ContextDesc) -> Result<Self> {
+        Self::create(desc, None).map(|(context, _)| context)
+    }
+
+    /// [`Context::new`], and with `present` also the surface it describes: the instance gets
+    /// the surface's extensions, only a queue family that can present to the surface is
+    /// chosen, and the device gets [`PRESENT_DEVICE_EXTENSIONS`]. The caller owns the surface
+    /// (null without `present`) and destroys it before the context.
+    pub(crate) fn create(
+        desc: &ContextDesc,
+        present: Option<Presentation<'_>>,
+    ) -> Result<(Self, vk::SurfaceKHR)> {
         // SAFETY: loading the system's libvulkan; its entry points are called as the spec says.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::Loader(e.to_string()))?;
         let validation = Arc::new(ValidationLog::default());
-        let (instance, debug) = create_instance(&entry, desc.validation, &validation)?;
+        let extra_extensions = present.as_ref().map_or(&[][..], |p| &p.instance_extensions[..]);
+        let (instance, debug) =
+            create_instance(&entry, desc.validation, extra_extensions, &validation)?;
+        // Only with the surface extensions enabled: without them its functions are stubs.
+        let surface_loader =
+            present.is_some().then(|| ash::khr::surface::Instance::new(&entry, &instance));
+        let mut surface = vk::SurfaceKHR::null();
         // From here on, a failure must destroy what was made: build the rest in a closure.
         let rest = (|| {
-            let candidate = choose_device(&instance, desc.device_name.as_deref())?;
-            let (device, queue) = create_device(&instance, &candidate)?;
+            if let Some(present) = present {
+                surface = (present.create_surface)(&entry, &instance)?;
+            }
+            let present = surface_loader.as_ref().map(|loader| (loader, surface));
+            let candidate = choose_device(&instance, desc.device_name.as_deref(), present)?;
+            let extensions = if present.is_some() { PRESENT_DEVICE_EXTENSIONS } else { &[] };
+            let (device, queue) = create_device(&instance, &candidate, extensions)?;
             Ok((candidate, device, queue))
         })();
         let (candidate, device, queue) = match rest {
             Ok(rest) => rest,
             Err(e) => {
-                // SAFETY: nothing else was created from this instance.
-                unsafe { destroy_instance(&instance, &debug) };
+                // SAFETY: nothing else was created from this instance; a null surface is
+                // ignored.
+                unsafe {
+                    if let Some(loader) = &surface_loader {
+                        loader.destroy_surface(surface, None);
+                    }
+                    destroy_instance(&instance, &debug);
+                }
                 return Err(e);
             }
         };
@@ -190,13 +231,22 @@ impl Context {
                 // SAFETY: the device is idle and owns nothing else yet.
                 unsafe {
                     device.destroy_device(None);
+                    if let Some(loader) = &surface_loader {
+                        loader.destroy_surface(surface, None);
+                    }
                     destroy_instance(&instance, &debug);
                 }
                 return Err(e);
             }
         };
-        let info = device_info(&instance, &candidate, desc.validation);
-        Ok(Context {
+        let mut info = device_info(&instance, &candidate, desc.validation);
+        if surface != vk::SurfaceKHR::null() {
+            info.enabled_extensions = PRESENT_DEVICE_EXTENSIONS
+                .iter()
+                .map(|e| e.to_string_lossy().into_owned())
+                .collect();
+        }
+        let context = Context {
             entry,
             instance,
             debug,
@@ -208,7 +258,8 @@ impl Context {
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             once: Mutex::new(once),
             info,
-        })
+        };
+        Ok((context, surface))
     }
 
     /// The loaded Vulkan entry points.
@@ -377,6 +428,7 @@ type Instance =
 fn create_instance(
     entry: &ash::Entry,
     validation: bool,
+    extra_extensions: &[&'static CStr],
     log: &Arc<ValidationLog>,
 ) -> Result<Instance> {
     // SAFETY: valid entry points; all pointers in the create infos outlive the calls.
@@ -404,6 +456,20 @@ fn create_instance(
             layers.push(VALIDATION_LAYER.as_ptr());
             extensions.push(ash::ext::debug_utils::NAME.as_ptr());
             extensions.push(ash::ext::validation_features::NAME.as_ptr());
+        }
+        if !extra_extensions.is_empty() {
+            let available = entry
+                .enumerate_instance_extension_properties(None)
+                .vk("vkEnumerateInstanceExtensionProperties")?;
+            for wanted in extra_extensions {
+                if !available.iter().any(|e| e.extension_name_as_c_str() == Ok(*wanted)) {
+                    return Err(Error::unsupported(format!(
+                        "the instance extension {} (for a window surface)",
+                        wanted.to_string_lossy()
+                    )));
+                }
+                extensions.push(wanted.as_ptr());
+            }
         }
         let app = vk::ApplicationInfo::default()
             .application_name(c"gongbi")
@@ -462,9 +528,24 @@ fn device_type_rank(device_type: vk::PhysicalDeviceType) -> u32 {
 }
 
 /// Why a device cannot run gongbi, or `None` when it can.
-fn missing_support(instance: &ash::Instance, device: vk::PhysicalDevice) -> Option<String> {
+fn missing_support(
+    instance: &ash::Instance,
+    device: vk::PhysicalDevice,
+    extensions: &[&CStr],
+) -> Option<String> {
     // SAFETY: a physical device enumerated from this instance.
     unsafe {
+        if !extensions.is_empty() {
+            let Ok(available) = instance.enumerate_device_extension_properties(device) else {
+                return Some("a readable list of device extensions".into());
+            };
+            let missing = extensions.iter().find(|wanted| {
+                !available.iter().any(|e| e.extension_name_as_c_str() == Ok(**wanted))
+            });
+            if let Some(missing) = missing {
+                return Some(format!("the device extension {}", missing.to_string_lossy()));
+            }
+        }
         let properties = instance.get_physical_device_properties(device);
         if properties.api_version < REQUIRED_API_VERSION {
             return Some(format!(
@@ -486,7 +567,14 @@ fn missing_support(instance: &ash::Instance, device: vk::PhysicalDevice) -> Opti
     }
 }
 
-fn choose_device(instance: &ash::Instance, name_filter: Option<&str>) -> Result<Candidate> {
+/// The surface a presenting context's queue family must present to, and its loader.
+type PresentSurface<'a> = (&'a ash::khr::surface::Instance, vk::SurfaceKHR);
+
+fn choose_device(
+    instance: &ash::Instance,
+    name_filter: Option<&str>,
+    present: Option<PresentSurface<'_>>,
+) -> Result<Candidate> {
     // SAFETY: enumerating and querying the physical devices of a valid instance.
     let devices =
         unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
@@ -509,10 +597,27 @@ fn choose_device(instance: &ash::Instance, name_filter: Option<&str>) -> Result<
             }
         }
         let wanted = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
-        let family = families.iter().position(|f| f.queue_flags.contains(wanted));
-        let problem = match family {
-            None => Some("a queue family with graphics and compute".to_string()),
-            Some(_) => missing_support(instance, physical_device),
+        let family = families.iter().enumerate().position(|(index, f)| {
+            f.queue_flags.contains(wanted)
+                && present.map_or(true, |(loader, surface)| {
+                    // SAFETY: a family index of this device and a surface of this instance.
+                    unsafe {
+                        loader.get_physical_device_surface_support(
+                            physical_device,
+                            index as u32,
+                            surface,
+                        )
+                    }
+                    .unwrap_or(false)
+                })
+        });
+        let extensions = if present.is_some() { PRESENT_DEVICE_EXTENSIONS } else { &[] };
+        let problem = match (family, present) {
+            (None, None) => Some("a queue family with graphics and compute".to_string()),
+            (None, Some(_)) => Some(
+                "a queue family with graphics and compute that can present to the window".into(),
+            ),
+            (Some(_), _) => missing_support(instance, physical_device, extensions),
         };
         match (problem, family) {
             (None, Some(family)) => candidates.push(Candidate {
@@ -540,6 +645,7 @@ fn choose_device(instance: &ash::Instance, name_filter: Option<&str>) -> Result<
 fn create_device(
     instance: &ash::Instance,
     candidate: &Candidate,
+    extensions: &[&CStr],
 ) -> Result<(ash::Device, vk::Queue)> {
     let priorities = [1.0];
     let queues = [vk::DeviceQueueCreateInfo::default()
@@ -549,8 +655,11 @@ fn create_device(
         .dynamic_rendering(true)
         .synchronization2(true)
         .maintenance4(true);
-    let info =
-        vk::DeviceCreateInfo::default().queue_create_infos(&queues).push_next(&mut features13);
+    let extensions: Vec<_> = extensions.iter().map(|e| e.as_ptr()).collect();
+    let info = vk::DeviceCreateInfo::default()
+        .queue_create_infos(&queues)
+        .enabled_extension_names(&extensions)
+        .push_next(&mut features13);
     // SAFETY: the candidate was checked to support every feature enabled here.
     unsafe {
         let device =
