@@ -27,6 +27,11 @@
 //! Choices this crate makes where SPEC.md says "choose" are documented where they are made:
 //! G-buffer formats in [`passes::gbuffer`], curvature in [`geometry`], the `k_v` mapping in
 //! [`reference::curvature_weight`], `map_Ka` as linear data with Rec. 709 luminance.
+//!
+//! The cargo feature `window` (on by default) adds `surface` and `swapchain`: a context
+//! that presents to a window (`Context::new_for_window`) and a swapchain with frames in
+//! flight, for the winit demo (`examples/demo`). A backend that draws into its own images
+//! builds with `default-features = false` and compiles no window code.
 
 #![warn(missing_docs)]
 
@@ -49,6 +54,10 @@ pub mod scene;
 pub mod shaders;
 pub mod shapes;
 pub mod style;
+#[cfg(feature = "window")]
+pub mod surface;
+#[cfg(feature = "window")]
+pub mod swapchain;
 pub mod sync;
 
 pub use camera::Camera;
