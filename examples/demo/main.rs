@@ -1,0 +1,232 @@
+//! The gongbi demo: a model in a window, orbited with the mouse, with live debug views and
+//! style presets, and screenshots.
+//!
+//! ```text
+//! cargo run --release --example demo -- [MODEL.obj] [--width W] [--height H]
+//!     [--camera FILE.json] [--style gongbi|paper] [--view NAME]
+//!     [--frames N] [--screenshot PATH] [--resize-at K WxH]
+//! ```
+//!
+//! Left drag orbits, right or middle drag pans, the wheel zooms, F frames the model again,
+//! the number keys pick the view in `View::ALL`'s order (1 final, 2 normal, 3 facet-normal,
+//! 4 depth, 5 ambient, 6 curvature, 7 steps, 8 lines), P switches the preset, O, C and M toggle
+//! silhouette, crease and material-boundary lines, S saves a screenshot, Esc quits. The title
+//! shows the frame time and each pass's GPU time. `GONGBI_VALIDATION=1` turns the validation layers on; any message makes the demo
+//! exit non-zero with their count.
+
+mod orbit;
+mod screenshot;
+mod viewer;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use clap::Parser;
+use gongbi::context::ValidationLog;
+use gongbi::{Camera, Scene, Style, View};
+use winit::application::ApplicationHandler;
+use winit::event::WindowEvent;
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::window::WindowId;
+
+use viewer::Viewer;
+
+#[derive(Parser)]
+#[command(name = "demo", about = "The gongbi renderer in a window")]
+struct Args {
+    /// An OBJ file (with its MTL and textures beside it). Without one: the built-in scene.
+    model: Option<PathBuf>,
+    /// The window's initial width in pixels.
+    #[arg(long, default_value_t = 1280)]
+    width: u32,
+    /// The window's initial height in pixels.
+    #[arg(long, default_value_t = 720)]
+    height: u32,
+    /// Read the camera from a JSON file (as written by `gongbi render --camera-out`).
+    #[arg(long)]
+    camera: Option<PathBuf>,
+    /// The first style preset: gongbi or paper (P switches).
+    #[arg(long, default_value = "gongbi")]
+    style: String,
+    /// The first view: final, normal, facet-normal, depth, ambient, curvature, steps or lines.
+    #[arg(long, default_value = "final")]
+    view: String,
+    /// Render this many frames, save the last one to --screenshot (if given), and exit.
+    #[arg(long)]
+    frames: Option<u64>,
+    /// Where S (and the last of --frames) saves the screenshot PNG. Without it, S writes
+    /// gongbi-screenshot-N.png in the current folder.
+    #[arg(long)]
+    screenshot: Option<PathBuf>,
+    /// For tests: before frame K, ask for a window of W×H pixels (the --frames run then ends
+    /// only once the window has that size).
+    #[arg(long, num_args = 2, value_names = ["K", "WxH"])]
+    resize_at: Option<Vec<String>>,
+}
+
+/// What the viewer is asked to do, checked and parsed.
+pub struct Options {
+    /// The window's initial size.
+    pub size: (u32, u32),
+    /// The model's path, for the title.
+    pub model_name: String,
+    /// The camera from `--camera`; `None` frames the scene.
+    pub camera: Option<Camera>,
+    /// Index into [`gongbi::style::PRESETS`].
+    pub preset: usize,
+    /// Index into [`View::ALL`].
+    pub view: usize,
+    /// `--frames`.
+    pub frames: Option<u64>,
+    /// `--screenshot`.
+    pub screenshot: Option<PathBuf>,
+    /// `--resize-at`: the frame, and the size asked for.
+    pub resize_at: Option<(u64, u32, u32)>,
+}
+
+/// Prints the `log` crate's warnings and errors (validation messages among them) on stderr.
+struct StderrLog;
+
+impl log::Log for StderrLog {
+    fn enabled(&self, metadata: &log::Metadata) -> bool {
+        metadata.level() <= log::Level::Warn
+    }
+
+    fn log(&self, record: &log::Record) {
+        if self.enabled(record.metadata()) {
+            let level = record.level().to_string().to_lowercase();
+            eprintln!("demo: {level}: {}", record.args());
+        }
+    }
+
+    fn flush(&self) {}
+}
+
+fn main() -> ExitCode {
+    static LOGGER: StderrLog = StderrLog;
+    let _ = log::set_logger(&LOGGER).map(|()| log::set_max_level(log::LevelFilter::Warn));
+    match run(Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("demo: error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(args: Args) -> Result<(), String> {
+    let options = options(&args)?;
+    let scene = match &args.model {
+        Some(path) => gongbi::obj::load_obj(path),
+        None => gongbi::default_scene::load(),
+    }
+    .map(|(scene, _report)| scene)
+    .map_err(|e| e.to_string())?;
+    if scene.bounds().is_none() {
+        return Err("the scene has no vertices".into());
+    }
+    let event_loop = EventLoop::new().map_err(|e| format!("cannot open a window: {e}"))?;
+    event_loop.set_control_flow(ControlFlow::Wait);
+    let mut app = App { options, scene, viewer: None, validation: None, outcome: Ok(()) };
+    event_loop.run_app(&mut app).map_err(|e| format!("the window's event loop failed: {e}"))?;
+    // Everything on the GPU is destroyed before the validation log is read: destruction is
+    // validated too, and the allocator reports leaks when the context goes.
+    app.viewer = None;
+    let outcome = std::mem::replace(&mut app.outcome, Ok(()));
+    drop(app.scene);
+    match app.validation.map_or(0, |log: Arc<ValidationLog>| log.count()) {
+        0 => outcome,
+        n => Err(format!("{n} validation messages (see above)")),
+    }
+}
+
+fn options(args: &Args) -> Result<Options, String> {
+    let view = View::ALL.iter().position(|(_, name)| *name == args.view).ok_or_else(|| {
+        let names: Vec<_> = View::ALL.iter().map(|(_, n)| *n).collect();
+        format!("unknown view {:?} (views: {})", args.view, names.join(", "))
+    })?;
+    Style::preset(&args.style).map_err(|e| e.to_string())?;
+    let preset = gongbi::style::PRESETS.iter().position(|p| *p == args.style).unwrap_or(0);
+    if args.width == 0 || args.height == 0 {
+        return Err(format!("window size {}x{} (each side at least 1)", args.width, args.height));
+    }
+    let camera = match &args.camera {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("{}: cannot read camera file: {e}", path.display()))?;
+            Some(Camera::from_json(&text, path).map_err(|e| e.to_string())?)
+        }
+        None => None,
+    };
+    let resize_at = match args.resize_at.as_deref() {
+        None => None,
+        Some([frame, size]) => {
+            let bad = || format!("--resize-at {frame} {size}: expected a frame and WxH");
+            let frame = frame.parse().map_err(|_| bad())?;
+            let (w, h) = size.split_once('x').ok_or_else(bad)?;
+            let (w, h): (u32, u32) = (w.parse().map_err(|_| bad())?, h.parse().map_err(|_| bad())?);
+            if w == 0 || h == 0 {
+                return Err(bad());
+            }
+            Some((frame, w, h))
+        }
+        Some(_) => return Err("--resize-at takes a frame and WxH".into()),
+    };
+    let model_name = args.model.as_ref().map_or("built-in scene".into(), |p| {
+        p.file_name().unwrap_or(p.as_os_str()).to_string_lossy().into_owned()
+    });
+    Ok(Options {
+        size: (args.width, args.height),
+        model_name,
+        camera,
+        preset,
+        view,
+        frames: args.frames,
+        screenshot: args.screenshot.clone(),
+        resize_at,
+    })
+}
+
+/// winit's side: creates the viewer when the event loop starts, hands it the window's events,
+/// and ends the loop on the first error.
+struct App {
+    options: Options,
+    scene: Scene,
+    viewer: Option<Viewer>,
+    validation: Option<Arc<ValidationLog>>,
+    outcome: Result<(), String>,
+}
+
+impl App {
+    fn fail(&mut self, event_loop: &ActiveEventLoop, message: String) {
+        if self.outcome.is_ok() {
+            self.outcome = Err(message);
+        }
+        event_loop.exit();
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.viewer.is_some() {
+            return;
+        }
+        match Viewer::new(event_loop, &self.options, &self.scene) {
+            Ok(viewer) => {
+                self.validation = Some(viewer.validation());
+                self.viewer = Some(viewer);
+            }
+            Err(message) => self.fail(event_loop, message),
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
+        let Some(viewer) = &mut self.viewer else { return };
+        match viewer.handle(event, &self.scene) {
+            Ok(viewer::Next::Continue) => {}
+            Ok(viewer::Next::Exit) => event_loop.exit(),
+            Err(message) => self.fail(event_loop, message),
+        }
+    }
+}

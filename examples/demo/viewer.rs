@@ -1,0 +1,478 @@
+//! The window, its swapchain and the renderer, the frame loop, and what each input does.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use ash::vk;
+use gongbi::context::ValidationLog;
+use gongbi::renderer::PassTimings;
+use gongbi::scene::Bounds;
+use gongbi::style::PRESETS;
+use gongbi::swapchain::Swapchain;
+use gongbi::{Camera, Context, ContextDesc, Renderer, RendererDesc, Scene, Style, View};
+use winit::dpi::{PhysicalPosition, PhysicalSize};
+use winit::event::{ElementState, KeyEvent, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::ActiveEventLoop;
+use winit::keyboard::{KeyCode, PhysicalKey};
+use winit::window::Window;
+
+use crate::screenshot::Readback;
+use crate::{orbit, Options};
+
+/// How often the title's figures are refreshed.
+const TITLE_PERIOD: Duration = Duration::from_millis(500);
+/// How long GPU times may go unread because frames are always in flight, before one frame
+/// waits for the GPU to read them.
+const TIMINGS_MAX_AGE: Duration = Duration::from_secs(2);
+/// How long a `--resize-at` may take to reach the window before the run fails.
+const RESIZE_TIMEOUT: Duration = Duration::from_secs(10);
+/// Pixels a line of mouse-wheel scrolling counts for, for pixel-precise wheels.
+const PIXELS_PER_NOTCH: f32 = 40.0;
+
+/// What the event loop does after an event.
+pub enum Next {
+    /// Keep going.
+    Continue,
+    /// Leave the event loop.
+    Exit,
+}
+
+/// A mouse drag in progress.
+#[derive(Clone, Copy, PartialEq)]
+enum Drag {
+    None,
+    Orbit,
+    Pan,
+}
+
+/// The figures the title shows.
+struct Stats {
+    since: Instant,
+    frames: u32,
+    last_frame: Option<Instant>,
+    frame_ms: Option<f64>,
+    gpu: Option<PassTimings>,
+    gpu_read: Instant,
+    /// GPU time reads that found every frame finished, and those that had to wait.
+    reads_free: u32,
+    reads_waited: u32,
+}
+
+/// Everything that lives while the window is open. Fields drop in order: the renderer and the
+/// swapchain (each waits for the GPU first), then the window, then the context.
+pub struct Viewer {
+    renderer: Renderer,
+    swapchain: Swapchain,
+    window: Arc<Window>,
+    ctx: Arc<Context>,
+    bounds: Bounds,
+    camera: Camera,
+    preset: usize,
+    /// Silhouette, crease and material-boundary lines on or off, over every preset.
+    lines_on: [bool; 3],
+    view: usize,
+    model_name: String,
+    /// The swapchain no longer fits the window: recreate it before the next frame.
+    stale: bool,
+    /// The window has a zero size: no swapchain, no frames, until it has one again.
+    minimised: bool,
+    frames: u64,
+    frame_limit: Option<u64>,
+    resize_at: Option<(u64, u32, u32)>,
+    /// A `--resize-at` size asked for and not yet reached, and when it was asked.
+    resize_pending: Option<(vk::Extent2D, Instant)>,
+    screenshot_path: Option<PathBuf>,
+    screenshot_wanted: bool,
+    screenshots_saved: u32,
+    cursor: Option<PhysicalPosition<f64>>,
+    drag: Drag,
+    stats: Stats,
+    /// Swapchain recreations after the first creation.
+    recreations: u32,
+}
+
+impl Viewer {
+    /// Opens the window and sets up Vulkan for it, with the scene uploaded.
+    pub fn new(
+        event_loop: &ActiveEventLoop,
+        options: &Options,
+        scene: &Scene,
+    ) -> Result<Viewer, String> {
+        let (width, height) = options.size;
+        let attributes = Window::default_attributes()
+            .with_title("gongbi")
+            .with_inner_size(PhysicalSize::new(width, height));
+        let window = event_loop
+            .create_window(attributes)
+            .map(Arc::new)
+            .map_err(|e| format!("cannot create a window: {e}"))?;
+        let (ctx, surface) = Context::new_for_window(&ContextDesc::from_env(), window.clone())
+            .map_err(|e| e.to_string())?;
+        let size = window.inner_size();
+        let swapchain = Swapchain::new(surface, extent_of(size)).map_err(|e| e.to_string())?;
+        // A minimised start has no swapchain extent yet: size the renderer by the window (or
+        // 1×1) and resize it once the swapchain exists.
+        let extent = match swapchain.extent() {
+            vk::Extent2D { width: 0, .. } | vk::Extent2D { height: 0, .. } => {
+                vk::Extent2D { width: size.width.max(1), height: size.height.max(1) }
+            }
+            extent => extent,
+        };
+        let lines_on = [true; 3];
+        let style = styled(options.preset, lines_on)?;
+        let desc = RendererDesc { extent, target_format: swapchain.format(), style };
+        let mut renderer = Renderer::new(ctx.clone(), &desc).map_err(|e| e.to_string())?;
+        renderer.set_scene(scene).map_err(|e| e.to_string())?;
+        renderer.set_view(View::ALL[options.view].0).map_err(|e| e.to_string())?;
+        let bounds = scene.bounds().ok_or("the scene has no vertices")?;
+        let camera = match options.camera {
+            Some(camera) => camera,
+            None => framing(scene, extent),
+        };
+        let now = Instant::now();
+        let viewer = Viewer {
+            renderer,
+            swapchain,
+            window,
+            ctx,
+            bounds,
+            camera,
+            preset: options.preset,
+            lines_on,
+            view: options.view,
+            model_name: options.model_name.clone(),
+            stale: false,
+            minimised: false,
+            frames: 0,
+            frame_limit: options.frames,
+            resize_at: options.resize_at,
+            resize_pending: None,
+            screenshot_path: options.screenshot.clone(),
+            screenshot_wanted: false,
+            screenshots_saved: 0,
+            cursor: None,
+            drag: Drag::None,
+            stats: Stats {
+                since: now,
+                frames: 0,
+                last_frame: None,
+                frame_ms: None,
+                gpu: None,
+                gpu_read: now,
+                reads_free: 0,
+                reads_waited: 0,
+            },
+            recreations: 0,
+        };
+        viewer.update_title();
+        viewer.window.request_redraw();
+        Ok(viewer)
+    }
+
+    /// The context's validation log, to read after everything is destroyed.
+    pub fn validation(&self) -> Arc<ValidationLog> {
+        self.ctx.validation()
+    }
+
+    /// Reacts to one window event.
+    pub fn handle(&mut self, event: WindowEvent, scene: &Scene) -> Result<Next, String> {
+        match event {
+            WindowEvent::CloseRequested | WindowEvent::Destroyed => return Ok(Next::Exit),
+            WindowEvent::Resized(size) => {
+                self.stale = true;
+                if size.width > 0 && size.height > 0 {
+                    self.window.request_redraw();
+                }
+            }
+            WindowEvent::RedrawRequested => return self.redraw(),
+            WindowEvent::KeyboardInput {
+                event: KeyEvent { physical_key: PhysicalKey::Code(key), state, repeat, .. },
+                ..
+            } if state == ElementState::Pressed && !repeat => return self.key(key, scene),
+            WindowEvent::MouseInput { state, button, .. } => {
+                self.drag = match (state, button) {
+                    (ElementState::Pressed, MouseButton::Left) => Drag::Orbit,
+                    (ElementState::Pressed, MouseButton::Right | MouseButton::Middle) => Drag::Pan,
+                    (ElementState::Released, _) => Drag::None,
+                    _ => self.drag,
+                };
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                if let Some(last) = self.cursor.replace(position) {
+                    let (dx, dy) = ((position.x - last.x) as f32, (position.y - last.y) as f32);
+                    let height = self.renderer.extent().height as f32;
+                    match self.drag {
+                        Drag::Orbit => orbit::orbit(&mut self.camera, &self.bounds, dx, dy),
+                        Drag::Pan => orbit::pan(&mut self.camera, &self.bounds, dx, dy, height),
+                        Drag::None => {}
+                    }
+                }
+            }
+            WindowEvent::CursorLeft { .. } => self.cursor = None,
+            WindowEvent::MouseWheel { delta, .. } => {
+                let notches = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => y,
+                    MouseScrollDelta::PixelDelta(p) => p.y as f32 / PIXELS_PER_NOTCH,
+                };
+                orbit::zoom(&mut self.camera, &self.bounds, notches);
+            }
+            _ => {}
+        }
+        Ok(Next::Continue)
+    }
+
+    fn key(&mut self, key: KeyCode, scene: &Scene) -> Result<Next, String> {
+        let digit = [
+            (KeyCode::Digit1, KeyCode::Numpad1),
+            (KeyCode::Digit2, KeyCode::Numpad2),
+            (KeyCode::Digit3, KeyCode::Numpad3),
+            (KeyCode::Digit4, KeyCode::Numpad4),
+            (KeyCode::Digit5, KeyCode::Numpad5),
+            (KeyCode::Digit6, KeyCode::Numpad6),
+            (KeyCode::Digit7, KeyCode::Numpad7),
+            (KeyCode::Digit8, KeyCode::Numpad8),
+            (KeyCode::Digit9, KeyCode::Numpad9),
+        ]
+        .iter()
+        .position(|&(d, n)| key == d || key == n);
+        let line = [KeyCode::KeyO, KeyCode::KeyC, KeyCode::KeyM].iter().position(|&k| k == key);
+        match key {
+            KeyCode::Escape => return Ok(Next::Exit),
+            KeyCode::KeyF => self.camera = framing(scene, self.renderer.extent()),
+            KeyCode::KeyP => {
+                self.preset = (self.preset + 1) % PRESETS.len();
+                let style = styled(self.preset, self.lines_on)?;
+                self.renderer.set_style(style).map_err(|e| e.to_string())?;
+            }
+            KeyCode::KeyO | KeyCode::KeyC | KeyCode::KeyM => {
+                let Some(line) = line else { return Ok(Next::Continue) };
+                self.lines_on[line] = !self.lines_on[line];
+                let style = styled(self.preset, self.lines_on)?;
+                self.renderer.set_style(style).map_err(|e| e.to_string())?;
+            }
+            KeyCode::KeyS => self.screenshot_wanted = true,
+            _ => {
+                let Some(view) = digit.filter(|&i| i < View::ALL.len()) else {
+                    return Ok(Next::Continue);
+                };
+                self.renderer.set_view(View::ALL[view].0).map_err(|e| e.to_string())?;
+                self.view = view;
+            }
+        }
+        self.update_title();
+        Ok(Next::Continue)
+    }
+
+    /// Draws and presents one frame (or recreates the swapchain first, or waits while the
+    /// window is minimised).
+    fn redraw(&mut self) -> Result<Next, String> {
+        if self.stale || self.minimised {
+            let size = self.window.inner_size();
+            if !self.swapchain.recreate(extent_of(size)).map_err(|e| e.to_string())? {
+                // No frames until a Resized event brings a size back: the event loop waits.
+                self.minimised = true;
+                return Ok(Next::Continue);
+            }
+            self.minimised = false;
+            self.stale = false;
+            self.recreations += 1;
+            self.renderer.resize(self.swapchain.extent()).map_err(|e| e.to_string())?;
+        }
+        self.scripted_resize()?;
+        self.read_timings()?;
+        let Some(frame) = self.swapchain.acquire().map_err(|e| e.to_string())? else {
+            self.stale = true;
+            self.window.request_redraw();
+            return Ok(Next::Continue);
+        };
+        let last =
+            self.frame_limit.is_some_and(|n| self.frames + 1 >= n) && self.resize_pending.is_none();
+        let save = self.screenshot_wanted || (last && self.screenshot_path.is_some());
+        let layout_after = match save {
+            true => vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            false => vk::ImageLayout::PRESENT_SRC_KHR,
+        };
+        // SAFETY: the frame's command buffer is recording, on this renderer's device and
+        // queue family; its image is a live swapchain image (UNDEFINED is always a valid
+        // old layout); it is submitted by `present` below, and the renderer is only changed
+        // between frames (resize and set_scene wait for the device). `record` checks its
+        // inputs before it records anything, so on an error the frame is left unsubmitted
+        // and the demo ends (dropping the swapchain waits for the device).
+        let readback = unsafe {
+            let target = frame.target(layout_after);
+            self.renderer.record(frame.cmd, &target, &self.camera).map_err(|e| e.to_string())?;
+            match save {
+                true => Some(Readback::record(&self.ctx, &self.swapchain, &frame)?),
+                false => None,
+            }
+        };
+        let fits = self.swapchain.present(frame).map_err(|e| e.to_string())?;
+        self.stale |= !fits;
+        self.frames += 1;
+        self.count_frame();
+        if let Some(readback) = readback {
+            self.save(readback, last)?;
+        }
+        if last {
+            println!("demo: {}", self.summary());
+            return Ok(Next::Exit);
+        }
+        self.window.request_redraw();
+        Ok(Next::Continue)
+    }
+
+    /// `--resize-at K WxH`: asks for the size before frame K and tracks whether it arrived.
+    fn scripted_resize(&mut self) -> Result<(), String> {
+        if let Some((frame, width, height)) = self.resize_at {
+            if self.frames >= frame {
+                self.resize_at = None;
+                let wanted = vk::Extent2D { width, height };
+                self.resize_pending = Some((wanted, Instant::now()));
+                if let Some(size) = self.window.request_inner_size(PhysicalSize::new(width, height))
+                {
+                    // Applied at once (some platforms): the swapchain follows.
+                    self.stale |= extent_of(size) != self.swapchain.extent();
+                }
+            }
+        }
+        if let Some((wanted, since)) = self.resize_pending {
+            if self.swapchain.extent() == wanted {
+                self.resize_pending = None;
+            } else if since.elapsed() > RESIZE_TIMEOUT {
+                return Err(format!(
+                    "--resize-at: the window did not become {}x{} within {} s",
+                    wanted.width,
+                    wanted.height,
+                    RESIZE_TIMEOUT.as_secs()
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Reads the GPU pass times when no frame is in flight, so the read does not wait; if
+    /// frames are always in flight, one frame in [`TIMINGS_MAX_AGE`] waits for them.
+    fn read_timings(&mut self) -> Result<(), String> {
+        if self.frames == 0 || self.stats.gpu_read.elapsed() < TITLE_PERIOD {
+            return Ok(());
+        }
+        let idle = self.swapchain.is_idle().map_err(|e| e.to_string())?;
+        if !idle && self.stats.gpu_read.elapsed() < TIMINGS_MAX_AGE {
+            return Ok(());
+        }
+        match idle {
+            true => self.stats.reads_free += 1,
+            false => self.stats.reads_waited += 1,
+        }
+        self.swapchain.wait_idle().map_err(|e| e.to_string())?;
+        // Every submitted frame has finished, and so has the last recorded one: no wait.
+        self.stats.gpu = self.renderer.timings().map_err(|e| e.to_string())?;
+        self.stats.gpu_read = Instant::now();
+        Ok(())
+    }
+
+    fn count_frame(&mut self) {
+        let now = Instant::now();
+        if self.stats.last_frame.replace(now).is_some() {
+            self.stats.frames += 1;
+        }
+        let elapsed = now - self.stats.since;
+        if elapsed >= TITLE_PERIOD && self.stats.frames > 0 {
+            self.stats.frame_ms = Some(elapsed.as_secs_f64() * 1e3 / self.stats.frames as f64);
+            self.stats.since = now;
+            self.stats.frames = 0;
+            self.update_title();
+        }
+    }
+
+    /// What a `--frames` run did, for scripts and tests.
+    fn summary(&self) -> String {
+        let vk::Extent2D { width, height } = self.swapchain.extent();
+        format!(
+            "{} frames, last {width}x{height}, {} swapchain recreations, GPU times read {} \
+             times without waiting and {} times waiting; title: {}",
+            self.frames,
+            self.recreations,
+            self.stats.reads_free,
+            self.stats.reads_waited,
+            self.title()
+        )
+    }
+
+    fn update_title(&self) {
+        self.window.set_title(&self.title());
+    }
+
+    fn title(&self) -> String {
+        let lines: String = ['o', 'c', 'm']
+            .iter()
+            .zip(self.lines_on)
+            .map(|(&key, on)| if on { key } else { '-' })
+            .collect();
+        let mut title = format!(
+            "gongbi — {} — {} · {} · lines {lines}",
+            self.model_name,
+            View::ALL[self.view].1,
+            PRESETS[self.preset]
+        );
+        if let Some(ms) = self.stats.frame_ms {
+            title += &format!(" · {ms:.1} ms/frame");
+        }
+        if let Some(gpu) = self.stats.gpu {
+            title += &format!(
+                " · GPU: g-buffer {:.2}, shading {:.2}, edges {:.2}, composite {:.2} ms",
+                gpu.gbuffer_ms, gpu.shading_ms, gpu.edges_ms, gpu.composite_ms
+            );
+        }
+        title
+    }
+
+    /// Waits for the frame, then writes the PNG: to `--screenshot`, or for a key press
+    /// without it, to the first free gongbi-screenshot-N.png.
+    fn save(&mut self, readback: Readback, last: bool) -> Result<(), String> {
+        self.screenshot_wanted = false;
+        self.swapchain.wait_idle().map_err(|e| e.to_string())?;
+        let image = readback.finish(&self.ctx)?;
+        let path = match &self.screenshot_path {
+            Some(path) => path.clone(),
+            None => loop {
+                self.screenshots_saved += 1;
+                let path =
+                    PathBuf::from(format!("gongbi-screenshot-{}.png", self.screenshots_saved));
+                if !path.exists() {
+                    break path;
+                }
+            },
+        };
+        image.save(&path).map_err(|e| format!("{}: cannot write PNG: {e}", path.display()))?;
+        if !last {
+            println!("demo: saved {}", path.display());
+        }
+        Ok(())
+    }
+}
+
+/// The preset's style with the silhouette, crease and material lines switched as `lines_on`.
+fn styled(preset: usize, lines_on: [bool; 3]) -> Result<Style, String> {
+    let mut style = Style::preset(PRESETS[preset]).map_err(|e| e.to_string())?;
+    let lines = &mut style.lines;
+    for (line, on) in
+        [&mut lines.silhouette, &mut lines.crease, &mut lines.material].into_iter().zip(lines_on)
+    {
+        line.enabled &= on;
+    }
+    Ok(style)
+}
+
+/// A window size as a Vulkan extent.
+fn extent_of(size: PhysicalSize<u32>) -> vk::Extent2D {
+    vk::Extent2D { width: size.width, height: size.height }
+}
+
+/// The camera that frames the scene in an image of `extent`.
+fn framing(scene: &Scene, extent: vk::Extent2D) -> Camera {
+    let aspect = extent.width as f32 / extent.height.max(1) as f32;
+    let fallback = || Camera::framing(&Bounds { min: glam::Vec3::ZERO, max: glam::Vec3::ONE }, 1.0);
+    Camera::framing_scene(scene, aspect).unwrap_or_else(fallback)
+}
