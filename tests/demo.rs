@@ -1,0 +1,230 @@
+//! The winit demo under Xvfb (SPEC §8): a `--frames` run with a scripted resize in the middle
+//! saves its screenshot, which must match a headless render of the same scene, camera and
+//! size; and bad input ends it with one line on stderr. The Xvfb test is skipped, with a
+//! message, where no X server can be started (`scripts/setup.sh` installs Xvfb).
+//!
+//! The metric: the largest difference of any channel of any pixel, in 8-bit steps. The
+//! tolerance is 1 step (1/255): both paths run the same passes on the same device, and the
+//! composite writes the same linear colour, which the hardware encodes to sRGB for the
+//! swapchain's `B8G8R8A8_SRGB` as for the offscreen `R8G8B8A8_SRGB`, so the images are
+//! expected to be identical; the step allows for a swapchain format that encodes in the shader.
+
+#![cfg(feature = "window")]
+
+mod common;
+
+#[path = "../examples/demo/orbit.rs"]
+mod orbit;
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use gongbi::Camera;
+
+/// The largest per-channel difference allowed, in 8-bit steps.
+const TOLERANCE: u8 = 1;
+
+/// The demo example, built by `cargo test` beside this test's binary.
+fn demo_binary() -> PathBuf {
+    let exe = std::env::current_exe().expect("the test's own path");
+    let profile_dir = exe.parent().and_then(Path::parent).expect("target/<profile>/deps");
+    let demo = profile_dir.join("examples").join(format!("demo{}", std::env::consts::EXE_SUFFIX));
+    assert!(
+        demo.exists(),
+        "{} is missing: `cargo test` builds it (or `cargo build --example demo`)",
+        demo.display()
+    );
+    demo
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gongbi-demo-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// An Xvfb server of our own, killed when dropped.
+struct Xvfb {
+    child: Child,
+    display: String,
+}
+
+impl Xvfb {
+    /// Starts `Xvfb -screen 0 1024x768x24` on a free display (`-displayfd` picks it and says
+    /// when the server is ready), or says why it cannot.
+    fn start() -> Result<Xvfb, String> {
+        let mut child = Command::new("Xvfb")
+            .args(["-displayfd", "1", "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .map_err(|e| format!("cannot run Xvfb ({e}); scripts/setup.sh installs it"))?;
+        let stdout = child.stdout.take().expect("piped stdout");
+        let (send, receive) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let mut line = String::new();
+            let _ = BufReader::new(stdout).read_line(&mut line);
+            let _ = send.send(line);
+        });
+        match receive.recv_timeout(Duration::from_secs(20)) {
+            Ok(line) if line.trim().parse::<u32>().is_ok() => {
+                Ok(Xvfb { child, display: format!(":{}", line.trim()) })
+            }
+            _ => {
+                let _ = child.kill();
+                let _ = child.wait();
+                Err("Xvfb started but reported no display".into())
+            }
+        }
+    }
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Runs the demo with `args`, validation on, killing it after `limit`.
+fn run_demo(args: &[&str], display: Option<&str>, limit: Duration) -> Output {
+    let mut command = Command::new(demo_binary());
+    command.args(args).env("GONGBI_VALIDATION", "1").stdin(Stdio::null());
+    match display {
+        Some(display) => command.env("DISPLAY", display),
+        None => command.env_remove("DISPLAY"),
+    };
+    let mut child = command.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let output = child.wait_with_output().unwrap();
+            panic!(
+                "the demo ran past {} s; stderr:\n{}",
+                limit.as_secs(),
+                String::from_utf8_lossy(&output.stderr)
+            );
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn demo_screenshot_after_a_resize_matches_the_headless_render() {
+    let xvfb = match Xvfb::start() {
+        Ok(xvfb) => xvfb,
+        Err(why) => {
+            eprintln!("skipped: no X server for the demo: {why}");
+            return;
+        }
+    };
+    let dir = scratch("resize");
+    let (width, height) = (400, 300);
+    let (scene, _) = gongbi::default_scene::load().unwrap();
+    let camera = Camera::framing_scene(&scene, width as f32 / height as f32).unwrap();
+    let camera_path = dir.join("camera.json");
+    let json = serde_json::to_string_pretty(&camera.to_file(width, height)).unwrap();
+    std::fs::write(&camera_path, json).unwrap();
+    let shot = dir.join("demo.png");
+
+    // Starts at another size and aspect, resized before frame 4 of 10.
+    let output = run_demo(
+        &[
+            "--width",
+            "320",
+            "--height",
+            "200",
+            "--camera",
+            camera_path.to_str().unwrap(),
+            "--frames",
+            "10",
+            "--resize-at",
+            "4",
+            &format!("{width}x{height}"),
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ],
+        Some(&xvfb.display),
+        Duration::from_secs(300),
+    );
+    drop(xvfb);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    // Any validation message is printed on stderr and makes the demo exit 1 with the count.
+    assert!(output.status.success(), "demo failed ({}):\n{stderr}", output.status);
+    assert!(stderr.is_empty(), "the demo printed on stderr (validation?):\n{stderr}");
+    eprintln!("{stdout}");
+    assert!(stdout.contains(&format!("last {width}x{height}")), "{stdout}");
+    assert!(!stdout.contains(" 0 swapchain recreations"), "the resize recreated nothing: {stdout}");
+
+    let actual = image::open(&shot).unwrap().to_rgba8();
+    let ctx = common::context();
+    let text = std::fs::read_to_string(&camera_path).unwrap();
+    let camera = Camera::from_json(&text, &camera_path).unwrap();
+    let expected = {
+        let mut renderer = common::renderer(&ctx, &scene, width, height, Default::default());
+        renderer.render(&camera).unwrap()
+    };
+    common::assert_silent(&ctx.validation());
+    assert_eq!(actual.dimensions(), expected.dimensions());
+
+    let mut max = 0u8;
+    let mut differing = 0usize;
+    let mut difference = image::RgbaImage::new(width, height);
+    for ((a, e), d) in actual.pixels().zip(expected.pixels()).zip(difference.pixels_mut()) {
+        let channel = (0..4).map(|c| a.0[c].abs_diff(e.0[c])).max().unwrap_or(0);
+        max = max.max(channel);
+        differing += usize::from(channel > 0);
+        let v = channel.saturating_mul(64);
+        *d = image::Rgba([v, v, v, 255]);
+    }
+    eprintln!(
+        "demo vs headless: max channel difference {max}/255, {differing} of {} pixels differ",
+        width * height
+    );
+    if max > TOLERANCE {
+        expected.save(dir.join("expected.png")).unwrap();
+        difference.save(dir.join("difference.png")).unwrap();
+        panic!(
+            "the demo's screenshot differs from the headless render by up to {max}/255 \
+             (tolerance {TOLERANCE}/255) in {differing} pixels; see {}",
+            dir.display()
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A failed run: exit 1, one line on stderr naming the problem, no panic. Needs no X server:
+/// the model is loaded before the window opens.
+fn assert_one_line_error(output: &Output, needle: &str) {
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "stderr: {stderr}");
+    assert_eq!(stderr.lines().count(), 1, "one line expected, got: {stderr}");
+    assert!(stderr.starts_with("demo: error: ") && stderr.contains(needle), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn demo_with_a_bad_model_says_so_in_one_line() {
+    let dir = scratch("bad");
+    let missing = dir.join("missing.obj");
+    let output = run_demo(&[missing.to_str().unwrap()], None, Duration::from_secs(60));
+    assert_one_line_error(&output, "missing.obj");
+
+    let broken = dir.join("broken.obj");
+    std::fs::write(&broken, "v 0 0 0\nv 1 0 0\nf 1 2 7\n").unwrap();
+    let output = run_demo(&[broken.to_str().unwrap()], None, Duration::from_secs(60));
+    assert_one_line_error(&output, "broken.obj");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn demo_without_a_display_says_so_in_one_line() {
+    let output = run_demo(&["--frames", "1"], None, Duration::from_secs(60));
+    assert_one_line_error(&output, "window");
+}
