@@ -57,6 +57,54 @@ vec3 ink_coverage(ivec2 pixel, out bool concave) {
     return mix(vec3(0.0), coverage, greaterThan(width, vec3(0.0)));
 }
 
+// A hash of a 2D lattice point in [0, 1) (integer arithmetic: the same on every driver).
+float hash(vec2 p) {
+    uvec2 q = uvec2(ivec2(p) + 32768);
+    uint h = q.x * 0x8da6b343u ^ q.y * 0xd8163841u;
+    h = (h ^ (h >> 15)) * 0x2c1b3c6du;
+    h = (h ^ (h >> 12)) * 0x297a2d39u;
+    return float(h >> 8) / 16777216.0;
+}
+
+// Smooth value noise: hashes on the integer lattice, blended with a smoothstep.
+float value_noise(vec2 p) {
+    vec2 i = floor(p);
+    vec2 f = p - i;
+    f = f * f * (3.0 - 2.0 * f);
+    float a = mix(hash(i), hash(i + vec2(1.0, 0.0)), f.x);
+    float b = mix(hash(i + vec2(0.0, 1.0)), hash(i + vec2(1.0, 1.0)), f.x);
+    return mix(a, b, f.y);
+}
+
+// The silk's brightness and tint at a pixel, to multiply the ground (or the pigment glazed
+// over it): a plain weave of warp (vertical) and weft (horizontal) threads, each brightest at
+// its centre, the thread on top alternating cell by cell; slub makes each thread's thickness
+// wander along its length; ageing is a large soft warm tint. 1 on a plain ground.
+vec3 silk_weave(vec2 pixel) {
+    float per_pixel = frame.silk.x;
+    if (per_pixel <= 0.0) {
+        return vec3(1.0);
+    }
+    vec2 t = pixel * per_pixel;
+    vec2 cell = floor(t);
+    vec2 f = t - cell;
+    float slub = frame.silk.z;
+    float warp_width = 0.8 - slub * 0.45 * value_noise(vec2(cell.x * 17.0, t.y * 0.11));
+    float weft_width = 0.8 - slub * 0.45 * value_noise(vec2(t.x * 0.11, cell.y * 17.0 + 5.0));
+    float warp = clamp(1.0 - abs(f.x - 0.5) * 2.0 / warp_width, 0.0, 1.0);
+    float weft = clamp(1.0 - abs(f.y - 0.5) * 2.0 / weft_width, 0.0, 1.0);
+    bool warp_on_top = mod(cell.x + cell.y, 2.0) < 1.0;
+    float top = warp_on_top ? warp : weft;
+    float under = warp_on_top ? weft : warp;
+    float weave = max(sqrt(top), 0.55 * sqrt(under));
+    // Threads finer than 2 px would alias: the weave fades out instead.
+    float contrast = frame.silk.y * clamp(1.0 / per_pixel - 1.0, 0.0, 1.0);
+    float brightness = 1.0 + contrast * (weave - 0.75) * 2.0;
+    float age = value_noise(pixel / (frame.extent.y * 0.18)) * value_noise(pixel / (frame.extent.y * 0.05) + 11.0);
+    vec3 tint = mix(vec3(1.0), vec3(0.90, 0.84, 0.72), frame.silk.w * age);
+    return brightness * tint;
+}
+
 // Ink over a colour: material boundaries first, creases over them, silhouettes on top.
 vec3 ink_over(vec3 color, vec3 coverage, vec3 silhouette, vec3 crease, vec3 material) {
     color = mix(color, material, coverage.z);
@@ -82,7 +130,8 @@ void main() {
         bool concave;
         vec3 coverage = ink_coverage(pixel, concave);
         if (VIEW == VIEW_FINAL) {
-            vec3 color = geometry ? imageLoad(shaded, pixel).rgb : frame.paper.rgb;
+            // The pigment is glazed over the silk: the weave shows through it.
+            vec3 color = (geometry ? imageLoad(shaded, pixel).rgb : frame.paper.rgb) * silk_weave(gl_FragCoord.xy);
             color = ink_over(color, coverage, frame.ink[0].rgb, frame.ink[1].rgb, frame.ink[2].rgb);
             out_color = color_output(color);
         } else {

@@ -77,6 +77,7 @@ struct FrameUniforms {
     vec4 levels[MAX_STEP_LEVELS / 4];         // step levels k_s, 4 per vec4
     vec4 mean_light;       // rgb: the intensity-weighted mean light colour (Lit steps)
     vec4 paper;            // rgb: ground colour, linear
+    vec4 silk;             // x: threads per output pixel (0: plain ground), y: contrast, z: slub, w: ageing
     vec4 ink[3];           // silhouette, crease, material: rgb ink (linear), a: width in px (0: off)
     vec4 edge_params;      // x: cos limit convex, y: cos limit concave, z: tau_z, w: pixel angle
     vec4 depth_range;      // x, y: linear depth shown as black and white by the depth view

@@ -348,6 +348,11 @@ impl Renderer {
         }
         let paper = self.style.paper_color.map(srgb_to_linear);
         u.paper = [paper[0], paper[1], paper[2], 1.0];
+        let silk = &self.style.silk;
+        if silk.enabled {
+            u.silk =
+                [silk.threads / self.extent.height as f32, silk.contrast, silk.slub, silk.ageing];
+        }
         let (near, far) = self.scene.as_ref().map_or((0.0, 1.0), |s| depth_range(&s.bounds, view));
         u.depth_range = [near, far.max(near + 1e-6), 0.0, 0.0];
         u

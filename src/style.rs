@@ -185,6 +185,50 @@ impl Lines {
     }
 }
 
+/// The silk ground (SPEC §5): a procedural plain weave, fixed to the canvas, under everything.
+/// Its base colour is [`Style::paper_color`]; the pigment is glazed over it (the weave shows
+/// through the colour), the ink is not.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Silk {
+    /// Off: a plain ground of [`Style::paper_color`].
+    pub enabled: bool,
+    /// Warp (and weft) threads across the output's height, whatever its size. Range
+    /// [16, 2000], default 240 (4.5 px a thread at 1080 p). Below 2 px a thread the weave
+    /// fades out rather than alias.
+    pub threads: f32,
+    /// How much the weave modulates the brightness, [0, 0.5], default 0.08.
+    pub contrast: f32,
+    /// Slub: how irregular the threads' thickness is along their length, [0, 1], default 0.4.
+    pub slub: f32,
+    /// Ageing: the strength of a large, soft, warm-brown tint across the canvas, [0, 1],
+    /// default 0.3.
+    pub ageing: f32,
+}
+
+impl Default for Silk {
+    fn default() -> Self {
+        Silk { enabled: true, threads: 240.0, contrast: 0.08, slub: 0.4, ageing: 0.3 }
+    }
+}
+
+impl Silk {
+    /// Checks every value against its range.
+    pub fn validate(&self) -> Result<()> {
+        let ranges = [
+            ("silk.threads", self.threads, 16.0, 2000.0),
+            ("silk.contrast", self.contrast, 0.0, 0.5),
+            ("silk.slub", self.slub, 0.0, 1.0),
+            ("silk.ageing", self.ageing, 0.0, 1.0),
+        ];
+        for (key, value, lo, hi) in ranges {
+            if !(lo..=hi).contains(&value) {
+                return Err(Error::invalid(key, format!("{value} (allowed: {lo} to {hi})")));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The look of a frame. `Style::default()` is the `gongbi` preset.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Style {
@@ -195,8 +239,11 @@ pub struct Style {
     /// σ: the curvature weight `k_v` spans `[1 − σ, 1]`, darkening concave folds; 0 turns it
     /// off. Range [0, 1], default 0.35.
     pub curvature_strength: f32,
-    /// The ground colour behind the model, sRGB in [0, 1]. Default a warm raw-silk tone.
+    /// The ground's colour (the silk's base colour, or the plain ground's), sRGB in [0, 1].
+    /// Default a warm raw-silk tone.
     pub paper_color: [f32; 3],
+    /// The silk ground.
+    pub silk: Silk,
     /// Per-material overrides of the ambient factor `m.k_a`: (material name, value in [0, 1]).
     pub ambient_overrides: Vec<(String, f32)>,
     /// The ink outlines.
@@ -220,14 +267,20 @@ impl Style {
             steps: StepFunction::paper(),
             curvature_strength: 0.35,
             paper_color: [0.925, 0.886, 0.800],
+            silk: Silk::default(),
             ambient_overrides: Vec::new(),
             lines: Lines::default(),
         }
     }
 
-    /// Formula 15 literally: `Reflectance` steps with the paper's thresholds.
+    /// Formula 15 literally: `Reflectance` steps with the paper's thresholds, on a plain
+    /// ground.
     pub fn paper() -> Self {
-        Style { step_input: StepInput::Reflectance, ..Self::gongbi() }
+        Style {
+            step_input: StepInput::Reflectance,
+            silk: Silk { enabled: false, ..Silk::default() },
+            ..Self::gongbi()
+        }
     }
 
     /// A preset by name (see [`PRESETS`]).
@@ -246,6 +299,7 @@ impl Style {
     pub fn validate(&self) -> Result<()> {
         self.steps.validate()?;
         self.lines.validate()?;
+        self.silk.validate()?;
         if !(0.0..=1.0).contains(&self.curvature_strength) {
             return Err(Error::invalid(
                 "curvature_strength",

@@ -49,15 +49,33 @@ fn resize_restyle_rescene_and_teardown_leave_nothing_behind() {
 #[test]
 fn a_renderer_without_a_scene_paints_the_ground() {
     let ctx = common::context();
-    let desc = gongbi::RendererDesc {
-        extent: vk::Extent2D { width: 16, height: 16 },
+    let desc = |style: Style| gongbi::RendererDesc {
+        extent: vk::Extent2D { width: 96, height: 96 },
         target_format: vk::Format::R8G8B8A8_SRGB,
-        style: Style::gongbi(),
+        style,
     };
-    let mut renderer = gongbi::Renderer::new(ctx.clone(), &desc).unwrap();
-    let image = renderer.render(&common::front_camera(2.0, 30.0)).unwrap();
-    let paper = Style::gongbi().paper_color.map(|c| (c * 255.0).round() as u8);
-    assert!(image.pixels().all(|p| (0..3).all(|c| (p[c] as i32 - paper[c] as i32).abs() <= 1)));
-    drop(renderer);
+    let camera = common::front_camera(2.0, 30.0);
+    let paper = Style::gongbi().paper_color.map(|c| (c * 255.0).round() as i32);
+
+    // A plain ground is the paper colour everywhere.
+    let mut plain = Style::gongbi();
+    plain.silk.enabled = false;
+    let image = gongbi::Renderer::new(ctx.clone(), &desc(plain)).unwrap().render(&camera).unwrap();
+    assert!(image.pixels().all(|p| (0..3).all(|c| (p[c] as i32 - paper[c]).abs() <= 1)));
+
+    // The silk: about the paper colour on average, never far from it, with the weave in it:
+    // neighbouring threads (96 px / 240 threads · 96 / 1080 ... a thread every ~4.5 px at
+    // 1080 p scales to the output height) differ, and rows repeat with the weave's period.
+    let mut silk = Style::gongbi();
+    silk.silk.threads = 24.0; // 4 px a thread at 96 px
+    let image = gongbi::Renderer::new(ctx.clone(), &desc(silk)).unwrap().render(&camera).unwrap();
+    let luma: Vec<f64> =
+        image.pixels().map(|p| (p[0] as f64 + p[1] as f64 + p[2] as f64) / 3.0).collect();
+    let mean = luma.iter().sum::<f64>() / luma.len() as f64;
+    let paper_luma = paper.iter().sum::<i32>() as f64 / 3.0;
+    assert!((mean - paper_luma).abs() < 12.0, "silk mean {mean} vs paper {paper_luma}");
+    assert!(luma.iter().all(|l| (l - paper_luma).abs() < 40.0), "silk strays far from its colour");
+    let spread = luma.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / luma.len() as f64;
+    assert!(spread.sqrt() > 1.0, "no weave visible: spread {}", spread.sqrt());
     common::assert_silent(&ctx.validation());
 }

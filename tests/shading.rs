@@ -9,11 +9,13 @@ use gongbi::scene::{AmbientLight, DirectionalLight, Filter, Lights, Material, Sc
 use gongbi::style::{StepInput, Style};
 use gongbi::{shapes, Renderer};
 
-/// `style` without ink lines: these tests check the shading alone in the final image.
-fn unlined(mut style: Style) -> Style {
+/// `style` without ink lines and without the silk's weave: these tests check the shading
+/// alone in the final image.
+fn shading_only(mut style: Style) -> Style {
     for line in [&mut style.lines.silhouette, &mut style.lines.crease, &mut style.lines.material] {
         line.enabled = false;
     }
+    style.silk.enabled = false;
     style
 }
 
@@ -120,7 +122,7 @@ fn compare(renderer: &mut Renderer, camera: &gongbi::Camera, band: f32) -> [usiz
 fn ramp_steps_match_the_reference_for_every_byte_in_both_step_inputs() {
     let ctx = common::context();
     let (scene, camera) = ramp_scene();
-    for style in [unlined(Style::paper()), unlined(Style::gongbi())] {
+    for style in [shading_only(Style::paper()), shading_only(Style::gongbi())] {
         let mut renderer = common::renderer(&ctx, &scene, RAMP_W, RAMP_H, style.clone());
         let levels = compare(&mut renderer, &camera, 1e-5);
         assert!(levels[..5].iter().all(|&n| n > 0), "{:?}: levels {levels:?}", style.step_input);
@@ -154,11 +156,11 @@ fn lit_sphere_matches_the_reference_and_shows_all_five_levels() {
         Lights::default(),
     );
     let camera = common::front_camera(4.0, 35.0);
-    let mut renderer = common::renderer(&ctx, &scene, 160, 120, unlined(Style::gongbi()));
+    let mut renderer = common::renderer(&ctx, &scene, 160, 120, shading_only(Style::gongbi()));
     let levels = compare(&mut renderer, &camera, 1e-4);
     assert!(levels[..5].iter().all(|&n| n > 20), "levels {levels:?}");
 
-    let mut renderer = common::renderer(&ctx, &scene, 160, 120, unlined(Style::paper()));
+    let mut renderer = common::renderer(&ctx, &scene, 160, 120, shading_only(Style::paper()));
     compare(&mut renderer, &camera, 1e-4);
 }
 
@@ -166,7 +168,7 @@ fn lit_sphere_matches_the_reference_and_shows_all_five_levels() {
 fn custom_step_lists_are_used() {
     let ctx = common::context();
     let (scene, camera) = ramp_scene();
-    let mut style = unlined(Style::paper());
+    let mut style = shading_only(Style::paper());
     style.steps =
         gongbi::style::StepFunction { thresholds: vec![0.25, 0.5], levels: vec![0.2, 0.5, 0.9] };
     let mut renderer = common::renderer(&ctx, &scene, RAMP_W, RAMP_H, style);
@@ -183,7 +185,7 @@ fn default_scene_shows_all_five_levels() {
     let (scene, _) = gongbi::default_scene::load().expect("default scene");
     let bounds = scene.bounds().unwrap();
     let camera = gongbi::Camera::framing(&bounds, 16.0 / 9.0);
-    let mut renderer = common::renderer(&ctx, &scene, 320, 180, unlined(Style::gongbi()));
+    let mut renderer = common::renderer(&ctx, &scene, 320, 180, shading_only(Style::gongbi()));
     let levels = compare(&mut renderer, &camera, 1e-4);
     assert!(levels[..5].iter().all(|&n| n >= 50), "levels {levels:?}");
 }
