@@ -1,5 +1,12 @@
 //! The Vulkan core: loader, instance, validation, physical device choice, device, queue and
-//! allocator, owned by the crate.
+//! allocator — created and owned by the crate ([`Context::new`]), or handed over by a host
+//! program that owns its own instance and device ([`Context::from_raw`]).
+//!
+//! What a host's device needs for gongbi: Vulkan 1.3 ([`REQUIRED_API_VERSION`], for the
+//! instance's `apiVersion` and the physical device), the features [`REQUIRED_DEVICE_FEATURES`]
+//! (set them with [`enable_required_features`]), no instance or device extension
+//! ([`REQUIRED_INSTANCE_EXTENSIONS`], [`REQUIRED_DEVICE_EXTENSIONS`] are empty; presenting to a
+//! window is the host's business), and a queue family with graphics and compute.
 
 use std::ffi::{c_void, CStr};
 use std::mem::ManuallyDrop;
@@ -111,11 +118,111 @@ pub struct DeviceInfo {
     pub validation: bool,
 }
 
-/// The Vulkan 1.3 features gongbi enables, by their Vulkan names.
-pub const REQUIRED_FEATURES: &[&str] = &["dynamicRendering", "synchronization2", "maintenance4"];
+/// The instance extensions gongbi needs on a host's instance: none (validation, when the crate
+/// creates the instance, adds `VK_EXT_debug_utils` and `VK_EXT_validation_features` itself).
+pub const REQUIRED_INSTANCE_EXTENSIONS: &[&CStr] = &[];
+
+/// The device extensions gongbi needs on a host's device: none, everything is Vulkan 1.3 core.
+/// (A context that presents to a window adds [`PRESENT_DEVICE_EXTENSIONS`].)
+pub const REQUIRED_DEVICE_EXTENSIONS: &[&CStr] = &[];
+
+/// The device features gongbi needs, by their Vulkan names: `hostQueryReset` of
+/// `VkPhysicalDeviceVulkan12Features` (the timestamp ring is reset from the host, so a frame's
+/// timings can never be mistaken for an older frame's), and `dynamicRendering`,
+/// `synchronization2`, `maintenance4` of `VkPhysicalDeviceVulkan13Features` (Debian's glslang
+/// emits `LocalSizeId`, which needs maintenance4). No Vulkan 1.0 feature is needed.
+/// [`enable_required_features`] sets them in a host's feature structs.
+pub const REQUIRED_DEVICE_FEATURES: &[&str] =
+    &["hostQueryReset", "dynamicRendering", "synchronization2", "maintenance4"];
+
+/// The features gongbi enables; the same list as [`REQUIRED_DEVICE_FEATURES`].
+pub const REQUIRED_FEATURES: &[&str] = REQUIRED_DEVICE_FEATURES;
+
+/// Sets the features of [`REQUIRED_DEVICE_FEATURES`] to true in a host's feature structs (and
+/// leaves every other field as it is), for the host's `VkDeviceCreateInfo` chain.
+pub fn enable_required_features(
+    features12: &mut vk::PhysicalDeviceVulkan12Features<'_>,
+    features13: &mut vk::PhysicalDeviceVulkan13Features<'_>,
+) {
+    features12.host_query_reset = vk::TRUE;
+    features13.dynamic_rendering = vk::TRUE;
+    features13.synchronization2 = vk::TRUE;
+    features13.maintenance4 = vk::TRUE;
+}
+
+/// The required features that are false in these structs, by name, in the order of
+/// [`REQUIRED_DEVICE_FEATURES`].
+pub fn missing_features(
+    features12: &vk::PhysicalDeviceVulkan12Features<'_>,
+    features13: &vk::PhysicalDeviceVulkan13Features<'_>,
+) -> Vec<&'static str> {
+    let have = [
+        features12.host_query_reset,
+        features13.dynamic_rendering,
+        features13.synchronization2,
+        features13.maintenance4,
+    ];
+    REQUIRED_DEVICE_FEATURES
+        .iter()
+        .zip(have)
+        .filter(|(_, have)| *have == vk::FALSE)
+        .map(|(name, _)| *name)
+        .collect()
+}
+
+/// A host program's own Vulkan objects, for [`Context::from_raw`]. The host keeps owning
+/// every one of them; gongbi only borrows them for the context's lifetime.
+#[derive(Clone)]
+pub struct HostVulkan<'a> {
+    /// The host's loaded entry points.
+    pub entry: ash::Entry,
+    /// The host's instance.
+    pub instance: ash::Instance,
+    /// The `apiVersion` the host gave `VkApplicationInfo` when it created the instance (at
+    /// least [`REQUIRED_API_VERSION`]); Vulkan has no query for it.
+    pub instance_api_version: u32,
+    /// The physical device the host's device was created from.
+    pub physical_device: vk::PhysicalDevice,
+    /// The host's device.
+    pub device: ash::Device,
+    /// The Vulkan 1.2 features the host enabled in its `VkDeviceCreateInfo` (only the `VkBool32`
+    /// fields are read; `p_next` is never followed). Vulkan has no query for what a device
+    /// was created with, so the host says.
+    pub enabled_features12: &'a vk::PhysicalDeviceVulkan12Features<'a>,
+    /// The Vulkan 1.3 features the host enabled, as for `enabled_features12`.
+    pub enabled_features13: &'a vk::PhysicalDeviceVulkan13Features<'a>,
+    /// The family of `queue`; it must support graphics and compute.
+    pub queue_family: u32,
+    /// A queue of `device` in `queue_family`. gongbi submits to it only in its convenience
+    /// paths (uploads, readbacks, [`crate::Renderer::render`]), and waits for each submission.
+    pub queue: vk::Queue,
+}
+
+impl std::fmt::Debug for HostVulkan<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("HostVulkan")
+            .field("instance", &self.instance.handle())
+            .field("physical_device", &self.physical_device)
+            .field("device", &self.device.handle())
+            .field("queue_family", &self.queue_family)
+            .field("queue", &self.queue)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Who destroys the instance and device when the [`Context`] goes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Ownership {
+    /// The crate created them ([`Context::new`]) and destroys them.
+    Owned,
+    /// A host handed them over ([`Context::from_raw`]): the crate destroys only what it
+    /// created itself (allocator, command pool, fence) and leaves the rest to the host.
+    Borrowed,
+}
 
 /// The Vulkan objects every pass needs: instance, device, one graphics+compute queue and the
-/// memory allocator. Created and owned by the crate.
+/// memory allocator. Created and owned by the crate ([`Context::new`]), or borrowed from a
+/// host ([`Context::from_raw`]).
 pub struct Context {
     entry: ash::Entry,
     instance: ash::Instance,
@@ -128,6 +235,7 @@ pub struct Context {
     allocator: ManuallyDrop<Mutex<Allocator>>,
     once: Mutex<OneTimeCommands>,
     info: DeviceInfo,
+    ownership: Ownership,
 }
 
 /// A command buffer and fence for uploads and readbacks outside the frame.
@@ -210,17 +318,7 @@ impl Context {
                 return Err(e);
             }
         };
-        let mut debug_settings = gpu_allocator::AllocatorDebugSettings::default();
-        debug_settings.log_leaks_on_shutdown = false; // reported into the validation log instead
-        let allocator = Allocator::new(&AllocatorCreateDesc {
-            instance: instance.clone(),
-            device: device.clone(),
-            physical_device: candidate.physical_device,
-            debug_settings,
-            buffer_device_address: false,
-            allocation_sizes: Default::default(),
-        })
-        .map_err(|e| Error::OutOfMemory { name: "allocator".into(), reason: e.to_string() });
+        let allocator = create_allocator(&instance, &device, candidate.physical_device);
         let once = match &allocator {
             Ok(_) => OneTimeCommands::new(&device, candidate.queue_family),
             Err(_) => Err(Error::invalid("allocator", "not created")),
@@ -258,8 +356,142 @@ impl Context {
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             once: Mutex::new(once),
             info,
+            ownership: Ownership::Owned,
         };
         Ok((context, surface))
+    }
+
+    /// A context on a host program's own instance, device and queue (SPEC §6, "the caller
+    /// hands over its own handles"). gongbi creates only its memory allocator and a command
+    /// pool, buffer and fence for uploads, and destroys only those when the context is
+    /// dropped; the host's objects stay the host's.
+    ///
+    /// Checks: the instance's `apiVersion` and the physical device are Vulkan 1.3 or later,
+    /// the physical device supports every feature of [`REQUIRED_DEVICE_FEATURES`] (through
+    /// `vkGetPhysicalDeviceFeatures2`) and the host says it enabled them
+    /// ([`HostVulkan::enabled_features12`], [`HostVulkan::enabled_features13`]), and the queue
+    /// family exists and supports graphics and compute. Each failure is an
+    /// [`Error::Unsupported`] naming what is missing.
+    ///
+    /// Validation: the host owns the instance, so it owns any debug messenger, and every
+    /// validation message about gongbi's work reaches the host's messenger.
+    /// [`Context::validation`] stays empty in this mode, except for the allocator's report of
+    /// allocations still live when the context is dropped.
+    ///
+    /// # Safety
+    /// - `entry`, `instance` and `device` are live and loaded from one another;
+    ///   `physical_device` is the one `device` was created from, and `instance` was created
+    ///   with `apiVersion` = `instance_api_version`;
+    /// - `device` was created with every feature of [`REQUIRED_DEVICE_FEATURES`] enabled
+    ///   (for example through [`enable_required_features`]) and with the features that
+    ///   `enabled_features12`/`enabled_features13` say, and with the extensions of
+    ///   [`REQUIRED_DEVICE_EXTENSIONS`];
+    /// - `queue` is a queue of `device` in family `queue_family`;
+    /// - the host outlives the context: it destroys `device` and `instance` only after the
+    ///   context and every [`crate::Renderer`] made from it have been dropped (the validation
+    ///   layer reports objects left alive at `vkDestroyDevice`);
+    /// - `queue` is externally synchronised, as Vulkan requires: no other thread uses it while
+    ///   a gongbi call that submits (uploads, scene changes, readbacks, `render`) runs, and no
+    ///   thread uses any queue of `device` while a call that waits for the whole device runs
+    ///   (`Renderer::resize`, and dropping a `Renderer`, call `vkDeviceWaitIdle`).
+    pub unsafe fn from_raw(host: HostVulkan<'_>) -> Result<Self> {
+        let HostVulkan {
+            entry,
+            instance,
+            instance_api_version,
+            physical_device,
+            device,
+            enabled_features12,
+            enabled_features13,
+            queue_family,
+            queue,
+        } = host;
+        let version_text =
+            |v: u32| format!("{}.{}", vk::api_version_major(v), vk::api_version_minor(v));
+        if instance_api_version < REQUIRED_API_VERSION {
+            return Err(Error::unsupported(format!(
+                "an instance created with apiVersion 1.3 (the host's asks for {})",
+                version_text(instance_api_version)
+            )));
+        }
+        // SAFETY: a physical device of this instance (the caller's contract).
+        let (properties, families, supported) = unsafe {
+            let properties = instance.get_physical_device_properties(physical_device);
+            let families = instance.get_physical_device_queue_family_properties(physical_device);
+            let mut features12 = vk::PhysicalDeviceVulkan12Features::default();
+            let mut features13 = vk::PhysicalDeviceVulkan13Features::default();
+            let mut features = vk::PhysicalDeviceFeatures2::default()
+                .push_next(&mut features12)
+                .push_next(&mut features13);
+            instance.get_physical_device_features2(physical_device, &mut features);
+            (properties, families, missing_features(&features12, &features13))
+        };
+        let name = properties
+            .device_name_as_c_str()
+            .map_or_else(|_| "<unnamed device>".to_string(), |n| n.to_string_lossy().into_owned());
+        if properties.api_version < REQUIRED_API_VERSION {
+            return Err(Error::unsupported(format!(
+                "Vulkan 1.3 ({name} offers {})",
+                version_text(properties.api_version)
+            )));
+        }
+        if let Some(feature) = supported.first() {
+            return Err(Error::unsupported(format!(
+                "the device feature {feature} ({name} does not support it)"
+            )));
+        }
+        if let Some(feature) = missing_features(enabled_features12, enabled_features13).first() {
+            return Err(Error::unsupported(format!(
+                "the device feature {feature} (the host's device was created without it; \
+                 gongbi::context::enable_required_features sets what gongbi needs)"
+            )));
+        }
+        let wanted = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
+        match families.get(queue_family as usize) {
+            Some(family) if family.queue_flags.contains(wanted) => {}
+            Some(_) => {
+                return Err(Error::unsupported(format!(
+                    "graphics and compute on the host's queue family {queue_family}"
+                )))
+            }
+            None => {
+                return Err(Error::invalid(
+                    "queue_family",
+                    format!("{queue_family} (the device has {} families)", families.len()),
+                ))
+            }
+        }
+        let allocator = create_allocator(&instance, &device, physical_device)?;
+        let once = match OneTimeCommands::new(&device, queue_family) {
+            Ok(once) => once,
+            Err(e) => {
+                drop(allocator);
+                return Err(e);
+            }
+        };
+        let candidate =
+            Candidate { physical_device, name, device_type: properties.device_type, queue_family };
+        let info = device_info(&instance, &candidate, false);
+        Ok(Context {
+            entry,
+            instance,
+            debug: None,
+            validation: Arc::new(ValidationLog::default()),
+            physical_device,
+            device,
+            queue_family,
+            queue,
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            once: Mutex::new(once),
+            info,
+            ownership: Ownership::Borrowed,
+        })
+    }
+
+    /// Whether the instance and device are the crate's own ([`Context::new`]) rather than a
+    /// host's ([`Context::from_raw`]).
+    pub fn owns_device(&self) -> bool {
+        self.ownership == Ownership::Owned
     }
 
     /// The loaded Vulkan entry points.
@@ -353,10 +585,15 @@ impl Context {
 
 impl Drop for Context {
     fn drop(&mut self) {
-        // SAFETY: every object below was created by this context; waiting for the device first
-        // makes destroying them legal, and the order is the reverse of creation.
+        // SAFETY: every object destroyed below was created by this context; waiting first makes
+        // destroying them legal, and the order is the reverse of creation. A host's device
+        // and instance are left alone; its queues may be busy with its own work, so only the
+        // fence of our own submissions is waited for (every submission already waited on it).
         unsafe {
-            let _ = self.device.device_wait_idle();
+            let owned = self.ownership == Ownership::Owned;
+            if owned {
+                let _ = self.device.device_wait_idle();
+            }
             let once = self.once.get_mut().unwrap_or_else(|e| e.into_inner());
             self.device.destroy_fence(once.fence, None);
             self.device.destroy_command_pool(once.pool, None);
@@ -372,10 +609,30 @@ impl Drop for Context {
                 ));
             }
             drop(allocator);
-            self.device.destroy_device(None);
-            destroy_instance(&self.instance, &self.debug);
+            if owned {
+                self.device.destroy_device(None);
+                destroy_instance(&self.instance, &self.debug);
+            }
         }
     }
+}
+
+fn create_allocator(
+    instance: &ash::Instance,
+    device: &ash::Device,
+    physical_device: vk::PhysicalDevice,
+) -> Result<Allocator> {
+    let mut debug_settings = gpu_allocator::AllocatorDebugSettings::default();
+    debug_settings.log_leaks_on_shutdown = false; // reported into the validation log instead
+    Allocator::new(&AllocatorCreateDesc {
+        instance: instance.clone(),
+        device: device.clone(),
+        physical_device,
+        debug_settings,
+        buffer_device_address: false,
+        allocation_sizes: Default::default(),
+    })
+    .map_err(|e| Error::OutOfMemory { name: "allocator".into(), reason: e.to_string() })
 }
 
 /// # Safety
@@ -554,16 +811,15 @@ fn missing_support(
                 vk::api_version_minor(properties.api_version)
             ));
         }
+        let mut features12 = vk::PhysicalDeviceVulkan12Features::default();
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default();
-        let mut features = vk::PhysicalDeviceFeatures2::default().push_next(&mut features13);
+        let mut features = vk::PhysicalDeviceFeatures2::default()
+            .push_next(&mut features12)
+            .push_next(&mut features13);
         instance.get_physical_device_features2(device, &mut features);
-        let have =
-            [features13.dynamic_rendering, features13.synchronization2, features13.maintenance4];
-        REQUIRED_FEATURES
-            .iter()
-            .zip(have)
-            .find(|(_, have)| *have == vk::FALSE)
-            .map(|(name, _)| format!("the Vulkan 1.3 feature {name}"))
+        missing_features(&features12, &features13)
+            .first()
+            .map(|name| format!("the device feature {name}"))
     }
 }
 
@@ -651,14 +907,14 @@ fn create_device(
     let queues = [vk::DeviceQueueCreateInfo::default()
         .queue_family_index(candidate.queue_family)
         .queue_priorities(&priorities)];
-    let mut features13 = vk::PhysicalDeviceVulkan13Features::default()
-        .dynamic_rendering(true)
-        .synchronization2(true)
-        .maintenance4(true);
+    let mut features12 = vk::PhysicalDeviceVulkan12Features::default();
+    let mut features13 = vk::PhysicalDeviceVulkan13Features::default();
+    enable_required_features(&mut features12, &mut features13);
     let extensions: Vec<_> = extensions.iter().map(|e| e.as_ptr()).collect();
     let info = vk::DeviceCreateInfo::default()
         .queue_create_infos(&queues)
         .enabled_extension_names(&extensions)
+        .push_next(&mut features12)
         .push_next(&mut features13);
     // SAFETY: the candidate was checked to support every feature enabled here.
     unsafe {
