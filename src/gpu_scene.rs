@@ -1,5 +1,10 @@
-//! A [`Scene`] on the GPU: one vertex and one index buffer for all meshes, the textures, and a
-//! descriptor set and push-constant block per material.
+//! A [`Scene`] on the GPU: one vertex and one index buffer for all meshes of the scene, the
+//! textures, and a descriptor set and push-constant block per material; and the meshes added
+//! since ([`GpuScene::add_mesh`]), each with a vertex and an index buffer of its own.
+//!
+//! Meshes come and go between frames without touching a pipeline or a descriptor set: a mesh is
+//! a [`Draw`] in a list the G-buffer pass walks. Removing one hands back the buffers it owned
+//! (if any), for the renderer to destroy once no pending frame can read them.
 
 use ash::vk;
 
@@ -8,11 +13,25 @@ use crate::descriptors::{self, Resource};
 use crate::error::{Error, Result};
 use crate::gpu_types::{slice_bytes, MaterialUniforms};
 use crate::memory::{Buffer, Image, ImageDesc};
-use crate::scene::{Filter, Lights, Scene};
+use crate::scene::{Bounds, Filter, Lights, Mesh, Scene};
 use crate::style::Style;
+
+/// A mesh of the renderer's scene: one of [`crate::Scene::meshes`] given to
+/// [`crate::Renderer::set_scene`] or one added by [`crate::Renderer::add_mesh`]. Never reused
+/// within one renderer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct MeshId(pub(crate) u64);
 
 /// One indexed draw of one mesh.
 pub struct Draw {
+    /// The mesh drawn.
+    pub mesh: MeshId,
+    /// The buffer holding its vertices.
+    pub vertex_buffer: vk::Buffer,
+    /// The buffer holding its indices.
+    pub index_buffer: vk::Buffer,
+    /// The bounds of its vertices.
+    pub bounds: Bounds,
     /// The first index in the shared index buffer.
     pub first_index: u32,
     /// How many indices.
@@ -41,10 +60,28 @@ pub struct GpuScene {
     pub draws: Vec<Draw>,
     /// The materials.
     pub materials: Vec<GpuMaterial>,
+    /// The buffers of meshes added after creation, by mesh.
+    added: Vec<(MeshId, MeshBuffers)>,
     textures: Vec<Image>,
     white: Image,
     samplers: [vk::Sampler; 2],
     pool: vk::DescriptorPool,
+}
+
+/// The vertex and index buffer of one added mesh.
+pub struct MeshBuffers {
+    /// Its vertices.
+    pub vertices: Buffer,
+    /// Its indices.
+    pub indices: Buffer,
+}
+
+impl MeshBuffers {
+    /// Destroys both buffers. The GPU must be done with them.
+    pub fn destroy(self, ctx: &Context) {
+        ctx.destroy_buffer(self.vertices);
+        ctx.destroy_buffer(self.indices);
+    }
 }
 
 /// The most materials a scene may have: the G-buffer stores the id in a half float.
@@ -93,29 +130,7 @@ pub fn validate(scene: &Scene) -> Result<()> {
         ));
     }
     for (i, mesh) in scene.meshes.iter().enumerate() {
-        let what = || format!("mesh {i} ({})", mesh.name);
-        if mesh.indices.len() % 3 != 0 {
-            return Err(Error::invalid(what(), "index count is not a multiple of 3"));
-        }
-        if let Some(&bad) = mesh.indices.iter().find(|&&ix| ix as usize >= mesh.vertices.len()) {
-            return Err(Error::invalid(
-                what(),
-                format!("index {bad} out of range ({} vertices)", mesh.vertices.len()),
-            ));
-        }
-        if mesh.material >= scene.materials.len() {
-            return Err(Error::invalid(
-                what(),
-                format!("material {} does not exist", mesh.material),
-            ));
-        }
-        let finite = mesh.vertices.iter().all(|v| {
-            v.position.iter().chain(&v.normal).chain(&v.uv).all(|c| c.is_finite())
-                && v.curvature.is_finite()
-        });
-        if !finite {
-            return Err(Error::invalid(what(), "a vertex has a NaN or infinite value"));
-        }
+        validate_mesh(mesh, &format!("mesh {i} ({})", mesh.name), scene.materials.len())?;
     }
     for (i, material) in scene.materials.iter().enumerate() {
         for texture in [material.diffuse_texture, material.ambient_texture].into_iter().flatten() {
@@ -139,20 +154,58 @@ pub fn validate(scene: &Scene) -> Result<()> {
     Ok(())
 }
 
+/// Checks one mesh (named `what` in errors) against a scene of `materials` materials: whole
+/// triangles, indices in range, an existing material, finite vertices.
+pub fn validate_mesh(mesh: &Mesh, what: &str, materials: usize) -> Result<()> {
+    if mesh.indices.len() % 3 != 0 {
+        return Err(Error::invalid(what, "index count is not a multiple of 3"));
+    }
+    if let Some(&bad) = mesh.indices.iter().find(|&&ix| ix as usize >= mesh.vertices.len()) {
+        return Err(Error::invalid(
+            what,
+            format!("index {bad} out of range ({} vertices)", mesh.vertices.len()),
+        ));
+    }
+    if mesh.material >= materials {
+        return Err(Error::invalid(what, format!("material {} does not exist", mesh.material)));
+    }
+    let finite = mesh.vertices.iter().all(|v| {
+        v.position.iter().chain(&v.normal).chain(&v.uv).all(|c| c.is_finite())
+            && v.curvature.is_finite()
+    });
+    if !finite {
+        return Err(Error::invalid(what, "a vertex has a NaN or infinite value"));
+    }
+    Ok(())
+}
+
+fn mesh_bounds(mesh: &Mesh) -> Option<Bounds> {
+    Bounds::of_points(mesh.vertices.iter().map(|v| glam::Vec3::from(v.position)))
+}
+
 impl GpuScene {
-    /// Uploads `scene`; `material_layout` is the G-buffer pass's material set layout.
+    /// Uploads `scene`; `material_layout` is the G-buffer pass's material set layout. The
+    /// meshes with triangles get the ids `first_id`, `first_id + 1`, … in scene order (empty
+    /// meshes get none).
     pub fn new(
         ctx: &Context,
         scene: &Scene,
         style: &Style,
         material_layout: vk::DescriptorSetLayout,
+        first_id: MeshId,
     ) -> Result<Self> {
         validate(scene)?;
         let mut vertices = Vec::new();
         let mut indices = Vec::new();
         let mut draws = Vec::new();
         for mesh in scene.meshes.iter().filter(|m| !m.indices.is_empty()) {
+            let Some(bounds) = mesh_bounds(mesh) else { continue };
             draws.push(Draw {
+                mesh: MeshId(first_id.0 + draws.len() as u64),
+                // Filled in once the shared buffers exist.
+                vertex_buffer: vk::Buffer::null(),
+                index_buffer: vk::Buffer::null(),
+                bounds,
                 first_index: indices.len() as u32,
                 index_count: mesh.indices.len() as u32,
                 vertex_offset: vertices.len() as i32,
@@ -260,10 +313,14 @@ impl GpuScene {
         })();
         match (result, partial.vertices.take(), partial.indices.take(), partial.white.take()) {
             (Ok(materials), Some(vertices), Some(indices), Some(white)) => Ok(GpuScene {
+                draws: draws
+                    .into_iter()
+                    .map(|d| Draw { vertex_buffer: vertices.raw, index_buffer: indices.raw, ..d })
+                    .collect(),
                 vertices,
                 indices,
-                draws,
                 materials,
+                added: Vec::new(),
                 textures: std::mem::take(&mut partial.textures),
                 white,
                 samplers: [partial.samplers[0], partial.samplers[1]],
@@ -286,8 +343,82 @@ impl GpuScene {
         }
     }
 
+    /// Sets material `index`'s colour and ambient factor (push constants; no upload). Its
+    /// textures stay the ones it was uploaded with: the caller checks they did not change.
+    pub fn set_material(
+        &mut self,
+        index: usize,
+        material: &crate::scene::Material,
+        style: &Style,
+    ) -> Result<()> {
+        let gpu = self
+            .materials
+            .get_mut(index)
+            .ok_or_else(|| Error::invalid("material", format!("{index} does not exist")))?;
+        let [r, g, b] = material.diffuse;
+        if ![r, g, b, material.ambient_factor].iter().all(|v| v.is_finite()) {
+            return Err(Error::invalid(
+                format!("material {index} ({})", material.name),
+                "diffuse colour and ambient factor must be finite",
+            ));
+        }
+        gpu.uniforms.diffuse = [r, g, b, 1.0];
+        gpu.uniforms.ambient_factor = style.ambient_factor(material).clamp(0.0, 1.0);
+        Ok(())
+    }
+
+    /// Uploads `mesh` (already validated, with triangles) into buffers of its own and draws it
+    /// from the next frame on, as mesh `id`.
+    pub fn add_mesh(&mut self, ctx: &Context, mesh: &Mesh, id: MeshId) -> Result<()> {
+        let bounds = mesh_bounds(mesh)
+            .filter(|_| !mesh.indices.is_empty())
+            .ok_or_else(|| Error::invalid(format!("mesh {}", mesh.name), "no triangles"))?;
+        let name = |what: &str| format!("mesh {} {what}", mesh.name);
+        let vertices = ctx.upload_buffer(
+            &name("vertices"),
+            slice_bytes(&mesh.vertices),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+        )?;
+        let indices = match ctx.upload_buffer(
+            &name("indices"),
+            slice_bytes(&mesh.indices),
+            vk::BufferUsageFlags::INDEX_BUFFER,
+        ) {
+            Ok(indices) => indices,
+            Err(e) => {
+                ctx.destroy_buffer(vertices);
+                return Err(e);
+            }
+        };
+        self.draws.push(Draw {
+            mesh: id,
+            vertex_buffer: vertices.raw,
+            index_buffer: indices.raw,
+            bounds,
+            first_index: 0,
+            index_count: mesh.indices.len() as u32,
+            vertex_offset: 0,
+            material: mesh.material,
+        });
+        self.added.push((id, MeshBuffers { vertices, indices }));
+        Ok(())
+    }
+
+    /// Stops drawing mesh `id`. Returns `None` for an unknown mesh, else the buffers the mesh
+    /// owned (`Some(None)` for a mesh of the scene's shared buffers, which stay until the scene
+    /// goes), for the caller to destroy once no pending frame reads them.
+    pub fn remove_mesh(&mut self, id: MeshId) -> Option<Option<MeshBuffers>> {
+        let at = self.draws.iter().position(|d| d.mesh == id)?;
+        self.draws.remove(at);
+        let owned = self.added.iter().position(|(m, _)| *m == id);
+        Some(owned.map(|at| self.added.remove(at).1))
+    }
+
     /// Destroys the scene's GPU objects. The GPU must be done with them.
     pub fn destroy(self, ctx: &Context) {
+        for (_, buffers) in self.added {
+            buffers.destroy(ctx);
+        }
         Partial {
             vertices: Some(self.vertices),
             indices: Some(self.indices),

@@ -16,6 +16,7 @@
 //!     extent: ash::vk::Extent2D { width: 640, height: 480 },
 //!     target_format: ash::vk::Format::R8G8B8A8_SRGB,
 //!     style: gongbi::Style::default(),
+//!     frames_in_flight: 2,
 //! };
 //! let mut renderer = gongbi::Renderer::new(ctx, &desc)?;
 //! renderer.set_scene(&scene)?;
@@ -63,7 +64,7 @@ pub mod sync;
 pub use camera::Camera;
 pub use context::{Context, ContextDesc};
 pub use error::{Error, Result};
-pub use renderer::{Renderer, RendererDesc, Target, View};
+pub use renderer::{FrameId, MeshId, Renderer, RendererDesc, Target, View};
 pub use scene::Scene;
 pub use style::Style;
 

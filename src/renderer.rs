@@ -1,5 +1,33 @@
 //! The renderer: owns the passes and the uploaded scene, records a whole frame into a command
 //! buffer and image of the caller's, or renders offscreen into an [`image::RgbaImage`].
+//!
+//! ## Frames in flight
+//!
+//! A host keeps up to [`RendererDesc::frames_in_flight`] (N) frames recorded or running at once:
+//! frame k+1 is recorded while frame k runs. Before it records frame k, frame k−N must have
+//! finished on the device (the host waits for the fence of the frame slot it reuses, as every
+//! frame loop does). What that ring holds, per frame, and what is shared:
+//!
+//! - per frame: the timestamp queries (a pool of N × 5, frame k in slot k mod N), read without
+//!   waiting by [`Renderer::timings_of`]; the frame uniforms, which travel inside the frame's
+//!   command buffer (`vkCmdUpdateBuffer`), and the materials' push constants;
+//! - shared: the G-buffer, shading and edge images and their descriptor sets. Each frame's first
+//!   barriers wait for the previous frame's reads of them, so the GPU runs the passes of
+//!   successive frames one after another — on one queue it would anyway — while the CPU records
+//!   ahead. A ring of N G-buffers would cost N × the memory for no gain on one queue.
+//!
+//! ## Changing the scene between frames
+//!
+//! [`Renderer::add_mesh`], [`Renderer::remove_mesh`], [`Renderer::set_mesh_material`],
+//! [`Renderer::set_material`], [`Renderer::set_lights`], [`Renderer::set_style`],
+//! [`Renderer::set_view`], [`Renderer::set_scene`] and the camera of each
+//! [`Renderer::record`] change what the next recorded frame draws, never a pipeline (a new
+//! debug view or a wider ink window builds one pipeline, once) and never a frame already
+//! recorded. Uploads happen in these calls (through the context's queue, waiting for their own
+//! fence), never in `record`. What a removed mesh or a replaced scene owned is destroyed N
+//! frames later, in the first `record` for which no pending frame can still read it (or when
+//! the renderer goes). [`Renderer::resize`] recreates only the size-dependent images and
+//! waits for the device first (the passes' descriptor sets point at those images).
 
 use std::sync::Arc;
 
@@ -10,14 +38,15 @@ use gpu_allocator::MemoryLocation;
 use crate::camera::Camera;
 use crate::context::Context;
 use crate::error::{Error, Result, VkContext};
-use crate::gpu_scene::GpuScene;
+pub use crate::gpu_scene::MeshId;
+use crate::gpu_scene::{GpuScene, MeshBuffers};
 use crate::gpu_types::{bytes_of, FrameUniforms};
 use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::composite::{ink_radius, CompositeInputs, CompositePass};
 pub use crate::passes::composite::{line_colors, step_color, View};
 use crate::passes::{edges::EdgePass, gbuffer::GBufferPass, shading::ShadingPass};
 use crate::reference::{f16_to_f32, srgb_to_linear, EdgeParams, ShadingInputs};
-use crate::scene::{Bounds, Lights, Material, Scene};
+use crate::scene::{Bounds, Lights, Material, Mesh, Scene};
 use crate::shaders::shared;
 use crate::style::Style;
 use crate::sync::{self, Access};
@@ -48,6 +77,41 @@ pub struct RendererDesc {
     pub target_format: vk::Format,
     /// The look.
     pub style: Style,
+    /// How many frames the host keeps recorded or running at once (1 to
+    /// [`MAX_FRAMES_IN_FLIGHT`]): frame k is recorded only once frame k − `frames_in_flight`
+    /// has finished on the device. See the [module docs](self).
+    pub frames_in_flight: u32,
+}
+
+/// The default of [`RendererDesc::frames_in_flight`].
+pub const DEFAULT_FRAMES_IN_FLIGHT: u32 = 2;
+
+/// The most frames in flight a renderer accepts.
+pub const MAX_FRAMES_IN_FLIGHT: u32 = 16;
+
+impl Default for RendererDesc {
+    /// 1920×1080 (SPEC §8's default size), `R8G8B8A8_SRGB` (what [`Renderer::render`]
+    /// needs), the default style, [`DEFAULT_FRAMES_IN_FLIGHT`].
+    fn default() -> Self {
+        RendererDesc {
+            extent: vk::Extent2D { width: 1920, height: 1080 },
+            target_format: vk::Format::R8G8B8A8_SRGB,
+            style: Style::default(),
+            frames_in_flight: DEFAULT_FRAMES_IN_FLIGHT,
+        }
+    }
+}
+
+/// A frame recorded by [`Renderer::record`]: its number, counting from 0 for the renderer's
+/// first frame. [`Renderer::timings_of`] takes it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FrameId(u64);
+
+impl FrameId {
+    /// The frame's number.
+    pub fn number(self) -> u64 {
+        self.0
+    }
 }
 
 /// GPU milliseconds per pass of the last frame, from timestamp queries.
@@ -83,6 +147,7 @@ pub struct GBufferReadback {
     pub albedo: Vec<[f32; 4]>,
 }
 
+/// Timestamps per frame: before the G-buffer pass, after each of the four passes.
 const TIMESTAMPS: u32 = 5;
 
 /// What the renderer keeps of the scene besides its GPU copy.
@@ -92,6 +157,44 @@ struct SceneState {
     materials: Vec<Material>,
     bounds: Bounds,
     triangles: usize,
+}
+
+impl SceneState {
+    /// Recomputes the bounds and triangle count after meshes came or went (an empty scene
+    /// keeps its last bounds, for the depth view's range).
+    fn refresh(&mut self) {
+        let draws = &self.gpu.draws;
+        self.triangles = draws.iter().map(|d| d.index_count as usize / 3).sum();
+        let union = draws
+            .iter()
+            .map(|d| d.bounds)
+            .reduce(|a, b| Bounds { min: a.min.min(b.min), max: a.max.max(b.max) });
+        if let Some(bounds) = union {
+            self.bounds = bounds;
+        }
+    }
+}
+
+/// GPU objects no frame recorded from now on uses, destroyed once the frames that may are done.
+enum Retired {
+    Scene(Box<GpuScene>),
+    Mesh(MeshBuffers),
+}
+
+impl Retired {
+    fn destroy(self, ctx: &Context) {
+        match self {
+            Retired::Scene(scene) => scene.destroy(ctx),
+            Retired::Mesh(buffers) => buffers.destroy(ctx),
+        }
+    }
+}
+
+/// Whether objects retired when `stamp` frames had been recorded (frames `0..stamp` may read
+/// them) are free once frame `frame` is being recorded with `in_flight` frames in flight: by
+/// the record contract, frames up to `frame − in_flight` have finished.
+fn retired_is_free(stamp: u64, frame: u64, in_flight: u64) -> bool {
+    stamp == 0 || frame + 1 >= stamp + in_flight
 }
 
 /// The offscreen target of [`Renderer::render`], kept between frames of one size.
@@ -115,7 +218,15 @@ pub struct Renderer {
     edges: Option<EdgePass>,
     composite: Option<CompositePass>,
     scene: Option<SceneState>,
+    /// [`TIMESTAMPS`] queries per frame in flight.
     timestamps: vk::QueryPool,
+    frames_in_flight: u32,
+    /// The number of the next frame [`Renderer::record`] records.
+    next_frame: u64,
+    /// The id the next mesh gets.
+    next_mesh: u64,
+    /// What the scene no longer uses, with the frame count when it was retired.
+    retired: Vec<(u64, Retired)>,
     offscreen: Option<Offscreen>,
 }
 
@@ -135,6 +246,12 @@ impl Renderer {
     pub fn new(ctx: Arc<Context>, desc: &RendererDesc) -> Result<Self> {
         check_extent(&ctx, desc.extent)?;
         desc.style.validate()?;
+        if !(1..=MAX_FRAMES_IN_FLIGHT).contains(&desc.frames_in_flight) {
+            return Err(Error::invalid(
+                "frames_in_flight",
+                format!("{} (1 to {MAX_FRAMES_IN_FLIGHT})", desc.frames_in_flight),
+            ));
+        }
         let mut renderer = Renderer {
             ctx: ctx.clone(),
             extent: desc.extent,
@@ -147,6 +264,10 @@ impl Renderer {
             composite: None,
             scene: None,
             timestamps: vk::QueryPool::null(),
+            frames_in_flight: desc.frames_in_flight,
+            next_frame: 0,
+            next_mesh: 0,
+            retired: Vec::new(),
             offscreen: None,
         };
         // On failure, Drop destroys whatever was made.
@@ -172,7 +293,7 @@ impl Renderer {
         renderer.composite = Some(CompositePass::new(&ctx, desc.target_format, &inputs, radius)?);
         let query_info = vk::QueryPoolCreateInfo::default()
             .query_type(vk::QueryType::TIMESTAMP)
-            .query_count(TIMESTAMPS);
+            .query_count(TIMESTAMPS * desc.frames_in_flight);
         // SAFETY: a valid create info.
         renderer.timestamps =
             unsafe { ctx.device().create_query_pool(&query_info, None) }.vk("vkCreateQueryPool")?;
@@ -204,14 +325,22 @@ impl Renderer {
         self.scene.as_ref().map_or(0, |s| s.triangles)
     }
 
-    /// Uploads a scene, replacing the previous one. Waits for the GPU to finish using the old.
+    /// How many frames may be in flight ([`RendererDesc::frames_in_flight`]).
+    pub fn frames_in_flight(&self) -> u32 {
+        self.frames_in_flight
+    }
+
+    /// Uploads a scene, replacing the previous one (and every mesh added to it). Frames
+    /// recorded before still draw the old scene; it is destroyed once they are done (see the
+    /// [module docs](self)). The scene's meshes with triangles get new [`MeshId`]s, in scene
+    /// order: [`Renderer::mesh_ids`].
     pub fn set_scene(&mut self, scene: &Scene) -> Result<()> {
         let bounds = scene.bounds().ok_or_else(|| Error::invalid("scene", "no vertices"))?;
         let layout = self.gbuffer.as_ref().map(|g| g.material_layout).unwrap_or_default();
-        let gpu = GpuScene::new(&self.ctx, scene, &self.style, layout)?;
-        self.wait_idle()?;
+        let gpu = GpuScene::new(&self.ctx, scene, &self.style, layout, MeshId(self.next_mesh))?;
+        self.next_mesh += gpu.draws.len() as u64;
         if let Some(old) = self.scene.take() {
-            old.gpu.destroy(&self.ctx);
+            self.retire(Retired::Scene(Box::new(old.gpu)));
         }
         self.scene = Some(SceneState {
             gpu,
@@ -221,6 +350,115 @@ impl Renderer {
             triangles: scene.triangle_count(),
         });
         Ok(())
+    }
+
+    /// The meshes drawn, in drawing order: those of [`Renderer::set_scene`] that have
+    /// triangles, then those added since.
+    pub fn mesh_ids(&self) -> Vec<MeshId> {
+        self.scene.as_ref().map_or_else(Vec::new, |s| s.gpu.draws.iter().map(|d| d.mesh).collect())
+    }
+
+    /// Adds a mesh to the scene from the next recorded frame on: uploads its vertices and
+    /// indices into buffers of its own (waiting for the upload) and returns its id.
+    /// `mesh.material` indexes the materials of the scene given to [`Renderer::set_scene`].
+    ///
+    /// Errors: [`Error::Invalid`] without a scene, or for a mesh without triangles, with an
+    /// index out of range, a material that does not exist or a non-finite vertex.
+    pub fn add_mesh(&mut self, mesh: &Mesh) -> Result<MeshId> {
+        let Some(scene) = self.scene.as_mut() else {
+            return Err(Error::invalid("add_mesh", "no scene yet (call set_scene first)"));
+        };
+        let what = format!("mesh {}", mesh.name);
+        crate::gpu_scene::validate_mesh(mesh, &what, scene.materials.len())?;
+        let id = MeshId(self.next_mesh);
+        scene.gpu.add_mesh(&self.ctx, mesh, id)?;
+        self.next_mesh += 1;
+        scene.refresh();
+        Ok(id)
+    }
+
+    /// Removes a mesh from the scene from the next recorded frame on. Its buffers (if it was
+    /// added by [`Renderer::add_mesh`]) are destroyed once no recorded frame can still read
+    /// them; a mesh of [`Renderer::set_scene`] shares the scene's buffers, which go with the
+    /// scene. Errors: [`Error::Invalid`] for a mesh not in the scene (never added, already
+    /// removed, or of a replaced scene).
+    pub fn remove_mesh(&mut self, id: MeshId) -> Result<()> {
+        let removed = self.scene.as_mut().and_then(|scene| {
+            let removed = scene.gpu.remove_mesh(id)?;
+            scene.refresh();
+            Some(removed)
+        });
+        match removed {
+            None => Err(Error::invalid("mesh", format!("{id:?} is not in the scene"))),
+            Some(None) => Ok(()),
+            Some(Some(buffers)) => {
+                self.retire(Retired::Mesh(buffers));
+                Ok(())
+            }
+        }
+    }
+
+    /// Draws mesh `id` with material `material` (an index into the scene's materials) from
+    /// the next recorded frame on.
+    pub fn set_mesh_material(&mut self, id: MeshId, material: usize) -> Result<()> {
+        let scene = self.scene.as_mut().ok_or_else(|| Error::invalid("mesh", "no scene yet"))?;
+        if material >= scene.materials.len() {
+            return Err(Error::invalid("material", format!("{material} does not exist")));
+        }
+        let draw = scene
+            .gpu
+            .draws
+            .iter_mut()
+            .find(|d| d.mesh == id)
+            .ok_or_else(|| Error::invalid("mesh", format!("{id:?} is not in the scene")))?;
+        draw.material = material;
+        Ok(())
+    }
+
+    /// Changes material `index` of the scene (its colour, ambient factor and name) from the
+    /// next recorded frame on, with no upload. Its textures cannot change this way (they are
+    /// bound when the scene is uploaded): a `material` whose `diffuse_texture` or
+    /// `ambient_texture` differs from the scene's is an [`Error::Invalid`]; use
+    /// [`Renderer::set_scene`] for that.
+    pub fn set_material(&mut self, index: usize, material: &Material) -> Result<()> {
+        let scene =
+            self.scene.as_mut().ok_or_else(|| Error::invalid("material", "no scene yet"))?;
+        let Some(current) = scene.materials.get(index) else {
+            return Err(Error::invalid("material", format!("{index} does not exist")));
+        };
+        if (current.diffuse_texture, current.ambient_texture)
+            != (material.diffuse_texture, material.ambient_texture)
+        {
+            return Err(Error::invalid(
+                format!("material {index} ({})", material.name),
+                "its textures change only with set_scene",
+            ));
+        }
+        scene.gpu.set_material(index, material, &self.style)?;
+        scene.materials[index] = material.clone();
+        Ok(())
+    }
+
+    /// Hands `retired` over for destruction once the frames recorded so far are done.
+    fn retire(&mut self, retired: Retired) {
+        if self.next_frame == 0 {
+            retired.destroy(&self.ctx);
+        } else {
+            self.retired.push((self.next_frame, retired));
+        }
+    }
+
+    /// Destroys what no pending frame can read while frame `frame` is being recorded (all of
+    /// it with `None`: the device is idle).
+    fn free_retired(&mut self, frame: Option<u64>) {
+        let in_flight = self.frames_in_flight as u64;
+        let (free, keep): (Vec<_>, Vec<_>) = std::mem::take(&mut self.retired)
+            .into_iter()
+            .partition(|(stamp, _)| frame.map_or(true, |f| retired_is_free(*stamp, f, in_flight)));
+        self.retired = keep;
+        for (_, retired) in free {
+            retired.destroy(&self.ctx);
+        }
     }
 
     /// Replaces the scene's lights (no upload).
@@ -268,6 +506,7 @@ impl Renderer {
         }
         self.prepare_composite(self.view, &self.style.clone(), extent)?;
         self.wait_idle()?;
+        self.free_retired(None);
         let ctx = &self.ctx;
         let uniforms = self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default();
         if let (Some(g), Some(s), Some(e), Some(c)) =
@@ -358,27 +597,32 @@ impl Renderer {
         u
     }
 
-    /// Records a whole frame into `cmd`, drawing into `target`; submits nothing.
+    /// Records a whole frame into `cmd`, drawing into `target`, and returns its number;
+    /// submits nothing and waits for nothing.
     ///
     /// The frame's uniforms travel inside the command buffer (`vkCmdUpdateBuffer`), so several
-    /// recorded frames may be pending on the queue at once. Timestamps are written for
-    /// [`Renderer::timings`]. Descriptor sets and images are shared by all frames: call
-    /// [`Renderer::set_scene`] and [`Renderer::resize`] only between frames (they wait for the
-    /// device).
+    /// recorded frames may be pending on the queue at once (see the [module docs](self)).
+    /// Timestamps go to the frame's slot of the query ring, for [`Renderer::timings_of`]; the
+    /// slot is reset from the host here (`vkResetQueryPool`), so a read of this frame never
+    /// sees an older frame's times. The commands leave `target` in `target.layout_after`, its
+    /// writes made available to any later command (`ALL_COMMANDS`, memory read and write), so
+    /// the host may record its own work on the image right after.
     ///
     /// # Safety
     /// - `cmd` is a primary command buffer of this renderer's device, in the recording state,
     ///   outside a render pass, for a queue of [`Context::queue_family`];
     /// - `target.image`/`target.view` are a live 2D colour image and view of this device with
     ///   `COLOR_ATTACHMENT` usage, in `target.layout_before` when the commands execute;
-    /// - the command buffer is submitted before the renderer is dropped or changed, and the
-    ///   renderer outlives its execution.
+    /// - the frame recorded [`Renderer::frames_in_flight`] frames before this one (if any)
+    ///   has finished executing on the device;
+    /// - the command buffer is submitted (or reset) before [`Renderer::resize`] is called or
+    ///   the renderer is dropped, and the renderer outlives its execution.
     pub unsafe fn record(
-        &self,
+        &mut self,
         cmd: vk::CommandBuffer,
         target: &Target,
         camera: &Camera,
-    ) -> Result<()> {
+    ) -> Result<FrameId> {
         camera.validate()?;
         if target.extent != self.extent {
             return Err(Error::invalid(
@@ -392,36 +636,44 @@ impl Renderer {
                 ),
             ));
         }
-        let (Some(uniforms), Some(gbuffer), Some(shading), Some(composite)) =
-            (&self.frame_uniforms, &self.gbuffer, &self.shading, &self.composite)
+        let target_format = self.composite.as_ref().map(|c| c.target_format);
+        if target_format != Some(target.format) {
+            return Err(Error::invalid(
+                "target",
+                format!("format {:?} differs from the renderer's {target_format:?}", target.format),
+            ));
+        }
+        let frame_id = FrameId(self.next_frame);
+        // Frames up to this one − N are done (the caller's contract): what they alone read
+        // can go, and this frame's query slot is free.
+        self.free_retired(Some(frame_id.0));
+        let (Some(uniforms), Some(gbuffer), Some(shading), Some(edges), Some(composite)) =
+            (&self.frame_uniforms, &self.gbuffer, &self.shading, &self.edges, &self.composite)
         else {
             return Err(Error::invalid("renderer", "not fully created"));
         };
-        if target.format != composite.target_format {
-            return Err(Error::invalid(
-                "target",
-                format!(
-                    "format {:?} differs from the renderer's {:?}",
-                    target.format, composite.target_format
-                ),
-            ));
-        }
         let device = self.ctx.device();
         let frame = self.frame_uniforms(camera);
+        let first_query = self.first_query(frame_id.0);
+        let timestamps = self.ctx.info().timestamps;
         let timestamp = |index: u32| {
-            // SAFETY: the pool has TIMESTAMPS queries, reset below before the first write.
-            unsafe {
-                device.cmd_write_timestamp2(
-                    cmd,
-                    vk::PipelineStageFlags2::ALL_COMMANDS,
-                    self.timestamps,
-                    index,
-                )
+            if timestamps {
+                // SAFETY: the slot's TIMESTAMPS queries were reset from the host below, and
+                // no earlier submitted frame still uses them (the caller's contract).
+                unsafe {
+                    device.cmd_write_timestamp2(
+                        cmd,
+                        vk::PipelineStageFlags2::ALL_COMMANDS,
+                        self.timestamps,
+                        first_query + index,
+                    )
+                }
             }
         };
-        // SAFETY: the caller's contract covers `cmd`; the buffer and pool are ours.
+        // SAFETY: the caller's contract covers `cmd` and says the frame that last used this
+        // query slot (frame − N) has finished; the buffer and pool are ours.
         unsafe {
-            device.cmd_reset_query_pool(cmd, self.timestamps, 0, TIMESTAMPS);
+            device.reset_query_pool(self.timestamps, first_query, TIMESTAMPS);
             // The previous frame's uniform reads finish before the update overwrites them.
             sync::memory_barrier(device, cmd, Access::UNIFORM_READ, Access::TRANSFER_WRITE);
             device.cmd_update_buffer(cmd, uniforms.raw, 0, bytes_of(&frame));
@@ -432,9 +684,6 @@ impl Renderer {
         timestamp(1);
         shading.record(device, cmd, self.style.step_input);
         timestamp(2);
-        let Some(edges) = &self.edges else {
-            return Err(Error::invalid("renderer", "not fully created"));
-        };
         edges.record(device, cmd);
         timestamp(3);
         let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
@@ -461,7 +710,8 @@ impl Renderer {
             target.layout_after,
         );
         timestamp(4);
-        Ok(())
+        self.next_frame += 1;
+        Ok(frame_id)
     }
 
     /// Renders one frame offscreen and returns it as 8-bit sRGB RGBA. Needs a renderer created
@@ -477,19 +727,27 @@ impl Renderer {
         let Some(offscreen) = &self.offscreen else {
             return Err(Error::invalid("renderer", "no offscreen target"));
         };
-        let device = self.ctx.device();
+        let (image, view, readback, cmd, fence) = (
+            offscreen.target.raw,
+            offscreen.target.view,
+            offscreen.readback.raw,
+            offscreen.cmd,
+            offscreen.fence,
+        );
+        let ctx = self.ctx.clone();
+        let device = ctx.device();
         let vk::Extent2D { width, height } = self.extent;
         let target = Target {
-            image: offscreen.target.raw,
-            view: offscreen.target.view,
+            image,
+            view,
             extent: self.extent,
             format: vk::Format::R8G8B8A8_SRGB,
             layout_before: vk::ImageLayout::UNDEFINED,
             layout_after: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         };
-        let cmd = offscreen.cmd;
         // SAFETY: our own command buffer, fence and images; the fence wait below makes the
-        // command buffer idle before it is reset next time.
+        // command buffer idle before it is reset next time, and makes every frame recorded
+        // before this one finished (each was waited for the same way), as `record` requires.
         unsafe {
             device
                 .reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty())
@@ -508,56 +766,113 @@ impl Renderer {
                     .image_extent(vk::Extent3D { width, height, depth: 1 });
                 device.cmd_copy_image_to_buffer(
                     cmd,
-                    offscreen.target.raw,
+                    image,
                     vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    offscreen.readback.raw,
+                    readback,
                     &[region],
                 );
                 sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, Access::HOST_READ);
             }
             device.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
             recorded?;
-            device.reset_fences(&[offscreen.fence]).vk("vkResetFences")?;
+            device.reset_fences(&[fence]).vk("vkResetFences")?;
             let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
             let submit = vk::SubmitInfo2::default().command_buffer_infos(&buffers);
-            device
-                .queue_submit2(self.ctx.queue(), &[submit], offscreen.fence)
-                .vk("vkQueueSubmit2")?;
-            device.wait_for_fences(&[offscreen.fence], true, u64::MAX).vk("vkWaitForFences")?;
+            device.queue_submit2(ctx.queue(), &[submit], fence).vk("vkQueueSubmit2")?;
+            device.wait_for_fences(&[fence], true, u64::MAX).vk("vkWaitForFences")?;
         }
-        let bytes = offscreen.readback.mapped().map(|m| m.to_vec()).unwrap_or_default();
+        let bytes = self
+            .offscreen
+            .as_ref()
+            .and_then(|o| o.readback.mapped())
+            .map(|m| m.to_vec())
+            .unwrap_or_default();
         image::RgbaImage::from_raw(width, height, bytes)
             .ok_or_else(|| Error::unsupported("host-visible readback memory"))
     }
 
-    /// GPU time per pass of the last completed frame (waits for its timestamps), or `None`
-    /// where the queue has no timestamps.
+    /// GPU time per pass of the last recorded frame, waiting for its timestamps (so the frame
+    /// must have been submitted: [`Renderer::render`] does it); `None` before the first frame
+    /// or where the queue has no timestamps. For frames in flight, [`Renderer::timings_of`]
+    /// does not wait.
     pub fn timings(&self) -> Result<Option<PassTimings>> {
+        let Some(last) = self.next_frame.checked_sub(1) else {
+            return Ok(None);
+        };
         if !self.ctx.info().timestamps {
             return Ok(None);
         }
         let mut ticks = [0u64; TIMESTAMPS as usize];
-        // SAFETY: our own pool; WAIT blocks until the last recorded frame wrote them.
+        // SAFETY: our own pool; the slot holds the last recorded frame's queries (reset when
+        // it was recorded); WAIT blocks until that frame wrote them.
         unsafe {
             self.ctx
                 .device()
                 .get_query_pool_results(
                     self.timestamps,
-                    0,
+                    self.first_query(last),
                     &mut ticks,
                     vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
                 )
                 .vk("vkGetQueryPoolResults")?;
         }
+        Ok(Some(self.pass_timings(ticks)))
+    }
+
+    /// GPU time per pass of frame `frame`, without waiting: `None` until the frame has run
+    /// (its timestamps are all available), and `None` once its query slot has gone to a newer
+    /// frame (more than [`Renderer::frames_in_flight`] frames later) or where the queue has
+    /// no timestamps. Read a frame after its fence has signalled and before recording the
+    /// frame that reuses its slot, or poll it: every answer is this frame's or `None`.
+    pub fn timings_of(&self, frame: FrameId) -> Result<Option<PassTimings>> {
+        let in_flight = self.frames_in_flight as u64;
+        let reused = frame.0 + in_flight < self.next_frame;
+        if !self.ctx.info().timestamps || frame.0 >= self.next_frame || reused {
+            return Ok(None);
+        }
+        // (value, availability) per query.
+        let mut results = [[0u64; 2]; TIMESTAMPS as usize];
+        // SAFETY: our own pool and the frame's slot; no WAIT, so this never blocks.
+        let read = unsafe {
+            self.ctx.device().get_query_pool_results(
+                self.timestamps,
+                self.first_query(frame.0),
+                &mut results,
+                vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WITH_AVAILABILITY,
+            )
+        };
+        match read {
+            Ok(()) if results.iter().all(|[_, available]| *available != 0) => {
+                Ok(Some(self.pass_timings(results.map(|[ticks, _]| ticks))))
+            }
+            Ok(()) | Err(vk::Result::NOT_READY) => Ok(None),
+            Err(result) => Err(result).vk("vkGetQueryPoolResults"),
+        }
+    }
+
+    /// [`Renderer::timings_of`] the last recorded frame: `None` while it is in flight.
+    pub fn try_timings(&self) -> Result<Option<PassTimings>> {
+        match self.next_frame.checked_sub(1) {
+            Some(last) => self.timings_of(FrameId(last)),
+            None => Ok(None),
+        }
+    }
+
+    /// The first query of frame `frame`'s slot in the ring.
+    fn first_query(&self, frame: u64) -> u32 {
+        (frame % self.frames_in_flight as u64) as u32 * TIMESTAMPS
+    }
+
+    fn pass_timings(&self, ticks: [u64; TIMESTAMPS as usize]) -> PassTimings {
         let period = self.ctx.info().timestamp_period_ns as f64 * 1e-6;
         let ms = |a: usize, b: usize| ticks[b].saturating_sub(ticks[a]) as f64 * period;
-        Ok(Some(PassTimings {
+        PassTimings {
             gbuffer_ms: ms(0, 1),
             shading_ms: ms(1, 2),
             edges_ms: ms(2, 3),
             composite_ms: ms(3, 4),
             frame_ms: ms(0, 4),
-        }))
+        }
     }
 
     /// Reads back the G-buffer of the last completed frame.
@@ -654,6 +969,7 @@ impl Drop for Renderer {
         let ctx = self.ctx.clone();
         // Whatever the result, the objects must go; a lost device destroys fine.
         let _ = self.wait_idle();
+        self.free_retired(None);
         if let Some(offscreen) = self.offscreen.take() {
             destroy_offscreen(&ctx, offscreen);
         }

@@ -26,6 +26,7 @@ fn zero_and_oversized_outputs_are_rejected() {
             extent: vk::Extent2D { width, height },
             target_format: vk::Format::R8G8B8A8_SRGB,
             style: Style::gongbi(),
+            ..RendererDesc::default()
         };
         let err = Renderer::new(ctx.clone(), &desc).err().expect("must fail");
         assert!(err.to_string().contains(&format!("{width}x{height}")), "{err}");

@@ -53,6 +53,7 @@ fn a_renderer_without_a_scene_paints_the_ground() {
         extent: vk::Extent2D { width: 96, height: 96 },
         target_format: vk::Format::R8G8B8A8_SRGB,
         style,
+        ..Default::default()
     };
     let camera = common::front_camera(2.0, 30.0);
     let paper = Style::gongbi().paper_color.map(|c| (c * 255.0).round() as i32);

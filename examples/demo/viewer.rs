@@ -1,12 +1,13 @@
 //! The window, its swapchain and the renderer, the frame loop, and what each input does.
 
+use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use ash::vk;
 use gongbi::context::ValidationLog;
-use gongbi::renderer::PassTimings;
+use gongbi::renderer::{FrameId, PassTimings};
 use gongbi::scene::Bounds;
 use gongbi::style::PRESETS;
 use gongbi::swapchain::Swapchain;
@@ -22,9 +23,6 @@ use crate::{orbit, Options};
 
 /// How often the title's figures are refreshed.
 const TITLE_PERIOD: Duration = Duration::from_millis(500);
-/// How long GPU times may go unread because frames are always in flight, before one frame
-/// waits for the GPU to read them.
-const TIMINGS_MAX_AGE: Duration = Duration::from_secs(2);
 /// How long a `--resize-at` may take to reach the window before the run fails.
 const RESIZE_TIMEOUT: Duration = Duration::from_secs(10);
 /// Pixels a line of mouse-wheel scrolling counts for, for pixel-precise wheels.
@@ -54,9 +52,13 @@ struct Stats {
     frame_ms: Option<f64>,
     gpu: Option<PassTimings>,
     gpu_read: Instant,
-    /// GPU time reads that found every frame finished, and those that had to wait.
-    reads_free: u32,
-    reads_waited: u32,
+    /// The frames recorded whose GPU times may still be read, oldest first: the last
+    /// `FRAMES_IN_FLIGHT` (an older frame's query slot belongs to a newer frame).
+    recent: VecDeque<FrameId>,
+    /// GPU time reads that found a finished frame (they never wait), and those that found
+    /// every recent frame still running.
+    reads: u32,
+    reads_none_ready: u32,
 }
 
 /// Everything that lives while the window is open. Fields drop in order: the renderer and the
@@ -121,7 +123,12 @@ impl Viewer {
         };
         let lines_on = [true; 3];
         let style = styled(options.preset, lines_on)?;
-        let desc = RendererDesc { extent, target_format: swapchain.format(), style };
+        let desc = RendererDesc {
+            extent,
+            target_format: swapchain.format(),
+            style,
+            frames_in_flight: gongbi::swapchain::FRAMES_IN_FLIGHT as u32,
+        };
         let mut renderer = Renderer::new(ctx.clone(), &desc).map_err(|e| e.to_string())?;
         renderer.set_scene(scene).map_err(|e| e.to_string())?;
         renderer.set_view(View::ALL[options.view].0).map_err(|e| e.to_string())?;
@@ -160,8 +167,9 @@ impl Viewer {
                 frame_ms: None,
                 gpu: None,
                 gpu_read: now,
-                reads_free: 0,
-                reads_waited: 0,
+                recent: VecDeque::new(),
+                reads: 0,
+                reads_none_ready: 0,
             },
             recreations: 0,
         };
@@ -301,7 +309,14 @@ impl Viewer {
         // and the demo ends (dropping the swapchain waits for the device).
         let readback = unsafe {
             let target = frame.target(layout_after);
-            self.renderer.record(frame.cmd, &target, &self.camera).map_err(|e| e.to_string())?;
+            let id = self
+                .renderer
+                .record(frame.cmd, &target, &self.camera)
+                .map_err(|e| e.to_string())?;
+            self.stats.recent.push_back(id);
+            if self.stats.recent.len() > gongbi::swapchain::FRAMES_IN_FLIGHT {
+                self.stats.recent.pop_front();
+            }
             match save {
                 true => Some(Readback::record(&self.ctx, &self.swapchain, &frame)?),
                 false => None,
@@ -351,24 +366,29 @@ impl Viewer {
         Ok(())
     }
 
-    /// Reads the GPU pass times when no frame is in flight, so the read does not wait; if
-    /// frames are always in flight, one frame in [`TIMINGS_MAX_AGE`] waits for them.
+    /// Reads the GPU pass times of the newest recent frame that has finished, without
+    /// waiting (`Renderer::timings_of`); while every recent frame still runs, the title keeps
+    /// the times it has.
     fn read_timings(&mut self) -> Result<(), String> {
         if self.frames == 0 || self.stats.gpu_read.elapsed() < TITLE_PERIOD {
             return Ok(());
         }
-        let idle = self.swapchain.is_idle().map_err(|e| e.to_string())?;
-        if !idle && self.stats.gpu_read.elapsed() < TIMINGS_MAX_AGE {
-            return Ok(());
+        let mut found = None;
+        for (at, &frame) in self.stats.recent.iter().enumerate().rev() {
+            if let Some(timings) = self.renderer.timings_of(frame).map_err(|e| e.to_string())? {
+                found = Some((at, timings));
+                break;
+            }
         }
-        match idle {
-            true => self.stats.reads_free += 1,
-            false => self.stats.reads_waited += 1,
+        match found {
+            Some((at, timings)) => {
+                self.stats.gpu = Some(timings);
+                self.stats.recent.drain(..=at);
+                self.stats.reads += 1;
+                self.stats.gpu_read = Instant::now();
+            }
+            None => self.stats.reads_none_ready += 1,
         }
-        self.swapchain.wait_idle().map_err(|e| e.to_string())?;
-        // Every submitted frame has finished, and so has the last recorded one: no wait.
-        self.stats.gpu = self.renderer.timings().map_err(|e| e.to_string())?;
-        self.stats.gpu_read = Instant::now();
         Ok(())
     }
 
@@ -391,11 +411,11 @@ impl Viewer {
         let vk::Extent2D { width, height } = self.swapchain.extent();
         format!(
             "{} frames, last {width}x{height}, {} swapchain recreations, GPU times read {} \
-             times without waiting and {} times waiting; title: {}",
+             times (never waiting), {} reads found no finished frame; title: {}",
             self.frames,
             self.recreations,
-            self.stats.reads_free,
-            self.stats.reads_waited,
+            self.stats.reads,
+            self.stats.reads_none_ready,
             self.title()
         )
     }

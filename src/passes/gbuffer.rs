@@ -218,9 +218,16 @@ impl GBufferPass {
                     &[self.frame_set.as_ref().map(|s| s.set).unwrap_or_default()],
                     &[],
                 );
-                device.cmd_bind_vertex_buffers(cmd, 0, &[scene.vertices.raw], &[0]);
-                device.cmd_bind_index_buffer(cmd, scene.indices.raw, 0, vk::IndexType::UINT32);
+                // The scene's meshes share one pair of buffers, added meshes have their own:
+                // bind only on a change.
+                let mut bound = (vk::Buffer::null(), vk::Buffer::null());
                 for draw in &scene.draws {
+                    if bound != (draw.vertex_buffer, draw.index_buffer) {
+                        bound = (draw.vertex_buffer, draw.index_buffer);
+                        device.cmd_bind_vertex_buffers(cmd, 0, &[draw.vertex_buffer], &[0]);
+                        let index_type = vk::IndexType::UINT32;
+                        device.cmd_bind_index_buffer(cmd, draw.index_buffer, 0, index_type);
+                    }
                     let material = &scene.materials[draw.material];
                     device.cmd_bind_descriptor_sets(
                         cmd,

@@ -40,6 +40,7 @@ pub fn renderer(
         extent: vk::Extent2D { width, height },
         target_format: vk::Format::R8G8B8A8_SRGB,
         style,
+        ..RendererDesc::default()
     };
     let mut renderer = Renderer::new(ctx.clone(), &desc).expect("renderer");
     renderer.set_scene(scene).expect("scene");

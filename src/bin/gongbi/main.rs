@@ -178,6 +178,7 @@ fn renderer(
         extent: vk::Extent2D { width, height },
         target_format: vk::Format::R8G8B8A8_SRGB,
         style,
+        ..RendererDesc::default()
     };
     let mut renderer = Renderer::new(ctx.clone(), &desc).map_err(|e| e.to_string())?;
     renderer.set_scene(scene).map_err(|e| e.to_string())?;
