@@ -1,0 +1,215 @@
+//! gongbi as a backend (SPEC §6, issue 6): the host of `examples/embed.rs`, with its own
+//! instance, device, validation messenger, `R8G8B8A8_UNORM` targets and frame loop, on lavapipe.
+//!
+//! The metric for "the same pixels": the largest difference of any channel of any pixel, in
+//! 8-bit steps. The tolerance is 1 step (1/255): both paths run the same passes on the same
+//! device with the same scene and camera; the owned path's `R8G8B8A8_SRGB` target has the
+//! hardware encode the composite's linear colour to sRGB, while the host's `R8G8B8A8_UNORM`
+//! target has the composite encode it in the shader, and the two roundings may differ by one
+//! step.
+//!
+//! Validation: the host's own messenger (the Khronos layer with synchronization validation)
+//! counts warnings and errors from instance creation to instance destruction; gongbi is torn
+//! down first, so the layer's report of objects left alive at the host's `vkDestroyDevice`
+//! would name anything gongbi leaked.
+
+mod common;
+
+#[path = "../examples/embed.rs"]
+mod embed;
+
+use ash::vk;
+use gongbi::scene::Material;
+use gongbi::{Error, Renderer, RendererDesc, Style};
+
+/// The largest per-channel difference allowed, in 8-bit steps.
+const TOLERANCE: u8 = 1;
+
+const EXTENT: vk::Extent2D = vk::Extent2D { width: 160, height: 100 };
+
+fn max_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> u8 {
+    assert_eq!(a.dimensions(), b.dimensions());
+    a.as_raw().iter().zip(b.as_raw()).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0)
+}
+
+fn save_for_inspection(name: &str, images: &[(&str, &image::RgbaImage)]) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("gongbi-embed-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (file, image) in images {
+        image.save(dir.join(file)).unwrap();
+    }
+    dir
+}
+
+fn assert_host_silent(messages: &embed::Messages) {
+    let all = messages.all();
+    assert!(all.is_empty(), "{} host validation messages:\n{}", all.len(), all.join("\n"));
+}
+
+/// An owned-mode renderer of the example's scene, for comparison.
+fn owned_render(ctx: &std::sync::Arc<gongbi::Context>) -> image::RgbaImage {
+    let (scene, camera) = embed::scene_and_camera(EXTENT).unwrap();
+    let mut renderer = common::renderer(ctx, &scene, EXTENT.width, EXTENT.height, Style::default());
+    renderer.render(&camera).unwrap()
+}
+
+#[test]
+fn host_frames_equal_the_owned_render_and_validation_stays_silent() {
+    let host = embed::Host::new(true, None).expect("the host's Vulkan");
+    let messages = host.messages.clone();
+    let (embedded, timings) = embed::run(&host, EXTENT, 4).expect("the host's frames");
+    // gongbi is gone; now the host tears down its device and instance, with its messenger
+    // still listening.
+    drop(host);
+    assert_host_silent(&messages);
+    let timings = timings.expect("lavapipe has timestamps, and the frame has finished");
+    assert!(timings.frame_ms > 0.0 && timings.frame_ms >= timings.gbuffer_ms, "{timings:?}");
+
+    let ctx = common::context();
+    let owned = owned_render(&ctx);
+    let difference = max_difference(&embedded, &owned);
+    if difference > TOLERANCE {
+        let dir =
+            save_for_inspection("pixels", &[("embedded.png", &embedded), ("owned.png", &owned)]);
+        panic!("embedded and owned frames differ by {difference} steps (see {})", dir.display());
+    }
+    eprintln!("embedded vs owned: largest channel difference {difference} (tolerance {TOLERANCE})");
+    drop(ctx);
+}
+
+#[test]
+fn from_raw_names_a_feature_the_host_did_not_enable() {
+    for feature in ["maintenance4", "hostQueryReset"] {
+        let host = embed::Host::new(true, Some(feature)).expect("the host's Vulkan");
+        let messages = host.messages.clone();
+        match host.gongbi_context() {
+            Err(Error::Unsupported { what }) => {
+                assert!(what.contains(feature), "{what}");
+                assert!(what.contains("enable_required_features"), "{what}");
+            }
+            Err(e) => panic!("expected Error::Unsupported naming {feature}, got {e}"),
+            Ok(_) => panic!("a device without {feature} was accepted"),
+        }
+        drop(host);
+        assert_host_silent(&messages);
+    }
+}
+
+#[test]
+fn timings_of_a_frame_are_its_own_or_none() {
+    let host = embed::Host::new(true, None).expect("the host's Vulkan");
+    let messages = host.messages.clone();
+    {
+        let ctx = std::sync::Arc::new(host.gongbi_context().unwrap());
+        assert!(!ctx.owns_device());
+        let (scene, camera) = embed::scene_and_camera(EXTENT).unwrap();
+        let desc = RendererDesc {
+            extent: EXTENT,
+            target_format: embed::TARGET_FORMAT,
+            frames_in_flight: embed::FRAMES_IN_FLIGHT as u32,
+            ..RendererDesc::default()
+        };
+        let mut renderer = Renderer::new(ctx.clone(), &desc).unwrap();
+        renderer.set_scene(&scene).unwrap();
+        assert_eq!(renderer.timings().unwrap(), None, "no frame yet");
+        let mut frames = embed::Frames::new(&host, EXTENT).unwrap();
+        let ids: Vec<_> = (0..3).map(|_| frames.frame(&mut renderer, &camera).unwrap()).collect();
+        assert_eq!(ids.iter().map(|f| f.number()).collect::<Vec<_>>(), [0, 1, 2]);
+        frames.wait().unwrap();
+        // Frame 0's slot went to frame 2: never frame 2's times under frame 0's name.
+        assert_eq!(renderer.timings_of(ids[0]).unwrap(), None);
+        let last = renderer.timings_of(ids[2]).unwrap().expect("frame 2 has finished");
+        assert!(renderer.timings_of(ids[1]).unwrap().is_some());
+        assert_eq!(renderer.try_timings().unwrap(), Some(last));
+        assert_eq!(renderer.timings().unwrap(), Some(last));
+        // gongbi's own log stays empty on a host's instance: the host's messenger hears all.
+        assert_eq!(ctx.validation().count(), 0);
+    }
+    drop(host);
+    assert_host_silent(&messages);
+}
+
+#[test]
+fn meshes_and_materials_change_between_frames() {
+    let ctx = common::context();
+    let (scene, camera) = embed::scene_and_camera(EXTENT).unwrap();
+    let mut renderer =
+        common::renderer(&ctx, &scene, EXTENT.width, EXTENT.height, Style::default());
+    let base = renderer.render(&camera).unwrap();
+    let ids = renderer.mesh_ids();
+    assert_eq!(ids.len(), scene.meshes.iter().filter(|m| !m.indices.is_empty()).count());
+    let triangles = renderer.triangle_count();
+
+    // Add a mesh: it shows; remove it: the frame is the base frame again, exactly.
+    let extra = embed::extra_mesh(&scene).unwrap();
+    let id = renderer.add_mesh(&extra).unwrap();
+    assert_eq!(renderer.triangle_count(), triangles + extra.indices.len() / 3);
+    let with_extra = renderer.render(&camera).unwrap();
+    assert!(max_difference(&with_extra, &base) > 10, "the added mesh does not show");
+    renderer.remove_mesh(id).unwrap();
+    assert_eq!(max_difference(&renderer.render(&camera).unwrap(), &base), 0);
+    assert!(matches!(renderer.remove_mesh(id), Err(Error::Invalid { .. })));
+
+    // Several changes queued between two frames, then undone.
+    let first = renderer.add_mesh(&extra).unwrap();
+    let second = renderer.add_mesh(&extra).unwrap();
+    renderer.remove_mesh(first).unwrap();
+    renderer.render(&camera).unwrap();
+    renderer.remove_mesh(second).unwrap();
+    assert_eq!(max_difference(&renderer.render(&camera).unwrap(), &base), 0);
+
+    // A mesh of the scene itself.
+    renderer.remove_mesh(ids[0]).unwrap();
+    assert!(max_difference(&renderer.render(&camera).unwrap(), &base) > 10);
+    assert!(renderer.set_mesh_material(ids[0], 0).is_err(), "removed meshes have no material");
+
+    // A material's colour, without an upload; its textures cannot change this way. (The
+    // material of the last mesh: the first one is gone.)
+    let index = scene.meshes.iter().rev().find(|m| !m.indices.is_empty()).unwrap().material;
+    let original = scene.materials[index].clone();
+    let red = Material { diffuse: [0.8, 0.05, 0.05], ..original.clone() };
+    renderer.set_material(index, &red).unwrap();
+    let recoloured = renderer.render(&camera).unwrap();
+    renderer.set_material(index, &original).unwrap();
+    assert!(max_difference(&recoloured, &renderer.render(&camera).unwrap()) > 10);
+    let textured = Material { diffuse_texture: Some(usize::MAX), ..original };
+    assert!(matches!(renderer.set_material(index, &textured), Err(Error::Invalid { .. })));
+    assert!(renderer.set_mesh_material(ids[1], scene.materials.len()).is_err());
+
+    // A new scene replaces every mesh, and old ids with it.
+    renderer.set_scene(&scene).unwrap();
+    assert!(renderer.remove_mesh(ids[1]).is_err());
+    assert_eq!(max_difference(&renderer.render(&camera).unwrap(), &base), 0);
+    drop(renderer);
+    let log = ctx.validation();
+    drop(ctx);
+    common::assert_silent(&log);
+}
+
+#[test]
+fn frames_in_flight_out_of_range_is_an_error() {
+    let ctx = common::context();
+    for frames_in_flight in [0, gongbi::renderer::MAX_FRAMES_IN_FLIGHT + 1] {
+        let desc = RendererDesc { extent: EXTENT, frames_in_flight, ..RendererDesc::default() };
+        match Renderer::new(ctx.clone(), &desc) {
+            Err(Error::Invalid { what, .. }) => assert_eq!(what, "frames_in_flight"),
+            other => panic!("expected Error::Invalid, got {:?}", other.err()),
+        }
+    }
+    common::assert_silent(&ctx.validation());
+}
+
+/// The control for the silence checks above: a renderer that is never destroyed leaves its
+/// objects alive at the host's `vkDestroyDevice`, and the host's messenger hears of it.
+#[test]
+fn the_hosts_messenger_hears_of_a_leaked_renderer() {
+    let host = embed::Host::new(true, None).expect("the host's Vulkan");
+    let messages = host.messages.clone();
+    let ctx = std::sync::Arc::new(host.gongbi_context().unwrap());
+    let (scene, _camera) = embed::scene_and_camera(EXTENT).unwrap();
+    let renderer = common::renderer(&ctx, &scene, EXTENT.width, EXTENT.height, Style::default());
+    std::mem::forget(renderer); // on purpose: its pipelines, images and buffers stay alive
+    drop(ctx);
+    drop(host);
+    assert!(!messages.all().is_empty(), "the leak went unreported");
+}
