@@ -7,6 +7,12 @@
 //! ([`passes::shading`], the paper's formula 15) → the composite ([`passes::composite`]) into
 //! the caller's image. [`reference`](mod@reference) is the CPU reference of the same formulas.
 //!
+//! ## Two ways in
+//!
+//! **The crate owns the device.** [`Context::new`] loads Vulkan, creates an instance (with
+//! validation when asked), picks a device and creates it; [`Renderer::render`] renders
+//! offscreen and returns an [`image::RgbaImage`]:
+//!
 //! ```no_run
 //! use std::sync::Arc;
 //! # fn main() -> gongbi::Result<()> {
@@ -24,6 +30,77 @@
 //! renderer.render(&camera)?.save("out.png").ok();
 //! # Ok(()) }
 //! ```
+//!
+//! **The host owns the device** (an engine linking gongbi as its backend). The host creates its
+//! instance with `apiVersion` 1.3 and its device with the features of
+//! [`context::REQUIRED_DEVICE_FEATURES`] ([`context::enable_required_features`] sets them), hands
+//! the handles to [`Context::from_raw`] — which never destroys them — and has
+//! [`Renderer::record`] record the frame into its own command buffer and image, which it
+//! submits itself. `examples/embed.rs` is a whole host.
+//!
+//! ```no_run
+//! use std::sync::Arc;
+//! use ash::vk;
+//! # struct Host { entry: ash::Entry, instance: ash::Instance, physical_device: vk::PhysicalDevice,
+//! #     device: ash::Device, queue_family: u32, queue: vk::Queue, cmd: vk::CommandBuffer,
+//! #     image: vk::Image, view: vk::ImageView }
+//! # fn host() -> Host { unimplemented!() }
+//! # fn main() -> gongbi::Result<()> {
+//! // The host, when it creates its device, chains these into its VkDeviceCreateInfo:
+//! let mut features12 = vk::PhysicalDeviceVulkan12Features::default();
+//! let mut features13 = vk::PhysicalDeviceVulkan13Features::default();
+//! gongbi::context::enable_required_features(&mut features12, &mut features13);
+//! let host: Host = host(); // its instance, device, queue, command buffer, target image
+//! // SAFETY: live handles of the host, created with these features; the host destroys its
+//! // device only after gongbi's context and renderer are gone, and uses its queue from one
+//! // thread.
+//! let ctx = Arc::new(unsafe {
+//!     gongbi::Context::from_raw(gongbi::context::HostVulkan {
+//!         entry: host.entry.clone(),
+//!         instance: host.instance.clone(),
+//!         instance_api_version: vk::API_VERSION_1_3,
+//!         physical_device: host.physical_device,
+//!         device: host.device.clone(),
+//!         enabled_features12: &features12,
+//!         enabled_features13: &features13,
+//!         queue_family: host.queue_family,
+//!         queue: host.queue,
+//!     })
+//! }?);
+//! let extent = vk::Extent2D { width: 1280, height: 720 };
+//! let desc = gongbi::RendererDesc {
+//!     extent,
+//!     target_format: vk::Format::B8G8R8A8_SRGB,
+//!     frames_in_flight: 2,
+//!     ..Default::default()
+//! };
+//! let mut renderer = gongbi::Renderer::new(ctx, &desc)?;
+//! let (scene, _report) = gongbi::default_scene::load()?;
+//! renderer.set_scene(&scene)?;
+//! let camera = gongbi::Camera::framing(&renderer.scene_bounds().unwrap(), 1280.0 / 720.0);
+//! let target = gongbi::Target {
+//!     image: host.image,
+//!     view: host.view,
+//!     extent,
+//!     format: vk::Format::B8G8R8A8_SRGB,
+//!     layout_before: vk::ImageLayout::UNDEFINED,
+//!     layout_after: vk::ImageLayout::PRESENT_SRC_KHR,
+//! };
+//! // Each frame, once the host's fence says frame k − 2 is done, with `host.cmd` recording:
+//! // SAFETY: a recording primary command buffer of the device, a live colour-attachment image,
+//! // frame k − frames_in_flight finished; the host submits `cmd` before any resize or drop.
+//! let frame = unsafe { renderer.record(host.cmd, &target, &camera) }?;
+//! // … the host records its own passes, ends `cmd`, submits it, presents …
+//! if let Some(times) = renderer.timings_of(frame)? {
+//!     println!("{:.2} ms", times.frame_ms); // None until the frame has run: never waits
+//! }
+//! # Ok(()) }
+//! ```
+//!
+//! Between frames the scene may change without rebuilding pipelines: meshes come and go
+//! ([`Renderer::add_mesh`], [`Renderer::remove_mesh`]), materials, lights and the style change,
+//! the camera is given to each frame; see [`renderer`] for frames in flight and when what a
+//! removed mesh owned is destroyed.
 //!
 //! Choices this crate makes where SPEC.md says "choose" are documented where they are made:
 //! G-buffer formats in [`passes::gbuffer`], curvature in [`geometry`], the `k_v` mapping in
@@ -62,7 +139,7 @@ pub mod swapchain;
 pub mod sync;
 
 pub use camera::Camera;
-pub use context::{Context, ContextDesc};
+pub use context::{Context, ContextDesc, HostVulkan};
 pub use error::{Error, Result};
 pub use renderer::{FrameId, MeshId, Renderer, RendererDesc, Target, View};
 pub use scene::Scene;
