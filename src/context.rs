@@ -587,8 +587,9 @@ impl Drop for Context {
     fn drop(&mut self) {
         // SAFETY: every object destroyed below was created by this context; waiting first makes
         // destroying them legal, and the order is the reverse of creation. A host's device
-        // and instance are left alone; its queues may be busy with its own work, so only the
-        // fence of our own submissions is waited for (every submission already waited on it).
+        // and instance are left alone, and so are its queues, which may be busy with its own
+        // work: nothing is waited for, since each submission of ours waited for its fence
+        // and every Renderer waits for the device when it is dropped.
         unsafe {
             let owned = self.ownership == Ownership::Owned;
             if owned {
