@@ -18,6 +18,8 @@ layout(set = 0, binding = 2, rgba16f) uniform readonly image2D gbuffer_facet;
 layout(set = 0, binding = 3, rg32f) uniform readonly image2D gbuffer_surface;
 layout(set = 0, binding = 4, rgba16f) uniform readonly image2D shaded;
 layout(set = 0, binding = 5, r32ui) uniform readonly uimage2D edges;
+// The nearest line pixel, x | y << 16 (NO_SEED: none within reach); see glsl/jfa.comp.
+layout(set = 0, binding = 6, r32ui) uniform readonly uimage2D seeds;
 
 #include "common.glsl"
 
@@ -105,6 +107,29 @@ vec3 silk_weave(vec2 pixel) {
     return brightness * tint;
 }
 
+// The distance in pixels to the nearest pixel carrying a line (1e9 beyond the field's reach).
+float line_distance(ivec2 pixel) {
+    uint seed = imageLoad(seeds, pixel).r;
+    vec2 offset = vec2(ivec2(seed & 0xFFFFu, seed >> 16) - pixel);
+    return seed != 0xFFFFFFFFu ? length(offset) : 1e9;
+}
+
+// 分染 and 留水线 on the pigment of a pixel `d` pixels from the nearest line: the colour deepens
+// towards the line, and a thin gap beyond the ink's half width shows the silk.
+vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d) {
+    if (frame.wash.x > 0.0) {
+        float w = pow(1.0 - clamp(d / frame.wash.x, 0.0, 1.0), frame.wash.z);
+        pigment *= 1.0 - frame.wash.y * w;
+    }
+    if (frame.wash.w > 0.0) {
+        // The pixel's overlap with the band [h, h + width] beyond the widest ink's half width.
+        float h = 0.5 * max(max(frame.ink[0].a, frame.ink[1].a), frame.ink[2].a);
+        float gap = clamp(min(d + 0.5, h + frame.wash.w) - max(d - 0.5, h), 0.0, 1.0);
+        pigment = mix(pigment, silk, gap);
+    }
+    return pigment;
+}
+
 // Ink over a colour: material boundaries first, creases over them, silhouettes on top.
 vec3 ink_over(vec3 color, vec3 coverage, vec3 silhouette, vec3 crease, vec3 material) {
     color = mix(color, material, coverage.z);
@@ -131,7 +156,13 @@ void main() {
         vec3 coverage = ink_coverage(pixel, concave);
         if (VIEW == VIEW_FINAL) {
             // The pigment is glazed over the silk: the weave shows through it.
-            vec3 color = (geometry ? imageLoad(shaded, pixel).rgb : frame.paper.rgb) * silk_weave(gl_FragCoord.xy);
+            vec3 weave = silk_weave(gl_FragCoord.xy);
+            vec3 silk = frame.paper.rgb * weave;
+            vec3 color = silk;
+            if (geometry) {
+                vec3 pigment = imageLoad(shaded, pixel).rgb * weave;
+                color = wash_and_water_line(pigment, silk, line_distance(pixel));
+            }
             color = ink_over(color, coverage, frame.ink[0].rgb, frame.ink[1].rgb, frame.ink[2].rgb);
             out_color = color_output(color);
         } else {
@@ -142,6 +173,13 @@ void main() {
                 srgb_to_linear(unpack_srgb(LINE_COLOR_MATERIAL)));
             out_color = color_output(color);
         }
+        return;
+    }
+    if (VIEW == VIEW_DISTANCE) {
+        // Distance to the nearest line, black at the line, white at twice the wash's reach
+        // (or 32 px without a wash); the ground too.
+        float reach = frame.wash.x > 0.0 ? 2.0 * frame.wash.x : 32.0;
+        out_color = data_output(vec3(clamp(line_distance(pixel) / reach, 0.0, 1.0)));
         return;
     }
     if (!geometry) {

@@ -26,6 +26,7 @@
 #define VIEW_CURVATURE 5u
 #define VIEW_STEPS 6u
 #define VIEW_LINES 7u
+#define VIEW_DISTANCE 8u
 
 // The edge-detection pass's per-pixel flags (r32ui): which lines this pixel carries. A pixel
 // carries a line when it is the nearer side of a line-making pair with a 4-neighbour.
@@ -34,6 +35,7 @@
 #define EDGE_MATERIAL 4u
 #define EDGE_CONCAVE 8u
 #define EDGE_GROUP_SIZE 8
+#define DISTANCE_GROUP_SIZE 8
 
 // The composite's ink window: coverage looks this many pixels around (a specialization
 // constant from 1 up to this), so lines are at most 2 * MAX_INK_RADIUS + 1 px wide.
@@ -78,6 +80,7 @@ struct FrameUniforms {
     vec4 mean_light;       // rgb: the intensity-weighted mean light colour (Lit steps)
     vec4 paper;            // rgb: ground colour, linear
     vec4 silk;             // x: threads per output pixel (0: plain ground), y: contrast, z: slub, w: ageing
+    vec4 wash;             // x: wash distance in px (0: off), y: strength, z: curve, w: water-line width in px (0: off)
     vec4 ink[3];           // silhouette, crease, material: rgb ink (linear), a: width in px (0: off)
     vec4 edge_params;      // x: cos limit convex, y: cos limit concave, z: tau_z, w: pixel angle
     vec4 depth_range;      // x, y: linear depth shown as black and white by the depth view

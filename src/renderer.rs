@@ -44,6 +44,7 @@ use crate::gpu_types::{bytes_of, FrameUniforms};
 use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::composite::{ink_radius, CompositeInputs, CompositePass};
 pub use crate::passes::composite::{line_colors, step_color, View};
+use crate::passes::distance::{self, DistancePass};
 use crate::passes::{edges::EdgePass, gbuffer::GBufferPass, shading::ShadingPass};
 use crate::reference::{f16_to_f32, srgb_to_linear, EdgeParams, ShadingInputs};
 use crate::scene::{Bounds, Lights, Material, Mesh, Scene};
@@ -123,6 +124,8 @@ pub struct PassTimings {
     pub shading_ms: f64,
     /// The edge-detection pass.
     pub edges_ms: f64,
+    /// The distance field (0 when the style needs none).
+    pub distance_ms: f64,
     /// The composite.
     pub composite_ms: f64,
     /// The whole frame, from the first pass's start to the composite's end.
@@ -148,7 +151,7 @@ pub struct GBufferReadback {
 }
 
 /// Timestamps per frame: before the G-buffer pass, after each of the four passes.
-const TIMESTAMPS: u32 = 5;
+const TIMESTAMPS: u32 = 6;
 
 /// What the renderer keeps of the scene besides its GPU copy.
 struct SceneState {
@@ -216,6 +219,7 @@ pub struct Renderer {
     gbuffer: Option<GBufferPass>,
     shading: Option<ShadingPass>,
     edges: Option<EdgePass>,
+    distance: Option<DistancePass>,
     composite: Option<CompositePass>,
     scene: Option<SceneState>,
     /// [`TIMESTAMPS`] queries per frame in flight.
@@ -261,6 +265,7 @@ impl Renderer {
             gbuffer: None,
             shading: None,
             edges: None,
+            distance: None,
             composite: None,
             scene: None,
             timestamps: vk::QueryPool::null(),
@@ -283,10 +288,13 @@ impl Renderer {
         let shading =
             renderer.shading.insert(ShadingPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
         let edges = renderer.edges.insert(EdgePass::new(&ctx, &gbuffer.images, uniforms_raw)?);
+        let distance =
+            renderer.distance.insert(DistancePass::new(&ctx, &edges.edges, uniforms_raw)?);
         let inputs = CompositeInputs {
             gbuffer: &gbuffer.images,
             shading,
             edges,
+            distance,
             frame_uniforms: uniforms_raw,
         };
         let radius = ink_radius(desc.style.lines.scaled_widths(desc.extent.height));
@@ -509,16 +517,22 @@ impl Renderer {
         self.free_retired(None);
         let ctx = &self.ctx;
         let uniforms = self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default();
-        if let (Some(g), Some(s), Some(e), Some(c)) =
-            (&mut self.gbuffer, &mut self.shading, &mut self.edges, &self.composite)
-        {
+        if let (Some(g), Some(s), Some(e), Some(d), Some(c)) = (
+            &mut self.gbuffer,
+            &mut self.shading,
+            &mut self.edges,
+            &mut self.distance,
+            &self.composite,
+        ) {
             g.resize(ctx, extent)?;
             s.resize(ctx, &g.images, uniforms)?;
             e.resize(ctx, &g.images, uniforms)?;
+            d.resize(ctx, &e.edges, uniforms)?;
             let inputs = CompositeInputs {
                 gbuffer: &g.images,
                 shading: s,
                 edges: e,
+                distance: d,
                 frame_uniforms: uniforms,
             };
             c.write_set(ctx.device(), &inputs);
@@ -587,6 +601,14 @@ impl Renderer {
         }
         let paper = self.style.paper_color.map(srgb_to_linear);
         u.paper = [paper[0], paper[1], paper[2], 1.0];
+        let scale = self.extent.height as f32 / 1080.0;
+        let (wash, water) = (&self.style.wash, &self.style.water_line);
+        u.wash = [
+            if wash.enabled { wash.distance * scale } else { 0.0 },
+            wash.strength,
+            wash.curve,
+            if water.enabled { water.width * scale } else { 0.0 },
+        ];
         let silk = &self.style.silk;
         if silk.enabled {
             u.silk =
@@ -647,8 +669,21 @@ impl Renderer {
         // Frames up to this one − N are done (the caller's contract): what they alone read
         // can go, and this frame's query slot is free.
         self.free_retired(Some(frame_id.0));
-        let (Some(uniforms), Some(gbuffer), Some(shading), Some(edges), Some(composite)) =
-            (&self.frame_uniforms, &self.gbuffer, &self.shading, &self.edges, &self.composite)
+        let (
+            Some(uniforms),
+            Some(gbuffer),
+            Some(shading),
+            Some(edges),
+            Some(distance),
+            Some(composite),
+        ) = (
+            &self.frame_uniforms,
+            &self.gbuffer,
+            &self.shading,
+            &self.edges,
+            &self.distance,
+            &self.composite,
+        )
         else {
             return Err(Error::invalid("renderer", "not fully created"));
         };
@@ -686,6 +721,9 @@ impl Renderer {
         timestamp(2);
         edges.record(device, cmd);
         timestamp(3);
+        let steps = distance::steps(self.style.distance_reach(self.extent.height));
+        distance.record(device, cmd, &edges.edges, &steps);
+        timestamp(4);
         let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
         sync::image_barrier(
             device,
@@ -709,7 +747,7 @@ impl Renderer {
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             target.layout_after,
         );
-        timestamp(4);
+        timestamp(5);
         self.next_frame += 1;
         Ok(frame_id)
     }
@@ -870,8 +908,9 @@ impl Renderer {
             gbuffer_ms: ms(0, 1),
             shading_ms: ms(1, 2),
             edges_ms: ms(2, 3),
-            composite_ms: ms(3, 4),
-            frame_ms: ms(0, 4),
+            distance_ms: ms(3, 4),
+            composite_ms: ms(4, 5),
+            frame_ms: ms(0, 5),
         }
     }
 
@@ -943,6 +982,22 @@ impl Renderer {
             .collect())
     }
 
+    /// Reads back the distance field of the last completed frame: per pixel the nearest pixel
+    /// carrying a line, `(x, y)`, or `None` beyond the field's reach (or when the style needs
+    /// no field and the pass did not run).
+    pub fn read_nearest_lines(&self) -> Result<Vec<Option<(u32, u32)>>> {
+        let Some(pass) = &self.distance else {
+            return Err(Error::invalid("renderer", "not fully created"));
+        };
+        let access = Access::FRAGMENT_READ.and(Access::TRANSFER_READ);
+        let bytes = self.ctx.read_image(&pass.seeds, 4, access, vk::ImageLayout::GENERAL)?;
+        Ok(bytes
+            .chunks_exact(4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .map(|seed| (seed != distance::NO_SEED).then_some((seed & 0xFFFF, seed >> 16)))
+            .collect())
+    }
+
     /// Reads back the edge-detection pass's flags of the last completed frame (the `EDGE_*`
     /// bits of `glsl/shared.h`, one `u32` per pixel).
     pub fn read_edges(&self) -> Result<Vec<u32>> {
@@ -977,6 +1032,9 @@ impl Drop for Renderer {
             scene.gpu.destroy(&ctx);
         }
         if let Some(pass) = self.composite.take() {
+            pass.destroy(&ctx);
+        }
+        if let Some(pass) = self.distance.take() {
             pass.destroy(&ctx);
         }
         if let Some(pass) = self.edges.take() {

@@ -176,6 +176,16 @@ impl Lines {
         Ok(())
     }
 
+    /// The widest enabled line on an output `height` pixels high.
+    pub fn widest(&self, height: u32) -> f32 {
+        let widths = self.scaled_widths(height);
+        [self.silhouette, self.crease, self.material]
+            .iter()
+            .zip(widths)
+            .filter(|(l, _)| l.enabled)
+            .fold(0.0, |w, (_, lw)| f32::max(w, lw))
+    }
+
     /// Each line type's width in pixels on an output `height` pixels high, capped at
     /// [`MAX_LINE_WIDTH_PX`].
     pub fn scaled_widths(&self, height: u32) -> [f32; 3] {
@@ -229,6 +239,44 @@ impl Silk {
     }
 }
 
+/// 分染 graded wash (SPEC §5): each colour region deepens towards its outline, over a distance
+/// from the ink lines measured by the distance-field pass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wash {
+    /// Off: flat colour up to the line.
+    pub enabled: bool,
+    /// How far in from a line the wash reaches, px at 1080 p (scaled with the output height).
+    /// Range [1, 64], default 22.
+    pub distance: f32,
+    /// How much darker the colour is at the line: the colour is multiplied by
+    /// `1 − strength · (1 − d / distance)^curve`. Range [0, 1], default 0.3.
+    pub strength: f32,
+    /// The falloff's exponent: 1 linear, above 1 hugging the line. Range [0.25, 4], default 1.6.
+    pub curve: f32,
+}
+
+impl Default for Wash {
+    fn default() -> Self {
+        Wash { enabled: true, distance: 22.0, strength: 0.3, curve: 1.6 }
+    }
+}
+
+/// 留水线 water line (SPEC §5): a thin unpainted gap between the colour and the ink, where the
+/// silk shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WaterLine {
+    /// Off: the colour runs up to the ink.
+    pub enabled: bool,
+    /// The gap's width, px at 1080 p (scaled with the output height). Range (0, 4], default 1.
+    pub width: f32,
+}
+
+impl Default for WaterLine {
+    fn default() -> Self {
+        WaterLine { enabled: true, width: 1.0 }
+    }
+}
+
 /// The look of a frame. `Style::default()` is the `gongbi` preset.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Style {
@@ -244,6 +292,10 @@ pub struct Style {
     pub paper_color: [f32; 3],
     /// The silk ground.
     pub silk: Silk,
+    /// The graded wash towards the outlines.
+    pub wash: Wash,
+    /// The water line between colour and ink.
+    pub water_line: WaterLine,
     /// Per-material overrides of the ambient factor `m.k_a`: (material name, value in [0, 1]).
     pub ambient_overrides: Vec<(String, f32)>,
     /// The ink outlines.
@@ -268,6 +320,8 @@ impl Style {
             curvature_strength: 0.35,
             paper_color: [0.925, 0.886, 0.800],
             silk: Silk::default(),
+            wash: Wash::default(),
+            water_line: WaterLine::default(),
             ambient_overrides: Vec::new(),
             lines: Lines::default(),
         }
@@ -279,6 +333,8 @@ impl Style {
         Style {
             step_input: StepInput::Reflectance,
             silk: Silk { enabled: false, ..Silk::default() },
+            wash: Wash { enabled: false, ..Wash::default() },
+            water_line: WaterLine { enabled: false, ..WaterLine::default() },
             ..Self::gongbi()
         }
     }
@@ -300,6 +356,17 @@ impl Style {
         self.steps.validate()?;
         self.lines.validate()?;
         self.silk.validate()?;
+        let ranges = [
+            ("wash.distance", self.wash.distance, 1.0, 64.0),
+            ("wash.strength", self.wash.strength, 0.0, 1.0),
+            ("wash.curve", self.wash.curve, 0.25, 4.0),
+            ("water_line.width", self.water_line.width, 0.0, 4.0),
+        ];
+        for (key, value, lo, hi) in ranges {
+            if !(lo..=hi).contains(&value) || (key == "water_line.width" && value == 0.0) {
+                return Err(Error::invalid(key, format!("{value} (allowed: {lo} to {hi})")));
+            }
+        }
         if !(0.0..=1.0).contains(&self.curvature_strength) {
             return Err(Error::invalid(
                 "curvature_strength",
@@ -321,6 +388,19 @@ impl Style {
             }
         }
         Ok(())
+    }
+
+    /// How far the distance field must reach on an output `height` pixels high, in pixels
+    /// (0: nothing needs it): the wash's distance, or the water line beyond the ink.
+    pub fn distance_reach(&self, height: u32) -> f32 {
+        let scale = height as f32 / 1080.0;
+        let wash = if self.wash.enabled { self.wash.distance * scale } else { 0.0 };
+        let water = if self.water_line.enabled {
+            self.lines.widest(height) * 0.5 + self.water_line.width * scale + 1.0
+        } else {
+            0.0
+        };
+        wash.max(water)
     }
 
     /// The ambient factor for a material: the style's override, else the material's own.

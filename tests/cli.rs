@@ -65,9 +65,17 @@ fn render_writes_the_default_scene_and_its_camera() {
 #[test]
 fn every_view_renders() {
     let dir = scratch("views");
-    for view in
-        ["final", "normal", "facet-normal", "depth", "ambient", "curvature", "steps", "lines"]
-    {
+    for view in [
+        "final",
+        "normal",
+        "facet-normal",
+        "depth",
+        "ambient",
+        "curvature",
+        "steps",
+        "lines",
+        "distance",
+    ] {
         let png = dir.join(format!("{view}.png"));
         let args = [
             "render",
@@ -106,10 +114,6 @@ fn bad_input_is_one_clear_line() {
         "garbage.obj",
     );
     assert_one_line_error(&gongbi(&["render", "--width", "0", "-o", out]), "0x1080");
-    assert_one_line_error(
-        &gongbi(&["render", "--view", "distance", "-o", out]),
-        "not implemented yet",
-    );
     assert_one_line_error(&gongbi(&["render", "--view", "sepia", "-o", out]), "unknown view");
     assert_one_line_error(&gongbi(&["render", "--style", "oil", "-o", out]), "unknown preset");
     assert_one_line_error(

@@ -9,13 +9,15 @@ use gongbi::scene::{AmbientLight, DirectionalLight, Filter, Lights, Material, Sc
 use gongbi::style::{StepInput, Style};
 use gongbi::{shapes, Renderer};
 
-/// `style` without ink lines and without the silk's weave: these tests check the shading
-/// alone in the final image.
+/// `style` without ink lines, silk, wash and water line: these tests check the shading alone
+/// in the final image.
 fn shading_only(mut style: Style) -> Style {
     for line in [&mut style.lines.silhouette, &mut style.lines.crease, &mut style.lines.material] {
         line.enabled = false;
     }
     style.silk.enabled = false;
+    style.wash.enabled = false;
+    style.water_line.enabled = false;
     style
 }
 

@@ -46,13 +46,14 @@ fn every_view_shows_its_channel() {
         let image = renderer.render(&camera).unwrap();
         let g = renderer.read_gbuffer().unwrap();
         let shaded = renderer.read_shaded().unwrap();
+        let nearest = renderer.read_nearest_lines().unwrap();
         let mut depth_pairs = Vec::new();
         for (i, pixel) in image.pixels().enumerate() {
             let what = format!("view {name}, pixel ({}, {})", i as u32 % W, i as u32 / W);
             if g.surface[i][0] <= 0.0 {
                 // The painting and the lines view ink the ground next to silhouettes: they
                 // are checked against the ink reference in tests/lines.rs.
-                if !matches!(view, View::Final | View::Lines) {
+                if !matches!(view, View::Final | View::Lines | View::Distance) {
                     assert_close(&pixel.0, paper.map(i32::from), &format!("{what} (background)"));
                 }
                 continue;
@@ -74,6 +75,15 @@ fn every_view_shows_its_channel() {
                     assert_close(&pixel.0, step_color(level).map(i32::from), &what)
                 }
                 View::Depth => depth_pairs.push((g.surface[i][0], pixel[0])),
+                View::Distance => {
+                    // Black at the line, white at twice the wash's reach.
+                    let reach = 2.0 * renderer.style().wash.distance * H as f32 / 1080.0;
+                    let (x, y) = (i as u32 % W, i as u32 / W);
+                    let d = nearest[i].map_or(1e9, |(sx, sy)| {
+                        ((sx as f32 - x as f32).powi(2) + (sy as f32 - y as f32).powi(2)).sqrt()
+                    });
+                    assert_close(&pixel.0, data([(d / reach).min(1.0); 3]), &what)
+                }
                 View::Final | View::Lines => {}
             }
         }

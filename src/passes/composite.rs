@@ -8,7 +8,9 @@ use ash::vk;
 use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::Result;
-use crate::passes::{edges::EdgePass, gbuffer::GBuffer, shading::ShadingPass};
+use crate::passes::{
+    distance::DistancePass, edges::EdgePass, gbuffer::GBuffer, shading::ShadingPass,
+};
 use crate::pipeline;
 use crate::shaders::{shared, spirv};
 
@@ -33,11 +35,14 @@ pub enum View {
     Steps,
     /// The ink lines alone on the ground, each type in its own colour ([`line_colors`]).
     Lines,
+    /// The distance to the nearest line as grey: black at the line, white at twice the wash's
+    /// reach (32 px without a wash). Shows the field only where the style uses it.
+    Distance,
 }
 
 impl View {
     /// Every view, with its command-line name.
-    pub const ALL: [(View, &'static str); 8] = [
+    pub const ALL: [(View, &'static str); 9] = [
         (View::Final, "final"),
         (View::Normal, "normal"),
         (View::FacetNormal, "facet-normal"),
@@ -46,6 +51,7 @@ impl View {
         (View::Curvature, "curvature"),
         (View::Steps, "steps"),
         (View::Lines, "lines"),
+        (View::Distance, "distance"),
     ];
 
     /// The command-line name.
@@ -69,6 +75,7 @@ impl View {
             View::Curvature => shared::VIEW_CURVATURE,
             View::Steps => shared::VIEW_STEPS,
             View::Lines => shared::VIEW_LINES,
+            View::Distance => shared::VIEW_DISTANCE,
         }
     }
 }
@@ -117,13 +124,14 @@ pub fn ink_radius(widths: [f32; 3]) -> u32 {
     ((widest * 0.5 + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_INK_RADIUS)
 }
 
-const BINDINGS: [descriptors::Binding; 6] = [
+const BINDINGS: [descriptors::Binding; 7] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::FRAGMENT),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (4, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (5, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (6, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
 ];
 
 /// How many ink radii get a pipeline slot per view.
@@ -149,6 +157,8 @@ pub struct CompositeInputs<'a> {
     pub shading: &'a ShadingPass,
     /// The edge flags.
     pub edges: &'a EdgePass,
+    /// The distance field.
+    pub distance: &'a DistancePass,
     /// The frame uniforms.
     pub frame_uniforms: vk::Buffer,
 }
@@ -249,6 +259,7 @@ impl CompositePass {
                 (3, Resource::StorageImage(inputs.gbuffer.surface.view)),
                 (4, Resource::StorageImage(inputs.shading.shaded.view)),
                 (5, Resource::StorageImage(inputs.edges.edges.view)),
+                (6, Resource::StorageImage(inputs.distance.seeds.view)),
             ],
         );
     }

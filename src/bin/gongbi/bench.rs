@@ -67,6 +67,7 @@ pub fn run(renderer: &mut Renderer, camera: &Camera, frames: usize) -> Result<Re
             ("gbuffer", of(|t| t.gbuffer_ms)),
             ("shading", of(|t| t.shading_ms)),
             ("edges", of(|t| t.edges_ms)),
+            ("distance", of(|t| t.distance_ms)),
             ("composite", of(|t| t.composite_ms)),
         ],
         frame: of(|t| t.frame_ms),

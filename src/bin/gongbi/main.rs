@@ -91,7 +91,7 @@ struct RenderArgs {
     /// A style preset: gongbi (default) or paper.
     #[arg(long, default_value = "gongbi")]
     style: String,
-    /// What to show: final, normal, facet-normal, depth, ambient, curvature, steps or lines.
+    /// What to show: final, normal, facet-normal, depth, ambient, curvature, steps, lines or distance.
     #[arg(long, default_value = "final")]
     view: String,
     /// Read the camera from a JSON file (as written by --camera-out).
@@ -261,12 +261,6 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
 }
 
 fn render(args: &RenderArgs) -> Result<(), String> {
-    if args.view == "distance" {
-        return Err(format!(
-            "the {} view is not implemented yet: it comes with the distance-field pass",
-            args.view
-        ));
-    }
     let view = View::from_name(&args.view).ok_or_else(|| {
         let names: Vec<_> = View::ALL.iter().map(|(_, n)| *n).collect();
         format!("unknown view {:?} (views: {})", args.view, names.join(", "))

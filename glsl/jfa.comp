@@ -1,0 +1,52 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// The distance field to the ink lines (SPEC section 5): jump flooding. Each texel holds the
+// nearest line pixel found so far, packed x | y << 16 (NO_SEED: none). STEP 0 seeds it from
+// the edge flags; then each pass with step k looks at the 3x3 texels k apart and keeps the
+// nearest seed. Steps K, K/2, ..., 1 and one more 1 (JFA+1) find the exact nearest seed but in
+// rare configurations, within a pixel; beyond 2K pixels a texel may stay unseeded (far).
+#include "shared.h"
+
+layout(local_size_x = DISTANCE_GROUP_SIZE, local_size_y = DISTANCE_GROUP_SIZE) in;
+layout(constant_id = 0) const bool SEED = false;
+
+layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
+layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D source;  // flags when seeding
+layout(set = 0, binding = 2, r32ui) uniform writeonly uimage2D target;
+layout(push_constant) uniform Push { int step; };
+
+const uint NO_SEED = 0xFFFFFFFFu;
+
+ivec2 unpack_seed(uint seed) {
+    return ivec2(seed & 0xFFFFu, seed >> 16);
+}
+
+void main() {
+    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 size = ivec2(frame.extent);
+    if (any(greaterThanEqual(pixel, size))) {
+        return;
+    }
+    if (SEED) {
+        uint flags = imageLoad(source, pixel).r;
+        uint seed = uint(pixel.x) | (uint(pixel.y) << 16);
+        imageStore(target, pixel, uvec4(flags != 0u ? seed : NO_SEED));
+        return;
+    }
+    uint best = NO_SEED;
+    float best_d2 = 3.0e38;
+    for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+            ivec2 q = pixel + ivec2(dx, dy) * step;
+            bool inside = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
+            uint seed = inside ? imageLoad(source, clamp(q, ivec2(0), size - 1)).r : NO_SEED;
+            vec2 offset = vec2(unpack_seed(seed) - pixel);
+            float d2 = seed != NO_SEED ? dot(offset, offset) : 3.0e38;
+            // Ties go to the smaller packed seed, so the result does not depend on the order.
+            bool better = d2 < best_d2 || (d2 == best_d2 && seed < best);
+            best = better ? seed : best;
+            best_d2 = better ? d2 : best_d2;
+        }
+    }
+    imageStore(target, pixel, uvec4(best));
+}

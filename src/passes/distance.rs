@@ -1,0 +1,289 @@
+//! The distance field to the ink lines (compute, jump flooding): per pixel, the nearest pixel
+//! that carries a line (`seeds`, `R32_UINT`, x | y << 16, `u32::MAX`: none within reach). The
+//! composite turns it into the 分染 wash and the 留水线 water line. Runs only when the style
+//! needs it; [`steps`] says how many floods a reach takes.
+
+use ash::vk;
+
+use crate::context::Context;
+use crate::descriptors::{self, Resource};
+use crate::error::Result;
+use crate::memory::{Image, ImageDesc};
+use crate::pipeline;
+use crate::shaders::{shared::DISTANCE_GROUP_SIZE, spirv};
+use crate::sync::{self, Access};
+
+/// The format of the seed images.
+pub const SEEDS_FORMAT: vk::Format = vk::Format::R32_UINT;
+
+/// A texel with no seed within reach.
+pub const NO_SEED: u32 = u32::MAX;
+
+const BINDINGS: [descriptors::Binding; 3] = [
+    (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+    (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+];
+
+/// The flood steps that find every seed within `reach` pixels: K, K/2, …, 1 for K the power of
+/// two at or above the reach, then 1 once more (JFA+1) and, to end in the first image, once
+/// more again when the count is odd. Empty for no reach.
+pub fn steps(reach: f32) -> Vec<i32> {
+    if reach <= 0.0 {
+        return Vec::new();
+    }
+    let mut k = (reach.ceil() as u32).max(1).next_power_of_two() as i32;
+    let mut steps = Vec::new();
+    while k >= 1 {
+        steps.push(k);
+        k /= 2;
+    }
+    steps.push(1);
+    if steps.len() % 2 == 1 {
+        steps.push(1);
+    }
+    steps
+}
+
+/// The distance-field pass.
+pub struct DistancePass {
+    set_layout: vk::DescriptorSetLayout,
+    pool: vk::DescriptorPool,
+    /// Seed (flags → a), a → b, b → a.
+    sets: Vec<vk::DescriptorSet>,
+    layout: vk::PipelineLayout,
+    /// Seeding, flooding.
+    pipelines: [vk::Pipeline; 2],
+    /// The result (and the even floods' target).
+    pub seeds: Image,
+    scratch: Image,
+}
+
+impl DistancePass {
+    /// Creates the pass reading the edge flags `edges` and the frame uniforms.
+    pub fn new(ctx: &Context, edges: &Image, frame_uniforms: vk::Buffer) -> Result<Self> {
+        ctx.require_format(
+            SEEDS_FORMAT,
+            vk::FormatFeatureFlags::STORAGE_IMAGE,
+            "the distance field",
+        )?;
+        let device = ctx.device();
+        let extent = edges.desc.extent;
+        let mut pass = DistancePass {
+            set_layout: descriptors::set_layout(device, &BINDINGS)?,
+            pool: vk::DescriptorPool::null(),
+            sets: Vec::new(),
+            layout: vk::PipelineLayout::null(),
+            pipelines: [vk::Pipeline::null(); 2],
+            seeds: create_seeds(ctx, "distance seeds", extent)?,
+            scratch: create_seeds(ctx, "distance scratch", extent)?,
+        };
+        let built = (|| {
+            pass.pool = descriptors::pool(device, &BINDINGS, 3)?;
+            pass.sets = descriptors::allocate(device, pass.pool, pass.set_layout, 3)?;
+            let push =
+                vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).size(4);
+            pass.layout = pipeline::pipeline_layout(device, &[pass.set_layout], &[push])?;
+            for (i, seed) in [true, false].into_iter().enumerate() {
+                pass.pipelines[i] =
+                    pipeline::compute_pipeline(device, spirv::JFA_COMP, pass.layout, seed as u32)?;
+            }
+            pass.write_sets(ctx, edges, frame_uniforms)
+        })();
+        match built {
+            Ok(()) => Ok(pass),
+            Err(e) => {
+                pass.destroy(ctx);
+                Err(e)
+            }
+        }
+    }
+
+    /// Points the sets at the images, and puts both images in `GENERAL` (so the composite may
+    /// read `seeds` even on frames that skip the pass).
+    fn write_sets(&self, ctx: &Context, edges: &Image, frame_uniforms: vk::Buffer) -> Result<()> {
+        let device = ctx.device();
+        let pairs = [
+            (edges.view, self.seeds.view),
+            (self.seeds.view, self.scratch.view),
+            (self.scratch.view, self.seeds.view),
+        ];
+        for (set, (source, target)) in self.sets.iter().zip(pairs) {
+            descriptors::write(
+                device,
+                *set,
+                &[
+                    (0, Resource::UniformBuffer(frame_uniforms)),
+                    (1, Resource::StorageImage(source)),
+                    (2, Resource::StorageImage(target)),
+                ],
+            );
+        }
+        ctx.submit_once(|cmd| {
+            let barriers = [&self.seeds, &self.scratch].map(|image| {
+                sync::image_barrier_info(
+                    image.raw,
+                    image.range(),
+                    Access::NONE,
+                    Access::FRAGMENT_READ,
+                    vk::ImageLayout::UNDEFINED,
+                    vk::ImageLayout::GENERAL,
+                )
+            });
+            sync::image_barriers(device, cmd, &barriers);
+        })
+    }
+
+    /// Recreates the images for the (already resized) edge flags. The GPU must be done with the
+    /// old ones.
+    pub fn resize(
+        &mut self,
+        ctx: &Context,
+        edges: &Image,
+        frame_uniforms: vk::Buffer,
+    ) -> Result<()> {
+        let extent = edges.desc.extent;
+        let seeds = create_seeds(ctx, "distance seeds", extent)?;
+        ctx.destroy_image(std::mem::replace(&mut self.seeds, seeds));
+        let scratch = create_seeds(ctx, "distance scratch", extent)?;
+        ctx.destroy_image(std::mem::replace(&mut self.scratch, scratch));
+        self.write_sets(ctx, edges, frame_uniforms)
+    }
+
+    /// Records the floods of `steps` (see [`steps`]; nothing when empty). The edge flags must be
+    /// written before a barrier to compute reads (the edge pass's barrier covers fragment
+    /// reads; this one adds its own); leaves `seeds` ready for fragment reads.
+    pub fn record(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        edges: &Image,
+        steps: &[i32],
+    ) {
+        if steps.is_empty() {
+            return;
+        }
+        let extent = self.seeds.desc.extent;
+        let groups = |n: u32| n.div_ceil(DISTANCE_GROUP_SIZE);
+        let flags_ready = sync::image_barrier_info(
+            edges.raw,
+            edges.range(),
+            Access::COMPUTE_WRITE,
+            Access::COMPUTE_READ,
+            vk::ImageLayout::GENERAL,
+            vk::ImageLayout::GENERAL,
+        );
+        let earlier_reads = sync::image_barrier_info(
+            self.seeds.raw,
+            self.seeds.range(),
+            Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
+            Access::COMPUTE_WRITE,
+            vk::ImageLayout::GENERAL,
+            vk::ImageLayout::GENERAL,
+        );
+        sync::image_barriers(device, cmd, &[flags_ready, earlier_reads]);
+        let dispatch = |pipeline: vk::Pipeline, set: vk::DescriptorSet, step: i32| {
+            // SAFETY: a command buffer in the recording state; handles owned by this pass.
+            unsafe {
+                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
+                device.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::COMPUTE,
+                    self.layout,
+                    0,
+                    &[set],
+                    &[],
+                );
+                device.cmd_push_constants(
+                    cmd,
+                    self.layout,
+                    vk::ShaderStageFlags::COMPUTE,
+                    0,
+                    &step.to_ne_bytes(),
+                );
+                device.cmd_dispatch(cmd, groups(extent.width), groups(extent.height), 1);
+            }
+        };
+        let between = |written: &Image, next: &Image| {
+            // The pass just written is read next; the one about to be written was read by the
+            // pass before (or the previous frame's composite).
+            let written = sync::image_barrier_info(
+                written.raw,
+                written.range(),
+                Access::COMPUTE_WRITE,
+                Access::COMPUTE_READ,
+                vk::ImageLayout::GENERAL,
+                vk::ImageLayout::GENERAL,
+            );
+            let next = sync::image_barrier_info(
+                next.raw,
+                next.range(),
+                Access::COMPUTE_READ.and(Access::FRAGMENT_READ),
+                Access::COMPUTE_WRITE,
+                vk::ImageLayout::GENERAL,
+                vk::ImageLayout::GENERAL,
+            );
+            sync::image_barriers(device, cmd, &[written, next]);
+        };
+        dispatch(self.pipelines[0], self.sets[0], 0);
+        for (i, &step) in steps.iter().enumerate() {
+            let (set, written, next) = if i % 2 == 0 {
+                (self.sets[1], &self.seeds, &self.scratch)
+            } else {
+                (self.sets[2], &self.scratch, &self.seeds)
+            };
+            between(written, next);
+            dispatch(self.pipelines[1], set, step);
+        }
+        // `steps` has an even length: the last flood wrote `seeds`.
+        sync::image_barrier(
+            device,
+            cmd,
+            self.seeds.raw,
+            self.seeds.range(),
+            Access::COMPUTE_WRITE,
+            Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
+            vk::ImageLayout::GENERAL,
+            vk::ImageLayout::GENERAL,
+        );
+    }
+
+    /// Destroys everything the pass created. The GPU must be done with it.
+    pub fn destroy(self, ctx: &Context) {
+        let device = ctx.device();
+        // SAFETY: created by this pass; null handles are ignored.
+        unsafe {
+            for pipeline in self.pipelines {
+                device.destroy_pipeline(pipeline, None);
+            }
+            device.destroy_pipeline_layout(self.layout, None);
+            device.destroy_descriptor_pool(self.pool, None);
+            device.destroy_descriptor_set_layout(self.set_layout, None);
+        }
+        ctx.destroy_image(self.seeds);
+        ctx.destroy_image(self.scratch);
+    }
+}
+
+fn create_seeds(ctx: &Context, name: &str, extent: vk::Extent2D) -> Result<Image> {
+    let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
+    ctx.create_image(name, ImageDesc::new_2d(SEEDS_FORMAT, extent).usage(usage))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steps_cover_the_reach_and_end_in_the_first_image() {
+        assert!(steps(0.0).is_empty());
+        assert_eq!(steps(1.0), vec![1, 1]);
+        assert_eq!(steps(22.0), vec![32, 16, 8, 4, 2, 1, 1, 1]);
+        assert_eq!(steps(16.0), vec![16, 8, 4, 2, 1, 1]);
+        for reach in [0.5, 3.0, 5.0, 44.0, 64.0] {
+            let s = steps(reach);
+            assert_eq!(s.len() % 2, 0, "{reach}: {s:?}");
+            assert!(s[0] as f32 >= reach, "{reach}: {s:?}");
+        }
+    }
+}

@@ -1,0 +1,179 @@
+//! The painting's layers (SPEC §5): the distance field to the ink lines against an exact
+//! brute-force distance, the 分染 wash and the 留水线 water line.
+
+mod common;
+
+use glam::Vec3;
+use gongbi::scene::{Lights, Material, Scene};
+use gongbi::{shapes, Camera, Style, View};
+
+fn camera() -> Camera {
+    let eye = Vec3::new(0.0, 0.0, 4.0);
+    Camera { eye, target: Vec3::ZERO, up: Vec3::Y, fov_y_deg: 40.0, near: 0.4, far: 40.0 }
+}
+
+/// Two camera-facing quads of the same colour, side by side in two materials (a boundary line
+/// down the middle), and a sphere in front of the left one.
+fn scene() -> Scene {
+    let left = shapes::quad(
+        Vec3::new(-3.0, -3.0, 0.0),
+        Vec3::new(3.0, 0.0, 0.0),
+        Vec3::new(0.0, 6.0, 0.0),
+    );
+    let right =
+        shapes::quad(Vec3::new(0.0, -3.0, 0.0), Vec3::new(3.0, 0.0, 0.0), Vec3::new(0.0, 6.0, 0.0));
+    let sphere = shapes::uv_sphere(Vec3::new(-0.9, 0.3, 0.6), 0.45, 32, 16);
+    let material = |name: &str| Material {
+        name: name.into(),
+        diffuse: [0.6, 0.35, 0.3],
+        ..Material::default()
+    };
+    Scene {
+        meshes: vec![
+            shapes::mesh("left", &left, 0).unwrap(),
+            shapes::mesh("right", &right, 1).unwrap(),
+            shapes::mesh("sphere", &sphere, 0).unwrap(),
+        ],
+        materials: vec![material("a"), material("b")],
+        textures: Vec::new(),
+        lights: Lights::default(),
+    }
+}
+
+/// The exact distance from each pixel to the nearest flagged pixel, by brute force.
+fn brute_force(flags: &[u32], w: u32) -> Vec<f32> {
+    let lines: Vec<(i64, i64)> = (0..flags.len())
+        .filter(|&i| flags[i] != 0)
+        .map(|i| ((i as u32 % w) as i64, (i as u32 / w) as i64))
+        .collect();
+    (0..flags.len())
+        .map(|i| {
+            let (x, y) = ((i as u32 % w) as i64, (i as u32 / w) as i64);
+            lines
+                .iter()
+                .map(|(lx, ly)| (((lx - x).pow(2) + (ly - y).pow(2)) as f32).sqrt())
+                .fold(f32::MAX, f32::min)
+        })
+        .collect()
+}
+
+#[test]
+fn the_distance_field_is_within_a_pixel_of_the_exact_distance() {
+    let ctx = common::context();
+    let (w, h) = (200, 150);
+    let mut style = Style::gongbi();
+    style.wash.distance = 64.0; // the widest reach: 64 px at 1080 p → 8.9 px here
+    let mut renderer = common::renderer(&ctx, &scene(), w, h, style.clone());
+    renderer.render(&camera()).unwrap();
+    let flags = renderer.read_edges().unwrap();
+    let nearest = renderer.read_nearest_lines().unwrap();
+    let exact = brute_force(&flags, w);
+    let reach = style.distance_reach(h);
+    assert!(flags.iter().filter(|f| **f != 0).count() > 100, "the scene has lines");
+    let (mut checked, mut exact_hits, mut worst) = (0, 0, 0f32);
+    for i in 0..flags.len() {
+        if exact[i] > reach {
+            continue;
+        }
+        checked += 1;
+        let (x, y) = (i as u32 % w, i as u32 / w);
+        let Some((sx, sy)) = nearest[i] else {
+            panic!("pixel ({x}, {y}) at {} px has no seed", exact[i])
+        };
+        assert_ne!(flags[(sy * w + sx) as usize], 0, "pixel ({x}, {y}): its seed carries no line");
+        let d = ((sx as f32 - x as f32).powi(2) + (sy as f32 - y as f32).powi(2)).sqrt();
+        assert!(d >= exact[i] - 1e-4, "closer than exact?");
+        worst = worst.max(d - exact[i]);
+        exact_hits += (d - exact[i] < 1e-4) as usize;
+    }
+    eprintln!("{checked} pixels within reach, {exact_hits} exact, worst error {worst} px");
+    assert!(worst <= 1.0, "worst error {worst} px");
+    common::assert_silent(&ctx.validation());
+}
+
+/// The painting of `scene()` with only the layer under test, and the exact line distances.
+fn paint(style: Style, w: u32, h: u32) -> (image::RgbaImage, Vec<f32>, Vec<bool>) {
+    let ctx = common::context();
+    let mut renderer = common::renderer(&ctx, &scene(), w, h, style);
+    renderer.set_view(View::Final).unwrap();
+    let image = renderer.render(&camera()).unwrap();
+    let flags = renderer.read_edges().unwrap();
+    let geometry = renderer.read_gbuffer().unwrap().surface.iter().map(|s| s[0] > 0.0).collect();
+    common::assert_silent(&ctx.validation());
+    (image, brute_force(&flags, w), geometry)
+}
+
+fn bare() -> Style {
+    let mut style = Style::gongbi();
+    style.silk.enabled = false;
+    style.wash.enabled = false;
+    style.water_line.enabled = false;
+    for line in [&mut style.lines.silhouette, &mut style.lines.crease, &mut style.lines.material] {
+        line.enabled = false;
+    }
+    style
+}
+
+#[test]
+fn the_wash_darkens_monotonically_towards_the_line() {
+    let (w, h) = (216, 216);
+    let mut style = bare();
+    style.wash = gongbi::style::Wash { enabled: true, distance: 40.0, strength: 0.5, curve: 1.5 };
+    let (washed, distance, geometry) = paint(style, w, h);
+    let (flat, _, _) = paint(bare(), w, h);
+    // Along the row through the lower half (the flat quads only), from the boundary line in
+    // the middle outwards: the washed colour is darker than the flat one within reach, never
+    // lighter as the distance shrinks, and equal to it beyond.
+    let reach = 40.0 * h as f32 / 1080.0;
+    let y = h * 3 / 4;
+    let luma = |img: &image::RgbaImage, x: u32| {
+        img.get_pixel(x, y).0[..3].iter().map(|&c| c as i32).sum::<i32>()
+    };
+    let row: Vec<u32> = (0..w).filter(|&x| geometry[(y * w + x) as usize]).collect();
+    let mut by_distance: Vec<(f32, i32, i32)> = row
+        .iter()
+        .map(|&x| (distance[(y * w + x) as usize], luma(&washed, x), luma(&flat, x)))
+        .collect();
+    by_distance.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for pair in by_distance.windows(2) {
+        assert!(pair[1].1 >= pair[0].1 - 1, "the wash lightens towards the line: {pair:?}");
+    }
+    let near = by_distance.iter().find(|p| p.0 <= 1.0).expect("a pixel at the line");
+    assert!(near.1 < near.2 - 30, "no deepening at the line: {near:?}");
+    for p in by_distance.iter().filter(|p| p.0 > reach + 1.0) {
+        assert!((p.1 - p.2).abs() <= 3, "washed beyond reach: {p:?}");
+    }
+}
+
+#[test]
+fn the_water_line_shows_the_ground_between_colour_and_ink() {
+    // At 540 px high the scale is 1/2: ink 4 px → 2 px, gap 4 px → 2 px, so the gap spans
+    // 1 to 3 px from a line pixel, and pixels 2 px away are wholly in it.
+    let (w, h) = (270, 540);
+    let mut style = bare();
+    style.lines.material.enabled = true;
+    style.lines.material.width = 4.0;
+    style.water_line = gongbi::style::WaterLine { enabled: true, width: 4.0 };
+    let paper = style.paper_color.map(|c| (c * 255.0).round() as i32);
+    let (image, distance, geometry) = paint(style, w, h);
+    let (flat, _, _) = paint(bare(), w, h);
+    let (mut gap, mut colour) = (0, 0);
+    for i in 0..distance.len() {
+        if !geometry[i] {
+            continue;
+        }
+        let pixel = image.get_pixel(i as u32 % w, i as u32 / w).0;
+        if (distance[i] - 2.0).abs() < 1e-3 {
+            gap += 1;
+            assert!(
+                (0..3).all(|c| (pixel[c] as i32 - paper[c]).abs() <= 1),
+                "gap pixel {i}: {pixel:?}"
+            );
+        } else if distance[i] >= 4.0 {
+            colour += 1;
+            let flat = flat.get_pixel(i as u32 % w, i as u32 / w).0;
+            assert_eq!(pixel, flat, "pixel {i} beyond the gap must keep its colour");
+        }
+    }
+    assert!(gap > 100 && colour > 1000, "gap {gap}, colour {colour}");
+}
