@@ -25,14 +25,15 @@ const BINDINGS: [descriptors::Binding; 3] = [
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
 ];
 
-/// The flood steps that find every seed within `reach` pixels: K, K/2, …, 1 for K the power of
-/// two at or above the reach, then 1 once more (JFA+1) and, to end in the first image, once
-/// more again when the count is odd. Empty for no reach.
+/// The flood steps that find every seed within `reach` pixels: K, K/2, …, 1 carry a seed up
+/// to 2K − 1 pixels, so K is the power of two at or above (reach + 1) / 2; then 1 once more
+/// (JFA+1) and, to end in the first image, once more again when the count is odd. Empty for
+/// no reach.
 pub fn steps(reach: f32) -> Vec<i32> {
     if reach <= 0.0 {
         return Vec::new();
     }
-    let mut k = (reach.ceil() as u32).max(1).next_power_of_two() as i32;
+    let mut k = (((reach + 1.0) * 0.5).ceil() as u32).max(1).next_power_of_two() as i32;
     let mut steps = Vec::new();
     while k >= 1 {
         steps.push(k);
@@ -278,12 +279,13 @@ mod tests {
     fn steps_cover_the_reach_and_end_in_the_first_image() {
         assert!(steps(0.0).is_empty());
         assert_eq!(steps(1.0), vec![1, 1]);
-        assert_eq!(steps(22.0), vec![32, 16, 8, 4, 2, 1, 1, 1]);
-        assert_eq!(steps(16.0), vec![16, 8, 4, 2, 1, 1]);
+        assert_eq!(steps(22.0), vec![16, 8, 4, 2, 1, 1]);
+        assert_eq!(steps(31.0), vec![16, 8, 4, 2, 1, 1]);
+        assert_eq!(steps(32.0), vec![32, 16, 8, 4, 2, 1, 1, 1]);
         for reach in [0.5, 3.0, 5.0, 44.0, 64.0] {
             let s = steps(reach);
             assert_eq!(s.len() % 2, 0, "{reach}: {s:?}");
-            assert!(s[0] as f32 >= reach, "{reach}: {s:?}");
+            assert!((2 * s[0] - 1) as f32 >= reach, "{reach}: {s:?}");
         }
     }
 }
