@@ -49,6 +49,21 @@ pub enum Error {
         /// What is wrong, in one line.
         reason: String,
     },
+    /// A style file could not be used: a TOML syntax error, an unknown key, a value of the
+    /// wrong type or out of its range.
+    #[error("{}{}: {}{reason}", path.display(),
+        position.map(|(l, c)| format!(":{l}:{c}")).unwrap_or_default(),
+        key.as_ref().map(|k| format!("{k}: ")).unwrap_or_default())]
+    Style {
+        /// The file.
+        path: PathBuf,
+        /// The 1-based line and column in the file, where known.
+        position: Option<(usize, usize)>,
+        /// The key, as a dotted path (`lines.crease.width`), where known.
+        key: Option<String>,
+        /// What is wrong and what is allowed, in one line.
+        reason: String,
+    },
     /// A scene, style or camera value is out of range or inconsistent.
     #[error("invalid {what}: {reason}")]
     Invalid {

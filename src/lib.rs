@@ -132,6 +132,7 @@ pub mod scene;
 pub mod shaders;
 pub mod shapes;
 pub mod style;
+pub mod style_file;
 #[cfg(feature = "window")]
 pub mod surface;
 #[cfg(feature = "window")]

@@ -1,10 +1,18 @@
 //! The style: every knob of the look, with the paper's numbers as defaults.
+//!
+//! A [`Style`] is one serde struct; [`Style::from_toml`] reads it from a style file (see
+//! [`crate::style_file`] and `assets/styles/*.toml`), where every key is optional and takes the
+//! value of the preset the file names. Colours are `"#RRGGBB"` sRGB strings in files and
+//! `[f32; 3]` sRGB in [0, 1] here ([`srgb_hex`]).
+
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::shaders::shared::MAX_STEP_LEVELS;
 
-/// What the step function is applied to (SPEC §3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// What the step function is applied to (SPEC §3). In style files `"reflectance"` or `"lit"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum StepInput {
     /// The paper literally: `k_s = k_s(k_a)`, the lighting term stays continuous.
     Reflectance,
@@ -15,11 +23,15 @@ pub enum StepInput {
 
 /// The step function `k_s`: `levels[i]` for inputs above `thresholds[i - 1]` and at most
 /// `thresholds[i]` (an input equal to a threshold takes the lower level).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct StepFunction {
-    /// Strictly increasing thresholds, one fewer than the levels.
+    /// The thresholds, unitless (the step input's scale, 0 to 1 for in-range inputs): finite,
+    /// strictly increasing, one fewer than the levels. Default the paper's 0.18, 0.46, 0.71,
+    /// 0.84.
     pub thresholds: Vec<f32>,
-    /// The levels, darkest band first.
+    /// The levels `k_s`, darkest band first: unitless factors, finite and ≥ 0, 1 to
+    /// [`MAX_STEP_LEVELS`] of them. Default the paper's 0.1, 0.3, 0.6, 0.8, 1.0.
     pub levels: Vec<f32>,
 }
 
@@ -84,14 +96,18 @@ impl Default for StepFunction {
 }
 
 /// One kind of ink line: whether it is drawn, how wide, in which ink.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LineType {
-    /// Drawn or not.
+    /// Drawn or not. Default true for every type.
     pub enabled: bool,
     /// Width in pixels at a 1080-pixel-high output; scales with the output height. Range
-    /// (0, 4] at 1080 p; the scaled width is capped at [`MAX_LINE_WIDTH_PX`].
+    /// (0, 4] at 1080 p; the scaled width is capped at [`MAX_LINE_WIDTH_PX`]. Default 1.6 for
+    /// silhouettes, 1.1 for creases and material boundaries.
     pub width: f32,
-    /// The ink, sRGB in [0, 1].
+    /// The ink, sRGB in [0, 1] (`"#RRGGBB"` in style files). Default `#291F1A`, a warm
+    /// brown-black.
+    #[serde(with = "crate::style_file::hex_color")]
     pub ink: [f32; 3],
 }
 
@@ -99,7 +115,8 @@ pub struct LineType {
 pub const MAX_LINE_WIDTH_PX: f32 = crate::shaders::shared::MAX_INK_RADIUS as f32 * 2.0 + 1.0;
 
 /// The ink outlines (SPEC §4): three line types and the thresholds that find them.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Lines {
     /// Silhouettes: n·v changes sign, geometry meets background, or depth jumps.
     pub silhouette: LineType,
@@ -123,7 +140,7 @@ impl Default for Lines {
     /// Dark brown-black ink (a little warm, like pine-soot ink on silk), silhouettes a little
     /// heavier than creases.
     fn default() -> Self {
-        let ink = [0.16, 0.12, 0.10];
+        let ink = srgb_hex(0x291F1A);
         Lines {
             silhouette: LineType { enabled: true, width: 1.6, ink },
             crease: LineType { enabled: true, width: 1.1, ink },
@@ -198,9 +215,10 @@ impl Lines {
 /// The silk ground (SPEC §5): a procedural plain weave, fixed to the canvas, under everything.
 /// Its base colour is [`Style::paper_color`]; the pigment is glazed over it (the weave shows
 /// through the colour), the ink is not.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Silk {
-    /// Off: a plain ground of [`Style::paper_color`].
+    /// Off: a plain ground of [`Style::paper_color`]. On in the `gongbi` preset, off in `paper`.
     pub enabled: bool,
     /// Warp (and weft) threads across the output's height, whatever its size. Range
     /// [16, 2000], default 240 (4.5 px a thread at 1080 p). Below 2 px a thread the weave
@@ -241,9 +259,10 @@ impl Silk {
 
 /// 分染 graded wash (SPEC §5): each colour region deepens towards its outline, over a distance
 /// from the ink lines measured by the distance-field pass.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Wash {
-    /// Off: flat colour up to the line.
+    /// Off: flat colour up to the line. On in the `gongbi` preset, off in `paper`.
     pub enabled: bool,
     /// How far in from a line the wash reaches, px at 1080 p (scaled with the output height).
     /// Range [1, 64], default 22.
@@ -263,9 +282,10 @@ impl Default for Wash {
 
 /// 留水线 water line (SPEC §5): a thin unpainted gap between the colour and the ink, where the
 /// silk shows.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct WaterLine {
-    /// Off: the colour runs up to the ink.
+    /// Off: the colour runs up to the ink. On in the `gongbi` preset, off in `paper`.
     pub enabled: bool,
     /// The gap's width, px at 1080 p (scaled with the output height). Range (0, 4], default 1.
     pub width: f32,
@@ -278,17 +298,24 @@ impl Default for WaterLine {
 }
 
 /// The look of a frame. `Style::default()` is the `gongbi` preset.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// Serialized (TOML through [`Style::to_toml`] and [`Style::from_toml`], or any serde format)
+/// with the field names as keys; every field is required by plain serde, while a style file
+/// may leave any key out to take its preset's value.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Style {
-    /// What the step function is applied to.
+    /// What the step function is applied to: `"lit"` (default, the `gongbi` preset) or
+    /// `"reflectance"` (the `paper` preset).
     pub step_input: StepInput,
     /// The step function.
     pub steps: StepFunction,
-    /// σ: the curvature weight `k_v` spans `[1 − σ, 1]`, darkening concave folds; 0 turns it
-    /// off. Range [0, 1], default 0.35.
+    /// σ, unitless: the curvature weight `k_v` spans `[1 − σ, 1]`, darkening concave folds; 0
+    /// turns it off. Range [0, 1], default 0.35.
     pub curvature_strength: f32,
-    /// The ground's colour (the silk's base colour, or the plain ground's), sRGB in [0, 1].
-    /// Default a warm raw-silk tone.
+    /// The ground's colour (the silk's base colour, or the plain ground's), sRGB in [0, 1]
+    /// (`"#RRGGBB"` in style files). Default `#ECE2CC`, a warm raw-silk tone.
+    #[serde(with = "crate::style_file::hex_color")]
     pub paper_color: [f32; 3],
     /// The silk ground.
     pub silk: Silk,
@@ -296,7 +323,10 @@ pub struct Style {
     pub wash: Wash,
     /// The water line between colour and ink.
     pub water_line: WaterLine,
-    /// Per-material overrides of the ambient factor `m.k_a`: (material name, value in [0, 1]).
+    /// Per-material overrides of the ambient factor `m.k_a`: (material name, unitless value in
+    /// [0, 1]). In style files a table `[ambient_overrides]` of `name = value`; kept sorted by
+    /// name when read from one. Default none.
+    #[serde(with = "crate::style_file::overrides_table")]
     pub ambient_overrides: Vec<(String, f32)>,
     /// The ink outlines.
     pub lines: Lines,
@@ -306,6 +336,11 @@ impl Default for Style {
     fn default() -> Self {
         Self::gongbi()
     }
+}
+
+/// An sRGB colour written `0xRRGGBB`, as `[f32; 3]` in [0, 1]: the colours style files hold.
+pub fn srgb_hex(rgb: u32) -> [f32; 3] {
+    [16, 8, 0].map(|shift| ((rgb >> shift) & 0xFF) as f32 / 255.0)
 }
 
 /// The names [`Style::preset`] accepts.
@@ -318,7 +353,7 @@ impl Style {
             step_input: StepInput::Lit,
             steps: StepFunction::paper(),
             curvature_strength: 0.35,
-            paper_color: [0.925, 0.886, 0.800],
+            paper_color: srgb_hex(0xECE2CC),
             silk: Silk::default(),
             wash: Wash::default(),
             water_line: WaterLine::default(),
