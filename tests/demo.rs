@@ -220,6 +220,11 @@ fn demo_with_a_bad_model_says_so_in_one_line() {
     std::fs::write(&broken, "v 0 0 0\nv 1 0 0\nf 1 2 7\n").unwrap();
     let output = run_demo(&[broken.to_str().unwrap()], None, Duration::from_secs(60));
     assert_one_line_error(&output, "broken.obj");
+
+    let style = dir.join("loud.toml");
+    std::fs::write(&style, "[lines.silhouette]\nwidth = 9\n").unwrap();
+    let output = run_demo(&["--style", style.to_str().unwrap()], None, Duration::from_secs(60));
+    assert_one_line_error(&output, "loud.toml:2:9: lines.silhouette.width: 9 (allowed");
     std::fs::remove_dir_all(&dir).ok();
 }
 

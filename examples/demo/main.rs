@@ -3,22 +3,23 @@
 //!
 //! ```text
 //! cargo run --release --example demo -- [MODEL.obj] [--width W] [--height H]
-//!     [--camera FILE.json] [--style gongbi|paper] [--view NAME]
+//!     [--camera FILE.json] [--style gongbi|paper|FILE.toml] [--view NAME]
 //!     [--frames N] [--screenshot PATH] [--resize-at K WxH]
 //! ```
 //!
 //! Left drag orbits, right or middle drag pans, the wheel zooms, F frames the model again,
 //! the number keys pick the view in `View::ALL`'s order (1 final, 2 normal, 3 facet-normal,
-//! 4 depth, 5 ambient, 6 curvature, 7 steps, 8 lines), P switches the preset, O, C and M toggle
-//! silhouette, crease and material-boundary lines, S saves a screenshot, Esc quits. The title
-//! shows the frame time and each pass's GPU time. `GONGBI_VALIDATION=1` turns the validation layers on; any message makes the demo
-//! exit non-zero with their count.
+//! 4 depth, 5 ambient, 6 curvature, 7 steps, 8 lines), P switches the style (`--style`,
+//! then the presets), O, C and M toggle silhouette, crease and material-boundary lines, S
+//! saves a screenshot, Esc quits. The title shows the frame time and each pass's GPU time.
+//! `GONGBI_VALIDATION=1` turns the validation layers on; any message makes the demo exit
+//! non-zero with their count.
 
 mod orbit;
 mod screenshot;
 mod viewer;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
@@ -46,7 +47,8 @@ struct Args {
     /// Read the camera from a JSON file (as written by `gongbi render --camera-out`).
     #[arg(long)]
     camera: Option<PathBuf>,
-    /// The first style preset: gongbi or paper (P switches).
+    /// The first style: a preset (gongbi, paper) or a style file FILE.toml; P switches to the
+    /// next preset.
     #[arg(long, default_value = "gongbi")]
     style: String,
     /// The first view: final, normal, facet-normal, depth, ambient, curvature, steps or lines.
@@ -73,8 +75,9 @@ pub struct Options {
     pub model_name: String,
     /// The camera from `--camera`; `None` frames the scene.
     pub camera: Option<Camera>,
-    /// Index into [`gongbi::style::PRESETS`].
-    pub preset: usize,
+    /// The styles P cycles through, named for the title: `--style` first, then the presets
+    /// in [`gongbi::style::PRESETS`]'s order (a preset named by `--style` only once).
+    pub styles: Vec<(String, Style)>,
     /// Index into [`View::ALL`].
     pub view: usize,
     /// `--frames`.
@@ -146,8 +149,12 @@ fn options(args: &Args) -> Result<Options, String> {
         let names: Vec<_> = View::ALL.iter().map(|(_, n)| *n).collect();
         format!("unknown view {:?} (views: {})", args.view, names.join(", "))
     })?;
-    Style::preset(&args.style).map_err(|e| e.to_string())?;
-    let preset = gongbi::style::PRESETS.iter().position(|p| *p == args.style).unwrap_or(0);
+    let first = Style::from_preset_or_file(&args.style).map_err(|e| e.to_string())?;
+    let name = Path::new(&args.style).file_name().map(|n| n.to_string_lossy().into_owned());
+    let mut styles = vec![(name.unwrap_or_else(|| args.style.clone()), first)];
+    for preset in gongbi::style::PRESETS.iter().filter(|p| **p != args.style) {
+        styles.push((preset.to_string(), Style::preset(preset).map_err(|e| e.to_string())?));
+    }
     if args.width == 0 || args.height == 0 {
         return Err(format!("window size {}x{} (each side at least 1)", args.width, args.height));
     }
@@ -180,7 +187,7 @@ fn options(args: &Args) -> Result<Options, String> {
         size: (args.width, args.height),
         model_name,
         camera,
-        preset,
+        styles,
         view,
         frames: args.frames,
         screenshot: args.screenshot.clone(),

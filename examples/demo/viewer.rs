@@ -9,7 +9,6 @@ use ash::vk;
 use gongbi::context::ValidationLog;
 use gongbi::renderer::{FrameId, PassTimings};
 use gongbi::scene::Bounds;
-use gongbi::style::PRESETS;
 use gongbi::swapchain::Swapchain;
 use gongbi::{Camera, Context, ContextDesc, Renderer, RendererDesc, Scene, Style, View};
 use winit::dpi::{PhysicalPosition, PhysicalSize};
@@ -70,6 +69,9 @@ pub struct Viewer {
     ctx: Arc<Context>,
     bounds: Bounds,
     camera: Camera,
+    /// The styles P cycles through, with their names for the title ([`Options::styles`]).
+    styles: Vec<(String, Style)>,
+    /// Index into `styles`.
     preset: usize,
     /// Silhouette, crease and material-boundary lines on or off, over every preset.
     lines_on: [bool; 3],
@@ -122,7 +124,7 @@ impl Viewer {
             extent => extent,
         };
         let lines_on = [true; 3];
-        let style = styled(options.preset, lines_on)?;
+        let style = styled(&options.styles[0].1, lines_on);
         let desc = RendererDesc {
             extent,
             target_format: swapchain.format(),
@@ -145,7 +147,8 @@ impl Viewer {
             ctx,
             bounds,
             camera,
-            preset: options.preset,
+            styles: options.styles.clone(),
+            preset: 0,
             lines_on,
             view: options.view,
             model_name: options.model_name.clone(),
@@ -249,14 +252,14 @@ impl Viewer {
             KeyCode::Escape => return Ok(Next::Exit),
             KeyCode::KeyF => self.camera = framing(scene, self.renderer.extent()),
             KeyCode::KeyP => {
-                self.preset = (self.preset + 1) % PRESETS.len();
-                let style = styled(self.preset, self.lines_on)?;
+                self.preset = (self.preset + 1) % self.styles.len();
+                let style = styled(&self.styles[self.preset].1, self.lines_on);
                 self.renderer.set_style(style).map_err(|e| e.to_string())?;
             }
             KeyCode::KeyO | KeyCode::KeyC | KeyCode::KeyM => {
                 let Some(line) = line else { return Ok(Next::Continue) };
                 self.lines_on[line] = !self.lines_on[line];
-                let style = styled(self.preset, self.lines_on)?;
+                let style = styled(&self.styles[self.preset].1, self.lines_on);
                 self.renderer.set_style(style).map_err(|e| e.to_string())?;
             }
             KeyCode::KeyS => self.screenshot_wanted = true,
@@ -434,7 +437,7 @@ impl Viewer {
             "gongbi — {} — {} · {} · lines {lines}",
             self.model_name,
             View::ALL[self.view].1,
-            PRESETS[self.preset]
+            self.styles[self.preset].0
         );
         if let Some(ms) = self.stats.frame_ms {
             title += &format!(" · {ms:.1} ms/frame");
@@ -473,16 +476,16 @@ impl Viewer {
     }
 }
 
-/// The preset's style with the silhouette, crease and material lines switched as `lines_on`.
-fn styled(preset: usize, lines_on: [bool; 3]) -> Result<Style, String> {
-    let mut style = Style::preset(PRESETS[preset]).map_err(|e| e.to_string())?;
+/// The style with the silhouette, crease and material lines switched as `lines_on`.
+fn styled(style: &Style, lines_on: [bool; 3]) -> Style {
+    let mut style = style.clone();
     let lines = &mut style.lines;
     for (line, on) in
         [&mut lines.silhouette, &mut lines.crease, &mut lines.material].into_iter().zip(lines_on)
     {
         line.enabled &= on;
     }
-    Ok(style)
+    style
 }
 
 /// A window size as a Vulkan extent.
