@@ -130,6 +130,137 @@ fn bad_input_is_one_clear_line() {
 }
 
 #[test]
+fn a_turntable_writes_numbered_frames_around_the_model() {
+    let dir = scratch("turntable");
+    let out = dir.join("spin.png");
+    let args = ["render", "-o", out.to_str().unwrap(), "--width", "64", "--height", "48"];
+    let output = gongbi(&[&args[..], &["--turntable", "4"]].concat());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    // stderr is not a terminal here: no progress bar.
+    assert!(output.stderr.is_empty(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(!out.exists());
+    let frames: Vec<_> = (0..4)
+        .map(|i| {
+            let image = image::open(dir.join(format!("spin-{i:03}.png"))).unwrap().to_rgba8();
+            assert_eq!(image.dimensions(), (64, 48), "frame {i}");
+            image
+        })
+        .collect();
+    for i in 0..4 {
+        for j in i + 1..4 {
+            assert_ne!(frames[i], frames[j], "frames {i} and {j} are the same");
+        }
+    }
+    assert!(!dir.join("spin-004.png").exists());
+    // Frame 0 is the frame a plain render gives.
+    let single = dir.join("single.png");
+    let args = ["render", "-o", single.to_str().unwrap(), "--width", "64", "--height", "48"];
+    assert!(gongbi(&args).status.success());
+    assert_eq!(image::open(&single).unwrap().to_rgba8(), frames[0]);
+
+    // A folder gets frame-NNN.png inside.
+    let folder = dir.join("frames/");
+    let args = ["render", "-o", folder.to_str().unwrap(), "--width", "16", "--height", "12"];
+    let output = gongbi(&[&args[..], &["--turntable", "2"]].concat());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert_eq!(image::open(folder.join("frame-001.png")).unwrap().width(), 16);
+    assert_one_line_error(&gongbi(&[&args[..], &["--turntable", "0"]].concat()), "--turntable 0");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_style_file_sets_what_it_names_and_keeps_the_rest() {
+    let dir = scratch("style");
+    let style = dir.join("red.toml");
+    std::fs::write(&style, "preset = \"paper\"\npaper_color = \"#FF0000\"\n").unwrap();
+    let png = dir.join("red.png");
+    let args = ["render", "-o", png.to_str().unwrap(), "--width", "64", "--height", "48"];
+    let output = gongbi(&[&args[..], &["--style", style.to_str().unwrap()]].concat());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert_eq!(image::open(&png).unwrap().to_rgba8().get_pixel(0, 0).0, [255, 0, 0, 255]);
+
+    // The shipped files are the presets: the same pixels as --style NAME.
+    let root = env!("CARGO_MANIFEST_DIR");
+    for preset in ["gongbi", "paper"] {
+        let by_name = dir.join(format!("{preset}.png"));
+        let by_file = dir.join(format!("{preset}-file.png"));
+        let file = format!("{root}/assets/styles/{preset}.toml");
+        for (png, style) in [(&by_name, preset), (&by_file, file.as_str())] {
+            let args = ["render", "-o", png.to_str().unwrap(), "--width", "64", "--height", "48"];
+            let output = gongbi(&[&args[..], &["--style", style]].concat());
+            assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        }
+        let (a, b) = (image::open(&by_name).unwrap(), image::open(&by_file).unwrap());
+        assert_eq!(a.to_rgba8(), b.to_rgba8(), "{preset}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_broken_style_file_is_one_line_naming_the_file_and_the_key() {
+    let dir = scratch("bad-style");
+    let out = dir.join("x.png");
+    let out = out.to_str().unwrap();
+    let cases = [
+        ("syntax.toml", "curvature_strength = 0.5\n[lines\n", "syntax.toml:2:"),
+        ("unknown.toml", "[lines.crease]\nwidht = 1\n", "unknown.toml:2:1: lines.crease.widht"),
+        (
+            "range.toml",
+            "[lines.crease]\nwidth = 7\n",
+            "range.toml:2:9: lines.crease.width: 7 (allowed",
+        ),
+        ("type.toml", "paper_color = 3\n", "type.toml:1:15: paper_color: invalid type"),
+        ("nul.toml", "\u{0}\u{1}", "nul.toml:1:"),
+    ];
+    for (name, text, needle) in cases {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        for command in ["render", "bench", "line-quality"] {
+            let args =
+                [command, "--style", path.to_str().unwrap(), "--width", "8", "--height", "8"];
+            let args = if command == "render" {
+                [&args[..], &["-o", out]].concat()
+            } else {
+                args.to_vec()
+            };
+            assert_one_line_error(&gongbi(&args), needle);
+        }
+    }
+    let binary = dir.join("binary.toml");
+    std::fs::write(&binary, [0u8, 0xff, 1, 0xc3]).unwrap();
+    for (path, needle) in [
+        (binary.to_str().unwrap(), "binary.toml: cannot read style file"),
+        ("/nonexistent/s.toml", "/nonexistent/s.toml: cannot read style file"),
+    ] {
+        assert_one_line_error(&gongbi(&["render", "--style", path, "-o", out]), needle);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_gallery_renders_every_picture() {
+    let dir = scratch("gallery");
+    let args = ["gallery", dir.to_str().unwrap(), "--width", "32", "--height", "24"];
+    let output = gongbi(&args);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    for (name, size) in
+        [("default-gongbi", (32, 24)), ("default-paper", (32, 24)), ("views", (128, 48))]
+    {
+        let image = image::open(dir.join(format!("{name}.png"))).unwrap();
+        assert_eq!((image.width(), image.height()), size, "{name}");
+    }
+    let (gongbi_look, paper_look) = (
+        image::open(dir.join("default-gongbi.png")).unwrap().to_rgba8(),
+        image::open(dir.join("default-paper.png")).unwrap().to_rgba8(),
+    );
+    assert_ne!(gongbi_look, paper_look);
+    // The sheet's first tile is the final view, the gongbi preset's picture.
+    let sheet = image::open(dir.join("views.png")).unwrap().to_rgba8();
+    assert_eq!(image::imageops::crop_imm(&sheet, 0, 0, 32, 24).to_image(), gongbi_look);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn info_names_the_device() {
     let output = gongbi(&["info"]);
     assert!(output.status.success());

@@ -2,6 +2,8 @@
 //! on the device.
 
 mod bench;
+mod gallery;
+mod turntable;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -34,6 +36,9 @@ enum Command {
     LineQuality(LineQualityArgs),
     /// Show the Vulkan device gongbi would use, its limits and what gongbi enables.
     Info,
+    /// Render the README's gallery: the built-in scene in each preset, a contact sheet of
+    /// every debug view, and a model when given.
+    Gallery(gallery::GalleryArgs),
 }
 
 #[derive(clap::Args)]
@@ -46,6 +51,10 @@ struct LineQualityArgs {
     /// Output height in pixels.
     #[arg(long, default_value_t = 1080)]
     height: u32,
+    /// The style: a preset (gongbi, paper) or a style file FILE.toml (see
+    /// assets/styles/gongbi.toml).
+    #[arg(long, default_value = "gongbi")]
+    style: String,
     /// A line pixel counts as found (or as true) within this many pixels of the other set.
     #[arg(long, default_value_t = 1.5)]
     tolerance: f32,
@@ -64,6 +73,10 @@ struct BenchArgs {
     /// Output height in pixels.
     #[arg(long, default_value_t = 1080)]
     height: u32,
+    /// The style: a preset (gongbi, paper) or a style file FILE.toml (see
+    /// assets/styles/gongbi.toml).
+    #[arg(long, default_value = "gongbi")]
+    style: String,
     /// Frames to time (after 3 warm-up frames).
     #[arg(long, default_value_t = 30)]
     frames: usize,
@@ -79,7 +92,8 @@ struct BenchArgs {
 struct RenderArgs {
     /// An OBJ file (with its MTL and textures beside it). Without one: the built-in scene.
     model: Option<PathBuf>,
-    /// The PNG to write.
+    /// The PNG to write. With --turntable: `out.png` writes out-000.png, out-001.png, …; a
+    /// folder (an existing one, or a path ending in /) gets frame-000.png, … inside.
     #[arg(short, long, default_value = "gongbi.png")]
     output: PathBuf,
     /// Output width in pixels.
@@ -88,7 +102,8 @@ struct RenderArgs {
     /// Output height in pixels.
     #[arg(long, default_value_t = 1080)]
     height: u32,
-    /// A style preset: gongbi (default) or paper.
+    /// The style: a preset (gongbi, paper) or a style file FILE.toml (see
+    /// assets/styles/gongbi.toml).
     #[arg(long, default_value = "gongbi")]
     style: String,
     /// What to show: final, normal, facet-normal, depth, ambient, curvature, steps, lines or distance.
@@ -97,9 +112,13 @@ struct RenderArgs {
     /// Read the camera from a JSON file (as written by --camera-out).
     #[arg(long)]
     camera: Option<PathBuf>,
-    /// Write the camera used to a JSON file.
+    /// Write the camera used to a JSON file (with --turntable: the first frame's).
     #[arg(long)]
     camera_out: Option<PathBuf>,
+    /// Render N frames around the model instead of one: the camera orbits the target about
+    /// the up axis, a full turn at the same distance and elevation, frame 0 the usual view.
+    #[arg(long, value_name = "N")]
+    turntable: Option<usize>,
 }
 
 /// Prints the `log` crate's warnings and errors on stderr, one line each.
@@ -129,6 +148,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => run_bench(&args),
         Command::LineQuality(args) => line_quality(&args),
         Command::Info => info(),
+        Command::Gallery(args) => gallery::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -139,11 +159,11 @@ fn main() -> ExitCode {
     }
 }
 
-fn context() -> Result<Arc<Context>, String> {
+pub(crate) fn context() -> Result<Arc<Context>, String> {
     Context::new(&ContextDesc::from_env()).map(Arc::new).map_err(|e| e.to_string())
 }
 
-fn load_scene(model: Option<&Path>) -> Result<Scene, String> {
+pub(crate) fn load_scene(model: Option<&Path>) -> Result<Scene, String> {
     let loaded = match model {
         Some(path) => gongbi::obj::load_obj(path),
         None => gongbi::default_scene::load(),
@@ -152,7 +172,12 @@ fn load_scene(model: Option<&Path>) -> Result<Scene, String> {
 }
 
 /// The camera from `--camera`, or one that frames the scene.
-fn camera(file: Option<&Path>, scene: &Scene, width: u32, height: u32) -> Result<Camera, String> {
+pub(crate) fn camera(
+    file: Option<&Path>,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+) -> Result<Camera, String> {
     match file {
         Some(path) => {
             let text = std::fs::read_to_string(path)
@@ -167,7 +192,7 @@ fn camera(file: Option<&Path>, scene: &Scene, width: u32, height: u32) -> Result
 }
 
 /// An offscreen renderer with `scene` uploaded.
-fn renderer(
+pub(crate) fn renderer(
     ctx: &Arc<Context>,
     scene: &Scene,
     width: u32,
@@ -186,7 +211,7 @@ fn renderer(
 }
 
 /// Fails a run whose validation layer spoke (only with `GONGBI_VALIDATION=1`).
-fn check_validation(log: &gongbi::context::ValidationLog) -> Result<(), String> {
+pub(crate) fn check_validation(log: &gongbi::context::ValidationLog) -> Result<(), String> {
     match log.count() {
         0 => Ok(()),
         n => Err(format!("{n} validation messages (see above)")),
@@ -194,10 +219,11 @@ fn check_validation(log: &gongbi::context::ValidationLog) -> Result<(), String> 
 }
 
 fn run_bench(args: &BenchArgs) -> Result<(), String> {
+    let style = parse_style(&args.style)?;
     let scene = load_scene(args.model.as_deref())?;
     let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
     let ctx = context()?;
-    let mut renderer = renderer(&ctx, &scene, args.width, args.height, Style::default())?;
+    let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
     let report = bench::run(&mut renderer, &camera, args.frames)?;
     let device = &ctx.info().name;
     let triangles = renderer.triangle_count();
@@ -265,11 +291,25 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         let names: Vec<_> = View::ALL.iter().map(|(_, n)| *n).collect();
         format!("unknown view {:?} (views: {})", args.view, names.join(", "))
     })?;
-    let style = Style::preset(&args.style).map_err(|e| e.to_string())?;
+    let style = parse_style(&args.style)?;
+    let frames = match args.turntable {
+        Some(0) => return Err("--turntable 0: at least 1 frame".into()),
+        Some(n) => Some(turntable::frame_paths(&args.output, n)?),
+        None => None,
+    };
     let scene = load_scene(args.model.as_deref())?;
     let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
     let ctx = context()?;
     let validation = ctx.validation();
+    if let Some(paths) = frames {
+        {
+            let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
+            renderer.set_view(view).map_err(|e| e.to_string())?;
+            turntable::render(&mut renderer, &camera, &paths)?;
+        }
+        write_camera(args, &camera)?;
+        return check_validation(&validation);
+    }
     let image = {
         let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
         renderer.set_view(view).map_err(|e| e.to_string())?;
@@ -279,20 +319,32 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     image
         .save(&args.output)
         .map_err(|e| format!("{}: cannot write PNG: {e}", args.output.display()))?;
+    write_camera(args, &camera)?;
+    check_validation(&validation)
+}
+
+/// `--camera-out`: the camera as JSON.
+fn write_camera(args: &RenderArgs, camera: &Camera) -> Result<(), String> {
     if let Some(path) = &args.camera_out {
         let json = serde_json::to_string_pretty(&camera.to_file(args.width, args.height))
             .map_err(|e| e.to_string())?;
         std::fs::write(path, json + "\n")
             .map_err(|e| format!("{}: cannot write camera file: {e}", path.display()))?;
     }
-    check_validation(&validation)
+    Ok(())
+}
+
+/// `--style`: a preset or a style file.
+fn parse_style(name: &str) -> Result<Style, String> {
+    Style::from_preset_or_file(name).map_err(|e| e.to_string())
 }
 
 fn line_quality(args: &LineQualityArgs) -> Result<(), String> {
+    let style = parse_style(&args.style)?;
     let scene = load_scene(args.model.as_deref())?;
     let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
     let ctx = context()?;
-    let mut renderer = renderer(&ctx, &scene, args.width, args.height, Style::default())?;
+    let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
     let quality =
         gongbi::ground_truth::line_quality(&mut renderer, &scene, &camera, args.tolerance)
             .map_err(|e| e.to_string())?;

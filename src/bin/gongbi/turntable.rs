@@ -1,0 +1,99 @@
+//! `gongbi render --turntable N`: N frames around the model, as numbered PNGs.
+
+use std::path::{Path, PathBuf};
+
+use glam::{Quat, Vec3};
+use gongbi::{Camera, Renderer};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// Where the `n` frames go for `-o output`: `out.png` gives `out-000.png`, `out-001.png`, …
+/// beside it; a folder (an existing one, or a path ending in `/`, created if missing) gives
+/// `frame-000.png`, … inside. The numbers have at least 3 digits, more when `n` needs them.
+pub fn frame_paths(output: &Path, n: usize) -> Result<Vec<PathBuf>, String> {
+    let digits = (n.saturating_sub(1)).to_string().len().max(3);
+    let is_folder = output.is_dir() || output.as_os_str().to_string_lossy().ends_with('/');
+    if is_folder {
+        std::fs::create_dir_all(output)
+            .map_err(|e| format!("{}: cannot create the folder: {e}", output.display()))?;
+        return Ok((0..n).map(|i| output.join(format!("frame-{i:0digits$}.png"))).collect());
+    }
+    let stem = output.file_stem().map_or("frame".into(), |s| s.to_string_lossy().into_owned());
+    let extension = output.extension().map_or("png".into(), |e| e.to_string_lossy().into_owned());
+    Ok((0..n).map(|i| output.with_file_name(format!("{stem}-{i:0digits$}.{extension}"))).collect())
+}
+
+/// The camera of frame `i` of `n`: `camera` turned by `i / n` of a full turn about its up
+/// axis through its target, keeping the distance and the elevation.
+pub fn orbit(camera: &Camera, i: usize, n: usize) -> Camera {
+    turn(camera, std::f32::consts::TAU * i as f32 / n.max(1) as f32)
+}
+
+/// `camera` turned by `radians` about its up axis through its target.
+pub fn turn(camera: &Camera, radians: f32) -> Camera {
+    let rotation = Quat::from_axis_angle(camera.up.normalize_or(Vec3::Y), radians);
+    Camera { eye: camera.target + rotation * (camera.eye - camera.target), ..*camera }
+}
+
+/// Renders one frame per path, the camera orbiting, with a progress bar on a terminal.
+pub fn render(renderer: &mut Renderer, camera: &Camera, paths: &[PathBuf]) -> Result<(), String> {
+    let target = match std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        true => ProgressDrawTarget::stderr(),
+        false => ProgressDrawTarget::hidden(),
+    };
+    let progress = ProgressBar::with_draw_target(Some(paths.len() as u64), target);
+    if let Ok(style) =
+        ProgressStyle::with_template("gongbi: turntable [{bar:30}] {pos}/{len} frames, eta {eta}")
+    {
+        progress.set_style(style.progress_chars("=> "));
+    }
+    for (i, path) in paths.iter().enumerate() {
+        let image = renderer.render(&orbit(camera, i, paths.len())).map_err(|e| e.to_string())?;
+        image.save(path).map_err(|e| format!("{}: cannot write PNG: {e}", path.display()))?;
+        progress.inc(1);
+    }
+    progress.finish_and_clear();
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frames_are_numbered_beside_the_output_or_inside_a_folder() {
+        let paths = frame_paths(Path::new("out/spin.png"), 3).unwrap();
+        assert_eq!(
+            paths,
+            ["out/spin-000.png", "out/spin-001.png", "out/spin-002.png"].map(PathBuf::from)
+        );
+        assert_eq!(frame_paths(Path::new("a"), 1001).unwrap()[1000], PathBuf::from("a-1000.png"));
+        let dir = std::env::temp_dir().join(format!("gongbi-turntable-{}/", std::process::id()));
+        let paths = frame_paths(&dir, 2).unwrap();
+        assert!(dir.is_dir());
+        assert_eq!(paths[1], dir.join("frame-001.png"));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn the_orbit_keeps_distance_and_elevation_and_closes() {
+        let camera = Camera {
+            eye: Vec3::new(1.0, 2.0, 3.0),
+            target: Vec3::new(0.0, 1.0, 0.0),
+            up: Vec3::Y,
+            fov_y_deg: 40.0,
+            near: 0.1,
+            far: 10.0,
+        };
+        for i in 0..8 {
+            let frame = orbit(&camera, i, 8);
+            assert_eq!(frame.target, camera.target);
+            assert!((frame.eye.y - camera.eye.y).abs() < 1e-5);
+            assert!(
+                (frame.eye.distance(frame.target) - camera.eye.distance(camera.target)).abs()
+                    < 1e-5
+            );
+        }
+        assert!(orbit(&camera, 4, 8).eye.abs_diff_eq(Vec3::new(-1.0, 2.0, -3.0), 1e-5));
+        assert!(orbit(&camera, 8, 8).eye.abs_diff_eq(camera.eye, 1e-5));
+    }
+}
