@@ -2,7 +2,7 @@
 # Renders the README's gallery into docs/gallery/: the built-in scene in each preset, a contact
 # sheet of every debug view, and the real models in ../shared/models (fandisk, spot) when that
 # folder is there (GONGBI_MODELS names another). Every picture is 640x360, the contact sheet
-# 4x2 of them.
+# 3x3 of them.
 #
 #   scripts/gallery.sh            # from the repository root, after scripts/setup.sh
 set -euo pipefail

@@ -244,7 +244,7 @@ fn the_gallery_renders_every_picture() {
     let output = gongbi(&args);
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     for (name, size) in
-        [("default-gongbi", (32, 24)), ("default-paper", (32, 24)), ("views", (128, 48))]
+        [("default-gongbi", (32, 24)), ("default-paper", (32, 24)), ("views", (96, 72))]
     {
         let image = image::open(dir.join(format!("{name}.png"))).unwrap();
         assert_eq!((image.width(), image.height()), size, "{name}");
@@ -254,7 +254,8 @@ fn the_gallery_renders_every_picture() {
         image::open(dir.join("default-paper.png")).unwrap().to_rgba8(),
     );
     assert_ne!(gongbi_look, paper_look);
-    // The sheet's first tile is the final view, the gongbi preset's picture.
+    // 9 views, 3 × 3; the sheet's first tile is the final view, the gongbi preset's picture.
+    assert_eq!(gongbi::View::ALL.len(), 9, "a new view: the sheet's size above changes");
     let sheet = image::open(dir.join("views.png")).unwrap().to_rgba8();
     assert_eq!(image::imageops::crop_imm(&sheet, 0, 0, 32, 24).to_image(), gongbi_look);
     std::fs::remove_dir_all(&dir).ok();

@@ -5,9 +5,6 @@ use std::path::{Path, PathBuf};
 use gongbi::style::PRESETS;
 use gongbi::{Style, View};
 
-/// Columns of the contact sheet of views.
-const SHEET_COLUMNS: u32 = 4;
-
 #[derive(clap::Args)]
 pub struct GalleryArgs {
     /// The folder to write into (created if missing).
@@ -29,7 +26,8 @@ pub struct GalleryArgs {
 }
 
 /// Writes, into `args.dir`: `default-<preset>.png`, the built-in scene in each preset;
-/// `views.png`, a contact sheet of every view in [`View::ALL`]'s order (4 to a row, no labels);
+/// `views.png`, a contact sheet of every view in [`View::ALL`]'s order, row by row, as square
+/// as the count allows (3 × 3 for 9 views), without labels, spare cells the ground colour;
 /// and `model-<name>.png` for each `--model`, its framing camera turned by `--turn`.
 pub fn run(args: &GalleryArgs) -> Result<(), String> {
     let (w, h) = (args.width, args.height);
@@ -50,12 +48,14 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
         }
 
         renderer.set_style(Style::gongbi()).map_err(|e| e.to_string())?;
-        let rows = (View::ALL.len() as u32).div_ceil(SHEET_COLUMNS);
-        let mut sheet = image::RgbaImage::new(SHEET_COLUMNS * w, rows * h);
+        let (columns, rows) = sheet_grid(View::ALL.len() as u32);
+        let [r, g, b] = Style::gongbi().paper_color.map(|c| (c * 255.0).round() as u8);
+        let mut sheet =
+            image::RgbaImage::from_pixel(columns * w, rows * h, image::Rgba([r, g, b, 255]));
         for (i, (view, _)) in View::ALL.iter().enumerate() {
             renderer.set_view(*view).map_err(|e| e.to_string())?;
             let tile = renderer.render(&camera).map_err(|e| e.to_string())?;
-            let (x, y) = (i as u32 % SHEET_COLUMNS * w, i as u32 / SHEET_COLUMNS * h);
+            let (x, y) = (i as u32 % columns * w, i as u32 / columns * h);
             image::imageops::replace(&mut sheet, &tile, x.into(), y.into());
         }
         save(&sheet, &args.dir.join("views.png"))?;
@@ -75,8 +75,24 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
     crate::check_validation(&validation)
 }
 
+/// The contact sheet's columns and rows for `n` tiles: ⌈√n⌉ columns, as few rows as fit.
+pub fn sheet_grid(n: u32) -> (u32, u32) {
+    let columns = (1..=n.max(1)).find(|c| c * c >= n).unwrap_or(1);
+    (columns, n.div_ceil(columns))
+}
+
 fn save(image: &image::RgbaImage, path: &Path) -> Result<(), String> {
     image.save(path).map_err(|e| format!("{}: cannot write PNG: {e}", path.display()))?;
     println!("{}", path.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_sheet_is_as_square_as_the_count_allows() {
+        for (n, grid) in [(1, (1, 1)), (2, (2, 1)), (8, (3, 3)), (9, (3, 3)), (10, (4, 3))] {
+            assert_eq!(super::sheet_grid(n), grid, "{n} tiles");
+        }
+    }
 }
