@@ -233,3 +233,47 @@ fn demo_without_a_display_says_so_in_one_line() {
     let output = run_demo(&["--frames", "1"], None, Duration::from_secs(60));
     assert_one_line_error(&output, "window");
 }
+
+#[test]
+fn demo_reloads_its_style_file_when_it_changes() {
+    let xvfb = match Xvfb::start() {
+        Ok(xvfb) => xvfb,
+        Err(why) => {
+            eprintln!("skipped: {why}");
+            return;
+        }
+    };
+    let dir = scratch("reload");
+    let style = dir.join("style.toml");
+    let screenshot = dir.join("last.png");
+    // A plain ground, so the corner pixel is the ground colour exactly.
+    std::fs::write(&style, "preset = \"paper\"\npaper_color = \"#204060\"\n").unwrap();
+    let (style_arg, shot_arg) =
+        (style.to_str().unwrap().to_owned(), screenshot.to_str().unwrap().to_owned());
+    let display = xvfb.display.clone();
+    // ~13 ms a frame at this size on lavapipe: 400 frames run ~5 s, the change lands after 2.
+    let demo = std::thread::spawn(move || {
+        let args = [
+            "--frames",
+            "400",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--style",
+            &style_arg,
+            "--screenshot",
+            &shot_arg,
+        ];
+        run_demo(&args, Some(&display), Duration::from_secs(120))
+    });
+    std::thread::sleep(Duration::from_secs(2));
+    std::fs::write(&style, "preset = \"paper\"\npaper_color = \"#C08040\"\n").unwrap();
+    let output = demo.join().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "demo failed: {stderr}");
+    assert!(stderr.contains("reloaded style.toml"), "no reload reported: {stderr}");
+    let corner = image::open(&screenshot).unwrap().to_rgba8().get_pixel(0, 0).0;
+    assert_eq!(&corner[..3], &[0xC0, 0x80, 0x40], "the last frame has the reloaded ground");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -86,6 +86,8 @@ pub struct Options {
     pub screenshot: Option<PathBuf>,
     /// `--resize-at`: the frame, and the size asked for.
     pub resize_at: Option<(u64, u32, u32)>,
+    /// The style file `--style` named (not a preset): reloaded when it changes on disk.
+    pub style_file: Option<PathBuf>,
 }
 
 /// Prints the `log` crate's warnings and errors (validation messages among them) on stderr.
@@ -192,6 +194,8 @@ fn options(args: &Args) -> Result<Options, String> {
         frames: args.frames,
         screenshot: args.screenshot.clone(),
         resize_at,
+        style_file: (!gongbi::style::PRESETS.contains(&args.style.as_str()))
+            .then(|| PathBuf::from(&args.style)),
     })
 }
 

@@ -94,6 +94,38 @@ pub struct Viewer {
     stats: Stats,
     /// Swapchain recreations after the first creation.
     recreations: u32,
+    /// The `--style` file, its modification time when last read, and when it was last checked.
+    style_watch: Option<StyleWatch>,
+}
+
+/// A style file watched for changes: checked at most twice a second, re-read when its
+/// modification time changes.
+struct StyleWatch {
+    path: PathBuf,
+    modified: Option<std::time::SystemTime>,
+    checked: Instant,
+}
+
+impl StyleWatch {
+    fn new(path: PathBuf) -> Self {
+        let modified = std::fs::metadata(&path).and_then(|m| m.modified()).ok();
+        StyleWatch { path, modified, checked: Instant::now() }
+    }
+
+    /// The file's new style when it changed since the last look (an error when it no longer
+    /// reads as a style), `None` otherwise.
+    fn poll(&mut self) -> Option<Result<Style, String>> {
+        if self.checked.elapsed() < Duration::from_millis(500) {
+            return None;
+        }
+        self.checked = Instant::now();
+        let modified = std::fs::metadata(&self.path).and_then(|m| m.modified()).ok();
+        if modified == self.modified {
+            return None;
+        }
+        self.modified = modified;
+        Some(Style::load(&self.path).map_err(|e| e.to_string()))
+    }
 }
 
 impl Viewer {
@@ -175,6 +207,7 @@ impl Viewer {
                 reads_none_ready: 0,
             },
             recreations: 0,
+            style_watch: options.style_file.clone().map(StyleWatch::new),
         };
         viewer.update_title();
         viewer.window.request_redraw();
@@ -291,6 +324,7 @@ impl Viewer {
             self.renderer.resize(self.swapchain.extent()).map_err(|e| e.to_string())?;
         }
         self.scripted_resize()?;
+        self.reload_style()?;
         self.read_timings()?;
         let Some(frame) = self.swapchain.acquire().map_err(|e| e.to_string())? else {
             self.stale = true;
@@ -338,6 +372,26 @@ impl Viewer {
         }
         self.window.request_redraw();
         Ok(Next::Continue)
+    }
+
+    /// Re-reads the `--style` file when it changed on disk. A file that no longer reads is
+    /// reported in one line and the style in use is kept.
+    fn reload_style(&mut self) -> Result<(), String> {
+        let Some(reloaded) = self.style_watch.as_mut().and_then(StyleWatch::poll) else {
+            return Ok(());
+        };
+        match reloaded {
+            Ok(style) => {
+                eprintln!("demo: reloaded {}", self.styles[0].0);
+                self.styles[0].1 = style;
+                if self.preset == 0 {
+                    let style = styled(&self.styles[0].1, self.lines_on);
+                    self.renderer.set_style(style).map_err(|e| e.to_string())?;
+                }
+            }
+            Err(e) => eprintln!("demo: {e} (keeping the style in use)"),
+        }
+        Ok(())
     }
 
     /// `--resize-at K WxH`: asks for the size before frame K and tracks whether it arrived.
