@@ -20,6 +20,8 @@ layout(set = 0, binding = 4, rgba16f) uniform readonly image2D shaded;
 layout(set = 0, binding = 5, r32ui) uniform readonly uimage2D edges;
 // The nearest line pixel, x | y << 16 (NO_SEED: none within reach); see glsl/jfa.comp.
 layout(set = 0, binding = 6, r32ui) uniform readonly uimage2D seeds;
+// The style's silk image (sRGB, repeating), or 1 white texel without one.
+layout(set = 0, binding = 7) uniform sampler2D silk_image;
 
 #include "common.glsl"
 
@@ -158,6 +160,12 @@ void main() {
             // The pigment is glazed over the silk: the weave shows through it.
             vec3 weave = silk_weave(gl_FragCoord.xy);
             vec3 silk = frame.paper.rgb * weave;
+            if (frame.silk_image.z > 0.0) {
+                // An image replaces the weave: the ground is the image, and the pigment is
+                // glazed over the image's variation about its mean colour.
+                silk = texture(silk_image, gl_FragCoord.xy / frame.silk_image.xy).rgb;
+                weave = silk / max(frame.silk_mean.rgb, vec3(1e-4));
+            }
             vec3 color = silk;
             if (geometry) {
                 vec3 pigment = imageLoad(shaded, pixel).rgb * weave;

@@ -80,6 +80,8 @@ struct FrameUniforms {
     vec4 mean_light;       // rgb: the intensity-weighted mean light colour (Lit steps)
     vec4 paper;            // rgb: ground colour, linear
     vec4 silk;             // x: threads per output pixel (0: plain ground), y: contrast, z: slub, w: ageing
+    vec4 silk_image;       // xy: the image's size on the output in px, z: 1 when an image replaces the weave
+    vec4 silk_mean;        // rgb: the image's mean colour, linear (the glaze divides by it)
     vec4 wash;             // x: wash distance in px (0: off), y: strength, z: curve, w: water-line width in px (0: off)
     vec4 ink[3];           // silhouette, crease, material: rgb ink (linear), a: width in px (0: off)
     vec4 edge_params;      // x: cos limit convex, y: cos limit concave, z: tau_z, w: pixel angle

@@ -26,6 +26,11 @@ pub struct FrameUniforms {
     pub paper: [f32; 4],
     /// x: threads per output pixel (0: plain ground), y: weave contrast, z: slub, w: ageing.
     pub silk: [f32; 4],
+    /// xy: the silk image's size on the output in pixels; z: 1 when an image replaces the
+    /// weave.
+    pub silk_image: [f32; 4],
+    /// rgb: the silk image's mean colour, linear.
+    pub silk_mean: [f32; 4],
     /// x: the wash's distance in pixels (0: off), y: its strength, z: its curve; w: the water
     /// line's width in pixels (0: off).
     pub wash: [f32; 4],
@@ -85,8 +90,8 @@ mod tests {
 
     #[test]
     fn layouts_match_std140_sizes_in_shared_h() {
-        // std140: 2 mat4 + vec4 + 2 × 4 vec4 + 2 × 4 vec4 + 5 vec4 + 4 vec4 + 2 vec2 + 4 float.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 16 + 128 + 128 + 80 + 64 + 16 + 16);
+        // std140: 2 mat4 + vec4 + 2 × 4 vec4 + 2 × 4 vec4 + 7 vec4 + 4 vec4 + 2 vec2 + 4 float.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 16 + 128 + 128 + 112 + 64 + 16 + 16);
         assert_eq!(std::mem::size_of::<MaterialUniforms>(), 32);
         assert_eq!(std::mem::size_of::<crate::scene::Vertex>(), 40);
         assert_eq!(MAX_STEP_LEVELS % 4, 0);

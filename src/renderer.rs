@@ -200,6 +200,70 @@ fn retired_is_free(stamp: u64, frame: u64, in_flight: u64) -> bool {
     stamp == 0 || frame + 1 >= stamp + in_flight
 }
 
+/// The style's silk image on the GPU (or one white texel when it names none).
+struct SilkImage {
+    path: Option<std::path::PathBuf>,
+    image: Image,
+    sampler: vk::Sampler,
+    size: (u32, u32),
+    /// The mean colour, linear.
+    mean: [f32; 3],
+}
+
+impl SilkImage {
+    fn load(ctx: &Context, path: Option<&std::path::Path>) -> Result<Self> {
+        let (rgba, size) = match path {
+            Some(path) => {
+                let image = image::open(path)
+                    .map_err(|e| Error::asset(path, format!("cannot read the silk image: {e}")))?
+                    .to_rgba8();
+                let size = image.dimensions();
+                (image.into_raw(), size)
+            }
+            None => (vec![255; 4], (1, 1)),
+        };
+        let texels = (size.0 as usize * size.1 as usize).max(1);
+        let mut mean = [0f64; 3];
+        for texel in rgba.chunks_exact(4) {
+            for c in 0..3 {
+                mean[c] += srgb_to_linear(texel[c] as f32 / 255.0) as f64 / texels as f64;
+            }
+        }
+        let desc = ImageDesc::new_2d(
+            vk::Format::R8G8B8A8_SRGB,
+            vk::Extent2D { width: size.0, height: size.1 },
+        );
+        let image = ctx.upload_image("silk image", desc, &rgba)?;
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::LINEAR)
+            .min_filter(vk::Filter::LINEAR)
+            .address_mode_u(vk::SamplerAddressMode::REPEAT)
+            .address_mode_v(vk::SamplerAddressMode::REPEAT)
+            .address_mode_w(vk::SamplerAddressMode::REPEAT)
+            .max_lod(0.0);
+        // SAFETY: a valid create info.
+        match unsafe { ctx.device().create_sampler(&info, None) } {
+            Ok(sampler) => Ok(SilkImage {
+                path: path.map(|p| p.to_path_buf()),
+                image,
+                sampler,
+                size,
+                mean: mean.map(|m| m as f32),
+            }),
+            Err(result) => {
+                ctx.destroy_image(image);
+                Err(Error::Vulkan { call: "vkCreateSampler", result })
+            }
+        }
+    }
+
+    fn destroy(self, ctx: &Context) {
+        // SAFETY: ours; the GPU is done with it (callers wait first).
+        unsafe { ctx.device().destroy_sampler(self.sampler, None) };
+        ctx.destroy_image(self.image);
+    }
+}
+
 /// The offscreen target of [`Renderer::render`], kept between frames of one size.
 struct Offscreen {
     target: Image,
@@ -220,6 +284,7 @@ pub struct Renderer {
     shading: Option<ShadingPass>,
     edges: Option<EdgePass>,
     distance: Option<DistancePass>,
+    silk: Option<SilkImage>,
     composite: Option<CompositePass>,
     scene: Option<SceneState>,
     /// [`TIMESTAMPS`] queries per frame in flight.
@@ -266,6 +331,7 @@ impl Renderer {
             shading: None,
             edges: None,
             distance: None,
+            silk: None,
             composite: None,
             scene: None,
             timestamps: vk::QueryPool::null(),
@@ -290,11 +356,13 @@ impl Renderer {
         let edges = renderer.edges.insert(EdgePass::new(&ctx, &gbuffer.images, uniforms_raw)?);
         let distance =
             renderer.distance.insert(DistancePass::new(&ctx, &edges.edges, uniforms_raw)?);
+        let silk = renderer.silk.insert(SilkImage::load(&ctx, desc.style.silk.image.as_deref())?);
         let inputs = CompositeInputs {
             gbuffer: &gbuffer.images,
             shading,
             edges,
             distance,
+            silk: (silk.image.view, silk.sampler),
             frame_uniforms: uniforms_raw,
         };
         let radius = ink_radius(desc.style.lines.scaled_widths(desc.extent.height));
@@ -480,9 +548,39 @@ impl Renderer {
 
     /// Changes the style for the next frame. Only line widths that need a wider ink window
     /// than any used before build a pipeline (once).
+    ///
+    /// A new silk image is loaded here (an unreadable one is an error naming it, and the style
+    /// in use is kept), and then the device is waited for while the composite is pointed at it.
     pub fn set_style(&mut self, style: Style) -> Result<()> {
         style.validate()?;
         self.prepare_composite(self.view, &style, self.extent)?;
+        let current = self.silk.as_ref().and_then(|s| s.path.clone());
+        if style.silk.image != current {
+            let silk = SilkImage::load(&self.ctx, style.silk.image.as_deref())?;
+            self.wait_idle()?;
+            if let Some(old) = self.silk.replace(silk) {
+                old.destroy(&self.ctx);
+            }
+            let uniforms = self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default();
+            if let (Some(g), Some(s), Some(e), Some(d), Some(c), Some(silk)) = (
+                &self.gbuffer,
+                &self.shading,
+                &self.edges,
+                &self.distance,
+                &self.composite,
+                &self.silk,
+            ) {
+                let inputs = CompositeInputs {
+                    gbuffer: &g.images,
+                    shading: s,
+                    edges: e,
+                    distance: d,
+                    silk: (silk.image.view, silk.sampler),
+                    frame_uniforms: uniforms,
+                };
+                c.write_set(self.ctx.device(), &inputs);
+            }
+        }
         if let Some(scene) = &mut self.scene {
             scene.gpu.restyle(&scene.materials, &style);
         }
@@ -517,12 +615,13 @@ impl Renderer {
         self.free_retired(None);
         let ctx = &self.ctx;
         let uniforms = self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default();
-        if let (Some(g), Some(s), Some(e), Some(d), Some(c)) = (
+        if let (Some(g), Some(s), Some(e), Some(d), Some(c), Some(silk)) = (
             &mut self.gbuffer,
             &mut self.shading,
             &mut self.edges,
             &mut self.distance,
             &self.composite,
+            &self.silk,
         ) {
             g.resize(ctx, extent)?;
             s.resize(ctx, &g.images, uniforms)?;
@@ -533,6 +632,7 @@ impl Renderer {
                 shading: s,
                 edges: e,
                 distance: d,
+                silk: (silk.image.view, silk.sampler),
                 frame_uniforms: uniforms,
             };
             c.write_set(ctx.device(), &inputs);
@@ -610,6 +710,12 @@ impl Renderer {
             if water.enabled { water.width * scale } else { 0.0 },
         ];
         let silk = &self.style.silk;
+        if let (true, Some(image)) = (silk.enabled, self.silk.as_ref().filter(|s| s.path.is_some()))
+        {
+            let scale = self.extent.height as f32 / 1080.0;
+            u.silk_image = [image.size.0 as f32 * scale, image.size.1 as f32 * scale, 1.0, 0.0];
+            u.silk_mean = [image.mean[0], image.mean[1], image.mean[2], 1.0];
+        }
         if silk.enabled {
             u.silk =
                 [silk.threads / self.extent.height as f32, silk.contrast, silk.slub, silk.ageing];
@@ -1036,6 +1142,9 @@ impl Drop for Renderer {
         }
         if let Some(pass) = self.distance.take() {
             pass.destroy(&ctx);
+        }
+        if let Some(silk) = self.silk.take() {
+            silk.destroy(&ctx);
         }
         if let Some(pass) = self.edges.take() {
             pass.destroy(&ctx);

@@ -215,7 +215,7 @@ impl Lines {
 /// The silk ground (SPEC §5): a procedural plain weave, fixed to the canvas, under everything.
 /// Its base colour is [`Style::paper_color`]; the pigment is glazed over it (the weave shows
 /// through the colour), the ink is not.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Silk {
     /// Off: a plain ground of [`Style::paper_color`]. On in the `gongbi` preset, off in `paper`.
@@ -231,11 +231,17 @@ pub struct Silk {
     /// Ageing: the strength of a large, soft, warm-brown tint across the canvas, [0, 1],
     /// default 0.3.
     pub ageing: f32,
+    /// An image (PNG or JPEG, sRGB) that replaces the procedural weave and its colour: tiled
+    /// over the canvas, one image pixel per output pixel at 1080 p (scaled with the output
+    /// height), the pigment glazed over it. Relative paths are taken from the working
+    /// directory. Default none. A file that cannot be read is an error naming it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image: Option<std::path::PathBuf>,
 }
 
 impl Default for Silk {
     fn default() -> Self {
-        Silk { enabled: true, threads: 240.0, contrast: 0.08, slub: 0.4, ageing: 0.3 }
+        Silk { enabled: true, threads: 240.0, contrast: 0.08, slub: 0.4, ageing: 0.3, image: None }
     }
 }
 

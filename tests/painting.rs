@@ -177,3 +177,54 @@ fn the_water_line_shows_the_ground_between_colour_and_ink() {
     }
     assert!(gap > 100 && colour > 1000, "gap {gap}, colour {colour}");
 }
+
+#[test]
+fn a_silk_image_replaces_the_weave_and_a_missing_one_is_named() {
+    let ctx = common::context();
+    let dir = std::env::temp_dir().join(format!("gongbi-silk-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("silk.png");
+    let texels: [[u8; 3]; 8] = [
+        [200, 180, 150],
+        [90, 60, 40],
+        [230, 220, 200],
+        [120, 140, 160],
+        [10, 200, 90],
+        [250, 250, 250],
+        [60, 60, 60],
+        [180, 100, 30],
+    ];
+    let mut silk = image::RgbaImage::new(4, 2);
+    for (i, t) in texels.iter().enumerate() {
+        silk.put_pixel(i as u32 % 4, i as u32 / 4, image::Rgba([t[0], t[1], t[2], 255]));
+    }
+    silk.save(&path).unwrap();
+
+    // At 1080 px high an image pixel is an output pixel: the ground is the image, tiled.
+    let (w, h) = (8, 1080);
+    let mut style = bare();
+    style.silk.enabled = true;
+    style.silk.image = Some(path.clone());
+    let desc = gongbi::RendererDesc {
+        extent: ash::vk::Extent2D { width: w, height: h },
+        style,
+        ..Default::default()
+    };
+    let mut renderer = gongbi::Renderer::new(ctx.clone(), &desc).unwrap();
+    let image = renderer.render(&camera()).unwrap();
+    for (x, y, pixel) in image.enumerate_pixels() {
+        let t = texels[((y % 2) * 4 + x % 4) as usize];
+        for c in 0..3 {
+            assert!((pixel[c] as i32 - t[c] as i32).abs() <= 1, "({x}, {y}): {pixel:?} vs {t:?}");
+        }
+    }
+
+    // A missing image is an error naming it, and the style in use stays.
+    let mut broken = renderer.style().clone();
+    broken.silk.image = Some(dir.join("nowhere.png"));
+    let err = renderer.set_style(broken).unwrap_err().to_string();
+    assert!(err.contains("nowhere.png"), "{err}");
+    assert_eq!(renderer.render(&camera()).unwrap(), image);
+    common::assert_silent(&ctx.validation());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -124,7 +124,7 @@ pub fn ink_radius(widths: [f32; 3]) -> u32 {
     ((widest * 0.5 + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_INK_RADIUS)
 }
 
-const BINDINGS: [descriptors::Binding; 7] = [
+const BINDINGS: [descriptors::Binding; 8] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::FRAGMENT),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
@@ -132,6 +132,7 @@ const BINDINGS: [descriptors::Binding; 7] = [
     (4, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (5, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (6, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (7, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
 ];
 
 /// How many ink radii get a pipeline slot per view.
@@ -159,6 +160,8 @@ pub struct CompositeInputs<'a> {
     pub edges: &'a EdgePass,
     /// The distance field.
     pub distance: &'a DistancePass,
+    /// The silk image (or a white texel) and its sampler.
+    pub silk: (vk::ImageView, vk::Sampler),
     /// The frame uniforms.
     pub frame_uniforms: vk::Buffer,
 }
@@ -260,6 +263,7 @@ impl CompositePass {
                 (4, Resource::StorageImage(inputs.shading.shaded.view)),
                 (5, Resource::StorageImage(inputs.edges.edges.view)),
                 (6, Resource::StorageImage(inputs.distance.seeds.view)),
+                (7, Resource::SampledImage(inputs.silk.0, inputs.silk.1)),
             ],
         );
     }
