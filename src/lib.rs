@@ -113,6 +113,7 @@
 
 #![warn(missing_docs)]
 
+pub mod baseline;
 pub mod camera;
 pub mod context;
 pub mod default_scene;

@@ -269,3 +269,18 @@ fn info_names_the_device() {
     assert!(stdout.contains("device:") && stdout.contains("dynamicRendering"), "{stdout}");
     assert!(stdout.contains("validation:  on"), "{stdout}");
 }
+
+#[test]
+fn bench_json_has_the_passes_and_the_forward_baseline() {
+    let output = gongbi(&["bench", "--frames", "2", "--json", "--width", "64", "--height", "48"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).expect("one JSON object");
+    for key in ["frame_ms", "baseline_forward_ms", "copy_bandwidth_gb_s"] {
+        assert!(json[key].as_f64().is_some_and(|v| v > 0.0), "{key}: {}", json[key]);
+    }
+    for pass in ["gbuffer", "shading", "edges", "distance", "composite"] {
+        assert!(json["passes"][pass].as_f64().is_some(), "pass {pass}: {json}");
+    }
+    assert_eq!((json["width"].as_u64(), json["height"].as_u64()), (Some(64), Some(48)));
+    assert!(json["triangles"].as_u64().is_some_and(|t| t > 1000));
+}

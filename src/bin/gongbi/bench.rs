@@ -38,6 +38,33 @@ pub struct Report {
     pub cpu_frame: Stat,
 }
 
+/// The plain Lambert forward frame of the same scene, camera and size (the baseline):
+/// `frames` timed frames after the same warm-up, GPU milliseconds.
+pub fn baseline(
+    ctx: &gongbi::Context,
+    scene: &gongbi::Scene,
+    extent: ash::vk::Extent2D,
+    camera: &Camera,
+    frames: usize,
+) -> Result<Stat, String> {
+    let forward =
+        gongbi::baseline::ForwardBaseline::new(ctx, scene, extent).map_err(|e| e.to_string())?;
+    let mut times = Vec::with_capacity(frames.max(1));
+    let mut result = Ok(());
+    for i in 0..WARM_UP_FRAMES + frames.max(1) {
+        match forward.frame_ms(ctx, camera) {
+            Ok(ms) if i >= WARM_UP_FRAMES => times.push(ms),
+            Ok(_) => {}
+            Err(e) => {
+                result = Err(e.to_string());
+                break;
+            }
+        }
+    }
+    forward.destroy(ctx);
+    result.map(|()| stat(times))
+}
+
 /// Renders `frames` frames after a warm-up and collects their timestamps.
 pub fn run(renderer: &mut Renderer, camera: &Camera, frames: usize) -> Result<Report, String> {
     let frames = frames.max(1);

@@ -225,6 +225,8 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
     let ctx = context()?;
     let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
     let report = bench::run(&mut renderer, &camera, args.frames)?;
+    let extent = vk::Extent2D { width: args.width, height: args.height };
+    let baseline = bench::baseline(&ctx, &scene, extent, &camera, args.frames)?;
     let device = &ctx.info().name;
     let triangles = renderer.triangle_count();
     let bandwidth = ctx.copy_bandwidth(256 << 20, 5).map_err(|e| e.to_string())?;
@@ -255,8 +257,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
             "passes": passes,
             "copy_bandwidth_gb_s": bandwidth,
             "floor_ms": floors,
-            // The plain Lambert forward baseline is not implemented yet.
-            "baseline_forward_ms": null,
+            "baseline_forward_ms": baseline.median,
         });
         println!("{json}");
     } else {
@@ -281,6 +282,11 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
         for (name, s) in [("frame (GPU)", &report.frame), ("frame (CPU)", &report.cpu_frame)] {
             println!("{name:<12} {:>10.3} {:>10.3} {:>10.3}", s.median, s.min, s.max);
         }
+        let (b, ratio) = (&baseline, report.frame.median / baseline.median);
+        println!(
+            "{:<12} {:>10.3} {:>10.3} {:>10.3}   frame / forward {ratio:.2}x",
+            "forward", b.median, b.min, b.max
+        );
     }
     drop(renderer);
     check_validation(&ctx.validation())
