@@ -41,6 +41,137 @@ pub struct ForwardBaseline {
     light: Vec3,
 }
 
+/// What `ForwardBaseline::new` has made so far, destroyed whole if a later step fails.
+#[derive(Default)]
+struct Parts {
+    vertices: Option<Buffer>,
+    indices: Option<Buffer>,
+    color: Option<Image>,
+    depth: Option<Image>,
+    layout: vk::PipelineLayout,
+    pipeline: vk::Pipeline,
+    pool: vk::CommandPool,
+    cmd: vk::CommandBuffer,
+    fence: vk::Fence,
+    queries: vk::QueryPool,
+}
+
+impl Parts {
+    fn build(
+        &mut self,
+        ctx: &Context,
+        vertices: &[Vertex],
+        indices: &[u32],
+        extent: vk::Extent2D,
+    ) -> Result<()> {
+        let device = ctx.device();
+        let vertex_usage = vk::BufferUsageFlags::VERTEX_BUFFER;
+        self.vertices =
+            Some(ctx.upload_buffer("baseline vertices", slice_bytes(vertices), vertex_usage)?);
+        let index_usage = vk::BufferUsageFlags::INDEX_BUFFER;
+        self.indices =
+            Some(ctx.upload_buffer("baseline indices", slice_bytes(indices), index_usage)?);
+        self.color = Some(
+            ctx.create_image(
+                "baseline colour",
+                ImageDesc::new_2d(vk::Format::R8G8B8A8_SRGB, extent)
+                    .usage(vk::ImageUsageFlags::COLOR_ATTACHMENT),
+            )?,
+        );
+        self.depth = Some(
+            ctx.create_image(
+                "baseline depth",
+                ImageDesc::new_2d(vk::Format::D32_SFLOAT, extent)
+                    .usage(vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT)
+                    .aspect(vk::ImageAspectFlags::DEPTH),
+            )?,
+        );
+        let push = vk::PushConstantRange::default()
+            .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT)
+            .size(std::mem::size_of::<Push>() as u32);
+        self.layout = pipeline::pipeline_layout(device, &[], &[push])?;
+        let bindings = [vk::VertexInputBindingDescription::default()
+            .binding(0)
+            .stride(std::mem::size_of::<Vertex>() as u32)
+            .input_rate(vk::VertexInputRate::VERTEX)];
+        let attribute = |location: u32, offset: usize| {
+            vk::VertexInputAttributeDescription::default()
+                .location(location)
+                .binding(0)
+                .format(vk::Format::R32G32B32_SFLOAT)
+                .offset(offset as u32)
+        };
+        let attributes = [
+            attribute(0, std::mem::offset_of!(Vertex, position)),
+            attribute(1, std::mem::offset_of!(Vertex, normal)),
+        ];
+        self.pipeline = pipeline::graphics_pipeline(
+            device,
+            &pipeline::GraphicsDesc {
+                vertex: spirv::FORWARD_VERT,
+                fragment: spirv::FORWARD_FRAG,
+                fragment_specialization: None,
+                vertex_bindings: &bindings,
+                vertex_attributes: &attributes,
+                color_formats: &[vk::Format::R8G8B8A8_SRGB],
+                depth_format: Some(vk::Format::D32_SFLOAT),
+                layout: self.layout,
+            },
+        )?;
+        // SAFETY: plain object creation on a valid device; `destroy` frees what exists.
+        unsafe {
+            let pool_info = vk::CommandPoolCreateInfo::default()
+                .queue_family_index(ctx.queue_family())
+                .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+            self.pool = device.create_command_pool(&pool_info, None).vk("vkCreateCommandPool")?;
+            let allocate = vk::CommandBufferAllocateInfo::default()
+                .command_pool(self.pool)
+                .level(vk::CommandBufferLevel::PRIMARY)
+                .command_buffer_count(1);
+            self.cmd =
+                device.allocate_command_buffers(&allocate).vk("vkAllocateCommandBuffers")?[0];
+            self.fence =
+                device.create_fence(&vk::FenceCreateInfo::default(), None).vk("vkCreateFence")?;
+            let query_info = vk::QueryPoolCreateInfo::default()
+                .query_type(vk::QueryType::TIMESTAMP)
+                .query_count(2);
+            self.queries = device.create_query_pool(&query_info, None).vk("vkCreateQueryPool")?;
+        }
+        Ok(())
+    }
+
+    fn finish(self, draws: Vec<(u32, u32, i32, [f32; 3])>, light: Vec3) -> Option<ForwardBaseline> {
+        Some(ForwardBaseline {
+            vertices: self.vertices?,
+            indices: self.indices?,
+            draws,
+            color: self.color?,
+            depth: self.depth?,
+            layout: self.layout,
+            pipeline: self.pipeline,
+            pool: self.pool,
+            cmd: self.cmd,
+            fence: self.fence,
+            queries: self.queries,
+            light,
+        })
+    }
+
+    fn destroy(self, ctx: &Context) {
+        let device = ctx.device();
+        // SAFETY: ours, never submitted; null handles are ignored.
+        unsafe {
+            device.destroy_query_pool(self.queries, None);
+            device.destroy_fence(self.fence, None);
+            device.destroy_command_pool(self.pool, None);
+            device.destroy_pipeline(self.pipeline, None);
+            device.destroy_pipeline_layout(self.layout, None);
+        }
+        self.depth.into_iter().chain(self.color).for_each(|i| ctx.destroy_image(i));
+        self.indices.into_iter().chain(self.vertices).for_each(|b| ctx.destroy_buffer(b));
+    }
+}
+
 impl ForwardBaseline {
     /// Uploads `scene` and builds the pass for `extent`.
     pub fn new(ctx: &Context, scene: &Scene, extent: vk::Extent2D) -> Result<Self> {
@@ -65,93 +196,16 @@ impl ForwardBaseline {
             .directional
             .first()
             .map_or(Vec3::Y, |l| Vec3::from(l.direction).normalize_or_zero());
-        let device = ctx.device();
-        let vertices = ctx.upload_buffer(
-            "baseline vertices",
-            slice_bytes(&vertices),
-            vk::BufferUsageFlags::VERTEX_BUFFER,
-        )?;
-        let indices = ctx.upload_buffer(
-            "baseline indices",
-            slice_bytes(&indices),
-            vk::BufferUsageFlags::INDEX_BUFFER,
-        )?;
-        let color = ctx.create_image(
-            "baseline colour",
-            ImageDesc::new_2d(vk::Format::R8G8B8A8_SRGB, extent)
-                .usage(vk::ImageUsageFlags::COLOR_ATTACHMENT),
-        )?;
-        let depth = ctx.create_image(
-            "baseline depth",
-            ImageDesc::new_2d(vk::Format::D32_SFLOAT, extent)
-                .usage(vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT)
-                .aspect(vk::ImageAspectFlags::DEPTH),
-        )?;
-        let push = vk::PushConstantRange::default()
-            .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT)
-            .size(std::mem::size_of::<Push>() as u32);
-        let layout = pipeline::pipeline_layout(device, &[], &[push])?;
-        let bindings = [vk::VertexInputBindingDescription::default()
-            .binding(0)
-            .stride(std::mem::size_of::<Vertex>() as u32)
-            .input_rate(vk::VertexInputRate::VERTEX)];
-        let attribute = |location: u32, offset: usize| {
-            vk::VertexInputAttributeDescription::default()
-                .location(location)
-                .binding(0)
-                .format(vk::Format::R32G32B32_SFLOAT)
-                .offset(offset as u32)
-        };
-        let attributes = [
-            attribute(0, std::mem::offset_of!(Vertex, position)),
-            attribute(1, std::mem::offset_of!(Vertex, normal)),
-        ];
-        let pipeline = pipeline::graphics_pipeline(
-            device,
-            &pipeline::GraphicsDesc {
-                vertex: spirv::FORWARD_VERT,
-                fragment: spirv::FORWARD_FRAG,
-                fragment_specialization: None,
-                vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
-                color_formats: &[vk::Format::R8G8B8A8_SRGB],
-                depth_format: Some(vk::Format::D32_SFLOAT),
-                layout,
-            },
-        )?;
-        // SAFETY: plain object creation on a valid device.
-        let (pool, cmd, fence, queries) = unsafe {
-            let pool_info = vk::CommandPoolCreateInfo::default()
-                .queue_family_index(ctx.queue_family())
-                .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
-            let pool = device.create_command_pool(&pool_info, None).vk("vkCreateCommandPool")?;
-            let allocate = vk::CommandBufferAllocateInfo::default()
-                .command_pool(pool)
-                .level(vk::CommandBufferLevel::PRIMARY)
-                .command_buffer_count(1);
-            let cmd = device.allocate_command_buffers(&allocate).vk("vkAllocateCommandBuffers")?[0];
-            let fence =
-                device.create_fence(&vk::FenceCreateInfo::default(), None).vk("vkCreateFence")?;
-            let query_info = vk::QueryPoolCreateInfo::default()
-                .query_type(vk::QueryType::TIMESTAMP)
-                .query_count(2);
-            let queries = device.create_query_pool(&query_info, None).vk("vkCreateQueryPool")?;
-            (pool, cmd, fence, queries)
-        };
-        Ok(ForwardBaseline {
-            vertices,
-            indices,
-            draws,
-            color,
-            depth,
-            layout,
-            pipeline,
-            pool,
-            cmd,
-            fence,
-            queries,
-            light,
-        })
+        let mut made = Parts::default();
+        match made.build(ctx, &vertices, &indices, extent) {
+            Ok(()) => {
+                made.finish(draws, light).ok_or_else(|| Error::invalid("baseline", "incomplete"))
+            }
+            Err(e) => {
+                made.destroy(ctx);
+                Err(e)
+            }
+        }
     }
 
     /// Renders one frame seen by `camera`, waits for it, and returns its GPU milliseconds.
