@@ -83,3 +83,44 @@ pub fn cuboid(min: Vec3, max: Vec3) -> IndexedMesh {
 pub fn mesh(name: &str, indexed: &IndexedMesh, material: usize) -> Result<Mesh> {
     build_mesh(name, indexed, material, DEFAULT_SMOOTH_ANGLE_DEG).map(|(mesh, _)| mesh)
 }
+
+/// A benchmark scene of about `triangles` triangles: a square grid of smooth UV spheres in
+/// three materials, under the default lights, each sphere finely enough tessellated that the
+/// grid has the count (±10 %). Deterministic.
+pub fn benchmark_scene(triangles: usize) -> Result<crate::scene::Scene> {
+    use crate::scene::{Lights, Material, Scene};
+    // k × k spheres of s segments and s / 2 rings: 2 · s · (s / 2) triangles each (less the
+    // dropped pole halves), about s² per sphere.
+    let spheres_per_side = ((triangles as f64 / 4096.0).sqrt().ceil() as usize).clamp(1, 32);
+    let count = spheres_per_side * spheres_per_side;
+    let per_sphere = (triangles / count).max(32);
+    let segments = ((per_sphere as f64).sqrt().round() as u32).max(6);
+    let mut meshes = Vec::with_capacity(count);
+    for i in 0..count {
+        let (x, y) = ((i % spheres_per_side) as f32, (i / spheres_per_side) as f32);
+        let center = Vec3::new(x * 2.2, y * 2.2, 0.0);
+        let sphere = uv_sphere(center, 1.0, segments, segments / 2);
+        meshes.push(mesh(&format!("sphere {i}"), &sphere, i % 3)?);
+    }
+    let colors = [[0.31, 0.53, 0.41], [0.81, 0.34, 0.40], [0.22, 0.04, 0.02]];
+    let materials = colors
+        .iter()
+        .enumerate()
+        .map(|(i, c)| Material { name: format!("bench {i}"), diffuse: *c, ..Material::default() })
+        .collect();
+    Ok(Scene { meshes, materials, textures: Vec::new(), lights: Lights::default() })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn benchmark_scenes_have_about_the_triangles_asked_for() {
+        for n in [10_000, 100_000, 1_000_000] {
+            let scene = benchmark_scene(n).unwrap();
+            let t = scene.triangle_count() as f64;
+            assert!((t / n as f64 - 1.0).abs() < 0.1, "{n}: {t} triangles");
+        }
+    }
+}

@@ -67,6 +67,10 @@ struct LineQualityArgs {
 struct BenchArgs {
     /// An OBJ file. Without one: the built-in scene.
     model: Option<PathBuf>,
+    /// Instead of a model: a project-made benchmark scene of about this many triangles (a grid
+    /// of smooth spheres, `gongbi::shapes::benchmark_scene`), e.g. 10000, 100000, 1000000.
+    #[arg(long, conflicts_with = "model")]
+    triangles: Option<usize>,
     /// Output width in pixels.
     #[arg(long, default_value_t = 1920)]
     width: u32,
@@ -220,7 +224,13 @@ pub(crate) fn check_validation(log: &gongbi::context::ValidationLog) -> Result<(
 
 fn run_bench(args: &BenchArgs) -> Result<(), String> {
     let style = parse_style(&args.style)?;
-    let scene = load_scene(args.model.as_deref())?;
+    let scene = match args.triangles {
+        Some(n) if n == 0 || n > 20_000_000 => {
+            return Err(format!("--triangles {n} (allowed: 1 to 20000000)"));
+        }
+        Some(n) => gongbi::shapes::benchmark_scene(n).map_err(|e| e.to_string())?,
+        None => load_scene(args.model.as_deref())?,
+    };
     let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
     let ctx = context()?;
     let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
