@@ -90,21 +90,8 @@ impl Parts {
             .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT)
             .size(std::mem::size_of::<Push>() as u32);
         self.layout = pipeline::pipeline_layout(device, &[], &[push])?;
-        let bindings = [vk::VertexInputBindingDescription::default()
-            .binding(0)
-            .stride(std::mem::size_of::<Vertex>() as u32)
-            .input_rate(vk::VertexInputRate::VERTEX)];
-        let attribute = |location: u32, offset: usize| {
-            vk::VertexInputAttributeDescription::default()
-                .location(location)
-                .binding(0)
-                .format(vk::Format::R32G32B32_SFLOAT)
-                .offset(offset as u32)
-        };
-        let attributes = [
-            attribute(0, std::mem::offset_of!(Vertex, position)),
-            attribute(1, std::mem::offset_of!(Vertex, normal)),
-        ];
+        // The forward shader reads position and normal: the first two of the G-buffer's inputs.
+        let (bindings, attributes) = crate::passes::gbuffer::vertex_input();
         self.pipeline = pipeline::graphics_pipeline(
             device,
             &pipeline::GraphicsDesc {
@@ -112,7 +99,7 @@ impl Parts {
                 fragment: spirv::FORWARD_FRAG,
                 fragment_specialization: None,
                 vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
+                vertex_attributes: &attributes[..2],
                 color_formats: &[vk::Format::R8G8B8A8_SRGB],
                 depth_format: Some(vk::Format::D32_SFLOAT),
                 layout: self.layout,

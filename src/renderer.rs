@@ -1034,15 +1034,6 @@ impl Renderer {
                 vk::ImageLayout::GENERAL,
             )
         };
-        let halves = |bytes: Vec<u8>| -> Vec<[f32; 4]> {
-            bytes
-                .chunks_exact(8)
-                .map(|t| {
-                    let h = |i: usize| f16_to_f32(u16::from_le_bytes([t[2 * i], t[2 * i + 1]]));
-                    [h(0), h(1), h(2), h(3)]
-                })
-                .collect()
-        };
         let surface = read(&images.surface, 8)?
             .chunks_exact(8)
             .map(|t| {
@@ -1060,8 +1051,8 @@ impl Renderer {
         Ok(GBufferReadback {
             width: self.extent.width,
             height: self.extent.height,
-            normal: halves(read(&images.normal, 8)?),
-            facet: halves(read(&images.facet, 8)?),
+            normal: decode_rgba16f(&read(&images.normal, 8)?),
+            facet: decode_rgba16f(&read(&images.facet, 8)?),
             surface,
             albedo,
         })
@@ -1079,13 +1070,7 @@ impl Renderer {
             Access::FRAGMENT_READ,
             vk::ImageLayout::GENERAL,
         )?;
-        Ok(bytes
-            .chunks_exact(8)
-            .map(|t| {
-                let h = |i: usize| f16_to_f32(u16::from_le_bytes([t[2 * i], t[2 * i + 1]]));
-                [h(0), h(1), h(2), h(3)]
-            })
-            .collect())
+        Ok(decode_rgba16f(&bytes))
     }
 
     /// Reads back the distance field of the last completed frame: per pixel the nearest pixel
@@ -1097,9 +1082,8 @@ impl Renderer {
         };
         let access = Access::FRAGMENT_READ.and(Access::TRANSFER_READ);
         let bytes = self.ctx.read_image(&pass.seeds, 4, access, vk::ImageLayout::GENERAL)?;
-        Ok(bytes
-            .chunks_exact(4)
-            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        Ok(decode_u32(&bytes)
+            .into_iter()
             .map(|seed| (seed != distance::NO_SEED).then_some((seed & 0xFFFF, seed >> 16)))
             .collect())
     }
@@ -1116,7 +1100,7 @@ impl Renderer {
             Access::FRAGMENT_READ,
             vk::ImageLayout::GENERAL,
         )?;
-        Ok(bytes.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect())
+        Ok(decode_u32(&bytes))
     }
 
     fn wait_idle(&self) -> Result<()> {
@@ -1161,6 +1145,19 @@ impl Drop for Renderer {
             ctx.destroy_buffer(buffer);
         }
     }
+}
+
+/// Read-back `R16G16B16A16_SFLOAT` texels as f32.
+fn decode_rgba16f(bytes: &[u8]) -> Vec<[f32; 4]> {
+    bytes
+        .chunks_exact(8)
+        .map(|t| std::array::from_fn(|i| f16_to_f32(u16::from_le_bytes([t[2 * i], t[2 * i + 1]]))))
+        .collect()
+}
+
+/// Read-back `R32_UINT` texels.
+fn decode_u32(bytes: &[u8]) -> Vec<u32> {
+    bytes.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect()
 }
 
 /// The nearest and farthest view depth of a box's corners.

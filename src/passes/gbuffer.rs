@@ -291,7 +291,11 @@ impl GBufferPass {
     }
 }
 
-fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<vk::Pipeline> {
+/// How a [`Vertex`] buffer feeds a vertex shader: one binding, and the attributes position
+/// (location 0), normal (1), uv (2) and curvature (3), in that order, so a shader that reads
+/// only the first few can take a prefix.
+pub fn vertex_input(
+) -> ([vk::VertexInputBindingDescription; 1], [vk::VertexInputAttributeDescription; 4]) {
     let bindings = [vk::VertexInputBindingDescription::default()
         .binding(0)
         .stride(std::mem::size_of::<Vertex>() as u32)
@@ -309,6 +313,11 @@ fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<v
         attribute(2, vk::Format::R32G32_SFLOAT, std::mem::offset_of!(Vertex, uv)),
         attribute(3, vk::Format::R32_SFLOAT, std::mem::offset_of!(Vertex, curvature)),
     ];
+    (bindings, attributes)
+}
+
+fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<vk::Pipeline> {
+    let (bindings, attributes) = vertex_input();
     pipeline::graphics_pipeline(
         device,
         &pipeline::GraphicsDesc {
