@@ -611,6 +611,8 @@ impl Drop for Context {
             }
             drop(allocator);
             if owned {
+                #[cfg(feature = "test-hooks")]
+                crate::hooks::forget(self.device.handle());
                 self.device.destroy_device(None);
                 destroy_instance(&self.instance, &self.debug);
             }
@@ -922,6 +924,8 @@ fn create_device(
         let device =
             instance.create_device(candidate.physical_device, &info, None).vk("vkCreateDevice")?;
         let queue = device.get_device_queue(candidate.queue_family, 0);
+        #[cfg(feature = "test-hooks")]
+        let device = crate::hooks::load_device(instance, device.handle(), queue);
         Ok((device, queue))
     }
 }

@@ -123,6 +123,8 @@ pub mod geometry;
 pub mod gpu_scene;
 pub mod gpu_types;
 pub mod ground_truth;
+#[cfg(feature = "test-hooks")]
+pub mod hooks;
 pub mod memory;
 pub mod obj;
 pub mod passes;

@@ -92,11 +92,36 @@ pub fn full_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
     vk::ImageSubresourceRange::default().aspect_mask(aspect).level_count(1).layer_count(1)
 }
 
+/// What a context's allocator holds ([`Context::memory_in_use`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MemoryInUse {
+    /// Live allocations (a buffer's or image's memory each).
+    pub allocations: usize,
+    /// Their bytes.
+    pub allocated_bytes: u64,
+    /// Memory blocks (`vkAllocateMemory`s) they are sub-allocated from.
+    pub blocks: usize,
+    /// The blocks' bytes.
+    pub capacity_bytes: u64,
+}
+
 fn allocation_error(name: &str, e: gpu_allocator::AllocationError) -> Error {
     Error::OutOfMemory { name: name.to_string(), reason: e.to_string() }
 }
 
 impl Context {
+    /// What the allocator holds now: for watching memory over time (a frame allocates
+    /// nothing, so the figures change only with scenes, sizes and styles).
+    pub fn memory_in_use(&self) -> MemoryInUse {
+        let report = self.allocator().generate_report();
+        MemoryInUse {
+            allocations: report.allocations.len(),
+            allocated_bytes: report.total_allocated_bytes,
+            blocks: report.blocks.len(),
+            capacity_bytes: report.total_capacity_bytes,
+        }
+    }
+
     /// Allocates memory for `requirements`, named for leak reports and error messages.
     fn allocate(
         &self,
@@ -105,6 +130,9 @@ impl Context {
         location: MemoryLocation,
         linear: bool,
     ) -> Result<Allocation> {
+        #[cfg(feature = "test-hooks")]
+        crate::hooks::allocation(self.device().handle())
+            .map_err(|reason| Error::OutOfMemory { name: name.into(), reason: reason.into() })?;
         self.allocator()
             .allocate(&AllocationCreateDesc {
                 name,

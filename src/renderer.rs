@@ -44,8 +44,10 @@ use crate::gpu_types::{bytes_of, FrameUniforms};
 use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::composite::{ink_radius, CompositeInputs, CompositePass};
 pub use crate::passes::composite::{line_colors, step_color, View};
-use crate::passes::distance::{self, DistancePass};
-use crate::passes::{edges::EdgePass, gbuffer::GBufferPass, shading::ShadingPass};
+use crate::passes::distance::{self, DistanceImages, DistancePass};
+use crate::passes::edges::{self, EdgePass};
+use crate::passes::gbuffer::{self, GBuffer, GBufferPass};
+use crate::passes::shading::{self, ShadingPass};
 use crate::reference::{f16_to_f32, srgb_to_linear, EdgeParams, ShadingInputs};
 use crate::scene::{Bounds, Lights, Material, Mesh, Scene};
 use crate::shaders::shared;
@@ -615,6 +617,8 @@ impl Renderer {
         self.free_retired(None);
         let ctx = &self.ctx;
         let uniforms = self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default();
+        // Every new image first, so that a failure changes nothing.
+        let images = SizedImages::create(ctx, extent)?;
         if let (Some(g), Some(s), Some(e), Some(d), Some(c), Some(silk)) = (
             &mut self.gbuffer,
             &mut self.shading,
@@ -623,10 +627,10 @@ impl Renderer {
             &self.composite,
             &self.silk,
         ) {
-            g.resize(ctx, extent)?;
-            s.resize(ctx, &g.images, uniforms)?;
-            e.resize(ctx, &g.images, uniforms)?;
-            d.resize(ctx, &e.edges, uniforms)?;
+            g.replace_images(ctx, images.gbuffer);
+            s.replace_image(ctx, images.shaded, &g.images, uniforms);
+            e.replace_image(ctx, images.edges, &g.images, uniforms);
+            d.replace_images(ctx, images.distance, &e.edges, uniforms);
             let inputs = CompositeInputs {
                 gbuffer: &g.images,
                 shading: s,
@@ -636,6 +640,8 @@ impl Renderer {
                 frame_uniforms: uniforms,
             };
             c.write_set(ctx.device(), &inputs);
+        } else {
+            images.destroy(ctx);
         }
         if let Some(offscreen) = self.offscreen.take() {
             destroy_offscreen(ctx, offscreen);
@@ -1168,6 +1174,52 @@ fn depth_range(bounds: &Bounds, view: Mat4) -> (f32, f32) {
         range = (range.0.min(depth), range.1.max(depth));
     }
     (range.0.max(0.0), range.1)
+}
+
+/// The images whose size is the output's, made together: a resize gets all of them or, on a
+/// failure, changes nothing.
+struct SizedImages {
+    gbuffer: GBuffer,
+    shaded: Image,
+    edges: Image,
+    distance: DistanceImages,
+}
+
+impl SizedImages {
+    fn create(ctx: &Context, extent: vk::Extent2D) -> Result<Self> {
+        let gbuffer = gbuffer::create_images(ctx, extent)?;
+        let shaded = match shading::create_image(ctx, extent) {
+            Ok(shaded) => shaded,
+            Err(e) => {
+                gbuffer::destroy_images(ctx, gbuffer);
+                return Err(e);
+            }
+        };
+        let edges = match edges::create_image(ctx, extent) {
+            Ok(edges) => edges,
+            Err(e) => {
+                gbuffer::destroy_images(ctx, gbuffer);
+                ctx.destroy_image(shaded);
+                return Err(e);
+            }
+        };
+        match distance::create_images(ctx, extent) {
+            Ok(distance) => Ok(SizedImages { gbuffer, shaded, edges, distance }),
+            Err(e) => {
+                gbuffer::destroy_images(ctx, gbuffer);
+                ctx.destroy_image(shaded);
+                ctx.destroy_image(edges);
+                Err(e)
+            }
+        }
+    }
+
+    fn destroy(self, ctx: &Context) {
+        gbuffer::destroy_images(ctx, self.gbuffer);
+        ctx.destroy_image(self.shaded);
+        ctx.destroy_image(self.edges);
+        self.distance.destroy(ctx);
+    }
 }
 
 fn create_offscreen(ctx: &Context, extent: vk::Extent2D) -> Result<Offscreen> {

@@ -69,17 +69,19 @@ impl DistancePass {
             "the distance field",
         )?;
         let device = ctx.device();
-        let extent = edges.desc.extent;
+        let DistanceImages { seeds, scratch } = create_images(ctx, edges.desc.extent)?;
         let mut pass = DistancePass {
-            set_layout: descriptors::set_layout(device, &BINDINGS)?,
+            set_layout: vk::DescriptorSetLayout::null(),
             pool: vk::DescriptorPool::null(),
             sets: Vec::new(),
             layout: vk::PipelineLayout::null(),
             pipelines: [vk::Pipeline::null(); 2],
-            seeds: create_seeds(ctx, "distance seeds", extent)?,
-            scratch: create_seeds(ctx, "distance scratch", extent)?,
+            seeds,
+            scratch,
         };
+        // Every handle above is destroyed by `destroy` if a later step fails.
         let built = (|| {
+            pass.set_layout = descriptors::set_layout(device, &BINDINGS)?;
             pass.pool = descriptors::pool(device, &BINDINGS, 3)?;
             pass.sets = descriptors::allocate(device, pass.pool, pass.set_layout, 3)?;
             let push =
@@ -89,7 +91,8 @@ impl DistancePass {
                 pass.pipelines[i] =
                     pipeline::compute_pipeline(device, spirv::JFA_COMP, pass.layout, seed as u32)?;
             }
-            pass.write_sets(ctx, edges, frame_uniforms)
+            pass.write_sets(device, edges, frame_uniforms);
+            Ok(())
         })();
         match built {
             Ok(()) => Ok(pass),
@@ -100,10 +103,8 @@ impl DistancePass {
         }
     }
 
-    /// Points the sets at the images, and puts both images in `GENERAL` (so the composite may
-    /// read `seeds` even on frames that skip the pass).
-    fn write_sets(&self, ctx: &Context, edges: &Image, frame_uniforms: vk::Buffer) -> Result<()> {
-        let device = ctx.device();
+    /// Points the sets at the images.
+    fn write_sets(&self, device: &ash::Device, edges: &Image, frame_uniforms: vk::Buffer) {
         let pairs = [
             (edges.view, self.seeds.view),
             (self.seeds.view, self.scratch.view),
@@ -120,35 +121,21 @@ impl DistancePass {
                 ],
             );
         }
-        ctx.submit_once(|cmd| {
-            let barriers = [&self.seeds, &self.scratch].map(|image| {
-                sync::image_barrier_info(
-                    image.raw,
-                    image.range(),
-                    Access::NONE,
-                    Access::FRAGMENT_READ,
-                    vk::ImageLayout::UNDEFINED,
-                    vk::ImageLayout::GENERAL,
-                )
-            });
-            sync::image_barriers(device, cmd, &barriers);
-        })
     }
 
-    /// Recreates the images for the (already resized) edge flags. The GPU must be done with the
-    /// old ones.
-    pub fn resize(
+    /// Replaces the images with `images` (from [`create_images`], of the new edge flags' size),
+    /// destroys the old ones and reads `edges` from now on. The GPU must be done with the old
+    /// images.
+    pub fn replace_images(
         &mut self,
         ctx: &Context,
+        images: DistanceImages,
         edges: &Image,
         frame_uniforms: vk::Buffer,
-    ) -> Result<()> {
-        let extent = edges.desc.extent;
-        let seeds = create_seeds(ctx, "distance seeds", extent)?;
-        ctx.destroy_image(std::mem::replace(&mut self.seeds, seeds));
-        let scratch = create_seeds(ctx, "distance scratch", extent)?;
-        ctx.destroy_image(std::mem::replace(&mut self.scratch, scratch));
-        self.write_sets(ctx, edges, frame_uniforms)
+    ) {
+        ctx.destroy_image(std::mem::replace(&mut self.seeds, images.seeds));
+        ctx.destroy_image(std::mem::replace(&mut self.scratch, images.scratch));
+        self.write_sets(ctx.device(), edges, frame_uniforms);
     }
 
     /// Records the floods of `steps` (see [`steps`]; nothing when empty). The edge flags must be
@@ -266,9 +253,55 @@ impl DistancePass {
     }
 }
 
-fn create_seeds(ctx: &Context, name: &str, extent: vk::Extent2D) -> Result<Image> {
+/// The pass's two seed images: the result and the scratch image the floods alternate with.
+pub struct DistanceImages {
+    seeds: Image,
+    scratch: Image,
+}
+
+impl DistanceImages {
+    /// Destroys both images. The GPU must be done with them.
+    pub fn destroy(self, ctx: &Context) {
+        ctx.destroy_image(self.seeds);
+        ctx.destroy_image(self.scratch);
+    }
+}
+
+/// Creates the seed images for outputs of `extent`, both in `GENERAL` (so the composite may
+/// read `seeds` even on frames that skip the pass); on failure, none is left behind.
+pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<DistanceImages> {
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
-    ctx.create_image(name, ImageDesc::new_2d(SEEDS_FORMAT, extent).usage(usage))
+    let create =
+        |name| ctx.create_image(name, ImageDesc::new_2d(SEEDS_FORMAT, extent).usage(usage));
+    let seeds = create("distance seeds")?;
+    let scratch = match create("distance scratch") {
+        Ok(scratch) => scratch,
+        Err(e) => {
+            ctx.destroy_image(seeds);
+            return Err(e);
+        }
+    };
+    let images = DistanceImages { seeds, scratch };
+    let transitioned = ctx.submit_once(|cmd| {
+        let barriers = [&images.seeds, &images.scratch].map(|image| {
+            sync::image_barrier_info(
+                image.raw,
+                image.range(),
+                Access::NONE,
+                Access::FRAGMENT_READ,
+                vk::ImageLayout::UNDEFINED,
+                vk::ImageLayout::GENERAL,
+            )
+        });
+        sync::image_barriers(ctx.device(), cmd, &barriers);
+    });
+    match transitioned {
+        Ok(()) => Ok(images),
+        Err(e) => {
+            images.destroy(ctx);
+            Err(e)
+        }
+    }
 }
 
 #[cfg(test)]

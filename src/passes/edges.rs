@@ -47,7 +47,7 @@ impl EdgePass {
             set: None,
             layout: vk::PipelineLayout::null(),
             pipeline: vk::Pipeline::null(),
-            edges: create_edges(ctx, gbuffer.normal.desc.extent)?,
+            edges: create_image(ctx, gbuffer.normal.desc.extent)?,
         };
         let built = (|| {
             let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
@@ -80,18 +80,18 @@ impl EdgePass {
         );
     }
 
-    /// Recreates the flags image for the (already resized) G-buffer. The GPU must be done
-    /// with the old images.
-    pub fn resize(
+    /// Replaces the flags image with `edges` (from [`create_image`], of the new G-buffer's
+    /// size), destroys the old one and reads `gbuffer` from now on. The GPU must be done with
+    /// the old images.
+    pub fn replace_image(
         &mut self,
         ctx: &Context,
+        edges: Image,
         gbuffer: &GBuffer,
         frame_uniforms: vk::Buffer,
-    ) -> Result<()> {
-        let edges = create_edges(ctx, gbuffer.normal.desc.extent)?;
+    ) {
         ctx.destroy_image(std::mem::replace(&mut self.edges, edges));
         self.write_set(ctx.device(), gbuffer, frame_uniforms);
-        Ok(())
     }
 
     /// Records the pass. The G-buffer must be in `GENERAL`, its writes made visible to compute
@@ -150,7 +150,8 @@ impl EdgePass {
     }
 }
 
-fn create_edges(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
+/// Creates a flags image for outputs of `extent`.
+pub fn create_image(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
     ctx.create_image("edges", ImageDesc::new_2d(EDGES_FORMAT, extent).usage(usage))
 }

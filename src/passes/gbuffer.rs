@@ -136,11 +136,10 @@ impl GBufferPass {
         }
     }
 
-    /// Recreates the images for a new output size. The GPU must be done with the old ones.
-    pub fn resize(&mut self, ctx: &Context, extent: vk::Extent2D) -> Result<()> {
-        let images = create_images(ctx, extent)?;
+    /// Replaces the images with `images` (from [`create_images`], for a new output size) and
+    /// destroys the old ones. The GPU must be done with them.
+    pub fn replace_images(&mut self, ctx: &Context, images: GBuffer) {
         destroy_images(ctx, std::mem::replace(&mut self.images, images));
-        Ok(())
     }
 
     /// Records the pass: transitions the images to attachments, draws every mesh, and leaves
@@ -333,7 +332,8 @@ fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<v
     )
 }
 
-fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<GBuffer> {
+/// Creates the G-buffer images for outputs of `extent`; on failure, none is left behind.
+pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<GBuffer> {
     let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
         | vk::ImageUsageFlags::STORAGE
         | vk::ImageUsageFlags::TRANSFER_SRC;
@@ -366,7 +366,8 @@ fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<GBuffer> {
     Ok(GBuffer { normal: next()?, facet: next()?, surface: next()?, albedo: next()?, depth })
 }
 
-fn destroy_images(ctx: &Context, images: GBuffer) {
+/// Destroys images of [`create_images`]. The GPU must be done with them.
+pub fn destroy_images(ctx: &Context, images: GBuffer) {
     let GBuffer { normal, facet, surface, albedo, depth } = images;
     for image in [normal, facet, surface, albedo, depth] {
         ctx.destroy_image(image);

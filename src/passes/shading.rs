@@ -50,7 +50,7 @@ impl ShadingPass {
             set: None,
             layout: vk::PipelineLayout::null(),
             pipelines: [vk::Pipeline::null(); 2],
-            shaded: create_shaded(ctx, gbuffer.normal.desc.extent)?,
+            shaded: create_image(ctx, gbuffer.normal.desc.extent)?,
         };
         let built = (|| {
             let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
@@ -90,18 +90,18 @@ impl ShadingPass {
         );
     }
 
-    /// Recreates the shaded image for the (already resized) G-buffer. The GPU must be done with
+    /// Replaces the shaded image with `shaded` (from [`create_image`], of the new G-buffer's
+    /// size), destroys the old one and reads `gbuffer` from now on. The GPU must be done with
     /// the old images.
-    pub fn resize(
+    pub fn replace_image(
         &mut self,
         ctx: &Context,
+        shaded: Image,
         gbuffer: &GBuffer,
         frame_uniforms: vk::Buffer,
-    ) -> Result<()> {
-        let shaded = create_shaded(ctx, gbuffer.normal.desc.extent)?;
+    ) {
         ctx.destroy_image(std::mem::replace(&mut self.shaded, shaded));
         self.write_set(ctx.device(), gbuffer, frame_uniforms);
-        Ok(())
     }
 
     /// Records the pass. The G-buffer must be in `GENERAL`, written before a barrier to compute
@@ -171,7 +171,8 @@ fn variant(input: StepInput) -> usize {
     }
 }
 
-fn create_shaded(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
+/// Creates a shaded image for outputs of `extent`.
+pub fn create_image(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
     ctx.create_image("shaded", ImageDesc::new_2d(SHADED_FORMAT, extent).usage(usage))
 }

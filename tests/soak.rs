@@ -1,0 +1,130 @@
+//! The soak: many frames (10,000 by default, `GONGBI_SOAK_FRAMES` to change) with scene
+//! changes, meshes added and removed, styles, views and resizes, under validation. Not in the
+//! default run (it takes minutes on lavapipe):
+//!
+//! ```text
+//! cargo test --release --test soak -- --ignored --nocapture
+//! ```
+//!
+//! The schedule repeats every [`PERIOD`] frames, so at each period's end the renderer is in
+//! the same state: its live GPU allocations must then be the same, allocation for allocation,
+//! and the process's resident memory must not grow by more than [`RSS_SLACK_MIB`] from the
+//! second checkpoint to the last. Zero validation messages, as everywhere.
+
+mod common;
+
+use ash::vk;
+use glam::{Quat, Vec3};
+use gongbi::scene::{Lights, Material, Scene};
+use gongbi::{shapes, Style, View};
+
+/// Frames after which the schedule (scenes, sizes, styles, views) is back where it started.
+const PERIOD: u64 = 500;
+
+/// How much resident memory may grow between the second and the last checkpoint. The
+/// allocator of the C library and the driver keep freed memory around in pools, so a few MiB
+/// come and go; a leak of one object per frame would be tens of MiB over 10,000 frames.
+const RSS_SLACK_MIB: f64 = 8.0;
+
+/// The process's resident set, from `/proc/self/status`.
+fn resident_mib() -> f64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .find_map(|line| line.strip_prefix("VmRSS:"))
+        .and_then(|rest| rest.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+        .map_or(0.0, |kib| kib / 1024.0)
+}
+
+fn scene(segments: u32) -> Scene {
+    let sphere = shapes::uv_sphere(Vec3::new(-0.4, 0.0, 0.0), 0.5, segments, segments / 2);
+    let cube = shapes::cuboid(Vec3::new(0.1, -0.4, -0.4), Vec3::new(0.9, 0.4, 0.4));
+    Scene {
+        meshes: vec![
+            shapes::mesh("sphere", &sphere, 0).unwrap(),
+            shapes::mesh("cube", &cube, 1).unwrap(),
+        ],
+        materials: vec![
+            Material::default(),
+            Material { diffuse: [0.7, 0.3, 0.2], ..Material::default() },
+        ],
+        textures: Vec::new(),
+        lights: Lights::default(),
+    }
+}
+
+#[test]
+#[ignore = "minutes long; run with --ignored (see the file's docs)"]
+fn ten_thousand_frames_with_changes_stay_flat() {
+    let frames: u64 = std::env::var("GONGBI_SOAK_FRAMES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(10_000)
+        .max(3 * PERIOD);
+    let ctx = common::context();
+    let log = ctx.validation();
+    let scenes = [scene(24), scene(48)];
+    let sizes = [(160, 120), (128, 128), (200, 96)];
+    let styles = [Style::gongbi(), Style::paper()];
+    let views = [View::Final, View::Lines, View::Steps, View::Final];
+    let extra = shapes::mesh("extra", &shapes::uv_sphere(Vec3::Y * 0.6, 0.2, 12, 6), 1).unwrap();
+    let mut renderer = common::renderer(&ctx, &scenes[0], 160, 120, Style::gongbi());
+    let mut added = None;
+    let mut checkpoints = Vec::new();
+    let started = std::time::Instant::now();
+    for frame in 0..frames {
+        let phase = frame % PERIOD;
+        // At the start of each period: the first scene, size, style and view.
+        if phase % 100 == 0 {
+            let i = (phase / 100) as usize;
+            renderer.set_scene(&scenes[i % 2]).unwrap();
+            added = None;
+            let (w, h) = sizes[i % sizes.len()];
+            renderer.resize(vk::Extent2D { width: w, height: h }).unwrap();
+            renderer.set_style(styles[i % 2].clone()).unwrap();
+        }
+        if phase % 25 == 10 {
+            renderer.set_view(views[(phase / 25) as usize % views.len()]).unwrap();
+        }
+        if phase % 20 == 5 {
+            match added.take() {
+                None => added = Some(renderer.add_mesh(&extra).unwrap()),
+                Some(id) => renderer.remove_mesh(id).unwrap(),
+            }
+        }
+        let turn = Quat::from_rotation_y(frame as f32 * 0.05);
+        let mut camera = common::front_camera(3.0, 40.0);
+        camera.eye = turn * Vec3::new(0.0, 0.8, 3.0);
+        renderer.render(&camera).unwrap();
+        if frame % 10 == 0 {
+            renderer.timings().unwrap();
+        }
+        if phase == PERIOD - 1 {
+            let memory = ctx.memory_in_use();
+            let rss = resident_mib();
+            println!(
+                "frame {:>6}: {:>3} GPU allocations, {:>8.2} MiB in {} blocks; resident {rss:.1} MiB; \
+                 {:.1} ms a frame",
+                frame + 1,
+                memory.allocations,
+                memory.allocated_bytes as f64 / (1 << 20) as f64,
+                memory.blocks,
+                started.elapsed().as_secs_f64() * 1e3 / (frame + 1) as f64,
+            );
+            checkpoints.push((memory, rss));
+        }
+    }
+    drop(renderer);
+    drop(ctx);
+    common::assert_silent(&log);
+    let (first_memory, first_rss) = checkpoints[1];
+    let live = |m: &gongbi::memory::MemoryInUse| (m.allocations, m.allocated_bytes);
+    for (i, (memory, _)) in checkpoints.iter().enumerate().skip(1) {
+        assert_eq!(live(memory), live(&first_memory), "GPU memory at checkpoint {i} differs");
+    }
+    let last_rss = checkpoints.last().map_or(0.0, |c| c.1);
+    assert!(
+        last_rss - first_rss <= RSS_SLACK_MIB,
+        "resident memory grew {first_rss:.1} → {last_rss:.1} MiB"
+    );
+}
