@@ -13,6 +13,7 @@ layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
 layout(location = 3) in float in_curvature_weight;
+layout(location = 4) in vec3 in_color;
 
 // The G-buffer; src/passes/gbuffer.rs documents the formats.
 layout(location = 0) out vec4 out_normal;   // shading normal, k_v
@@ -24,7 +25,13 @@ void main() {
     // The triangle's plane from screen-space derivatives of the view-space position: exact for
     // a planar triangle whatever the vertex normals say, and it always faces the viewer
     // (x right, y down on screen).
-    vec3 facet = cross(dFdy(in_position), dFdx(in_position));
+    // Each derivative is scaled by its largest component first, so that the cross product's
+    // square fits a float for models of any size (1e-30 to 1e30).
+    vec3 dy = dFdy(in_position);
+    vec3 dx = dFdx(in_position);
+    dy /= max(max(abs(dy.x), abs(dy.y)), max(abs(dy.z), 1e-37));
+    dx /= max(max(abs(dx.x), abs(dx.y)), max(abs(dx.z), 1e-37));
+    vec3 facet = cross(dy, dx);
     float facet_length = length(facet);
     facet = facet_length > 0.0 ? facet / facet_length : vec3(0.0, 0.0, 1.0);
 
@@ -42,7 +49,7 @@ void main() {
     }
     float ambient_factor = clamp(material.ambient_factor * reflectance, 0.0, 1.0);
 
-    vec3 diffuse = material.diffuse.rgb;
+    vec3 diffuse = material.diffuse.rgb * in_color;
     if (material.has_diffuse_texture != 0u) {
         diffuse *= texture(diffuse_texture, in_uv).rgb;
     }

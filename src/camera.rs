@@ -1,6 +1,6 @@
 //! The camera: where it is, what it looks at, and its projection (Vulkan clip space).
 
-use glam::{Mat4, Vec3};
+use glam::{DMat4, DVec3, DVec4, Mat4, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -44,47 +44,54 @@ impl Camera {
     }
 
     /// Looks at the centre of `bounds` from the default direction, from where every point of
-    /// `points` falls inside the central 90 % of the image.
+    /// `points` falls inside the central 90 % of the image. In double precision, so that models
+    /// of any size `f32` holds are framed alike (squares of 1e20 or 1e-20 overflow `f32`).
     fn framing_points(bounds: &Bounds, points: impl Iterator<Item = Vec3>, aspect: f32) -> Camera {
-        const MARGIN: f32 = 0.9;
-        let center = bounds.center();
-        let radius = (bounds.diagonal() * 0.5).max(1e-6);
-        let tan_y = (DEFAULT_FOV_Y_DEG.to_radians() * 0.5).tan() * MARGIN;
-        let tan_x = tan_y * aspect.max(1e-3);
-        let (azimuth, elevation) = (20f32.to_radians(), 15f32.to_radians());
-        let back = Vec3::new(
+        const MARGIN: f64 = 0.9;
+        let (min, max) = (bounds.min.as_dvec3(), bounds.max.as_dvec3());
+        let center = (min + max) * 0.5;
+        // A box of one point has no size: frame a little of the space around it instead.
+        let radius = match (max - min).length() * 0.5 {
+            r if r > 0.0 => r,
+            _ => center.abs().max_element().max(1.0) * 1e-3,
+        };
+        let tan_y = (f64::from(DEFAULT_FOV_Y_DEG).to_radians() * 0.5).tan() * MARGIN;
+        let tan_x = tan_y * f64::from(aspect).max(1e-3);
+        let (azimuth, elevation) = (20f64.to_radians(), 15f64.to_radians());
+        let back = DVec3::new(
             azimuth.sin() * elevation.cos(),
             elevation.sin(),
             azimuth.cos() * elevation.cos(),
         );
-        let right = Vec3::Y.cross(back).normalize();
+        let right = DVec3::Y.cross(back).normalize();
         let up = back.cross(right);
         // A corner at offset p from the centre is inside the frustum of a camera at distance d
         // when |p·right| ≤ tan_x (d − p·back) and |p·up| ≤ tan_y (d − p·back).
         let distance = points
             .map(|point| {
-                let p = point - center;
+                let p = point.as_dvec3() - center;
                 let depth = p.dot(back);
                 (depth + p.dot(right).abs() / tan_x).max(depth + p.dot(up).abs() / tan_y)
             })
-            .fold(radius * 1e-3, f32::max);
+            .fold(radius * 1e-3, f64::max);
         Camera {
-            eye: center + back * distance,
-            target: center,
+            eye: (center + back * distance).as_vec3(),
+            target: center.as_vec3(),
             up: Vec3::Y,
             fov_y_deg: DEFAULT_FOV_Y_DEG,
-            near: (distance - radius * 1.5).max(distance * 0.01),
-            far: distance + radius * 1.5,
+            near: (distance - radius * 1.5).max(distance * 0.01) as f32,
+            far: (distance + radius * 1.5) as f32,
         }
     }
 
     /// Checks that the camera can make a view and a projection.
     pub fn validate(&self) -> Result<()> {
         let finite = [self.eye, self.target, self.up].iter().all(|v| v.is_finite());
-        let forward = self.target - self.eye;
+        let forward = (self.target - self.eye).as_dvec3();
+        let up = self.up.as_dvec3();
         if !finite
             || forward.length() <= 0.0
-            || forward.cross(self.up).length() <= 1e-6 * forward.length() * self.up.length()
+            || forward.cross(up).length() <= 1e-6 * forward.length() * up.length()
         {
             return Err(Error::invalid(
                 "camera",
@@ -106,9 +113,20 @@ impl Camera {
         Ok(())
     }
 
-    /// World → view: right-handed, looking down −z.
+    /// World → view: right-handed, looking down −z. Computed in double precision (the
+    /// direction's length squares the scene's size), then rounded.
     pub fn view(&self) -> Mat4 {
-        glam::camera::rh::view::look_at_mat4(self.eye, self.target, self.up)
+        let eye = self.eye.as_dvec3();
+        let forward = (self.target.as_dvec3() - eye).normalize();
+        let side = forward.cross(self.up.as_dvec3()).normalize();
+        let up = side.cross(forward);
+        DMat4::from_cols(
+            DVec4::new(side.x, up.x, -forward.x, 0.0),
+            DVec4::new(side.y, up.y, -forward.y, 0.0),
+            DVec4::new(side.z, up.z, -forward.z, 0.0),
+            DVec4::new(-side.dot(eye), -up.dot(eye), forward.dot(eye), 1.0),
+        )
+        .as_mat4()
     }
 
     /// View → Vulkan clip space (y down, depth 0..1) for an image of `aspect` = width / height.

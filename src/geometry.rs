@@ -50,7 +50,8 @@ use std::hash::{BuildHasherDefault, Hasher};
 use glam::{DVec2, DVec3, Vec2, Vec3};
 
 use crate::error::{Error, Result};
-use crate::scene::{Bounds, Mesh, Vertex};
+use crate::reference::linear_to_srgb8;
+use crate::scene::{Bounds, Mesh, Vertex, WHITE};
 
 /// The default auto-smooth angle in degrees: faces whose normals differ by less than this share
 /// a smooth normal at a vertex where the file gives none. 60° keeps a cube's and a CAD part's
@@ -138,6 +139,9 @@ pub struct IndexedMesh {
     pub normals: Vec<Vec3>,
     /// Texture coordinates in the OBJ convention: (0, 0) is the bottom-left of the image.
     pub uvs: Vec<Vec2>,
+    /// Linear RGB colours, one per position, multiplying the material's diffuse colour; empty
+    /// for none (white).
+    pub colors: Vec<Vec3>,
     /// Triangles, counter-clockwise when seen from the front.
     pub triangles: Vec<[Corner; 3]>,
 }
@@ -150,6 +154,7 @@ impl IndexedMesh {
             positions,
             normals: Vec::new(),
             uvs: Vec::new(),
+            colors: Vec::new(),
             triangles: triangles.iter().map(|t| t.map(Corner::new)).collect(),
         }
     }
@@ -394,7 +399,7 @@ pub fn build_mesh(
     };
     let mut vertices: Vec<Vertex> = Vec::new();
     let mut indices: Vec<u32> = Vec::with_capacity(tris.len() * 3);
-    let mut index_of: FxMap<(u32, [u32; 3], [u32; 2]), u32> = FxMap::default();
+    let mut index_of: FxMap<RenderVertexKey, u32> = FxMap::default();
     index_of.reserve(welded.len() * 2);
     for (t, (w, tri)) in tris.iter().zip(&corners).enumerate() {
         for (&v, corner) in w.iter().zip(tri.iter()) {
@@ -410,11 +415,16 @@ pub fn build_mesh(
                 .uv
                 .map(|i| mesh.uvs[i as usize])
                 .map_or(Vec2::ZERO, |uv| Vec2::new(uv.x, 1.0 - uv.y));
+            let color = mesh.colors.get(corner.position as usize).map_or(WHITE, |&c| {
+                let [r, g, b] = linear_to_srgb8(c);
+                [r, g, b, 255]
+            });
             // Adding 0.0 turns -0.0 into 0.0, so the two do not make separate vertices.
             let key = (
                 v,
                 (normal + Vec3::ZERO).to_array().map(f32::to_bits),
                 (uv + Vec2::ZERO).to_array().map(f32::to_bits),
+                color,
             );
             let index = match index_of.get(&key) {
                 Some(&i) => i,
@@ -428,7 +438,7 @@ pub fn build_mesh(
                         normal: normal.to_array(),
                         uv: uv.to_array(),
                         curvature: curvature[v as usize],
-                        _pad: 0.0,
+                        color,
                     });
                     index_of.insert(key, i);
                     i
@@ -439,6 +449,10 @@ pub fn build_mesh(
     }
     Ok((Mesh { name: name.to_owned(), vertices, indices, material }, stats))
 }
+
+/// What makes render vertices distinct: the welded position, and the bits of the normal, uv
+/// and colour.
+type RenderVertexKey = (u32, [u32; 3], [u32; 2], [u8; 4]);
 
 /// For every welded vertex, the triangles around it as (triangle, corner) pairs, in compressed
 /// rows (one allocation instead of a `Vec` per vertex).

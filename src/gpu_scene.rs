@@ -13,7 +13,7 @@ use crate::descriptors::{self, Resource};
 use crate::error::{Error, Result};
 use crate::gpu_types::{slice_bytes, MaterialUniforms};
 use crate::memory::{Buffer, Image, ImageDesc};
-use crate::scene::{Bounds, Filter, Lights, Mesh, Scene};
+use crate::scene::{Bounds, Filter, Lights, Mesh, Scene, Vertex, MAX_COORDINATE, MIN_EXTENT};
 use crate::style::Style;
 
 /// A mesh of the renderer's scene: one of [`crate::Scene::meshes`] given to
@@ -132,6 +132,16 @@ pub fn validate(scene: &Scene) -> Result<()> {
     for (i, mesh) in scene.meshes.iter().enumerate() {
         validate_mesh(mesh, &format!("mesh {i} ({})", mesh.name), scene.materials.len())?;
     }
+    let drawn = scene.meshes.iter().filter(|m| !m.indices.is_empty());
+    let extent =
+        Bounds::of_points(drawn.flat_map(|m| m.vertices.iter().map(|v| v.position.into())))
+            .map(|b| b.diagonal());
+    if let Some(extent) = extent.filter(|&e| e < MIN_EXTENT) {
+        return Err(Error::invalid(
+            "scene",
+            format!("{extent:e} across (gongbi draws scenes from {MIN_EXTENT:e} across)"),
+        ));
+    }
     for (i, material) in scene.materials.iter().enumerate() {
         for texture in [material.diffuse_texture, material.ambient_texture].into_iter().flatten() {
             if texture >= scene.textures.len() {
@@ -175,6 +185,13 @@ pub fn validate_mesh(mesh: &Mesh, what: &str, materials: usize) -> Result<()> {
     });
     if !finite {
         return Err(Error::invalid(what, "a vertex has a NaN or infinite value"));
+    }
+    let beyond = |v: &Vertex| v.position.iter().any(|c| c.abs() > MAX_COORDINATE);
+    if let Some(v) = mesh.vertices.iter().find(|v| beyond(v)) {
+        return Err(Error::invalid(
+            what,
+            format!("a vertex at {:?} lies beyond ±{MAX_COORDINATE:e}", v.position),
+        ));
     }
     Ok(())
 }

@@ -47,7 +47,7 @@ use crate::error::{Error, Result};
 use crate::geometry::{
     build_mesh, triangulate_polygon, Corner, IndexedMesh, DEFAULT_SMOOTH_ANGLE_DEG,
 };
-use crate::scene::{Filter, Lights, Material, Scene, Texture};
+use crate::scene::{Filter, Lights, Material, Scene, Texture, MAX_COORDINATE, MIN_EXTENT};
 
 /// What the loader had to work around: one line per problem, each naming the file. Also logged
 /// with `log::warn!` as it happens.
@@ -206,6 +206,12 @@ fn load(obj_path: &Path, bytes: &[u8], read: &ReadFile) -> Result<(Scene, LoadRe
                         &mut scene.textures,
                         &mut report,
                     ),
+                    // Vertex colours are the diffuse colour where no material says otherwise.
+                    None if has_colors(mesh) => Material {
+                        name: "vertex colours".into(),
+                        diffuse: [1.0; 3],
+                        ..Material::default()
+                    },
                     None => Material::default(),
                 };
                 scene.materials.push(m);
@@ -213,7 +219,7 @@ fn load(obj_path: &Path, bytes: &[u8], read: &ReadFile) -> Result<(Scene, LoadRe
                 scene.materials.len() - 1
             }
         };
-        let indexed = indexed_mesh(mesh, model_flags);
+        let indexed = indexed_mesh(mesh, model_flags, id.is_none());
         let (built, stats) = build_mesh(name, &indexed, material, DEFAULT_SMOOTH_ANGLE_DEG)
             .map_err(|e| at(None, e.to_string()))?;
         let label = format!("{}: object {name}", obj_path.display());
@@ -236,7 +242,19 @@ fn load(obj_path: &Path, bytes: &[u8], read: &ReadFile) -> Result<(Scene, LoadRe
     if scene.meshes.is_empty() {
         return Err(at(None, "no faces with any area (every triangle is degenerate)".into()));
     }
+    let extent = scene.bounds().map_or(0.0, |b| b.diagonal());
+    if extent < MIN_EXTENT {
+        return Err(at(
+            None,
+            format!("the model is {extent:e} across; gongbi draws models from {MIN_EXTENT:e}"),
+        ));
+    }
     Ok((scene, report))
+}
+
+/// Whether a `tobj` mesh has a colour for each vertex.
+fn has_colors(mesh: &tobj::Mesh) -> bool {
+    !mesh.vertex_color.is_empty() && mesh.vertex_color.len() == mesh.positions.len()
 }
 
 /// The number of faces of a `tobj` mesh (`face_arities` is empty when all are triangles).
@@ -249,8 +267,9 @@ fn face_count(mesh: &tobj::Mesh) -> usize {
 }
 
 /// Turns one `tobj` model into [`IndexedMesh`] triangles. `flags` (from the scan, one per
-/// corner) says which corners name a uv ([`HAS_UV`]) and a normal ([`HAS_NORMAL`]).
-fn indexed_mesh(mesh: &tobj::Mesh, flags: Option<&[u8]>) -> IndexedMesh {
+/// corner) says which corners name a uv ([`HAS_UV`]) and a normal ([`HAS_NORMAL`]); the
+/// file's vertex colours are kept with `use_colors`.
+fn indexed_mesh(mesh: &tobj::Mesh, flags: Option<&[u8]>, use_colors: bool) -> IndexedMesh {
     let vec3s = |v: &[f32]| v.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
     let positions: Vec<Vec3> = vec3s(&mesh.positions);
     let normals: Vec<Vec3> = vec3s(&mesh.normals);
@@ -291,7 +310,11 @@ fn indexed_mesh(mesh: &tobj::Mesh, flags: Option<&[u8]>) -> IndexedMesh {
         }
         start = end;
     }
-    IndexedMesh { positions, normals, uvs, triangles }
+    let colors = match mesh.vertex_color.len() == mesh.positions.len() && use_colors {
+        true => vec3s(&mesh.vertex_color),
+        false => Vec::new(),
+    };
+    IndexedMesh { positions, normals, uvs, colors, triangles }
 }
 
 /// Scan flag: the corner names a texture coordinate.
@@ -385,6 +408,11 @@ fn scan_obj(bytes: &[u8]) -> std::result::Result<ObjScan, (Option<usize>, String
         usemtl: Vec::new(),
         warnings: Vec::new(),
     };
+    // A colour on any vertex (`v x y z r g b`) makes every vertex carry one.
+    let any_colors = source.lines().any(|line| {
+        let mut words = line.split_whitespace();
+        words.next() == Some("v") && words.count() == 6
+    });
     let mut v = Elements::new("vertex");
     let mut vt = Elements::new("texture coordinate");
     let mut vn = Elements::new("normal");
@@ -397,7 +425,6 @@ fn scan_obj(bytes: &[u8]) -> std::result::Result<ObjScan, (Option<usize>, String
         let mut copy = true;
         match keyword {
             "v" => {
-                let coordinates = words.clone();
                 let [x, y, z] = floats::<3>(&mut words)
                     .ok_or_else(|| err("malformed vertex: expected `v x y z`".into()))?;
                 let extra: Vec<&str> = words.collect();
@@ -414,14 +441,27 @@ fn scan_obj(bytes: &[u8]) -> std::result::Result<ObjScan, (Option<usize>, String
                 if !(x / w).is_finite() || !(y / w).is_finite() || !(z / w).is_finite() {
                     return Err(err(format!("vertex coordinate not finite: {rest}")));
                 }
-                if extra.len() == 3 {
-                    // Vertex colours are not used; dropping them also spares tobj's failure on
-                    // files where only some vertices have one.
-                    scan.text.push('v');
-                    for c in coordinates.take(3) {
-                        scan.text.push(' ');
-                        scan.text.push_str(c);
-                    }
+                if [x / w, y / w, z / w].iter().any(|c| c.abs() > MAX_COORDINATE) {
+                    return Err(err(format!(
+                        "vertex coordinate beyond ±{MAX_COORDINATE:e}, the largest gongbi draws: \
+                         {rest}"
+                    )));
+                }
+                if any_colors {
+                    // tobj needs a colour on every vertex or none: those without get white.
+                    let parsed: Option<Vec<f32>> = extra.iter().map(|c| c.parse().ok()).collect();
+                    let rgb = match (extra.len(), parsed) {
+                        (3, Some(c)) if c.iter().all(|x| x.is_finite()) => [c[0], c[1], c[2]],
+                        (3, _) => {
+                            return Err(err(
+                                "malformed vertex colour: expected 3 finite numbers".into()
+                            ))
+                        }
+                        _ => [1.0; 3],
+                    };
+                    let [r, g, b] = rgb.map(|c| c.clamp(0.0, 1.0));
+                    let (x, y, z) = (x / w, y / w, z / w);
+                    scan.text.push_str(&format!("v {x} {y} {z} {r} {g} {b}"));
                     copy = false;
                 }
                 v.count += 1;
@@ -779,7 +819,7 @@ fn convert_material(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Mesh;
+    use crate::scene::{Mesh, WHITE};
 
     fn load_str(obj: &str) -> Result<(Scene, LoadReport)> {
         load_obj_from_memory("test.obj", obj.as_bytes(), |_| None)
@@ -948,8 +988,26 @@ mod tests {
         let obj = "v 0 0 0 1 0 0\nv 1 0 0\nv 1 1 0 0 0 1\nv 0 1 0 2\nf 1 2 3 4\nf\n";
         let (scene, _) = load_str(obj).unwrap();
         assert_eq!(scene.triangle_count(), 2);
+        let vertices = &scene.meshes[0].vertices;
+        let color_at = |p: [f32; 3]| vertices.iter().find(|v| v.position == p).map(|v| v.color);
         // The `w` of the fourth vertex divides it.
-        assert!(scene.meshes[0].vertices.iter().any(|v| v.position == [0.0, 0.5, 0.0]));
+        assert_eq!(color_at([0.0, 0.5, 0.0]), Some(WHITE));
+        // The colours are the diffuse colour: the material is white, the vertices carry them
+        // sRGB-encoded; a vertex without one is white.
+        assert_eq!(color_at([0.0, 0.0, 0.0]), Some([255, 0, 0, 255]));
+        assert_eq!(color_at([1.0, 0.0, 0.0]), Some(WHITE));
+        assert_eq!(color_at([1.0, 1.0, 0.0]), Some([0, 0, 255, 255]));
+        assert_eq!(scene.materials[scene.meshes[0].material].diffuse, [1.0; 3]);
+        // Half of linear 1 is sRGB 188; out of range is clamped.
+        let (scene, _) = load_str("v 0 0 0 0.5 2 -1\nv 1 0 0\nv 1 1 0\nf 1 2 3\n").unwrap();
+        let first = scene.meshes[0].vertices.iter().find(|v| v.position == [0.0; 3]);
+        assert_eq!(first.map(|v| v.color), Some([188, 255, 0, 255]));
+        // A material says otherwise: its colour, not the vertices'.
+        let mtl = [("m.mtl", b"newmtl m\nKd 0.5 0.5 0.5\n".to_vec())];
+        let (scene, _) = load_with(&format!("mtllib m.mtl\nusemtl m\n{obj}"), &mtl).unwrap();
+        assert!(scene.meshes[0].vertices.iter().all(|v| v.color == WHITE));
+        assert_eq!(scene.materials[0].diffuse, [0.5; 3]);
+        assert!(load_str("v 0 0 0 1 0 x\nv 1 0 0\nv 1 1 0\nf 1 2 3\n").is_err());
     }
 
     #[test]

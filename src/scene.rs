@@ -5,9 +5,18 @@
 
 use glam::Vec3;
 
+/// The largest coordinate magnitude a scene may have. Beyond it the shaders' squares of
+/// view-space positions overflow `f32`; within it (and down to [`MIN_EXTENT`]) the frame is
+/// the same painting at any scale.
+pub const MAX_COORDINATE: f32 = 1e18;
+
+/// The smallest size across (bounding-box diagonal) a scene with triangles may have; below it
+/// the shaders' squares underflow `f32`.
+pub const MIN_EXTENT: f32 = 1e-18;
+
 /// One vertex of a [`Mesh`], as the G-buffer pass reads it (`#[repr(C)]`, 40 bytes).
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Vertex {
     /// Position in world coordinates.
     pub position: [f32; 3],
@@ -20,9 +29,21 @@ pub struct Vertex {
     /// positive on convex, negative on concave regions). The renderer maps it to the paper's
     /// curvature weight `k_v` with the style's `curvature_strength` (see [`crate::reference::curvature_weight`]).
     pub curvature: f32,
-    /// Padding to a multiple of 8 bytes; always 0.
-    pub _pad: f32,
+    /// A colour that multiplies the material's diffuse colour `c_d`: sRGB-encoded 8-bit RGB
+    /// (alpha unused, 255). White, the default, leaves the material's colour as it is; the
+    /// OBJ loader puts a file's vertex colours (`v x y z r g b`) here.
+    pub color: [u8; 4],
 }
+
+impl Default for Vertex {
+    /// At the origin, normal and uv zero, no curvature, white.
+    fn default() -> Self {
+        Vertex { position: [0.0; 3], normal: [0.0; 3], uv: [0.0; 2], curvature: 0.0, color: WHITE }
+    }
+}
+
+/// [`Vertex::color`] that leaves the material's colour as it is.
+pub const WHITE: [u8; 4] = [255; 4];
 
 /// A triangle mesh drawn with one material.
 #[derive(Clone, Debug, Default)]
@@ -163,12 +184,12 @@ pub struct Bounds {
 impl Bounds {
     /// The box's centre.
     pub fn center(&self) -> Vec3 {
-        (self.min + self.max) * 0.5
+        self.min * 0.5 + self.max * 0.5
     }
 
-    /// The length of the box's diagonal.
+    /// The length of the box's diagonal (in double precision: its square may not fit `f32`).
     pub fn diagonal(&self) -> f32 {
-        (self.max - self.min).length()
+        (self.max.as_dvec3() - self.min.as_dvec3()).length() as f32
     }
 
     /// The bounds of a set of points, or `None` when there are none.

@@ -57,6 +57,7 @@ pub fn quad(origin: Vec3, u: Vec3, v: Vec3) -> IndexedMesh {
         positions,
         normals: vec![normal],
         uvs,
+        colors: Vec::new(),
         triangles: vec![[corner(0), corner(1), corner(2)], [corner(0), corner(2), corner(3)]],
     }
 }

@@ -191,3 +191,39 @@ fn default_scene_shows_all_five_levels() {
     let levels = compare(&mut renderer, &camera, 1e-4);
     assert!(levels[..5].iter().all(|&n| n >= 50), "levels {levels:?}");
 }
+
+/// Vertex colours reach the G-buffer: an OBJ quad with red, green, blue and white corners and
+/// no material paints c_d as the colours interpolated (in sRGB, as the vertex attribute is).
+#[test]
+fn vertex_colours_are_the_diffuse_colour() {
+    let obj = "v -1 -1 0 1 0 0\nv 1 -1 0 0 1 0\nv 1 1 0 0 0 1\nv -1 1 0 1 1 1\nf 1 2 3 4\n";
+    let (scene, _) = gongbi::obj::load_obj_from_memory("colours.obj", obj.as_bytes(), |_| None)
+        .expect("the quad loads");
+    let ctx = common::context();
+    let camera = common::front_camera(4.0, 40.0);
+    let mut renderer = common::renderer(&ctx, &scene, 32, 32, gongbi::Style::gongbi());
+    renderer.render(&camera).unwrap();
+    let g = renderer.read_gbuffer().unwrap();
+    let mut covered = 0;
+    for (i, albedo) in g.albedo.iter().enumerate() {
+        if g.surface[i][0] <= 0.0 {
+            continue;
+        }
+        covered += 1;
+        let srgb = albedo.map(gongbi::reference::linear_to_srgb);
+        // Red falls from the left edge, green rises to the bottom right, blue to the top right.
+        assert!(srgb.iter().take(3).all(|c| (0.0..=1.0).contains(c)), "pixel {i}: {srgb:?}");
+    }
+    let at = |x: u32, y: u32| g.albedo[(y * g.width + x) as usize];
+    // Near the bottom-left corner (screen y down): mostly red; bottom right: green; top
+    // right: blue; top left: white.
+    let corners = [(9, 22, 0), (22, 22, 1), (22, 9, 2)];
+    for (x, y, channel) in corners {
+        let c = at(x, y);
+        let strongest = (0..3).max_by(|&a, &b| c[a].total_cmp(&c[b])).unwrap();
+        assert_eq!(strongest, channel, "({x}, {y}): {c:?}");
+    }
+    assert!(at(9, 9).iter().take(3).all(|&c| c > 0.5), "top left: {:?}", at(9, 9));
+    assert!(covered > 100, "the quad covers {covered} pixels");
+    common::assert_silent(&ctx.validation());
+}

@@ -294,7 +294,7 @@ impl GBufferPass {
 /// (location 0), normal (1), uv (2) and curvature (3), in that order, so a shader that reads
 /// only the first few can take a prefix.
 pub fn vertex_input(
-) -> ([vk::VertexInputBindingDescription; 1], [vk::VertexInputAttributeDescription; 4]) {
+) -> ([vk::VertexInputBindingDescription; 1], [vk::VertexInputAttributeDescription; 5]) {
     let bindings = [vk::VertexInputBindingDescription::default()
         .binding(0)
         .stride(std::mem::size_of::<Vertex>() as u32)
@@ -311,6 +311,7 @@ pub fn vertex_input(
         attribute(1, vk::Format::R32G32B32_SFLOAT, std::mem::offset_of!(Vertex, normal)),
         attribute(2, vk::Format::R32G32_SFLOAT, std::mem::offset_of!(Vertex, uv)),
         attribute(3, vk::Format::R32_SFLOAT, std::mem::offset_of!(Vertex, curvature)),
+        attribute(4, vk::Format::R8G8B8A8_UNORM, std::mem::offset_of!(Vertex, color)),
     ];
     (bindings, attributes)
 }

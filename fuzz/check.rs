@@ -1,0 +1,72 @@
+//! The property both the fuzz target (`fuzz_targets/load_obj.rs`) and the regular test suite
+//! (`tests/fuzz_corpus.rs`) check on any input: loading it as an OBJ (with an MTL and a
+//! texture cut from its tail) and preprocessing it either fails with a one-line asset or
+//! input error, or gives a scene that is renderable as it stands. Never a panic.
+//!
+//! An input is `OBJ [MTL_MARK MTL [TEXTURE_MARK TEXTURE]]`: the OBJ may say `mtllib m.mtl`
+//! and the MTL `map_Kd t.png` to reach the other two parts.
+
+use glam::Vec3;
+use gongbi::ground_truth::{contour_edges, EdgeThresholds};
+use gongbi::{Camera, Error};
+
+/// Where the MTL part begins.
+pub const MTL_MARK: &[u8] = b"\n#--mtl--\n";
+/// Where the texture part begins.
+pub const TEXTURE_MARK: &[u8] = b"\n#--tex--\n";
+
+fn split<'a>(data: &'a [u8], mark: &[u8]) -> (&'a [u8], &'a [u8]) {
+    match data.windows(mark.len()).position(|w| w == mark) {
+        Some(at) => (&data[..at], &data[at + mark.len()..]),
+        None => (data, &[]),
+    }
+}
+
+/// Loads and preprocesses `data`; panics where the property breaks.
+pub fn check(data: &[u8]) {
+    let (obj, rest) = split(data, MTL_MARK);
+    let (mtl, texture) = split(rest, TEXTURE_MARK);
+    let files = |name: &str| match name {
+        "m.mtl" => Some(mtl.to_vec()),
+        "t.png" => Some(texture.to_vec()),
+        _ => None,
+    };
+    let scene = match gongbi::obj::load_obj_from_memory("fuzz.obj", obj, files) {
+        Ok((scene, _report)) => scene,
+        Err(e @ (Error::Asset { .. } | Error::Invalid { .. })) => {
+            let message = e.to_string();
+            assert!(!message.contains('\n'), "a message of more than one line: {message:?}");
+            return;
+        }
+        Err(e) => panic!("the loader failed with neither an asset nor an input error: {e}"),
+    };
+    // What the loader gives is what the renderer takes, unchanged.
+    if let Err(e) = gongbi::gpu_scene::validate(&scene) {
+        panic!("the loader made a scene the renderer refuses: {e}");
+    }
+    for mesh in &scene.meshes {
+        assert_eq!(mesh.indices.len() % 3, 0);
+        assert!(mesh.material < scene.materials.len().max(1));
+        for &index in &mesh.indices {
+            assert!((index as usize) < mesh.vertices.len(), "index {index} out of range");
+        }
+        for v in &mesh.vertices {
+            assert!(v.position.iter().all(|x| x.is_finite()), "position {:?}", v.position);
+            assert!(v.uv.iter().all(|x| x.is_finite()), "uv {:?}", v.uv);
+            assert!(v.curvature.is_finite(), "curvature {}", v.curvature);
+            let n = Vec3::from(v.normal);
+            assert!((n.length() - 1.0).abs() < 1e-3, "normal {n} is not unit length");
+        }
+    }
+    for texture in &scene.textures {
+        assert_eq!(texture.rgba8.len(), texture.width as usize * texture.height as usize * 4);
+    }
+    // A camera frames whatever came out (huge, tiny or flat), and the object-space line
+    // extraction (adjacency, facet normals) runs on it.
+    if let Some(camera) = Camera::framing_scene(&scene, 1.0) {
+        let finite = |v: Vec3| v.is_finite();
+        assert!(finite(camera.eye) && finite(camera.target), "{camera:?}");
+        assert!(camera.near > 0.0 && camera.far > camera.near, "{camera:?}");
+        let _ = contour_edges(&scene, camera.eye, &EdgeThresholds::default());
+    }
+}

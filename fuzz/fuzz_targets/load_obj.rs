@@ -1,0 +1,12 @@
+//! Fuzzes the OBJ/MTL loader and the preprocessing after it (see `../check.rs`).
+//!
+//! ```text
+//! cargo +nightly fuzz run load_obj fuzz/corpus/load_obj -- -max_total_time=600
+//! ```
+
+#![no_main]
+
+#[path = "../check.rs"]
+mod check;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| check::check(data));
