@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Frame time against triangles (10k, 100k, 1M project-made spheres at 1920x1080) and against
 # pixels (the built-in scene at 720p, 1080p, 4K), one `gongbi bench --json` line each, into
-# docs/bench-scaling.jsonl (or $1). docs/PERF.md's scaling tables come from it.
+# docs/bench-scaling.jsonl (or $1), then the plot of it beside it (docs/bench-scaling.png, by
+# examples/plot_scaling.rs). docs/PERF.md's scaling tables come from it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-docs/bench-scaling.jsonl}"
@@ -17,3 +18,4 @@ for size in 1280x720 1920x1080 3840x2160; do
   ./target/release/gongbi bench --width "${size%x*}" --height "${size#*x}" --frames "$frames" --json >> "$out"
 done
 echo "bench: wrote $out" >&2
+cargo run --release --quiet --example plot_scaling -- "$out" "${out%.jsonl}.png"

@@ -97,7 +97,8 @@ pub fn full_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
 pub struct MemoryInUse {
     /// Live allocations (a buffer's or image's memory each).
     pub allocations: usize,
-    /// Their bytes.
+    /// Their bytes, with the alignment padding each one took where it landed (so the same
+    /// allocations may add up to a few bytes more or less in another arrangement).
     pub allocated_bytes: u64,
     /// Memory blocks (`vkAllocateMemory`s) they are sub-allocated from.
     pub blocks: usize,

@@ -224,6 +224,9 @@ pub(crate) fn check_validation(log: &gongbi::context::ValidationLog) -> Result<(
 
 fn run_bench(args: &BenchArgs) -> Result<(), String> {
     let style = parse_style(&args.style)?;
+    // Loading (parsing and preprocessing: welding, normals, curvature) and uploading are
+    // timed by the wall clock, once.
+    let started = std::time::Instant::now();
     let scene = match args.triangles {
         Some(n) if n == 0 || n > 20_000_000 => {
             return Err(format!("--triangles {n} (allowed: 1 to 20000000)"));
@@ -231,9 +234,12 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
         Some(n) => gongbi::shapes::benchmark_scene(n).map_err(|e| e.to_string())?,
         None => load_scene(args.model.as_deref())?,
     };
+    let load_ms = started.elapsed().as_secs_f64() * 1e3;
     let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
     let ctx = context()?;
+    let started = std::time::Instant::now();
     let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
+    let upload_ms = started.elapsed().as_secs_f64() * 1e3;
     let report = bench::run(&mut renderer, &camera, args.frames)?;
     let extent = vk::Extent2D { width: args.width, height: args.height };
     let baseline = bench::baseline(&ctx, &scene, extent, &camera, args.frames)?;
@@ -268,12 +274,18 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
             "copy_bandwidth_gb_s": bandwidth,
             "floor_ms": floors,
             "baseline_forward_ms": baseline.median,
+            "load_ms": load_ms,
+            "upload_ms": upload_ms,
         });
         println!("{json}");
     } else {
         println!(
             "device {device}, {}x{}, {triangles} triangles, {} frames, copy bandwidth {bandwidth:.1} GB/s",
             args.width, args.height, args.frames
+        );
+        println!(
+            "scene loaded (parsed and preprocessed) in {load_ms:.0} ms, renderer made and scene \
+             uploaded in {upload_ms:.0} ms"
         );
         println!(
             "{:<12} {:>10} {:>10} {:>10} {:>10} {:>8}",
