@@ -1,10 +1,12 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // The distance field to the ink lines (SPEC section 5): jump flooding. Each texel holds the
-// nearest line pixel found so far, packed x | y << 16 (NO_SEED: none). STEP 0 seeds it from
-// the edge flags; then each pass with step k looks at the 3x3 texels k apart and keeps the
-// nearest seed. Steps K, K/2, ..., 1 and one more 1 (JFA+1) find the exact nearest seed but in
-// rare configurations, within a pixel; beyond 2K pixels a texel may stay unseeded (far).
+// nearest line pixel found so far, packed x | y << 16 (NO_SEED: none). Each pass with step k
+// looks at the 3x3 texels k apart and keeps the nearest seed; the first pass (SEED) reads the
+// edge flags instead, a texel with a line being its own seed (the same result as a seeding
+// pass and then a flood, one pass fewer). Steps K, K/2, ..., 1 and one more 1 (JFA+1) find
+// the exact nearest seed but in rare configurations, within a pixel; beyond 2K pixels a texel
+// may stay unseeded (far).
 #include "shared.h"
 
 layout(local_size_x = DISTANCE_GROUP_SIZE, local_size_y = DISTANCE_GROUP_SIZE) in;
@@ -21,16 +23,20 @@ ivec2 unpack_seed(uint seed) {
     return ivec2(seed & 0xFFFFu, seed >> 16);
 }
 
+// The seed a texel inside the image offers: itself where the flags say it carries a line when
+// seeding, else what the previous pass found.
+uint seed_at(ivec2 q) {
+    uint value = imageLoad(source, q).r;
+    if (SEED) {
+        return value != 0u ? uint(q.x) | (uint(q.y) << 16) : NO_SEED;
+    }
+    return value;
+}
+
 void main() {
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = ivec2(frame.extent);
     if (any(greaterThanEqual(pixel, size))) {
-        return;
-    }
-    if (SEED) {
-        uint flags = imageLoad(source, pixel).r;
-        uint seed = uint(pixel.x) | (uint(pixel.y) << 16);
-        imageStore(target, pixel, uvec4(flags != 0u ? seed : NO_SEED));
         return;
     }
     uint best = NO_SEED;
@@ -39,7 +45,7 @@ void main() {
         for (int dx = -1; dx <= 1; ++dx) {
             ivec2 q = pixel + ivec2(dx, dy) * step;
             bool inside = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
-            uint seed = inside ? imageLoad(source, clamp(q, ivec2(0), size - 1)).r : NO_SEED;
+            uint seed = inside ? seed_at(clamp(q, ivec2(0), size - 1)) : NO_SEED;
             vec2 offset = vec2(unpack_seed(seed) - pixel);
             float d2 = seed != NO_SEED ? dot(offset, offset) : 3.0e38;
             // Ties go to the smaller packed seed, so the result does not depend on the order.

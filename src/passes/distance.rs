@@ -27,8 +27,7 @@ const BINDINGS: [descriptors::Binding; 3] = [
 
 /// The flood steps that find every seed within `reach` pixels: K, K/2, …, 1 carry a seed up
 /// to 2K − 1 pixels, so K is the power of two at or above (reach + 1) / 2; then 1 once more
-/// (JFA+1) and, to end in the first image, once more again when the count is odd. Empty for
-/// no reach.
+/// (JFA+1). The first step seeds from the edge flags as it floods. Empty for no reach.
 pub fn steps(reach: f32) -> Vec<i32> {
     if reach <= 0.0 {
         return Vec::new();
@@ -40,9 +39,6 @@ pub fn steps(reach: f32) -> Vec<i32> {
         k /= 2;
     }
     steps.push(1);
-    if steps.len() % 2 == 1 {
-        steps.push(1);
-    }
     steps
 }
 
@@ -50,10 +46,11 @@ pub fn steps(reach: f32) -> Vec<i32> {
 pub struct DistancePass {
     set_layout: vk::DescriptorSetLayout,
     pool: vk::DescriptorPool,
-    /// Seed (flags → a), a → b, b → a.
+    /// The first flood, from the flags: flags → seeds, flags → scratch; then seeds → scratch,
+    /// scratch → seeds.
     sets: Vec<vk::DescriptorSet>,
     layout: vk::PipelineLayout,
-    /// Seeding, flooding.
+    /// The first flood (from the flags), the others.
     pipelines: [vk::Pipeline; 2],
     /// The result (and the even floods' target).
     pub seeds: Image,
@@ -82,8 +79,8 @@ impl DistancePass {
         // Every handle above is destroyed by `destroy` if a later step fails.
         let built = (|| {
             pass.set_layout = descriptors::set_layout(device, &BINDINGS)?;
-            pass.pool = descriptors::pool(device, &BINDINGS, 3)?;
-            pass.sets = descriptors::allocate(device, pass.pool, pass.set_layout, 3)?;
+            pass.pool = descriptors::pool(device, &BINDINGS, 4)?;
+            pass.sets = descriptors::allocate(device, pass.pool, pass.set_layout, 4)?;
             let push =
                 vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).size(4);
             pass.layout = pipeline::pipeline_layout(device, &[pass.set_layout], &[push])?;
@@ -107,6 +104,7 @@ impl DistancePass {
     fn write_sets(&self, device: &ash::Device, edges: &Image, frame_uniforms: vk::Buffer) {
         let pairs = [
             (edges.view, self.seeds.view),
+            (edges.view, self.scratch.view),
             (self.seeds.view, self.scratch.view),
             (self.scratch.view, self.seeds.view),
         ];
@@ -213,17 +211,22 @@ impl DistancePass {
             );
             sync::image_barriers(device, cmd, &[written, next]);
         };
-        dispatch(self.pipelines[0], self.sets[0], 0);
-        for (i, &step) in steps.iter().enumerate() {
-            let (set, written, next) = if i % 2 == 0 {
-                (self.sets[1], &self.seeds, &self.scratch)
+        // Each flood after the first swaps the images: the first writes the one that makes the
+        // last write `seeds`.
+        let mut in_seeds = (steps.len() - 1) % 2 == 0;
+        let first = if in_seeds { self.sets[0] } else { self.sets[1] };
+        dispatch(self.pipelines[0], first, steps[0]);
+        for &step in &steps[1..] {
+            let (set, written, next) = if in_seeds {
+                (self.sets[2], &self.seeds, &self.scratch)
             } else {
-                (self.sets[2], &self.scratch, &self.seeds)
+                (self.sets[3], &self.scratch, &self.seeds)
             };
             between(written, next);
             dispatch(self.pipelines[1], set, step);
+            in_seeds = !in_seeds;
         }
-        // `steps` has an even length: the last flood wrote `seeds`.
+        debug_assert!(in_seeds, "the last flood wrote `seeds`");
         sync::image_barrier(
             device,
             cmd,
@@ -309,16 +312,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn steps_cover_the_reach_and_end_in_the_first_image() {
+    fn steps_cover_the_reach_and_end_with_two_unit_steps() {
         assert!(steps(0.0).is_empty());
         assert_eq!(steps(1.0), vec![1, 1]);
         assert_eq!(steps(22.0), vec![16, 8, 4, 2, 1, 1]);
         assert_eq!(steps(31.0), vec![16, 8, 4, 2, 1, 1]);
-        assert_eq!(steps(32.0), vec![32, 16, 8, 4, 2, 1, 1, 1]);
+        assert_eq!(steps(32.0), vec![32, 16, 8, 4, 2, 1, 1]);
         for reach in [0.5, 3.0, 5.0, 44.0, 64.0] {
             let s = steps(reach);
-            assert_eq!(s.len() % 2, 0, "{reach}: {s:?}");
             assert!((2 * s[0] - 1) as f32 >= reach, "{reach}: {s:?}");
+            assert_eq!(s.last(), Some(&1), "{reach}: {s:?}");
         }
     }
 }
