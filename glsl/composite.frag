@@ -11,6 +11,11 @@ layout(constant_id = 0) const bool TARGET_IS_SRGB = true;
 layout(constant_id = 1) const uint VIEW = VIEW_FINAL;
 // How far around a pixel the ink coverage looks: ceil(width / 2 + 0.5) - 1 for the widest line.
 layout(constant_id = 2) const int INK_RADIUS = 1;
+// The painting's layers the style has on (the final view only): SILK_NONE, SILK_WEAVE or
+// SILK_IMAGE; the 分染 wash; the 留水线 water line. Off, a layer is compiled out.
+layout(constant_id = 3) const uint SILK = SILK_WEAVE;
+layout(constant_id = 4) const bool WASH = true;
+layout(constant_id = 5) const bool WATER_LINE = true;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, rgba16f) uniform readonly image2D gbuffer_normal;
@@ -119,11 +124,11 @@ float line_distance(ivec2 pixel) {
 // 分染 and 留水线 on the pigment of a pixel `d` pixels from the nearest line: the colour deepens
 // towards the line, and a thin gap beyond the ink's half width shows the silk.
 vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d) {
-    if (frame.wash.x > 0.0) {
+    if (WASH && frame.wash.x > 0.0) {
         float w = pow(1.0 - clamp(d / frame.wash.x, 0.0, 1.0), frame.wash.z);
         pigment *= 1.0 - frame.wash.y * w;
     }
-    if (frame.wash.w > 0.0) {
+    if (WATER_LINE && frame.wash.w > 0.0) {
         // The pixel's overlap with the band [h, h + width] beyond the widest ink's half width.
         float h = 0.5 * max(max(frame.ink[0].a, frame.ink[1].a), frame.ink[2].a);
         float gap = clamp(min(d + 0.5, h + frame.wash.w) - max(d - 0.5, h), 0.0, 1.0);
@@ -158,9 +163,13 @@ void main() {
         vec3 coverage = ink_coverage(pixel, concave);
         if (VIEW == VIEW_FINAL) {
             // The pigment is glazed over the silk: the weave shows through it.
-            vec3 weave = silk_weave(gl_FragCoord.xy);
-            vec3 silk = frame.paper.rgb * weave;
-            if (frame.silk_image.z > 0.0) {
+            vec3 weave = vec3(1.0);
+            vec3 silk = frame.paper.rgb;
+            if (SILK == SILK_WEAVE) {
+                weave = silk_weave(gl_FragCoord.xy);
+                silk = frame.paper.rgb * weave;
+            }
+            if (SILK == SILK_IMAGE && frame.silk_image.z > 0.0) {
                 // An image replaces the weave: the ground is the image, and the pigment is
                 // glazed over the image's variation about its mean colour.
                 silk = texture(silk_image, gl_FragCoord.xy / frame.silk_image.xy).rgb;
@@ -169,7 +178,9 @@ void main() {
             vec3 color = silk;
             if (geometry) {
                 vec3 pigment = imageLoad(shaded, pixel).rgb * weave;
-                color = wash_and_water_line(pigment, silk, line_distance(pixel));
+                color = WASH || WATER_LINE
+                    ? wash_and_water_line(pigment, silk, line_distance(pixel))
+                    : pigment;
             }
             color = ink_over(color, coverage, frame.ink[0].rgb, frame.ink[1].rgb, frame.ink[2].rgb);
             out_color = color_output(color);

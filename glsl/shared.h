@@ -28,6 +28,12 @@
 #define VIEW_LINES 7u
 #define VIEW_DISTANCE 8u
 
+// The composite's silk ground (a specialization constant, like the wash and the water line:
+// a layer the style has off costs nothing).
+#define SILK_NONE 0u
+#define SILK_WEAVE 1u
+#define SILK_IMAGE 2u
+
 // The edge-detection pass's per-pixel flags (r32ui): which lines this pixel carries. A pixel
 // carries a line when it is the nearer side of a line-making pair with a 4-neighbour.
 #define EDGE_SILHOUETTE 1u

@@ -42,7 +42,7 @@ pub use crate::gpu_scene::MeshId;
 use crate::gpu_scene::{GpuScene, MeshBuffers};
 use crate::gpu_types::{bytes_of, FrameUniforms};
 use crate::memory::{Buffer, Image, ImageDesc};
-use crate::passes::composite::{ink_radius, CompositeInputs, CompositePass};
+use crate::passes::composite::{ink_radius, CompositeInputs, CompositePass, Layers, Variant};
 pub use crate::passes::composite::{line_colors, step_color, View};
 use crate::passes::distance::{self, DistanceImages, DistancePass};
 use crate::passes::edges::{self, EdgePass};
@@ -301,6 +301,12 @@ pub struct Renderer {
     offscreen: Option<Offscreen>,
 }
 
+/// The composite pipeline a frame of `view` with `style` at `extent` needs.
+fn composite_variant(view: View, style: &Style, extent: vk::Extent2D) -> Variant {
+    let radius = ink_radius(style.lines.scaled_widths(extent.height));
+    Variant::new(view, radius, Layers::of(style))
+}
+
 fn check_extent(ctx: &Context, extent: vk::Extent2D) -> Result<()> {
     let max = ctx.info().max_image_dimension_2d;
     if extent.width == 0 || extent.height == 0 || extent.width > max || extent.height > max {
@@ -367,8 +373,8 @@ impl Renderer {
             silk: (silk.image.view, silk.sampler),
             frame_uniforms: uniforms_raw,
         };
-        let radius = ink_radius(desc.style.lines.scaled_widths(desc.extent.height));
-        renderer.composite = Some(CompositePass::new(&ctx, desc.target_format, &inputs, radius)?);
+        let variant = composite_variant(View::Final, &desc.style, desc.extent);
+        renderer.composite = Some(CompositePass::new(&ctx, desc.target_format, &inputs, variant)?);
         let query_info = vk::QueryPoolCreateInfo::default()
             .query_type(vk::QueryType::TIMESTAMP)
             .query_count(TIMESTAMPS * desc.frames_in_flight);
@@ -599,9 +605,9 @@ impl Renderer {
 
     /// Builds the composite pipeline a frame with these settings needs, if it is new.
     fn prepare_composite(&mut self, view: View, style: &Style, extent: vk::Extent2D) -> Result<()> {
-        let radius = ink_radius(style.lines.scaled_widths(extent.height));
+        let variant = composite_variant(view, style, extent);
         match &mut self.composite {
-            Some(composite) => composite.prepare(self.ctx.device(), view, radius),
+            Some(composite) => composite.prepare(self.ctx.device(), variant),
             None => Ok(()),
         }
     }
@@ -847,8 +853,8 @@ impl Renderer {
             target.layout_before,
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
-        let radius = ink_radius(self.style.lines.scaled_widths(self.extent.height));
-        composite.record(device, cmd, target.view, target.extent, self.view, radius);
+        let variant = composite_variant(self.view, &self.style, self.extent);
+        composite.record(device, cmd, target.view, target.extent, variant);
         sync::image_barrier(
             device,
             cmd,

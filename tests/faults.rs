@@ -156,7 +156,7 @@ fn out_of_memory_in_resize_or_upload_keeps_the_last_good_state() {
 }
 
 /// After the first frames, a frame creates no Vulkan object and allocates no memory: not in
-/// `render`, not when the camera moves, and not in a view or style already used once.
+/// `render`, not when the camera moves, and not in a view and style already used together.
 #[test]
 fn a_steady_frame_creates_nothing() {
     let ctx = common::context();
@@ -164,14 +164,15 @@ fn a_steady_frame_creates_nothing() {
     {
         let mut renderer = common::renderer(&ctx, &cube_scene(), 64, 48, Style::gongbi());
         let mut camera = common::front_camera(3.0, 40.0);
-        // Warm-up: every view and style the loop below uses, once.
-        for view in [View::Final, View::Lines] {
-            renderer.set_view(view).unwrap();
-            renderer.render(&camera).unwrap();
+        // Warm-up: every view and style the loop below uses, once (the composite has a
+        // pipeline per view and style layers, built when first set).
+        for style in [Style::paper(), Style::gongbi()] {
+            renderer.set_style(style).unwrap();
+            for view in [View::Lines, View::Final] {
+                renderer.set_view(view).unwrap();
+                renderer.render(&camera).unwrap();
+            }
         }
-        renderer.set_style(Style::paper()).unwrap();
-        renderer.render(&camera).unwrap();
-        renderer.set_style(Style::gongbi()).unwrap();
         renderer.timings().unwrap();
         let before = ctx.object_counts();
         assert!(before.objects > 20 && before.memory_blocks > 0 && before.allocations > 10);

@@ -116,6 +116,71 @@ pub fn line_colors() -> [[u8; 3]; 4] {
     .map(|rgb| [(rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8])
 }
 
+/// The silk ground a composite pipeline draws.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SilkLayer {
+    /// The plain paper colour.
+    None,
+    /// The procedural weave.
+    #[default]
+    Weave,
+    /// The style's silk image.
+    Image,
+}
+
+/// The layers of the painting a composite pipeline draws: those a style has off are compiled
+/// out (lavapipe, like other CPU drivers, would run a branch on a uniform anyway).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layers {
+    /// The silk ground.
+    pub silk: SilkLayer,
+    /// The 分染 wash.
+    pub wash: bool,
+    /// The 留水线 water line.
+    pub water_line: bool,
+}
+
+impl Default for Layers {
+    /// Every layer, the weave for the silk.
+    fn default() -> Self {
+        Layers { silk: SilkLayer::Weave, wash: true, water_line: true }
+    }
+}
+
+impl Layers {
+    /// The layers `style` has on.
+    pub fn of(style: &crate::style::Style) -> Layers {
+        let silk = match (style.silk.enabled, style.silk.image.is_some()) {
+            (false, _) => SilkLayer::None,
+            (true, false) => SilkLayer::Weave,
+            (true, true) => SilkLayer::Image,
+        };
+        Layers { silk, wash: style.wash.enabled, water_line: style.water_line.enabled }
+    }
+}
+
+/// What one composite pipeline is specialised for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Variant {
+    view: View,
+    ink_radius: u32,
+    layers: Layers,
+}
+
+impl Variant {
+    /// The pipeline that shows `view` with an ink window of `ink_radius` and `layers`; what a
+    /// view does not draw (the ink outside the final and lines views, the layers outside the
+    /// final one) does not tell variants apart.
+    pub fn new(view: View, ink_radius: u32, layers: Layers) -> Variant {
+        let inked = matches!(view, View::Final | View::Lines);
+        Variant {
+            view,
+            ink_radius: if inked { ink_radius.clamp(1, shared::MAX_INK_RADIUS) } else { 1 },
+            layers: if view == View::Final { layers } else { Layers::default() },
+        }
+    }
+}
+
 /// The ink window radius for lines of `widths` pixels: the composite looks
 /// `ceil(width / 2 + 0.5) - 1` pixels around for the widest, at least 1, at most
 /// `MAX_INK_RADIUS`.
@@ -134,9 +199,6 @@ const BINDINGS: [descriptors::Binding; 8] = [
     (6, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (7, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
 ];
-
-/// How many ink radii get a pipeline slot per view.
-const RADII: usize = shared::MAX_INK_RADIUS as usize;
 
 /// Whether a format stores sRGB-encoded values (the hardware encodes on write).
 pub fn is_srgb(format: vk::Format) -> bool {
@@ -166,17 +228,12 @@ pub struct CompositeInputs<'a> {
     pub frame_uniforms: vk::Buffer,
 }
 
-fn slot(view: View, ink_radius: u32) -> usize {
-    let radius = ink_radius.clamp(1, shared::MAX_INK_RADIUS) as usize - 1;
-    view.shader_value() as usize * RADII + radius
-}
-
 /// The composite pass, built for one target format.
 pub struct CompositePass {
     set: Option<descriptors::OwnedSet>,
     layout: vk::PipelineLayout,
-    /// One per (view, ink radius), indexed by [`slot`]; null until first used.
-    pipelines: [vk::Pipeline; View::ALL.len() * RADII],
+    /// The variants built so far, each when first needed.
+    pipelines: Vec<(Variant, vk::Pipeline)>,
     /// The target format the pipeline was built for.
     pub target_format: vk::Format,
 }
@@ -187,7 +244,7 @@ impl CompositePass {
         ctx: &Context,
         target_format: vk::Format,
         inputs: &CompositeInputs<'_>,
-        ink_radius: u32,
+        variant: Variant,
     ) -> Result<Self> {
         ctx.require_format(
             target_format,
@@ -198,13 +255,13 @@ impl CompositePass {
         let mut pass = CompositePass {
             set: None,
             layout: vk::PipelineLayout::null(),
-            pipelines: [vk::Pipeline::null(); View::ALL.len() * RADII],
+            pipelines: Vec::new(),
             target_format,
         };
         let built = (|| {
             let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
             pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
-            pass.prepare(device, View::Final, ink_radius)?;
+            pass.prepare(device, variant)?;
             pass.write_set(device, inputs);
             Ok(())
         })();
@@ -217,23 +274,30 @@ impl CompositePass {
         }
     }
 
-    /// Builds the pipeline of `view` with `ink_radius` if it does not exist yet.
-    pub fn prepare(&mut self, device: &ash::Device, view: View, ink_radius: u32) -> Result<()> {
-        let slot = slot(view, ink_radius);
-        if self.pipelines[slot] != vk::Pipeline::null() {
+    /// Builds the pipeline of `variant` if it does not exist yet.
+    pub fn prepare(&mut self, device: &ash::Device, variant: Variant) -> Result<()> {
+        if self.pipelines.iter().any(|(v, _)| *v == variant) {
             return Ok(());
         }
-        let radius = ink_radius.clamp(1, shared::MAX_INK_RADIUS);
-        let constants =
-            [vk::Bool32::from(is_srgb(self.target_format)), view.shader_value(), radius];
-        let entries = [
-            vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 },
-            vk::SpecializationMapEntry { constant_id: 1, offset: 4, size: 4 },
-            vk::SpecializationMapEntry { constant_id: 2, offset: 8, size: 4 },
+        let silk = match variant.layers.silk {
+            SilkLayer::None => shared::SILK_NONE,
+            SilkLayer::Weave => shared::SILK_WEAVE,
+            SilkLayer::Image => shared::SILK_IMAGE,
+        };
+        let constants = [
+            vk::Bool32::from(is_srgb(self.target_format)),
+            variant.view.shader_value(),
+            variant.ink_radius,
+            silk,
+            vk::Bool32::from(variant.layers.wash),
+            vk::Bool32::from(variant.layers.water_line),
         ];
+        let entries: Vec<_> = (0..constants.len() as u32)
+            .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
+            .collect();
         let data = crate::gpu_types::slice_bytes(&constants);
         let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
-        self.pipelines[slot] = pipeline::graphics_pipeline(
+        let pipeline = pipeline::graphics_pipeline(
             device,
             &pipeline::GraphicsDesc {
                 vertex: spirv::FULLSCREEN_VERT,
@@ -246,6 +310,7 @@ impl CompositePass {
                 layout: self.layout,
             },
         )?;
+        self.pipelines.push((variant, pipeline));
         Ok(())
     }
 
@@ -268,17 +333,16 @@ impl CompositePass {
         );
     }
 
-    /// Records the pass into `target_view` (in `COLOR_ATTACHMENT_OPTIMAL`) of `extent`, showing
-    /// `view` with `ink_radius` (prepared with [`CompositePass::prepare`]; an unprepared pair
-    /// falls back to a prepared one).
+    /// Records the pass into `target_view` (in `COLOR_ATTACHMENT_OPTIMAL`) of `extent` with the
+    /// pipeline of `variant` (prepared with [`CompositePass::prepare`]; an unprepared one falls
+    /// back to the first prepared).
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
         target_view: vk::ImageView,
         extent: vk::Extent2D,
-        view: View,
-        ink_radius: u32,
+        variant: Variant,
     ) {
         let attachment = vk::RenderingAttachmentInfo::default()
             .image_view(target_view)
@@ -293,15 +357,12 @@ impl CompositePass {
         // caller's target view.
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
-            let mut pipeline = self.pipelines[slot(view, ink_radius)];
-            if pipeline == vk::Pipeline::null() {
-                pipeline = self
-                    .pipelines
-                    .iter()
-                    .copied()
-                    .find(|p| *p != vk::Pipeline::null())
-                    .unwrap_or_default();
-            }
+            let pipeline = self
+                .pipelines
+                .iter()
+                .find(|(v, _)| *v == variant)
+                .or(self.pipelines.first())
+                .map_or(vk::Pipeline::null(), |(_, p)| *p);
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
             pipeline::set_viewport(device, cmd, extent);
             device.cmd_bind_descriptor_sets(
@@ -322,7 +383,7 @@ impl CompositePass {
         let device = ctx.device();
         // SAFETY: created by this pass; null handles are ignored.
         unsafe {
-            for pipeline in self.pipelines {
+            for (_, pipeline) in self.pipelines {
                 device.destroy_pipeline(pipeline, None);
             }
             device.destroy_pipeline_layout(self.layout, None);
