@@ -13,6 +13,13 @@ for triangles in 10000 100000 1000000; do
   echo "bench: $triangles triangles at 1920x1080" >&2
   ./target/release/gongbi bench --triangles "$triangles" --frames "$frames" --json >> "$out"
 done
+bunny=../shared/models/bunny/stanford-bunny.obj
+if [ -f "$bunny" ]; then
+  echo "bench: the Stanford bunny at 1920x1080" >&2
+  ./target/release/gongbi bench "$bunny" --frames "$frames" --json >> "$out"
+else
+  echo "bench: $bunny not found; skipping the bunny" >&2
+fi
 for size in 1280x720 1920x1080 3840x2160; do
   echo "bench: the built-in scene at $size" >&2
   ./target/release/gongbi bench --width "${size%x*}" --height "${size#*x}" --frames "$frames" --json >> "$out"

@@ -3,25 +3,11 @@
 
 mod common;
 
-use glam::Vec3;
-use gongbi::scene::{Lights, Material, Scene};
-use gongbi::{shapes, Camera, Style};
+use gongbi::scene::Scene;
+use gongbi::{Camera, Style};
 
 fn scene(scale: f32) -> Scene {
-    let sphere = shapes::uv_sphere(Vec3::new(-0.4, 0.0, 0.0) * scale, 0.5 * scale, 32, 16);
-    let cube = shapes::cuboid(Vec3::new(0.1, -0.4, -0.4) * scale, Vec3::new(0.9, 0.4, 0.4) * scale);
-    Scene {
-        meshes: vec![
-            shapes::mesh("sphere", &sphere, 0).unwrap(),
-            shapes::mesh("cube", &cube, 1).unwrap(),
-        ],
-        materials: vec![
-            Material::default(),
-            Material { diffuse: [0.7, 0.3, 0.2], ..Material::default() },
-        ],
-        textures: Vec::new(),
-        lights: Lights::default(),
-    }
+    common::sphere_and_cube(scale, 32)
 }
 
 /// The same two shapes from 1e-18 to 1e18 times their size, each framed by the default

@@ -15,7 +15,7 @@ mod common;
 
 use ash::vk;
 use glam::{Quat, Vec3};
-use gongbi::scene::{Lights, Material, Scene};
+use gongbi::scene::Scene;
 use gongbi::{shapes, Style, View};
 
 /// Frames after which the schedule (scenes, sizes, styles, views) is back where it started.
@@ -37,20 +37,7 @@ fn resident_mib() -> f64 {
 }
 
 fn scene(segments: u32) -> Scene {
-    let sphere = shapes::uv_sphere(Vec3::new(-0.4, 0.0, 0.0), 0.5, segments, segments / 2);
-    let cube = shapes::cuboid(Vec3::new(0.1, -0.4, -0.4), Vec3::new(0.9, 0.4, 0.4));
-    Scene {
-        meshes: vec![
-            shapes::mesh("sphere", &sphere, 0).unwrap(),
-            shapes::mesh("cube", &cube, 1).unwrap(),
-        ],
-        materials: vec![
-            Material::default(),
-            Material { diffuse: [0.7, 0.3, 0.2], ..Material::default() },
-        ],
-        textures: Vec::new(),
-        lights: Lights::default(),
-    }
+    common::sphere_and_cube(1.0, segments)
 }
 
 #[test]

@@ -63,3 +63,30 @@ pub fn front_camera(distance: f32, fov_y_deg: f32) -> Camera {
 pub fn one_mesh_scene(mesh: gongbi::scene::Mesh, material: Material, lights: Lights) -> Scene {
     Scene { meshes: vec![mesh], materials: vec![material], textures: Vec::new(), lights }
 }
+
+/// A sphere of `segments` × `segments / 2` and a cube beside it, of two materials, `scale`
+/// times a unit-sized arrangement around the origin.
+pub fn sphere_and_cube(scale: f32, segments: u32) -> Scene {
+    let sphere = gongbi::shapes::uv_sphere(
+        Vec3::new(-0.4, 0.0, 0.0) * scale,
+        0.5 * scale,
+        segments,
+        segments / 2,
+    );
+    let cube = gongbi::shapes::cuboid(
+        Vec3::new(0.1, -0.4, -0.4) * scale,
+        Vec3::new(0.9, 0.4, 0.4) * scale,
+    );
+    Scene {
+        meshes: vec![
+            gongbi::shapes::mesh("sphere", &sphere, 0).unwrap(),
+            gongbi::shapes::mesh("cube", &cube, 1).unwrap(),
+        ],
+        materials: vec![
+            Material::default(),
+            Material { diffuse: [0.7, 0.3, 0.2], ..Material::default() },
+        ],
+        textures: Vec::new(),
+        lights: Lights::default(),
+    }
+}
