@@ -6,7 +6,9 @@
 //! `vkAllocateMemory` separately, and once [`Fault::DeviceLost`] is injected every submission
 //! and wait returns `VK_ERROR_DEVICE_LOST` as a lost device's do. The trampolines call the real
 //! entry points otherwise, so the validation layer sees every call. A host's device
-//! ([`Context::from_raw`]) is the host's to instrument: the hooks leave it alone.
+//! ([`Context::from_raw`]) is the host's to instrument: the hooks leave it alone, and so they
+//! do the swapchain's entry points (`vkAcquireNextImageKHR`, `vkQueuePresentKHR`, loaded by
+//! `ash::khr::swapchain`, not through the device's table).
 //!
 //! [`Fault::OutOfMemory`] makes one later allocation of gongbi's allocator fail, as a full heap
 //! makes it fail.
