@@ -180,3 +180,105 @@ pub fn set_viewport(device: &ash::Device, cmd: vk::CommandBuffer, extent: vk::Ex
         device.cmd_set_scissor(cmd, 0, &[scissor]);
     }
 }
+
+/// What a compute pass is made of besides its images: one descriptor set layout with `sets`
+/// sets of it, a pipeline layout (with an optional push-constant block) and one pipeline per
+/// value of the shader's `constant_id = 0`. The screen-space passes each own one.
+pub struct ComputeKernel {
+    set_layout: vk::DescriptorSetLayout,
+    pool: vk::DescriptorPool,
+    /// The sets, to be written by the pass.
+    pub sets: Vec<vk::DescriptorSet>,
+    layout: vk::PipelineLayout,
+    /// One per specialization constant given to [`ComputeKernel::new`], in that order.
+    pipelines: Vec<vk::Pipeline>,
+}
+
+impl ComputeKernel {
+    /// Creates the layouts, `sets` sets of `bindings`, and a pipeline of `spirv` for each of
+    /// `constants`; `push_bytes` is the size of the push-constant block (0: none). On failure
+    /// nothing is left behind.
+    pub fn new(
+        device: &ash::Device,
+        bindings: &[crate::descriptors::Binding],
+        sets: u32,
+        push_bytes: u32,
+        spirv: &[u8],
+        constants: &[u32],
+    ) -> Result<Self> {
+        use crate::descriptors;
+        let mut kernel = ComputeKernel {
+            set_layout: descriptors::set_layout(device, bindings)?,
+            pool: vk::DescriptorPool::null(),
+            sets: Vec::new(),
+            layout: vk::PipelineLayout::null(),
+            pipelines: Vec::new(),
+        };
+        let built = (|| {
+            kernel.pool = descriptors::pool(device, bindings, sets)?;
+            kernel.sets =
+                descriptors::allocate(device, kernel.pool, kernel.set_layout, sets as usize)?;
+            let push = vk::PushConstantRange::default()
+                .stage_flags(vk::ShaderStageFlags::COMPUTE)
+                .size(push_bytes);
+            let push: &[_] = if push_bytes > 0 { &[push] } else { &[] };
+            kernel.layout = pipeline_layout(device, &[kernel.set_layout], push)?;
+            for &constant in constants {
+                kernel.pipelines.push(compute_pipeline(device, spirv, kernel.layout, constant)?);
+            }
+            Ok(())
+        })();
+        match built {
+            Ok(()) => Ok(kernel),
+            Err(e) => {
+                kernel.destroy(device);
+                Err(e)
+            }
+        }
+    }
+
+    /// Records a dispatch of pipeline `pipeline` with set `set` over `extent` in `group_size`²
+    /// workgroups, with `push` as the push constants (empty: none).
+    pub fn dispatch(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        (pipeline, set): (usize, usize),
+        push: &[u8],
+        extent: vk::Extent2D,
+        group_size: u32,
+    ) {
+        let groups = |n: u32| n.div_ceil(group_size);
+        // SAFETY: a command buffer in the recording state; handles owned by this kernel.
+        unsafe {
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipelines[pipeline]);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                self.layout,
+                0,
+                &[self.sets[set]],
+                &[],
+            );
+            if !push.is_empty() {
+                let stage = vk::ShaderStageFlags::COMPUTE;
+                device.cmd_push_constants(cmd, self.layout, stage, 0, push);
+            }
+            device.cmd_dispatch(cmd, groups(extent.width), groups(extent.height), 1);
+        }
+    }
+
+    /// Destroys the pipelines, layouts and pool (freeing the sets). The GPU must be done with
+    /// them.
+    pub fn destroy(&self, device: &ash::Device) {
+        // SAFETY: created by `new` on this device; null handles are ignored.
+        unsafe {
+            for &pipeline in &self.pipelines {
+                device.destroy_pipeline(pipeline, None);
+            }
+            device.destroy_pipeline_layout(self.layout, None);
+            device.destroy_descriptor_pool(self.pool, None);
+            device.destroy_descriptor_set_layout(self.set_layout, None);
+        }
+    }
+}

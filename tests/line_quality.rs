@@ -62,8 +62,9 @@ fn bunny_meets_the_targets_but_crease_recall() {
     assert_at_least("silhouette precision", q.silhouette.precision, 0.9);
     assert_at_least("silhouette recall", q.silhouette.recall, 0.9);
     assert_at_least("crease precision", q.crease.precision, 0.9);
-    // Measured 0.899 here: the target 0.9 is not met at 1080p (it is at 1440p, 0.926). The
-    // misses are the last pixel or two of short crease runs on the ears, where the pixel pair
-    // straddles a third face of the vertex's fan. This guards the value, it is not the target.
+    // Measured 0.899 here: the target 0.9 is not met at 1080p (it is at 1440p, 0.926). Of the
+    // 48 truth pixels missed, 40 lie within a pixel of a silhouette, where the bunny's
+    // triangles are smaller than a pixel and the pair's two facets do not show the crease.
+    // This guards the value, it is not the target.
     assert_at_least("crease recall", q.crease.recall, 0.88);
 }

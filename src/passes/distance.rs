@@ -9,7 +9,7 @@ use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::memory::{Image, ImageDesc};
-use crate::pipeline;
+use crate::pipeline::ComputeKernel;
 use crate::shaders::{shared::DISTANCE_GROUP_SIZE, spirv};
 use crate::sync::{self, Access};
 
@@ -44,14 +44,9 @@ pub fn steps(reach: f32) -> Vec<i32> {
 
 /// The distance-field pass.
 pub struct DistancePass {
-    set_layout: vk::DescriptorSetLayout,
-    pool: vk::DescriptorPool,
-    /// The first flood, from the flags: flags → seeds, flags → scratch; then seeds → scratch,
-    /// scratch → seeds.
-    sets: Vec<vk::DescriptorSet>,
-    layout: vk::PipelineLayout,
-    /// The first flood (from the flags), the others.
-    pipelines: [vk::Pipeline; 2],
+    /// Its sets — the first flood, from the flags: flags → seeds, flags → scratch; then
+    /// seeds → scratch, scratch → seeds — and its pipelines: the first flood, the others.
+    kernel: ComputeKernel,
     /// The result (and the even floods' target).
     pub seeds: Image,
     scratch: Image,
@@ -65,36 +60,17 @@ impl DistancePass {
             vk::FormatFeatureFlags::STORAGE_IMAGE,
             "the distance field",
         )?;
-        let device = ctx.device();
-        let DistanceImages { seeds, scratch } = create_images(ctx, edges.desc.extent)?;
-        let mut pass = DistancePass {
-            set_layout: vk::DescriptorSetLayout::null(),
-            pool: vk::DescriptorPool::null(),
-            sets: Vec::new(),
-            layout: vk::PipelineLayout::null(),
-            pipelines: [vk::Pipeline::null(); 2],
-            seeds,
-            scratch,
-        };
-        // Every handle above is destroyed by `destroy` if a later step fails.
-        let built = (|| {
-            pass.set_layout = descriptors::set_layout(device, &BINDINGS)?;
-            pass.pool = descriptors::pool(device, &BINDINGS, 4)?;
-            pass.sets = descriptors::allocate(device, pass.pool, pass.set_layout, 4)?;
-            let push =
-                vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).size(4);
-            pass.layout = pipeline::pipeline_layout(device, &[pass.set_layout], &[push])?;
-            for (i, seed) in [true, false].into_iter().enumerate() {
-                pass.pipelines[i] =
-                    pipeline::compute_pipeline(device, spirv::JFA_COMP, pass.layout, seed as u32)?;
+        let images = create_images(ctx, edges.desc.extent)?;
+        // The push constant is the flood's step; the specialization constant SEED.
+        match ComputeKernel::new(ctx.device(), &BINDINGS, 4, 4, spirv::JFA_COMP, &[1, 0]) {
+            Ok(kernel) => {
+                let DistanceImages { seeds, scratch } = images;
+                let pass = DistancePass { kernel, seeds, scratch };
+                pass.write_sets(ctx.device(), edges, frame_uniforms);
+                Ok(pass)
             }
-            pass.write_sets(device, edges, frame_uniforms);
-            Ok(())
-        })();
-        match built {
-            Ok(()) => Ok(pass),
             Err(e) => {
-                pass.destroy(ctx);
+                images.destroy(ctx);
                 Err(e)
             }
         }
@@ -108,7 +84,7 @@ impl DistancePass {
             (self.seeds.view, self.scratch.view),
             (self.scratch.view, self.seeds.view),
         ];
-        for (set, (source, target)) in self.sets.iter().zip(pairs) {
+        for (set, (source, target)) in self.kernel.sets.iter().zip(pairs) {
             descriptors::write(
                 device,
                 *set,
@@ -150,7 +126,6 @@ impl DistancePass {
             return;
         }
         let extent = self.seeds.desc.extent;
-        let groups = |n: u32| n.div_ceil(DISTANCE_GROUP_SIZE);
         let flags_ready = sync::image_barrier_info(
             edges.raw,
             edges.range(),
@@ -168,27 +143,9 @@ impl DistancePass {
             vk::ImageLayout::GENERAL,
         );
         sync::image_barriers(device, cmd, &[flags_ready, earlier_reads]);
-        let dispatch = |pipeline: vk::Pipeline, set: vk::DescriptorSet, step: i32| {
-            // SAFETY: a command buffer in the recording state; handles owned by this pass.
-            unsafe {
-                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
-                device.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::COMPUTE,
-                    self.layout,
-                    0,
-                    &[set],
-                    &[],
-                );
-                device.cmd_push_constants(
-                    cmd,
-                    self.layout,
-                    vk::ShaderStageFlags::COMPUTE,
-                    0,
-                    &step.to_ne_bytes(),
-                );
-                device.cmd_dispatch(cmd, groups(extent.width), groups(extent.height), 1);
-            }
+        let dispatch = |pipeline: (usize, usize), step: i32| {
+            let push = step.to_ne_bytes();
+            self.kernel.dispatch(device, cmd, pipeline, &push, extent, DISTANCE_GROUP_SIZE);
         };
         let between = |written: &Image, next: &Image| {
             // The pass just written is read next; the one about to be written was read by the
@@ -214,16 +171,15 @@ impl DistancePass {
         // Each flood after the first swaps the images: the first writes the one that makes the
         // last write `seeds`.
         let mut in_seeds = (steps.len() - 1) % 2 == 0;
-        let first = if in_seeds { self.sets[0] } else { self.sets[1] };
-        dispatch(self.pipelines[0], first, steps[0]);
+        dispatch((0, if in_seeds { 0 } else { 1 }), steps[0]);
         for &step in &steps[1..] {
             let (set, written, next) = if in_seeds {
-                (self.sets[2], &self.seeds, &self.scratch)
+                (2, &self.seeds, &self.scratch)
             } else {
-                (self.sets[3], &self.scratch, &self.seeds)
+                (3, &self.scratch, &self.seeds)
             };
             between(written, next);
-            dispatch(self.pipelines[1], set, step);
+            dispatch((1, set), step);
             in_seeds = !in_seeds;
         }
         debug_assert!(in_seeds, "the last flood wrote `seeds`");
@@ -241,16 +197,7 @@ impl DistancePass {
 
     /// Destroys everything the pass created. The GPU must be done with it.
     pub fn destroy(self, ctx: &Context) {
-        let device = ctx.device();
-        // SAFETY: created by this pass; null handles are ignored.
-        unsafe {
-            for pipeline in self.pipelines {
-                device.destroy_pipeline(pipeline, None);
-            }
-            device.destroy_pipeline_layout(self.layout, None);
-            device.destroy_descriptor_pool(self.pool, None);
-            device.destroy_descriptor_set_layout(self.set_layout, None);
-        }
+        self.kernel.destroy(ctx.device());
         ctx.destroy_image(self.seeds);
         ctx.destroy_image(self.scratch);
     }

@@ -10,7 +10,7 @@ use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::memory::{Image, ImageDesc};
 use crate::passes::gbuffer::GBuffer;
-use crate::pipeline;
+use crate::pipeline::ComputeKernel;
 use crate::shaders::{shared::EDGE_GROUP_SIZE, spirv};
 use crate::sync::{self, Access};
 
@@ -27,9 +27,8 @@ const BINDINGS: [descriptors::Binding; 5] = [
 
 /// The edge-detection pass.
 pub struct EdgePass {
-    set: Option<descriptors::OwnedSet>,
-    layout: vk::PipelineLayout,
-    pipeline: vk::Pipeline,
+    /// Its set, layout and pipeline.
+    kernel: ComputeKernel,
     /// The per-pixel line flags, sized to the output.
     pub edges: Image,
 }
@@ -42,34 +41,24 @@ impl EdgePass {
             vk::FormatFeatureFlags::STORAGE_IMAGE | vk::FormatFeatureFlags::TRANSFER_SRC,
             "the edge flags",
         )?;
-        let device = ctx.device();
-        let mut pass = EdgePass {
-            set: None,
-            layout: vk::PipelineLayout::null(),
-            pipeline: vk::Pipeline::null(),
-            edges: create_image(ctx, gbuffer.normal.desc.extent)?,
-        };
-        let built = (|| {
-            let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
-            pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
-            pass.pipeline = pipeline::compute_pipeline(device, spirv::EDGES_COMP, pass.layout, 0)?;
-            pass.write_set(device, gbuffer, frame_uniforms);
-            Ok(())
-        })();
-        match built {
-            Ok(()) => Ok(pass),
+        let edges = create_image(ctx, gbuffer.normal.desc.extent)?;
+        match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 0, spirv::EDGES_COMP, &[0]) {
+            Ok(kernel) => {
+                let pass = EdgePass { kernel, edges };
+                pass.write_set(ctx.device(), gbuffer, frame_uniforms);
+                Ok(pass)
+            }
             Err(e) => {
-                pass.destroy(ctx);
+                ctx.destroy_image(edges);
                 Err(e)
             }
         }
     }
 
     fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) {
-        let Some(set) = &self.set else { return };
         descriptors::write(
             device,
-            set.set,
+            self.kernel.sets[0],
             &[
                 (0, Resource::UniformBuffer(frame_uniforms)),
                 (1, Resource::StorageImage(gbuffer.normal.view)),
@@ -108,21 +97,7 @@ impl EdgePass {
             vk::ImageLayout::UNDEFINED,
             vk::ImageLayout::GENERAL,
         );
-        let groups = |n: u32| n.div_ceil(EDGE_GROUP_SIZE);
-        let set = self.set.as_ref().map(|s| s.set).unwrap_or_default();
-        // SAFETY: a command buffer in the recording state; handles owned by this pass.
-        unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                self.layout,
-                0,
-                &[set],
-                &[],
-            );
-            device.cmd_dispatch(cmd, groups(extent.width), groups(extent.height), 1);
-        }
+        self.kernel.dispatch(device, cmd, (0, 0), &[], extent, EDGE_GROUP_SIZE);
         sync::image_barrier(
             device,
             cmd,
@@ -137,15 +112,7 @@ impl EdgePass {
 
     /// Destroys everything the pass created. The GPU must be done with it.
     pub fn destroy(self, ctx: &Context) {
-        let device = ctx.device();
-        // SAFETY: created by this pass; null handles are ignored.
-        unsafe {
-            device.destroy_pipeline(self.pipeline, None);
-            device.destroy_pipeline_layout(self.layout, None);
-        }
-        if let Some(set) = &self.set {
-            set.destroy(device);
-        }
+        self.kernel.destroy(ctx.device());
         ctx.destroy_image(self.edges);
     }
 }

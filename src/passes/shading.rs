@@ -10,7 +10,7 @@ use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::memory::{Image, ImageDesc};
 use crate::passes::gbuffer::GBuffer;
-use crate::pipeline;
+use crate::pipeline::ComputeKernel;
 use crate::shaders::shared::{SHADING_GROUP_SIZE, STEP_INPUT_LIT, STEP_INPUT_REFLECTANCE};
 use crate::shaders::spirv;
 use crate::style::StepInput;
@@ -29,10 +29,8 @@ const BINDINGS: [descriptors::Binding; 5] = [
 
 /// The stepped-shading pass.
 pub struct ShadingPass {
-    set: Option<descriptors::OwnedSet>,
-    layout: vk::PipelineLayout,
-    /// Indexed by [`variant`].
-    pipelines: [vk::Pipeline; 2],
+    /// Its set, layout and pipelines, indexed by [`variant`].
+    kernel: ComputeKernel,
     /// The shaded colour and step index, sized to the output.
     pub shaded: Image,
 }
@@ -45,41 +43,26 @@ impl ShadingPass {
             vk::FormatFeatureFlags::STORAGE_IMAGE | vk::FormatFeatureFlags::TRANSFER_SRC,
             "the shaded image",
         )?;
-        let device = ctx.device();
-        let mut pass = ShadingPass {
-            set: None,
-            layout: vk::PipelineLayout::null(),
-            pipelines: [vk::Pipeline::null(); 2],
-            shaded: create_image(ctx, gbuffer.normal.desc.extent)?,
-        };
-        let built = (|| {
-            let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
-            pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
-            for input in [StepInput::Reflectance, StepInput::Lit] {
-                let constant = match input {
-                    StepInput::Reflectance => STEP_INPUT_REFLECTANCE,
-                    StepInput::Lit => STEP_INPUT_LIT,
-                };
-                pass.pipelines[variant(input)] =
-                    pipeline::compute_pipeline(device, spirv::SHADE_COMP, pass.layout, constant)?;
+        let shaded = create_image(ctx, gbuffer.normal.desc.extent)?;
+        // In the order of `variant`.
+        let constants = [STEP_INPUT_REFLECTANCE, STEP_INPUT_LIT];
+        match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 0, spirv::SHADE_COMP, &constants) {
+            Ok(kernel) => {
+                let pass = ShadingPass { kernel, shaded };
+                pass.write_set(ctx.device(), gbuffer, frame_uniforms);
+                Ok(pass)
             }
-            pass.write_set(device, gbuffer, frame_uniforms);
-            Ok(())
-        })();
-        match built {
-            Ok(()) => Ok(pass),
             Err(e) => {
-                pass.destroy(ctx);
+                ctx.destroy_image(shaded);
                 Err(e)
             }
         }
     }
 
     fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) {
-        let Some(set) = &self.set else { return };
         descriptors::write(
             device,
-            set.set,
+            self.kernel.sets[0],
             &[
                 (0, Resource::UniformBuffer(frame_uniforms)),
                 (1, Resource::StorageImage(gbuffer.normal.view)),
@@ -119,21 +102,8 @@ impl ShadingPass {
             vk::ImageLayout::UNDEFINED,
             vk::ImageLayout::GENERAL,
         );
-        let groups = |n: u32| n.div_ceil(SHADING_GROUP_SIZE);
-        // SAFETY: a command buffer in the recording state; handles owned by this pass.
-        unsafe {
-            let pipeline = self.pipelines[variant(step_input)];
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                self.layout,
-                0,
-                &[self.set.as_ref().map(|s| s.set).unwrap_or_default()],
-                &[],
-            );
-            device.cmd_dispatch(cmd, groups(extent.width), groups(extent.height), 1);
-        }
+        let pipeline = (variant(step_input), 0);
+        self.kernel.dispatch(device, cmd, pipeline, &[], extent, SHADING_GROUP_SIZE);
         sync::image_barrier(
             device,
             cmd,
@@ -148,17 +118,7 @@ impl ShadingPass {
 
     /// Destroys everything the pass created. The GPU must be done with it.
     pub fn destroy(self, ctx: &Context) {
-        let device = ctx.device();
-        // SAFETY: created by this pass; null handles are ignored.
-        unsafe {
-            for pipeline in self.pipelines {
-                device.destroy_pipeline(pipeline, None);
-            }
-            device.destroy_pipeline_layout(self.layout, None);
-        }
-        if let Some(set) = &self.set {
-            set.destroy(device);
-        }
+        self.kernel.destroy(ctx.device());
         ctx.destroy_image(self.shaded);
     }
 }
