@@ -55,6 +55,12 @@
 
 #define SHADING_GROUP_SIZE 8
 
+// Object-space contours (src/contours.rs): what a record's edge is (its a.w), and the channels
+// of the contour coverage image (rgba8): silhouette, convex crease, concave crease.
+#define CONTOUR_TWO_FACES 0u
+#define CONTOUR_WEDGE 1u
+#define CONTOUR_BOUNDARY 2u
+
 // The colours of the steps view, level 0 upward, sRGB 0xRRGGBB: distinct hues light to dark
 // neighbours so adjacent levels never look alike.
 #define STEP_COLOR_0 0x2B1B5Eu

@@ -102,6 +102,7 @@ impl Parts {
                 vertex_attributes: &attributes[..2],
                 color_formats: &[vk::Format::R8G8B8A8_SRGB],
                 depth_format: Some(vk::Format::D32_SFLOAT),
+                blend_max: false,
                 layout: self.layout,
             },
         )?;

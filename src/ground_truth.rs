@@ -171,30 +171,39 @@ pub struct PrecisionRecall {
 }
 
 /// The scene's triangles over positions welded across all its meshes (module docs, steps 1–2).
-struct Welded {
-    positions: Vec<DVec3>,
-    faces: Vec<[u32; 3]>,
+pub(crate) struct Welded {
+    /// The distinct positions.
+    pub positions: Vec<DVec3>,
+    /// The triangles with a plane, over `positions`.
+    pub faces: Vec<[u32; 3]>,
 }
 
 impl Welded {
     fn new(scene: &Scene) -> Welded {
+        let meshes = scene.meshes.iter().map(|m| (&m.vertices[..], &m.indices[..]));
+        Welded::of(meshes.map(|(v, i)| (v.iter().map(|v| v.position), i)))
+    }
+
+    /// Welds meshes given as (positions, triangle indices).
+    pub fn of<'a, P>(meshes: impl Iterator<Item = (P, &'a [u32])>) -> Welded
+    where
+        P: Iterator<Item = [f32; 3]>,
+    {
         let mut id_of: HashMap<[u32; 3], u32> = HashMap::new();
         let mut positions = Vec::new();
         let mut faces = Vec::new();
-        for mesh in &scene.meshes {
-            let welded: Vec<u32> = mesh
-                .vertices
-                .iter()
-                .map(|v| {
+        for (mesh_positions, indices) in meshes {
+            let welded: Vec<u32> = mesh_positions
+                .map(|position| {
                     // `+ 0.0` turns -0.0 into 0.0, so the two weld.
-                    let key = v.position.map(|c| (c + 0.0).to_bits());
+                    let key = position.map(|c| (c + 0.0).to_bits());
                     *id_of.entry(key).or_insert_with(|| {
-                        positions.push(Vec3::from(v.position).as_dvec3());
+                        positions.push(Vec3::from(position).as_dvec3());
                         (positions.len() - 1) as u32
                     })
                 })
                 .collect();
-            for t in mesh.indices.chunks_exact(3) {
+            for t in indices.chunks_exact(3) {
                 let corner = |k: usize| welded.get(t[k] as usize).copied();
                 let (Some(i0), Some(i1), Some(i2)) = (corner(0), corner(1), corner(2)) else {
                     continue;
@@ -211,41 +220,48 @@ impl Welded {
         }
         Welded { positions, faces }
     }
+
+    /// Every edge with the far corner of each face around it, in a deterministic order: the
+    /// two welded ends (lower index first) and the far corners.
+    pub fn edges(&self, mut each: impl FnMut(DVec3, DVec3, &[DVec3])) {
+        // Every edge once per face, keyed by its two welded ends (lower first), then sorted so
+        // the faces of one edge are adjacent: no per-edge allocation, deterministic order.
+        let mut edges: Vec<(u64, u32)> = Vec::with_capacity(self.faces.len() * 3);
+        for (f, face) in self.faces.iter().enumerate() {
+            for k in 0..3 {
+                let (i, j) = (face[k], face[(k + 1) % 3]);
+                let key = (u64::from(i.min(j)) << 32) | u64::from(i.max(j));
+                edges.push((key, f as u32));
+            }
+        }
+        edges.sort_unstable();
+        let mut far = Vec::new();
+        for group in edges.chunk_by(|x, y| x.0 == y.0) {
+            let key = group[0].0;
+            let (i, j) = ((key >> 32) as u32, key as u32);
+            far.clear();
+            far.extend(group.iter().filter_map(|&(_, f)| {
+                let far = self.faces[f as usize].into_iter().find(|&v| v != i && v != j)?;
+                Some(self.positions[far as usize])
+            }));
+            each(self.positions[i as usize], self.positions[j as usize], &far);
+        }
+    }
 }
 
 /// The scene's mesh edges that are lines for an eye at `eye`, visible or not (module docs,
 /// steps 1–3): open boundaries and silhouettes as [`EdgeKind::Silhouette`], folds below the
 /// thresholds as [`EdgeKind::Crease`]. A NaN threshold finds no creases.
 pub fn contour_edges(scene: &Scene, eye: Vec3, thresholds: &EdgeThresholds) -> Vec<ContourEdge> {
-    let welded = Welded::new(scene);
-    // Every edge once per face, keyed by its two welded ends (lower first), then sorted so the
-    // faces of one edge are adjacent: no per-edge allocation, deterministic order.
-    let mut edges: Vec<(u64, u32)> = Vec::with_capacity(welded.faces.len() * 3);
-    for (f, face) in welded.faces.iter().enumerate() {
-        for k in 0..3 {
-            let (i, j) = (face[k], face[(k + 1) % 3]);
-            let key = (u64::from(i.min(j)) << 32) | u64::from(i.max(j));
-            edges.push((key, f as u32));
-        }
-    }
-    edges.sort_unstable();
     let eye = eye.as_dvec3();
-    let (mut far, mut angles) = (Vec::new(), Vec::new());
+    let mut angles = Vec::new();
     let mut lines = Vec::new();
-    for group in edges.chunk_by(|x, y| x.0 == y.0) {
-        let key = group[0].0;
-        let (i, j) = ((key >> 32) as u32, key as u32);
-        let (a, b) = (welded.positions[i as usize], welded.positions[j as usize]);
-        far.clear();
-        far.extend(group.iter().filter_map(|&(_, f)| {
-            let far = welded.faces[f as usize].into_iter().find(|&v| v != i && v != j)?;
-            Some(welded.positions[far as usize])
-        }));
-        if let Some((kind, seen)) = classify(a, b, &far, eye, thresholds, &mut angles) {
+    Welded::new(scene).edges(|a, b, far| {
+        if let Some((kind, seen)) = classify(a, b, far, eye, thresholds, &mut angles) {
             let faces = seen.map(|f| far[f].as_vec3());
             lines.push(ContourEdge { a: a.as_vec3(), b: b.as_vec3(), faces, kind });
         }
-    }
+    });
     lines
 }
 
@@ -1139,9 +1155,12 @@ pub struct LineQuality {
     pub crease: PrecisionRecall,
 }
 
-/// Renders `scene` with `renderer` from `camera` and compares the edge pass's silhouette and
+/// Renders `scene` with `renderer` from `camera` and compares the frame's silhouette and
 /// crease pixels with [`object_space_lines`] computed on the frame's own depth buffer, within
-/// `tolerance_px`. The renderer must hold `scene` (see [`crate::Renderer::set_scene`]).
+/// `tolerance_px`. The renderer must hold `scene` (see [`crate::Renderer::set_scene`]). The
+/// frame's pixels are, with the screen-space line method, those the edge pass flags; with the
+/// object-space method, those the contour pass puts any ink on (a line's coverage reaches
+/// `width / 2 + 0.5` px from its centre: within 1.5 px for widths up to 2 px on the output).
 pub fn line_quality(
     renderer: &mut crate::Renderer,
     scene: &Scene,
@@ -1156,15 +1175,16 @@ pub fn line_quality(
     let depth: Vec<f32> = gbuffer.surface.iter().map(|s| s[0]).collect();
     let thresholds = EdgeThresholds::from(&renderer.style().lines);
     let truth = object_space_lines(scene, camera, width, height, &depth, &thresholds)?;
-    let found = |bit: u32| flags.iter().map(|f| f & bit != 0).collect::<Vec<_>>();
+    let (silhouette, crease): (Vec<bool>, Vec<bool>) = match renderer.style().lines.method {
+        crate::style::LineMethod::Screen => {
+            flags.iter().map(|f| (f & EDGE_SILHOUETTE != 0, f & EDGE_CREASE != 0)).unzip()
+        }
+        crate::style::LineMethod::Object => {
+            renderer.read_contours()?.iter().map(|c| (c[0] > 0, c[1].max(c[2]) > 0)).unzip()
+        }
+    };
     Ok(LineQuality {
-        silhouette: precision_recall(
-            &truth.silhouette,
-            &found(EDGE_SILHOUETTE),
-            width,
-            height,
-            tolerance_px,
-        )?,
-        crease: precision_recall(&truth.crease, &found(EDGE_CREASE), width, height, tolerance_px)?,
+        silhouette: precision_recall(&truth.silhouette, &silhouette, width, height, tolerance_px)?,
+        crease: precision_recall(&truth.crease, &crease, width, height, tolerance_px)?,
     })
 }

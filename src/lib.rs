@@ -116,6 +116,7 @@
 pub mod baseline;
 pub mod camera;
 pub mod context;
+pub mod contours;
 pub mod default_scene;
 pub mod descriptors;
 pub mod error;

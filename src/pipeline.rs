@@ -76,6 +76,9 @@ pub struct GraphicsDesc<'a> {
     pub color_formats: &'a [vk::Format],
     /// The depth attachment's format, with depth test and write on.
     pub depth_format: Option<vk::Format>,
+    /// Blend the colour attachments with `MAX` (each channel keeps the larger value) instead
+    /// of writing them.
+    pub blend_max: bool,
     /// The layout.
     pub layout: vk::PipelineLayout,
 }
@@ -130,6 +133,13 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
         .map(|_| {
             vk::PipelineColorBlendAttachmentState::default()
                 .color_write_mask(vk::ColorComponentFlags::RGBA)
+                .blend_enable(desc.blend_max)
+                .color_blend_op(vk::BlendOp::MAX)
+                .alpha_blend_op(vk::BlendOp::MAX)
+                .src_color_blend_factor(vk::BlendFactor::ONE)
+                .dst_color_blend_factor(vk::BlendFactor::ONE)
+                .src_alpha_blend_factor(vk::BlendFactor::ONE)
+                .dst_alpha_blend_factor(vk::BlendFactor::ONE)
         })
         .collect();
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);

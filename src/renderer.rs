@@ -8,7 +8,7 @@
 //! finished on the device (the host waits for the fence of the frame slot it reuses, as every
 //! frame loop does). What that ring holds, per frame, and what is shared:
 //!
-//! - per frame: the timestamp queries (a pool of N × 5, frame k in slot k mod N), read without
+//! - per frame: the timestamp queries (a pool of N × 7, frame k in slot k mod N), read without
 //!   waiting by [`Renderer::timings_of`]; the frame uniforms, which travel inside the frame's
 //!   command buffer (`vkCmdUpdateBuffer`), and the materials' push constants;
 //! - shared: the G-buffer, shading and edge images and their descriptor sets. Each frame's first
@@ -44,6 +44,7 @@ use crate::gpu_types::{bytes_of, FrameUniforms};
 use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::composite::{ink_radius, CompositeInputs, CompositePass, Layers, Variant};
 pub use crate::passes::composite::{line_colors, step_color, View};
+use crate::passes::contours::{self, ContourPass};
 use crate::passes::distance::{self, DistanceImages, DistancePass};
 use crate::passes::edges::{self, EdgePass};
 use crate::passes::gbuffer::{self, GBuffer, GBufferPass};
@@ -51,7 +52,7 @@ use crate::passes::shading::{self, ShadingPass};
 use crate::reference::{f16_to_f32, srgb_to_linear, EdgeParams, ShadingInputs};
 use crate::scene::{Bounds, Lights, Material, Mesh, Scene};
 use crate::shaders::shared;
-use crate::style::Style;
+use crate::style::{LineMethod, Style};
 use crate::sync::{self, Access};
 
 /// The image a frame is recorded into: the caller's, described by its handles.
@@ -128,6 +129,8 @@ pub struct PassTimings {
     pub edges_ms: f64,
     /// The distance field (0 when the style needs none).
     pub distance_ms: f64,
+    /// The object-space contours (0 with the screen-space line method).
+    pub contours_ms: f64,
     /// The composite.
     pub composite_ms: f64,
     /// The whole frame, from the first pass's start to the composite's end.
@@ -152,8 +155,8 @@ pub struct GBufferReadback {
     pub albedo: Vec<[f32; 4]>,
 }
 
-/// Timestamps per frame: before the G-buffer pass, after each of the four passes.
-const TIMESTAMPS: u32 = 6;
+/// Timestamps per frame: before the G-buffer pass, after each of the six passes.
+const TIMESTAMPS: u32 = 7;
 
 /// What the renderer keeps of the scene besides its GPU copy.
 struct SceneState {
@@ -162,6 +165,55 @@ struct SceneState {
     materials: Vec<Material>,
     bounds: Bounds,
     triangles: usize,
+    /// Each drawn mesh's positions and indices, for the object-space contours' edge records.
+    geometry: Vec<(MeshId, Geometry)>,
+    /// The edge records of the meshes drawn, while the style's line method is `Object`.
+    contours: Option<ContourRecords>,
+}
+
+/// A mesh's positions and triangle indices, kept on the host.
+struct Geometry {
+    positions: Vec<[f32; 3]>,
+    indices: Vec<u32>,
+}
+
+impl Geometry {
+    fn of(mesh: &Mesh) -> Geometry {
+        Geometry {
+            positions: mesh.vertices.iter().map(|v| v.position).collect(),
+            indices: mesh.indices.clone(),
+        }
+    }
+}
+
+/// The object-space contours' records on the GPU.
+struct ContourRecords {
+    buffer: Option<Buffer>,
+    count: u32,
+}
+
+impl ContourRecords {
+    /// Builds and uploads the records of `geometry` (no buffer when there are none).
+    fn new(ctx: &Context, geometry: &[(MeshId, Geometry)]) -> Result<ContourRecords> {
+        let meshes = geometry.iter().map(|(_, g)| (g.positions.iter().copied(), &g.indices[..]));
+        let records = crate::contours::records(meshes);
+        let count = u32::try_from(records.len())
+            .map_err(|_| Error::invalid("scene", "too many edges for the contour pass"))?;
+        let buffer = match records.is_empty() {
+            true => None,
+            false => Some(ctx.upload_buffer(
+                "contour records",
+                crate::gpu_types::slice_bytes(&records),
+                vk::BufferUsageFlags::VERTEX_BUFFER,
+            )?),
+        };
+        Ok(ContourRecords { buffer, count })
+    }
+
+    /// The buffer and record count to draw, if any.
+    fn draw(&self) -> Option<(vk::Buffer, u32)> {
+        self.buffer.as_ref().map(|b| (b.raw, self.count))
+    }
 }
 
 impl SceneState {
@@ -184,6 +236,7 @@ impl SceneState {
 enum Retired {
     Scene(Box<GpuScene>),
     Mesh(MeshBuffers),
+    Buffer(Buffer),
 }
 
 impl Retired {
@@ -191,6 +244,7 @@ impl Retired {
         match self {
             Retired::Scene(scene) => scene.destroy(ctx),
             Retired::Mesh(buffers) => buffers.destroy(ctx),
+            Retired::Buffer(buffer) => ctx.destroy_buffer(buffer),
         }
     }
 }
@@ -286,6 +340,7 @@ pub struct Renderer {
     shading: Option<ShadingPass>,
     edges: Option<EdgePass>,
     distance: Option<DistancePass>,
+    contours: Option<ContourPass>,
     silk: Option<SilkImage>,
     composite: Option<CompositePass>,
     scene: Option<SceneState>,
@@ -304,7 +359,7 @@ pub struct Renderer {
 /// The composite pipeline a frame of `view` with `style` at `extent` needs.
 fn composite_variant(view: View, style: &Style, extent: vk::Extent2D) -> Variant {
     let radius = ink_radius(style.lines.scaled_widths(extent.height));
-    Variant::new(view, radius, Layers::of(style))
+    Variant::new(view, radius, Layers::of(style), style.lines.method == LineMethod::Object)
 }
 
 fn check_extent(ctx: &Context, extent: vk::Extent2D) -> Result<()> {
@@ -339,6 +394,7 @@ impl Renderer {
             shading: None,
             edges: None,
             distance: None,
+            contours: None,
             silk: None,
             composite: None,
             scene: None,
@@ -364,12 +420,15 @@ impl Renderer {
         let edges = renderer.edges.insert(EdgePass::new(&ctx, &gbuffer.images, uniforms_raw)?);
         let distance =
             renderer.distance.insert(DistancePass::new(&ctx, &edges.edges, uniforms_raw)?);
+        let contours =
+            renderer.contours.insert(ContourPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
         let silk = renderer.silk.insert(SilkImage::load(&ctx, desc.style.silk.image.as_deref())?);
         let inputs = CompositeInputs {
             gbuffer: &gbuffer.images,
             shading,
             edges,
             distance,
+            contours,
             silk: (silk.image.view, silk.sampler),
             frame_uniforms: uniforms_raw,
         };
@@ -422,9 +481,23 @@ impl Renderer {
         let bounds = scene.bounds().ok_or_else(|| Error::invalid("scene", "no vertices"))?;
         let layout = self.gbuffer.as_ref().map(|g| g.material_layout).unwrap_or_default();
         let gpu = GpuScene::new(&self.ctx, scene, &self.style, layout, MeshId(self.next_mesh))?;
+        // The drawn meshes, in the order GpuScene gave them ids.
+        let drawn = scene.meshes.iter().filter(|m| !m.indices.is_empty() && !m.vertices.is_empty());
+        let geometry: Vec<_> =
+            gpu.draws.iter().zip(drawn).map(|(d, m)| (d.mesh, Geometry::of(m))).collect();
+        let contours = match self.style.lines.method {
+            LineMethod::Object => match ContourRecords::new(&self.ctx, &geometry) {
+                Ok(records) => Some(records),
+                Err(e) => {
+                    gpu.destroy(&self.ctx);
+                    return Err(e);
+                }
+            },
+            LineMethod::Screen => None,
+        };
         self.next_mesh += gpu.draws.len() as u64;
         if let Some(old) = self.scene.take() {
-            self.retire(Retired::Scene(Box::new(old.gpu)));
+            self.retire_scene(old);
         }
         self.scene = Some(SceneState {
             gpu,
@@ -432,6 +505,8 @@ impl Renderer {
             materials: scene.materials.clone(),
             bounds,
             triangles: scene.triangle_count(),
+            geometry,
+            contours,
         });
         Ok(())
     }
@@ -457,7 +532,13 @@ impl Renderer {
         let id = MeshId(self.next_mesh);
         scene.gpu.add_mesh(&self.ctx, mesh, id)?;
         self.next_mesh += 1;
+        scene.geometry.push((id, Geometry::of(mesh)));
         scene.refresh();
+        if let Err(e) = self.refresh_contours() {
+            // Back to the scene as it was: the mesh's buffers go once no frame reads them.
+            self.remove_mesh(id)?;
+            return Err(e);
+        }
         Ok(id)
     }
 
@@ -469,16 +550,44 @@ impl Renderer {
     pub fn remove_mesh(&mut self, id: MeshId) -> Result<()> {
         let removed = self.scene.as_mut().and_then(|scene| {
             let removed = scene.gpu.remove_mesh(id)?;
+            scene.geometry.retain(|(mesh, _)| *mesh != id);
             scene.refresh();
             Some(removed)
         });
         match removed {
-            None => Err(Error::invalid("mesh", format!("{id:?} is not in the scene"))),
-            Some(None) => Ok(()),
-            Some(Some(buffers)) => {
-                self.retire(Retired::Mesh(buffers));
-                Ok(())
-            }
+            None => return Err(Error::invalid("mesh", format!("{id:?} is not in the scene"))),
+            Some(None) => {}
+            Some(Some(buffers)) => self.retire(Retired::Mesh(buffers)),
+        }
+        // The mesh is gone whatever happens here; without new records the old ones would
+        // still draw its lines, so they go too.
+        self.refresh_contours()
+    }
+
+    /// Rebuilds the contour records from the scene's meshes when the line method is `Object`
+    /// (and drops them otherwise), retiring the old ones. On failure there are none: the
+    /// frames draw no object-space lines until the next successful call.
+    fn refresh_contours(&mut self) -> Result<()> {
+        let Some(scene) = self.scene.as_mut() else { return Ok(()) };
+        let old = scene.contours.take();
+        let new = match self.style.lines.method {
+            LineMethod::Object => Some(ContourRecords::new(&self.ctx, &scene.geometry)),
+            LineMethod::Screen => None,
+        };
+        if let Some(buffer) = old.and_then(|o| o.buffer) {
+            self.retire(Retired::Buffer(buffer));
+        }
+        if let (Some(new), Some(scene)) = (new, self.scene.as_mut()) {
+            scene.contours = Some(new?);
+        }
+        Ok(())
+    }
+
+    /// Retires everything a replaced scene owns on the GPU.
+    fn retire_scene(&mut self, old: SceneState) {
+        self.retire(Retired::Scene(Box::new(old.gpu)));
+        if let Some(buffer) = old.contours.and_then(|c| c.buffer) {
+            self.retire(Retired::Buffer(buffer));
         }
     }
 
@@ -562,38 +671,78 @@ impl Renderer {
     pub fn set_style(&mut self, style: Style) -> Result<()> {
         style.validate()?;
         self.prepare_composite(self.view, &style, self.extent)?;
+        // A change to the object-space method makes the scene's contour records first.
+        let method_changed = style.lines.method != self.style.lines.method;
+        let records = match (&self.scene, method_changed, style.lines.method) {
+            (Some(scene), true, LineMethod::Object) => {
+                Some(ContourRecords::new(&self.ctx, &scene.geometry)?)
+            }
+            _ => None,
+        };
         let current = self.silk.as_ref().and_then(|s| s.path.clone());
         if style.silk.image != current {
-            let silk = SilkImage::load(&self.ctx, style.silk.image.as_deref())?;
-            self.wait_idle()?;
+            let silk =
+                SilkImage::load(&self.ctx, style.silk.image.as_deref()).and_then(|silk| match self
+                    .wait_idle()
+                {
+                    Ok(()) => Ok(silk),
+                    Err(e) => {
+                        silk.destroy(&self.ctx);
+                        Err(e)
+                    }
+                });
+            let silk = match silk {
+                Ok(silk) => silk,
+                Err(e) => {
+                    if let Some(buffer) = records.and_then(|r| r.buffer) {
+                        self.ctx.destroy_buffer(buffer);
+                    }
+                    return Err(e);
+                }
+            };
             if let Some(old) = self.silk.replace(silk) {
                 old.destroy(&self.ctx);
             }
-            let uniforms = self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default();
-            if let (Some(g), Some(s), Some(e), Some(d), Some(c), Some(silk)) = (
-                &self.gbuffer,
-                &self.shading,
-                &self.edges,
-                &self.distance,
-                &self.composite,
-                &self.silk,
-            ) {
-                let inputs = CompositeInputs {
-                    gbuffer: &g.images,
-                    shading: s,
-                    edges: e,
-                    distance: d,
-                    silk: (silk.image.view, silk.sampler),
-                    frame_uniforms: uniforms,
-                };
-                c.write_set(self.ctx.device(), &inputs);
-            }
+            self.write_composite_set();
         }
         if let Some(scene) = &mut self.scene {
             scene.gpu.restyle(&scene.materials, &style);
         }
+        if method_changed {
+            let old = self.scene.as_mut().and_then(|scene| {
+                std::mem::replace(&mut scene.contours, records).and_then(|c| c.buffer)
+            });
+            if let Some(buffer) = old {
+                self.retire(Retired::Buffer(buffer));
+            }
+        }
         self.style = style;
         Ok(())
+    }
+
+    /// Points the composite at the passes' current images and the silk image.
+    fn write_composite_set(&self) {
+        let uniforms = self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default();
+        if let (Some(g), Some(s), Some(e), Some(d), Some(k), Some(c), Some(silk)) = (
+            &self.gbuffer,
+            &self.shading,
+            &self.edges,
+            &self.distance,
+            &self.contours,
+            &self.composite,
+            &self.silk,
+        ) {
+            let inputs = CompositeInputs {
+                gbuffer: &g.images,
+                shading: s,
+                edges: e,
+                distance: d,
+                contours: k,
+                silk: (silk.image.view, silk.sampler),
+                frame_uniforms: uniforms,
+            };
+            c.write_set(self.ctx.device(), &inputs);
+        }
     }
 
     /// Chooses what the next frames show. The first use of a debug view builds its pipeline.
@@ -625,27 +774,19 @@ impl Renderer {
         let uniforms = self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default();
         // Every new image first, so that a failure changes nothing.
         let images = SizedImages::create(ctx, extent)?;
-        if let (Some(g), Some(s), Some(e), Some(d), Some(c), Some(silk)) = (
+        if let (Some(g), Some(s), Some(e), Some(d), Some(k)) = (
             &mut self.gbuffer,
             &mut self.shading,
             &mut self.edges,
             &mut self.distance,
-            &self.composite,
-            &self.silk,
+            &mut self.contours,
         ) {
             g.replace_images(ctx, images.gbuffer);
             s.replace_image(ctx, images.shaded, &g.images, uniforms);
             e.replace_image(ctx, images.edges, &g.images, uniforms);
             d.replace_images(ctx, images.distance, &e.edges, uniforms);
-            let inputs = CompositeInputs {
-                gbuffer: &g.images,
-                shading: s,
-                edges: e,
-                distance: d,
-                silk: (silk.image.view, silk.sampler),
-                frame_uniforms: uniforms,
-            };
-            c.write_set(ctx.device(), &inputs);
+            k.replace_image(ctx, images.contours, &g.images, uniforms);
+            self.write_composite_set();
         } else {
             images.destroy(ctx);
         }
@@ -793,6 +934,7 @@ impl Renderer {
             Some(shading),
             Some(edges),
             Some(distance),
+            Some(contours),
             Some(composite),
         ) = (
             &self.frame_uniforms,
@@ -800,6 +942,7 @@ impl Renderer {
             &self.shading,
             &self.edges,
             &self.distance,
+            &self.contours,
             &self.composite,
         )
         else {
@@ -842,6 +985,12 @@ impl Renderer {
         let steps = distance::steps(self.style.distance_reach(self.extent.height));
         distance.record(device, cmd, &edges.edges, &steps);
         timestamp(4);
+        let records = self.scene.as_ref().and_then(|s| s.contours.as_ref());
+        match self.style.lines.method {
+            LineMethod::Object => contours.record(device, cmd, records.and_then(|r| r.draw())),
+            LineMethod::Screen => contours.record(device, cmd, None),
+        }
+        timestamp(5);
         let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
         sync::image_barrier(
             device,
@@ -865,7 +1014,7 @@ impl Renderer {
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             target.layout_after,
         );
-        timestamp(5);
+        timestamp(6);
         self.next_frame += 1;
         Ok(frame_id)
     }
@@ -1027,8 +1176,9 @@ impl Renderer {
             shading_ms: ms(1, 2),
             edges_ms: ms(2, 3),
             distance_ms: ms(3, 4),
-            composite_ms: ms(4, 5),
-            frame_ms: ms(0, 5),
+            contours_ms: ms(4, 5),
+            composite_ms: ms(5, 6),
+            frame_ms: ms(0, 6),
         }
     }
 
@@ -1115,6 +1265,26 @@ impl Renderer {
         Ok(decode_u32(&bytes))
     }
 
+    /// Reads back the contour pass's coverage of the last completed frame, one `[u8; 4]` per
+    /// pixel: silhouette, convex crease, concave crease coverage (255 = full), 0. Zero
+    /// everywhere with the screen-space line method (the pass does not draw then).
+    pub fn read_contours(&self) -> Result<Vec<[u8; 4]>> {
+        let Some(pass) = &self.contours else {
+            return Err(Error::invalid("renderer", "not fully created"));
+        };
+        if self.style.lines.method == LineMethod::Screen {
+            let e = self.extent;
+            return Ok(vec![[0; 4]; e.width as usize * e.height as usize]);
+        }
+        let bytes = self.ctx.read_image(
+            &pass.contours,
+            4,
+            Access::FRAGMENT_READ,
+            vk::ImageLayout::GENERAL,
+        )?;
+        Ok(bytes.chunks_exact(4).map(|t| [t[0], t[1], t[2], t[3]]).collect())
+    }
+
     fn wait_idle(&self) -> Result<()> {
         // SAFETY: a valid device.
         unsafe { self.ctx.device().device_wait_idle() }.vk("vkDeviceWaitIdle")
@@ -1132,11 +1302,17 @@ impl Drop for Renderer {
         }
         if let Some(scene) = self.scene.take() {
             scene.gpu.destroy(&ctx);
+            if let Some(buffer) = scene.contours.and_then(|c| c.buffer) {
+                ctx.destroy_buffer(buffer);
+            }
         }
         if let Some(pass) = self.composite.take() {
             pass.destroy(&ctx);
         }
         if let Some(pass) = self.distance.take() {
+            pass.destroy(&ctx);
+        }
+        if let Some(pass) = self.contours.take() {
             pass.destroy(&ctx);
         }
         if let Some(silk) = self.silk.take() {
@@ -1189,6 +1365,7 @@ struct SizedImages {
     shaded: Image,
     edges: Image,
     distance: DistanceImages,
+    contours: Image,
 }
 
 impl SizedImages {
@@ -1209,12 +1386,22 @@ impl SizedImages {
                 return Err(e);
             }
         };
-        match distance::create_images(ctx, extent) {
-            Ok(distance) => Ok(SizedImages { gbuffer, shaded, edges, distance }),
+        let distance = match distance::create_images(ctx, extent) {
+            Ok(distance) => distance,
             Err(e) => {
                 gbuffer::destroy_images(ctx, gbuffer);
                 ctx.destroy_image(shaded);
                 ctx.destroy_image(edges);
+                return Err(e);
+            }
+        };
+        match contours::create_image(ctx, extent) {
+            Ok(contours) => Ok(SizedImages { gbuffer, shaded, edges, distance, contours }),
+            Err(e) => {
+                gbuffer::destroy_images(ctx, gbuffer);
+                ctx.destroy_image(shaded);
+                ctx.destroy_image(edges);
+                distance.destroy(ctx);
                 Err(e)
             }
         }
@@ -1225,6 +1412,7 @@ impl SizedImages {
         ctx.destroy_image(self.shaded);
         ctx.destroy_image(self.edges);
         self.distance.destroy(ctx);
+        ctx.destroy_image(self.contours);
     }
 }
 

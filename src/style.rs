@@ -111,6 +111,21 @@ pub struct LineType {
     pub ink: [f32; 3],
 }
 
+/// How silhouettes and creases are found (SPEC §4 and §5). In style files `"screen"` or
+/// `"object"`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LineMethod {
+    /// The edge-detection pass: the tests of SPEC §4 between neighbouring G-buffer pixels.
+    #[default]
+    Screen,
+    /// The paper's edge test on the mesh's own edges every frame (the contour pass), drawn as
+    /// anti-aliased quads of uniform width: exact, sub-pixel lines. Costs a host copy of the
+    /// scene's positions and indices and 64 bytes of GPU memory per edge. Material boundaries,
+    /// the wash and the water line still come from the edge-detection pass.
+    Object,
+}
+
 /// The widest a line may be on the output, in pixels, after scaling with the output height.
 pub const MAX_LINE_WIDTH_PX: f32 = crate::shaders::shared::MAX_INK_RADIUS as f32 * 2.0 + 1.0;
 
@@ -125,6 +140,8 @@ pub struct Lines {
     pub crease: LineType,
     /// Material boundaries.
     pub material: LineType,
+    /// How silhouettes and creases are found: `Screen` (default) or `Object`.
+    pub method: LineMethod,
     /// Convex pairs of faces meeting at less than this are creases, degrees in (0, 180).
     /// Default 134.43° (Blender Freestyle's).
     pub convex_crease_deg: f32,
@@ -145,6 +162,7 @@ impl Default for Lines {
             silhouette: LineType { enabled: true, width: 1.6, ink },
             crease: LineType { enabled: true, width: 1.1, ink },
             material: LineType { enabled: true, width: 1.1, ink },
+            method: LineMethod::Screen,
             convex_crease_deg: 134.43,
             concave_crease_deg: 75.0,
             depth_threshold: 0.02,

@@ -9,7 +9,8 @@ use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::passes::{
-    distance::DistancePass, edges::EdgePass, gbuffer::GBuffer, shading::ShadingPass,
+    contours::ContourPass, distance::DistancePass, edges::EdgePass, gbuffer::GBuffer,
+    shading::ShadingPass,
 };
 use crate::pipeline;
 use crate::shaders::{shared, spirv};
@@ -165,18 +166,21 @@ pub struct Variant {
     view: View,
     ink_radius: u32,
     layers: Layers,
+    object_lines: bool,
 }
 
 impl Variant {
-    /// The pipeline that shows `view` with an ink window of `ink_radius` and `layers`; what a
-    /// view does not draw (the ink outside the final and lines views, the layers outside the
-    /// final one) does not tell variants apart.
-    pub fn new(view: View, ink_radius: u32, layers: Layers) -> Variant {
+    /// The pipeline that shows `view` with an ink window of `ink_radius` and `layers`, with
+    /// silhouettes and creases from the contour pass when `object_lines`; what a view does not
+    /// draw (the ink outside the final and lines views, the layers outside the final one) does
+    /// not tell variants apart.
+    pub fn new(view: View, ink_radius: u32, layers: Layers, object_lines: bool) -> Variant {
         let inked = matches!(view, View::Final | View::Lines);
         Variant {
             view,
             ink_radius: if inked { ink_radius.clamp(1, shared::MAX_INK_RADIUS) } else { 1 },
             layers: if view == View::Final { layers } else { Layers::default() },
+            object_lines: inked && object_lines,
         }
     }
 }
@@ -189,7 +193,7 @@ pub fn ink_radius(widths: [f32; 3]) -> u32 {
     ((widest * 0.5 + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_INK_RADIUS)
 }
 
-const BINDINGS: [descriptors::Binding; 8] = [
+const BINDINGS: [descriptors::Binding; 9] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::FRAGMENT),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
@@ -198,6 +202,7 @@ const BINDINGS: [descriptors::Binding; 8] = [
     (5, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (6, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (7, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
+    (8, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
 ];
 
 /// Whether a format stores sRGB-encoded values (the hardware encodes on write).
@@ -222,6 +227,8 @@ pub struct CompositeInputs<'a> {
     pub edges: &'a EdgePass,
     /// The distance field.
     pub distance: &'a DistancePass,
+    /// The object-space contours' coverage.
+    pub contours: &'a ContourPass,
     /// The silk image (or a white texel) and its sampler.
     pub silk: (vk::ImageView, vk::Sampler),
     /// The frame uniforms.
@@ -291,6 +298,7 @@ impl CompositePass {
             silk,
             vk::Bool32::from(variant.layers.wash),
             vk::Bool32::from(variant.layers.water_line),
+            vk::Bool32::from(variant.object_lines),
         ];
         let entries: Vec<_> = (0..constants.len() as u32)
             .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
@@ -307,6 +315,7 @@ impl CompositePass {
                 vertex_attributes: &[],
                 color_formats: &[self.target_format],
                 depth_format: None,
+                blend_max: false,
                 layout: self.layout,
             },
         )?;
@@ -329,6 +338,7 @@ impl CompositePass {
                 (5, Resource::StorageImage(inputs.edges.edges.view)),
                 (6, Resource::StorageImage(inputs.distance.seeds.view)),
                 (7, Resource::SampledImage(inputs.silk.0, inputs.silk.1)),
+                (8, Resource::StorageImage(inputs.contours.contours.view)),
             ],
         );
     }

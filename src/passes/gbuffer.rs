@@ -328,6 +328,7 @@ fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<v
             vertex_attributes: &attributes,
             color_formats: &COLOR_FORMATS,
             depth_format: Some(DEPTH_FORMAT),
+            blend_max: false,
             layout,
         },
     )

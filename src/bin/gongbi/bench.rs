@@ -95,6 +95,7 @@ pub fn run(renderer: &mut Renderer, camera: &Camera, frames: usize) -> Result<Re
             ("shading", of(|t| t.shading_ms)),
             ("edges", of(|t| t.edges_ms)),
             ("distance", of(|t| t.distance_ms)),
+            ("contours", of(|t| t.contours_ms)),
             ("composite", of(|t| t.composite_ms)),
         ],
         frame: of(|t| t.frame_ms),

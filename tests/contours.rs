@@ -1,0 +1,150 @@
+//! Object-space contours (SPEC §5, `lines.method = "object"`): the contour pass's lines against
+//! the CPU ground truth of `gongbi::ground_truth` on the GPU's own depth, their ink in the
+//! frame, and the records following the scene and the style.
+
+mod common;
+
+use glam::Vec3;
+use gongbi::ground_truth::line_quality;
+use gongbi::style::LineMethod;
+use gongbi::{Camera, Renderer, Scene, Style};
+
+fn object_style() -> Style {
+    let mut style = Style::gongbi();
+    style.lines.method = LineMethod::Object;
+    style
+}
+
+fn camera(scene: &Scene, width: u32, height: u32) -> Camera {
+    Camera::framing_scene(scene, width as f32 / height as f32).unwrap()
+}
+
+/// How many pixels have some coverage in channel `channel` (0 silhouette, 1 convex crease,
+/// 2 concave crease).
+fn covered(renderer: &Renderer, channel: usize) -> usize {
+    renderer.read_contours().unwrap().iter().filter(|c| c[channel] > 0).count()
+}
+
+#[test]
+fn object_lines_match_the_ground_truth() {
+    // The sphere's outline is a silhouette of mesh edges, the cube's edges convex creases (or
+    // silhouettes where a face turns away), all within 1.5 px of the truth and all of it found.
+    let ctx = common::context();
+    let scene = common::sphere_and_cube(1.0, 48);
+    let (w, h) = (320, 240);
+    for eye in [Vec3::new(0.6, 0.8, 2.5), Vec3::new(-2.0, -0.5, 1.2), Vec3::new(1.8, 1.9, -0.9)] {
+        let mut renderer = common::renderer(&ctx, &scene, w, h, object_style());
+        let camera = Camera { eye, ..camera(&scene, w, h) };
+        let q = line_quality(&mut renderer, &scene, &camera, 1.5).unwrap();
+        eprintln!("eye {eye}: {q:?}");
+        assert!(q.silhouette.truth > 200 && q.crease.truth > 50, "{q:?}");
+        for (what, value) in [
+            ("silhouette precision", q.silhouette.precision),
+            ("silhouette recall", q.silhouette.recall),
+            ("crease precision", q.crease.precision),
+            ("crease recall", q.crease.recall),
+        ] {
+            assert!(value >= 0.99, "eye {eye}: {what} {value:.3}");
+        }
+    }
+    common::assert_silent(&ctx.validation());
+}
+
+#[test]
+fn a_concave_groove_is_a_concave_crease() {
+    // A V-groove of 60° opening seen from its open side: its valley is a concave crease (below
+    // 75°), drawn in the concave channel only; at 90° (above 75°) there is no valley line.
+    let ctx = common::context();
+    for (opening_deg, expect_line) in [(60.0f32, true), (90.0, false)] {
+        // A groove along y opening towards +z (as tests/lines.rs builds it), seen from +z.
+        let half = (opening_deg * 0.5).to_radians();
+        let (s, c) = (half.sin(), half.cos());
+        let positions = vec![
+            Vec3::new(0.0, -1.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(-s, -1.0, c),
+            Vec3::new(-s, 1.0, c),
+            Vec3::new(s, -1.0, c),
+            Vec3::new(s, 1.0, c),
+        ];
+        let groove = gongbi::geometry::IndexedMesh::from_triangles(
+            positions,
+            &[[0, 1, 3], [0, 3, 2], [0, 4, 5], [0, 5, 1]],
+        );
+        let mesh = gongbi::shapes::mesh("groove", &groove, 0).unwrap();
+        let scene =
+            common::one_mesh_scene(mesh, Default::default(), gongbi::scene::Lights::default());
+        let (w, h) = (200, 200);
+        let mut renderer = common::renderer(&ctx, &scene, w, h, object_style());
+        let eye = Vec3::new(0.0, 0.0, 3.0);
+        let target = Vec3::new(0.0, 0.0, 0.4);
+        let d = (eye - target).length();
+        let camera =
+            Camera { eye, target, up: Vec3::Y, fov_y_deg: 40.0, near: d * 0.05, far: d * 10.0 };
+        renderer.render(&camera).unwrap();
+        let (convex, concave) = (covered(&renderer, 1), covered(&renderer, 2));
+        eprintln!("{opening_deg}°: convex {convex} px, concave {concave} px");
+        assert_eq!(convex, 0, "{opening_deg}°: no convex crease");
+        match expect_line {
+            true => assert!(concave > 100, "{opening_deg}°: the valley, {concave} px"),
+            false => assert_eq!(concave, 0, "{opening_deg}°: no valley line"),
+        }
+    }
+    common::assert_silent(&ctx.validation());
+}
+
+#[test]
+fn the_frame_inks_the_object_lines() {
+    // Where the contour pass covers a pixel fully with a silhouette, the frame shows the
+    // silhouette ink (within the 8-bit rounding of the sRGB target). Widths scale with the
+    // output height: 4 px at 1080 is 1.8 px here, enough to cover the pixels at its centre.
+    let ctx = common::context();
+    let scene = common::sphere_and_cube(1.0, 48);
+    let (w, h) = (480, 480);
+    let mut style = object_style();
+    style.lines.silhouette.width = 4.0;
+    let mut renderer = common::renderer(&ctx, &scene, w, h, style);
+    let image = renderer.render(&camera(&scene, w, h)).unwrap();
+    let contours = renderer.read_contours().unwrap();
+    let ink = renderer.style().lines.silhouette.ink.map(|c| (c * 255.0).round() as i32);
+    let full: Vec<usize> = (0..contours.len()).filter(|&i| contours[i][0] == 255).collect();
+    assert!(full.len() > 100, "{} fully covered silhouette pixels", full.len());
+    for &i in &full {
+        let p = image.get_pixel(i as u32 % w, i as u32 / w).0;
+        let off = (0..3).map(|c| (p[c] as i32 - ink[c]).abs()).max().unwrap();
+        assert!(off <= 1, "pixel {i}: {p:?} against the ink {ink:?}");
+    }
+    common::assert_silent(&ctx.validation());
+}
+
+#[test]
+fn the_records_follow_the_style_and_the_meshes() {
+    let ctx = common::context();
+    let scene = common::sphere_and_cube(1.0, 32);
+    let (w, h) = (256, 192);
+    let camera = Camera { eye: Vec3::new(0.0, 0.5, 4.0), ..camera(&scene, w, h) };
+    let mut renderer = common::renderer(&ctx, &scene, w, h, Style::gongbi());
+    let screen = renderer.render(&camera).unwrap();
+    assert_eq!(covered(&renderer, 0), 0, "the screen-space method draws no contours");
+
+    renderer.set_style(object_style()).unwrap();
+    let object = renderer.render(&camera).unwrap();
+    let before = covered(&renderer, 0);
+    assert!(before > 100, "{before} silhouette pixels");
+    assert_ne!(object, screen, "the object-space lines are not the screen-space ones");
+
+    // A mesh added off to the side gets its outline; removed, it is gone again.
+    let cube = gongbi::shapes::cuboid(Vec3::new(1.1, -0.2, -0.2), Vec3::new(1.5, 0.2, 0.2));
+    let id = renderer.add_mesh(&gongbi::shapes::mesh("extra", &cube, 0).unwrap()).unwrap();
+    renderer.render(&camera).unwrap();
+    let with = covered(&renderer, 0) + covered(&renderer, 1);
+    renderer.remove_mesh(id).unwrap();
+    assert_eq!(renderer.render(&camera).unwrap(), object, "back to the frame without the mesh");
+    let without = covered(&renderer, 0) + covered(&renderer, 1);
+    assert!(with > without + 50, "with the mesh {with} px, without {without} px");
+
+    // Back to the screen-space method: the same frame as before.
+    renderer.set_style(Style::gongbi()).unwrap();
+    assert_eq!(renderer.render(&camera).unwrap(), screen);
+    common::assert_silent(&ctx.validation());
+}
