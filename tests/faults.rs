@@ -155,6 +155,96 @@ fn out_of_memory_in_resize_or_upload_keeps_the_last_good_state() {
     common::assert_silent(&log);
 }
 
+/// Out of memory while switching to object-space lines or adding a mesh with them: the error
+/// comes back, and the renderer goes on drawing what it drew.
+#[test]
+fn out_of_memory_in_object_lines_keeps_the_last_good_state() {
+    let ctx = common::context();
+    let log = ctx.validation();
+    let camera = common::front_camera(3.0, 40.0);
+    let object = Style {
+        lines: gongbi::style::Lines {
+            method: gongbi::style::LineMethod::Object,
+            ..Style::gongbi().lines
+        },
+        ..Style::gongbi()
+    };
+    {
+        let mut renderer = common::renderer(&ctx, &cube_scene(), 48, 32, Style::gongbi());
+        let good = renderer.render(&camera).unwrap();
+        let mut failures = 0;
+        for after in 0..8 {
+            ctx.inject_fault(Fault::OutOfMemory { after });
+            match renderer.set_style(object.clone()) {
+                Err(Error::OutOfMemory { .. }) => {
+                    failures += 1;
+                    assert_eq!(renderer.style(), &Style::gongbi());
+                    assert_eq!(renderer.render(&camera).unwrap(), good, "allocation {after}");
+                }
+                Err(e) => panic!("allocation {after} failing gave {e}"),
+                Ok(()) => {
+                    ctx.inject_fault(Fault::OutOfMemory { after: u64::MAX });
+                    break;
+                }
+            }
+        }
+        assert!(failures > 0, "the records' upload allocates");
+        let good = renderer.render(&camera).unwrap();
+        let ids = renderer.mesh_ids();
+        let extra = gongbi::shapes::cuboid(Vec3::new(0.6, -0.2, -0.2), Vec3::new(1.0, 0.2, 0.2));
+        let extra = gongbi::shapes::mesh("extra", &extra, 0).unwrap();
+        failures = 0;
+        for after in 0..16 {
+            ctx.inject_fault(Fault::OutOfMemory { after });
+            match renderer.add_mesh(&extra) {
+                Err(Error::OutOfMemory { .. }) => {
+                    failures += 1;
+                    assert_eq!(renderer.mesh_ids(), ids, "allocation {after}");
+                    assert_eq!(renderer.render(&camera).unwrap(), good, "allocation {after}");
+                }
+                Err(e) => panic!("allocation {after} failing gave {e}"),
+                Ok(_) => {
+                    ctx.inject_fault(Fault::OutOfMemory { after: u64::MAX });
+                    break;
+                }
+            }
+        }
+        // The mesh's two uploads and the records' (each a staging buffer and a buffer).
+        assert!(failures >= 5, "{failures} failing allocations");
+    }
+    drop(ctx);
+    common::assert_silent(&log);
+}
+
+/// With object-space lines too, a steady frame creates nothing: the edge records are made
+/// when the scene or the method changes, not per frame.
+#[test]
+fn a_steady_object_lines_frame_creates_nothing() {
+    let ctx = common::context();
+    let log = ctx.validation();
+    {
+        let mut style = Style::gongbi();
+        style.lines.method = gongbi::style::LineMethod::Object;
+        let mut renderer = common::renderer(&ctx, &sphere_scene(), 64, 48, style);
+        let mut camera = common::front_camera(3.0, 40.0);
+        for view in [View::Lines, View::Final] {
+            renderer.set_view(view).unwrap();
+            renderer.render(&camera).unwrap();
+        }
+        renderer.timings().unwrap();
+        let before = ctx.object_counts();
+        for frame in 0..12 {
+            camera.eye = glam::Quat::from_rotation_y(frame as f32 * 0.4) * Vec3::new(0.0, 1.0, 3.0);
+            renderer.set_view(if frame % 4 == 3 { View::Lines } else { View::Final }).unwrap();
+            renderer.render(&camera).unwrap();
+            renderer.timings().unwrap();
+        }
+        assert_eq!(ctx.object_counts(), before, "12 steady frames created objects or memory");
+    }
+    drop(ctx);
+    common::assert_silent(&log);
+}
+
 /// After the first frames, a frame creates no Vulkan object and allocates no memory: not in
 /// `render`, not when the camera moves, and not in a view and style already used together.
 #[test]

@@ -10,8 +10,8 @@
 //! Left drag orbits, right or middle drag pans, the wheel zooms, F frames the model again,
 //! the number keys pick the view in `View::ALL`'s order (1 final, 2 normal, 3 facet-normal,
 //! 4 depth, 5 ambient, 6 curvature, 7 steps, 8 lines), P switches the style (`--style`,
-//! then the presets), O, C and M toggle silhouette, crease and material-boundary lines, S
-//! saves a screenshot, Esc quits. The title shows the frame time and each pass's GPU time.
+//! then the presets), O, C and M toggle silhouette, crease and material-boundary lines, L
+//! switches between screen-space and object-space lines, S saves a screenshot, Esc quits. The title shows the frame time and each pass's GPU time.
 //! `GONGBI_VALIDATION=1` turns the validation layers on; any message makes the demo exit
 //! non-zero with their count.
 

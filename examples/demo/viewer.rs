@@ -9,6 +9,7 @@ use ash::vk;
 use gongbi::context::ValidationLog;
 use gongbi::renderer::{FrameId, PassTimings};
 use gongbi::scene::Bounds;
+use gongbi::style::LineMethod;
 use gongbi::swapchain::Swapchain;
 use gongbi::{Camera, Context, ContextDesc, Renderer, RendererDesc, Scene, Style, View};
 use winit::dpi::{PhysicalPosition, PhysicalSize};
@@ -75,6 +76,8 @@ pub struct Viewer {
     preset: usize,
     /// Silhouette, crease and material-boundary lines on or off, over every preset.
     lines_on: [bool; 3],
+    /// L: the other line method (screen or object space) than the style's, over every preset.
+    other_method: bool,
     view: usize,
     model_name: String,
     /// The swapchain no longer fits the window: recreate it before the next frame.
@@ -156,7 +159,7 @@ impl Viewer {
             extent => extent,
         };
         let lines_on = [true; 3];
-        let style = styled(&options.styles[0].1, lines_on);
+        let style = styled(&options.styles[0].1, lines_on, false);
         let desc = RendererDesc {
             extent,
             target_format: swapchain.format(),
@@ -182,6 +185,7 @@ impl Viewer {
             styles: options.styles.clone(),
             preset: 0,
             lines_on,
+            other_method: false,
             view: options.view,
             model_name: options.model_name.clone(),
             stale: false,
@@ -286,13 +290,18 @@ impl Viewer {
             KeyCode::KeyF => self.camera = framing(scene, self.renderer.extent()),
             KeyCode::KeyP => {
                 self.preset = (self.preset + 1) % self.styles.len();
-                let style = styled(&self.styles[self.preset].1, self.lines_on);
+                let style = styled(&self.styles[self.preset].1, self.lines_on, self.other_method);
                 self.renderer.set_style(style).map_err(|e| e.to_string())?;
             }
             KeyCode::KeyO | KeyCode::KeyC | KeyCode::KeyM => {
                 let Some(line) = line else { return Ok(Next::Continue) };
                 self.lines_on[line] = !self.lines_on[line];
-                let style = styled(&self.styles[self.preset].1, self.lines_on);
+                let style = styled(&self.styles[self.preset].1, self.lines_on, self.other_method);
+                self.renderer.set_style(style).map_err(|e| e.to_string())?;
+            }
+            KeyCode::KeyL => {
+                self.other_method = !self.other_method;
+                let style = styled(&self.styles[self.preset].1, self.lines_on, self.other_method);
                 self.renderer.set_style(style).map_err(|e| e.to_string())?;
             }
             KeyCode::KeyS => self.screenshot_wanted = true,
@@ -385,7 +394,7 @@ impl Viewer {
                 eprintln!("demo: reloaded {}", self.styles[0].0);
                 self.styles[0].1 = style;
                 if self.preset == 0 {
-                    let style = styled(&self.styles[0].1, self.lines_on);
+                    let style = styled(&self.styles[0].1, self.lines_on, self.other_method);
                     self.renderer.set_style(style).map_err(|e| e.to_string())?;
                 }
             }
@@ -487,8 +496,12 @@ impl Viewer {
             .zip(self.lines_on)
             .map(|(&key, on)| if on { key } else { '-' })
             .collect();
+        let method = match self.renderer.style().lines.method {
+            LineMethod::Screen => "screen",
+            LineMethod::Object => "object",
+        };
         let mut title = format!(
-            "gongbi — {} — {} · {} · lines {lines}",
+            "gongbi — {} — {} · {} · lines {lines} ({method})",
             self.model_name,
             View::ALL[self.view].1,
             self.styles[self.preset].0
@@ -498,8 +511,14 @@ impl Viewer {
         }
         if let Some(gpu) = self.stats.gpu {
             title += &format!(
-                " · GPU: g-buffer {:.2}, shading {:.2}, edges {:.2}, composite {:.2} ms",
-                gpu.gbuffer_ms, gpu.shading_ms, gpu.edges_ms, gpu.composite_ms
+                " · GPU: g-buffer {:.2}, shading {:.2}, edges {:.2}, distance {:.2}, contours \
+                 {:.2}, composite {:.2} ms",
+                gpu.gbuffer_ms,
+                gpu.shading_ms,
+                gpu.edges_ms,
+                gpu.distance_ms,
+                gpu.contours_ms,
+                gpu.composite_ms
             );
         }
         title
@@ -530,10 +549,17 @@ impl Viewer {
     }
 }
 
-/// The style with the silhouette, crease and material lines switched as `lines_on`.
-fn styled(style: &Style, lines_on: [bool; 3]) -> Style {
+/// The style with the silhouette, crease and material lines switched as `lines_on`, and the
+/// other line method than its own when `other_method`.
+fn styled(style: &Style, lines_on: [bool; 3], other_method: bool) -> Style {
     let mut style = style.clone();
     let lines = &mut style.lines;
+    if other_method {
+        lines.method = match lines.method {
+            LineMethod::Screen => LineMethod::Object,
+            LineMethod::Object => LineMethod::Screen,
+        };
+    }
     for (line, on) in
         [&mut lines.silhouette, &mut lines.crease, &mut lines.material].into_iter().zip(lines_on)
     {
