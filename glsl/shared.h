@@ -60,6 +60,15 @@
 #define CONTOUR_TWO_FACES 0u
 #define CONTOUR_WEDGE 1u
 #define CONTOUR_BOUNDARY 2u
+// The cull stage's lines: the record's index | CONTOUR_SWAPPED (its faces run the other way
+// round the eye's wedge) | the line type << CONTOUR_KIND_SHIFT (0 silhouette, 1 convex crease,
+// 2 concave crease); at most CONTOUR_INDEX_MASK + 1 records.
+#define CONTOUR_INDEX_MASK 0x1FFFFFFFu
+#define CONTOUR_SWAPPED 0x20000000u
+#define CONTOUR_KIND_SHIFT 30
+#define CONTOUR_GROUP_SIZE 64
+// A dispatch's width in groups; more groups go in further rows.
+#define CONTOUR_GROUPS_PER_ROW 65535u
 
 // The colours of the steps view, level 0 upward, sRGB 0xRRGGBB: distinct hues light to dark
 // neighbours so adjacent levels never look alike.

@@ -55,6 +55,8 @@ pub fn allocate(
 pub enum Resource {
     /// A uniform buffer, whole.
     UniformBuffer(vk::Buffer),
+    /// A storage buffer, whole.
+    StorageBuffer(vk::Buffer),
     /// A storage image in `GENERAL` layout.
     StorageImage(vk::ImageView),
     /// A sampled image in `SHADER_READ_ONLY_OPTIMAL` layout with its sampler.
@@ -66,7 +68,7 @@ pub fn write(device: &ash::Device, set: vk::DescriptorSet, resources: &[(u32, Re
     let buffers: Vec<_> = resources
         .iter()
         .map(|(_, r)| match r {
-            Resource::UniformBuffer(buffer) => {
+            Resource::UniformBuffer(buffer) | Resource::StorageBuffer(buffer) => {
                 [vk::DescriptorBufferInfo { buffer: *buffer, offset: 0, range: vk::WHOLE_SIZE }]
             }
             _ => [vk::DescriptorBufferInfo::default()],
@@ -85,7 +87,9 @@ pub fn write(device: &ash::Device, set: vk::DescriptorSet, resources: &[(u32, Re
                 image_view: *view,
                 image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             }],
-            Resource::UniformBuffer(_) => [vk::DescriptorImageInfo::default()],
+            Resource::UniformBuffer(_) | Resource::StorageBuffer(_) => {
+                [vk::DescriptorImageInfo::default()]
+            }
         })
         .collect();
     let writes: Vec<_> = resources
@@ -96,6 +100,9 @@ pub fn write(device: &ash::Device, set: vk::DescriptorSet, resources: &[(u32, Re
             match resource {
                 Resource::UniformBuffer(_) => write
                     .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                    .buffer_info(&buffers[i]),
+                Resource::StorageBuffer(_) => write
+                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
                     .buffer_info(&buffers[i]),
                 Resource::StorageImage(_) => {
                     write.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i])

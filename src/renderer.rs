@@ -44,7 +44,7 @@ use crate::gpu_types::{bytes_of, FrameUniforms};
 use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::composite::{ink_radius, CompositeInputs, CompositePass, Layers, Variant};
 pub use crate::passes::composite::{line_colors, step_color, View};
-use crate::passes::contours::{self, ContourPass};
+use crate::passes::contours::{self, ContourPass, EdgeRecords};
 use crate::passes::distance::{self, DistanceImages, DistancePass};
 use crate::passes::edges::{self, EdgePass};
 use crate::passes::gbuffer::{self, GBuffer, GBufferPass};
@@ -168,7 +168,7 @@ struct SceneState {
     /// Each drawn mesh's positions and indices, for the object-space contours' edge records.
     geometry: Vec<(MeshId, Geometry)>,
     /// The edge records of the meshes drawn, while the style's line method is `Object`.
-    contours: Option<ContourRecords>,
+    contours: Option<EdgeRecords>,
 }
 
 /// A mesh's positions and triangle indices, kept on the host.
@@ -186,34 +186,10 @@ impl Geometry {
     }
 }
 
-/// The object-space contours' records on the GPU.
-struct ContourRecords {
-    buffer: Option<Buffer>,
-    count: u32,
-}
-
-impl ContourRecords {
-    /// Builds and uploads the records of `geometry` (no buffer when there are none).
-    fn new(ctx: &Context, geometry: &[(MeshId, Geometry)]) -> Result<ContourRecords> {
-        let meshes = geometry.iter().map(|(_, g)| (g.positions.iter().copied(), &g.indices[..]));
-        let records = crate::contours::records(meshes);
-        let count = u32::try_from(records.len())
-            .map_err(|_| Error::invalid("scene", "too many edges for the contour pass"))?;
-        let buffer = match records.is_empty() {
-            true => None,
-            false => Some(ctx.upload_buffer(
-                "contour records",
-                crate::gpu_types::slice_bytes(&records),
-                vk::BufferUsageFlags::VERTEX_BUFFER,
-            )?),
-        };
-        Ok(ContourRecords { buffer, count })
-    }
-
-    /// The buffer and record count to draw, if any.
-    fn draw(&self) -> Option<(vk::Buffer, u32)> {
-        self.buffer.as_ref().map(|b| (b.raw, self.count))
-    }
+/// The edge records of `geometry` on the GPU (none without edges).
+fn edge_records(ctx: &Context, geometry: &[(MeshId, Geometry)]) -> Result<Option<EdgeRecords>> {
+    let meshes = geometry.iter().map(|(_, g)| (g.positions.iter().copied(), &g.indices[..]));
+    EdgeRecords::new(ctx, &crate::contours::records(meshes))
 }
 
 impl SceneState {
@@ -236,7 +212,7 @@ impl SceneState {
 enum Retired {
     Scene(Box<GpuScene>),
     Mesh(MeshBuffers),
-    Buffer(Buffer),
+    Contours(EdgeRecords),
 }
 
 impl Retired {
@@ -244,7 +220,7 @@ impl Retired {
         match self {
             Retired::Scene(scene) => scene.destroy(ctx),
             Retired::Mesh(buffers) => buffers.destroy(ctx),
-            Retired::Buffer(buffer) => ctx.destroy_buffer(buffer),
+            Retired::Contours(records) => records.destroy(ctx),
         }
     }
 }
@@ -486,8 +462,8 @@ impl Renderer {
         let geometry: Vec<_> =
             gpu.draws.iter().zip(drawn).map(|(d, m)| (d.mesh, Geometry::of(m))).collect();
         let contours = match self.style.lines.method {
-            LineMethod::Object => match ContourRecords::new(&self.ctx, &geometry) {
-                Ok(records) => Some(records),
+            LineMethod::Object => match edge_records(&self.ctx, &geometry) {
+                Ok(records) => records,
                 Err(e) => {
                     gpu.destroy(&self.ctx);
                     return Err(e);
@@ -571,14 +547,14 @@ impl Renderer {
         let Some(scene) = self.scene.as_mut() else { return Ok(()) };
         let old = scene.contours.take();
         let new = match self.style.lines.method {
-            LineMethod::Object => Some(ContourRecords::new(&self.ctx, &scene.geometry)),
-            LineMethod::Screen => None,
+            LineMethod::Object => edge_records(&self.ctx, &scene.geometry),
+            LineMethod::Screen => Ok(None),
         };
-        if let Some(buffer) = old.and_then(|o| o.buffer) {
-            self.retire(Retired::Buffer(buffer));
+        if let Some(old) = old {
+            self.retire(Retired::Contours(old));
         }
-        if let (Some(new), Some(scene)) = (new, self.scene.as_mut()) {
-            scene.contours = Some(new?);
+        if let Some(scene) = self.scene.as_mut() {
+            scene.contours = new?;
         }
         Ok(())
     }
@@ -586,8 +562,8 @@ impl Renderer {
     /// Retires everything a replaced scene owns on the GPU.
     fn retire_scene(&mut self, old: SceneState) {
         self.retire(Retired::Scene(Box::new(old.gpu)));
-        if let Some(buffer) = old.contours.and_then(|c| c.buffer) {
-            self.retire(Retired::Buffer(buffer));
+        if let Some(records) = old.contours {
+            self.retire(Retired::Contours(records));
         }
     }
 
@@ -674,9 +650,7 @@ impl Renderer {
         // A change to the object-space method makes the scene's contour records first.
         let method_changed = style.lines.method != self.style.lines.method;
         let records = match (&self.scene, method_changed, style.lines.method) {
-            (Some(scene), true, LineMethod::Object) => {
-                Some(ContourRecords::new(&self.ctx, &scene.geometry)?)
-            }
+            (Some(scene), true, LineMethod::Object) => edge_records(&self.ctx, &scene.geometry)?,
             _ => None,
         };
         let current = self.silk.as_ref().and_then(|s| s.path.clone());
@@ -694,8 +668,8 @@ impl Renderer {
             let silk = match silk {
                 Ok(silk) => silk,
                 Err(e) => {
-                    if let Some(buffer) = records.and_then(|r| r.buffer) {
-                        self.ctx.destroy_buffer(buffer);
+                    if let Some(records) = records {
+                        records.destroy(&self.ctx);
                     }
                     return Err(e);
                 }
@@ -709,11 +683,12 @@ impl Renderer {
             scene.gpu.restyle(&scene.materials, &style);
         }
         if method_changed {
-            let old = self.scene.as_mut().and_then(|scene| {
-                std::mem::replace(&mut scene.contours, records).and_then(|c| c.buffer)
-            });
-            if let Some(buffer) = old {
-                self.retire(Retired::Buffer(buffer));
+            let old = self
+                .scene
+                .as_mut()
+                .and_then(|scene| std::mem::replace(&mut scene.contours, records));
+            if let Some(old) = old {
+                self.retire(Retired::Contours(old));
             }
         }
         self.style = style;
@@ -987,7 +962,7 @@ impl Renderer {
         timestamp(4);
         let records = self.scene.as_ref().and_then(|s| s.contours.as_ref());
         match self.style.lines.method {
-            LineMethod::Object => contours.record(device, cmd, records.and_then(|r| r.draw())),
+            LineMethod::Object => contours.record(device, cmd, records),
             LineMethod::Screen => contours.record(device, cmd, None),
         }
         timestamp(5);
@@ -1302,8 +1277,8 @@ impl Drop for Renderer {
         }
         if let Some(scene) = self.scene.take() {
             scene.gpu.destroy(&ctx);
-            if let Some(buffer) = scene.contours.and_then(|c| c.buffer) {
-                ctx.destroy_buffer(buffer);
+            if let Some(records) = scene.contours {
+                records.destroy(&ctx);
             }
         }
         if let Some(pass) = self.composite.take() {

@@ -121,7 +121,7 @@ pub enum LineMethod {
     Screen,
     /// The paper's edge test on the mesh's own edges every frame (the contour pass), drawn as
     /// anti-aliased quads of uniform width: exact, sub-pixel lines. Costs a host copy of the
-    /// scene's positions and indices and 64 bytes of GPU memory per edge. Material boundaries,
+    /// scene's positions and indices and 68 bytes of GPU memory per edge. Material boundaries,
     /// the wash and the water line still come from the edge-detection pass.
     Object,
 }

@@ -1,9 +1,11 @@
-//! The contour pass (graphics, `lines.method = "object"` only): SPEC §5's object-space
-//! contours. Every edge record of the scene ([`crate::contours`]) is an instance of a quad;
-//! `glsl/contour.vert` classifies the edge against the eye (silhouette, convex or concave
-//! crease, or nothing) and spans the line's width around the projected segment;
-//! `glsl/contour.frag` writes the pixel's coverage by the line where it is visible against the
-//! G-buffer's depth. The coverage image (`R8G8B8A8_UNORM`: silhouette, convex crease, concave
+//! The contour pass (`lines.method = "object"` only): SPEC §5's object-space contours, in two
+//! stages. A compute stage (`glsl/contour_cull.comp`) classifies every edge record of the scene
+//! ([`crate::contours`]) against the eye — silhouette, convex or concave crease, or nothing —
+//! and appends the lines to a buffer, counting them into an indirect draw; the draw stage makes
+//! each line a quad (`glsl/contour.vert`, its width around the projected segment) and writes the
+//! pixel's coverage by the line where it is visible against the G-buffer's depth
+//! (`glsl/contour.frag`). Classifying in compute keeps the vertex work to the lines alone (a few
+//! per cent of the edges); CPU drivers run compute on every core. The coverage image (`R8G8B8A8_UNORM`: silhouette, convex crease, concave
 //! crease) is blended with `MAX`, so where lines meet or overlap a pixel keeps the larger
 //! coverage instead of darkening. The composite inks silhouettes and creases from it instead of
 //! the edge pass's flags; material boundaries still come from the flags (they are exact in
@@ -14,13 +16,17 @@
 
 use ash::vk;
 
+use gpu_allocator::MemoryLocation;
+
 use crate::context::Context;
 use crate::contours::ContourRecord;
 use crate::descriptors::{self, Resource};
-use crate::error::Result;
-use crate::memory::{Image, ImageDesc};
+use crate::error::{Error, Result};
+use crate::gpu_types::{bytes_of, slice_bytes};
+use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::gbuffer::GBuffer;
 use crate::pipeline;
+use crate::shaders::shared::{CONTOUR_GROUPS_PER_ROW, CONTOUR_GROUP_SIZE, CONTOUR_INDEX_MASK};
 use crate::shaders::spirv;
 use crate::sync::{self, Access};
 
@@ -32,16 +38,126 @@ const BINDINGS: [descriptors::Binding; 2] = [
         0,
         vk::DescriptorType::UNIFORM_BUFFER,
         vk::ShaderStageFlags::from_raw(
-            vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::FRAGMENT.as_raw(),
+            vk::ShaderStageFlags::VERTEX.as_raw()
+                | vk::ShaderStageFlags::FRAGMENT.as_raw()
+                | vk::ShaderStageFlags::COMPUTE.as_raw(),
         ),
     ),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
 ];
 
+/// Set 1, one per [`EdgeRecords`]: the records, the lines the cull stage keeps, the draw.
+const RECORD_BINDINGS: [descriptors::Binding; 3] = [
+    (
+        0,
+        vk::DescriptorType::STORAGE_BUFFER,
+        vk::ShaderStageFlags::from_raw(
+            vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
+        ),
+    ),
+    (
+        1,
+        vk::DescriptorType::STORAGE_BUFFER,
+        vk::ShaderStageFlags::from_raw(
+            vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
+        ),
+    ),
+    (2, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+];
+
+/// A scene's edge records on the GPU with what the pass needs to draw them: the lines buffer
+/// the cull stage fills, the indirect draw it counts into, and their descriptor set. Made when
+/// the scene or the line method changes, never per frame.
+pub struct EdgeRecords {
+    records: Buffer,
+    lines: Buffer,
+    draw: Buffer,
+    set: descriptors::OwnedSet,
+    count: u32,
+}
+
+impl EdgeRecords {
+    /// Uploads `records` and makes the buffers and set to draw them; `None` for no records.
+    ///
+    /// Errors: more records than `CONTOUR_INDEX_MASK + 1`, or out of memory.
+    pub fn new(ctx: &Context, records: &[ContourRecord]) -> Result<Option<EdgeRecords>> {
+        if records.is_empty() {
+            return Ok(None);
+        }
+        let count = u32::try_from(records.len())
+            .ok()
+            .filter(|&n| n - 1 <= CONTOUR_INDEX_MASK)
+            .ok_or_else(|| {
+                Error::invalid(
+                    "scene",
+                    format!(
+                        "{} edges (the contour pass takes at most {})",
+                        records.len(),
+                        CONTOUR_INDEX_MASK as u64 + 1
+                    ),
+                )
+            })?;
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let records = ctx.upload_buffer("contour records", slice_bytes(records), storage)?;
+        let lines = match ctx.create_buffer(
+            "contour lines",
+            u64::from(count) * 4,
+            storage,
+            MemoryLocation::GpuOnly,
+        ) {
+            Ok(lines) => lines,
+            Err(e) => {
+                ctx.destroy_buffer(records);
+                return Err(e);
+            }
+        };
+        let usage =
+            storage | vk::BufferUsageFlags::INDIRECT_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
+        let draw = match ctx.create_buffer("contour draw", 16, usage, MemoryLocation::GpuOnly) {
+            Ok(draw) => draw,
+            Err(e) => {
+                ctx.destroy_buffer(records);
+                ctx.destroy_buffer(lines);
+                return Err(e);
+            }
+        };
+        let set = match descriptors::OwnedSet::new(ctx.device(), &RECORD_BINDINGS) {
+            Ok(set) => set,
+            Err(e) => {
+                ctx.destroy_buffer(records);
+                ctx.destroy_buffer(lines);
+                ctx.destroy_buffer(draw);
+                return Err(e);
+            }
+        };
+        descriptors::write(
+            ctx.device(),
+            set.set,
+            &[
+                (0, Resource::StorageBuffer(records.raw)),
+                (1, Resource::StorageBuffer(lines.raw)),
+                (2, Resource::StorageBuffer(draw.raw)),
+            ],
+        );
+        Ok(Some(EdgeRecords { records, lines, draw, set, count }))
+    }
+
+    /// Destroys the buffers and the set. The GPU must be done with them.
+    pub fn destroy(self, ctx: &Context) {
+        self.set.destroy(ctx.device());
+        ctx.destroy_buffer(self.records);
+        ctx.destroy_buffer(self.lines);
+        ctx.destroy_buffer(self.draw);
+    }
+}
+
 /// The contour pass.
 pub struct ContourPass {
     set: Option<descriptors::OwnedSet>,
+    /// Set 1's layout, for the pipeline layout (each [`EdgeRecords`] has an identical one).
+    record_layout: vk::DescriptorSetLayout,
     layout: vk::PipelineLayout,
+    cull: vk::Pipeline,
     pipeline: vk::Pipeline,
     /// The per-pixel coverage by each line type, sized to the output.
     pub contours: Image,
@@ -61,13 +177,22 @@ impl ContourPass {
         let device = ctx.device();
         let mut pass = ContourPass {
             set: None,
+            record_layout: vk::DescriptorSetLayout::null(),
             layout: vk::PipelineLayout::null(),
+            cull: vk::Pipeline::null(),
             pipeline: vk::Pipeline::null(),
             contours: create_image(ctx, gbuffer.surface.desc.extent)?,
         };
         let built = (|| {
             let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
-            pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
+            let set_layout = set.layout;
+            pass.record_layout = descriptors::set_layout(device, &RECORD_BINDINGS)?;
+            let push =
+                vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).size(4);
+            pass.layout =
+                pipeline::pipeline_layout(device, &[set_layout, pass.record_layout], &[push])?;
+            pass.cull =
+                pipeline::compute_pipeline(device, spirv::CONTOUR_CULL_COMP, pass.layout, 0)?;
             pass.pipeline = create_pipeline(device, pass.layout)?;
             pass.write_set(device, gbuffer, frame_uniforms);
             Ok(())
@@ -107,19 +232,19 @@ impl ContourPass {
         self.write_set(ctx.device(), gbuffer, frame_uniforms);
     }
 
-    /// Records the pass: with `records` (the buffer and its count), clears the coverage and
-    /// draws every record's quad; without, only moves the image to `GENERAL`. The G-buffer's
-    /// writes must be visible to fragment reads (the G-buffer pass does that); leaves the
-    /// coverage in `GENERAL` for fragment reads.
+    /// Records the pass: with `records`, culls them, clears the coverage and draws the lines;
+    /// without, only moves the image to `GENERAL`. The frame uniforms' update and the G-buffer's
+    /// writes must be visible to shader reads (the renderer and the G-buffer pass do that);
+    /// leaves the coverage in `GENERAL` for fragment reads.
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
-        records: Option<(vk::Buffer, u32)>,
+        records: Option<&EdgeRecords>,
     ) {
         let image = &self.contours;
         let extent = image.desc.extent;
-        let Some((buffer, count)) = records else {
+        let Some(records) = records else {
             sync::image_barrier(
                 device,
                 cmd,
@@ -132,6 +257,56 @@ impl ContourPass {
             );
             return;
         };
+        let sets = [self.set.as_ref().map(|s| s.set).unwrap_or_default(), records.set.set];
+        // The previous frame's cull, draw and vertex reads are done before this frame's reset
+        // and cull overwrite the draw and the lines.
+        let readers = Access {
+            stage: vk::PipelineStageFlags2::DRAW_INDIRECT
+                | vk::PipelineStageFlags2::VERTEX_SHADER
+                | vk::PipelineStageFlags2::COMPUTE_SHADER,
+            access: vk::AccessFlags2::INDIRECT_COMMAND_READ
+                | vk::AccessFlags2::SHADER_STORAGE_READ
+                | vk::AccessFlags2::SHADER_STORAGE_WRITE,
+        };
+        let cull = Access {
+            stage: vk::PipelineStageFlags2::COMPUTE_SHADER,
+            access: vk::AccessFlags2::SHADER_STORAGE_READ | vk::AccessFlags2::SHADER_STORAGE_WRITE,
+        };
+        let groups = records.count.div_ceil(CONTOUR_GROUP_SIZE);
+        let (x, y) = (groups.min(CONTOUR_GROUPS_PER_ROW), groups.div_ceil(CONTOUR_GROUPS_PER_ROW));
+        let draw = vk::DrawIndirectCommand {
+            vertex_count: 6,
+            instance_count: 0,
+            first_vertex: 0,
+            first_instance: 0,
+        };
+        // SAFETY: a command buffer in the recording state; the handles are this pass's and the
+        // records', which outlive the frame (the renderer retires them, never destroys them
+        // under a pending frame).
+        unsafe {
+            sync::memory_barrier(device, cmd, readers, Access::TRANSFER_WRITE);
+            device.cmd_update_buffer(cmd, records.draw.raw, 0, bytes_of(&draw));
+            sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, cull);
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                self.layout,
+                0,
+                &sets,
+                &[],
+            );
+            let push = records.count;
+            device.cmd_push_constants(
+                cmd,
+                self.layout,
+                vk::ShaderStageFlags::COMPUTE,
+                0,
+                bytes_of(&push),
+            );
+            device.cmd_dispatch(cmd, x, y, 1);
+            sync::memory_barrier(device, cmd, cull, readers);
+        }
         sync::image_barrier(
             device,
             cmd,
@@ -152,8 +327,7 @@ impl ContourPass {
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
             .layer_count(1)
             .color_attachments(std::slice::from_ref(&attachment));
-        // SAFETY: a command buffer in the recording state; the handles are this pass's and the
-        // renderer's record buffer, which outlives the frame (it is retired, not destroyed).
+        // SAFETY: as above.
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
@@ -163,11 +337,10 @@ impl ContourPass {
                 vk::PipelineBindPoint::GRAPHICS,
                 self.layout,
                 0,
-                &[self.set.as_ref().map(|s| s.set).unwrap_or_default()],
+                &sets,
                 &[],
             );
-            device.cmd_bind_vertex_buffers(cmd, 0, &[buffer], &[0]);
-            device.cmd_draw(cmd, 6, count, 0, 0);
+            device.cmd_draw_indirect(cmd, records.draw.raw, 0, 1, 0);
             device.cmd_end_rendering(cmd);
         }
         sync::image_barrier(
@@ -187,8 +360,10 @@ impl ContourPass {
         let device = ctx.device();
         // SAFETY: created by this pass; null handles are ignored.
         unsafe {
+            device.destroy_pipeline(self.cull, None);
             device.destroy_pipeline(self.pipeline, None);
             device.destroy_pipeline_layout(self.layout, None);
+            device.destroy_descriptor_set_layout(self.record_layout, None);
         }
         if let Some(set) = &self.set {
             set.destroy(device);
@@ -206,31 +381,14 @@ pub fn create_image(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
 }
 
 fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<vk::Pipeline> {
-    let bindings = [vk::VertexInputBindingDescription::default()
-        .binding(0)
-        .stride(std::mem::size_of::<ContourRecord>() as u32)
-        .input_rate(vk::VertexInputRate::INSTANCE)];
-    let attribute = |location: u32, offset: usize| {
-        vk::VertexInputAttributeDescription::default()
-            .location(location)
-            .binding(0)
-            .format(vk::Format::R32G32B32A32_SFLOAT)
-            .offset(offset as u32)
-    };
-    let attributes = [
-        attribute(0, std::mem::offset_of!(ContourRecord, a)),
-        attribute(1, std::mem::offset_of!(ContourRecord, b)),
-        attribute(2, std::mem::offset_of!(ContourRecord, c0)),
-        attribute(3, std::mem::offset_of!(ContourRecord, c1)),
-    ];
     pipeline::graphics_pipeline(
         device,
         &pipeline::GraphicsDesc {
             vertex: spirv::CONTOUR_VERT,
             fragment: spirv::CONTOUR_FRAG,
             fragment_specialization: None,
-            vertex_bindings: &bindings,
-            vertex_attributes: &attributes,
+            vertex_bindings: &[],
+            vertex_attributes: &[],
             color_formats: &[CONTOURS_FORMAT],
             depth_format: None,
             blend_max: true,

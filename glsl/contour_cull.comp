@@ -1,0 +1,105 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// The contour pass's cull stage: every edge record (src/contours.rs) is classified against the
+// eye (SPEC §5, the paper's edge test on mesh edges, as src/ground_truth.rs classifies); the
+// lines — of a type that is on, not wholly behind the near or beyond the far plane — are
+// appended to `lines` and counted into the indirect draw's instance count.
+#include "shared.h"
+
+layout(local_size_x = CONTOUR_GROUP_SIZE) in;
+
+layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
+
+struct Record {
+    vec4 a;   // xyz: one end, w: CONTOUR_*
+    vec4 b;
+    vec4 c0;  // far corner of the first face
+    vec4 c1;  // far corner of the second
+};
+layout(set = 1, binding = 0, std430) readonly buffer Records { Record records[]; };
+layout(set = 1, binding = 1, std430) writeonly buffer Lines { uint lines[]; };
+layout(set = 1, binding = 2, std430) buffer Draw {
+    uint vertex_count;
+    uint instance_count;
+    uint first_vertex;
+    uint first_instance;
+} draw;
+
+layout(push_constant) uniform Push { uint record_count; };
+
+const uint NO_LINE = 3u;
+
+// Whether `e` lies in the wedge that runs counter-clockwise about `d` from `u` to `w` (all
+// perpendicular to d).
+bool in_wedge(vec3 d, vec3 u, vec3 w, vec3 e) {
+    float s_ue = dot(d, cross(u, e));
+    float s_ew = dot(d, cross(e, w));
+    return dot(d, cross(u, w)) >= 0.0 ? (s_ue >= 0.0 && s_ew >= 0.0) : (s_ue >= 0.0 || s_ew >= 0.0);
+}
+
+// The line the record is for an eye at `eye` (world space), or NO_LINE; `swapped` when its
+// faces run the other way round (c1 to c0 counter-clockwise) the eye's wedge.
+uint classify(Record r, vec3 eye, out bool swapped) {
+    swapped = false;
+    uint kind = uint(r.a.w);
+    if (kind == CONTOUR_BOUNDARY) {
+        return 0u;
+    }
+    vec3 a = r.a.xyz;
+    vec3 d = normalize(r.b.xyz - a);
+    vec3 u = r.c0.xyz - a;
+    vec3 w = r.c1.xyz - a;
+    vec3 e = eye - a;
+    u -= d * dot(u, d);
+    w -= d * dot(w, d);
+    e -= d * dot(e, d);
+    if (!in_wedge(d, u, w, e)) {
+        if (kind == CONTOUR_WEDGE) {
+            return NO_LINE;
+        }
+        if (!in_wedge(d, w, u, e)) {
+            // The two faces coincide: the surface ends here.
+            return 0u;
+        }
+        vec3 t = u;
+        u = w;
+        w = t;
+        swapped = true;
+    }
+    // A face is seen from the front when the eye is less than 180° round from it, inside the
+    // wedge.
+    bool sees_start = dot(d, cross(u, e)) > 0.0;
+    bool sees_end = dot(d, cross(e, w)) > 0.0;
+    if (sees_start != sees_end) {
+        return 0u;
+    }
+    // The angle between the faces is the angle between u and w, whichever way round the
+    // wedge is: a crease below the threshold, n_p · n_q < limit, i.e. cos(u, w) > -limit.
+    bool concave = dot(d, cross(u, w)) > 0.0;
+    float limit = concave ? frame.edge_params.y : frame.edge_params.x;
+    float cosine = dot(u, w) * inversesqrt(max(dot(u, u) * dot(w, w), 1e-37));
+    return cosine > -limit ? (concave ? 2u : 1u) : NO_LINE;
+}
+
+void main() {
+    uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    uint index = group * CONTOUR_GROUP_SIZE + gl_LocalInvocationID.x;
+    if (index >= record_count) {
+        return;
+    }
+    Record r = records[index];
+    // The eye in world space: the view matrix is rigid.
+    vec3 eye = -(transpose(mat3(frame.view)) * frame.view[3].xyz);
+    bool swapped;
+    uint kind = classify(r, eye, swapped);
+    if (kind == NO_LINE || frame.ink[min(kind, 1u)].a <= 0.0) {
+        return;
+    }
+    vec4 pa = frame.proj * (frame.view * vec4(r.a.xyz, 1.0));
+    vec4 pb = frame.proj * (frame.view * vec4(r.b.xyz, 1.0));
+    if ((pa.z < 0.0 && pb.z < 0.0) || (pa.z > pa.w && pb.z > pb.w)) {
+        return;
+    }
+    uint slot = atomicAdd(draw.instance_count, 1u);
+    lines[slot] = index | (swapped ? CONTOUR_SWAPPED : 0u) | (kind << CONTOUR_KIND_SHIFT);
+}
