@@ -578,19 +578,20 @@ pub fn extra_mesh(scene: &Scene) -> HostResult<gongbi::scene::Mesh> {
     gongbi::shapes::mesh("extra cube", &cube, 0).map_err(|e| e.to_string())
 }
 
-/// Renders `frames` frames through the host's loop — adding a mesh before frame 1 and removing
-/// it before frame 2 — and returns the last frame's pixels and its GPU times.
+/// Renders `frames` frames in `style` through the host's loop — adding a mesh before frame 1
+/// and removing it before frame 2 — and returns the last frame's pixels and its GPU times.
 pub fn run(
     host: &Host,
     extent: vk::Extent2D,
     frames: usize,
+    style: &Style,
 ) -> HostResult<(image::RgbaImage, Option<gongbi::renderer::PassTimings>)> {
     let ctx = Arc::new(host.gongbi_context().map_err(|e| e.to_string())?);
     let (scene, camera) = scene_and_camera(extent)?;
     let desc = RendererDesc {
         extent,
         target_format: TARGET_FORMAT,
-        style: Style::default(),
+        style: style.clone(),
         frames_in_flight: FRAMES_IN_FLIGHT as u32,
     };
     let mut renderer = Renderer::new(ctx.clone(), &desc).map_err(|e| e.to_string())?;
@@ -651,7 +652,7 @@ fn main_inner() -> HostResult<()> {
     }
     let validation = std::env::var("GONGBI_VALIDATION").is_ok_and(|v| v == "1");
     let host = Host::new(validation, None)?;
-    let (pixels, timings) = run(&host, vk::Extent2D { width, height }, 4)?;
+    let (pixels, timings) = run(&host, vk::Extent2D { width, height }, 4, &Style::default())?;
     pixels.save(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     if let Some(t) = timings {
         println!("embed: last frame {:.2} ms on the GPU", t.frame_ms);

@@ -47,17 +47,30 @@ fn assert_host_silent(messages: &embed::Messages) {
 }
 
 /// An owned-mode renderer of the example's scene, for comparison.
-fn owned_render(ctx: &std::sync::Arc<gongbi::Context>) -> image::RgbaImage {
+fn owned_render(ctx: &std::sync::Arc<gongbi::Context>, style: &Style) -> image::RgbaImage {
     let (scene, camera) = embed::scene_and_camera(EXTENT).unwrap();
-    let mut renderer = common::renderer(ctx, &scene, EXTENT.width, EXTENT.height, Style::default());
+    let mut renderer = common::renderer(ctx, &scene, EXTENT.width, EXTENT.height, style.clone());
     renderer.render(&camera).unwrap()
 }
 
 #[test]
 fn host_frames_equal_the_owned_render_and_validation_stays_silent() {
+    host_frames_equal_the_owned_render(&Style::default());
+}
+
+#[test]
+fn host_frames_with_object_lines_equal_the_owned_render() {
+    // Frames in flight with the contour pass's per-frame cull and indirect draw, and its edge
+    // records rebuilt by the loop's mesh changes.
+    let mut style = Style::default();
+    style.lines.method = gongbi::style::LineMethod::Object;
+    host_frames_equal_the_owned_render(&style);
+}
+
+fn host_frames_equal_the_owned_render(style: &Style) {
     let host = embed::Host::new(true, None).expect("the host's Vulkan");
     let messages = host.messages.clone();
-    let (embedded, timings) = embed::run(&host, EXTENT, 4).expect("the host's frames");
+    let (embedded, timings) = embed::run(&host, EXTENT, 4, style).expect("the host's frames");
     // gongbi is gone; now the host tears down its device and instance, with its messenger
     // still listening.
     drop(host);
@@ -66,7 +79,7 @@ fn host_frames_equal_the_owned_render_and_validation_stays_silent() {
     assert!(timings.frame_ms > 0.0 && timings.frame_ms >= timings.gbuffer_ms, "{timings:?}");
 
     let ctx = common::context();
-    let owned = owned_render(&ctx);
+    let owned = owned_render(&ctx, style);
     let difference = max_difference(&embedded, &owned);
     if difference > TOLERANCE {
         let dir =
