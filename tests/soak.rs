@@ -52,7 +52,9 @@ fn ten_thousand_frames_with_changes_stay_flat() {
     let log = ctx.validation();
     let scenes = [scene(24), scene(48)];
     let sizes = [(160, 120), (128, 128), (200, 96)];
-    let styles = [Style::gongbi(), Style::paper()];
+    let mut object_lines = Style::gongbi();
+    object_lines.lines.method = gongbi::style::LineMethod::Object;
+    let styles = [Style::gongbi(), Style::paper(), object_lines];
     let views = [View::Final, View::Lines, View::Steps, View::Final];
     let extra = shapes::mesh("extra", &shapes::uv_sphere(Vec3::Y * 0.6, 0.2, 12, 6), 1).unwrap();
     let mut renderer = common::renderer(&ctx, &scenes[0], 160, 120, Style::gongbi());
@@ -68,7 +70,7 @@ fn ten_thousand_frames_with_changes_stay_flat() {
             added = None;
             let (w, h) = sizes[i % sizes.len()];
             renderer.resize(vk::Extent2D { width: w, height: h }).unwrap();
-            renderer.set_style(styles[i % 2].clone()).unwrap();
+            renderer.set_style(styles[i % styles.len()].clone()).unwrap();
         }
         if phase % 25 == 10 {
             renderer.set_view(views[(phase / 25) as usize % views.len()]).unwrap();
