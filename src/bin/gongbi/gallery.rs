@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use gongbi::style::PRESETS;
+use gongbi::style::{LineMethod, PRESETS};
 use gongbi::{Style, View};
 
 #[derive(clap::Args)]
@@ -28,7 +28,9 @@ pub struct GalleryArgs {
 /// Writes, into `args.dir`: `default-<preset>.png`, the built-in scene in each preset;
 /// `views.png`, a contact sheet of every view in [`View::ALL`]'s order, row by row, as square
 /// as the count allows (3 × 3 for 9 views), without labels, spare cells the ground colour;
-/// and `model-<name>.png` for each `--model`, its framing camera turned by `--turn`.
+/// `lines-screen.png` and `lines-object.png`, the lines view of each line method at 1080 p,
+/// a crop of the vase's neck doubled to the picture size; and `model-<name>.png` for each
+/// `--model`, its framing camera turned by `--turn`.
 pub fn run(args: &GalleryArgs) -> Result<(), String> {
     let (w, h) = (args.width, args.height);
     std::fs::create_dir_all(&args.dir)
@@ -59,6 +61,28 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
             image::imageops::replace(&mut sheet, &tile, x.into(), y.into());
         }
         save(&sheet, &args.dir.join("views.png"))?;
+    }
+    {
+        // The two line methods side by side: the lines view at 1080 p (where the widths are
+        // their nominal pixels), the vase's neck and lip, doubled.
+        let (cw, ch) = (w / 2, h / 2);
+        let (fw, fh) = (1920, 1080);
+        let camera = crate::camera(None, &scene, fw, fh)?;
+        let mut renderer = crate::renderer(&ctx, &scene, fw, fh, Style::gongbi())?;
+        renderer.set_view(View::Lines).map_err(|e| e.to_string())?;
+        for (method, name) in [(LineMethod::Screen, "screen"), (LineMethod::Object, "object")] {
+            let mut style = Style::gongbi();
+            style.lines.method = method;
+            renderer.set_style(style).map_err(|e| e.to_string())?;
+            let frame = renderer.render(&camera).map_err(|e| e.to_string())?;
+            let (x, y) = ((fw / 2).saturating_sub(cw * 3 / 8), fh * 2 / 9);
+            let crop = image::imageops::crop_imm(&frame, x, y, cw, ch).to_image();
+            let doubled = image::imageops::resize(&crop, w, h, image::imageops::Nearest);
+            save(&doubled, &args.dir.join(format!("lines-{name}.png")))?;
+        }
+    }
+    {
+        let mut renderer = crate::renderer(&ctx, &scene, w, h, Style::gongbi())?;
 
         renderer.set_view(View::Final).map_err(|e| e.to_string())?;
         for model in &args.model {
