@@ -16,8 +16,8 @@ layout(constant_id = 2) const int INK_RADIUS = 1;
 layout(constant_id = 3) const uint SILK = SILK_WEAVE;
 layout(constant_id = 4) const bool WASH = true;
 layout(constant_id = 5) const bool WATER_LINE = true;
-// Silhouettes and creases from the contour pass's coverage (lines.method = "object") instead of
-// the edge flags; material boundaries come from the flags either way.
+// The lines from the contour pass's coverage (lines.method = "object") instead of the edge
+// flags (which still make the distance field for the wash and the water line).
 layout(constant_id = 6) const bool OBJECT_LINES = false;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
@@ -30,7 +30,8 @@ layout(set = 0, binding = 5, r32ui) uniform readonly uimage2D edges;
 layout(set = 0, binding = 6, r32ui) uniform readonly uimage2D seeds;
 // The style's silk image (sRGB, repeating), or 1 white texel without one.
 layout(set = 0, binding = 7) uniform sampler2D silk_image;
-// The contour pass's coverage: silhouette, convex crease, concave crease (see glsl/contour.frag).
+// The contour pass's coverage: silhouette, convex crease, concave crease, material boundary
+// (see glsl/contour.frag).
 layout(set = 0, binding = 8, rgba8) uniform readonly image2D contours;
 
 #include "common.glsl"
@@ -49,6 +50,12 @@ vec3 unpack_srgb(uint rgb) {
 // nearest crease is concave, from the distance d to the nearest pixel carrying the line
 // (coverage from distance, not a hard mask).
 vec3 ink_coverage(ivec2 pixel, out bool concave) {
+    if (OBJECT_LINES) {
+        // Drawn with their widths already (0 when off).
+        vec4 lines = imageLoad(contours, pixel);
+        concave = lines.b > lines.g;
+        return vec3(lines.r, max(lines.g, lines.b), lines.a);
+    }
     ivec2 last = ivec2(frame.extent) - 1;
     vec3 nearest = vec3(1e9);
     float concave_distance = 1e9;
@@ -68,14 +75,7 @@ vec3 ink_coverage(ivec2 pixel, out bool concave) {
     // w for a thin line through the pixel centre, 1 inside a wide one.
     vec3 d = sqrt(nearest);
     vec3 coverage = clamp(min(d + 0.5 * width, 0.5) - max(d - 0.5 * width, -0.5), 0.0, 1.0);
-    coverage = mix(vec3(0.0), coverage, greaterThan(width, vec3(0.0)));
-    if (OBJECT_LINES) {
-        // Drawn with their widths already (0 when off).
-        vec4 lines = imageLoad(contours, pixel);
-        coverage.xy = vec2(lines.r, max(lines.g, lines.b));
-        concave = lines.b > lines.g;
-    }
-    return coverage;
+    return mix(vec3(0.0), coverage, greaterThan(width, vec3(0.0)));
 }
 
 // A hash of a 2D lattice point in [0, 1) (integer arithmetic: the same on every driver).

@@ -18,7 +18,7 @@ layout(set = 1, binding = 1, std430) readonly buffer Lines { uint lines[]; };
 
 layout(location = 0) flat out vec4 out_segment;  // the projected ends, pixels
 layout(location = 1) flat out vec3 out_line;     // x, y: 1 / view depth at the ends, z: width px
-layout(location = 2) flat out uint out_kind;     // 0 silhouette, 1 convex, 2 concave crease
+layout(location = 2) flat out uint out_kind;     // 0 silhouette, 1 convex, 2 concave, 3 material
 layout(location = 3) flat out vec3 out_a;        // the two seen triangles (a, b, c0), (a, b, c1),
 layout(location = 4) flat out vec3 out_b;        // view space
 layout(location = 5) flat out vec3 out_c0;
@@ -54,7 +54,7 @@ void main() {
     bool swapped = (line & CONTOUR_SWAPPED) != 0u;
     vec3 c0 = swapped ? r.c1.xyz : r.c0.xyz;
     vec3 c1 = swapped ? r.c0.xyz : r.c1.xyz;
-    float width = frame.ink[min(kind, 1u)].a;
+    float width = frame.ink[kind == 0u ? 0u : (kind == 3u ? 2u : 1u)].a;
     vec4 pa = frame.proj * (frame.view * vec4(r.a.xyz, 1.0));
     vec4 pb = frame.proj * (frame.view * vec4(r.b.xyz, 1.0));
     if (!clip(pa, pb) || !(pa.w > 0.0 && pb.w > 0.0)) {

@@ -1,7 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // The contour pass's cull stage: every edge record (src/contours.rs) is classified against the
-// eye (SPEC §5, the paper's edge test on mesh edges, as src/ground_truth.rs classifies); the
+// eye (SPEC §5, the paper's edge test on mesh edges, as src/ground_truth.rs classifies; an edge
+// between two seen faces of different materials that is no crease is a material boundary); the
 // lines — of a type that is on, not wholly behind the near or beyond the far plane — are
 // appended to `lines` and counted into the indirect draw's instance count.
 #include "shared.h"
@@ -27,7 +28,8 @@ layout(set = 1, binding = 2, std430) buffer Draw {
 
 layout(push_constant) uniform Push { uint record_count; };
 
-const uint NO_LINE = 3u;
+const uint MATERIAL = 3u;
+const uint NO_LINE = 4u;
 
 // Whether `e` lies in the wedge that runs counter-clockwise about `d` from `u` to `w` (all
 // perpendicular to d).
@@ -37,7 +39,8 @@ bool in_wedge(vec3 d, vec3 u, vec3 w, vec3 e) {
     return dot(d, cross(u, w)) >= 0.0 ? (s_ue >= 0.0 && s_ew >= 0.0) : (s_ue >= 0.0 || s_ew >= 0.0);
 }
 
-// The line the record is for an eye at `eye` (world space), or NO_LINE; `swapped` when its
+// The line the record is for an eye at `eye` (world space): 0 silhouette, 1 convex crease,
+// 2 concave crease, MATERIAL, or NO_LINE; `swapped` when its
 // faces run the other way round (c1 to c0 counter-clockwise) the eye's wedge.
 uint classify(Record r, vec3 eye, out bool swapped) {
     swapped = false;
@@ -78,7 +81,11 @@ uint classify(Record r, vec3 eye, out bool swapped) {
     bool concave = dot(d, cross(u, w)) > 0.0;
     float limit = concave ? frame.edge_params.y : frame.edge_params.x;
     float cosine = dot(u, w) * inversesqrt(max(dot(u, u) * dot(w, w), 1e-37));
-    return cosine > -limit ? (concave ? 2u : 1u) : NO_LINE;
+    if (cosine > -limit) {
+        return concave ? 2u : 1u;
+    }
+    // Both faces seen, no crease: a material boundary where their materials differ.
+    return r.b.w > 0.5 ? MATERIAL : NO_LINE;
 }
 
 void main() {
@@ -92,7 +99,8 @@ void main() {
     vec3 eye = -(transpose(mat3(frame.view)) * frame.view[3].xyz);
     bool swapped;
     uint kind = classify(r, eye, swapped);
-    if (kind == NO_LINE || frame.ink[min(kind, 1u)].a <= 0.0) {
+    uint ink = kind == 0u ? 0u : (kind == MATERIAL ? 2u : 1u);
+    if (kind == NO_LINE || frame.ink[ink].a <= 0.0) {
         return;
     }
     vec4 pa = frame.proj * (frame.view * vec4(r.a.xyz, 1.0));

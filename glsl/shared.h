@@ -56,13 +56,13 @@
 #define SHADING_GROUP_SIZE 8
 
 // Object-space contours (src/contours.rs): what a record's edge is (its a.w), and the channels
-// of the contour coverage image (rgba8): silhouette, convex crease, concave crease.
+// of the contour coverage image (rgba8): silhouette, convex crease, concave crease, material.
 #define CONTOUR_TWO_FACES 0u
 #define CONTOUR_WEDGE 1u
 #define CONTOUR_BOUNDARY 2u
 // The cull stage's lines: the record's index | CONTOUR_SWAPPED (its faces run the other way
 // round the eye's wedge) | the line type << CONTOUR_KIND_SHIFT (0 silhouette, 1 convex crease,
-// 2 concave crease); at most CONTOUR_INDEX_MASK + 1 records.
+// 2 concave crease, 3 material boundary); at most CONTOUR_INDEX_MASK + 1 records.
 #define CONTOUR_INDEX_MASK 0x1FFFFFFFu
 #define CONTOUR_SWAPPED 0x20000000u
 #define CONTOUR_KIND_SHIFT 30

@@ -14,7 +14,8 @@
 //!
 //! Classified from the eye's wedge, as the ground truth does (`ground_truth::classify`): a
 //! silhouette where exactly one of the wedge's faces is seen from the front, a crease where both
-//! are and the angle between them (Blender's convention) is below the concave or convex threshold.
+//! are and the angle between them (Blender's convention) is below the concave or convex threshold,
+//! and otherwise a material boundary where the two faces' materials differ.
 
 use std::f64::consts::TAU;
 
@@ -34,7 +35,7 @@ const BOUNDARY: f32 = crate::shaders::shared::CONTOUR_BOUNDARY as f32;
 pub struct ContourRecord {
     /// xyz: one end; w: the kind (`CONTOUR_TWO_FACES`, `CONTOUR_WEDGE`, `CONTOUR_BOUNDARY`).
     pub a: [f32; 4],
-    /// xyz: the other end.
+    /// xyz: the other end; w: 1 when the two faces' materials differ (a material boundary).
     pub b: [f32; 4],
     /// xyz: the far corner of the first face (the wedge's start, counter-clockwise about b − a).
     pub c0: [f32; 4],
@@ -42,23 +43,24 @@ pub struct ContourRecord {
     pub c1: [f32; 4],
 }
 
-/// The records of meshes given as (positions, triangle indices), welded together.
-pub fn records<'a, P>(meshes: impl Iterator<Item = (P, &'a [u32])>) -> Vec<ContourRecord>
+/// The records of meshes given as (positions, triangle indices, material), welded together.
+pub fn records<'a, P>(meshes: impl Iterator<Item = (P, &'a [u32], usize)>) -> Vec<ContourRecord>
 where
     P: Iterator<Item = [f32; 3]>,
 {
     let welded = Welded::of(meshes);
     let mut out = Vec::new();
     let mut sorted = Vec::new();
-    welded.edges(|a, b, far| {
-        let record = |kind: f32, c0: DVec3, c1: DVec3| {
+    welded.edges(|a, b, far, materials| {
+        let record = |kind: f32, c0: DVec3, c1: DVec3, boundary: bool| {
             let v = |p: DVec3, w: f32| [p.x as f32, p.y as f32, p.z as f32, w];
-            ContourRecord { a: v(a, kind), b: v(b, 0.0), c0: v(c0, 0.0), c1: v(c1, 0.0) }
+            let material = if boundary { 1.0 } else { 0.0 };
+            ContourRecord { a: v(a, kind), b: v(b, material), c0: v(c0, 0.0), c1: v(c1, 0.0) }
         };
         match far {
             [] => {}
-            [c] => out.push(record(BOUNDARY, *c, *c)),
-            [c0, c1] => out.push(record(TWO_FACES, *c0, *c1)),
+            [c] => out.push(record(BOUNDARY, *c, *c, false)),
+            [c0, c1] => out.push(record(TWO_FACES, *c0, *c1, materials[0] != materials[1])),
             _ => {
                 let d = (b - a).normalize_or_zero();
                 if d == DVec3::ZERO {
@@ -68,14 +70,14 @@ where
                 let x = d.any_orthonormal_vector();
                 let y = d.cross(x);
                 sorted.clear();
-                sorted.extend(far.iter().map(|&p| {
+                sorted.extend(far.iter().zip(materials).map(|(&p, &m)| {
                     let r = p - a;
-                    (r.dot(y).atan2(r.dot(x)).rem_euclid(TAU), p)
+                    (r.dot(y).atan2(r.dot(x)).rem_euclid(TAU), p, m)
                 }));
                 sorted.sort_unstable_by(|p, q| p.0.total_cmp(&q.0));
                 for k in 0..sorted.len() {
-                    let next = sorted[(k + 1) % sorted.len()];
-                    out.push(record(WEDGE, sorted[k].1, next.1));
+                    let (this, next) = (sorted[k], sorted[(k + 1) % sorted.len()]);
+                    out.push(record(WEDGE, this.1, next.1, this.2 != next.2));
                 }
             }
         }
@@ -88,7 +90,7 @@ mod tests {
     use super::*;
 
     fn of(positions: &[[f32; 3]], indices: &[u32]) -> Vec<ContourRecord> {
-        records(std::iter::once((positions.iter().copied(), indices)))
+        records(std::iter::once((positions.iter().copied(), indices, 0)))
     }
 
     #[test]
@@ -120,10 +122,16 @@ mod tests {
         let positions = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]];
         let first: &[u32] = &[0, 1, 2];
         let second: &[u32] = &[0, 2, 3];
-        let r = records(
-            [(positions.iter().copied(), first), (positions.iter().copied(), second)].into_iter(),
-        );
-        assert_eq!(r.iter().filter(|r| r.a[3] == TWO_FACES).count(), 1);
-        assert_eq!(r.iter().filter(|r| r.a[3] == BOUNDARY).count(), 4);
+        for (second_material, boundary) in [(0, 0.0), (1, 1.0)] {
+            let meshes = [
+                (positions.iter().copied(), first, 0),
+                (positions.iter().copied(), second, second_material),
+            ];
+            let r = records(meshes.into_iter());
+            let inner: Vec<_> = r.iter().filter(|r| r.a[3] == TWO_FACES).collect();
+            assert_eq!(inner.len(), 1);
+            assert_eq!(inner[0].b[3], boundary, "materials 0 and {second_material}");
+            assert_eq!(r.iter().filter(|r| r.a[3] == BOUNDARY).count(), 4);
+        }
     }
 }

@@ -176,23 +176,26 @@ pub(crate) struct Welded {
     pub positions: Vec<DVec3>,
     /// The triangles with a plane, over `positions`.
     pub faces: Vec<[u32; 3]>,
+    /// Each face's material.
+    pub materials: Vec<usize>,
 }
 
 impl Welded {
     fn new(scene: &Scene) -> Welded {
-        let meshes = scene.meshes.iter().map(|m| (&m.vertices[..], &m.indices[..]));
-        Welded::of(meshes.map(|(v, i)| (v.iter().map(|v| v.position), i)))
+        let meshes = scene.meshes.iter().map(|m| (&m.vertices[..], &m.indices[..], m.material));
+        Welded::of(meshes.map(|(v, i, m)| (v.iter().map(|v| v.position), i, m)))
     }
 
-    /// Welds meshes given as (positions, triangle indices).
-    pub fn of<'a, P>(meshes: impl Iterator<Item = (P, &'a [u32])>) -> Welded
+    /// Welds meshes given as (positions, triangle indices, material).
+    pub fn of<'a, P>(meshes: impl Iterator<Item = (P, &'a [u32], usize)>) -> Welded
     where
         P: Iterator<Item = [f32; 3]>,
     {
         let mut id_of: HashMap<[u32; 3], u32> = HashMap::new();
         let mut positions = Vec::new();
         let mut faces = Vec::new();
-        for (mesh_positions, indices) in meshes {
+        let mut materials = Vec::new();
+        for (mesh_positions, indices, material) in meshes {
             let welded: Vec<u32> = mesh_positions
                 .map(|position| {
                     // `+ 0.0` turns -0.0 into 0.0, so the two weld.
@@ -215,15 +218,17 @@ impl Welded {
                 let [a, b, c] = face.map(|i| positions[i as usize].as_vec3());
                 if face_normal(a, b, c).is_some() {
                     faces.push(face);
+                    materials.push(material);
                 }
             }
         }
-        Welded { positions, faces }
+        Welded { positions, faces, materials }
     }
 
-    /// Every edge with the far corner of each face around it, in a deterministic order: the
-    /// two welded ends (lower index first) and the far corners.
-    pub fn edges(&self, mut each: impl FnMut(DVec3, DVec3, &[DVec3])) {
+    /// Every edge with the far corner and the material of each face around it, in a
+    /// deterministic order: the two welded ends (lower index first), the far corners, the
+    /// faces' materials in the same order.
+    pub fn edges(&self, mut each: impl FnMut(DVec3, DVec3, &[DVec3], &[usize])) {
         // Every edge once per face, keyed by its two welded ends (lower first), then sorted so
         // the faces of one edge are adjacent: no per-edge allocation, deterministic order.
         let mut edges: Vec<(u64, u32)> = Vec::with_capacity(self.faces.len() * 3);
@@ -235,16 +240,19 @@ impl Welded {
             }
         }
         edges.sort_unstable();
-        let mut far = Vec::new();
+        let (mut far, mut materials) = (Vec::new(), Vec::new());
         for group in edges.chunk_by(|x, y| x.0 == y.0) {
             let key = group[0].0;
             let (i, j) = ((key >> 32) as u32, key as u32);
             far.clear();
-            far.extend(group.iter().filter_map(|&(_, f)| {
-                let far = self.faces[f as usize].into_iter().find(|&v| v != i && v != j)?;
-                Some(self.positions[far as usize])
-            }));
-            each(self.positions[i as usize], self.positions[j as usize], &far);
+            materials.clear();
+            for &(_, f) in group {
+                if let Some(v) = self.faces[f as usize].into_iter().find(|&v| v != i && v != j) {
+                    far.push(self.positions[v as usize]);
+                    materials.push(self.materials[f as usize]);
+                }
+            }
+            each(self.positions[i as usize], self.positions[j as usize], &far, &materials);
         }
     }
 }
@@ -256,7 +264,7 @@ pub fn contour_edges(scene: &Scene, eye: Vec3, thresholds: &EdgeThresholds) -> V
     let eye = eye.as_dvec3();
     let mut angles = Vec::new();
     let mut lines = Vec::new();
-    Welded::new(scene).edges(|a, b, far| {
+    Welded::new(scene).edges(|a, b, far, _| {
         if let Some((kind, seen)) = classify(a, b, far, eye, thresholds, &mut angles) {
             let faces = seen.map(|f| far[f].as_vec3());
             lines.push(ContourEdge { a: a.as_vec3(), b: b.as_vec3(), faces, kind });

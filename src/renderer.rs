@@ -171,10 +171,11 @@ struct SceneState {
     contours: Option<EdgeRecords>,
 }
 
-/// A mesh's positions and triangle indices, kept on the host.
+/// A mesh's positions, triangle indices and material, kept on the host.
 struct Geometry {
     positions: Vec<[f32; 3]>,
     indices: Vec<u32>,
+    material: usize,
 }
 
 impl Geometry {
@@ -182,13 +183,15 @@ impl Geometry {
         Geometry {
             positions: mesh.vertices.iter().map(|v| v.position).collect(),
             indices: mesh.indices.clone(),
+            material: mesh.material,
         }
     }
 }
 
 /// The edge records of `geometry` on the GPU (none without edges).
 fn edge_records(ctx: &Context, geometry: &[(MeshId, Geometry)]) -> Result<Option<EdgeRecords>> {
-    let meshes = geometry.iter().map(|(_, g)| (g.positions.iter().copied(), &g.indices[..]));
+    let meshes =
+        geometry.iter().map(|(_, g)| (g.positions.iter().copied(), &g.indices[..], g.material));
     EdgeRecords::new(ctx, &crate::contours::records(meshes))
 }
 
@@ -568,7 +571,8 @@ impl Renderer {
     }
 
     /// Draws mesh `id` with material `material` (an index into the scene's materials) from
-    /// the next recorded frame on.
+    /// the next recorded frame on. With object-space lines this rebuilds the edge records (the
+    /// material boundaries move), an upload; on its failure the mesh keeps its material.
     pub fn set_mesh_material(&mut self, id: MeshId, material: usize) -> Result<()> {
         let scene = self.scene.as_mut().ok_or_else(|| Error::invalid("mesh", "no scene yet"))?;
         if material >= scene.materials.len() {
@@ -580,8 +584,22 @@ impl Renderer {
             .iter_mut()
             .find(|d| d.mesh == id)
             .ok_or_else(|| Error::invalid("mesh", format!("{id:?} is not in the scene")))?;
-        draw.material = material;
-        Ok(())
+        let previous = std::mem::replace(&mut draw.material, material);
+        if let Some((_, geometry)) = scene.geometry.iter_mut().find(|(mesh, _)| *mesh == id) {
+            geometry.material = material;
+        }
+        if previous == material {
+            return Ok(());
+        }
+        // The object-space material boundaries move with it.
+        match self.refresh_contours() {
+            Ok(()) => Ok(()),
+            Err(e) => {
+                // Back to the previous material (and its records: the rebuild made none).
+                self.set_mesh_material(id, previous)?;
+                Err(e)
+            }
+        }
     }
 
     /// Changes material `index` of the scene (its colour, ambient factor and name) from the

@@ -120,9 +120,10 @@ pub enum LineMethod {
     #[default]
     Screen,
     /// The paper's edge test on the mesh's own edges every frame (the contour pass), drawn as
-    /// anti-aliased quads of uniform width: exact, sub-pixel lines. Costs a host copy of the
-    /// scene's positions and indices and 68 bytes of GPU memory per edge. Material boundaries,
-    /// the wash and the water line still come from the edge-detection pass.
+    /// anti-aliased quads of uniform width: exact, sub-pixel lines; a material boundary is an
+    /// edge between two seen faces of different materials. Costs a host copy of the scene's
+    /// positions and indices and 68 bytes of GPU memory per edge. The wash and the water line
+    /// still measure their distance to the edge-detection pass's lines.
     Object,
 }
 

@@ -148,3 +148,61 @@ fn the_records_follow_the_style_and_the_meshes() {
     assert_eq!(renderer.render(&camera).unwrap(), screen);
     common::assert_silent(&ctx.validation());
 }
+
+#[test]
+fn two_materials_on_one_plane_meet_at_a_material_line() {
+    // A plane in two halves of two materials, seen from above at an angle: the seam is a
+    // material boundary (the faces are coplanar, so no crease), in the material channel only;
+    // with one material, or after set_mesh_material makes it one, there is none.
+    let ctx = common::context();
+    let half = |x: f32| {
+        gongbi::shapes::quad(
+            Vec3::new(x, 0.0, 1.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, 0.0, -2.0),
+        )
+    };
+    let scene = |second: usize| Scene {
+        meshes: vec![
+            gongbi::shapes::mesh("left", &half(-1.0), 0).unwrap(),
+            gongbi::shapes::mesh("right", &half(0.0), second).unwrap(),
+        ],
+        materials: vec![
+            gongbi::scene::Material::default(),
+            gongbi::scene::Material { diffuse: [0.2, 0.4, 0.8], ..Default::default() },
+        ],
+        textures: Vec::new(),
+        lights: gongbi::scene::Lights::default(),
+    };
+    let (w, h) = (240, 180);
+    // Widths scale with the height: wide enough here to cover whole pixels.
+    let mut style = object_style();
+    style.lines.material.width = 4.0;
+    let camera = Camera {
+        eye: Vec3::new(0.3, 2.5, 2.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 40.0,
+        near: 0.1,
+        far: 10.0,
+    };
+    let mut renderer = common::renderer(&ctx, &scene(1), w, h, style.clone());
+    renderer.render(&camera).unwrap();
+    let seam = covered(&renderer, 3);
+    eprintln!("two materials: material {seam} px, creases {}", covered(&renderer, 1));
+    assert!(seam > 60, "the seam: {seam} px");
+    assert_eq!(covered(&renderer, 1) + covered(&renderer, 2), 0, "a plane has no creases");
+
+    let ids = renderer.mesh_ids();
+    renderer.set_mesh_material(ids[1], 0).unwrap();
+    renderer.render(&camera).unwrap();
+    assert_eq!(covered(&renderer, 3), 0, "one material: no boundary");
+    renderer.set_mesh_material(ids[1], 1).unwrap();
+    renderer.render(&camera).unwrap();
+    assert_eq!(covered(&renderer, 3), seam, "the boundary is back");
+
+    let mut same = common::renderer(&ctx, &scene(0), w, h, style);
+    same.render(&camera).unwrap();
+    assert_eq!(covered(&same, 3), 0, "one material from the start: no boundary");
+    common::assert_silent(&ctx.validation());
+}

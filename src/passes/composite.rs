@@ -176,9 +176,10 @@ impl Variant {
     /// not tell variants apart.
     pub fn new(view: View, ink_radius: u32, layers: Layers, object_lines: bool) -> Variant {
         let inked = matches!(view, View::Final | View::Lines);
+        let window = inked && !object_lines;
         Variant {
             view,
-            ink_radius: if inked { ink_radius.clamp(1, shared::MAX_INK_RADIUS) } else { 1 },
+            ink_radius: if window { ink_radius.clamp(1, shared::MAX_INK_RADIUS) } else { 1 },
             layers: if view == View::Final { layers } else { Layers::default() },
             object_lines: inked && object_lines,
         }

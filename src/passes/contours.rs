@@ -5,11 +5,11 @@
 //! each line a quad (`glsl/contour.vert`, its width around the projected segment) and writes the
 //! pixel's coverage by the line where it is visible against the G-buffer's depth
 //! (`glsl/contour.frag`). Classifying in compute keeps the vertex work to the lines alone (a few
-//! per cent of the edges); CPU drivers run compute on every core. The coverage image (`R8G8B8A8_UNORM`: silhouette, convex crease, concave
-//! crease) is blended with `MAX`, so where lines meet or overlap a pixel keeps the larger
-//! coverage instead of darkening. The composite inks silhouettes and creases from it instead of
-//! the edge pass's flags; material boundaries still come from the flags (they are exact in
-//! screen space), and so does the distance field the wash and water line use.
+//! per cent of the edges); CPU drivers run compute on every core. The coverage image
+//! (`R8G8B8A8_UNORM`: silhouette, convex crease, concave crease, material boundary) is blended
+//! with `MAX`, so where lines meet or overlap a pixel keeps the larger coverage instead of
+//! darkening. The composite inks the lines from it instead of the edge pass's flags; the flags
+//! still make the distance field the wash and water line use.
 //!
 //! In the screen-space method the pass only moves its image to `GENERAL` (no data: the
 //! composite binds it but does not read it).
