@@ -125,7 +125,7 @@ pub struct PassTimings {
     pub gbuffer_ms: f64,
     /// The stepped-shading pass.
     pub shading_ms: f64,
-    /// The edge-detection pass.
+    /// The edge-detection pass (0 when the style needs no edge flags).
     pub edges_ms: f64,
     /// The distance field (0 when the style needs none).
     pub distance_ms: f64,
@@ -973,9 +973,9 @@ impl Renderer {
         timestamp(1);
         shading.record(device, cmd, self.style.step_input);
         timestamp(2);
-        edges.record(device, cmd);
-        timestamp(3);
         let steps = distance::steps(self.style.distance_reach(self.extent.height));
+        edges.record(device, cmd, self.edge_flags_needed());
+        timestamp(3);
         distance.record(device, cmd, &edges.edges, &steps);
         timestamp(4);
         let records = self.scene.as_ref().and_then(|s| s.contours.as_ref());
@@ -1243,12 +1243,24 @@ impl Renderer {
             .collect())
     }
 
+    /// Whether a frame in the current style needs the edge pass's flags: for the lines with the
+    /// screen-space method, for the distance field whenever the wash or the water line is on.
+    fn edge_flags_needed(&self) -> bool {
+        self.style.lines.method == LineMethod::Screen
+            || !distance::steps(self.style.distance_reach(self.extent.height)).is_empty()
+    }
+
     /// Reads back the edge-detection pass's flags of the last completed frame (the `EDGE_*`
-    /// bits of `glsl/shared.h`, one `u32` per pixel).
+    /// bits of `glsl/shared.h`, one `u32` per pixel). Zero everywhere in a style that does
+    /// not need them (object-space lines without a wash or water line: the pass does not run).
     pub fn read_edges(&self) -> Result<Vec<u32>> {
         let Some(edges) = &self.edges else {
             return Err(Error::invalid("renderer", "not fully created"));
         };
+        if !self.edge_flags_needed() {
+            let e = self.extent;
+            return Ok(vec![0; e.width as usize * e.height as usize]);
+        }
         let bytes = self.ctx.read_image(
             &edges.edges,
             4,

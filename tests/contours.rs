@@ -206,3 +206,24 @@ fn two_materials_on_one_plane_meet_at_a_material_line() {
     assert_eq!(covered(&same, 3), 0, "one material from the start: no boundary");
     common::assert_silent(&ctx.validation());
 }
+
+#[test]
+fn without_a_distance_field_object_lines_need_no_edge_flags() {
+    // The paper preset has no wash and no water line: with object-space lines nothing reads
+    // the edge flags, so the edge pass does not run (its flags read back as zero), and the
+    // frame's lines are still the contour pass's.
+    let ctx = common::context();
+    let scene = common::sphere_and_cube(1.0, 32);
+    let (w, h) = (256, 192);
+    let mut style = Style::paper();
+    style.lines.method = LineMethod::Object;
+    let mut renderer = common::renderer(&ctx, &scene, w, h, style);
+    let q = line_quality(&mut renderer, &scene, &camera(&scene, w, h), 1.5).unwrap();
+    assert!(renderer.read_edges().unwrap().iter().all(|&f| f == 0));
+    assert!(q.silhouette.recall >= 0.99 && q.silhouette.precision >= 0.99, "{q:?}");
+    // With the gongbi preset's wash the flags are back, for the distance field.
+    renderer.set_style(object_style()).unwrap();
+    renderer.render(&camera(&scene, w, h)).unwrap();
+    assert!(renderer.read_edges().unwrap().iter().any(|&f| f != 0));
+    common::assert_silent(&ctx.validation());
+}

@@ -83,10 +83,25 @@ impl EdgePass {
         self.write_set(ctx.device(), gbuffer, frame_uniforms);
     }
 
-    /// Records the pass. The G-buffer must be in `GENERAL`, its writes made visible to compute
-    /// reads (the G-buffer pass does that); leaves `edges` in `GENERAL` for fragment reads.
-    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer) {
+    /// Records the pass, or with `needed` false only moves `edges` to `GENERAL` (no data: with
+    /// object-space lines and no distance field nothing reads the flags). The G-buffer must be
+    /// in `GENERAL`, its writes made visible to compute reads (the G-buffer pass does that);
+    /// leaves `edges` in `GENERAL` for fragment reads.
+    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, needed: bool) {
         let extent = self.edges.desc.extent;
+        if !needed {
+            sync::image_barrier(
+                device,
+                cmd,
+                self.edges.raw,
+                self.edges.range(),
+                Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
+                Access::FRAGMENT_READ,
+                vk::ImageLayout::UNDEFINED,
+                vk::ImageLayout::GENERAL,
+            );
+            return;
+        }
         sync::image_barrier(
             device,
             cmd,
