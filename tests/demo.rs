@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use gongbi::Camera;
+use gongbi::{Camera, Style};
 
 /// The largest per-channel difference allowed, in 8-bit steps.
 const TOLERANCE: u8 = 1;
@@ -116,6 +116,18 @@ fn run_demo(args: &[&str], display: Option<&str>, limit: Duration) -> Output {
 
 #[test]
 fn demo_screenshot_after_a_resize_matches_the_headless_render() {
+    screenshot_after_a_resize_matches_the_headless_render(None);
+}
+
+#[test]
+fn demo_with_object_lines_matches_the_headless_render() {
+    // The contour pass's cull and indirect draw through the swapchain's frames in flight.
+    screenshot_after_a_resize_matches_the_headless_render(Some("assets/styles/object-lines.toml"));
+}
+
+/// Runs the demo with `style_file` (or its default style), resized during the run, and
+/// compares its last frame with a headless render of the same style and camera.
+fn screenshot_after_a_resize_matches_the_headless_render(style_file: Option<&str>) {
     let xvfb = match Xvfb::start() {
         Ok(xvfb) => xvfb,
         Err(why) => {
@@ -123,7 +135,12 @@ fn demo_screenshot_after_a_resize_matches_the_headless_render() {
             return;
         }
     };
-    let dir = scratch("resize");
+    let dir = scratch(if style_file.is_some() { "resize-styled" } else { "resize" });
+    let style_path = style_file.map(|f| Path::new(env!("CARGO_MANIFEST_DIR")).join(f));
+    let style = match &style_path {
+        Some(path) => Style::load(path).unwrap(),
+        None => Style::default(),
+    };
     let (width, height) = (400, 300);
     let (scene, _) = gongbi::default_scene::load().unwrap();
     let camera = Camera::framing_scene(&scene, width as f32 / height as f32).unwrap();
@@ -133,22 +150,30 @@ fn demo_screenshot_after_a_resize_matches_the_headless_render() {
     let shot = dir.join("demo.png");
 
     // Starts at another size and aspect, resized before frame 4 of 10.
+    let style_args: Vec<&str> = match &style_path {
+        Some(path) => vec!["--style", path.to_str().unwrap()],
+        None => Vec::new(),
+    };
     let output = run_demo(
         &[
-            "--width",
-            "320",
-            "--height",
-            "200",
-            "--camera",
-            camera_path.to_str().unwrap(),
-            "--frames",
-            "10",
-            "--resize-at",
-            "4",
-            &format!("{width}x{height}"),
-            "--screenshot",
-            shot.to_str().unwrap(),
-        ],
+            &style_args[..],
+            &[
+                "--width",
+                "320",
+                "--height",
+                "200",
+                "--camera",
+                camera_path.to_str().unwrap(),
+                "--frames",
+                "10",
+                "--resize-at",
+                "4",
+                &format!("{width}x{height}"),
+                "--screenshot",
+                shot.to_str().unwrap(),
+            ],
+        ]
+        .concat(),
         Some(&xvfb.display),
         Duration::from_secs(300),
     );
@@ -167,7 +192,7 @@ fn demo_screenshot_after_a_resize_matches_the_headless_render() {
     let text = std::fs::read_to_string(&camera_path).unwrap();
     let camera = Camera::from_json(&text, &camera_path).unwrap();
     let expected = {
-        let mut renderer = common::renderer(&ctx, &scene, width, height, Default::default());
+        let mut renderer = common::renderer(&ctx, &scene, width, height, style);
         renderer.render(&camera).unwrap()
     };
     common::assert_silent(&ctx.validation());
