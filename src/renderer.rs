@@ -979,10 +979,11 @@ impl Renderer {
         distance.record(device, cmd, &edges.edges, &steps);
         timestamp(4);
         let records = self.scene.as_ref().and_then(|s| s.contours.as_ref());
-        match self.style.lines.method {
-            LineMethod::Object => contours.record(device, cmd, records),
-            LineMethod::Screen => contours.record(device, cmd, None),
-        }
+        let lines = match self.style.lines.method {
+            LineMethod::Object => contours::Lines::Draw(records),
+            LineMethod::Screen => contours::Lines::Off,
+        };
+        contours.record(device, cmd, lines);
         timestamp(5);
         let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
         sync::image_barrier(

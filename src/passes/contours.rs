@@ -151,6 +151,15 @@ impl EdgeRecords {
     }
 }
 
+/// What a frame's contour pass does.
+#[derive(Clone, Copy)]
+pub enum Lines<'a> {
+    /// Nothing (the screen-space line method).
+    Off,
+    /// Clear the coverage and draw the lines of these records (none: an empty coverage).
+    Draw(Option<&'a EdgeRecords>),
+}
+
 /// The contour pass.
 pub struct ContourPass {
     set: Option<descriptors::OwnedSet>,
@@ -232,31 +241,88 @@ impl ContourPass {
         self.write_set(ctx.device(), gbuffer, frame_uniforms);
     }
 
-    /// Records the pass: with `records`, culls them, clears the coverage and draws the lines;
-    /// without, only moves the image to `GENERAL`. The frame uniforms' update and the G-buffer's
-    /// writes must be visible to shader reads (the renderer and the G-buffer pass do that);
-    /// leaves the coverage in `GENERAL` for fragment reads.
-    pub fn record(
-        &self,
-        device: &ash::Device,
-        cmd: vk::CommandBuffer,
-        records: Option<&EdgeRecords>,
-    ) {
+    /// Records the pass. [`Lines::Off`] only moves the image to `GENERAL` (no data: the
+    /// screen-space method does not read it); [`Lines::Draw`] clears the coverage and, with
+    /// records, culls and draws them. The frame uniforms' update and the G-buffer's writes must
+    /// be visible to shader reads (the renderer and the G-buffer pass do that); leaves the
+    /// coverage in `GENERAL` for fragment reads.
+    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, lines: Lines<'_>) {
         let image = &self.contours;
         let extent = image.desc.extent;
-        let Some(records) = records else {
-            sync::image_barrier(
-                device,
-                cmd,
-                image.raw,
-                image.range(),
-                Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
-                Access::FRAGMENT_READ,
-                vk::ImageLayout::UNDEFINED,
-                vk::ImageLayout::GENERAL,
-            );
-            return;
+        let records = match lines {
+            Lines::Off => {
+                sync::image_barrier(
+                    device,
+                    cmd,
+                    image.raw,
+                    image.range(),
+                    Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
+                    Access::FRAGMENT_READ,
+                    vk::ImageLayout::UNDEFINED,
+                    vk::ImageLayout::GENERAL,
+                );
+                return;
+            }
+            Lines::Draw(records) => records,
         };
+        let sets =
+            records.map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.set.set]);
+        if let Some(records) = records {
+            self.cull(device, cmd, records);
+        }
+        sync::image_barrier(
+            device,
+            cmd,
+            image.raw,
+            image.range(),
+            Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
+            Access::COLOR_ATTACHMENT_WRITE,
+            vk::ImageLayout::UNDEFINED,
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+        );
+        let attachment = vk::RenderingAttachmentInfo::default()
+            .image_view(image.view)
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .clear_value(vk::ClearValue::default());
+        let rendering = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .layer_count(1)
+            .color_attachments(std::slice::from_ref(&attachment));
+        // SAFETY: a command buffer in the recording state; the handles are this pass's and the
+        // records', which outlive the frame.
+        unsafe {
+            device.cmd_begin_rendering(cmd, &rendering);
+            if let (Some(records), Some(sets)) = (records, sets) {
+                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
+                pipeline::set_viewport(device, cmd, extent);
+                device.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    self.layout,
+                    0,
+                    &sets,
+                    &[],
+                );
+                device.cmd_draw_indirect(cmd, records.draw.raw, 0, 1, 0);
+            }
+            device.cmd_end_rendering(cmd);
+        }
+        sync::image_barrier(
+            device,
+            cmd,
+            image.raw,
+            image.range(),
+            Access::COLOR_ATTACHMENT_WRITE,
+            Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+            vk::ImageLayout::GENERAL,
+        );
+    }
+
+    /// Records the cull stage: resets the indirect draw and appends this frame's lines.
+    fn cull(&self, device: &ash::Device, cmd: vk::CommandBuffer, records: &EdgeRecords) {
         let sets = [self.set.as_ref().map(|s| s.set).unwrap_or_default(), records.set.set];
         // The previous frame's cull, draw and vertex reads are done before this frame's reset
         // and cull overwrite the draw and the lines.
@@ -307,52 +373,6 @@ impl ContourPass {
             device.cmd_dispatch(cmd, x, y, 1);
             sync::memory_barrier(device, cmd, cull, readers);
         }
-        sync::image_barrier(
-            device,
-            cmd,
-            image.raw,
-            image.range(),
-            Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
-            Access::COLOR_ATTACHMENT_WRITE,
-            vk::ImageLayout::UNDEFINED,
-            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-        );
-        let attachment = vk::RenderingAttachmentInfo::default()
-            .image_view(image.view)
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue::default());
-        let rendering = vk::RenderingInfo::default()
-            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
-            .layer_count(1)
-            .color_attachments(std::slice::from_ref(&attachment));
-        // SAFETY: as above.
-        unsafe {
-            device.cmd_begin_rendering(cmd, &rendering);
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
-            pipeline::set_viewport(device, cmd, extent);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout,
-                0,
-                &sets,
-                &[],
-            );
-            device.cmd_draw_indirect(cmd, records.draw.raw, 0, 1, 0);
-            device.cmd_end_rendering(cmd);
-        }
-        sync::image_barrier(
-            device,
-            cmd,
-            image.raw,
-            image.range(),
-            Access::COLOR_ATTACHMENT_WRITE,
-            Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
-            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-            vk::ImageLayout::GENERAL,
-        );
     }
 
     /// Destroys everything the pass created. The GPU must be done with it.
