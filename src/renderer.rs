@@ -456,6 +456,11 @@ impl Renderer {
     /// recorded before still draw the old scene; it is destroyed once they are done (see the
     /// [module docs](self)). The scene's meshes with triangles get new [`MeshId`]s, in scene
     /// order: [`Renderer::mesh_ids`].
+    ///
+    /// The renderer keeps a host copy of each mesh's positions and indices (12 bytes a vertex
+    /// and 12 a triangle), whatever the style, so that object-space lines
+    /// ([`crate::style::LineMethod::Object`]) can be switched on at any time; with them on,
+    /// this also builds and uploads the scene's edge records.
     pub fn set_scene(&mut self, scene: &Scene) -> Result<()> {
         let bounds = scene.bounds().ok_or_else(|| Error::invalid("scene", "no vertices"))?;
         let layout = self.gbuffer.as_ref().map(|g| g.material_layout).unwrap_or_default();

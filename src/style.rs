@@ -121,9 +121,10 @@ pub enum LineMethod {
     Screen,
     /// The paper's edge test on the mesh's own edges every frame (the contour pass), drawn as
     /// anti-aliased quads of uniform width: exact, sub-pixel lines; a material boundary is an
-    /// edge between two seen faces of different materials. Costs a host copy of the scene's
-    /// positions and indices and 68 bytes of GPU memory per edge. The wash and the water line
-    /// still measure their distance to the edge-detection pass's lines.
+    /// edge between two seen faces of different materials. Costs 68 bytes of GPU memory per
+    /// edge (about 1.5 edges per triangle), built on the host from the renderer's copy of the
+    /// positions and indices when the scene, its meshes or this method change. The wash and
+    /// the water line still measure their distance to the edge-detection pass's lines.
     Object,
 }
 
