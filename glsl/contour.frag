@@ -21,6 +21,9 @@ layout(location = 5) flat in vec3 in_c0;
 layout(location = 6) flat in vec3 in_c1;
 
 layout(location = 0) out vec4 out_coverage;
+// 1 where the line's centre crosses the pixel (within half its diagonal of the centre): the
+// distance field's seeds with object-space lines.
+layout(location = 1) out float out_centre;
 
 // ground_truth::SURFACE_TOLERANCE and DEPTH_TOLERANCE.
 const float SURFACE_TOLERANCE = 1e-4;
@@ -79,7 +82,8 @@ void main() {
     float d = distance(p, nearest);
     float width = in_line.z;
     float coverage = clamp(min(d + 0.5 * width, 0.5) - max(d - 0.5 * width, -0.5), 0.0, 1.0);
-    if (coverage <= 0.0) {
+    bool centre = d <= 0.7072;
+    if (coverage <= 0.0 && !centre) {
         discard;
     }
     // 1 / view depth is linear on screen.
@@ -91,4 +95,5 @@ void main() {
     vec4 c = vec4(0.0);
     c[in_kind] = coverage;
     out_coverage = c;
+    out_centre = centre ? 1.0 : 0.0;
 }

@@ -42,6 +42,11 @@
 #define EDGE_CONCAVE 8u
 #define EDGE_GROUP_SIZE 8
 #define DISTANCE_GROUP_SIZE 8
+// The distance field's first flood seeds from: nothing (a later flood), the edge flags, the
+// contour pass's centre-line mask.
+#define SEED_NONE 0u
+#define SEED_FLAGS 1u
+#define SEED_CENTRES 2u
 
 // The composite's ink window: coverage looks this many pixels around (a specialization
 // constant from 1 up to this), so lines are at most 2 * MAX_INK_RADIUS + 1 px wide.

@@ -45,7 +45,7 @@ use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::composite::{ink_radius, CompositeInputs, CompositePass, Layers, Variant};
 pub use crate::passes::composite::{line_colors, step_color, View};
 use crate::passes::contours::{self, ContourPass, EdgeRecords};
-use crate::passes::distance::{self, DistanceImages, DistancePass};
+use crate::passes::distance::{self, DistanceImages, DistancePass, Seeds};
 use crate::passes::edges::{self, EdgePass};
 use crate::passes::gbuffer::{self, GBuffer, GBufferPass};
 use crate::passes::shading::{self, ShadingPass};
@@ -397,10 +397,14 @@ impl Renderer {
         let shading =
             renderer.shading.insert(ShadingPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
         let edges = renderer.edges.insert(EdgePass::new(&ctx, &gbuffer.images, uniforms_raw)?);
-        let distance =
-            renderer.distance.insert(DistancePass::new(&ctx, &edges.edges, uniforms_raw)?);
         let contours =
             renderer.contours.insert(ContourPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
+        let distance = renderer.distance.insert(DistancePass::new(
+            &ctx,
+            &edges.edges,
+            &contours.centres,
+            uniforms_raw,
+        )?);
         let silk = renderer.silk.insert(SilkImage::load(&ctx, desc.style.silk.image.as_deref())?);
         let inputs = CompositeInputs {
             gbuffer: &gbuffer.images,
@@ -782,8 +786,8 @@ impl Renderer {
             g.replace_images(ctx, images.gbuffer);
             s.replace_image(ctx, images.shaded, &g.images, uniforms);
             e.replace_image(ctx, images.edges, &g.images, uniforms);
-            d.replace_images(ctx, images.distance, &e.edges, uniforms);
-            k.replace_image(ctx, images.contours, &g.images, uniforms);
+            k.replace_images(ctx, images.contours, &g.images, uniforms);
+            d.replace_images(ctx, images.distance, &e.edges, &k.centres, uniforms);
             self.write_composite_set();
         } else {
             images.destroy(ctx);
@@ -978,17 +982,17 @@ impl Renderer {
         timestamp(1);
         shading.record(device, cmd, self.style.step_input);
         timestamp(2);
-        let steps = distance::steps(self.style.distance_reach(self.extent.height));
         edges.record(device, cmd, self.edge_flags_needed());
         timestamp(3);
-        distance.record(device, cmd, &edges.edges, &steps);
-        timestamp(4);
         let records = self.scene.as_ref().and_then(|s| s.contours.as_ref());
-        let lines = match self.style.lines.method {
-            LineMethod::Object => contours::Lines::Draw(records),
-            LineMethod::Screen => contours::Lines::Off,
+        let (lines, seeds) = match self.style.lines.method {
+            LineMethod::Object => (contours::Lines::Draw(records), Seeds::Centres),
+            LineMethod::Screen => (contours::Lines::Off, Seeds::Flags),
         };
         contours.record(device, cmd, lines);
+        timestamp(4);
+        let steps = distance::steps(self.style.distance_reach(self.extent.height));
+        distance.record(device, cmd, &edges.edges, seeds, &steps);
         timestamp(5);
         let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
         sync::image_barrier(
@@ -1174,8 +1178,8 @@ impl Renderer {
             gbuffer_ms: ms(0, 1),
             shading_ms: ms(1, 2),
             edges_ms: ms(2, 3),
-            distance_ms: ms(3, 4),
-            contours_ms: ms(4, 5),
+            contours_ms: ms(3, 4),
+            distance_ms: ms(4, 5),
             composite_ms: ms(5, 6),
             frame_ms: ms(0, 6),
         }
@@ -1249,16 +1253,15 @@ impl Renderer {
             .collect())
     }
 
-    /// Whether a frame in the current style needs the edge pass's flags: for the lines with the
-    /// screen-space method, for the distance field whenever the wash or the water line is on.
+    /// Whether a frame in the current style needs the edge pass's flags: only the screen-space
+    /// line method does (object-space lines seed the distance field from their centre lines).
     fn edge_flags_needed(&self) -> bool {
         self.style.lines.method == LineMethod::Screen
-            || !distance::steps(self.style.distance_reach(self.extent.height)).is_empty()
     }
 
     /// Reads back the edge-detection pass's flags of the last completed frame (the `EDGE_*`
-    /// bits of `glsl/shared.h`, one `u32` per pixel). Zero everywhere in a style that does
-    /// not need them (object-space lines without a wash or water line: the pass does not run).
+    /// bits of `glsl/shared.h`, one `u32` per pixel). Zero everywhere with object-space lines
+    /// (the pass does not run then).
     pub fn read_edges(&self) -> Result<Vec<u32>> {
         let Some(edges) = &self.edges else {
             return Err(Error::invalid("renderer", "not fully created"));
@@ -1376,7 +1379,7 @@ struct SizedImages {
     shaded: Image,
     edges: Image,
     distance: DistanceImages,
-    contours: Image,
+    contours: contours::ContourImages,
 }
 
 impl SizedImages {
@@ -1406,7 +1409,7 @@ impl SizedImages {
                 return Err(e);
             }
         };
-        match contours::create_image(ctx, extent) {
+        match contours::create_images(ctx, extent) {
             Ok(contours) => Ok(SizedImages { gbuffer, shaded, edges, distance, contours }),
             Err(e) => {
                 gbuffer::destroy_images(ctx, gbuffer);
@@ -1423,7 +1426,7 @@ impl SizedImages {
         ctx.destroy_image(self.shaded);
         ctx.destroy_image(self.edges);
         self.distance.destroy(ctx);
-        ctx.destroy_image(self.contours);
+        self.contours.destroy(ctx);
     }
 }
 

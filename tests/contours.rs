@@ -208,22 +208,41 @@ fn two_materials_on_one_plane_meet_at_a_material_line() {
 }
 
 #[test]
-fn without_a_distance_field_object_lines_need_no_edge_flags() {
-    // The paper preset has no wash and no water line: with object-space lines nothing reads
-    // the edge flags, so the edge pass does not run (its flags read back as zero), and the
-    // frame's lines are still the contour pass's.
+fn object_lines_need_no_edge_flags_and_seed_the_distance_field() {
+    // With object-space lines nothing reads the edge flags: the edge pass does not run (its
+    // flags read back as zero). The wash's distance field is seeded from the contour pass's
+    // centre lines instead: every seed is a pixel the lines cover.
     let ctx = common::context();
     let scene = common::sphere_and_cube(1.0, 32);
-    let (w, h) = (256, 192);
-    let mut style = Style::paper();
-    style.lines.method = LineMethod::Object;
+    let (w, h) = (480, 360);
+    let mut style = object_style();
+    for line in [&mut style.lines.silhouette, &mut style.lines.crease, &mut style.lines.material] {
+        line.width = 4.0;
+    }
     let mut renderer = common::renderer(&ctx, &scene, w, h, style);
+    renderer.render(&camera(&scene, w, h)).unwrap();
+    assert!(renderer.read_edges().unwrap().iter().all(|&f| f == 0), "the edge pass ran");
+    let contours = renderer.read_contours().unwrap();
+    let nearest = renderer.read_nearest_lines().unwrap();
+    let mut seeds: Vec<(u32, u32)> = nearest.iter().flatten().copied().collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    assert!(seeds.len() > 300, "{} seeds", seeds.len());
+    for &(x, y) in &seeds {
+        let c = contours[(y * w + x) as usize];
+        assert!(c.iter().any(|&v| v > 0), "seed ({x}, {y}) is not on a line: {c:?}");
+    }
+    // A pixel on a line is its own nearest line pixel.
+    let on_line =
+        nearest.iter().enumerate().filter(|(i, n)| **n == Some((*i as u32 % w, *i as u32 / w)));
+    assert_eq!(on_line.count(), seeds.len());
+
+    // The paper preset, without a distance field, draws the same lines.
+    let mut paper = Style::paper();
+    paper.lines.method = LineMethod::Object;
+    renderer.set_style(paper).unwrap();
     let q = line_quality(&mut renderer, &scene, &camera(&scene, w, h), 1.5).unwrap();
     assert!(renderer.read_edges().unwrap().iter().all(|&f| f == 0));
     assert!(q.silhouette.recall >= 0.99 && q.silhouette.precision >= 0.99, "{q:?}");
-    // With the gongbi preset's wash the flags are back, for the distance field.
-    renderer.set_style(object_style()).unwrap();
-    renderer.render(&camera(&scene, w, h)).unwrap();
-    assert!(renderer.read_edges().unwrap().iter().any(|&f| f != 0));
     common::assert_silent(&ctx.validation());
 }

@@ -33,6 +33,9 @@ use crate::sync::{self, Access};
 /// The format of the contour coverage.
 pub const CONTOURS_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
+/// The format of the centre-line mask.
+pub const CENTRES_FORMAT: vk::Format = vk::Format::R8_UNORM;
+
 const BINDINGS: [descriptors::Binding; 2] = [
     (
         0,
@@ -170,6 +173,8 @@ pub struct ContourPass {
     pipeline: vk::Pipeline,
     /// The per-pixel coverage by each line type, sized to the output.
     pub contours: Image,
+    /// 1 where a line's centre crosses the pixel: the distance field's seeds.
+    pub centres: Image,
 }
 
 impl ContourPass {
@@ -183,14 +188,23 @@ impl ContourPass {
                 | vk::FormatFeatureFlags::TRANSFER_SRC,
             "the contour coverage",
         )?;
+        ctx.require_format(
+            CENTRES_FORMAT,
+            vk::FormatFeatureFlags::STORAGE_IMAGE
+                | vk::FormatFeatureFlags::COLOR_ATTACHMENT
+                | vk::FormatFeatureFlags::COLOR_ATTACHMENT_BLEND,
+            "the contour centre lines",
+        )?;
         let device = ctx.device();
+        let ContourImages { contours, centres } = create_images(ctx, gbuffer.surface.desc.extent)?;
         let mut pass = ContourPass {
             set: None,
             record_layout: vk::DescriptorSetLayout::null(),
             layout: vk::PipelineLayout::null(),
             cull: vk::Pipeline::null(),
             pipeline: vk::Pipeline::null(),
-            contours: create_image(ctx, gbuffer.surface.desc.extent)?,
+            contours,
+            centres,
         };
         let built = (|| {
             let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
@@ -227,39 +241,53 @@ impl ContourPass {
         );
     }
 
-    /// Replaces the coverage image with `contours` (from [`create_image`], of the new
-    /// G-buffer's size), destroys the old one and reads `gbuffer` from now on. The GPU must be
-    /// done with the old images.
-    pub fn replace_image(
+    /// Replaces the images with `images` (from [`create_images`], of the new G-buffer's size),
+    /// destroys the old ones and reads `gbuffer` from now on. The GPU must be done with the
+    /// old images.
+    pub fn replace_images(
         &mut self,
         ctx: &Context,
-        contours: Image,
+        images: ContourImages,
         gbuffer: &GBuffer,
         frame_uniforms: vk::Buffer,
     ) {
-        ctx.destroy_image(std::mem::replace(&mut self.contours, contours));
+        ctx.destroy_image(std::mem::replace(&mut self.contours, images.contours));
+        ctx.destroy_image(std::mem::replace(&mut self.centres, images.centres));
         self.write_set(ctx.device(), gbuffer, frame_uniforms);
     }
 
-    /// Records the pass. [`Lines::Off`] only moves the image to `GENERAL` (no data: the
-    /// screen-space method does not read it); [`Lines::Draw`] clears the coverage and, with
-    /// records, culls and draws them. The frame uniforms' update and the G-buffer's writes must
-    /// be visible to shader reads (the renderer and the G-buffer pass do that); leaves the
-    /// coverage in `GENERAL` for fragment reads.
+    /// Records the pass. [`Lines::Off`] only moves the images to `GENERAL` (no data: the
+    /// screen-space method does not read them); [`Lines::Draw`] clears them and, with records,
+    /// culls and draws them. The frame uniforms' update and the G-buffer's writes must be
+    /// visible to shader reads (the renderer and the G-buffer pass do that); leaves the
+    /// coverage in `GENERAL` for fragment reads and the centre lines for compute reads (the
+    /// distance field's first flood).
     pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, lines: Lines<'_>) {
-        let image = &self.contours;
-        let extent = image.desc.extent;
+        let extent = self.contours.desc.extent;
+        // The coverage is read by the composite (and readbacks), the centres by the distance
+        // field's first flood.
+        let coverage_readers = Access::FRAGMENT_READ.and(Access::TRANSFER_READ);
+        let centre_readers = Access::COMPUTE_READ.and(Access::TRANSFER_READ);
+        let barriers = |before: [Access; 2], after: [Access; 2], layouts: [vk::ImageLayout; 2]| {
+            let [from, to] = layouts;
+            let info = |image: &Image, before: Access, after: Access| {
+                sync::image_barrier_info(image.raw, image.range(), before, after, from, to)
+            };
+            sync::image_barriers(
+                device,
+                cmd,
+                &[
+                    info(&self.contours, before[0], after[0]),
+                    info(&self.centres, before[1], after[1]),
+                ],
+            );
+        };
         let records = match lines {
             Lines::Off => {
-                sync::image_barrier(
-                    device,
-                    cmd,
-                    image.raw,
-                    image.range(),
-                    Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
-                    Access::FRAGMENT_READ,
-                    vk::ImageLayout::UNDEFINED,
-                    vk::ImageLayout::GENERAL,
+                barriers(
+                    [coverage_readers, centre_readers],
+                    [coverage_readers, centre_readers],
+                    [vk::ImageLayout::UNDEFINED, vk::ImageLayout::GENERAL],
                 );
                 return;
             }
@@ -270,26 +298,25 @@ impl ContourPass {
         if let Some(records) = records {
             self.cull(device, cmd, records);
         }
-        sync::image_barrier(
-            device,
-            cmd,
-            image.raw,
-            image.range(),
-            Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
-            Access::COLOR_ATTACHMENT_WRITE,
-            vk::ImageLayout::UNDEFINED,
-            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+        let write = Access::COLOR_ATTACHMENT_WRITE;
+        barriers(
+            [coverage_readers, centre_readers],
+            [write, write],
+            [vk::ImageLayout::UNDEFINED, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL],
         );
-        let attachment = vk::RenderingAttachmentInfo::default()
-            .image_view(image.view)
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue::default());
+        let attachment = |image: &Image| {
+            vk::RenderingAttachmentInfo::default()
+                .image_view(image.view)
+                .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+                .load_op(vk::AttachmentLoadOp::CLEAR)
+                .store_op(vk::AttachmentStoreOp::STORE)
+                .clear_value(vk::ClearValue::default())
+        };
+        let attachments = [attachment(&self.contours), attachment(&self.centres)];
         let rendering = vk::RenderingInfo::default()
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
             .layer_count(1)
-            .color_attachments(std::slice::from_ref(&attachment));
+            .color_attachments(&attachments);
         // SAFETY: a command buffer in the recording state; the handles are this pass's and the
         // records', which outlive the frame.
         unsafe {
@@ -309,15 +336,10 @@ impl ContourPass {
             }
             device.cmd_end_rendering(cmd);
         }
-        sync::image_barrier(
-            device,
-            cmd,
-            image.raw,
-            image.range(),
-            Access::COLOR_ATTACHMENT_WRITE,
-            Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
-            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-            vk::ImageLayout::GENERAL,
+        barriers(
+            [write, write],
+            [coverage_readers, centre_readers],
+            [vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::ImageLayout::GENERAL],
         );
     }
 
@@ -389,15 +411,43 @@ impl ContourPass {
             set.destroy(device);
         }
         ctx.destroy_image(self.contours);
+        ctx.destroy_image(self.centres);
     }
 }
 
-/// Creates a coverage image for outputs of `extent`.
-pub fn create_image(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
+/// The pass's images: the coverage and the centre-line mask.
+pub struct ContourImages {
+    /// The coverage.
+    pub contours: Image,
+    /// The centre-line mask.
+    pub centres: Image,
+}
+
+impl ContourImages {
+    /// Destroys both.
+    pub fn destroy(self, ctx: &Context) {
+        ctx.destroy_image(self.contours);
+        ctx.destroy_image(self.centres);
+    }
+}
+
+/// Creates the coverage and centre-line images for outputs of `extent`; on failure, none is
+/// left behind.
+pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<ContourImages> {
     let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
         | vk::ImageUsageFlags::STORAGE
         | vk::ImageUsageFlags::TRANSFER_SRC;
-    ctx.create_image("contours", ImageDesc::new_2d(CONTOURS_FORMAT, extent).usage(usage))
+    let contours =
+        ctx.create_image("contours", ImageDesc::new_2d(CONTOURS_FORMAT, extent).usage(usage))?;
+    match ctx
+        .create_image("contour centres", ImageDesc::new_2d(CENTRES_FORMAT, extent).usage(usage))
+    {
+        Ok(centres) => Ok(ContourImages { contours, centres }),
+        Err(e) => {
+            ctx.destroy_image(contours);
+            Err(e)
+        }
+    }
 }
 
 fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<vk::Pipeline> {
@@ -409,7 +459,7 @@ fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<v
             fragment_specialization: None,
             vertex_bindings: &[],
             vertex_attributes: &[],
-            color_formats: &[CONTOURS_FORMAT],
+            color_formats: &[CONTOURS_FORMAT, CENTRES_FORMAT],
             depth_format: None,
             blend_max: true,
             layout,

@@ -1,5 +1,6 @@
 //! The distance field to the ink lines (compute, jump flooding): per pixel, the nearest pixel
-//! that carries a line (`seeds`, `R32_UINT`, x | y << 16, `u32::MAX`: none within reach). The
+//! that carries a line — by the edge flags, or with object-space lines by the contour pass's
+//! centre-line mask — (`seeds`, `R32_UINT`, x | y << 16, `u32::MAX`: none within reach). The
 //! composite turns it into the 分染 wash and the 留水线 water line. Runs only when the style
 //! needs it; [`steps`] says how many floods a reach takes.
 
@@ -10,7 +11,8 @@ use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::memory::{Image, ImageDesc};
 use crate::pipeline::ComputeKernel;
-use crate::shaders::{shared::DISTANCE_GROUP_SIZE, spirv};
+use crate::shaders::shared::{DISTANCE_GROUP_SIZE, SEED_CENTRES, SEED_FLAGS, SEED_NONE};
+use crate::shaders::spirv;
 use crate::sync::{self, Access};
 
 /// The format of the seed images.
@@ -19,15 +21,29 @@ pub const SEEDS_FORMAT: vk::Format = vk::Format::R32_UINT;
 /// A texel with no seed within reach.
 pub const NO_SEED: u32 = u32::MAX;
 
-const BINDINGS: [descriptors::Binding; 3] = [
+const BINDINGS: [descriptors::Binding; 4] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+    (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
 ];
+
+/// Where the first flood finds the lines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Seeds {
+    /// The edge pass's flags (screen-space lines).
+    Flags,
+    /// The contour pass's centre-line mask (object-space lines).
+    Centres,
+}
+
+/// The kernel's pipelines, by specialization: the first flood from each source, then the rest.
+const SPECIALIZATIONS: [u32; 3] = [SEED_FLAGS, SEED_CENTRES, SEED_NONE];
+const FLOOD: usize = 2;
 
 /// The flood steps that find every seed within `reach` pixels: K, K/2, …, 1 carry a seed up
 /// to 2K − 1 pixels, so K is the power of two at or above (reach + 1) / 2; then 1 once more
-/// (JFA+1). The first step seeds from the edge flags as it floods. Empty for no reach.
+/// (JFA+1). The first step seeds from the lines as it floods. Empty for no reach.
 pub fn steps(reach: f32) -> Vec<i32> {
     if reach <= 0.0 {
         return Vec::new();
@@ -44,8 +60,9 @@ pub fn steps(reach: f32) -> Vec<i32> {
 
 /// The distance-field pass.
 pub struct DistancePass {
-    /// Its sets — the first flood, from the flags: flags → seeds, flags → scratch; then
-    /// seeds → scratch, scratch → seeds — and its pipelines: the first flood, the others.
+    /// Its sets — the first flood, from the lines: lines → seeds, lines → scratch; then
+    /// seeds → scratch, scratch → seeds (each also binds the centre-line mask) — and its
+    /// pipelines ([`SPECIALIZATIONS`]).
     kernel: ComputeKernel,
     /// The result (and the even floods' target).
     pub seeds: Image,
@@ -53,8 +70,14 @@ pub struct DistancePass {
 }
 
 impl DistancePass {
-    /// Creates the pass reading the edge flags `edges` and the frame uniforms.
-    pub fn new(ctx: &Context, edges: &Image, frame_uniforms: vk::Buffer) -> Result<Self> {
+    /// Creates the pass reading the edge flags `edges` or the centre-line mask `centres`, and
+    /// the frame uniforms.
+    pub fn new(
+        ctx: &Context,
+        edges: &Image,
+        centres: &Image,
+        frame_uniforms: vk::Buffer,
+    ) -> Result<Self> {
         ctx.require_format(
             SEEDS_FORMAT,
             vk::FormatFeatureFlags::STORAGE_IMAGE,
@@ -62,11 +85,11 @@ impl DistancePass {
         )?;
         let images = create_images(ctx, edges.desc.extent)?;
         // The push constant is the flood's step; the specialization constant SEED.
-        match ComputeKernel::new(ctx.device(), &BINDINGS, 4, 4, spirv::JFA_COMP, &[1, 0]) {
+        match ComputeKernel::new(ctx.device(), &BINDINGS, 4, 4, spirv::JFA_COMP, &SPECIALIZATIONS) {
             Ok(kernel) => {
                 let DistanceImages { seeds, scratch } = images;
                 let pass = DistancePass { kernel, seeds, scratch };
-                pass.write_sets(ctx.device(), edges, frame_uniforms);
+                pass.write_sets(ctx.device(), edges, centres, frame_uniforms);
                 Ok(pass)
             }
             Err(e) => {
@@ -77,7 +100,13 @@ impl DistancePass {
     }
 
     /// Points the sets at the images.
-    fn write_sets(&self, device: &ash::Device, edges: &Image, frame_uniforms: vk::Buffer) {
+    fn write_sets(
+        &self,
+        device: &ash::Device,
+        edges: &Image,
+        centres: &Image,
+        frame_uniforms: vk::Buffer,
+    ) {
         let pairs = [
             (edges.view, self.seeds.view),
             (edges.view, self.scratch.view),
@@ -92,34 +121,39 @@ impl DistancePass {
                     (0, Resource::UniformBuffer(frame_uniforms)),
                     (1, Resource::StorageImage(source)),
                     (2, Resource::StorageImage(target)),
+                    (3, Resource::StorageImage(centres.view)),
                 ],
             );
         }
     }
 
     /// Replaces the images with `images` (from [`create_images`], of the new edge flags' size),
-    /// destroys the old ones and reads `edges` from now on. The GPU must be done with the old
-    /// images.
+    /// destroys the old ones and reads `edges` and `centres` from now on. The GPU must be done
+    /// with the old images.
     pub fn replace_images(
         &mut self,
         ctx: &Context,
         images: DistanceImages,
         edges: &Image,
+        centres: &Image,
         frame_uniforms: vk::Buffer,
     ) {
         ctx.destroy_image(std::mem::replace(&mut self.seeds, images.seeds));
         ctx.destroy_image(std::mem::replace(&mut self.scratch, images.scratch));
-        self.write_sets(ctx.device(), edges, frame_uniforms);
+        self.write_sets(ctx.device(), edges, centres, frame_uniforms);
     }
 
-    /// Records the floods of `steps` (see [`steps`]; nothing when empty). The edge flags must be
-    /// written before a barrier to compute reads (the edge pass's barrier covers fragment
-    /// reads; this one adds its own); leaves `seeds` ready for fragment reads.
+    /// Records the floods of `steps` (see [`steps`]; nothing when empty), seeded from `from`.
+    /// The edge flags (`edges`) must be written before a barrier to compute reads (the edge
+    /// pass's barrier covers fragment reads; this one adds its own); the centre lines are
+    /// ready for compute reads (the contour pass leaves them so). Leaves `seeds` ready for
+    /// fragment reads.
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
         edges: &Image,
+        from: Seeds,
         steps: &[i32],
     ) {
         if steps.is_empty() {
@@ -134,6 +168,10 @@ impl DistancePass {
             vk::ImageLayout::GENERAL,
             vk::ImageLayout::GENERAL,
         );
+        let flags_ready = match from {
+            Seeds::Flags => Some(flags_ready),
+            Seeds::Centres => None,
+        };
         let earlier_reads = sync::image_barrier_info(
             self.seeds.raw,
             self.seeds.range(),
@@ -142,7 +180,8 @@ impl DistancePass {
             vk::ImageLayout::GENERAL,
             vk::ImageLayout::GENERAL,
         );
-        sync::image_barriers(device, cmd, &[flags_ready, earlier_reads]);
+        let barriers: Vec<_> = flags_ready.into_iter().chain([earlier_reads]).collect();
+        sync::image_barriers(device, cmd, &barriers);
         let dispatch = |pipeline: (usize, usize), step: i32| {
             let push = step.to_ne_bytes();
             self.kernel.dispatch(device, cmd, pipeline, &push, extent, DISTANCE_GROUP_SIZE);
@@ -171,7 +210,11 @@ impl DistancePass {
         // Each flood after the first swaps the images: the first writes the one that makes the
         // last write `seeds`.
         let mut in_seeds = (steps.len() - 1) % 2 == 0;
-        dispatch((0, if in_seeds { 0 } else { 1 }), steps[0]);
+        let first = match from {
+            Seeds::Flags => 0,
+            Seeds::Centres => 1,
+        };
+        dispatch((first, if in_seeds { 0 } else { 1 }), steps[0]);
         for &step in &steps[1..] {
             let (set, written, next) = if in_seeds {
                 (2, &self.seeds, &self.scratch)
@@ -179,7 +222,7 @@ impl DistancePass {
                 (3, &self.scratch, &self.seeds)
             };
             between(written, next);
-            dispatch((1, set), step);
+            dispatch((FLOOD, set), step);
             in_seeds = !in_seeds;
         }
         debug_assert!(in_seeds, "the last flood wrote `seeds`");

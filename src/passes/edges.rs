@@ -84,7 +84,7 @@ impl EdgePass {
     }
 
     /// Records the pass, or with `needed` false only moves `edges` to `GENERAL` (no data: with
-    /// object-space lines and no distance field nothing reads the flags). The G-buffer must be
+    /// object-space lines nothing reads the flags). The G-buffer must be
     /// in `GENERAL`, its writes made visible to compute reads (the G-buffer pass does that);
     /// leaves `edges` in `GENERAL` for fragment reads.
     pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, needed: bool) {
@@ -96,7 +96,8 @@ impl EdgePass {
                 self.edges.raw,
                 self.edges.range(),
                 Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
-                Access::FRAGMENT_READ,
+                // The distance field's sets bind it (its first flood reads the centre lines).
+                Access::FRAGMENT_READ.and(Access::COMPUTE_READ),
                 vk::ImageLayout::UNDEFINED,
                 vk::ImageLayout::GENERAL,
             );

@@ -1,6 +1,6 @@
 //! One file per pass of the frame, in frame order: G-buffer → stepped shading → edge detection
-//! → distance field (when the style needs it) → object-space contours (when the style asks for
-//! them) → composite.
+//! (screen-space lines) → object-space contours (object-space lines) → distance field (when the
+//! style needs it) → composite.
 
 pub mod composite;
 pub mod contours;
