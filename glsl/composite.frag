@@ -17,7 +17,7 @@ layout(constant_id = 3) const uint SILK = SILK_WEAVE;
 layout(constant_id = 4) const bool WASH = true;
 layout(constant_id = 5) const bool WATER_LINE = true;
 // The lines from the contour pass's coverage (lines.method = "object") instead of the edge
-// flags (which still make the distance field for the wash and the water line).
+// flags.
 layout(constant_id = 6) const bool OBJECT_LINES = false;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };

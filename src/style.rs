@@ -124,7 +124,8 @@ pub enum LineMethod {
     /// edge between two seen faces of different materials. Costs 68 bytes of GPU memory per
     /// edge (about 1.5 edges per triangle), built on the host from the renderer's copy of the
     /// positions and indices when the scene, its meshes or this method change. The wash and
-    /// the water line still measure their distance to the edge-detection pass's lines.
+    /// the water line measure their distance to these lines' centres, and the edge-detection
+    /// pass does not run.
     Object,
 }
 

@@ -8,8 +8,10 @@
 //! per cent of the edges); CPU drivers run compute on every core. The coverage image
 //! (`R8G8B8A8_UNORM`: silhouette, convex crease, concave crease, material boundary) is blended
 //! with `MAX`, so where lines meet or overlap a pixel keeps the larger coverage instead of
-//! darkening. The composite inks the lines from it instead of the edge pass's flags; the flags
-//! still make the distance field the wash and water line use.
+//! darkening. The composite inks the lines from it instead of the edge pass's flags. A second
+//! attachment (`R8_UNORM`, also `MAX`) marks the pixels a line's centre crosses: the distance
+//! field's seeds, so the wash and the water line follow the lines drawn, and the edge pass does
+//! not run with this method.
 //!
 //! In the screen-space method the pass only moves its image to `GENERAL` (no data: the
 //! composite binds it but does not read it).
