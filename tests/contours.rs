@@ -56,21 +56,7 @@ fn a_concave_groove_is_a_concave_crease() {
     // 75°), drawn in the concave channel only; at 90° (above 75°) there is no valley line.
     let ctx = common::context();
     for (opening_deg, expect_line) in [(60.0f32, true), (90.0, false)] {
-        // A groove along y opening towards +z (as tests/lines.rs builds it), seen from +z.
-        let half = (opening_deg * 0.5).to_radians();
-        let (s, c) = (half.sin(), half.cos());
-        let positions = vec![
-            Vec3::new(0.0, -1.0, 0.0),
-            Vec3::new(0.0, 1.0, 0.0),
-            Vec3::new(-s, -1.0, c),
-            Vec3::new(-s, 1.0, c),
-            Vec3::new(s, -1.0, c),
-            Vec3::new(s, 1.0, c),
-        ];
-        let groove = gongbi::geometry::IndexedMesh::from_triangles(
-            positions,
-            &[[0, 1, 3], [0, 3, 2], [0, 4, 5], [0, 5, 1]],
-        );
+        let groove = common::groove(opening_deg);
         let mesh = gongbi::shapes::mesh("groove", &groove, 0).unwrap();
         let scene =
             common::one_mesh_scene(mesh, Default::default(), gongbi::scene::Lights::default());

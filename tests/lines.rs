@@ -82,22 +82,6 @@ fn looking_at(eye: Vec3, target: Vec3) -> Camera {
     Camera { eye, target, up: Vec3::Y, fov_y_deg: 40.0, near: d * 0.05, far: d * 10.0 }
 }
 
-/// A V-groove along y whose faces meet at `opening_deg`, opening towards +z.
-fn groove(opening_deg: f32) -> IndexedMesh {
-    let half = (opening_deg * 0.5).to_radians();
-    let (s, c) = (half.sin(), half.cos());
-    let positions = vec![
-        Vec3::new(0.0, -1.0, 0.0),
-        Vec3::new(0.0, 1.0, 0.0),
-        Vec3::new(-s, -1.0, c),
-        Vec3::new(-s, 1.0, c),
-        Vec3::new(s, -1.0, c),
-        Vec3::new(s, 1.0, c),
-    ];
-    // Counter-clockwise seen from inside the groove (from +z).
-    IndexedMesh::from_triangles(positions, &[[0, 1, 3], [0, 3, 2], [0, 4, 5], [0, 5, 1]])
-}
-
 #[test]
 fn a_cube_has_convex_creases_and_an_outline() {
     let ctx = common::context();
@@ -118,7 +102,7 @@ fn a_60_degree_groove_is_a_valley_line_and_a_90_degree_one_is_not() {
     let ctx = common::context();
     let camera = looking_at(Vec3::new(0.0, 0.0, 3.0), Vec3::new(0.0, 0.0, 0.4));
     for (opening, line) in [(60.0, true), (90.0, false)] {
-        let scene = scene_of(vec![("groove", groove(opening), 0)], 1);
+        let scene = scene_of(vec![("groove", common::groove(opening), 0)], 1);
         let mut renderer = common::renderer(&ctx, &scene, W, H, Style::gongbi());
         let frame = render(&mut renderer, &camera);
         let valley = frame.interior(EDGE_CREASE);

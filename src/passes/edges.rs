@@ -89,30 +89,26 @@ impl EdgePass {
     /// leaves `edges` in `GENERAL` for fragment reads.
     pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, needed: bool) {
         let extent = self.edges.desc.extent;
-        if !needed {
-            sync::image_barrier(
-                device,
-                cmd,
-                self.edges.raw,
-                self.edges.range(),
-                Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
-                // The distance field's sets bind it (its first flood reads the centre lines).
-                Access::FRAGMENT_READ.and(Access::COMPUTE_READ),
-                vk::ImageLayout::UNDEFINED,
-                vk::ImageLayout::GENERAL,
-            );
-            return;
-        }
+        // Unneeded, the flags are still bound: the distance field's sets bind them (its first
+        // flood then reads the centre lines) and so does the composite.
+        let next = if needed {
+            Access::COMPUTE_WRITE
+        } else {
+            Access::FRAGMENT_READ.and(Access::COMPUTE_READ)
+        };
         sync::image_barrier(
             device,
             cmd,
             self.edges.raw,
             self.edges.range(),
             Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
-            Access::COMPUTE_WRITE,
+            next,
             vk::ImageLayout::UNDEFINED,
             vk::ImageLayout::GENERAL,
         );
+        if !needed {
+            return;
+        }
         self.kernel.dispatch(device, cmd, (0, 0), &[], extent, EDGE_GROUP_SIZE);
         sync::image_barrier(
             device,

@@ -59,6 +59,25 @@ pub fn front_camera(distance: f32, fov_y_deg: f32) -> Camera {
     }
 }
 
+/// A V-groove along y whose faces meet at `opening_deg`, opening towards +z.
+pub fn groove(opening_deg: f32) -> gongbi::geometry::IndexedMesh {
+    let half = (opening_deg * 0.5).to_radians();
+    let (s, c) = (half.sin(), half.cos());
+    let positions = vec![
+        Vec3::new(0.0, -1.0, 0.0),
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::new(-s, -1.0, c),
+        Vec3::new(-s, 1.0, c),
+        Vec3::new(s, -1.0, c),
+        Vec3::new(s, 1.0, c),
+    ];
+    // Counter-clockwise seen from inside the groove (from +z).
+    gongbi::geometry::IndexedMesh::from_triangles(
+        positions,
+        &[[0, 1, 3], [0, 3, 2], [0, 4, 5], [0, 5, 1]],
+    )
+}
+
 /// A scene of one mesh and one material.
 pub fn one_mesh_scene(mesh: gongbi::scene::Mesh, material: Material, lights: Lights) -> Scene {
     Scene { meshes: vec![mesh], materials: vec![material], textures: Vec::new(), lights }
