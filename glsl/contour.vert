@@ -7,13 +7,7 @@
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 
-struct Record {
-    vec4 a;
-    vec4 b;
-    vec4 c0;
-    vec4 c1;
-};
-layout(set = 1, binding = 0, std430) readonly buffer Records { Record records[]; };
+#include "contour_record.glsl"
 layout(set = 1, binding = 1, std430) readonly buffer Lines { uint lines[]; };
 
 layout(location = 0) flat out vec4 out_segment;  // the projected ends, pixels
@@ -49,7 +43,7 @@ bool clip(inout vec4 p, inout vec4 q) {
 
 void main() {
     uint line = lines[gl_InstanceIndex];
-    Record r = records[line & CONTOUR_INDEX_MASK];
+    Record r = load_record(line & CONTOUR_INDEX_MASK);
     uint kind = line >> CONTOUR_KIND_SHIFT;
     bool swapped = (line & CONTOUR_SWAPPED) != 0u;
     vec3 c0 = swapped ? r.c1.xyz : r.c0.xyz;

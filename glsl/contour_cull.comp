@@ -11,13 +11,7 @@ layout(local_size_x = CONTOUR_GROUP_SIZE) in;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 
-struct Record {
-    vec4 a;   // xyz: one end, w: CONTOUR_*
-    vec4 b;
-    vec4 c0;  // far corner of the first face
-    vec4 c1;  // far corner of the second
-};
-layout(set = 1, binding = 0, std430) readonly buffer Records { Record records[]; };
+#include "contour_record.glsl"
 layout(set = 1, binding = 1, std430) writeonly buffer Lines { uint lines[]; };
 layout(set = 1, binding = 2, std430) buffer Draw {
     uint vertex_count;
@@ -94,7 +88,7 @@ void main() {
     if (index >= record_count) {
         return;
     }
-    Record r = records[index];
+    Record r = load_record(index);
     // The eye in world space: the view matrix is rigid.
     vec3 eye = -(transpose(mat3(frame.view)) * frame.view[3].xyz);
     bool swapped;

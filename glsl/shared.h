@@ -65,6 +65,10 @@
 #define CONTOUR_TWO_FACES 0u
 #define CONTOUR_WEDGE 1u
 #define CONTOUR_BOUNDARY 2u
+// A record is four indices into the welded positions: a | kind << 30, b | CONTOUR_MATERIAL_BIT
+// when the faces' materials differ, c0, c1.
+#define CONTOUR_VERTEX_MASK 0x3FFFFFFFu
+#define CONTOUR_MATERIAL_BIT 0x80000000u
 // The cull stage's lines: the record's index | CONTOUR_SWAPPED (its faces run the other way
 // round the eye's wedge) | the line type << CONTOUR_KIND_SHIFT (0 silhouette, 1 convex crease,
 // 2 concave crease, 3 material boundary); at most CONTOUR_INDEX_MASK + 1 records.

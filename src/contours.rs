@@ -22,47 +22,77 @@ use std::f64::consts::TAU;
 use glam::DVec3;
 
 use crate::ground_truth::Welded;
+use crate::shaders::shared::{
+    CONTOUR_BOUNDARY, CONTOUR_MATERIAL_BIT, CONTOUR_TWO_FACES, CONTOUR_VERTEX_MASK, CONTOUR_WEDGE,
+};
 
-/// What a record's edge is; `ContourRecord::a[3]`, the `CONTOUR_*` constants of `glsl/shared.h`.
-const TWO_FACES: f32 = crate::shaders::shared::CONTOUR_TWO_FACES as f32;
-const WEDGE: f32 = crate::shaders::shared::CONTOUR_WEDGE as f32;
-const BOUNDARY: f32 = crate::shaders::shared::CONTOUR_BOUNDARY as f32;
+/// Where a record's kind starts in its first index.
+const KIND_SHIFT: u32 = CONTOUR_VERTEX_MASK.count_ones();
 
 /// One edge (or one wedge of a non-manifold edge) as the contour pass reads it: an instance of
-/// its quad, 64 bytes, world coordinates.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ContourRecord {
-    /// xyz: one end; w: the kind (`CONTOUR_TWO_FACES`, `CONTOUR_WEDGE`, `CONTOUR_BOUNDARY`).
-    pub a: [f32; 4],
-    /// xyz: the other end; w: 1 when the two faces' materials differ (a material boundary).
-    pub b: [f32; 4],
-    /// xyz: the far corner of the first face (the wedge's start, counter-clockwise about b − a).
-    pub c0: [f32; 4],
-    /// xyz: the far corner of the second face (the wedge's end); `c0` at an open boundary.
-    pub c1: [f32; 4],
+/// its quad, four indices into [`EdgeSet::positions`], 16 bytes.
+///
+/// - `0[0]`: one end, with the kind (`CONTOUR_TWO_FACES`, `CONTOUR_WEDGE`, `CONTOUR_BOUNDARY`)
+///   in the bits above `CONTOUR_VERTEX_MASK`;
+/// - `0[1]`: the other end, with `CONTOUR_MATERIAL_BIT` when the two faces' materials differ;
+/// - `0[2]`: the far corner of the first face (the wedge's start, counter-clockwise about
+///   b − a);
+/// - `0[3]`: the far corner of the second face (the wedge's end); `0[2]` at an open boundary.
+#[repr(transparent)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ContourRecord(pub [u32; 4]);
+
+impl ContourRecord {
+    /// `CONTOUR_TWO_FACES`, `CONTOUR_WEDGE` or `CONTOUR_BOUNDARY`.
+    pub fn kind(&self) -> u32 {
+        self.0[0] >> KIND_SHIFT
+    }
+
+    /// Whether its two faces' materials differ.
+    pub fn material_boundary(&self) -> bool {
+        self.0[1] & CONTOUR_MATERIAL_BIT != 0
+    }
 }
 
-/// The records of meshes given as (positions, triangle indices, material), welded together.
-pub fn records<'a, P>(meshes: impl Iterator<Item = (P, &'a [u32], usize)>) -> Vec<ContourRecord>
+/// A scene's edges for the contour pass: the welded positions and the records over them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct EdgeSet {
+    /// xyz: a welded position, world coordinates; w: 1.
+    pub positions: Vec<[f32; 4]>,
+    /// The records.
+    pub records: Vec<ContourRecord>,
+}
+
+/// The edges of meshes given as (positions, triangle indices, material), welded together; `None`
+/// when the welded positions do not fit the records' indices (more than `CONTOUR_VERTEX_MASK +
+/// 1`).
+pub fn records<'a, P>(meshes: impl Iterator<Item = (P, &'a [u32], usize)>) -> Option<EdgeSet>
 where
     P: Iterator<Item = [f32; 3]>,
 {
     let welded = Welded::of(meshes);
-    let mut out = Vec::new();
+    if welded.positions.len() > CONTOUR_VERTEX_MASK as usize + 1 {
+        return None;
+    }
+    let positions =
+        welded.positions.iter().map(|p| [p.x as f32, p.y as f32, p.z as f32, 1.0]).collect();
+    // About 1.5 edges a face on a closed mesh.
+    let mut records = Vec::with_capacity(welded.faces.len() * 3 / 2);
     let mut sorted = Vec::new();
     welded.edges(|a, b, far, materials| {
-        let record = |kind: f32, c0: DVec3, c1: DVec3, boundary: bool| {
-            let v = |p: DVec3, w: f32| [p.x as f32, p.y as f32, p.z as f32, w];
-            let material = if boundary { 1.0 } else { 0.0 };
-            ContourRecord { a: v(a, kind), b: v(b, material), c0: v(c0, 0.0), c1: v(c1, 0.0) }
+        let record = |kind: u32, c0: u32, c1: u32, boundary: bool| {
+            let material = if boundary { CONTOUR_MATERIAL_BIT } else { 0 };
+            ContourRecord([a | kind << KIND_SHIFT, b | material, c0, c1])
         };
         match far {
             [] => {}
-            [c] => out.push(record(BOUNDARY, *c, *c, false)),
-            [c0, c1] => out.push(record(TWO_FACES, *c0, *c1, materials[0] != materials[1])),
+            [c] => records.push(record(CONTOUR_BOUNDARY, *c, *c, false)),
+            [c0, c1] => {
+                records.push(record(CONTOUR_TWO_FACES, *c0, *c1, materials[0] != materials[1]))
+            }
             _ => {
-                let d = (b - a).normalize_or_zero();
+                let at = |v: u32| welded.positions[v as usize];
+                let d = (at(b) - at(a)).normalize_or_zero();
                 if d == DVec3::ZERO {
                     return;
                 }
@@ -70,19 +100,19 @@ where
                 let x = d.any_orthonormal_vector();
                 let y = d.cross(x);
                 sorted.clear();
-                sorted.extend(far.iter().zip(materials).map(|(&p, &m)| {
-                    let r = p - a;
-                    (r.dot(y).atan2(r.dot(x)).rem_euclid(TAU), p, m)
+                sorted.extend(far.iter().zip(materials).map(|(&v, &m)| {
+                    let r = at(v) - at(a);
+                    (r.dot(y).atan2(r.dot(x)).rem_euclid(TAU), v, m)
                 }));
                 sorted.sort_unstable_by(|p, q| p.0.total_cmp(&q.0));
                 for k in 0..sorted.len() {
                     let (this, next) = (sorted[k], sorted[(k + 1) % sorted.len()]);
-                    out.push(record(WEDGE, this.1, next.1, this.2 != next.2));
+                    records.push(record(CONTOUR_WEDGE, this.1, next.1, this.2 != next.2));
                 }
             }
         }
     });
-    out
+    Some(EdgeSet { positions, records })
 }
 
 #[cfg(test)]
@@ -90,7 +120,7 @@ mod tests {
     use super::*;
 
     fn of(positions: &[[f32; 3]], indices: &[u32]) -> Vec<ContourRecord> {
-        records(std::iter::once((positions.iter().copied(), indices, 0)))
+        records(std::iter::once((positions.iter().copied(), indices, 0))).unwrap().records
     }
 
     #[test]
@@ -98,8 +128,8 @@ mod tests {
         let positions = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]];
         let r = of(&positions, &[0, 1, 2, 0, 2, 3]);
         assert_eq!(r.len(), 5);
-        assert_eq!(r.iter().filter(|r| r.a[3] == BOUNDARY).count(), 4);
-        assert_eq!(r.iter().filter(|r| r.a[3] == TWO_FACES).count(), 1);
+        assert_eq!(r.iter().filter(|r| r.kind() == CONTOUR_BOUNDARY).count(), 4);
+        assert_eq!(r.iter().filter(|r| r.kind() == CONTOUR_TWO_FACES).count(), 1);
     }
 
     #[test]
@@ -108,11 +138,11 @@ mod tests {
         let positions =
             [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.5, 1.0, 0.0], [0.5, -1.0, 0.0], [0.5, 0.0, 1.0]];
         let r = of(&positions, &[0, 1, 2, 1, 0, 3, 0, 1, 4]);
-        let wedges: Vec<_> = r.iter().filter(|r| r.a[3] == WEDGE).collect();
+        let wedges: Vec<_> = r.iter().filter(|r| r.kind() == CONTOUR_WEDGE).collect();
         assert_eq!(wedges.len(), 3);
         // Each wedge ends where the next starts, and all three corners are used.
         for k in 0..3 {
-            assert_eq!(wedges[k].c1, wedges[(k + 1) % 3].c0);
+            assert_eq!(wedges[k].0[3], wedges[(k + 1) % 3].0[2]);
         }
     }
 
@@ -122,16 +152,16 @@ mod tests {
         let positions = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]];
         let first: &[u32] = &[0, 1, 2];
         let second: &[u32] = &[0, 2, 3];
-        for (second_material, boundary) in [(0, 0.0), (1, 1.0)] {
+        for (second_material, boundary) in [(0, false), (1, true)] {
             let meshes = [
                 (positions.iter().copied(), first, 0),
                 (positions.iter().copied(), second, second_material),
             ];
-            let r = records(meshes.into_iter());
-            let inner: Vec<_> = r.iter().filter(|r| r.a[3] == TWO_FACES).collect();
+            let r = records(meshes.into_iter()).unwrap().records;
+            let inner: Vec<_> = r.iter().filter(|r| r.kind() == CONTOUR_TWO_FACES).collect();
             assert_eq!(inner.len(), 1);
-            assert_eq!(inner[0].b[3], boundary, "materials 0 and {second_material}");
-            assert_eq!(r.iter().filter(|r| r.a[3] == BOUNDARY).count(), 4);
+            assert_eq!(inner[0].material_boundary(), boundary, "materials 0 and {second_material}");
+            assert_eq!(r.iter().filter(|r| r.kind() == CONTOUR_BOUNDARY).count(), 4);
         }
     }
 }

@@ -226,9 +226,9 @@ impl Welded {
     }
 
     /// Every edge with the far corner and the material of each face around it, in a
-    /// deterministic order: the two welded ends (lower index first), the far corners, the
-    /// faces' materials in the same order.
-    pub fn edges(&self, mut each: impl FnMut(DVec3, DVec3, &[DVec3], &[usize])) {
+    /// deterministic order: the two welded ends (indices into `positions`, lower first), the
+    /// far corners (likewise), the faces' materials in the same order.
+    pub fn edges(&self, mut each: impl FnMut(u32, u32, &[u32], &[usize])) {
         // Every edge once per face, keyed by its two welded ends (lower first), then sorted so
         // the faces of one edge are adjacent: no per-edge allocation, deterministic order.
         let mut edges: Vec<(u64, u32)> = Vec::with_capacity(self.faces.len() * 3);
@@ -248,11 +248,11 @@ impl Welded {
             materials.clear();
             for &(_, f) in group {
                 if let Some(v) = self.faces[f as usize].into_iter().find(|&v| v != i && v != j) {
-                    far.push(self.positions[v as usize]);
+                    far.push(v);
                     materials.push(self.materials[f as usize]);
                 }
             }
-            each(self.positions[i as usize], self.positions[j as usize], &far, &materials);
+            each(i, j, &far, &materials);
         }
     }
 }
@@ -264,7 +264,14 @@ pub fn contour_edges(scene: &Scene, eye: Vec3, thresholds: &EdgeThresholds) -> V
     let eye = eye.as_dvec3();
     let mut angles = Vec::new();
     let mut lines = Vec::new();
-    Welded::new(scene).edges(|a, b, far, _| {
+    let welded = Welded::new(scene);
+    let mut far = Vec::new();
+    welded.edges(|i, j, corners, _| {
+        let at = |v: u32| welded.positions[v as usize];
+        let (a, b) = (at(i), at(j));
+        far.clear();
+        far.extend(corners.iter().map(|&v| at(v)));
+        let far = &far[..];
         if let Some((kind, seen)) = classify(a, b, far, eye, thresholds, &mut angles) {
             let faces = seen.map(|f| far[f].as_vec3());
             lines.push(ContourEdge { a: a.as_vec3(), b: b.as_vec3(), faces, kind });

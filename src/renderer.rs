@@ -192,7 +192,10 @@ impl Geometry {
 fn edge_records(ctx: &Context, geometry: &[(MeshId, Geometry)]) -> Result<Option<EdgeRecords>> {
     let meshes =
         geometry.iter().map(|(_, g)| (g.positions.iter().copied(), &g.indices[..], g.material));
-    EdgeRecords::new(ctx, &crate::contours::records(meshes))
+    let edges = crate::contours::records(meshes).ok_or_else(|| {
+        Error::invalid("scene", "too many distinct positions for the contour pass (2^30)")
+    })?;
+    EdgeRecords::new(ctx, &edges)
 }
 
 impl SceneState {

@@ -121,8 +121,8 @@ pub enum LineMethod {
     Screen,
     /// The paper's edge test on the mesh's own edges every frame (the contour pass), drawn as
     /// anti-aliased quads of uniform width: exact, sub-pixel lines; a material boundary is an
-    /// edge between two seen faces of different materials. Costs 68 bytes of GPU memory per
-    /// edge (about 1.5 edges per triangle), built on the host from the renderer's copy of the
+    /// edge between two seen faces of different materials. Costs 20 bytes of GPU memory per
+    /// edge (about 1.5 edges per triangle) and 16 per welded vertex, built on the host from the renderer's copy of the
     /// positions and indices when the scene, its meshes or this method change. The wash and
     /// the water line measure their distance to these lines' centres, and the edge-detection
     /// pass does not run.

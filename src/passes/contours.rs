@@ -21,7 +21,7 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::context::Context;
-use crate::contours::ContourRecord;
+use crate::contours::EdgeSet;
 use crate::descriptors::{self, Resource};
 use crate::error::{Error, Result};
 use crate::gpu_types::{bytes_of, slice_bytes};
@@ -51,108 +51,107 @@ const BINDINGS: [descriptors::Binding; 2] = [
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
 ];
 
-/// Set 1, one per [`EdgeRecords`]: the records, the lines the cull stage keeps, the draw.
-const RECORD_BINDINGS: [descriptors::Binding; 3] = [
-    (
-        0,
-        vk::DescriptorType::STORAGE_BUFFER,
-        vk::ShaderStageFlags::from_raw(
-            vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
-        ),
-    ),
-    (
-        1,
-        vk::DescriptorType::STORAGE_BUFFER,
-        vk::ShaderStageFlags::from_raw(
-            vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
-        ),
-    ),
+/// Set 1, one per [`EdgeRecords`]: the records, the lines the cull stage keeps, the draw, the
+/// welded positions.
+const RECORD_BINDINGS: [descriptors::Binding; 4] = [
+    (0, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
+    (1, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (2, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (3, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
 ];
 
-/// A scene's edge records on the GPU with what the pass needs to draw them: the lines buffer
-/// the cull stage fills, the indirect draw it counts into, and their descriptor set. Made when
-/// the scene or the line method changes, never per frame.
+const CULL_AND_DRAW: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
+    vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
+);
+
+/// A scene's edge records on the GPU with what the pass needs to draw them: the welded
+/// positions, the lines buffer the cull stage fills, the indirect draw it counts into, and
+/// their descriptor set. Made when the scene or the line method changes, never per frame.
 pub struct EdgeRecords {
-    records: Buffer,
-    lines: Buffer,
-    draw: Buffer,
+    buffers: Vec<Buffer>,
+    draw: vk::Buffer,
     set: descriptors::OwnedSet,
     count: u32,
 }
 
 impl EdgeRecords {
-    /// Uploads `records` and makes the buffers and set to draw them; `None` for no records.
+    /// Uploads `edges` and makes the buffers and set to draw them; `None` for no records.
     ///
     /// Errors: more records than `CONTOUR_INDEX_MASK + 1`, or out of memory.
-    pub fn new(ctx: &Context, records: &[ContourRecord]) -> Result<Option<EdgeRecords>> {
-        if records.is_empty() {
+    pub fn new(ctx: &Context, edges: &EdgeSet) -> Result<Option<EdgeRecords>> {
+        if edges.records.is_empty() {
             return Ok(None);
         }
-        let count = u32::try_from(records.len())
+        let too_many = || {
+            Error::invalid(
+                "scene",
+                format!(
+                    "{} edges (the contour pass takes at most {})",
+                    edges.records.len(),
+                    CONTOUR_INDEX_MASK as u64 + 1
+                ),
+            )
+        };
+        let count = u32::try_from(edges.records.len())
             .ok()
             .filter(|&n| n - 1 <= CONTOUR_INDEX_MASK)
-            .ok_or_else(|| {
-                Error::invalid(
-                    "scene",
-                    format!(
-                        "{} edges (the contour pass takes at most {})",
-                        records.len(),
-                        CONTOUR_INDEX_MASK as u64 + 1
-                    ),
-                )
-            })?;
+            .ok_or_else(too_many)?;
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-        let records = ctx.upload_buffer("contour records", slice_bytes(records), storage)?;
-        let lines = match ctx.create_buffer(
-            "contour lines",
-            u64::from(count) * 4,
-            storage,
-            MemoryLocation::GpuOnly,
-        ) {
-            Ok(lines) => lines,
-            Err(e) => {
-                ctx.destroy_buffer(records);
-                return Err(e);
-            }
-        };
-        let usage =
+        let indirect =
             storage | vk::BufferUsageFlags::INDIRECT_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
-        let draw = match ctx.create_buffer("contour draw", 16, usage, MemoryLocation::GpuOnly) {
-            Ok(draw) => draw,
-            Err(e) => {
-                ctx.destroy_buffer(records);
-                ctx.destroy_buffer(lines);
-                return Err(e);
-            }
-        };
-        let set = match descriptors::OwnedSet::new(ctx.device(), &RECORD_BINDINGS) {
+        // Built one by one; on a failure, what exists goes.
+        let mut buffers = Vec::new();
+        let made = (|| {
+            buffers.push(ctx.upload_buffer(
+                "contour records",
+                slice_bytes(&edges.records),
+                storage,
+            )?);
+            let lines = u64::from(count) * 4;
+            buffers.push(ctx.create_buffer(
+                "contour lines",
+                lines,
+                storage,
+                MemoryLocation::GpuOnly,
+            )?);
+            buffers.push(ctx.create_buffer(
+                "contour draw",
+                16,
+                indirect,
+                MemoryLocation::GpuOnly,
+            )?);
+            buffers.push(ctx.upload_buffer(
+                "contour positions",
+                slice_bytes(&edges.positions),
+                storage,
+            )?);
+            descriptors::OwnedSet::new(ctx.device(), &RECORD_BINDINGS)
+        })();
+        let set = match made {
             Ok(set) => set,
             Err(e) => {
-                ctx.destroy_buffer(records);
-                ctx.destroy_buffer(lines);
-                ctx.destroy_buffer(draw);
+                for buffer in buffers {
+                    ctx.destroy_buffer(buffer);
+                }
                 return Err(e);
             }
         };
-        descriptors::write(
-            ctx.device(),
-            set.set,
-            &[
-                (0, Resource::StorageBuffer(records.raw)),
-                (1, Resource::StorageBuffer(lines.raw)),
-                (2, Resource::StorageBuffer(draw.raw)),
-            ],
-        );
-        Ok(Some(EdgeRecords { records, lines, draw, set, count }))
+        let resources: Vec<_> = buffers
+            .iter()
+            .enumerate()
+            .map(|(binding, b)| (binding as u32, Resource::StorageBuffer(b.raw)))
+            .collect();
+        descriptors::write(ctx.device(), set.set, &resources);
+        let draw = buffers[2].raw;
+        Ok(Some(EdgeRecords { buffers, draw, set, count }))
     }
 
     /// Destroys the buffers and the set. The GPU must be done with them.
     pub fn destroy(self, ctx: &Context) {
         self.set.destroy(ctx.device());
-        ctx.destroy_buffer(self.records);
-        ctx.destroy_buffer(self.lines);
-        ctx.destroy_buffer(self.draw);
+        for buffer in self.buffers {
+            ctx.destroy_buffer(buffer);
+        }
     }
 }
 
@@ -334,7 +333,7 @@ impl ContourPass {
                     &sets,
                     &[],
                 );
-                device.cmd_draw_indirect(cmd, records.draw.raw, 0, 1, 0);
+                device.cmd_draw_indirect(cmd, records.draw, 0, 1, 0);
             }
             device.cmd_end_rendering(cmd);
         }
@@ -375,7 +374,7 @@ impl ContourPass {
         // under a pending frame).
         unsafe {
             sync::memory_barrier(device, cmd, readers, Access::TRANSFER_WRITE);
-            device.cmd_update_buffer(cmd, records.draw.raw, 0, bytes_of(&draw));
+            device.cmd_update_buffer(cmd, records.draw, 0, bytes_of(&draw));
             sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, cull);
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull);
             device.cmd_bind_descriptor_sets(
