@@ -13,11 +13,10 @@
 //! field's seeds, so the wash and the water line follow the lines drawn, and the edge pass does
 //! not run with this method.
 //!
-//! In the screen-space method the pass only moves its image to `GENERAL` (no data: the
-//! composite binds it but does not read it).
+//! In the screen-space method the pass only moves its images to `GENERAL` (no data: the
+//! composite and the distance field bind them but do not read them).
 
 use ash::vk;
-
 use gpu_allocator::MemoryLocation;
 
 use crate::context::Context;
