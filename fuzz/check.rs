@@ -1,7 +1,8 @@
 //! The property both the fuzz target (`fuzz_targets/load_obj.rs`) and the regular test suite
 //! (`tests/fuzz_corpus.rs`) check on any input: loading it as an OBJ (with an MTL and a
 //! texture cut from its tail) and preprocessing it either fails with a one-line asset or
-//! input error, or gives a scene that is renderable as it stands. Never a panic.
+//! input error, or gives a scene that is renderable as it stands (the object-space lines'
+//! edge records included). Never a panic.
 //!
 //! An input is `OBJ [MTL_MARK MTL [TEXTURE_MARK TEXTURE]]`: the OBJ may say `mtllib m.mtl`
 //! and the MTL `map_Kd t.png` to reach the other two parts.
@@ -68,5 +69,17 @@ pub fn check(data: &[u8]) {
         assert!(finite(camera.eye) && finite(camera.target), "{camera:?}");
         assert!(camera.near > 0.0 && camera.far > camera.near, "{camera:?}");
         let _ = contour_edges(&scene, camera.eye, &EdgeThresholds::default());
+    }
+    // The contour pass's edge records index only positions that exist.
+    let meshes = scene
+        .meshes
+        .iter()
+        .map(|m| (m.vertices.iter().map(|v| v.position), &m.indices[..], m.material));
+    if let Some(edges) = gongbi::contours::records(meshes) {
+        let mask = gongbi::shaders::shared::CONTOUR_VERTEX_MASK;
+        for r in &edges.records {
+            let ends = [r.0[0] & mask, r.0[1] & mask, r.0[2], r.0[3]];
+            assert!(ends.iter().all(|&i| (i as usize) < edges.positions.len()), "{r:?}");
+        }
     }
 }

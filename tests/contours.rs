@@ -232,3 +232,28 @@ fn object_lines_need_no_edge_flags_and_seed_the_distance_field() {
     assert!(q.silhouette.recall >= 0.99 && q.silhouette.precision >= 0.99, "{q:?}");
     common::assert_silent(&ctx.validation());
 }
+
+#[test]
+fn a_scene_without_edges_draws_no_object_lines() {
+    // Only a degenerate triangle (three points on a line): no face has a plane, so there are
+    // no edge records; the frame is the painting without lines, and the coverage is empty
+    // (cleared, not left undefined).
+    let ctx = common::context();
+    let vertex = |x: f32| gongbi::scene::Vertex {
+        position: [x, 0.0, 0.0],
+        normal: [0.0, 0.0, 1.0],
+        ..Default::default()
+    };
+    let mesh = gongbi::scene::Mesh {
+        name: "flat".into(),
+        vertices: vec![vertex(-1.0), vertex(0.0), vertex(1.0)],
+        indices: vec![0, 1, 2],
+        material: 0,
+    };
+    let scene = common::one_mesh_scene(mesh, Default::default(), gongbi::scene::Lights::default());
+    let (w, h) = (64, 48);
+    let mut renderer = common::renderer(&ctx, &scene, w, h, object_style());
+    renderer.render(&common::front_camera(3.0, 40.0)).unwrap();
+    assert!(renderer.read_contours().unwrap().iter().all(|c| *c == [0; 4]));
+    common::assert_silent(&ctx.validation());
+}
