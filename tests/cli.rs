@@ -278,9 +278,11 @@ fn bench_json_has_the_passes_and_the_forward_baseline() {
     for key in ["frame_ms", "baseline_forward_ms", "copy_bandwidth_gb_s"] {
         assert!(json[key].as_f64().is_some_and(|v| v > 0.0), "{key}: {}", json[key]);
     }
-    for pass in ["gbuffer", "shading", "edges", "distance", "composite"] {
+    for pass in ["gbuffer", "shading", "edges", "contours", "distance", "composite"] {
         assert!(json["passes"][pass].as_f64().is_some(), "pass {pass}: {json}");
     }
+    // The default style finds its lines in screen space: the contour pass does not run.
+    assert_eq!(json["skipped"], serde_json::json!(["contours"]), "{json}");
     assert_eq!((json["width"].as_u64(), json["height"].as_u64()), (Some(64), Some(48)));
     assert!(json["triangles"].as_u64().is_some_and(|t| t > 1000));
 }

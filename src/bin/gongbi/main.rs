@@ -247,6 +247,15 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
     let triangles = renderer.triangle_count();
     let bandwidth = ctx.copy_bandwidth(256 << 20, 5).map_err(|e| e.to_string())?;
     let pixels = args.width as f64 * args.height as f64;
+    // The passes this style does not run (their times are only their barriers).
+    let style = renderer.style();
+    let object_lines = style.lines.method == gongbi::style::LineMethod::Object;
+    let skipped = |name: &str| match name {
+        "edges" => object_lines,
+        "contours" => !object_lines,
+        "distance" => style.distance_reach(args.height) <= 0.0,
+        _ => false,
+    };
     // The floor of a pass: the bytes it must move over the copy bandwidth, in ms.
     let floor = |name: &str| {
         bench::PASS_BYTES_PER_PIXEL
@@ -260,8 +269,11 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
         let floors: serde_json::Map<_, _> = report
             .passes
             .iter()
+            .filter(|(name, _)| !skipped(name))
             .filter_map(|(name, _)| floor(name).map(|f| (name.to_string(), f.into())))
             .collect();
+        let skipped: Vec<_> =
+            report.passes.iter().map(|(name, _)| *name).filter(|name| skipped(name)).collect();
         let json = serde_json::json!({
             "device": device,
             "width": args.width,
@@ -271,6 +283,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
             "frame_ms": report.frame.median,
             "cpu_frame_ms": report.cpu_frame.median,
             "passes": passes,
+            "skipped": skipped,
             "copy_bandwidth_gb_s": bandwidth,
             "floor_ms": floors,
             "baseline_forward_ms": baseline.median,
@@ -292,9 +305,10 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
             "pass", "median ms", "min ms", "max ms", "floor ms", "ratio"
         );
         for (name, s) in &report.passes {
-            let (f, ratio) = match floor(name) {
-                Some(f) => (format!("{f:.2}"), format!("{:.1}x", s.median / f)),
-                None => ("-".into(), "-".into()),
+            let (f, ratio) = match (skipped(name), floor(name)) {
+                (true, _) => ("skipped".into(), "-".into()),
+                (false, Some(f)) => (format!("{f:.2}"), format!("{:.1}x", s.median / f)),
+                (false, None) => ("-".into(), "-".into()),
             };
             println!(
                 "{name:<12} {:>10.3} {:>10.3} {:>10.3} {f:>10} {ratio:>8}",
