@@ -118,6 +118,18 @@ impl FrameId {
     }
 }
 
+/// Which of the optional passes a frame runs ([`Renderer::passes_run`]); a pass that does not
+/// run still records its barriers, so its time in [`PassTimings`] is near zero.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PassesRun {
+    /// The edge-detection pass: with the screen-space line method.
+    pub edges: bool,
+    /// The contour pass: with the object-space line method.
+    pub contours: bool,
+    /// The distance field: when the wash or the water line is on.
+    pub distance: bool,
+}
+
 /// GPU milliseconds per pass of the last frame, from timestamp queries.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PassTimings {
@@ -985,12 +997,13 @@ impl Renderer {
         timestamp(1);
         shading.record(device, cmd, self.style.step_input);
         timestamp(2);
-        edges.record(device, cmd, self.edge_flags_needed());
+        let run = self.passes_run();
+        edges.record(device, cmd, run.edges);
         timestamp(3);
         let records = self.scene.as_ref().and_then(|s| s.contours.as_ref());
-        let (lines, seeds) = match self.style.lines.method {
-            LineMethod::Object => (contours::Lines::Draw(records), Seeds::Centres),
-            LineMethod::Screen => (contours::Lines::Off, Seeds::Flags),
+        let (lines, seeds) = match run.contours {
+            true => (contours::Lines::Draw(records), Seeds::Centres),
+            false => (contours::Lines::Off, Seeds::Flags),
         };
         contours.record(device, cmd, lines);
         timestamp(4);
@@ -1256,10 +1269,14 @@ impl Renderer {
             .collect())
     }
 
-    /// Whether a frame in the current style needs the edge pass's flags: only the screen-space
-    /// line method does (object-space lines seed the distance field from their centre lines).
-    fn edge_flags_needed(&self) -> bool {
-        self.style.lines.method == LineMethod::Screen
+    /// Which of the optional passes a frame in the current style runs.
+    pub fn passes_run(&self) -> PassesRun {
+        let screen = self.style.lines.method == LineMethod::Screen;
+        PassesRun {
+            edges: screen,
+            contours: !screen,
+            distance: !distance::steps(self.style.distance_reach(self.extent.height)).is_empty(),
+        }
     }
 
     /// Reads back the edge-detection pass's flags of the last completed frame (the `EDGE_*`
@@ -1269,7 +1286,7 @@ impl Renderer {
         let Some(edges) = &self.edges else {
             return Err(Error::invalid("renderer", "not fully created"));
         };
-        if !self.edge_flags_needed() {
+        if !self.passes_run().edges {
             let e = self.extent;
             return Ok(vec![0; e.width as usize * e.height as usize]);
         }
@@ -1289,7 +1306,7 @@ impl Renderer {
         let Some(pass) = &self.contours else {
             return Err(Error::invalid("renderer", "not fully created"));
         };
-        if self.style.lines.method == LineMethod::Screen {
+        if !self.passes_run().contours {
             let e = self.extent;
             return Ok(vec![[0; 4]; e.width as usize * e.height as usize]);
         }
@@ -1385,51 +1402,72 @@ struct SizedImages {
     contours: contours::ContourImages,
 }
 
+/// [`SizedImages`] as they are made, for the cleanup of a failed [`SizedImages::create`].
+#[derive(Default)]
+struct PartialImages {
+    gbuffer: Option<GBuffer>,
+    shaded: Option<Image>,
+    edges: Option<Image>,
+    distance: Option<DistanceImages>,
+    contours: Option<contours::ContourImages>,
+}
+
+impl PartialImages {
+    fn destroy(self, ctx: &Context) {
+        if let Some(gbuffer) = self.gbuffer {
+            gbuffer::destroy_images(ctx, gbuffer);
+        }
+        for image in [self.shaded, self.edges].into_iter().flatten() {
+            ctx.destroy_image(image);
+        }
+        if let Some(distance) = self.distance {
+            distance.destroy(ctx);
+        }
+        if let Some(contours) = self.contours {
+            contours.destroy(ctx);
+        }
+    }
+}
+
 impl SizedImages {
     fn create(ctx: &Context, extent: vk::Extent2D) -> Result<Self> {
-        let gbuffer = gbuffer::create_images(ctx, extent)?;
-        let shaded = match shading::create_image(ctx, extent) {
-            Ok(shaded) => shaded,
-            Err(e) => {
-                gbuffer::destroy_images(ctx, gbuffer);
-                return Err(e);
-            }
-        };
-        let edges = match edges::create_image(ctx, extent) {
-            Ok(edges) => edges,
-            Err(e) => {
-                gbuffer::destroy_images(ctx, gbuffer);
-                ctx.destroy_image(shaded);
-                return Err(e);
-            }
-        };
-        let distance = match distance::create_images(ctx, extent) {
-            Ok(distance) => distance,
-            Err(e) => {
-                gbuffer::destroy_images(ctx, gbuffer);
-                ctx.destroy_image(shaded);
-                ctx.destroy_image(edges);
-                return Err(e);
-            }
-        };
-        match contours::create_images(ctx, extent) {
-            Ok(contours) => Ok(SizedImages { gbuffer, shaded, edges, distance, contours }),
-            Err(e) => {
-                gbuffer::destroy_images(ctx, gbuffer);
-                ctx.destroy_image(shaded);
-                ctx.destroy_image(edges);
-                distance.destroy(ctx);
-                Err(e)
+        let mut made = PartialImages::default();
+        let result = (|| {
+            made.gbuffer = Some(gbuffer::create_images(ctx, extent)?);
+            made.shaded = Some(shading::create_image(ctx, extent)?);
+            made.edges = Some(edges::create_image(ctx, extent)?);
+            made.distance = Some(distance::create_images(ctx, extent)?);
+            made.contours = Some(contours::create_images(ctx, extent)?);
+            Ok(())
+        })();
+        match (result, made) {
+            (
+                Ok(()),
+                PartialImages {
+                    gbuffer: Some(gbuffer),
+                    shaded: Some(shaded),
+                    edges: Some(edges),
+                    distance: Some(distance),
+                    contours: Some(contours),
+                },
+            ) => Ok(SizedImages { gbuffer, shaded, edges, distance, contours }),
+            (result, made) => {
+                made.destroy(ctx);
+                Err(result.err().unwrap_or_else(|| Error::invalid("images", "not all made")))
             }
         }
     }
 
     fn destroy(self, ctx: &Context) {
-        gbuffer::destroy_images(ctx, self.gbuffer);
-        ctx.destroy_image(self.shaded);
-        ctx.destroy_image(self.edges);
-        self.distance.destroy(ctx);
-        self.contours.destroy(ctx);
+        let SizedImages { gbuffer, shaded, edges, distance, contours } = self;
+        PartialImages {
+            gbuffer: Some(gbuffer),
+            shaded: Some(shaded),
+            edges: Some(edges),
+            distance: Some(distance),
+            contours: Some(contours),
+        }
+        .destroy(ctx);
     }
 }
 

@@ -67,11 +67,14 @@ const CULL_AND_DRAW: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
 /// positions, the lines buffer the cull stage fills, the indirect draw it counts into, and
 /// their descriptor set. Made when the scene or the line method changes, never per frame.
 pub struct EdgeRecords {
+    /// By binding: the records, the lines, the draw, the positions.
     buffers: Vec<Buffer>,
-    draw: vk::Buffer,
     set: descriptors::OwnedSet,
     count: u32,
 }
+
+/// The binding (and index in [`EdgeRecords::buffers`]) of the indirect draw.
+const DRAW: usize = 2;
 
 impl EdgeRecords {
     /// Uploads `edges` and makes the buffers and set to draw them; `None` for no records.
@@ -141,8 +144,12 @@ impl EdgeRecords {
             .map(|(binding, b)| (binding as u32, Resource::StorageBuffer(b.raw)))
             .collect();
         descriptors::write(ctx.device(), set.set, &resources);
-        let draw = buffers[2].raw;
-        Ok(Some(EdgeRecords { buffers, draw, set, count }))
+        Ok(Some(EdgeRecords { buffers, set, count }))
+    }
+
+    /// The indirect draw the cull stage counts into.
+    fn draw(&self) -> vk::Buffer {
+        self.buffers[DRAW].raw
     }
 
     /// Destroys the buffers and the set. The GPU must be done with them.
@@ -295,8 +302,8 @@ impl ContourPass {
         };
         let sets =
             records.map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.set.set]);
-        if let Some(records) = records {
-            self.cull(device, cmd, records);
+        if let (Some(records), Some(sets)) = (records, &sets) {
+            self.cull(device, cmd, records, sets);
         }
         let write = Access::COLOR_ATTACHMENT_WRITE;
         barriers(
@@ -332,7 +339,7 @@ impl ContourPass {
                     &sets,
                     &[],
                 );
-                device.cmd_draw_indirect(cmd, records.draw, 0, 1, 0);
+                device.cmd_draw_indirect(cmd, records.draw(), 0, 1, 0);
             }
             device.cmd_end_rendering(cmd);
         }
@@ -344,8 +351,13 @@ impl ContourPass {
     }
 
     /// Records the cull stage: resets the indirect draw and appends this frame's lines.
-    fn cull(&self, device: &ash::Device, cmd: vk::CommandBuffer, records: &EdgeRecords) {
-        let sets = [self.set.as_ref().map(|s| s.set).unwrap_or_default(), records.set.set];
+    fn cull(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        records: &EdgeRecords,
+        sets: &[vk::DescriptorSet; 2],
+    ) {
         // The previous frame's cull, draw and vertex reads are done before this frame's reset
         // and cull overwrite the draw and the lines.
         let readers = Access {
@@ -373,7 +385,7 @@ impl ContourPass {
         // under a pending frame).
         unsafe {
             sync::memory_barrier(device, cmd, readers, Access::TRANSFER_WRITE);
-            device.cmd_update_buffer(cmd, records.draw, 0, bytes_of(&draw));
+            device.cmd_update_buffer(cmd, records.draw(), 0, bytes_of(&draw));
             sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, cull);
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull);
             device.cmd_bind_descriptor_sets(
@@ -381,7 +393,7 @@ impl ContourPass {
                 vk::PipelineBindPoint::COMPUTE,
                 self.layout,
                 0,
-                &sets,
+                sets,
                 &[],
             );
             let push = records.count;

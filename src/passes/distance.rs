@@ -160,18 +160,16 @@ impl DistancePass {
             return;
         }
         let extent = self.seeds.desc.extent;
-        let flags_ready = sync::image_barrier_info(
-            edges.raw,
-            edges.range(),
-            Access::COMPUTE_WRITE,
-            Access::COMPUTE_READ,
-            vk::ImageLayout::GENERAL,
-            vk::ImageLayout::GENERAL,
-        );
-        let flags_ready = match from {
-            Seeds::Flags => Some(flags_ready),
-            Seeds::Centres => None,
-        };
+        let flags_ready = (from == Seeds::Flags).then(|| {
+            sync::image_barrier_info(
+                edges.raw,
+                edges.range(),
+                Access::COMPUTE_WRITE,
+                Access::COMPUTE_READ,
+                vk::ImageLayout::GENERAL,
+                vk::ImageLayout::GENERAL,
+            )
+        });
         let earlier_reads = sync::image_barrier_info(
             self.seeds.raw,
             self.seeds.range(),

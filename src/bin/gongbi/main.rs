@@ -248,12 +248,11 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
     let bandwidth = ctx.copy_bandwidth(256 << 20, 5).map_err(|e| e.to_string())?;
     let pixels = args.width as f64 * args.height as f64;
     // The passes this style does not run (their times are only their barriers).
-    let style = renderer.style();
-    let object_lines = style.lines.method == gongbi::style::LineMethod::Object;
+    let run = renderer.passes_run();
     let skipped = |name: &str| match name {
-        "edges" => object_lines,
-        "contours" => !object_lines,
-        "distance" => style.distance_reach(args.height) <= 0.0,
+        "edges" => !run.edges,
+        "contours" => !run.contours,
+        "distance" => !run.distance,
         _ => false,
     };
     // The floor of a pass: the bytes it must move over the copy bandwidth, in ms.
