@@ -116,6 +116,10 @@ fn bad_input_is_one_clear_line() {
     assert_one_line_error(&gongbi(&["render", "--width", "0", "-o", out]), "0x1080");
     assert_one_line_error(&gongbi(&["render", "--view", "sepia", "-o", out]), "unknown view");
     assert_one_line_error(&gongbi(&["render", "--style", "oil", "-o", out]), "unknown preset");
+    assert_one_line_error(&gongbi(&["bench", "--frames", "0"]), "--frames 0");
+    for tolerance in ["--tolerance=-1", "--tolerance=NaN", "--tolerance=inf"] {
+        assert_one_line_error(&gongbi(&["line-quality", tolerance]), "--tolerance");
+    }
     assert_one_line_error(
         &gongbi(&["render", "-o", "/nonexistent/dir/x.png", "--width", "8", "--height", "8"]),
         "/nonexistent/dir/x.png",

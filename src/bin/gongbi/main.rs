@@ -223,6 +223,9 @@ pub(crate) fn check_validation(log: &gongbi::context::ValidationLog) -> Result<(
 }
 
 fn run_bench(args: &BenchArgs) -> Result<(), String> {
+    if args.frames == 0 {
+        return Err("--frames 0: at least 1 frame".into());
+    }
     let style = parse_style(&args.style)?;
     // Loading (parsing and preprocessing: welding, normals, curvature) and uploading are
     // timed by the wall clock, once.
@@ -381,6 +384,9 @@ fn parse_style(name: &str) -> Result<Style, String> {
 }
 
 fn line_quality(args: &LineQualityArgs) -> Result<(), String> {
+    if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
+        return Err(format!("--tolerance {}: a distance in pixels, 0 or more", args.tolerance));
+    }
     let style = parse_style(&args.style)?;
     let scene = load_scene(args.model.as_deref())?;
     let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
