@@ -672,7 +672,8 @@ impl Renderer {
         }
     }
 
-    /// Replaces the scene's lights (no upload).
+    /// Replaces the scene's lights (no upload). While the style has its own rig
+    /// ([`Style::lights`](crate::style::Style::lights)), frames are lit by that instead.
     pub fn set_lights(&mut self, lights: &Lights) -> Result<()> {
         crate::gpu_scene::validate_lights(lights)?;
         if let Some(scene) = &mut self.scene {
@@ -814,10 +815,15 @@ impl Renderer {
         Ok(())
     }
 
-    /// The shading inputs of a frame seen by `camera`: what the shading pass computes with.
+    /// The shading inputs of a frame seen by `camera`: what the shading pass computes with. The
+    /// lights are the style's rig where it has one, else the scene's.
     pub fn shading_inputs(&self, camera: &Camera) -> ShadingInputs {
-        let lights = self.scene.as_ref().map(|s| s.lights.clone()).unwrap_or_default();
-        ShadingInputs::new(&lights, camera.view(), &self.style)
+        let view = camera.view();
+        let lights = match &self.style.lights {
+            Some(rig) => rig.to_lights(view),
+            None => self.scene.as_ref().map(|s| s.lights.clone()).unwrap_or_default(),
+        };
+        ShadingInputs::new(&lights, view, &self.style)
     }
 
     /// The edge-detection inputs of a frame seen by `camera`.

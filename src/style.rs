@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use crate::scene::{AmbientLight, DirectionalLight, Lights};
 use crate::shaders::shared::MAX_STEP_LEVELS;
 
 /// What the step function is applied to (SPEC §3). In style files `"reflectance"` or `"lit"`.
@@ -324,6 +325,160 @@ impl Default for WaterLine {
     }
 }
 
+/// The coordinates a style's light directions are in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LightSpace {
+    /// The camera's: x right, y up, z towards the viewer. The rig turns with the camera, so a
+    /// model is lit alike from every side, as a painter lights the page. In style files
+    /// `"view"`.
+    View,
+    /// The model file's own coordinates, as the scene's [`Lights`]: the rig stays with the
+    /// model as the camera moves round it. In style files `"world"`.
+    World,
+}
+
+/// The ambient light of a style's rig: SPEC §3's `l_s` and `c_l`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StyleAmbient {
+    /// `l_s`, unitless, finite and ≥ 0. Default 0.12.
+    pub intensity: f32,
+    /// `c_l`, sRGB in [0, 1] (`"#RRGGBB"` in style files). Default white.
+    #[serde(with = "crate::style_file::hex_color")]
+    pub color: [f32; 3],
+}
+
+impl Default for StyleAmbient {
+    fn default() -> Self {
+        let ambient = Lights::default().ambient;
+        StyleAmbient { intensity: ambient.intensity, color: [1.0; 3] }
+    }
+}
+
+/// A directional light of a style's rig: SPEC §3's `l_j`, `l_{s,j}` and `c_{l,j}`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StyleLight {
+    /// Towards the light, in the rig's [`LightSpace`]: finite, of any non-zero length
+    /// (normalised on use). Default `[-0.45, 0.75, 0.5]`: from the upper left, in front.
+    pub direction: [f32; 3],
+    /// `l_{s,j}`, finite and ≥ 0. The Lambert term divides it by π: π lights a surface that
+    /// faces it to an exposure of 1. Default 0.92 π ≈ 2.89.
+    pub intensity: f32,
+    /// `c_{l,j}`, sRGB in [0, 1] (`"#RRGGBB"` in style files). Default white.
+    #[serde(with = "crate::style_file::hex_color")]
+    pub color: [f32; 3],
+}
+
+impl Default for StyleLight {
+    fn default() -> Self {
+        let key = Lights::default().directional[0];
+        StyleLight { direction: [-0.45, 0.75, 0.5], intensity: key.intensity, color: [1.0; 3] }
+    }
+}
+
+/// A light rig carried by the style. While a style has one, it lights the frame in place of the
+/// scene's [`Lights`] (see [`crate::Renderer::set_lights`]): so a style file can hold the
+/// lighting its bands are tuned for, and the command line and the demo can change it. In
+/// style files the `[lights]` table; every key is optional, taking the defaults below.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StyleLights {
+    /// What the directions are relative to. Default [`LightSpace::View`].
+    pub space: LightSpace,
+    /// The ambient light.
+    pub ambient: StyleAmbient,
+    /// 0 to [`crate::MAX_DIRECTIONAL_LIGHTS`] directional lights (`[[lights.directional]]`
+    /// tables in style files; a file's list replaces the default's whole). Default one
+    /// [`StyleLight::default`], the scene's default key light.
+    pub directional: Vec<StyleLight>,
+}
+
+impl Default for StyleLights {
+    fn default() -> Self {
+        StyleLights {
+            space: LightSpace::View,
+            ambient: StyleAmbient::default(),
+            directional: vec![StyleLight::default()],
+        }
+    }
+}
+
+impl StyleLights {
+    /// Checks the count and that intensities are finite and ≥ 0 and directions finite and
+    /// non-zero (colours are in range by construction from files; checked here too).
+    pub fn validate(&self) -> Result<()> {
+        let max = crate::MAX_DIRECTIONAL_LIGHTS;
+        if self.directional.len() > max {
+            return Err(Error::invalid(
+                "lights.directional",
+                format!("{} lights (at most {max})", self.directional.len()),
+            ));
+        }
+        let bad_color = |c: &[f32; 3]| c.iter().any(|v| !(0.0..=1.0).contains(v));
+        let bad_intensity = |i: f32| !(i.is_finite() && i >= 0.0);
+        if bad_intensity(self.ambient.intensity) {
+            return Err(Error::invalid(
+                "lights.ambient.intensity",
+                format!("{} (must be finite and ≥ 0)", self.ambient.intensity),
+            ));
+        }
+        if bad_color(&self.ambient.color) {
+            return Err(Error::invalid("lights.ambient.color", "each channel 0 to 1"));
+        }
+        for (j, light) in self.directional.iter().enumerate() {
+            let key = |field: &str| format!("lights.directional[{j}].{field}");
+            let direction = glam::Vec3::from(light.direction);
+            if !direction.is_finite() || direction.length_squared() < 1e-12 {
+                return Err(Error::invalid(
+                    key("direction"),
+                    format!("{:?} (must be finite and not zero)", light.direction),
+                ));
+            }
+            if bad_intensity(light.intensity) {
+                return Err(Error::invalid(
+                    key("intensity"),
+                    format!("{} (must be finite and ≥ 0)", light.intensity),
+                ));
+            }
+            if bad_color(&light.color) {
+                return Err(Error::invalid(key("color"), "each channel 0 to 1"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The rig as scene lights (world coordinates, linear colours) for a camera whose world →
+    /// view matrix is `view`.
+    pub fn to_lights(&self, view: glam::Mat4) -> Lights {
+        let to_world = view.inverse();
+        let linear = |c: [f32; 3]| c.map(crate::reference::srgb_to_linear);
+        Lights {
+            ambient: AmbientLight {
+                intensity: self.ambient.intensity,
+                color: linear(self.ambient.color),
+            },
+            directional: self
+                .directional
+                .iter()
+                .map(|light| {
+                    let direction = glam::Vec3::from(light.direction).normalize_or_zero();
+                    let direction = match self.space {
+                        LightSpace::View => to_world.transform_vector3(direction),
+                        LightSpace::World => direction,
+                    };
+                    DirectionalLight {
+                        direction: direction.to_array(),
+                        intensity: light.intensity,
+                        color: linear(light.color),
+                    }
+                })
+                .collect(),
+        }
+    }
+}
+
 /// The look of a frame. `Style::default()` is the `gongbi` preset.
 ///
 /// Serialized (TOML through [`Style::to_toml`] and [`Style::from_toml`], or any serde format)
@@ -357,6 +512,10 @@ pub struct Style {
     pub ambient_overrides: Vec<(String, f32)>,
     /// The ink outlines.
     pub lines: Lines,
+    /// A light rig in place of the scene's lights; default none (the scene's). Neither preset
+    /// has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lights: Option<StyleLights>,
 }
 
 impl Default for Style {
@@ -386,6 +545,7 @@ impl Style {
             water_line: WaterLine::default(),
             ambient_overrides: Vec::new(),
             lines: Lines::default(),
+            lights: None,
         }
     }
 
@@ -418,6 +578,9 @@ impl Style {
         self.steps.validate()?;
         self.lines.validate()?;
         self.silk.validate()?;
+        if let Some(lights) = &self.lights {
+            lights.validate()?;
+        }
         let ranges = [
             ("wash.distance", self.wash.distance, 1.0, 64.0),
             ("wash.strength", self.wash.strength, 0.0, 1.0),

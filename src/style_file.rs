@@ -148,13 +148,21 @@ fn key_at(table: &DeTable<'_>, offset: usize) -> Option<String> {
     None
 }
 
-/// The span of the value at dotted path `key` in `table`, or of the nearest enclosing value
-/// the file holds that is not a table.
+/// The span of the value at dotted path `key` in `table` (a part may index an array of
+/// tables: `lights.directional[1].intensity`), or of the nearest enclosing value the file
+/// holds that is not a table.
 fn span_of(table: &DeTable<'_>, key: &str) -> Option<Range<usize>> {
     let mut table = table;
     let mut parts = key.split('.').peekable();
     while let Some(part) = parts.next() {
-        let value = table.get(part)?;
+        let (name, index) = match part.strip_suffix(']').and_then(|p| p.split_once('[')) {
+            Some((name, index)) => (name, index.parse::<usize>().ok()),
+            None => (part, None),
+        };
+        let mut value = table.get(name)?;
+        if let (DeValue::Array(array), Some(i)) = (value.get_ref(), index) {
+            value = array.get(i).unwrap_or(value);
+        }
         match value.get_ref() {
             DeValue::Table(inner) if parts.peek().is_some() => table = inner,
             _ => return Some(value.span()),
@@ -356,6 +364,55 @@ mod tests {
     }
 
     #[test]
+    fn a_light_rig_takes_its_defaults_round_trips_and_names_bad_keys() {
+        use crate::style::{LightSpace, StyleLight, StyleLights};
+        assert_eq!(parse("").unwrap().lights, None);
+        // A partial rig: the rest from the rig's defaults.
+        let style = parse("[lights.ambient]\nintensity = 0.3\n").unwrap();
+        let rig = style.lights.clone().unwrap();
+        assert_eq!(rig.ambient.intensity, 0.3);
+        assert_eq!(
+            (rig.space, &rig.directional[..]),
+            (LightSpace::View, &[StyleLight::default()][..])
+        );
+        // A file's list of lights replaces the default one; each light fills in its own keys.
+        let text = "[lights]\nspace = \"world\"\n[[lights.directional]]\ndirection = [0, 1, 0]\n\
+                    color = \"#FF8000\"\n[[lights.directional]]\nintensity = 1.5\n";
+        let rig = parse(text).unwrap().lights.unwrap();
+        let expected = StyleLights {
+            space: LightSpace::World,
+            directional: vec![
+                StyleLight {
+                    direction: [0.0, 1.0, 0.0],
+                    color: [1.0, 128.0 / 255.0, 0.0],
+                    ..StyleLight::default()
+                },
+                StyleLight { intensity: 1.5, ..StyleLight::default() },
+            ],
+            ..StyleLights::default()
+        };
+        assert_eq!(rig, expected);
+        let style = crate::Style { lights: Some(expected), ..crate::Style::paper() };
+        let text = style.to_toml().unwrap();
+        assert_eq!(parse(&text).unwrap(), style, "{text}");
+        let none = "[lights]\ndirectional = []\n";
+        assert!(parse(none).unwrap().lights.unwrap().directional.is_empty());
+
+        let message = error("[[lights.directional]]\n[[lights.directional]]\nintensity = -1\n");
+        assert!(
+            message.starts_with("my.toml:3:13: lights.directional[1].intensity: -1 (must be"),
+            "{message}"
+        );
+        let message = error("[[lights.directional]]\ndirection = [0, 0, 0]\n");
+        assert!(message.starts_with("my.toml:2:13: lights.directional[0].direction"), "{message}");
+        let message = error("lights.space = \"camera\"\n");
+        assert!(message.contains("lights.space: unknown variant `camera`"), "{message}");
+        let five = "[[lights.directional]]\n".repeat(5);
+        let message = error(&five);
+        assert!(message.contains("lights.directional: 5 lights (at most 4)"), "{message}");
+    }
+
+    #[test]
     fn broken_bytes_and_missing_files_are_errors() {
         let message = Style::load(Path::new("/nonexistent/style.toml")).unwrap_err().to_string();
         assert!(
@@ -392,6 +449,22 @@ mod tests {
             let full: toml::Table = toml::from_str(&preset.to_toml().unwrap()).unwrap();
             assert_eq!(shipped, full, "{name}.toml must hold every key, with the preset's value");
         }
+    }
+
+    #[test]
+    fn every_shipped_style_file_reads() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/styles");
+        let mut read = Vec::new();
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let style = Style::load(&path).unwrap_or_else(|e| panic!("{e}"));
+                read.push((path.file_stem().unwrap().to_string_lossy().into_owned(), style));
+            }
+        }
+        let rig = read.iter().find(|(name, _)| name == "side-light").map(|(_, s)| &s.lights);
+        assert!(matches!(rig, Some(Some(r)) if r.directional.len() == 2), "{read:?}");
+        assert!(read.len() >= 4, "{read:?}");
     }
 
     #[test]

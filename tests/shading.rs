@@ -227,3 +227,62 @@ fn vertex_colours_are_the_diffuse_colour() {
     assert!(covered > 100, "the quad covers {covered} pixels");
     common::assert_silent(&ctx.validation());
 }
+
+/// A style's light rig lights the frame in place of the scene's lights: in view space it turns
+/// with the camera, in world space it is the scene's lights by another name, and without it
+/// the scene's lights are back.
+#[test]
+fn a_style_rig_lights_the_frame_in_place_of_the_scenes() {
+    use gongbi::style::{LightSpace, StyleLight, StyleLights};
+    let ctx = common::context();
+    let sphere = shapes::uv_sphere(Vec3::ZERO, 1.0, 64, 32);
+    let material = Material { diffuse: [0.6, 0.3, 0.2], ..Material::default() };
+    let mesh = shapes::mesh("sphere", &sphere, 0).unwrap();
+    let scene = common::one_mesh_scene(mesh, material, Lights::default());
+    // From the right of the picture, whatever the camera: here one looking down from the
+    // upper left, so that the view and world axes differ.
+    let camera =
+        gongbi::Camera { eye: Vec3::new(-2.5, 2.0, 2.5), ..common::front_camera(4.0, 35.0) };
+    let rig = StyleLights {
+        space: LightSpace::View,
+        directional: vec![StyleLight {
+            direction: [2.0, 0.4, 1.2],
+            color: [1.0, 0.8, 0.6],
+            ..StyleLight::default()
+        }],
+        ..StyleLights::default()
+    };
+    let plain = shading_only(Style::gongbi());
+    let mut renderer = common::renderer(&ctx, &scene, 160, 120, plain.clone());
+    let scene_lit = renderer.render(&camera).unwrap();
+    renderer.set_style(Style { lights: Some(rig.clone()), ..plain.clone() }).unwrap();
+
+    // The shading pass sees the rig's direction in view space and its colour decoded to linear.
+    let inputs = renderer.shading_inputs(&camera);
+    let light = &inputs.lights[0];
+    let expected = Vec3::new(2.0, 0.4, 1.2).normalize();
+    assert!(light.direction.distance(expected) < 1e-5, "{:?}", light.direction);
+    let linear = [1.0, 0.8, 0.6].map(reference::srgb_to_linear);
+    assert_eq!(light.color, Vec3::from(linear));
+    let levels = compare(&mut renderer, &camera, 1e-4);
+    assert!(levels[..5].iter().all(|&n| n > 20), "levels {levels:?}");
+    // Lit from the right: the brightest band's pixels lie right of the centre.
+    let shaded = renderer.read_shaded().unwrap();
+    let top = shaded.iter().map(|t| t[3]).fold(f32::MIN, f32::max);
+    let columns: Vec<f32> =
+        (0..shaded.len()).filter(|&i| shaded[i][3] == top).map(|i| (i % 160) as f32).collect();
+    let mean = columns.iter().sum::<f32>() / columns.len() as f32;
+    assert!(mean > 95.0, "the brightest band is centred on column {mean}");
+
+    // In world space the rig is the scene's lights: set those, drop the rig, same frame.
+    let world = StyleLights { space: LightSpace::World, ..rig.clone() };
+    renderer.set_style(Style { lights: Some(world.clone()), ..plain.clone() }).unwrap();
+    let from_rig = renderer.render(&camera).unwrap();
+    renderer.set_lights(&world.to_lights(camera.view())).unwrap();
+    renderer.set_style(plain.clone()).unwrap();
+    assert!(renderer.render(&camera).unwrap() == from_rig, "world rig != the same scene lights");
+    // And with the scene's own lights back, the first frame again.
+    renderer.set_lights(&Lights::default()).unwrap();
+    assert!(renderer.render(&camera).unwrap() == scene_lit, "the scene's lights did not return");
+    common::assert_silent(&ctx.validation());
+}
