@@ -16,6 +16,13 @@ vec3 linear_to_srgb(vec3 c) {
     return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, greaterThan(c, vec3(0.0031308)));
 }
 
+// The view-space ray through the centre of `pixel`, scaled to depth 1 (z = -1): a surface
+// point at linear depth d is d times it. src/reference.rs (view_ray) is the CPU twin.
+vec3 view_ray(ivec2 pixel) {
+    vec2 ndc = (vec2(pixel) + 0.5) / frame.extent * 2.0 - 1.0;
+    return vec3(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y, -1.0);
+}
+
 // The step function k_s: the index of the band x falls in, i.e. the number of thresholds
 // strictly below x (x <= threshold stays in the lower band; NaN counts as below everything).
 // Constant trip counts and constant indices keep it branch-free: unused thresholds are +inf.

@@ -12,6 +12,8 @@ layout(set = 0, binding = 2, rgba16f) uniform readonly image2D gbuffer_facet;
 layout(set = 0, binding = 3, rg32f) uniform readonly image2D gbuffer_surface;
 layout(set = 0, binding = 4, r32ui) uniform writeonly uimage2D edges;
 
+#include "common.glsl"
+
 struct Texel {
     bool geometry;
     float depth;     // linear view depth
@@ -29,9 +31,8 @@ Texel fetch(ivec2 pixel) {
     vec3 normal = imageLoad(gbuffer_normal, pixel).xyz;
     t.depth = surface.x;
     t.geometry = surface.x > 0.0;
-    vec2 ndc = (vec2(pixel) + 0.5) / frame.extent * 2.0 - 1.0;
     // The view ray through the pixel centre, scaled to depth 1: position = ray * depth.
-    vec3 ray = vec3(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y, -1.0);
+    vec3 ray = view_ray(pixel);
     t.position = ray * surface.x;
     // Only the sign of n·v is used, so neither vector needs normalising (v = -ray).
     t.n_dot_v = dot(normal, normal) > 0.25 ? -dot(normal, ray) : 0.0;

@@ -15,9 +15,21 @@ layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D shaded;
 
 #include "common.glsl"
 
-layout(constant_id = 0) const uint STEP_INPUT = STEP_INPUT_LIT;
+// The step input, or'd with SHADE_POINT_LIGHTS when the point-light slots are summed (scenes
+// without point lights do not pay for them).
+layout(constant_id = 0) const uint VARIANT = STEP_INPUT_LIT;
+const uint STEP_INPUT = VARIANT & 1u;
+const bool POINT_LIGHTS = (VARIANT & SHADE_POINT_LIGHTS) != 0u;
 
 const float PI = 3.14159265358979;
+
+// The unit direction from `position` towards point light j; 0 where the light sits on it (an
+// unused slot has zero intensity, so it adds nothing either way).
+vec3 point_direction(uint j, vec3 position) {
+    vec3 to = frame.point_position[j].xyz - position;
+    float length2 = dot(to, to);
+    return length2 > 0.0 ? to * inversesqrt(length2) : vec3(0.0);
+}
 
 void main() {
     ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
@@ -32,6 +44,8 @@ void main() {
     float k_a = surface.y;
     vec3 c_d = srgb_to_linear(imageLoad(gbuffer_albedo, pixel).rgb);
 
+    // Where point lights are seen from: the surface point, view space.
+    vec3 position = view_ray(pixel) * surface.x;
     float l_s = frame.ambient.a;
     vec3 c_l = frame.ambient.rgb;
 
@@ -48,6 +62,10 @@ void main() {
             float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
             light += (frame.light_color[j].a * frame.light_color[j].rgb) * (cosine * k_v / PI);
         }
+        for (uint j = 0u; POINT_LIGHTS && j < MAX_POINT_LIGHTS; ++j) {
+            float cosine = max(0.0, dot(n, point_direction(j, position)));
+            light += (frame.point_color[j].a * frame.point_color[j].rgb) * (cosine * k_v / PI);
+        }
         radiance = k_s * c_d * light;
     } else {
         // Lit: the scalar exposure E is stepped; colour comes from the mean light colour.
@@ -55,6 +73,10 @@ void main() {
         for (uint j = 0u; j < MAX_DIRECTIONAL_LIGHTS; ++j) {
             float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
             exposure += (frame.light_color[j].a / PI) * cosine * k_v;
+        }
+        for (uint j = 0u; POINT_LIGHTS && j < MAX_POINT_LIGHTS; ++j) {
+            float cosine = max(0.0, dot(n, point_direction(j, position)));
+            exposure += (frame.point_color[j].a / PI) * cosine * k_v;
         }
         exposure = clamp(k_a * exposure, 0.0, 1.0);
         index = step_index(exposure);

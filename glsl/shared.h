@@ -8,6 +8,8 @@
 // Every slot is evaluated for every pixel (a constant loop unrolls; a dynamic one costs more
 // on SIMD CPU drivers), so the cap is small: key, fill and rim light, plus one.
 #define MAX_DIRECTIONAL_LIGHTS 4
+// Point lights: as many slots, summed only by the shading variant for scenes that have any.
+#define MAX_POINT_LIGHTS 4
 
 // Scale-free mean curvature (H times the bounding-box diagonal) at which the curvature
 // weight k_v reaches its floor 1 - curvature_strength.
@@ -16,6 +18,8 @@
 // The shading pass's specialization constant: both variants are built, chosen per frame.
 #define STEP_INPUT_REFLECTANCE 0u
 #define STEP_INPUT_LIT 1u
+// The shading pass's variant: the step input, or'd with this when the scene has point lights.
+#define SHADE_POINT_LIGHTS 2u
 
 // The composite's views (a specialization constant).
 #define VIEW_FINAL 0u
@@ -105,6 +109,8 @@ struct FrameUniforms {
     vec4 ambient;          // rgb: c_l, a: l_s
     vec4 light_dir[MAX_DIRECTIONAL_LIGHTS];   // xyz: unit direction towards the light, view space
     vec4 light_color[MAX_DIRECTIONAL_LIGHTS]; // rgb: c_{l,j}, a: l_{s,j}; unused lights: 0
+    vec4 point_position[MAX_POINT_LIGHTS];   // xyz: the point light's position, view space
+    vec4 point_color[MAX_POINT_LIGHTS];      // rgb: c_{l,j}, a: l_{s,j}; unused lights: 0
     vec4 thresholds[MAX_STEP_LEVELS / 4];     // step thresholds, 4 per vec4, increasing; unused +inf
     vec4 levels[MAX_STEP_LEVELS / 4];         // step levels k_s, 4 per vec4
     vec4 mean_light;       // rgb: the intensity-weighted mean light colour (Lit steps)

@@ -87,14 +87,21 @@ impl MeshBuffers {
 /// The most materials a scene may have: the G-buffer stores the id in a half float.
 pub const MAX_MATERIALS: usize = 2048;
 
-/// Checks the light count (at most [`crate::MAX_DIRECTIONAL_LIGHTS`]) and that every value is
-/// finite and every intensity non-negative.
+/// Checks the light counts (at most [`crate::MAX_DIRECTIONAL_LIGHTS`] directional and
+/// [`crate::MAX_POINT_LIGHTS`] point lights) and that every value is finite and every intensity
+/// non-negative.
 pub fn validate_lights(lights: &Lights) -> Result<()> {
     let max = crate::MAX_DIRECTIONAL_LIGHTS;
     if lights.directional.len() > max {
         return Err(Error::invalid(
             "lights",
             format!("{} directional lights (at most {max})", lights.directional.len()),
+        ));
+    }
+    if lights.point.len() > crate::MAX_POINT_LIGHTS {
+        return Err(Error::invalid(
+            "lights",
+            format!("{} point lights (at most {})", lights.point.len(), crate::MAX_POINT_LIGHTS),
         ));
     }
     let ambient = &lights.ambient;
@@ -114,6 +121,14 @@ pub fn validate_lights(lights: &Lights) -> Result<()> {
             return Err(Error::invalid(
                 format!("lights.directional[{j}]"),
                 "intensity and colour must be finite and ≥ 0, direction finite and non-zero",
+            ));
+        }
+    }
+    for (j, light) in lights.point.iter().enumerate() {
+        if bad(light.intensity, &light.color) || !glam::Vec3::from(light.position).is_finite() {
+            return Err(Error::invalid(
+                format!("lights.point[{j}]"),
+                "intensity and colour must be finite and ≥ 0, position finite",
             ));
         }
     }

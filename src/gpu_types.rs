@@ -1,6 +1,6 @@
 //! `#[repr(C)]` mirrors of the structs in `glsl/shared.h` (std140 / push-constant layout).
 
-use crate::shaders::shared::{MAX_DIRECTIONAL_LIGHTS, MAX_STEP_LEVELS};
+use crate::shaders::shared::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_STEP_LEVELS};
 
 /// `FrameUniforms` of `glsl/shared.h`: one frame's inputs.
 #[repr(C)]
@@ -16,6 +16,10 @@ pub struct FrameUniforms {
     pub light_dir: [[f32; 4]; MAX_DIRECTIONAL_LIGHTS as usize],
     /// rgb: colour, a: intensity of each light.
     pub light_color: [[f32; 4]; MAX_DIRECTIONAL_LIGHTS as usize],
+    /// xyz: each point light's position, view space.
+    pub point_position: [[f32; 4]; MAX_POINT_LIGHTS as usize],
+    /// rgb: colour, a: intensity of each point light.
+    pub point_color: [[f32; 4]; MAX_POINT_LIGHTS as usize],
     /// Step thresholds, four per vec4.
     pub thresholds: [[f32; 4]; MAX_STEP_LEVELS as usize / 4],
     /// Step levels, four per vec4.
@@ -90,8 +94,12 @@ mod tests {
 
     #[test]
     fn layouts_match_std140_sizes_in_shared_h() {
-        // std140: 2 mat4 + vec4 + 2 × 4 vec4 + 2 × 4 vec4 + 7 vec4 + 4 vec4 + 2 vec2 + 4 float.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 16 + 128 + 128 + 112 + 64 + 16 + 16);
+        // std140: 2 mat4 + vec4 + 2 × 4 vec4 (directional) + 2 × 4 vec4 (point) + 2 × 4 vec4
+        // (steps) + 7 vec4 + 4 vec4 + 2 vec2 + 4 float.
+        assert_eq!(
+            std::mem::size_of::<FrameUniforms>(),
+            128 + 16 + 128 + 128 + 128 + 112 + 64 + 16 + 16
+        );
         assert_eq!(std::mem::size_of::<MaterialUniforms>(), 32);
         assert_eq!(std::mem::size_of::<crate::scene::Vertex>(), 40);
         assert_eq!(MAX_STEP_LEVELS % 4, 0);

@@ -152,3 +152,5 @@ pub use style::Style;
 
 /// The most directional lights a frame shades with.
 pub const MAX_DIRECTIONAL_LIGHTS: usize = shaders::shared::MAX_DIRECTIONAL_LIGHTS as usize;
+/// The most point lights a scene holds ([`scene::Lights::point`]).
+pub const MAX_POINT_LIGHTS: usize = shaders::shared::MAX_POINT_LIGHTS as usize;

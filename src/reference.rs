@@ -55,6 +55,17 @@ pub struct ViewLight {
     pub color: Vec3,
 }
 
+/// A point light as the shading pass sees it: position in view space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViewPointLight {
+    /// Where the light is, view space.
+    pub position: Vec3,
+    /// Intensity `l_{s,j}`.
+    pub intensity: f32,
+    /// Colour `c_{l,j}`.
+    pub color: Vec3,
+}
+
 /// Everything formula 15 needs besides the pixel: the lights in view space and the style.
 #[derive(Clone, Debug)]
 pub struct ShadingInputs {
@@ -64,6 +75,8 @@ pub struct ShadingInputs {
     pub ambient_color: Vec3,
     /// Directional lights in view space.
     pub lights: Vec<ViewLight>,
+    /// Point lights in view space.
+    pub points: Vec<ViewPointLight>,
     /// The style (step input and step function).
     pub style: Style,
 }
@@ -83,8 +96,31 @@ impl ShadingInputs {
                     color: l.color.into(),
                 })
                 .collect(),
+            points: lights
+                .point
+                .iter()
+                .map(|l| ViewPointLight {
+                    position: view.transform_point3(Vec3::from(l.position)),
+                    intensity: l.intensity,
+                    color: l.color.into(),
+                })
+                .collect(),
             style: style.clone(),
         }
+    }
+
+    /// Every light at a surface point `position` (view space): the unit direction towards it
+    /// (0 where a point light sits on the point), its intensity and colour; directional lights
+    /// first.
+    pub fn lights_at(&self, position: Vec3) -> impl Iterator<Item = (Vec3, f32, Vec3)> + '_ {
+        let directional = self.lights.iter().map(|l| (l.direction, l.intensity, l.color));
+        let points = self.points.iter().map(move |l| {
+            let to = l.position - position;
+            let length2 = to.dot(to);
+            let direction = if length2 > 0.0 { to / length2.sqrt() } else { Vec3::ZERO };
+            (direction, l.intensity, l.color)
+        });
+        directional.chain(points)
     }
 }
 
@@ -94,9 +130,9 @@ impl ShadingInputs {
     pub fn mean_light_color(&self) -> Vec3 {
         let mut sum = self.ambient_intensity * self.ambient_color;
         let mut weight = self.ambient_intensity;
-        for light in &self.lights {
-            sum += light.intensity * light.color;
-            weight += light.intensity;
+        for (_, intensity, color) in self.lights_at(Vec3::ZERO) {
+            sum += intensity * color;
+            weight += intensity;
         }
         if weight > 0.0 {
             sum / weight
@@ -117,6 +153,18 @@ pub struct ShadingTexel {
     pub ambient_factor: f32,
     /// Diffuse colour `c_d`, linear.
     pub diffuse: Vec3,
+    /// The surface point, view space ([`view_ray`] times the linear depth): where point lights
+    /// are seen from.
+    pub position: Vec3,
+}
+
+/// The view-space ray through the centre of pixel (`x`, `y`) of a `width` × `height` image,
+/// scaled to depth 1 (z = −1), so a surface point at linear depth `d` is `d` times it; the
+/// shaders' `view_ray`.
+pub fn view_ray(x: u32, y: u32, width: u32, height: u32, tan_half_fov: [f32; 2]) -> Vec3 {
+    let ndc_x = (x as f32 + 0.5) / width as f32 * 2.0 - 1.0;
+    let ndc_y = (y as f32 + 0.5) / height as f32 * 2.0 - 1.0;
+    Vec3::new(ndc_x * tan_half_fov[0], -ndc_y * tan_half_fov[1], -1.0)
 }
 
 /// Formula 15 for one pixel: the step level index and the outgoing radiance `L_o`, linear.
@@ -140,9 +188,9 @@ pub fn shade(inputs: &ShadingInputs, texel: &ShadingTexel) -> (usize, Vec3) {
             let index = steps.index(k_a);
             let k_s = steps.levels[index];
             let mut light = l_s * c_l;
-            for l in &inputs.lights {
-                let cosine = n.dot(l.direction).max(0.0);
-                light += (l.intensity * l.color) * (cosine * k_v / pi);
+            for (direction, intensity, color) in inputs.lights_at(texel.position) {
+                let cosine = n.dot(direction).max(0.0);
+                light += (intensity * color) * (cosine * k_v / pi);
             }
             (index, k_s * c_d * light)
         }
@@ -150,11 +198,11 @@ pub fn shade(inputs: &ShadingInputs, texel: &ShadingTexel) -> (usize, Vec3) {
             let mut exposure = l_s;
             let mut light_sum = l_s * c_l;
             let mut intensity_sum = l_s;
-            for light in &inputs.lights {
-                let cosine = n.dot(light.direction).max(0.0);
-                exposure += (light.intensity / pi) * cosine * k_v;
-                light_sum += light.intensity * light.color;
-                intensity_sum += light.intensity;
+            for (direction, intensity, color) in inputs.lights_at(texel.position) {
+                let cosine = n.dot(direction).max(0.0);
+                exposure += (intensity / pi) * cosine * k_v;
+                light_sum += intensity * color;
+                intensity_sum += intensity;
             }
             let exposure = (k_a * exposure).clamp(0.0, 1.0);
             let mean_light =
@@ -169,10 +217,9 @@ pub fn shade(inputs: &ShadingInputs, texel: &ShadingTexel) -> (usize, Vec3) {
 pub fn exposure(inputs: &ShadingInputs, texel: &ShadingTexel) -> f32 {
     let n = texel.normal.normalize_or_zero();
     let mut e = inputs.ambient_intensity;
-    for light in &inputs.lights {
-        e += (light.intensity / std::f32::consts::PI)
-            * n.dot(light.direction).max(0.0)
-            * texel.curvature_weight;
+    for (direction, intensity, _) in inputs.lights_at(texel.position) {
+        e +=
+            (intensity / std::f32::consts::PI) * n.dot(direction).max(0.0) * texel.curvature_weight;
     }
     (texel.ambient_factor * e).clamp(0.0, 1.0)
 }
@@ -238,11 +285,8 @@ fn edge_texel(
 ) -> EdgeTexel {
     let i = (y * g.width + x) as usize;
     let depth = g.surface[i][0];
-    let ndc_x = (x as f32 + 0.5) / params.width as f32 * 2.0 - 1.0;
-    let ndc_y = (y as f32 + 0.5) / params.height as f32 * 2.0 - 1.0;
-    // The view ray through the pixel centre at depth 1; v = −ray, and only the sign of n·v
-    // matters, so neither is normalised.
-    let ray = Vec3::new(ndc_x * params.tan_half_fov[0], -ndc_y * params.tan_half_fov[1], -1.0);
+    // v = −ray, and only the sign of n·v matters, so neither is normalised.
+    let ray = view_ray(x, y, params.width, params.height, params.tan_half_fov);
     let [nx, ny, nz, _] = g.normal[i];
     let normal = Vec3::new(nx, ny, nz);
     let n_dot_v = if normal.dot(normal) > 0.25 { -normal.dot(ray) } else { 0.0 };
@@ -427,6 +471,7 @@ mod tests {
                 intensity: 0.8 * std::f32::consts::PI,
                 color: Vec3::ONE,
             }],
+            points: Vec::new(),
             style,
         };
         let texel = |nz: f32| ShadingTexel {
@@ -434,6 +479,7 @@ mod tests {
             curvature_weight: 1.0,
             ambient_factor: 1.0,
             diffuse: Vec3::new(0.5, 0.25, 1.0),
+            position: Vec3::new(0.0, 0.0, -5.0),
         };
         // E = 0.2 + 0.8 cos: 1.0 → level 4, 0.5 (E 0.6) → 2, 0 (E 0.2) → 1.
         for (nz, level) in [(1.0, 4), (0.5, 2), (0.0, 1)] {
@@ -445,11 +491,42 @@ mod tests {
     }
 
     #[test]
+    fn a_point_light_shines_from_where_it_is() {
+        let inputs = ShadingInputs {
+            ambient_intensity: 0.0,
+            ambient_color: Vec3::ONE,
+            lights: Vec::new(),
+            points: vec![ViewPointLight {
+                position: Vec3::new(3.0, 0.0, -5.0),
+                intensity: std::f32::consts::PI,
+                color: Vec3::ONE,
+            }],
+            style: Style::gongbi(),
+        };
+        let at = |position: Vec3, normal: Vec3| ShadingTexel {
+            normal,
+            curvature_weight: 1.0,
+            ambient_factor: 1.0,
+            diffuse: Vec3::ONE,
+            position,
+        };
+        // Facing it straight: exposure 1; at 60° from it: 0.5; behind it: 0; on it: 0.
+        let facing = at(Vec3::new(0.0, 0.0, -5.0), Vec3::X);
+        assert!((exposure(&inputs, &facing) - 1.0).abs() < 1e-6);
+        let slanted = at(Vec3::new(0.0, 3.0 * 3f32.sqrt(), -5.0), Vec3::X);
+        assert!((exposure(&inputs, &slanted) - 0.5).abs() < 1e-6);
+        assert_eq!(exposure(&inputs, &at(Vec3::new(6.0, 0.0, -5.0), Vec3::X)), 0.0);
+        assert_eq!(exposure(&inputs, &at(Vec3::new(3.0, 0.0, -5.0), Vec3::X)), 0.0);
+        assert_eq!(inputs.mean_light_color(), Vec3::ONE);
+    }
+
+    #[test]
     fn reflectance_is_formula_15() {
         let inputs = ShadingInputs {
             ambient_intensity: 0.5,
             ambient_color: Vec3::new(1.0, 0.5, 0.25),
             lights: vec![ViewLight { direction: Vec3::Y, intensity: 2.0, color: Vec3::ONE }],
+            points: Vec::new(),
             style: Style::paper(),
         };
         let texel = ShadingTexel {
@@ -457,6 +534,7 @@ mod tests {
             curvature_weight: 0.5,
             ambient_factor: 0.5,
             diffuse: Vec3::ONE,
+            position: Vec3::new(0.0, 0.0, -5.0),
         };
         let (index, radiance) = shade(&inputs, &texel);
         assert_eq!(index, 2); // k_a 0.5 → k_s 0.6

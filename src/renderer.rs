@@ -820,7 +820,7 @@ impl Renderer {
     pub fn shading_inputs(&self, camera: &Camera) -> ShadingInputs {
         let view = camera.view();
         let lights = match &self.style.lights {
-            Some(rig) => rig.to_lights(view),
+            Some(rig) => rig.to_lights(camera),
             None => self.scene.as_ref().map(|s| s.lights.clone()).unwrap_or_default(),
         };
         ShadingInputs::new(&lights, view, &self.style)
@@ -855,6 +855,10 @@ impl Renderer {
         {
             u.light_dir[j] = light.direction.extend(0.0).to_array();
             u.light_color[j] = light.color.extend(light.intensity).to_array();
+        }
+        for (j, light) in inputs.points.iter().take(shared::MAX_POINT_LIGHTS as usize).enumerate() {
+            u.point_position[j] = light.position.extend(1.0).to_array();
+            u.point_color[j] = light.color.extend(light.intensity).to_array();
         }
         u.mean_light = inputs.mean_light_color().extend(1.0).to_array();
         let lines = &self.style.lines;
@@ -1001,7 +1005,9 @@ impl Renderer {
         timestamp(0);
         gbuffer.record(device, cmd, self.scene.as_ref().map(|s| &s.gpu));
         timestamp(1);
-        shading.record(device, cmd, self.style.step_input);
+        // A point light of zero intensity adds nothing: only lit slots need the variant.
+        let points = frame.point_color.iter().any(|c| c[3] > 0.0);
+        shading.record(device, cmd, self.style.step_input, points);
         timestamp(2);
         let run = self.passes_run();
         edges.record(device, cmd, run.edges);

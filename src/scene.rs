@@ -134,6 +134,20 @@ pub struct DirectionalLight {
     pub color: [f32; 3],
 }
 
+/// A point light: SPEC §3's optional kind, `l_j` the unit vector from each surface point
+/// towards `position`. It does not fade with distance: formula 15 has no attenuation term, and
+/// a model's bands must not depend on its scale. So it differs from a directional light only
+/// near the model, where the direction to it turns across the surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight {
+    /// Where the light is, world coordinates.
+    pub position: [f32; 3],
+    /// Intensity `l_{s,j}` ≥ 0 (as a directional light's: the Lambert term divides it by π).
+    pub intensity: f32,
+    /// Colour `c_{l,j}`, linear RGB.
+    pub color: [f32; 3],
+}
+
 /// The lights of a scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Lights {
@@ -141,6 +155,8 @@ pub struct Lights {
     pub ambient: AmbientLight,
     /// Directional lights (at most [`crate::MAX_DIRECTIONAL_LIGHTS`]).
     pub directional: Vec<DirectionalLight>,
+    /// Point lights (at most [`crate::MAX_POINT_LIGHTS`]); none by default.
+    pub point: Vec<PointLight>,
 }
 
 impl Default for Lights {
@@ -155,6 +171,7 @@ impl Default for Lights {
                 intensity: 0.92 * std::f32::consts::PI,
                 color: [1.0; 3],
             }],
+            point: Vec::new(),
         }
     }
 }

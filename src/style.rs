@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::scene::{AmbientLight, DirectionalLight, Lights};
+use crate::scene::{AmbientLight, DirectionalLight, Lights, PointLight};
 use crate::shaders::shared::MAX_STEP_LEVELS;
 
 /// What the step function is applied to (SPEC §3). In style files `"reflectance"` or `"lit"`.
@@ -378,6 +378,30 @@ impl Default for StyleLight {
     }
 }
 
+/// A point light of a style's rig (see [`crate::scene::PointLight`]: it does not fade with
+/// distance).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StylePointLight {
+    /// Where the light is, finite. In [`LightSpace::View`] an offset from the camera's target
+    /// in units of the camera's distance to it (x right, y up, z towards the viewer), so a rig
+    /// fits a model of any size; in [`LightSpace::World`] the model file's coordinates.
+    /// Default `[-0.6, 0.6, 0.4]`: up and to the left of the target, a little in front.
+    pub position: [f32; 3],
+    /// `l_{s,j}`, finite and ≥ 0, as a directional light's. Default 0.92 π ≈ 2.89.
+    pub intensity: f32,
+    /// `c_{l,j}`, sRGB in [0, 1] (`"#RRGGBB"` in style files). Default white.
+    #[serde(with = "crate::style_file::hex_color")]
+    pub color: [f32; 3],
+}
+
+impl Default for StylePointLight {
+    fn default() -> Self {
+        let key = StyleLight::default();
+        StylePointLight { position: [-0.6, 0.6, 0.4], intensity: key.intensity, color: key.color }
+    }
+}
+
 /// A light rig carried by the style. While a style has one, it lights the frame in place of the
 /// scene's [`Lights`] (see [`crate::Renderer::set_lights`]): so a style file can hold the
 /// lighting its bands are tuned for, and the command line and the demo can change it. In
@@ -393,6 +417,9 @@ pub struct StyleLights {
     /// tables in style files; a file's list replaces the default's whole). Default one
     /// [`StyleLight::default`], the scene's default key light.
     pub directional: Vec<StyleLight>,
+    /// 0 to [`crate::MAX_POINT_LIGHTS`] point lights (`[[lights.point]]` tables). Default
+    /// none.
+    pub point: Vec<StylePointLight>,
 }
 
 impl Default for StyleLights {
@@ -401,6 +428,7 @@ impl Default for StyleLights {
             space: LightSpace::View,
             ambient: StyleAmbient::default(),
             directional: vec![StyleLight::default()],
+            point: Vec::new(),
         }
     }
 }
@@ -427,6 +455,30 @@ impl StyleLights {
         if bad_color(&self.ambient.color) {
             return Err(Error::invalid("lights.ambient.color", "each channel 0 to 1"));
         }
+        if self.point.len() > crate::MAX_POINT_LIGHTS {
+            return Err(Error::invalid(
+                "lights.point",
+                format!("{} lights (at most {})", self.point.len(), crate::MAX_POINT_LIGHTS),
+            ));
+        }
+        for (j, light) in self.point.iter().enumerate() {
+            let key = |field: &str| format!("lights.point[{j}].{field}");
+            if !glam::Vec3::from(light.position).is_finite() {
+                return Err(Error::invalid(
+                    key("position"),
+                    format!("{:?} (must be finite)", light.position),
+                ));
+            }
+            if bad_intensity(light.intensity) {
+                return Err(Error::invalid(
+                    key("intensity"),
+                    format!("{} (must be finite and ≥ 0)", light.intensity),
+                ));
+            }
+            if bad_color(&light.color) {
+                return Err(Error::invalid(key("color"), "each channel 0 to 1"));
+            }
+        }
         for (j, light) in self.directional.iter().enumerate() {
             let key = |field: &str| format!("lights.directional[{j}].{field}");
             let direction = glam::Vec3::from(light.direction);
@@ -449,10 +501,10 @@ impl StyleLights {
         Ok(())
     }
 
-    /// The rig as scene lights (world coordinates, linear colours) for a camera whose world →
-    /// view matrix is `view`.
-    pub fn to_lights(&self, view: glam::Mat4) -> Lights {
-        let to_world = view.inverse();
+    /// The rig as scene lights (world coordinates, linear colours) for `camera`.
+    pub fn to_lights(&self, camera: &crate::Camera) -> Lights {
+        let to_world = camera.view().inverse();
+        let distance = camera.eye.distance(camera.target);
         let linear = |c: [f32; 3]| c.map(crate::reference::srgb_to_linear);
         Lights {
             ambient: AmbientLight {
@@ -470,6 +522,24 @@ impl StyleLights {
                     };
                     DirectionalLight {
                         direction: direction.to_array(),
+                        intensity: light.intensity,
+                        color: linear(light.color),
+                    }
+                })
+                .collect(),
+            point: self
+                .point
+                .iter()
+                .map(|light| {
+                    let offset = glam::Vec3::from(light.position);
+                    let position = match self.space {
+                        LightSpace::View => to_world.transform_point3(
+                            glam::Vec3::new(0.0, 0.0, -distance) + offset * distance,
+                        ),
+                        LightSpace::World => offset,
+                    };
+                    PointLight {
+                        position: position.to_array(),
                         intensity: light.intensity,
                         color: linear(light.color),
                     }
@@ -667,5 +737,33 @@ mod tests {
         assert!(steps.validate().is_err());
         assert!(Style { curvature_strength: 1.5, ..Style::gongbi() }.validate().is_err());
         assert!(Style::preset("watercolour").unwrap_err().to_string().contains("gongbi, paper"));
+    }
+
+    #[test]
+    fn a_view_space_rig_is_placed_by_the_camera() {
+        use glam::Vec3;
+        // A camera on +x looking at (0, 0, 1) from 4 away: view x is world −z, view z world +x.
+        let camera = crate::Camera {
+            eye: Vec3::new(4.0, 0.0, 1.0),
+            target: Vec3::new(0.0, 0.0, 1.0),
+            up: Vec3::Y,
+            fov_y_deg: 40.0,
+            near: 0.1,
+            far: 100.0,
+        };
+        let rig = StyleLights {
+            directional: vec![StyleLight { direction: [2.0, 0.0, 0.0], ..StyleLight::default() }],
+            point: vec![StylePointLight { position: [1.0, 0.5, 0.0], ..Default::default() }],
+            ..StyleLights::default()
+        };
+        let lights = rig.to_lights(&camera);
+        let direction = Vec3::from(lights.directional[0].direction);
+        assert!(direction.distance(Vec3::new(0.0, 0.0, -1.0)) < 1e-6, "{direction}");
+        // One camera distance to the right of the target and half of one up.
+        let position = Vec3::from(lights.point[0].position);
+        assert!(position.distance(Vec3::new(0.0, 2.0, -3.0)) < 1e-5, "{position}");
+        let world = StyleLights { space: LightSpace::World, ..rig }.to_lights(&camera);
+        assert_eq!(world.point[0].position, [1.0, 0.5, 0.0]);
+        assert_eq!(world.directional[0].direction, [1.0, 0.0, 0.0]);
     }
 }

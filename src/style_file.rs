@@ -365,7 +365,7 @@ mod tests {
 
     #[test]
     fn a_light_rig_takes_its_defaults_round_trips_and_names_bad_keys() {
-        use crate::style::{LightSpace, StyleLight, StyleLights};
+        use crate::style::{LightSpace, StyleLight, StyleLights, StylePointLight};
         assert_eq!(parse("").unwrap().lights, None);
         // A partial rig: the rest from the rig's defaults.
         let style = parse("[lights.ambient]\nintensity = 0.3\n").unwrap();
@@ -397,6 +397,12 @@ mod tests {
         assert_eq!(parse(&text).unwrap(), style, "{text}");
         let none = "[lights]\ndirectional = []\n";
         assert!(parse(none).unwrap().lights.unwrap().directional.is_empty());
+        let point = "[[lights.point]]\nposition = [1, 2, 3]\n";
+        let rig = parse(point).unwrap().lights.unwrap();
+        let expected = StylePointLight { position: [1.0, 2.0, 3.0], ..Default::default() };
+        assert_eq!((rig.point, rig.directional.len()), (vec![expected], 1));
+        let message = error("[[lights.point]]\nposition = [1, nan, 3]\n");
+        assert!(message.starts_with("my.toml:2:12: lights.point[0].position"), "{message}");
 
         let message = error("[[lights.directional]]\n[[lights.directional]]\nintensity = -1\n");
         assert!(

@@ -31,6 +31,7 @@ fn frontal_lights() -> Lights {
             intensity: 0.88 * std::f32::consts::PI,
             color: [1.0; 3],
         }],
+        point: Vec::new(),
     }
 }
 
@@ -68,14 +69,18 @@ fn ramp_scene() -> (Scene, gongbi::Camera) {
     (scene, camera)
 }
 
-fn texel(g: &gongbi::renderer::GBufferReadback, i: usize) -> ShadingTexel {
+/// Texel `i` of `g`, its view-space position from the depth and `tan_half_fov`.
+fn texel(g: &gongbi::renderer::GBufferReadback, i: usize, tan_half_fov: [f32; 2]) -> ShadingTexel {
     let [nx, ny, nz, k_v] = g.normal[i];
     let [r, gg, b, _] = g.albedo[i];
+    let (x, y) = (i as u32 % g.width, i as u32 / g.width);
+    let ray = reference::view_ray(x, y, g.width, g.height, tan_half_fov);
     ShadingTexel {
         normal: Vec3::new(nx, ny, nz),
         curvature_weight: k_v,
         ambient_factor: g.surface[i][1],
         diffuse: Vec3::new(r, gg, b),
+        position: ray * g.surface[i][0],
     }
 }
 
@@ -88,6 +93,7 @@ fn compare(renderer: &mut Renderer, camera: &gongbi::Camera, band: f32) -> [usiz
     let gbuffer = renderer.read_gbuffer().expect("gbuffer");
     let shaded = renderer.read_shaded().expect("shaded");
     let inputs = renderer.shading_inputs(camera);
+    let tan_half_fov = renderer.edge_params(camera).tan_half_fov;
     let mut levels = [0usize; 16];
     let (mut geometry, mut near_threshold) = (0, 0);
     for (i, pixel) in image.pixels().enumerate() {
@@ -96,7 +102,7 @@ fn compare(renderer: &mut Renderer, camera: &gongbi::Camera, band: f32) -> [usiz
             continue;
         }
         geometry += 1;
-        let texel = texel(&gbuffer, i);
+        let texel = texel(&gbuffer, i, tan_half_fov);
         let (level, radiance) = reference::shade(&inputs, &texel);
         let gpu_level = shaded[i][3] as usize;
         if gpu_level != level {
@@ -278,11 +284,81 @@ fn a_style_rig_lights_the_frame_in_place_of_the_scenes() {
     let world = StyleLights { space: LightSpace::World, ..rig.clone() };
     renderer.set_style(Style { lights: Some(world.clone()), ..plain.clone() }).unwrap();
     let from_rig = renderer.render(&camera).unwrap();
-    renderer.set_lights(&world.to_lights(camera.view())).unwrap();
+    renderer.set_lights(&world.to_lights(&camera)).unwrap();
     renderer.set_style(plain.clone()).unwrap();
     assert!(renderer.render(&camera).unwrap() == from_rig, "world rig != the same scene lights");
     // And with the scene's own lights back, the first frame again.
     renderer.set_lights(&Lights::default()).unwrap();
     assert!(renderer.render(&camera).unwrap() == scene_lit, "the scene's lights did not return");
+    common::assert_silent(&ctx.validation());
+}
+
+/// Point lights (SPEC §3's optional kind): the GPU matches the reference with the direction to
+/// the light taken per pixel; a far one lights like a directional light from its side, a near
+/// one turns the bands round it; one of zero intensity changes nothing; too many or a
+/// non-finite one are errors.
+#[test]
+fn point_lights_match_the_reference_and_turn_the_bands_round_them() {
+    use gongbi::scene::PointLight;
+    let ctx = common::context();
+    let sphere = shapes::uv_sphere(Vec3::ZERO, 1.0, 64, 32);
+    let material = Material { diffuse: [0.6, 0.3, 0.2], ..Material::default() };
+    let mesh = shapes::mesh("sphere", &sphere, 0).unwrap();
+    let side = Vec3::new(1.0, 0.6, 0.8).normalize();
+    let ambient = AmbientLight { intensity: 0.12, color: [1.0; 3] };
+    let intensity = 0.92 * std::f32::consts::PI;
+    let directional = Lights {
+        ambient,
+        directional: vec![DirectionalLight { direction: side.into(), intensity, color: [1.0; 3] }],
+        point: Vec::new(),
+    };
+    let point_at = |position: Vec3| Lights {
+        ambient,
+        directional: Vec::new(),
+        point: vec![PointLight { position: position.into(), intensity, color: [1.0; 3] }],
+    };
+    let scene = common::one_mesh_scene(mesh, material, directional.clone());
+    let camera = common::front_camera(4.0, 35.0);
+    let style = shading_only(Style::gongbi());
+    let mut renderer = common::renderer(&ctx, &scene, 160, 120, style.clone());
+    let levels_of = |renderer: &mut Renderer| {
+        let levels = compare(renderer, &camera, 1e-4);
+        let shaded = renderer.read_shaded().unwrap();
+        (levels, shaded.iter().map(|t| t[3]).collect::<Vec<f32>>())
+    };
+    let (_, by_direction) = levels_of(&mut renderer);
+
+    // Far away on the same side: the direction hardly turns across the sphere.
+    renderer.set_lights(&point_at(side * 1e4)).unwrap();
+    let (levels, far) = levels_of(&mut renderer);
+    assert!(levels[..5].iter().all(|&n| n > 20), "levels {levels:?}");
+    let differ = |a: &[f32], b: &[f32]| a.iter().zip(b).filter(|(x, y)| x != y).count();
+    assert!(differ(&far, &by_direction) <= 5, "{} pixels differ", differ(&far, &by_direction));
+
+    // Near, at 1.5 radii from the centre: the lit cap shrinks towards the light.
+    renderer.set_lights(&point_at(side * 1.5)).unwrap();
+    let (_, near) = levels_of(&mut renderer);
+    let brightest = |levels: &[f32]| levels.iter().filter(|&&l| l == 4.0).count();
+    let (near_top, far_top) = (brightest(&near), brightest(&far));
+    assert!(near_top * 2 < far_top, "brightest band: near {near_top} px, far {far_top} px");
+
+    // A point light of zero intensity beside the directional light: the same frame, and the
+    // variant without point lights.
+    let before = renderer.render(&camera).unwrap();
+    let mut dark = point_at(side * 1.5);
+    dark.point[0].intensity = 0.0;
+    dark.directional = directional.directional.clone();
+    renderer.set_lights(&directional).unwrap();
+    let plain = renderer.render(&camera).unwrap();
+    renderer.set_lights(&dark).unwrap();
+    assert!(renderer.render(&camera).unwrap() == plain, "a dark point light changed the frame");
+    assert!(before != plain);
+
+    let mut five = point_at(side);
+    five.point = vec![five.point[0]; 5];
+    let message = renderer.set_lights(&five).unwrap_err().to_string();
+    assert!(message.contains("5 point lights (at most 4)"), "{message}");
+    let message = renderer.set_lights(&point_at(Vec3::NAN)).unwrap_err().to_string();
+    assert!(message.contains("lights.point[0]"), "{message}");
     common::assert_silent(&ctx.validation());
 }

@@ -1,7 +1,8 @@
 //! The stepped-shading pass (compute): SPEC §3's formula 15 with the step function, per
 //! G-buffer pixel, into `shaded` (`R16G16B16A16_SFLOAT`: rgb = `L_o` linear, a = the step
-//! level index, −1 for background). The step input is a specialization constant; both
-//! variants are built up front, so switching styles rebuilds nothing.
+//! level index, −1 for background). The step input, and whether the point-light slots are
+//! summed, are specialization constants; all four variants are built up front, so switching
+//! styles or lights rebuilds nothing.
 
 use ash::vk;
 
@@ -11,7 +12,9 @@ use crate::error::Result;
 use crate::memory::{Image, ImageDesc};
 use crate::passes::gbuffer::GBuffer;
 use crate::pipeline::ComputeKernel;
-use crate::shaders::shared::{SHADING_GROUP_SIZE, STEP_INPUT_LIT, STEP_INPUT_REFLECTANCE};
+use crate::shaders::shared::{
+    SHADE_POINT_LIGHTS, SHADING_GROUP_SIZE, STEP_INPUT_LIT, STEP_INPUT_REFLECTANCE,
+};
 use crate::shaders::spirv;
 use crate::style::StepInput;
 use crate::sync::{self, Access};
@@ -45,7 +48,12 @@ impl ShadingPass {
         )?;
         let shaded = create_image(ctx, gbuffer.normal.desc.extent)?;
         // In the order of `variant`.
-        let constants = [STEP_INPUT_REFLECTANCE, STEP_INPUT_LIT];
+        let constants = [
+            STEP_INPUT_REFLECTANCE,
+            STEP_INPUT_LIT,
+            STEP_INPUT_REFLECTANCE | SHADE_POINT_LIGHTS,
+            STEP_INPUT_LIT | SHADE_POINT_LIGHTS,
+        ];
         match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 0, spirv::SHADE_COMP, &constants) {
             Ok(kernel) => {
                 let pass = ShadingPass { kernel, shaded };
@@ -89,8 +97,14 @@ impl ShadingPass {
 
     /// Records the pass. The G-buffer must be in `GENERAL`, written before a barrier to compute
     /// reads (the G-buffer pass records that barrier); leaves `shaded` in `GENERAL` ready for
-    /// fragment and transfer reads.
-    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, step_input: StepInput) {
+    /// fragment and transfer reads. `points`: whether the frame has point lights.
+    pub fn record(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        step_input: StepInput,
+        points: bool,
+    ) {
         let extent = self.shaded.desc.extent;
         sync::image_barrier(
             device,
@@ -102,7 +116,7 @@ impl ShadingPass {
             vk::ImageLayout::UNDEFINED,
             vk::ImageLayout::GENERAL,
         );
-        let pipeline = (variant(step_input), 0);
+        let pipeline = (variant(step_input, points), 0);
         self.kernel.dispatch(device, cmd, pipeline, &[], extent, SHADING_GROUP_SIZE);
         sync::image_barrier(
             device,
@@ -123,12 +137,13 @@ impl ShadingPass {
     }
 }
 
-/// The index of a step input's pipeline.
-fn variant(input: StepInput) -> usize {
-    match input {
+/// The index of the pipeline for a step input, with or without point lights.
+fn variant(input: StepInput, points: bool) -> usize {
+    let input = match input {
         StepInput::Reflectance => 0,
         StepInput::Lit => 1,
-    }
+    };
+    input + if points { 2 } else { 0 }
 }
 
 /// Creates a shaded image for outputs of `extent`.
