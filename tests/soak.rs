@@ -1,6 +1,6 @@
 //! The soak: many frames (10,000 by default, `GONGBI_SOAK_FRAMES` to change) with scene
-//! changes, meshes added and removed, styles, views and resizes, under validation. Not in the
-//! default run (it takes minutes on lavapipe):
+//! changes, meshes added and removed, styles (a light rig among them), views and resizes, under
+//! validation. Not in the default run (it takes minutes on lavapipe):
 //!
 //! ```text
 //! cargo test --release --test soak -- --ignored --nocapture
@@ -54,7 +54,13 @@ fn ten_thousand_frames_with_changes_stay_flat() {
     let sizes = [(160, 120), (128, 128), (200, 96)];
     let mut object_lines = Style::gongbi();
     object_lines.lines.method = gongbi::style::LineMethod::Object;
-    let styles = [Style::gongbi(), Style::paper(), object_lines];
+    // A rig with a point light: the shading pass's other variant.
+    let rig = gongbi::style::StyleLights {
+        point: vec![gongbi::style::StylePointLight::default()],
+        ..Default::default()
+    };
+    let lit = Style { lights: Some(rig), ..Style::paper() };
+    let styles = [Style::gongbi(), Style::paper(), object_lines, lit];
     let views = [View::Final, View::Lines, View::Steps, View::Final];
     let extra = shapes::mesh("extra", &shapes::uv_sphere(Vec3::Y * 0.6, 0.2, 12, 6), 1).unwrap();
     let mut renderer = common::renderer(&ctx, &scenes[0], 160, 120, Style::gongbi());
