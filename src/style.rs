@@ -501,6 +501,37 @@ impl StyleLights {
         Ok(())
     }
 
+    /// Scene lights as a world-space rig (colours encoded to sRGB, so light colours above 1
+    /// are clamped): [`StyleLights::to_lights`] gives them back.
+    pub fn from_lights(lights: &Lights) -> StyleLights {
+        let srgb = |c: [f32; 3]| c.map(crate::reference::linear_to_srgb);
+        StyleLights {
+            space: LightSpace::World,
+            ambient: StyleAmbient {
+                intensity: lights.ambient.intensity,
+                color: srgb(lights.ambient.color),
+            },
+            directional: lights
+                .directional
+                .iter()
+                .map(|l| StyleLight {
+                    direction: l.direction,
+                    intensity: l.intensity,
+                    color: srgb(l.color),
+                })
+                .collect(),
+            point: lights
+                .point
+                .iter()
+                .map(|l| StylePointLight {
+                    position: l.position,
+                    intensity: l.intensity,
+                    color: srgb(l.color),
+                })
+                .collect(),
+        }
+    }
+
     /// The rig as scene lights (world coordinates, linear colours) for `camera`.
     pub fn to_lights(&self, camera: &crate::Camera) -> Lights {
         let to_world = camera.view().inverse();
@@ -765,5 +796,11 @@ mod tests {
         let world = StyleLights { space: LightSpace::World, ..rig }.to_lights(&camera);
         assert_eq!(world.point[0].position, [1.0, 0.5, 0.0]);
         assert_eq!(world.directional[0].direction, [1.0, 0.0, 0.0]);
+        // And back: a world-space rig of the scene's lights lights the same.
+        let again = StyleLights::from_lights(&world).to_lights(&camera);
+        assert_eq!(again.directional[0].direction, world.directional[0].direction);
+        let close = |a: [f32; 3], b: [f32; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-5);
+        assert!(close(again.point[0].color, world.point[0].color));
+        assert!(close(again.ambient.color, world.ambient.color));
     }
 }

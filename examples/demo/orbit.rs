@@ -1,11 +1,12 @@
-//! Mouse camera control: orbit around the target, pan in the view plane, zoom along the view.
+//! Mouse camera control: orbit around the target, pan in the view plane, zoom along the view;
+//! and turning a light with the mouse.
 //!
 //! The camera is changed in place, never rebuilt, so a camera read from a `--camera` file is
 //! used exactly until the user moves it. Near and far planes follow the eye after each move.
 
 use std::f32::consts::PI;
 
-use glam::{Quat, Vec3};
+use glam::{Mat4, Quat, Vec3};
 use gongbi::scene::Bounds;
 use gongbi::Camera;
 
@@ -15,6 +16,8 @@ const ORBIT_RAD_PER_PX: f32 = 0.006;
 const ZOOM_PER_NOTCH: f32 = 0.9;
 /// The closest the eye comes to the target above the up axis, in radians.
 const POLE_MARGIN: f32 = 0.02;
+/// Radians a light turns per pixel of mouse travel.
+const LIGHT_RAD_PER_PX: f32 = 0.01;
 
 /// Turns the eye around the target: `dx` pixels about the up axis, `dy` pixels over it.
 pub fn orbit(camera: &mut Camera, bounds: &Bounds, dx: f32, dy: f32) {
@@ -55,6 +58,17 @@ pub fn zoom(camera: &mut Camera, bounds: &Bounds, notches: f32) {
     let length = (offset.length() * ZOOM_PER_NOTCH.powf(notches)).max(min);
     camera.eye = camera.target + offset.normalize_or(Vec3::Z) * length;
     fit_planes(camera, bounds);
+}
+
+/// Turns a light's direction (towards the light) for a drag of `dx`, `dy` pixels so that the
+/// light follows the cursor across the picture: right moves it right, down moves it down, and
+/// on round behind the model. `to_view` takes the light's space to view space (the identity for
+/// a view-space light); the result is a unit vector in the light's space.
+pub fn turn_light(direction: Vec3, to_view: Mat4, dx: f32, dy: f32) -> Vec3 {
+    let seen = to_view.transform_vector3(direction).normalize_or(Vec3::Z);
+    let yawed = Quat::from_axis_angle(Vec3::Y, dx * LIGHT_RAD_PER_PX) * seen;
+    let turned = Quat::from_axis_angle(Vec3::X, dy * LIGHT_RAD_PER_PX) * yawed;
+    to_view.inverse().transform_vector3(turned).normalize_or(Vec3::Z)
 }
 
 /// Near and far planes that hold the scene's bounding sphere, as [`Camera::framing`] chooses
@@ -100,6 +114,25 @@ mod tests {
         assert!((camera.eye - camera.target).length() < (eye - camera.target).length());
         zoom(&mut camera, &bounds, -3.0);
         assert!((camera.eye - eye).length() < 1e-4);
+    }
+
+    #[test]
+    fn a_turned_light_follows_the_cursor_in_the_picture() {
+        // In view space: a light in front, dragged right and down, moves right and down.
+        let turned = turn_light(Vec3::Z, Mat4::IDENTITY, 50.0, 30.0);
+        assert!(turned.x > 0.3 && turned.y < -0.2, "{turned}");
+        assert!((turned.length() - 1.0).abs() < 1e-5);
+        // Dragged back, it returns.
+        let back = turn_light(turned, Mat4::IDENTITY, 0.0, -30.0);
+        let back = turn_light(back, Mat4::IDENTITY, -50.0, 0.0);
+        assert!(back.distance(Vec3::Z) < 1e-4, "{back}");
+        // In world space, seen by a camera: right in the picture is the camera's right.
+        let (camera, _) = setup();
+        let view = camera.view();
+        let towards_eye = (camera.eye - camera.target).normalize();
+        let turned = turn_light(towards_eye, view, 40.0, 0.0);
+        let right = view.inverse().transform_vector3(Vec3::X);
+        assert!(turned.dot(right) > 0.3, "{turned} against the camera's right {right}");
     }
 
     #[test]

@@ -9,13 +9,13 @@ use ash::vk;
 use gongbi::context::ValidationLog;
 use gongbi::renderer::{FrameId, PassTimings};
 use gongbi::scene::Bounds;
-use gongbi::style::LineMethod;
+use gongbi::style::{LightSpace, LineMethod, StyleLight, StyleLights};
 use gongbi::swapchain::Swapchain;
 use gongbi::{Camera, Context, ContextDesc, Renderer, RendererDesc, Scene, Style, View};
 use winit::dpi::{PhysicalPosition, PhysicalSize};
 use winit::event::{ElementState, KeyEvent, MouseButton, MouseScrollDelta, WindowEvent};
 use winit::event_loop::ActiveEventLoop;
-use winit::keyboard::{KeyCode, PhysicalKey};
+use winit::keyboard::{KeyCode, ModifiersState, PhysicalKey};
 use winit::window::Window;
 
 use crate::screenshot::Readback;
@@ -42,6 +42,8 @@ enum Drag {
     None,
     Orbit,
     Pan,
+    /// Shift and the left button: turn the key light.
+    Light,
 }
 
 /// The figures the title shows.
@@ -78,6 +80,10 @@ pub struct Viewer {
     lines_on: [bool; 3],
     /// L: the other line method (screen or object space) than the style's, over every preset.
     other_method: bool,
+    /// The lights after a Shift-drag turned the key light, over the style's (until P or a
+    /// reload of the style file brings the style's own lights back).
+    light_rig: Option<StyleLights>,
+    modifiers: ModifiersState,
     view: usize,
     model_name: String,
     /// The swapchain no longer fits the window: recreate it before the next frame.
@@ -199,6 +205,8 @@ impl Viewer {
             screenshots_saved: 0,
             cursor: None,
             drag: Drag::None,
+            light_rig: None,
+            modifiers: ModifiersState::empty(),
             stats: Stats {
                 since: now,
                 frames: 0,
@@ -238,8 +246,12 @@ impl Viewer {
                 event: KeyEvent { physical_key: PhysicalKey::Code(key), state, repeat, .. },
                 ..
             } if state == ElementState::Pressed && !repeat => return self.key(key, scene),
+            WindowEvent::ModifiersChanged(modifiers) => self.modifiers = modifiers.state(),
             WindowEvent::MouseInput { state, button, .. } => {
                 self.drag = match (state, button) {
+                    (ElementState::Pressed, MouseButton::Left) if self.modifiers.shift_key() => {
+                        Drag::Light
+                    }
                     (ElementState::Pressed, MouseButton::Left) => Drag::Orbit,
                     (ElementState::Pressed, MouseButton::Right | MouseButton::Middle) => Drag::Pan,
                     (ElementState::Released, _) => Drag::None,
@@ -253,6 +265,7 @@ impl Viewer {
                     match self.drag {
                         Drag::Orbit => orbit::orbit(&mut self.camera, &self.bounds, dx, dy),
                         Drag::Pan => orbit::pan(&mut self.camera, &self.bounds, dx, dy, height),
+                        Drag::Light => self.turn_key_light(scene, dx, dy)?,
                         Drag::None => {}
                     }
                 }
@@ -290,19 +303,17 @@ impl Viewer {
             KeyCode::KeyF => self.camera = framing(scene, self.renderer.extent()),
             KeyCode::KeyP => {
                 self.preset = (self.preset + 1) % self.styles.len();
-                let style = styled(&self.styles[self.preset].1, self.lines_on, self.other_method);
-                self.renderer.set_style(style).map_err(|e| e.to_string())?;
+                self.light_rig = None;
+                self.apply_style()?;
             }
             KeyCode::KeyO | KeyCode::KeyC | KeyCode::KeyM => {
                 let Some(line) = line else { return Ok(Next::Continue) };
                 self.lines_on[line] = !self.lines_on[line];
-                let style = styled(&self.styles[self.preset].1, self.lines_on, self.other_method);
-                self.renderer.set_style(style).map_err(|e| e.to_string())?;
+                self.apply_style()?;
             }
             KeyCode::KeyL => {
                 self.other_method = !self.other_method;
-                let style = styled(&self.styles[self.preset].1, self.lines_on, self.other_method);
-                self.renderer.set_style(style).map_err(|e| e.to_string())?;
+                self.apply_style()?;
             }
             KeyCode::KeyS => self.screenshot_wanted = true,
             _ => {
@@ -383,6 +394,37 @@ impl Viewer {
         Ok(Next::Continue)
     }
 
+    /// Sets the current preset's style with the line toggles, the line method and a turned key
+    /// light applied.
+    fn apply_style(&mut self) -> Result<(), String> {
+        let mut style = styled(&self.styles[self.preset].1, self.lines_on, self.other_method);
+        if let Some(rig) = &self.light_rig {
+            style.lights = Some(rig.clone());
+        }
+        self.renderer.set_style(style).map_err(|e| e.to_string())
+    }
+
+    /// Shift-drag: turns the key light (the rig's first directional light) so it follows the
+    /// cursor. Without a rig in the style, the scene's lights become a world-space one first.
+    fn turn_key_light(&mut self, scene: &Scene, dx: f32, dy: f32) -> Result<(), String> {
+        let mut rig = self
+            .light_rig
+            .clone()
+            .or_else(|| self.renderer.style().lights.clone())
+            .unwrap_or_else(|| StyleLights::from_lights(&scene.lights));
+        if rig.directional.is_empty() {
+            rig.directional.push(StyleLight::default());
+        }
+        let to_view = match rig.space {
+            LightSpace::View => glam::Mat4::IDENTITY,
+            LightSpace::World => self.camera.view(),
+        };
+        let key = &mut rig.directional[0];
+        key.direction = orbit::turn_light(key.direction.into(), to_view, dx, dy).to_array();
+        self.light_rig = Some(rig);
+        self.apply_style()
+    }
+
     /// Re-reads the `--style` file when it changed on disk. A file that no longer reads is
     /// reported in one line and the style in use is kept.
     fn reload_style(&mut self) -> Result<(), String> {
@@ -394,8 +436,8 @@ impl Viewer {
                 eprintln!("demo: reloaded {}", self.styles[0].0);
                 self.styles[0].1 = style;
                 if self.preset == 0 {
-                    let style = styled(&self.styles[0].1, self.lines_on, self.other_method);
-                    self.renderer.set_style(style).map_err(|e| e.to_string())?;
+                    self.light_rig = None;
+                    self.apply_style()?;
                 }
             }
             Err(e) => eprintln!("demo: {e} (keeping the style in use)"),
