@@ -434,69 +434,46 @@ impl Default for StyleLights {
 }
 
 impl StyleLights {
-    /// Checks the count and that intensities are finite and ≥ 0 and directions finite and
-    /// non-zero (colours are in range by construction from files; checked here too).
+    /// Checks the counts and that intensities are finite and ≥ 0, directions finite and
+    /// non-zero, positions finite and colours in [0, 1].
     pub fn validate(&self) -> Result<()> {
-        let max = crate::MAX_DIRECTIONAL_LIGHTS;
-        if self.directional.len() > max {
-            return Err(Error::invalid(
-                "lights.directional",
-                format!("{} lights (at most {max})", self.directional.len()),
-            ));
-        }
-        let bad_color = |c: &[f32; 3]| c.iter().any(|v| !(0.0..=1.0).contains(v));
-        let bad_intensity = |i: f32| !(i.is_finite() && i >= 0.0);
-        if bad_intensity(self.ambient.intensity) {
-            return Err(Error::invalid(
-                "lights.ambient.intensity",
-                format!("{} (must be finite and ≥ 0)", self.ambient.intensity),
-            ));
-        }
-        if bad_color(&self.ambient.color) {
-            return Err(Error::invalid("lights.ambient.color", "each channel 0 to 1"));
-        }
-        if self.point.len() > crate::MAX_POINT_LIGHTS {
-            return Err(Error::invalid(
-                "lights.point",
-                format!("{} lights (at most {})", self.point.len(), crate::MAX_POINT_LIGHTS),
-            ));
-        }
-        for (j, light) in self.point.iter().enumerate() {
-            let key = |field: &str| format!("lights.point[{j}].{field}");
-            if !glam::Vec3::from(light.position).is_finite() {
-                return Err(Error::invalid(
-                    key("position"),
-                    format!("{:?} (must be finite)", light.position),
-                ));
-            }
-            if bad_intensity(light.intensity) {
-                return Err(Error::invalid(
-                    key("intensity"),
-                    format!("{} (must be finite and ≥ 0)", light.intensity),
-                ));
-            }
-            if bad_color(&light.color) {
-                return Err(Error::invalid(key("color"), "each channel 0 to 1"));
+        let counts = [
+            ("directional", self.directional.len(), crate::MAX_DIRECTIONAL_LIGHTS),
+            ("point", self.point.len(), crate::MAX_POINT_LIGHTS),
+        ];
+        for (kind, count, max) in counts {
+            if count > max {
+                let reason = format!("{count} lights (at most {max})");
+                return Err(Error::invalid(format!("lights.{kind}"), reason));
             }
         }
+        let lit = |light: &str, intensity: f32, color: &[f32; 3]| {
+            if !(intensity.is_finite() && intensity >= 0.0) {
+                let reason = format!("{intensity} (must be finite and ≥ 0)");
+                return Err(Error::invalid(format!("{light}.intensity"), reason));
+            }
+            if color.iter().any(|v| !(0.0..=1.0).contains(v)) {
+                return Err(Error::invalid(format!("{light}.color"), "each channel 0 to 1"));
+            }
+            Ok(())
+        };
+        lit("lights.ambient", self.ambient.intensity, &self.ambient.color)?;
         for (j, light) in self.directional.iter().enumerate() {
-            let key = |field: &str| format!("lights.directional[{j}].{field}");
+            let name = format!("lights.directional[{j}]");
             let direction = glam::Vec3::from(light.direction);
             if !direction.is_finite() || direction.length_squared() < 1e-12 {
-                return Err(Error::invalid(
-                    key("direction"),
-                    format!("{:?} (must be finite and not zero)", light.direction),
-                ));
+                let reason = format!("{:?} (must be finite and not zero)", light.direction);
+                return Err(Error::invalid(format!("{name}.direction"), reason));
             }
-            if bad_intensity(light.intensity) {
-                return Err(Error::invalid(
-                    key("intensity"),
-                    format!("{} (must be finite and ≥ 0)", light.intensity),
-                ));
+            lit(&name, light.intensity, &light.color)?;
+        }
+        for (j, light) in self.point.iter().enumerate() {
+            let name = format!("lights.point[{j}]");
+            if !glam::Vec3::from(light.position).is_finite() {
+                let reason = format!("{:?} (must be finite)", light.position);
+                return Err(Error::invalid(format!("{name}.position"), reason));
             }
-            if bad_color(&light.color) {
-                return Err(Error::invalid(key("color"), "each channel 0 to 1"));
-            }
+            lit(&name, light.intensity, &light.color)?;
         }
         Ok(())
     }
