@@ -560,8 +560,8 @@ impl StyleLights {
 /// The look of a frame. `Style::default()` is the `gongbi` preset.
 ///
 /// Serialized (TOML through [`Style::to_toml`] and [`Style::from_toml`], or any serde format)
-/// with the field names as keys; every field is required by plain serde, while a style file
-/// may leave any key out to take its preset's value.
+/// with the field names as keys; every field but `lights` is required by plain serde, while a
+/// style file may leave any key out to take its preset's value.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Style {
