@@ -473,6 +473,78 @@ mod tests {
         assert!(read.len() >= 4, "{read:?}");
     }
 
+    /// Mutations of the shipped style files (bytes dropped, repeated or replaced by TOML and
+    /// style pieces) read as a style or as one line naming the file: never a panic.
+    #[test]
+    fn mutated_style_files_are_a_style_or_one_line() {
+        const PIECES: &[&str] = &[
+            "[lights]\n",
+            "[[lights.directional]]\n",
+            "[[lights.point]]\n",
+            "direction = [0, 0, 0]\n",
+            "position = [1e39, 0, 0]\n",
+            "intensity = nan\n",
+            "[x]\n",
+            "[",
+            "]",
+            "\"",
+            "=",
+            ".",
+            "#FFFFFF",
+            "-1",
+            "inf",
+            "\n",
+            "[[lines]]\n",
+            "directional[0]",
+            "é",
+        ];
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/styles");
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state as usize
+        };
+        let (mut styles, mut errors) = (0, 0);
+        for name in ["gongbi", "side-light", "object-lines"] {
+            let text = std::fs::read_to_string(dir.join(format!("{name}.toml"))).unwrap();
+            for _ in 0..400 {
+                let mut bytes = text.clone().into_bytes();
+                for _ in 0..1 + next() % 4 {
+                    let at = next() % (bytes.len() + 1);
+                    let end = (at + next() % 24).min(bytes.len());
+                    match next() % 3 {
+                        0 => drop(bytes.drain(at..end)),
+                        1 => {
+                            let copy = bytes[at..end].to_vec();
+                            bytes.splice(at..at, copy);
+                        }
+                        _ => {
+                            let piece = PIECES[next() % PIECES.len()].as_bytes();
+                            bytes.splice(at..end, piece.iter().copied());
+                        }
+                    }
+                }
+                let text = String::from_utf8_lossy(&bytes);
+                match Style::from_toml(&text, Path::new("m.toml")) {
+                    Ok(style) => {
+                        style.validate().unwrap();
+                        styles += 1;
+                    }
+                    Err(e) => {
+                        let message = e.to_string();
+                        assert_eq!(message.lines().count(), 1, "{message}\n{text}");
+                        assert!(message.starts_with("m.toml"), "{message}");
+                        errors += 1;
+                    }
+                }
+            }
+        }
+        // Both outcomes are exercised.
+        assert!(styles > 50 && errors > 50, "{styles} styles, {errors} errors");
+    }
+
     #[test]
     fn hex_colours_are_exact_on_8_bits() {
         for rgb in [0x000000, 0xFFFFFF, 0xECE2CC, 0x291F1A, 0x0080FF] {
