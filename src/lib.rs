@@ -104,12 +104,15 @@
 //!
 //! Choices this crate makes where SPEC.md says "choose" are documented where they are made:
 //! G-buffer formats in [`passes::gbuffer`], curvature in [`geometry`], the `k_v` mapping in
-//! [`reference::curvature_weight`], `map_Ka` as linear data with Rec. 709 luminance.
+//! [`reference::curvature_weight`], `map_Ka` as linear data with Rec. 709 luminance, point
+//! lights without fall-off in [`scene::PointLight`]. A style may carry its own light rig
+//! ([`style::StyleLights`]), which then lights the frame in place of the scene's lights.
 //!
 //! The cargo feature `window` (on by default) adds `surface` and `swapchain`: a context
 //! that presents to a window (`Context::new_for_window`) and a swapchain with frames in
 //! flight, for the winit demo (`examples/demo`). A backend that draws into its own images
-//! builds with `default-features = false` and compiles no window code.
+//! builds with `default-features = false` and compiles no window code; the feature `cli` (on
+//! by default) is the `gongbi` command line's clap and indicatif.
 
 #![warn(missing_docs)]
 
