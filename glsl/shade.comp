@@ -15,11 +15,11 @@ layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D shaded;
 
 #include "common.glsl"
 
-// The step input, or'd with SHADE_POINT_LIGHTS when the point-light slots are summed (scenes
-// without point lights do not pay for them).
+// The step input, and how many point-light slots are summed (a frame pays only for the point
+// lights it has).
 layout(constant_id = 0) const uint VARIANT = STEP_INPUT_LIT;
 const uint STEP_INPUT = VARIANT & 1u;
-const bool POINT_LIGHTS = (VARIANT & SHADE_POINT_LIGHTS) != 0u;
+const uint POINT_LIGHTS = VARIANT >> SHADE_POINT_SHIFT;
 
 const float PI = 3.14159265358979;
 
@@ -62,7 +62,7 @@ void main() {
             float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
             light += (frame.light_color[j].a * frame.light_color[j].rgb) * (cosine * k_v / PI);
         }
-        for (uint j = 0u; POINT_LIGHTS && j < MAX_POINT_LIGHTS; ++j) {
+        for (uint j = 0u; j < POINT_LIGHTS; ++j) {
             float cosine = max(0.0, dot(n, point_direction(j, position)));
             light += (frame.point_color[j].a * frame.point_color[j].rgb) * (cosine * k_v / PI);
         }
@@ -74,7 +74,7 @@ void main() {
             float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
             exposure += (frame.light_color[j].a / PI) * cosine * k_v;
         }
-        for (uint j = 0u; POINT_LIGHTS && j < MAX_POINT_LIGHTS; ++j) {
+        for (uint j = 0u; j < POINT_LIGHTS; ++j) {
             float cosine = max(0.0, dot(n, point_direction(j, position)));
             exposure += (frame.point_color[j].a / PI) * cosine * k_v;
         }

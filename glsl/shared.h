@@ -18,8 +18,9 @@
 // The shading pass's specialization constant: both variants are built, chosen per frame.
 #define STEP_INPUT_REFLECTANCE 0u
 #define STEP_INPUT_LIT 1u
-// The shading pass's variant: the step input, or'd with this when the scene has point lights.
-#define SHADE_POINT_LIGHTS 2u
+// The shading pass's variant: the step input in bit 0, the number of point-light slots it sums
+// from bit 1 up (0 to MAX_POINT_LIGHTS).
+#define SHADE_POINT_SHIFT 1u
 
 // The composite's views (a specialization constant).
 #define VIEW_FINAL 0u

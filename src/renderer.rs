@@ -1005,8 +1005,9 @@ impl Renderer {
         timestamp(0);
         gbuffer.record(device, cmd, self.scene.as_ref().map(|s| &s.gpu));
         timestamp(1);
-        // A point light of zero intensity adds nothing: only lit slots need the variant.
-        let points = frame.point_color.iter().any(|c| c[3] > 0.0);
+        // The slots up to the last lit one are summed: a point light of zero intensity (and a
+        // slot past the scene's) adds nothing.
+        let points = frame.point_color.iter().rposition(|c| c[3] > 0.0).map_or(0, |j| j + 1);
         shading.record(device, cmd, self.style.step_input, points);
         timestamp(2);
         let run = self.passes_run();

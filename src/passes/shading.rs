@@ -1,8 +1,9 @@
 //! The stepped-shading pass (compute): SPEC §3's formula 15 with the step function, per
 //! G-buffer pixel, into `shaded` (`R16G16B16A16_SFLOAT`: rgb = `L_o` linear, a = the step
-//! level index, −1 for background). The step input, and whether the point-light slots are
-//! summed, are specialization constants; all four variants are built up front, so switching
-//! styles or lights rebuilds nothing.
+//! level index, −1 for background). The step input and the number of point-light slots summed
+//! ([`POINT_SLOTS`]) are specialization constants; every variant is built up front, so
+//! switching styles or lights rebuilds nothing. A frame without point lights pays nothing for
+//! them, one with one point light for one.
 
 use ash::vk;
 
@@ -13,11 +14,16 @@ use crate::memory::{Image, ImageDesc};
 use crate::passes::gbuffer::GBuffer;
 use crate::pipeline::ComputeKernel;
 use crate::shaders::shared::{
-    SHADE_POINT_LIGHTS, SHADING_GROUP_SIZE, STEP_INPUT_LIT, STEP_INPUT_REFLECTANCE,
+    MAX_POINT_LIGHTS, SHADE_POINT_SHIFT, SHADING_GROUP_SIZE, STEP_INPUT_LIT, STEP_INPUT_REFLECTANCE,
 };
 use crate::shaders::spirv;
 use crate::style::StepInput;
 use crate::sync::{self, Access};
+
+/// The numbers of point-light slots a variant sums, increasing: a frame takes the first that
+/// holds its point lights. No more, so that making a renderer stays quick (each pipeline is
+/// compiled up front): 0 and 1 are the common cases, and 2 to 4 lights share the last.
+pub const POINT_SLOTS: [u32; 3] = [0, 1, MAX_POINT_LIGHTS];
 
 /// The format of the shaded image.
 pub const SHADED_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
@@ -48,12 +54,12 @@ impl ShadingPass {
         )?;
         let shaded = create_image(ctx, gbuffer.normal.desc.extent)?;
         // In the order of `variant`.
-        let constants = [
-            STEP_INPUT_REFLECTANCE,
-            STEP_INPUT_LIT,
-            STEP_INPUT_REFLECTANCE | SHADE_POINT_LIGHTS,
-            STEP_INPUT_LIT | SHADE_POINT_LIGHTS,
-        ];
+        let constants: Vec<u32> = POINT_SLOTS
+            .iter()
+            .flat_map(|slots| {
+                [STEP_INPUT_REFLECTANCE, STEP_INPUT_LIT].map(|s| s | slots << SHADE_POINT_SHIFT)
+            })
+            .collect();
         match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 0, spirv::SHADE_COMP, &constants) {
             Ok(kernel) => {
                 let pass = ShadingPass { kernel, shaded };
@@ -97,13 +103,14 @@ impl ShadingPass {
 
     /// Records the pass. The G-buffer must be in `GENERAL`, written before a barrier to compute
     /// reads (the G-buffer pass records that barrier); leaves `shaded` in `GENERAL` ready for
-    /// fragment and transfer reads. `points`: whether the frame has point lights.
+    /// fragment and transfer reads. `points`: how many point-light slots the frame uses (at
+    /// most [`MAX_POINT_LIGHTS`]).
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
         step_input: StepInput,
-        points: bool,
+        points: usize,
     ) {
         let extent = self.shaded.desc.extent;
         sync::image_barrier(
@@ -137,13 +144,27 @@ impl ShadingPass {
     }
 }
 
-/// The index of the pipeline for a step input, with or without point lights.
-fn variant(input: StepInput, points: bool) -> usize {
+/// The index of the pipeline for a step input and a number of point-light slots in use.
+fn variant(input: StepInput, points: usize) -> usize {
     let input = match input {
         StepInput::Reflectance => 0,
         StepInput::Lit => 1,
     };
-    input + if points { 2 } else { 0 }
+    let slots = POINT_SLOTS.iter().position(|&s| s as usize >= points);
+    2 * slots.unwrap_or(POINT_SLOTS.len() - 1) + input
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_frame_takes_the_fewest_slots_that_hold_its_point_lights() {
+        let slots = |points| POINT_SLOTS[variant(StepInput::Lit, points) / 2];
+        assert_eq!([0, 1, 2, 3, 4].map(slots), [0, 1, 4, 4, 4]);
+        assert_eq!(variant(StepInput::Reflectance, 0), 0);
+        assert_eq!(variant(StepInput::Lit, 1), 3);
+    }
 }
 
 /// Creates a shaded image for outputs of `extent`.
