@@ -154,6 +154,12 @@ fn variant(input: StepInput, points: usize) -> usize {
     2 * slots.unwrap_or(POINT_SLOTS.len() - 1) + input
 }
 
+/// Creates a shaded image for outputs of `extent`.
+pub fn create_image(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
+    let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
+    ctx.create_image("shaded", ImageDesc::new_2d(SHADED_FORMAT, extent).usage(usage))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -165,10 +171,4 @@ mod tests {
         assert_eq!(variant(StepInput::Reflectance, 0), 0);
         assert_eq!(variant(StepInput::Lit, 1), 3);
     }
-}
-
-/// Creates a shaded image for outputs of `extent`.
-pub fn create_image(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
-    let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
-    ctx.create_image("shaded", ImageDesc::new_2d(SHADED_FORMAT, extent).usage(usage))
 }
