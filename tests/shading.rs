@@ -342,6 +342,17 @@ fn point_lights_match_the_reference_and_turn_the_bands_round_them() {
     let (near_top, far_top) = (brightest(&near), brightest(&far));
     assert!(near_top * 2 < far_top, "brightest band: near {near_top} px, far {far_top} px");
 
+    // Three point lights, the first dark, one coloured behind the sphere: the variant that
+    // sums four slots, still the reference's frame.
+    let mut three = point_at(side * 1.5);
+    three.point.insert(0, PointLight { intensity: 0.0, ..three.point[0] });
+    let behind =
+        PointLight { position: (-side * 3.0).into(), intensity: 1.0, color: [0.5, 0.7, 1.0] };
+    three.point.push(behind);
+    renderer.set_lights(&three).unwrap();
+    let (_, with_three) = levels_of(&mut renderer);
+    assert!(differ(&with_three, &near) > 0, "the lights behind changed nothing");
+
     // A point light of zero intensity beside the directional light: the same frame, and the
     // variant without point lights.
     let before = renderer.render(&camera).unwrap();
