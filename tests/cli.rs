@@ -249,6 +249,8 @@ fn the_gallery_renders_every_picture() {
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     for (name, size) in
         [("default-gongbi", (32, 24)), ("default-paper", (32, 24)), ("views", (96, 72))]
+            .into_iter()
+            .chain([("default-side-light", (32, 24))])
     {
         let image = image::open(dir.join(format!("{name}.png"))).unwrap();
         assert_eq!((image.width(), image.height()), size, "{name}");
@@ -258,6 +260,8 @@ fn the_gallery_renders_every_picture() {
         image::open(dir.join("default-paper.png")).unwrap().to_rgba8(),
     );
     assert_ne!(gongbi_look, paper_look);
+    let side_lit = image::open(dir.join("default-side-light.png")).unwrap().to_rgba8();
+    assert_ne!(side_lit, gongbi_look, "the rig changed nothing");
     // 9 views, 3 × 3; the sheet's first tile is the final view, the gongbi preset's picture.
     assert_eq!(gongbi::View::ALL.len(), 9, "a new view: the sheet's size above changes");
     let sheet = image::open(dir.join("views.png")).unwrap().to_rgba8();

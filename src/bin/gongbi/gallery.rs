@@ -25,7 +25,11 @@ pub struct GalleryArgs {
     height: u32,
 }
 
+/// The example light rig, as shipped.
+const SIDE_LIGHT: &str = include_str!("../../../assets/styles/side-light.toml");
+
 /// Writes, into `args.dir`: `default-<preset>.png`, the built-in scene in each preset;
+/// `default-side-light.png`, the gongbi preset lit by `assets/styles/side-light.toml`'s rig;
 /// `views.png`, a contact sheet of every view in [`View::ALL`]'s order, row by row, as square
 /// as the count allows (3 × 3 for 9 views), without labels, spare cells the ground colour;
 /// `lines-screen.png` and `lines-object.png`, the lines view of each line method at 1080 p,
@@ -48,6 +52,11 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
             let image = renderer.render(&camera).map_err(|e| e.to_string())?;
             save(&image, &args.dir.join(format!("default-{preset}.png")))?;
         }
+        let side_light = Style::from_toml(SIDE_LIGHT, Path::new("assets/styles/side-light.toml"))
+            .map_err(|e| e.to_string())?;
+        renderer.set_style(side_light).map_err(|e| e.to_string())?;
+        let image = renderer.render(&camera).map_err(|e| e.to_string())?;
+        save(&image, &args.dir.join("default-side-light.png"))?;
 
         renderer.set_style(Style::gongbi()).map_err(|e| e.to_string())?;
         let (columns, rows) = sheet_grid(View::ALL.len() as u32);
