@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what gongbi needs on Debian/Ubuntu and is missing, saying what it does:
 # the Vulkan loader, lavapipe (Mesa's CPU Vulkan driver), the validation layers and glslang,
-# and for the winit demo and its test: Xvfb and the X11 libraries winit opens at run time.
+# and for the winit demo and its tests: Xvfb, xdotool and the X11 libraries winit opens at run
+# time.
 # Safe to run again: it installs nothing that is already there.
 set -euo pipefail
 
@@ -11,6 +12,7 @@ packages=(
   vulkan-validationlayers # VK_LAYER_KHRONOS_validation, used by every test
   glslang-tools       # glslangValidator: build.rs compiles glsl/ to SPIR-V with it
   xvfb                # a virtual X server: tests/demo.rs runs the demo window under it
+  xdotool             # sends the demo's test real mouse and key input under Xvfb
   libx11-6 libx11-xcb1 libxcursor1 libxi6 libxrandr2 libxkbcommon-x11-0 # winit's X11 libraries
 )
 
@@ -27,7 +29,7 @@ if ! command -v cargo >/dev/null; then
 fi
 
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "setup: Vulkan loader, lavapipe, validation layers, glslang, Xvfb and X11 libraries are installed"
+  echo "setup: Vulkan loader, lavapipe, validation layers, glslang, Xvfb, xdotool and X11 libraries are installed"
   exit 0
 fi
 

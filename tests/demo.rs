@@ -1,7 +1,8 @@
 //! The winit demo under Xvfb (SPEC §8): a `--frames` run with a scripted resize in the middle
 //! saves its screenshot, which must match a headless render of the same scene, camera and
-//! size; and bad input ends it with one line on stderr. The Xvfb test is skipped, with a
-//! message, where no X server can be started (`scripts/setup.sh` installs Xvfb).
+//! size; real input sent with xdotool turns the key light; and bad input ends it with one line
+//! on stderr. The Xvfb tests are skipped, with a message, where no X server can be started or
+//! xdotool is missing (`scripts/setup.sh` installs both).
 //!
 //! The metric: the largest difference of any channel of any pixel, in 8-bit steps. The
 //! tolerance is 1 step (1/255): both paths run the same passes on the same device, and the
@@ -300,5 +301,116 @@ fn demo_reloads_its_style_file_when_it_changes() {
     assert!(stderr.contains("reloaded style.toml"), "no reload reported: {stderr}");
     let corner = image::open(&screenshot).unwrap().to_rgba8().get_pixel(0, 0).0;
     assert_eq!(&corner[..3], &[0xC0, 0x80, 0x40], "the last frame has the reloaded ground");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Real input under Xvfb, sent with xdotool: Shift and a left drag turn the key light — the
+/// frame's shading changes and its camera does not (every pixel that differs is geometry in a
+/// headless G-buffer from the same camera) — S saves the screenshots, Esc ends the demo, and no
+/// validation message is printed. Skipped, with a message, without Xvfb or xdotool
+/// (`scripts/setup.sh` installs both).
+#[test]
+fn shift_drag_turns_the_light_and_not_the_camera() {
+    let xvfb = match Xvfb::start() {
+        Ok(xvfb) => xvfb,
+        Err(why) => {
+            eprintln!("skipped: no X server for the demo: {why}");
+            return;
+        }
+    };
+    if Command::new("xdotool").arg("version").output().is_err() {
+        eprintln!("skipped: no xdotool to send input (scripts/setup.sh installs it)");
+        return;
+    }
+    let dir = scratch("light-drag");
+    let (width, height) = (160, 120);
+    let (scene, _) = gongbi::default_scene::load().unwrap();
+    let camera = Camera::framing_scene(&scene, width as f32 / height as f32).unwrap();
+    let camera_path = dir.join("camera.json");
+    let json = serde_json::to_string_pretty(&camera.to_file(width, height)).unwrap();
+    std::fs::write(&camera_path, json).unwrap();
+    let shot = dir.join("shot.png");
+    let mut demo = Command::new(demo_binary())
+        .args(["--width", &width.to_string(), "--height", &height.to_string()])
+        .args(["--camera", camera_path.to_str().unwrap(), "--screenshot", shot.to_str().unwrap()])
+        .env("DISPLAY", &xvfb.display)
+        .env("GONGBI_VALIDATION", "1")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let xdotool = |args: &[&str]| {
+        let output =
+            Command::new("xdotool").args(args).env("DISPLAY", &xvfb.display).output().unwrap();
+        assert!(output.status.success(), "xdotool {args:?}: {output:?}");
+        String::from_utf8_lossy(&output.stdout).trim().to_string()
+    };
+    let until = |what: &str, mut done: Box<dyn FnMut() -> bool + '_>| {
+        let start = Instant::now();
+        while !done() {
+            assert!(start.elapsed() < Duration::from_secs(120), "timed out waiting for {what}");
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    };
+    let mut window = String::new();
+    until(
+        "the demo's window",
+        Box::new(|| {
+            let found = Command::new("xdotool")
+                .args(["search", "--onlyvisible", "--name", "^gongbi"])
+                .env("DISPLAY", &xvfb.display)
+                .output()
+                .unwrap();
+            window = String::from_utf8_lossy(&found.stdout).lines().next().unwrap_or("").into();
+            !window.is_empty()
+        }),
+    );
+    // The pointer over the middle of the window, and the keyboard's focus on it.
+    xdotool(&["mousemove", "--window", &window, "80", "60"]);
+    xdotool(&["windowfocus", "--sync", &window]);
+    let snap = || {
+        std::fs::remove_file(&shot).ok();
+        xdotool(&["key", "s"]);
+        let mut image = None;
+        until(
+            "the screenshot",
+            Box::new(|| {
+                image = image::open(&shot).ok().map(|i| i.to_rgba8());
+                image.is_some()
+            }),
+        );
+        image.unwrap()
+    };
+    let before = snap();
+    xdotool(&["keydown", "shift", "mousedown", "1"]);
+    for _ in 0..8 {
+        xdotool(&["mousemove_relative", "--", "10", "0"]);
+    }
+    xdotool(&["mouseup", "1", "keyup", "shift"]);
+    let after = snap();
+    xdotool(&["key", "Escape"]);
+    until("the demo to exit", Box::new(|| demo.try_wait().unwrap().is_some()));
+    let output = demo.wait_with_output().unwrap();
+    drop(xvfb);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "demo failed ({}):\n{stderr}", output.status);
+    assert!(stderr.is_empty(), "the demo printed on stderr (validation?):\n{stderr}");
+
+    let ctx = common::context();
+    let mut renderer = common::renderer(&ctx, &scene, width, height, Style::default());
+    renderer.render(&camera).unwrap();
+    let depth: Vec<f32> = renderer.read_gbuffer().unwrap().surface.iter().map(|s| s[0]).collect();
+    common::assert_silent(&ctx.validation());
+    let (mut changed, mut off_geometry) = (0, 0);
+    for (i, (a, b)) in before.pixels().zip(after.pixels()).enumerate() {
+        if a != b {
+            changed += 1;
+            off_geometry += usize::from(depth[i] <= 0.0);
+        }
+    }
+    eprintln!("{changed} pixels changed, {off_geometry} of them off the model");
+    assert!(changed > 200, "the drag changed {changed} pixels");
+    assert_eq!(off_geometry, 0, "the camera moved: pixels off the model changed");
     std::fs::remove_dir_all(&dir).ok();
 }
