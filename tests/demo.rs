@@ -306,11 +306,13 @@ fn demo_reloads_its_style_file_when_it_changes() {
 
 /// Real input under Xvfb, sent with xdotool: Shift and a left drag turn the key light — the
 /// frame's shading changes and its camera does not (every pixel that differs is geometry in a
-/// headless G-buffer from the same camera) — S saves the screenshots, Esc ends the demo, and no
-/// validation message is printed. Skipped, with a message, without Xvfb or xdotool
-/// (`scripts/setup.sh` installs both).
+/// headless G-buffer from the same camera) — while a plain left drag orbits (pixels off the
+/// model change); 8, P, O and L switch the view, the style, the silhouettes and the line method
+/// (the title says so); S saves the screenshots, Esc ends the demo, and no validation message
+/// is printed. Skipped, with a message, without Xvfb or xdotool (`scripts/setup.sh` installs
+/// both).
 #[test]
-fn shift_drag_turns_the_light_and_not_the_camera() {
+fn the_demo_answers_real_mouse_and_keys() {
     let xvfb = match Xvfb::start() {
         Ok(xvfb) => xvfb,
         Err(why) => {
@@ -366,8 +368,8 @@ fn shift_drag_turns_the_light_and_not_the_camera() {
             !window.is_empty()
         }),
     );
-    // The pointer over the middle of the window, and the keyboard's focus on it.
-    xdotool(&["mousemove", "--window", &window, "80", "60"]);
+    // The pointer over the window, and the keyboard's focus on it.
+    xdotool(&["mousemove", "--window", &window, "40", "60"]);
     xdotool(&["windowfocus", "--sync", &window]);
     let snap = || {
         std::fs::remove_file(&shot).ok();
@@ -389,6 +391,22 @@ fn shift_drag_turns_the_light_and_not_the_camera() {
     }
     xdotool(&["mouseup", "1", "keyup", "shift"]);
     let after = snap();
+    // A plain drag (back across the window) orbits: the model moves on the ground.
+    xdotool(&["mousedown", "1"]);
+    for _ in 0..8 {
+        xdotool(&["mousemove_relative", "--", "-10", "0"]);
+    }
+    xdotool(&["mouseup", "1"]);
+    let orbited = snap();
+    for (key, shown) in
+        [("8", " — lines · "), ("p", " · paper · "), ("o", " lines -cm "), ("l", "(object)")]
+    {
+        xdotool(&["key", key]);
+        until(
+            &format!("the title to show {shown:?} after {key}"),
+            Box::new(|| xdotool(&["getwindowname", &window]).contains(shown)),
+        );
+    }
     xdotool(&["key", "Escape"]);
     until("the demo to exit", Box::new(|| demo.try_wait().unwrap().is_some()));
     let output = demo.wait_with_output().unwrap();
@@ -412,5 +430,11 @@ fn shift_drag_turns_the_light_and_not_the_camera() {
     eprintln!("{changed} pixels changed, {off_geometry} of them off the model");
     assert!(changed > 200, "the drag changed {changed} pixels");
     assert_eq!(off_geometry, 0, "the camera moved: pixels off the model changed");
+    let moved = after.pixels().zip(orbited.pixels()).zip(&depth);
+    let moved = moved.filter(|((a, b), &d)| a != b && d <= 0.0).count();
+    assert!(
+        moved > 50,
+        "the plain drag left the model where it was ({moved} pixels off it changed)"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
