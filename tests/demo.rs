@@ -306,8 +306,8 @@ fn demo_reloads_its_style_file_when_it_changes() {
 
 /// Real input under Xvfb, sent with xdotool: Shift and a left drag turn the key light — the
 /// frame's shading changes and its camera does not (every pixel that differs is geometry in a
-/// headless G-buffer from the same camera) — while a plain left drag orbits (pixels off the
-/// model change); 8, P, O and L switch the view, the style, the silhouettes and the line method
+/// headless G-buffer from the same camera) — while a plain left drag orbits, a right drag pans
+/// and the wheel zooms (pixels off the model change); 8, P, O and L switch the view, the style, the silhouettes and the line method
 /// (the title says so); S saves the screenshots, Esc ends the demo, and no validation message
 /// is printed. Skipped, with a message, without Xvfb or xdotool (`scripts/setup.sh` installs
 /// both).
@@ -398,6 +398,15 @@ fn the_demo_answers_real_mouse_and_keys() {
     }
     xdotool(&["mouseup", "1"]);
     let orbited = snap();
+    // A right drag pans, the wheel zooms.
+    xdotool(&["mousedown", "3"]);
+    for _ in 0..4 {
+        xdotool(&["mousemove_relative", "--", "0", "10"]);
+    }
+    xdotool(&["mouseup", "3"]);
+    let panned = snap();
+    xdotool(&["click", "--repeat", "3", "4"]);
+    let zoomed = snap();
     for (key, shown) in
         [("8", " — lines · "), ("p", " · paper · "), ("o", " lines -cm "), ("l", "(object)")]
     {
@@ -430,11 +439,16 @@ fn the_demo_answers_real_mouse_and_keys() {
     eprintln!("{changed} pixels changed, {off_geometry} of them off the model");
     assert!(changed > 200, "the drag changed {changed} pixels");
     assert_eq!(off_geometry, 0, "the camera moved: pixels off the model changed");
-    let moved = after.pixels().zip(orbited.pixels()).zip(&depth);
-    let moved = moved.filter(|((a, b), &d)| a != b && d <= 0.0).count();
-    assert!(
-        moved > 50,
-        "the plain drag left the model where it was ({moved} pixels off it changed)"
-    );
+    // Each camera move changes pixels off the model (in the first camera's G-buffer).
+    let off_model = |a: &image::RgbaImage, b: &image::RgbaImage| {
+        let pairs = a.pixels().zip(b.pixels()).zip(&depth);
+        pairs.filter(|((a, b), &d)| a != b && d <= 0.0).count()
+    };
+    for (what, from, to) in
+        [("orbit", &after, &orbited), ("pan", &orbited, &panned), ("zoom", &panned, &zoomed)]
+    {
+        let moved = off_model(from, to);
+        assert!(moved > 50, "the {what} left the model where it was ({moved} pixels off it)");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
