@@ -125,12 +125,15 @@ impl ShadingInputs {
 }
 
 impl ShadingInputs {
-    /// `c̄_l`: the mean of the ambient and directional light colours, weighted by their
+    /// `c̄_l`: the mean of the ambient, directional and point light colours, weighted by their
     /// intensities (black when every intensity is 0).
     pub fn mean_light_color(&self) -> Vec3 {
         let mut sum = self.ambient_intensity * self.ambient_color;
         let mut weight = self.ambient_intensity;
-        for (_, intensity, color) in self.lights_at(Vec3::ZERO) {
+        let directional = self.lights.iter().map(|l| (l.intensity, l.color));
+        for (intensity, color) in
+            directional.chain(self.points.iter().map(|l| (l.intensity, l.color)))
+        {
             sum += intensity * color;
             weight += intensity;
         }
@@ -195,20 +198,8 @@ pub fn shade(inputs: &ShadingInputs, texel: &ShadingTexel) -> (usize, Vec3) {
             (index, k_s * c_d * light)
         }
         StepInput::Lit => {
-            let mut exposure = l_s;
-            let mut light_sum = l_s * c_l;
-            let mut intensity_sum = l_s;
-            for (direction, intensity, color) in inputs.lights_at(texel.position) {
-                let cosine = n.dot(direction).max(0.0);
-                exposure += (intensity / pi) * cosine * k_v;
-                light_sum += intensity * color;
-                intensity_sum += intensity;
-            }
-            let exposure = (k_a * exposure).clamp(0.0, 1.0);
-            let mean_light =
-                if intensity_sum > 0.0 { light_sum / intensity_sum } else { Vec3::ZERO };
-            let index = steps.index(exposure);
-            (index, steps.levels[index] * c_d * mean_light)
+            let index = steps.index(exposure(inputs, texel));
+            (index, steps.levels[index] * c_d * inputs.mean_light_color())
         }
     }
 }
