@@ -348,26 +348,24 @@ fn the_demo_answers_real_mouse_and_keys() {
         assert!(output.status.success(), "xdotool {args:?}: {output:?}");
         String::from_utf8_lossy(&output.stdout).trim().to_string()
     };
-    let until = |what: &str, mut done: Box<dyn FnMut() -> bool + '_>| {
+    fn until(what: &str, mut done: impl FnMut() -> bool) {
         let start = Instant::now();
         while !done() {
             assert!(start.elapsed() < Duration::from_secs(120), "timed out waiting for {what}");
             std::thread::sleep(Duration::from_millis(100));
         }
-    };
+    }
     let mut window = String::new();
-    until(
-        "the demo's window",
-        Box::new(|| {
-            let found = Command::new("xdotool")
-                .args(["search", "--onlyvisible", "--name", "^gongbi"])
-                .env("DISPLAY", &xvfb.display)
-                .output()
-                .unwrap();
-            window = String::from_utf8_lossy(&found.stdout).lines().next().unwrap_or("").into();
-            !window.is_empty()
-        }),
-    );
+    until("the demo's window", || {
+        // `search` fails until the window is there, so not through `xdotool`.
+        let found = Command::new("xdotool")
+            .args(["search", "--onlyvisible", "--name", "^gongbi"])
+            .env("DISPLAY", &xvfb.display)
+            .output()
+            .unwrap();
+        window = String::from_utf8_lossy(&found.stdout).lines().next().unwrap_or("").into();
+        !window.is_empty()
+    });
     // The pointer over the window, and the keyboard's focus on it.
     xdotool(&["mousemove", "--window", &window, "40", "60"]);
     xdotool(&["windowfocus", "--sync", &window]);
@@ -375,35 +373,28 @@ fn the_demo_answers_real_mouse_and_keys() {
         std::fs::remove_file(&shot).ok();
         xdotool(&["key", "s"]);
         let mut image = None;
-        until(
-            "the screenshot",
-            Box::new(|| {
-                image = image::open(&shot).ok().map(|i| i.to_rgba8());
-                image.is_some()
-            }),
-        );
+        until("the screenshot", || {
+            image = image::open(&shot).ok().map(|i| i.to_rgba8());
+            image.is_some()
+        });
         image.unwrap()
     };
+    // Presses `down`, moves the pointer `steps` times by (`dx`, `dy`), releases with `up`.
+    let drag = |down: &[&str], (dx, dy): (i32, i32), steps: usize, up: &[&str]| {
+        xdotool(down);
+        for _ in 0..steps {
+            xdotool(&["mousemove_relative", "--", &dx.to_string(), &dy.to_string()]);
+        }
+        xdotool(up);
+    };
     let before = snap();
-    xdotool(&["keydown", "shift", "mousedown", "1"]);
-    for _ in 0..8 {
-        xdotool(&["mousemove_relative", "--", "10", "0"]);
-    }
-    xdotool(&["mouseup", "1", "keyup", "shift"]);
+    drag(&["keydown", "shift", "mousedown", "1"], (10, 0), 8, &["mouseup", "1", "keyup", "shift"]);
     let after = snap();
     // A plain drag (back across the window) orbits: the model moves on the ground.
-    xdotool(&["mousedown", "1"]);
-    for _ in 0..8 {
-        xdotool(&["mousemove_relative", "--", "-10", "0"]);
-    }
-    xdotool(&["mouseup", "1"]);
+    drag(&["mousedown", "1"], (-10, 0), 8, &["mouseup", "1"]);
     let orbited = snap();
     // A right drag pans, the wheel zooms.
-    xdotool(&["mousedown", "3"]);
-    for _ in 0..4 {
-        xdotool(&["mousemove_relative", "--", "0", "10"]);
-    }
-    xdotool(&["mouseup", "3"]);
+    drag(&["mousedown", "3"], (0, 10), 4, &["mouseup", "3"]);
     let panned = snap();
     xdotool(&["click", "--repeat", "3", "4"]);
     let zoomed = snap();
@@ -411,13 +402,12 @@ fn the_demo_answers_real_mouse_and_keys() {
         [("8", " — lines · "), ("p", " · paper · "), ("o", " lines -cm "), ("l", "(object)")]
     {
         xdotool(&["key", key]);
-        until(
-            &format!("the title to show {shown:?} after {key}"),
-            Box::new(|| xdotool(&["getwindowname", &window]).contains(shown)),
-        );
+        until(&format!("the title to show {shown:?} after {key}"), || {
+            xdotool(&["getwindowname", &window]).contains(shown)
+        });
     }
     xdotool(&["key", "Escape"]);
-    until("the demo to exit", Box::new(|| demo.try_wait().unwrap().is_some()));
+    until("the demo to exit", || demo.try_wait().unwrap().is_some());
     let output = demo.wait_with_output().unwrap();
     drop(xvfb);
     let stderr = String::from_utf8_lossy(&output.stderr);
