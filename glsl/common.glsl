@@ -23,24 +23,4 @@ vec3 view_ray(ivec2 pixel) {
     return vec3(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y, -1.0);
 }
 
-// The step function k_s: the index of the band x falls in, i.e. the number of thresholds
-// strictly below x (x <= threshold stays in the lower band; NaN counts as below everything).
-// Constant trip counts and constant indices keep it branch-free: unused thresholds are +inf.
-uint step_index(float x) {
-    float index = 0.0;
-    for (uint i = 0u; i < MAX_STEP_LEVELS / 4u; ++i) {
-        index += dot(vec4(greaterThan(vec4(x), frame.thresholds[i])), vec4(1.0));
-    }
-    return uint(index);
-}
-
-// The level of band `index`, selected with constant indices (exactly the level, no sums).
-float step_level(uint index) {
-    float level = frame.levels[0].x;
-    for (uint i = 1u; i < MAX_STEP_LEVELS; ++i) {
-        level = index >= i ? frame.levels[i / 4u][i % 4u] : level;
-    }
-    return level;
-}
-
 #endif

@@ -19,6 +19,8 @@ layout(constant_id = 5) const bool WATER_LINE = true;
 // The lines from the contour pass's coverage (lines.method = "object") instead of the edge
 // flags.
 layout(constant_id = 6) const bool OBJECT_LINES = false;
+// GROUND_SILK: the style's ground; GROUND_TRANSPARENT: alpha 0 where neither model nor ink is.
+layout(constant_id = 7) const uint GROUND = GROUND_SILK;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, rgba16f) uniform readonly image2D gbuffer_normal;
@@ -33,6 +35,8 @@ layout(set = 0, binding = 7) uniform sampler2D silk_image;
 // The contour pass's coverage: silhouette, convex crease, concave crease, material boundary
 // (see glsl/contour.frag).
 layout(set = 0, binding = 8, rgba8) uniform readonly image2D contours;
+// How each material is painted: its inks and widths, its wash.
+layout(set = 0, binding = 9, std430) readonly buffer Materials { MaterialStyle materials[]; };
 
 #include "common.glsl"
 
@@ -46,36 +50,63 @@ vec3 unpack_srgb(uint rgb) {
     return vec3((rgb >> 16) & 0xFFu, (rgb >> 8) & 0xFFu, rgb & 0xFFu) / 255.0;
 }
 
-// Each line type's coverage of this pixel (silhouette, crease, material) and whether the
-// nearest crease is concave, from the distance d to the nearest pixel carrying the line
-// (coverage from distance, not a hard mask).
-vec3 ink_coverage(ivec2 pixel, out bool concave) {
+// The ink of one pixel: each line type's coverage (silhouette, crease, material boundary)
+// and colour, and whether the nearest crease is concave.
+struct Ink {
+    vec3 coverage;
+    vec3 silhouette;
+    vec3 crease;
+    vec3 material;
+    bool concave;
+};
+
+// Each line type's coverage of this pixel from the distance d to the nearest pixel carrying
+// the line (coverage from distance, not a hard mask), with the width and colour of that
+// pixel's material.
+Ink ink_at(ivec2 pixel) {
+    Ink ink;
     if (OBJECT_LINES) {
-        // Drawn with their widths already (0 when off).
+        // Drawn with the style's widths already (0 when off).
         vec4 lines = imageLoad(contours, pixel);
-        concave = lines.b > lines.g;
-        return vec3(lines.r, max(lines.g, lines.b), lines.a);
+        ink.concave = lines.b > lines.g;
+        ink.coverage = vec3(lines.r, max(lines.g, lines.b), lines.a);
+        ink.silhouette = frame.ink[0].rgb;
+        ink.crease = frame.ink[1].rgb;
+        ink.material = frame.ink[2].rgb;
+        return ink;
     }
     ivec2 last = ivec2(frame.extent) - 1;
     vec3 nearest = vec3(1e9);
+    uvec3 owner = uvec3(0u);
     float concave_distance = 1e9;
     for (int dy = -INK_RADIUS; dy <= INK_RADIUS; ++dy) {
         for (int dx = -INK_RADIUS; dx <= INK_RADIUS; ++dx) {
             uint bits = imageLoad(edges, clamp(pixel + ivec2(dx, dy), ivec2(0), last)).r;
             float d2 = float(dx * dx + dy * dy);
-            nearest.x = (bits & EDGE_SILHOUETTE) != 0u ? min(nearest.x, d2) : nearest.x;
-            nearest.y = (bits & EDGE_CREASE) != 0u ? min(nearest.y, d2) : nearest.y;
-            nearest.z = (bits & EDGE_MATERIAL) != 0u ? min(nearest.z, d2) : nearest.z;
+            uint m = bits >> EDGE_MATERIAL_SHIFT;
+            bvec3 closer = bvec3((bits & EDGE_SILHOUETTE) != 0u && d2 < nearest.x,
+                (bits & EDGE_CREASE) != 0u && d2 < nearest.y,
+                (bits & EDGE_MATERIAL) != 0u && d2 < nearest.z);
+            nearest = mix(nearest, vec3(d2), closer);
+            owner = uvec3(closer.x ? m : owner.x, closer.y ? m : owner.y, closer.z ? m : owner.z);
             concave_distance = (bits & EDGE_CONCAVE) != 0u ? min(concave_distance, d2) : concave_distance;
         }
     }
-    concave = concave_distance <= nearest.y;
-    vec3 width = vec3(frame.ink[0].a, frame.ink[1].a, frame.ink[2].a);
+    ink.concave = concave_distance <= nearest.y;
+    vec4 silhouette = materials[owner.x].ink[0];
+    vec4 crease = materials[owner.y].ink[1];
+    vec4 boundary = materials[owner.z].ink[2];
+    vec3 width = vec3(silhouette.a, crease.a, boundary.a);
     // The overlap of the pixel [-0.5, 0.5] with the line's cross-section [d - w/2, d + w/2]:
-    // w for a thin line through the pixel centre, 1 inside a wide one.
+    // w for a thin line through the pixel centre, 1 inside a wide one. (A type with no pixel
+    // in the window is 1e4.5 px away: no coverage.)
     vec3 d = sqrt(nearest);
     vec3 coverage = clamp(min(d + 0.5 * width, 0.5) - max(d - 0.5 * width, -0.5), 0.0, 1.0);
-    return mix(vec3(0.0), coverage, greaterThan(width, vec3(0.0)));
+    ink.coverage = mix(vec3(0.0), coverage, greaterThan(width, vec3(0.0)));
+    ink.silhouette = silhouette.rgb;
+    ink.crease = crease.rgb;
+    ink.material = boundary.rgb;
+    return ink;
 }
 
 // A hash of a 2D lattice point in [0, 1) (integer arithmetic: the same on every driver).
@@ -133,17 +164,19 @@ float line_distance(ivec2 pixel) {
     return seed != 0xFFFFFFFFu ? length(offset) : 1e9;
 }
 
-// 分染 and 留水线 on the pigment of a pixel `d` pixels from the nearest line: the colour deepens
-// towards the line, and a thin gap beyond the ink's half width shows the silk.
-vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d) {
-    if (WASH && frame.wash.x > 0.0) {
-        float w = pow(1.0 - clamp(d / frame.wash.x, 0.0, 1.0), frame.wash.z);
-        pigment *= 1.0 - frame.wash.y * w;
+// 分染 and 留水线 on the pigment of a pixel of material m, `d` pixels from the nearest line:
+// the colour deepens towards the line (the material's wash), and a thin gap beyond the widest
+// ink's half width shows the silk.
+vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, uint m) {
+    vec4 wash = materials[m].wash;
+    if (WASH && wash.x > 0.0) {
+        float w = pow(1.0 - clamp(d / wash.x, 0.0, 1.0), wash.z);
+        pigment *= 1.0 - wash.y * w;
     }
-    if (WATER_LINE && frame.wash.w > 0.0) {
+    if (WATER_LINE && frame.water_line.x > 0.0) {
         // The pixel's overlap with the band [h, h + width] beyond the widest ink's half width.
-        float h = 0.5 * max(max(frame.ink[0].a, frame.ink[1].a), frame.ink[2].a);
-        float gap = clamp(min(d + 0.5, h + frame.wash.w) - max(d - 0.5, h), 0.0, 1.0);
+        float h = frame.water_line.y;
+        float gap = clamp(min(d + 0.5, h + frame.water_line.x) - max(d - 0.5, h), 0.0, 1.0);
         pigment = mix(pigment, silk, gap);
     }
     return pigment;
@@ -156,7 +189,7 @@ vec3 ink_over(vec3 color, vec3 coverage, vec3 silhouette, vec3 crease, vec3 mate
     return mix(color, silhouette, coverage.x);
 }
 
-// Colour in linear RGB: what the output should show, encoded as the target needs.
+// Colour in linear RGB: what the output should show, encoded as the target needs, opaque.
 vec4 color_output(vec3 linear) {
     return vec4(TARGET_IS_SRGB ? linear : linear_to_srgb(linear), 1.0);
 }
@@ -171,8 +204,8 @@ void main() {
     vec2 surface = imageLoad(gbuffer_surface, pixel).xy;
     bool geometry = surface.x > 0.0;
     if (VIEW == VIEW_FINAL || VIEW == VIEW_LINES) {
-        bool concave;
-        vec3 coverage = ink_coverage(pixel, concave);
+        Ink ink = ink_at(pixel);
+        vec3 coverage = ink.coverage;
         if (VIEW == VIEW_FINAL) {
             // The pigment is glazed over the silk: the weave shows through it.
             vec3 weave = vec3(1.0);
@@ -190,14 +223,24 @@ void main() {
             vec3 color = silk;
             if (geometry) {
                 vec3 pigment = imageLoad(shaded, pixel).rgb * weave;
+                uint m = uint(abs(imageLoad(gbuffer_facet, pixel).w));
                 color = WASH || WATER_LINE
-                    ? wash_and_water_line(pigment, silk, line_distance(pixel))
+                    ? wash_and_water_line(pigment, silk, line_distance(pixel), m)
                     : pigment;
             }
-            color = ink_over(color, coverage, frame.ink[0].rgb, frame.ink[1].rgb, frame.ink[2].rgb);
+            if (GROUND == GROUND_TRANSPARENT && !geometry) {
+                // Only the ink is on the ground: its colour, at its coverage (straight alpha;
+                // the lines over each other as over the ground, unpremultiplied).
+                float alpha = max(max(coverage.x, coverage.y), coverage.z);
+                vec3 ink_color = ink_over(vec3(0.0), coverage, ink.silhouette, ink.crease, ink.material);
+                ink_color = alpha > 0.0 ? ink_color / alpha : vec3(0.0);
+                out_color = vec4(color_output(ink_color).rgb, alpha);
+                return;
+            }
+            color = ink_over(color, coverage, ink.silhouette, ink.crease, ink.material);
             out_color = color_output(color);
         } else {
-            uint crease = concave ? LINE_COLOR_CONCAVE : LINE_COLOR_CONVEX;
+            uint crease = ink.concave ? LINE_COLOR_CONCAVE : LINE_COLOR_CONVEX;
             vec3 color = ink_over(frame.paper.rgb, coverage,
                 srgb_to_linear(unpack_srgb(LINE_COLOR_SILHOUETTE)),
                 srgb_to_linear(unpack_srgb(crease)),
@@ -209,7 +252,7 @@ void main() {
     if (VIEW == VIEW_DISTANCE) {
         // Distance to the nearest line, black at the line, white at twice the wash's reach
         // (or 32 px without a wash); the ground too.
-        float reach = frame.wash.x > 0.0 ? 2.0 * frame.wash.x : 32.0;
+        float reach = frame.distance_view.x;
         out_color = data_output(vec3(clamp(line_distance(pixel) / reach, 0.0, 1.0)));
         return;
     }

@@ -7,7 +7,6 @@
 layout(local_size_x = EDGE_GROUP_SIZE, local_size_y = EDGE_GROUP_SIZE) in;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
-layout(set = 0, binding = 1, rgba16f) uniform readonly image2D gbuffer_normal;
 layout(set = 0, binding = 2, rgba16f) uniform readonly image2D gbuffer_facet;
 layout(set = 0, binding = 3, rg32f) uniform readonly image2D gbuffer_surface;
 layout(set = 0, binding = 4, r32ui) uniform writeonly uimage2D edges;
@@ -18,24 +17,24 @@ struct Texel {
     bool geometry;
     float depth;     // linear view depth
     vec3 position;   // view space
-    float n_dot_v;   // shading normal · view vector; 0 when the normal is degenerate
+    float n_dot_v;   // the sign of the mesh's own normal · view vector: ±1
     vec3 facet;      // unit facet normal, or 0 when degenerate
     float grazing;   // tan of the angle between the facet and the view ray, capped
-    float material;
+    uint material;
 };
 
 Texel fetch(ivec2 pixel) {
     Texel t;
     vec2 surface = imageLoad(gbuffer_surface, pixel).xy;
     vec4 facet = imageLoad(gbuffer_facet, pixel);
-    vec3 normal = imageLoad(gbuffer_normal, pixel).xyz;
     t.depth = surface.x;
     t.geometry = surface.x > 0.0;
     // The view ray through the pixel centre, scaled to depth 1: position = ray * depth.
     vec3 ray = view_ray(pixel);
     t.position = ray * surface.x;
-    // Only the sign of n·v is used, so neither vector needs normalising (v = -ray).
-    t.n_dot_v = dot(normal, normal) > 0.25 ? -dot(normal, ray) : 0.0;
+    // Only the sign of n·v is used: the G-buffer pass keeps it in the material id's sign bit
+    // (from the mesh's own normal, not the smoothed one that shading uses).
+    t.n_dot_v = (floatBitsToUint(facet.w) >> 31) != 0u ? -1.0 : 1.0;
     float facet_length = length(facet.xyz);
     bool facet_ok = facet_length > 0.5 && facet_length < 2.0;
     t.facet = facet_ok ? facet.xyz / facet_length : vec3(0.0);
@@ -43,7 +42,7 @@ Texel fetch(ivec2 pixel) {
     float f_dot_ray = dot(t.facet, ray);
     float cos2 = f_dot_ray * f_dot_ray / dot(ray, ray);
     t.grazing = facet_ok ? min(sqrt(max(1.0 - cos2, 0.0) / max(cos2, 1e-6)), 1e3) : 0.0;
-    t.material = facet.w;
+    t.material = uint(abs(facet.w));
     return t;
 }
 
@@ -92,6 +91,7 @@ void main() {
     }
     Texel p = fetch(pixel);
     uint bits = 0u;
+
     // Neighbours outside the image make no lines: the frame's edge is not a silhouette.
     const ivec2 offsets[4] = ivec2[](ivec2(1, 0), ivec2(0, 1), ivec2(-1, 0), ivec2(0, -1));
     for (int i = 0; i < 4; ++i) {
@@ -100,5 +100,8 @@ void main() {
         Texel q = fetch(clamp(neighbour, ivec2(0), size - 1));
         bits |= inside ? pair_edges(p, q, i < 2) : 0u;
     }
-    imageStore(edges, pixel, uvec4(bits));
+    // The pixel's material, whose ink the line takes (the composite; a line type a material
+    // has off is still found: the wash deepens towards it, as in boneless 没骨 painting).
+    uint m = p.geometry ? p.material : 0u;
+    imageStore(edges, pixel, uvec4(bits != 0u ? bits | (m << EDGE_MATERIAL_SHIFT) : 0u));
 }

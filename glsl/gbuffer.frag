@@ -14,6 +14,7 @@ layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
 layout(location = 3) in float in_curvature_weight;
 layout(location = 4) in vec3 in_color;
+layout(location = 5) in vec3 in_own_normal;
 
 // The G-buffer; src/passes/gbuffer.rs documents the formats.
 layout(location = 0) out vec4 out_normal;   // shading normal, k_v
@@ -42,6 +43,11 @@ void main() {
     if (!gl_FrontFacing) {
         normal = -normal;
     }
+    // The silhouette test's n·v, from the mesh's own normal (smoothing does not move lines),
+    // oriented as the shading normal is; only its sign is kept (the view vector is -position).
+    vec3 own = dot(in_own_normal, in_own_normal) > 0.0 ? in_own_normal : facet;
+    own = gl_FrontFacing ? own : -own;
+    bool faces_away = dot(own, in_position) > 0.0;
 
     float reflectance = 1.0;
     if (material.has_ambient_texture != 0u) {
@@ -55,7 +61,9 @@ void main() {
     }
 
     out_normal = vec4(normal, in_curvature_weight);
-    out_facet = vec4(facet, float(material.index));
+    // The sign bit of the material id carries n·v < 0 (-0.0 for material 0).
+    float id = float(material.index);
+    out_facet = vec4(facet, faces_away ? uintBitsToFloat(floatBitsToUint(id) | 0x80000000u) : id);
     out_surface = vec2(-in_position.z, ambient_factor);
     out_albedo = vec4(linear_to_srgb(diffuse), 1.0);
 }

@@ -33,6 +33,10 @@
 #define VIEW_LINES 7u
 #define VIEW_DISTANCE 8u
 
+// The composite's ground (a specialization constant): the style's, or transparent.
+#define GROUND_SILK 0u
+#define GROUND_TRANSPARENT 1u
+
 // The composite's silk ground (a specialization constant, like the wash and the water line:
 // a layer the style has off costs nothing).
 #define SILK_NONE 0u
@@ -40,11 +44,15 @@
 #define SILK_IMAGE 2u
 
 // The edge-detection pass's per-pixel flags (r32ui): which lines this pixel carries. A pixel
-// carries a line when it is the nearer side of a line-making pair with a 4-neighbour.
+// carries a line when it is the nearer side of a line-making pair with a 4-neighbour and its
+// material draws that line type. The pixel's material id is in the bits from EDGE_MATERIAL_SHIFT
+// up (the ink's width and colour are its material's).
 #define EDGE_SILHOUETTE 1u
 #define EDGE_CREASE 2u
 #define EDGE_MATERIAL 4u
 #define EDGE_CONCAVE 8u
+#define EDGE_LINES 7u
+#define EDGE_MATERIAL_SHIFT 16
 #define EDGE_GROUP_SIZE 8
 #define DISTANCE_GROUP_SIZE 8
 // The distance field's first flood seeds from: nothing (a later flood), the edge flags, the
@@ -63,7 +71,6 @@
 #define LINE_COLOR_CONCAVE 0xE67E22u
 #define LINE_COLOR_MATERIAL 0x27AE60u
 
-#define SHADING_GROUP_SIZE 8
 
 // Object-space contours (src/contours.rs): what a record's edge is (its a.w), and the channels
 // of the contour coverage image (rgba8): silhouette, convex crease, concave crease, material.
@@ -112,23 +119,31 @@ struct FrameUniforms {
     vec4 light_color[MAX_DIRECTIONAL_LIGHTS]; // rgb: c_{l,j}, a: l_{s,j}; unused lights: 0
     vec4 point_position[MAX_POINT_LIGHTS];   // xyz: the point light's position, view space
     vec4 point_color[MAX_POINT_LIGHTS];      // rgb: c_{l,j}, a: l_{s,j}; unused lights: 0
-    vec4 thresholds[MAX_STEP_LEVELS / 4];     // step thresholds, 4 per vec4, increasing; unused +inf
-    vec4 levels[MAX_STEP_LEVELS / 4];         // step levels k_s, 4 per vec4
     vec4 mean_light;       // rgb: the intensity-weighted mean light colour (Lit steps)
     vec4 paper;            // rgb: ground colour, linear
     vec4 silk;             // x: threads per output pixel (0: plain ground), y: contrast, z: slub, w: ageing
     vec4 silk_image;       // xy: the image's size on the output in px, z: 1 when an image replaces the weave
     vec4 silk_mean;        // rgb: the image's mean colour, linear (the glaze divides by it)
-    vec4 wash;             // x: wash distance in px (0: off), y: strength, z: curve, w: water-line width in px (0: off)
-    vec4 ink[3];           // silhouette, crease, material: rgb ink (linear), a: width in px (0: off)
+    vec4 water_line;       // x: water-line width in px (0: off), y: the widest ink's half width in px
+    vec4 distance_view;    // x: the distance the distance view shows as white, px
+    vec4 ink[3];           // the style's silhouette, crease, material: rgb ink (linear), a: width in px (0: off); object-space lines use these, screen-space lines their material's
     vec4 edge_params;      // x: cos limit convex, y: cos limit concave, z: tau_z, w: pixel angle
     vec4 depth_range;      // x, y: linear depth shown as black and white by the depth view
     vec2 extent;           // output size in pixels
     vec2 tan_half_fov;     // tan(fov_x / 2), tan(fov_y / 2): pixel -> view ray
     float curvature_strength;
-    float _pad0;
+    float smoothed;        // 1: shade from the shading field's smoothed stream; 0: from the vertices' own
     float _pad1;
     float _pad2;
+};
+
+// How one material is painted (the style with the material's [materials."NAME"] overrides),
+// in a storage buffer indexed by the G-buffer's material id, std430.
+struct MaterialStyle {
+    vec4 thresholds[MAX_STEP_LEVELS / 4];  // step thresholds, 4 per vec4, increasing; unused +inf
+    vec4 levels[MAX_STEP_LEVELS / 4];      // step levels k_s, 4 per vec4
+    vec4 ink[3];        // silhouette, crease, material: rgb ink (linear), a: width in px (0: off)
+    vec4 wash;          // x: wash distance in px (0: off), y: strength, z: curve, w: steps.feather
 };
 
 // Per material, in a uniform buffer bound with the material's textures.

@@ -116,6 +116,9 @@ pub struct DeviceInfo {
     pub enabled_features: Vec<&'static str>,
     /// Whether validation is on.
     pub validation: bool,
+    /// The size of the device's largest device-local memory heap, in bytes: what the
+    /// renderer's images must fit in.
+    pub device_memory_bytes: u64,
 }
 
 /// The instance extensions gongbi needs on a host's instance: none (validation, when the crate
@@ -945,6 +948,16 @@ fn device_info(instance: &ash::Instance, candidate: &Candidate, validation: bool
         (properties, driver, families)
     };
     let family = &families[candidate.queue_family as usize];
+    // SAFETY: a query of a valid physical device.
+    let memory =
+        unsafe { instance.get_physical_device_memory_properties(candidate.physical_device) };
+    let heaps = &memory.memory_heaps[..memory.memory_heap_count as usize];
+    let device_memory_bytes = heaps
+        .iter()
+        .filter(|h| h.flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL))
+        .map(|h| h.size)
+        .max()
+        .unwrap_or(0);
     DeviceInfo {
         name: candidate.name.clone(),
         device_type: candidate.device_type,
@@ -956,5 +969,6 @@ fn device_info(instance: &ash::Instance, candidate: &Candidate, validation: bool
         enabled_extensions: Vec::new(),
         enabled_features: REQUIRED_FEATURES.to_vec(),
         validation,
+        device_memory_bytes,
     }
 }

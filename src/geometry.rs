@@ -78,7 +78,7 @@ const DEGENERATE_RATIO: f64 = 1e-6;
 /// adversarial keys, which a mesh loader need not fear (the worst case is a slow load), and costs
 /// about a fifth of the bunny's preprocessing time.
 #[derive(Default)]
-struct FxHasher(u64);
+pub(crate) struct FxHasher(u64);
 
 impl Hasher for FxHasher {
     fn write(&mut self, bytes: &[u8]) {
@@ -98,7 +98,7 @@ impl Hasher for FxHasher {
     }
 }
 
-type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
+pub(crate) type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
 
 /// One corner of a polygon or triangle: indices into the arrays of an [`IndexedMesh`], the way OBJ
 /// indexes them (`f v/vt/vn`).

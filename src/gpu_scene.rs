@@ -1,6 +1,10 @@
-//! A [`Scene`] on the GPU: one vertex and one index buffer for all meshes of the scene, the
-//! textures, and a descriptor set and push-constant block per material; and the meshes added
-//! since ([`GpuScene::add_mesh`]), each with a vertex and an index buffer of its own.
+//! A [`Scene`] on the GPU: one vertex, one shading-field and one index buffer for all meshes of
+//! the scene, the textures, and a descriptor set and push-constant block per material; and the meshes added
+//! since ([`GpuScene::add_mesh`]), each with buffers of its own.
+//!
+//! The shading field (a second vertex stream: the shading normal and curvature the G-buffer
+//! shades with, smoothed by the style's `shading.smoothing`, see [`crate::smoothing`]) is apart
+//! from the vertices, so a new smoothing replaces it alone ([`GpuScene::upload_shading`]).
 //!
 //! Meshes come and go between frames without touching a pipeline or a descriptor set: a mesh is
 //! a [`Draw`] in a list the G-buffer pass walks. Removing one hands back the buffers it owned
@@ -28,6 +32,9 @@ pub struct Draw {
     pub mesh: MeshId,
     /// The buffer holding its vertices.
     pub vertex_buffer: vk::Buffer,
+    /// The buffer holding its vertices' shading field (`[f32; 4]` each: normal, curvature), at
+    /// the same indices as the vertices.
+    pub shading_buffer: vk::Buffer,
     /// The buffer holding its indices.
     pub index_buffer: vk::Buffer,
     /// The bounds of its vertices.
@@ -54,6 +61,12 @@ pub struct GpuMaterial {
 pub struct GpuScene {
     /// Every mesh's vertices.
     pub vertices: Buffer,
+    /// Every mesh's shading field, at the vertices' indices.
+    pub shading: Buffer,
+    /// The smoothing ([`crate::style::Shading::smoothing`]) the shading fields hold. A style
+    /// of smoothing 0 does not read them (the G-buffer then shades from the vertices' own
+    /// normals), so switching between it and this one uploads nothing.
+    pub smoothing: f32,
     /// Every mesh's indices.
     pub indices: Buffer,
     /// The draws, one per non-empty mesh.
@@ -68,21 +81,42 @@ pub struct GpuScene {
     pool: vk::DescriptorPool,
 }
 
-/// The vertex and index buffer of one added mesh.
+/// The buffers of one added mesh.
 pub struct MeshBuffers {
     /// Its vertices.
     pub vertices: Buffer,
+    /// Its vertices' shading field.
+    pub shading: Buffer,
     /// Its indices.
     pub indices: Buffer,
 }
 
 impl MeshBuffers {
-    /// Destroys both buffers. The GPU must be done with them.
+    /// Destroys the buffers. The GPU must be done with them.
     pub fn destroy(self, ctx: &Context) {
         ctx.destroy_buffer(self.vertices);
+        ctx.destroy_buffer(self.shading);
         ctx.destroy_buffer(self.indices);
     }
 }
+
+/// A shading field uploaded by [`GpuScene::upload_shading`], not yet drawn with.
+pub struct NewShading {
+    shared: Buffer,
+    added: Vec<(MeshId, Buffer)>,
+    smoothing: f32,
+}
+
+impl NewShading {
+    /// Destroys the buffers (when they will not be used after all).
+    pub fn destroy(self, ctx: &Context) {
+        ctx.destroy_buffer(self.shared);
+        self.added.into_iter().for_each(|(_, b)| ctx.destroy_buffer(b));
+    }
+}
+
+/// The usage of a shading-field buffer.
+const SHADING_USAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::VERTEX_BUFFER;
 
 /// The most materials a scene may have: the G-buffer stores the id in a half float.
 pub const MAX_MATERIALS: usize = 2048;
@@ -228,6 +262,8 @@ impl GpuScene {
     ) -> Result<Self> {
         validate(scene)?;
         let mut vertices = Vec::new();
+        let mut shading = Vec::new();
+        let mut drawn = Vec::new();
         let mut indices = Vec::new();
         let mut draws = Vec::new();
         for mesh in scene.meshes.iter().filter(|m| !m.indices.is_empty()) {
@@ -236,6 +272,7 @@ impl GpuScene {
                 mesh: MeshId(first_id.0 + draws.len() as u64),
                 // Filled in once the shared buffers exist.
                 vertex_buffer: vk::Buffer::null(),
+                shading_buffer: vk::Buffer::null(),
                 index_buffer: vk::Buffer::null(),
                 bounds,
                 first_index: indices.len() as u32,
@@ -244,7 +281,11 @@ impl GpuScene {
                 material: mesh.material,
             });
             vertices.extend_from_slice(&mesh.vertices);
+            drawn.push(mesh);
             indices.extend_from_slice(&mesh.indices);
+        }
+        for field in crate::smoothing::smooth_meshes(&drawn, style.shading.smoothing) {
+            shading.extend(field);
         }
         if draws.is_empty() {
             return Err(Error::invalid("scene", "no triangles to draw"));
@@ -265,6 +306,8 @@ impl GpuScene {
             let vertex_usage = vk::BufferUsageFlags::VERTEX_BUFFER;
             partial.vertices =
                 Some(ctx.upload_buffer("vertices", slice_bytes(&vertices), vertex_usage)?);
+            partial.shading =
+                Some(ctx.upload_buffer("shading field", slice_bytes(&shading), SHADING_USAGE)?);
             let index_usage = vk::BufferUsageFlags::INDEX_BUFFER;
             partial.indices =
                 Some(ctx.upload_buffer("indices", slice_bytes(&indices), index_usage)?);
@@ -343,23 +386,34 @@ impl GpuScene {
             }
             Ok(materials)
         })();
-        match (result, partial.vertices.take(), partial.indices.take(), partial.white.take()) {
-            (Ok(materials), Some(vertices), Some(indices), Some(white)) => Ok(GpuScene {
-                draws: draws
-                    .into_iter()
-                    .map(|d| Draw { vertex_buffer: vertices.raw, index_buffer: indices.raw, ..d })
-                    .collect(),
-                vertices,
-                indices,
-                materials,
-                added: Vec::new(),
-                textures: std::mem::take(&mut partial.textures),
-                white,
-                samplers: [partial.samplers[0], partial.samplers[1]],
-                pool: partial.pool,
-            }),
-            (result, vertices, indices, white) => {
+        let buffers = (partial.vertices.take(), partial.shading.take(), partial.indices.take());
+        match (result, buffers, partial.white.take()) {
+            (Ok(materials), (Some(vertices), Some(shading), Some(indices)), Some(white)) => {
+                Ok(GpuScene {
+                    draws: draws
+                        .into_iter()
+                        .map(|d| Draw {
+                            vertex_buffer: vertices.raw,
+                            shading_buffer: shading.raw,
+                            index_buffer: indices.raw,
+                            ..d
+                        })
+                        .collect(),
+                    vertices,
+                    shading,
+                    smoothing: style.shading.smoothing,
+                    indices,
+                    materials,
+                    added: Vec::new(),
+                    textures: std::mem::take(&mut partial.textures),
+                    white,
+                    samplers: [partial.samplers[0], partial.samplers[1]],
+                    pool: partial.pool,
+                })
+            }
+            (result, (vertices, shading, indices), white) => {
                 partial.vertices = vertices;
+                partial.shading = shading;
                 partial.indices = indices;
                 partial.white = white;
                 partial.destroy(ctx);
@@ -399,18 +453,28 @@ impl GpuScene {
         Ok(())
     }
 
-    /// Uploads `mesh` (already validated, with triangles) into buffers of its own and draws it
-    /// from the next frame on, as mesh `id`.
+    /// Uploads `mesh` (already validated, with triangles) into buffers of its own, its
+    /// shading field smoothed as the scene's ([`GpuScene::smoothing`]), and draws it from the
+    /// next frame on, as mesh `id`.
     pub fn add_mesh(&mut self, ctx: &Context, mesh: &Mesh, id: MeshId) -> Result<()> {
         let bounds = mesh_bounds(mesh)
             .filter(|_| !mesh.indices.is_empty())
             .ok_or_else(|| Error::invalid(format!("mesh {}", mesh.name), "no triangles"))?;
         let name = |what: &str| format!("mesh {} {what}", mesh.name);
+        let field = crate::smoothing::smooth_shading(mesh, self.smoothing);
         let vertices = ctx.upload_buffer(
             &name("vertices"),
             slice_bytes(&mesh.vertices),
             vk::BufferUsageFlags::VERTEX_BUFFER,
         )?;
+        let shading =
+            match ctx.upload_buffer(&name("shading field"), slice_bytes(&field), SHADING_USAGE) {
+                Ok(shading) => shading,
+                Err(e) => {
+                    ctx.destroy_buffer(vertices);
+                    return Err(e);
+                }
+            };
         let indices = match ctx.upload_buffer(
             &name("indices"),
             slice_bytes(&mesh.indices),
@@ -419,12 +483,14 @@ impl GpuScene {
             Ok(indices) => indices,
             Err(e) => {
                 ctx.destroy_buffer(vertices);
+                ctx.destroy_buffer(shading);
                 return Err(e);
             }
         };
         self.draws.push(Draw {
             mesh: id,
             vertex_buffer: vertices.raw,
+            shading_buffer: shading.raw,
             index_buffer: indices.raw,
             bounds,
             first_index: 0,
@@ -432,8 +498,66 @@ impl GpuScene {
             vertex_offset: 0,
             material: mesh.material,
         });
-        self.added.push((id, MeshBuffers { vertices, indices }));
+        self.added.push((id, MeshBuffers { vertices, shading, indices }));
         Ok(())
+    }
+
+    /// Uploads a new shading field for the meshes in `fields` (each mesh's field, one value per
+    /// vertex, smoothed by `smoothing`), for [`GpuScene::use_shading`]. The scene's shared buffer is
+    /// made anew whole: a mesh of it that `fields` leaves out (a removed one) gets zeros.
+    pub fn upload_shading(
+        &self,
+        ctx: &Context,
+        fields: &[(MeshId, &[[f32; 4]])],
+        smoothing: f32,
+    ) -> Result<NewShading> {
+        let field_of = |id: MeshId| fields.iter().find(|(m, _)| *m == id).map(|(_, f)| *f);
+        let shared_len = self.shading.size as usize / std::mem::size_of::<[f32; 4]>();
+        let mut shared = vec![[0.0f32; 4]; shared_len];
+        for draw in self.draws.iter().filter(|d| d.shading_buffer == self.shading.raw) {
+            if let Some(field) = field_of(draw.mesh) {
+                let start = (draw.vertex_offset as usize).min(shared_len);
+                let end = (start + field.len()).min(shared_len);
+                shared[start..end].copy_from_slice(&field[..end - start]);
+            }
+        }
+        let shared = ctx.upload_buffer("shading field", slice_bytes(&shared), SHADING_USAGE)?;
+        let mut made = NewShading { shared, added: Vec::new(), smoothing };
+        for (id, _) in &self.added {
+            let Some(field) = field_of(*id) else { continue };
+            match ctx.upload_buffer("mesh shading field", slice_bytes(field), SHADING_USAGE) {
+                Ok(buffer) => made.added.push((*id, buffer)),
+                Err(e) => {
+                    made.destroy(ctx);
+                    return Err(e);
+                }
+            }
+        }
+        Ok(made)
+    }
+
+    /// Draws with the shading field of [`GpuScene::upload_shading`] from the next frame on, and
+    /// returns the buffers it replaces, for the caller to destroy once no pending frame reads
+    /// them.
+    pub fn use_shading(&mut self, new: NewShading) -> Vec<Buffer> {
+        self.smoothing = new.smoothing;
+        let previous = std::mem::replace(&mut self.shading, new.shared);
+        for draw in self.draws.iter_mut().filter(|d| d.shading_buffer == previous.raw) {
+            draw.shading_buffer = self.shading.raw;
+        }
+        let mut old = vec![previous];
+        for (id, buffer) in new.added {
+            let Some((_, buffers)) = self.added.iter_mut().find(|(m, _)| *m == id) else {
+                old.push(buffer);
+                continue;
+            };
+            let previous = std::mem::replace(&mut buffers.shading, buffer);
+            for draw in self.draws.iter_mut().filter(|d| d.mesh == id) {
+                draw.shading_buffer = buffers.shading.raw;
+            }
+            old.push(previous);
+        }
+        old
     }
 
     /// Stops drawing mesh `id`. Returns `None` for an unknown mesh, else the buffers the mesh
@@ -453,6 +577,7 @@ impl GpuScene {
         }
         Partial {
             vertices: Some(self.vertices),
+            shading: Some(self.shading),
             indices: Some(self.indices),
             textures: self.textures,
             white: Some(self.white),
@@ -466,6 +591,7 @@ impl GpuScene {
 #[derive(Default)]
 struct Partial {
     vertices: Option<Buffer>,
+    shading: Option<Buffer>,
     indices: Option<Buffer>,
     textures: Vec<Image>,
     white: Option<Image>,
@@ -483,7 +609,8 @@ impl Partial {
             }
         }
         self.textures.into_iter().chain(self.white).for_each(|t| ctx.destroy_image(t));
-        self.vertices.into_iter().chain(self.indices).for_each(|b| ctx.destroy_buffer(b));
+        let buffers = self.vertices.into_iter().chain(self.shading).chain(self.indices);
+        buffers.for_each(|b| ctx.destroy_buffer(b));
     }
 }
 

@@ -20,10 +20,6 @@ pub struct FrameUniforms {
     pub point_position: [[f32; 4]; MAX_POINT_LIGHTS as usize],
     /// rgb: colour, a: intensity of each point light.
     pub point_color: [[f32; 4]; MAX_POINT_LIGHTS as usize],
-    /// Step thresholds, four per vec4.
-    pub thresholds: [[f32; 4]; MAX_STEP_LEVELS as usize / 4],
-    /// Step levels, four per vec4.
-    pub levels: [[f32; 4]; MAX_STEP_LEVELS as usize / 4],
     /// rgb: the intensity-weighted mean light colour.
     pub mean_light: [f32; 4],
     /// rgb: ground colour, linear.
@@ -35,10 +31,14 @@ pub struct FrameUniforms {
     pub silk_image: [f32; 4],
     /// rgb: the silk image's mean colour, linear.
     pub silk_mean: [f32; 4],
-    /// x: the wash's distance in pixels (0: off), y: its strength, z: its curve; w: the water
-    /// line's width in pixels (0: off).
-    pub wash: [f32; 4],
-    /// Silhouette, crease, material: rgb ink (linear), a: width in pixels (0: off).
+    /// x: the water line's width in pixels (0: off); y: the widest ink's half width in
+    /// pixels (where the water line starts).
+    pub water_line: [f32; 4],
+    /// x: the distance in pixels the distance view shows as white.
+    pub distance_view: [f32; 4],
+    /// The style's silhouette, crease, material: rgb ink (linear), a: width in pixels (0:
+    /// off). Object-space lines are drawn with these; screen-space lines with their
+    /// material's ([`MaterialStyle::ink`]).
     pub ink: [[f32; 4]; 3],
     /// x, y: the facet-normal dot below which a convex / concave pair is a crease; z: τ_z;
     /// w: the angle one pixel subtends vertically (radians).
@@ -51,8 +51,26 @@ pub struct FrameUniforms {
     pub tan_half_fov: [f32; 2],
     /// The style's curvature strength σ.
     pub curvature_strength: f32,
+    /// 1: the G-buffer shades from the shading-field stream (the style smooths); 0: from the
+    /// vertices' own normals and curvature.
+    pub smoothed: f32,
     /// Padding.
-    pub _pad: [f32; 3],
+    pub _pad: [f32; 2],
+}
+
+/// `MaterialStyle` of `glsl/shared.h`: how one material is painted (std430).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MaterialStyle {
+    /// Step thresholds, four per vec4, increasing; unused ones +∞.
+    pub thresholds: [[f32; 4]; MAX_STEP_LEVELS as usize / 4],
+    /// Step levels, four per vec4.
+    pub levels: [[f32; 4]; MAX_STEP_LEVELS as usize / 4],
+    /// Silhouette, crease, material: rgb ink (linear), a: width in pixels (0: off).
+    pub ink: [[f32; 4]; 3],
+    /// x: the wash's distance in pixels (0: off), y: its strength, z: its curve; w: the
+    /// steps' feather.
+    pub wash: [f32; 4],
 }
 
 /// `MaterialUniforms` of `glsl/shared.h`: per-draw push constants.
@@ -94,12 +112,11 @@ mod tests {
 
     #[test]
     fn layouts_match_std140_sizes_in_shared_h() {
-        // std140: 2 mat4 + vec4 + 2 × 4 vec4 (directional) + 2 × 4 vec4 (point) + 2 × 4 vec4
-        // (steps) + 7 vec4 + 4 vec4 + 2 vec2 + 4 float.
-        assert_eq!(
-            std::mem::size_of::<FrameUniforms>(),
-            128 + 16 + 128 + 128 + 128 + 112 + 64 + 16 + 16
-        );
+        // std140: 2 mat4 + vec4 + 2 × 4 vec4 (directional) + 2 × 4 vec4 (point) + 12 vec4
+        // + 2 vec2 + 4 float.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 16 + 128 + 128 + 192 + 16 + 16);
+        // std430: 4 + 4 vec4 (steps) + 3 vec4 (ink) + 1 vec4.
+        assert_eq!(std::mem::size_of::<MaterialStyle>(), 64 + 64 + 48 + 16);
         assert_eq!(std::mem::size_of::<MaterialUniforms>(), 32);
         assert_eq!(std::mem::size_of::<crate::scene::Vertex>(), 40);
         assert_eq!(MAX_STEP_LEVELS % 4, 0);

@@ -116,6 +116,7 @@
 
 #![warn(missing_docs)]
 
+pub mod bands;
 pub mod baseline;
 pub mod camera;
 pub mod context;
@@ -123,6 +124,7 @@ pub mod contours;
 pub mod default_scene;
 pub mod descriptors;
 pub mod error;
+pub mod files;
 pub mod geometry;
 pub mod gpu_scene;
 pub mod gpu_types;
@@ -138,6 +140,7 @@ pub mod renderer;
 pub mod scene;
 pub mod shaders;
 pub mod shapes;
+pub mod smoothing;
 pub mod style;
 pub mod style_file;
 #[cfg(feature = "window")]

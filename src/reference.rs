@@ -79,6 +79,9 @@ pub struct ShadingInputs {
     pub points: Vec<ViewPointLight>,
     /// The style (step input and step function).
     pub style: Style,
+    /// Each material's step function (the style's with the material's overrides), by
+    /// material id; a material past the end takes the style's.
+    pub material_steps: Vec<crate::style::StepFunction>,
 }
 
 impl ShadingInputs {
@@ -106,7 +109,13 @@ impl ShadingInputs {
                 })
                 .collect(),
             style: style.clone(),
+            material_steps: Vec::new(),
         }
+    }
+
+    /// The step function of material `material`.
+    pub fn steps_of(&self, material: usize) -> &crate::style::StepFunction {
+        self.material_steps.get(material).unwrap_or(&self.style.steps)
     }
 
     /// Every light at a surface point `position` (view space): the unit direction towards it
@@ -159,6 +168,35 @@ pub struct ShadingTexel {
     /// The surface point, view space ([`view_ray`] times the linear depth): where point lights
     /// are seen from.
     pub position: Vec3,
+    /// The material id (whose step function the pixel takes, [`ShadingInputs::steps_of`]).
+    pub material: usize,
+}
+
+impl ShadingTexel {
+    /// Pixel `i` of a G-buffer readback `g` (whose frame had `tan_half_fov`), or `None` for
+    /// the ground.
+    pub fn of(
+        g: &crate::renderer::GBufferReadback,
+        i: usize,
+        tan_half_fov: [f32; 2],
+    ) -> Option<Self> {
+        let [depth, k_a] = g.surface[i];
+        if depth.is_nan() || depth <= 0.0 {
+            return None;
+        }
+        let [nx, ny, nz, k_v] = g.normal[i];
+        let [r, gg, b, _] = g.albedo[i];
+        let (x, y) = (i as u32 % g.width, i as u32 / g.width);
+        let ray = view_ray(x, y, g.width, g.height, tan_half_fov);
+        Some(ShadingTexel {
+            normal: Vec3::new(nx, ny, nz),
+            curvature_weight: k_v,
+            ambient_factor: k_a,
+            diffuse: Vec3::new(r, gg, b),
+            position: ray * depth,
+            material: g.facet[i][3].max(0.0) as usize,
+        })
+    }
 }
 
 /// The view-space ray through the centre of pixel (`x`, `y`) of a `width` × `height` image,
@@ -177,31 +215,104 @@ pub fn view_ray(x: u32, y: u32, width: u32, height: u32, tan_half_fov: [f32; 2])
 ///
 /// `Lit`: `E = clamp(k_a (l_s + Σ_j (l_{s,j} / π) max(0, n·l_j) k_v), 0, 1)`,
 /// `L_o = k_s(E) c_d ⊙ c̄_l` with `c̄_l` the intensity-weighted mean light colour.
+/// The step function is the texel's material's ([`ShadingInputs::steps_of`]), hard: see
+/// [`shade_soft`] for the band edges as the shading pass draws them.
 pub fn shade(inputs: &ShadingInputs, texel: &ShadingTexel) -> (usize, Vec3) {
-    let n = texel.normal.normalize_or_zero();
-    let k_v = texel.curvature_weight;
-    let k_a = texel.ambient_factor;
-    let c_d = texel.diffuse;
-    let l_s = inputs.ambient_intensity;
-    let c_l = inputs.ambient_color;
-    let steps = &inputs.style.steps;
-    let pi = std::f32::consts::PI;
+    shade_soft(inputs, texel, 0.0)
+}
+
+/// [`shade`] with soft band edges `width` wide in step-input units
+/// ([`crate::style::StepFunction::soft_level`]); the index is the hard band's.
+pub fn shade_soft(inputs: &ShadingInputs, texel: &ShadingTexel, width: f32) -> (usize, Vec3) {
+    let steps = inputs.steps_of(texel.material);
+    let x = step_input(inputs, texel);
+    let index = steps.index(x);
+    let k_s = steps.soft_level(x, width);
+    (index, k_s * unstepped(inputs, texel))
+}
+
+/// The radiance a pixel would have at `k_s = 1`: `c_d` times the lighting term (`Reflectance`)
+/// or the mean light colour (`Lit`); formula 15 is `k_s` times this.
+pub fn unstepped(inputs: &ShadingInputs, texel: &ShadingTexel) -> Vec3 {
+    texel.diffuse * lighting(inputs, texel)
+}
+
+/// What the step function is applied to: `k_a` (`Reflectance`) or the exposure `E` (`Lit`).
+pub fn step_input(inputs: &ShadingInputs, texel: &ShadingTexel) -> f32 {
+    match inputs.style.step_input {
+        StepInput::Reflectance => texel.ambient_factor,
+        StepInput::Lit => exposure(inputs, texel),
+    }
+}
+
+/// What `k_s c_d` is multiplied by: the continuous lighting term of formula 15
+/// (`Reflectance`), or the mean light colour `c̄_l` (`Lit`).
+fn lighting(inputs: &ShadingInputs, texel: &ShadingTexel) -> Vec3 {
     match inputs.style.step_input {
         StepInput::Reflectance => {
-            let index = steps.index(k_a);
-            let k_s = steps.levels[index];
-            let mut light = l_s * c_l;
+            let n = texel.normal.normalize_or_zero();
+            let pi = std::f32::consts::PI;
+            let mut light = inputs.ambient_intensity * inputs.ambient_color;
             for (direction, intensity, color) in inputs.lights_at(texel.position) {
                 let cosine = n.dot(direction).max(0.0);
-                light += (intensity * color) * (cosine * k_v / pi);
+                light += (intensity * color) * (cosine * texel.curvature_weight / pi);
             }
-            (index, k_s * c_d * light)
+            light
         }
-        StepInput::Lit => {
-            let index = steps.index(exposure(inputs, texel));
-            (index, steps.levels[index] * c_d * inputs.mean_light_color())
-        }
+        StepInput::Lit => inputs.mean_light_color(),
     }
+}
+
+/// The step input may change by at most this much across a pixel where a band edge is still
+/// anti-aliased (`glsl/shade.frag`); a steeper change is a discontinuity, left hard.
+pub const MAX_EDGE_WIDTH: f32 = 0.25;
+
+/// Neighbours whose linear depths differ by more than this fraction are different surfaces,
+/// and the step input's derivative across them is not used (`glsl/shade.frag`).
+pub const DEPTH_JUMP: f32 = 0.05;
+
+/// The width of the band edges at every pixel of a G-buffer readback, as the shading pass
+/// computes it: the step input's change across one pixel, from the fine derivatives of its
+/// 2 × 2 quad (`dFdxFine` at pixel (x, y) is the input at (x | 1, y) minus at (x & !1, y)),
+/// where the quad lies on one continuous surface (no ground in it, no depth jump, a change
+/// of at most [`MAX_EDGE_WIDTH`]), and at least the material's `steps.feather`. 0 on the
+/// ground.
+pub fn edge_widths(
+    inputs: &ShadingInputs,
+    g: &crate::renderer::GBufferReadback,
+    tan_half_fov: [f32; 2],
+) -> Vec<f32> {
+    let (w, h) = (g.width as usize, g.height as usize);
+    let texels: Vec<Option<ShadingTexel>> =
+        (0..w * h).map(|i| ShadingTexel::of(g, i, tan_half_fov)).collect();
+    // The GPU's background input is whatever its arithmetic makes of the cleared texel; it
+    // only matters through the continuity test, which rejects the quad anyway.
+    let input: Vec<f32> =
+        texels.iter().map(|t| t.as_ref().map_or(0.0, |t| step_input(inputs, t))).collect();
+    let depth: Vec<f32> = texels.iter().map(|t| t.as_ref().map_or(0.0, |_| 1.0)).collect();
+    let depth: Vec<f32> = depth.iter().zip(&g.surface).map(|(m, s)| m * s[0]).collect();
+    // A quad's partner outside the image (an odd width or height) is a helper invocation
+    // that reads zeros: the ground.
+    let at =
+        |values: &[f32], x: usize, y: usize| if x < w && y < h { values[y * w + x] } else { 0.0 };
+    let fine = |values: &[f32], x: usize, y: usize| {
+        let dx = at(values, x | 1, y) - at(values, x & !1, y);
+        let dy = at(values, x, y | 1) - at(values, x, y & !1);
+        (dx, dy)
+    };
+    (0..w * h)
+        .map(|i| {
+            let Some(texel) = &texels[i] else { return 0.0 };
+            let (x, y) = (i % w, i / w);
+            let (dzx, dzy) = fine(&depth, x, y);
+            let (dx, dy) = fine(&input, x, y);
+            let width = (dx * dx + dy * dy).sqrt();
+            let continuous =
+                dzx.abs().max(dzy.abs()) <= DEPTH_JUMP * depth[i] && width <= MAX_EDGE_WIDTH;
+            let feather = inputs.steps_of(texel.material).feather;
+            if continuous { width } else { 0.0 }.max(feather)
+        })
+        .collect()
 }
 
 /// The exposure `E` the `Lit` input steps (for tests that need its distance to a threshold).
@@ -276,11 +387,9 @@ fn edge_texel(
 ) -> EdgeTexel {
     let i = (y * g.width + x) as usize;
     let depth = g.surface[i][0];
-    // v = −ray, and only the sign of n·v matters, so neither is normalised.
     let ray = view_ray(x, y, params.width, params.height, params.tan_half_fov);
-    let [nx, ny, nz, _] = g.normal[i];
-    let normal = Vec3::new(nx, ny, nz);
-    let n_dot_v = if normal.dot(normal) > 0.25 { -normal.dot(ray) } else { 0.0 };
+    // Only the sign of n·v matters, and the G-buffer keeps only that.
+    let n_dot_v = g.facing[i];
     let [fx, fy, fz, material] = g.facet[i];
     let facet = Vec3::new(fx, fy, fz);
     let facet_length = facet.length();
@@ -359,7 +468,9 @@ pub fn edge_flags(g: &crate::renderer::GBufferReadback, params: &EdgeParams) -> 
                 let q = edge_texel(g, params, qx as u32, qy as u32);
                 bits |= pair_edges(&p, &q, after, params);
             }
-            flags[(y * w + x) as usize] = bits;
+            let m = if p.geometry { p.material.max(0.0) as u32 } else { 0 };
+            let material = m << crate::shaders::shared::EDGE_MATERIAL_SHIFT;
+            flags[(y * w + x) as usize] = if bits != 0 { bits | material } else { 0 };
         }
     }
     flags
@@ -367,21 +478,47 @@ pub fn edge_flags(g: &crate::renderer::GBufferReadback, params: &EdgeParams) -> 
 
 /// The composite's ink coverage per pixel (silhouette, crease, material) from edge flags: the
 /// overlap of the pixel `[−0.5, 0.5]` with the line's cross-section `[d − w/2, d + w/2]`, with
-/// `d` the distance to the nearest pixel carrying the line within `radius` pixels (per axis)
-/// and `w` its width in pixels (0: off).
+/// `d` the distance to the nearest pixel carrying the line within `radius` pixels (per axis;
+/// the first in row order among equally near ones) and `w` the width in pixels (0: off) of
+/// that pixel's material, `widths[material id]` (ids past the end take `widths[0]`).
 pub fn ink_coverage(
     flags: &[u32],
     width: u32,
     height: u32,
-    widths: [f32; 3],
+    widths: &[[f32; 3]],
     radius: u32,
 ) -> Vec<[f32; 3]> {
-    use crate::shaders::shared::{EDGE_CREASE, EDGE_MATERIAL, EDGE_SILHOUETTE};
+    ink(flags, width, height, widths, radius).into_iter().map(|t| t.coverage).collect()
+}
+
+/// One pixel's ink: each line type's coverage and the material whose ink it is (the
+/// material of the nearest pixel carrying the line; 0 where none is within reach).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InkTexel {
+    /// Silhouette, crease, material-boundary coverage in [0, 1].
+    pub coverage: [f32; 3],
+    /// Silhouette, crease, material-boundary ink's material id.
+    pub owner: [u32; 3],
+}
+
+/// [`ink_coverage`] with the material each line type's ink is of.
+pub fn ink(
+    flags: &[u32],
+    width: u32,
+    height: u32,
+    widths: &[[f32; 3]],
+    radius: u32,
+) -> Vec<InkTexel> {
+    use crate::shaders::shared::{
+        EDGE_CREASE, EDGE_MATERIAL, EDGE_MATERIAL_SHIFT, EDGE_SILHOUETTE,
+    };
     let r = radius as i64;
-    let mut coverage = vec![[0.0; 3]; flags.len()];
+    let widths_of = |m: u32| widths.get(m as usize).or(widths.first()).copied().unwrap_or([0.0; 3]);
+    let mut out = Vec::with_capacity(flags.len());
     for y in 0..height as i64 {
         for x in 0..width as i64 {
             let mut nearest = [1e9f32; 3];
+            let mut owner = [0u32; 3];
             for dy in -r..=r {
                 for dx in -r..=r {
                     let qx = (x + dx).clamp(0, width as i64 - 1);
@@ -390,22 +527,25 @@ pub fn ink_coverage(
                     let d2 = (dx * dx + dy * dy) as f32;
                     for (t, bit) in [EDGE_SILHOUETTE, EDGE_CREASE, EDGE_MATERIAL].iter().enumerate()
                     {
-                        if bits & bit != 0 {
-                            nearest[t] = nearest[t].min(d2);
+                        if bits & bit != 0 && d2 < nearest[t] {
+                            nearest[t] = d2;
+                            owner[t] = bits >> EDGE_MATERIAL_SHIFT;
                         }
                     }
                 }
             }
-            let c = &mut coverage[(y * width as i64 + x) as usize];
+            let mut coverage = [0.0; 3];
             for t in 0..3 {
-                if widths[t] > 0.0 {
-                    let (d, half) = (nearest[t].sqrt(), 0.5 * widths[t]);
-                    c[t] = ((d + half).min(0.5) - (d - half).max(-0.5)).clamp(0.0, 1.0);
+                let w = widths_of(owner[t])[t];
+                if w > 0.0 {
+                    let (d, half) = (nearest[t].sqrt(), 0.5 * w);
+                    coverage[t] = ((d + half).min(0.5) - (d - half).max(-0.5)).clamp(0.0, 1.0);
                 }
             }
+            out.push(InkTexel { coverage, owner });
         }
     }
-    coverage
+    out
 }
 
 /// IEEE 754 half → f32 (for reading back 16-bit float images).
@@ -455,6 +595,7 @@ mod tests {
     fn lit_exposure_with_white_lights_is_stepped_diffuse() {
         let style = Style::gongbi();
         let inputs = ShadingInputs {
+            material_steps: Vec::new(),
             ambient_intensity: 0.2,
             ambient_color: Vec3::ONE,
             lights: vec![ViewLight {
@@ -466,6 +607,7 @@ mod tests {
             style,
         };
         let texel = |nz: f32| ShadingTexel {
+            material: 0,
             normal: Vec3::new((1.0 - nz * nz).sqrt(), 0.0, nz),
             curvature_weight: 1.0,
             ambient_factor: 1.0,
@@ -484,6 +626,7 @@ mod tests {
     #[test]
     fn a_point_light_shines_from_where_it_is() {
         let inputs = ShadingInputs {
+            material_steps: Vec::new(),
             ambient_intensity: 0.0,
             ambient_color: Vec3::ONE,
             lights: Vec::new(),
@@ -495,6 +638,7 @@ mod tests {
             style: Style::gongbi(),
         };
         let at = |position: Vec3, normal: Vec3| ShadingTexel {
+            material: 0,
             normal,
             curvature_weight: 1.0,
             ambient_factor: 1.0,
@@ -514,6 +658,7 @@ mod tests {
     #[test]
     fn reflectance_is_formula_15() {
         let inputs = ShadingInputs {
+            material_steps: Vec::new(),
             ambient_intensity: 0.5,
             ambient_color: Vec3::new(1.0, 0.5, 0.25),
             lights: vec![ViewLight { direction: Vec3::Y, intensity: 2.0, color: Vec3::ONE }],
@@ -521,6 +666,7 @@ mod tests {
             style: Style::paper(),
         };
         let texel = ShadingTexel {
+            material: 0,
             normal: Vec3::Y * 3.0,
             curvature_weight: 0.5,
             ambient_factor: 0.5,

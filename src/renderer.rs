@@ -39,8 +39,8 @@ use crate::camera::Camera;
 use crate::context::Context;
 use crate::error::{Error, Result, VkContext};
 pub use crate::gpu_scene::MeshId;
-use crate::gpu_scene::{GpuScene, MeshBuffers};
-use crate::gpu_types::{bytes_of, FrameUniforms};
+use crate::gpu_scene::{GpuScene, MeshBuffers, MAX_MATERIALS};
+use crate::gpu_types::{bytes_of, slice_bytes, FrameUniforms, MaterialStyle};
 use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::composite::{ink_radius, CompositeInputs, CompositePass, Layers, Variant};
 pub use crate::passes::composite::{line_colors, step_color, View};
@@ -49,6 +49,7 @@ use crate::passes::distance::{self, DistanceImages, DistancePass, Seeds};
 use crate::passes::edges::{self, EdgePass};
 use crate::passes::gbuffer::{self, GBuffer, GBufferPass};
 use crate::passes::shading::{self, ShadingPass};
+use crate::passes::FrameBuffers;
 use crate::reference::{f16_to_f32, srgb_to_linear, EdgeParams, ShadingInputs};
 use crate::scene::{Bounds, Lights, Material, Mesh, Scene};
 use crate::shaders::shared;
@@ -157,10 +158,14 @@ pub struct GBufferReadback {
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// xyz shading normal, w `k_v`.
+    /// xyz shading normal (smoothed by the style's `shading.smoothing`), w `k_v`.
     pub normal: Vec<[f32; 4]>,
     /// xyz facet normal, w material id (−1 background).
     pub facet: Vec<[f32; 4]>,
+    /// The sign of n·v for the silhouette test, from the mesh's own (unsmoothed) normal: −1
+    /// where it faces away from the eye, else 1 (the G-buffer keeps it in the material id's
+    /// sign bit).
+    pub facing: Vec<f32>,
     /// x linear depth (0 background), y `k_a`.
     pub surface: Vec<[f32; 2]>,
     /// rgb `c_d` linear (decoded from the stored sRGB bytes), a coverage.
@@ -183,9 +188,11 @@ struct SceneState {
     contours: Option<EdgeRecords>,
 }
 
-/// A mesh's positions, triangle indices and material, kept on the host.
+/// A mesh's positions, own shading field (normal and curvature), triangle indices and
+/// material, kept on the host.
 struct Geometry {
     positions: Vec<[f32; 3]>,
+    field: Vec<[f32; 4]>,
     indices: Vec<u32>,
     material: usize,
 }
@@ -194,6 +201,7 @@ impl Geometry {
     fn of(mesh: &Mesh) -> Geometry {
         Geometry {
             positions: mesh.vertices.iter().map(|v| v.position).collect(),
+            field: crate::smoothing::own_field(mesh),
             indices: mesh.indices.clone(),
             material: mesh.material,
         }
@@ -208,6 +216,34 @@ fn edge_records(ctx: &Context, geometry: &[(MeshId, Geometry)]) -> Result<Option
         Error::invalid("scene", "too many distinct positions for the contour pass (2^30)")
     })?;
     EdgeRecords::new(ctx, &edges)
+}
+
+/// Warns (the `log` crate) of each `[materials."NAME"]` table of `style` that names none of
+/// `materials`: a typo, or a style meant for another model.
+fn warn_unknown_materials(style: &Style, materials: &[Material]) {
+    let names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+    for name in style.unknown_materials(&names) {
+        log::warn!(
+            "the style's [materials.{}] names no material of the scene",
+            crate::style_file::quote_key(name)
+        );
+    }
+}
+
+/// The shading field of every drawn mesh of `scene` smoothed by `smoothing`, uploaded.
+fn smoothed_fields(
+    ctx: &Context,
+    scene: &SceneState,
+    smoothing: f32,
+) -> Result<crate::gpu_scene::NewShading> {
+    let fields: Vec<(MeshId, Vec<[f32; 4]>)> =
+        crate::smoothing::parallel_map(&scene.geometry, |(id, g)| {
+            let field =
+                crate::smoothing::smooth_field(&g.positions, &g.field, &g.indices, smoothing);
+            (*id, field)
+        });
+    let fields: Vec<(MeshId, &[[f32; 4]])> = fields.iter().map(|(id, f)| (*id, &f[..])).collect();
+    scene.gpu.upload_shading(ctx, &fields, smoothing)
 }
 
 impl SceneState {
@@ -229,8 +265,9 @@ impl SceneState {
 /// GPU objects no frame recorded from now on uses, destroyed once the frames that may are done.
 enum Retired {
     Scene(Box<GpuScene>),
-    Mesh(MeshBuffers),
+    Mesh(Box<MeshBuffers>),
     Contours(EdgeRecords),
+    Buffers(Vec<crate::memory::Buffer>),
 }
 
 impl Retired {
@@ -238,6 +275,7 @@ impl Retired {
         match self {
             Retired::Scene(scene) => scene.destroy(ctx),
             Retired::Mesh(buffers) => buffers.destroy(ctx),
+            Retired::Buffers(buffers) => buffers.into_iter().for_each(|b| ctx.destroy_buffer(b)),
             Retired::Contours(records) => records.destroy(ctx),
         }
     }
@@ -330,6 +368,9 @@ pub struct Renderer {
     style: Style,
     view: View,
     frame_uniforms: Option<Buffer>,
+    /// The material table: one `MaterialStyle` per material id, updated in each frame's
+    /// commands.
+    materials: Option<Buffer>,
     gbuffer: Option<GBufferPass>,
     shading: Option<ShadingPass>,
     edges: Option<EdgePass>,
@@ -352,7 +393,7 @@ pub struct Renderer {
 
 /// The composite pipeline a frame of `view` with `style` at `extent` needs.
 fn composite_variant(view: View, style: &Style, extent: vk::Extent2D) -> Variant {
-    let radius = ink_radius(style.lines.scaled_widths(extent.height));
+    let radius = ink_radius([style.widest_line(extent.height), 0.0, 0.0]);
     Variant::new(view, radius, Layers::of(style), style.lines.method == LineMethod::Object)
 }
 
@@ -364,7 +405,49 @@ fn check_extent(ctx: &Context, extent: vk::Extent2D) -> Result<()> {
             format!("{}x{} (each side 1 to {max})", extent.width, extent.height),
         ));
     }
+    // Before anything is allocated: the images of this size must fit the device's memory.
+    let needed = sized_bytes(extent);
+    let available = ctx.info().device_memory_bytes;
+    if available > 0 && needed > available {
+        return Err(Error::invalid(
+            "output size",
+            format!(
+                "{}x{} needs {:.1} GB of images, the device has {:.1} GB",
+                extent.width,
+                extent.height,
+                needed as f64 / 1e9,
+                available as f64 / 1e9
+            ),
+        ));
+    }
     Ok(())
+}
+
+/// The bytes of a texel of the formats the renderer's images use.
+fn texel_bytes(format: vk::Format) -> u64 {
+    match format {
+        vk::Format::R8_UNORM => 1,
+        vk::Format::R16G16B16A16_SFLOAT | vk::Format::R32G32_SFLOAT => 8,
+        _ => 4,
+    }
+}
+
+/// The bytes of every image and buffer whose size follows the output's, at `extent`: the
+/// passes' images and [`Renderer::render`]'s target and readback.
+pub fn sized_bytes(extent: vk::Extent2D) -> u64 {
+    let formats = gbuffer::COLOR_FORMATS.into_iter().chain([
+        gbuffer::DEPTH_FORMAT,
+        shading::SHADED_FORMAT,
+        edges::EDGES_FORMAT,
+        distance::SEEDS_FORMAT,
+        distance::SEEDS_FORMAT,
+        contours::CONTOURS_FORMAT,
+        contours::CENTRES_FORMAT,
+        vk::Format::R8G8B8A8_SRGB,
+    ]);
+    // The readback buffer of `render`: 4 bytes a pixel.
+    let per_pixel: u64 = formats.map(texel_bytes).sum::<u64>() + 4;
+    per_pixel * u64::from(extent.width) * u64::from(extent.height)
 }
 
 impl Renderer {
@@ -384,6 +467,7 @@ impl Renderer {
             style: desc.style.clone(),
             view: View::Final,
             frame_uniforms: None,
+            materials: None,
             gbuffer: None,
             shading: None,
             edges: None,
@@ -408,10 +492,17 @@ impl Renderer {
         )?;
         let uniforms_raw = uniforms.raw;
         renderer.frame_uniforms = Some(uniforms);
+        let materials = ctx.create_buffer(
+            "material table",
+            (MAX_MATERIALS * std::mem::size_of::<MaterialStyle>()) as u64,
+            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuOnly,
+        )?;
+        let buffers = FrameBuffers { frame_uniforms: uniforms_raw, materials: materials.raw };
+        renderer.materials = Some(materials);
         let gbuffer = renderer.gbuffer.insert(GBufferPass::new(&ctx, desc.extent, uniforms_raw)?);
-        let shading =
-            renderer.shading.insert(ShadingPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
-        let edges = renderer.edges.insert(EdgePass::new(&ctx, &gbuffer.images, uniforms_raw)?);
+        let shading = renderer.shading.insert(ShadingPass::new(&ctx, &gbuffer.images, buffers)?);
+        let edges = renderer.edges.insert(EdgePass::new(&ctx, &gbuffer.images, buffers)?);
         let contours =
             renderer.contours.insert(ContourPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
         let distance = renderer.distance.insert(DistancePass::new(
@@ -428,7 +519,7 @@ impl Renderer {
             distance,
             contours,
             silk: (silk.image.view, silk.sampler),
-            frame_uniforms: uniforms_raw,
+            buffers,
         };
         let variant = composite_variant(View::Final, &desc.style, desc.extent);
         renderer.composite = Some(CompositePass::new(&ctx, desc.target_format, &inputs, variant)?);
@@ -502,6 +593,7 @@ impl Renderer {
         if let Some(old) = self.scene.take() {
             self.retire_scene(old);
         }
+        warn_unknown_materials(&self.style, &scene.materials);
         self.scene = Some(SceneState {
             gpu,
             lights: scene.lights.clone(),
@@ -560,7 +652,7 @@ impl Renderer {
         match removed {
             None => return Err(Error::invalid("mesh", format!("{id:?} is not in the scene"))),
             Some(None) => {}
-            Some(Some(buffers)) => self.retire(Retired::Mesh(buffers)),
+            Some(Some(buffers)) => self.retire(Retired::Mesh(Box::new(buffers))),
         }
         // The mesh is gone whatever happens here; without new records the old ones would
         // still draw its lines, so they go too.
@@ -696,6 +788,23 @@ impl Renderer {
             (Some(scene), true, LineMethod::Object) => edge_records(&self.ctx, &scene.geometry)?,
             _ => None,
         };
+        // A smoothing the shading fields do not hold makes them anew (a style without
+        // smoothing does not read them).
+        let smoothing = style.shading.smoothing;
+        let shading = match &self.scene {
+            Some(scene) if smoothing > 0.0 && smoothing != scene.gpu.smoothing => {
+                match smoothed_fields(&self.ctx, scene, style.shading.smoothing) {
+                    Ok(shading) => Some(shading),
+                    Err(e) => {
+                        if let Some(records) = records {
+                            records.destroy(&self.ctx);
+                        }
+                        return Err(e);
+                    }
+                }
+            }
+            _ => None,
+        };
         let current = self.silk.as_ref().and_then(|s| s.path.clone());
         if style.silk.image != current {
             let silk =
@@ -714,6 +823,9 @@ impl Renderer {
                     if let Some(records) = records {
                         records.destroy(&self.ctx);
                     }
+                    if let Some(shading) = shading {
+                        shading.destroy(&self.ctx);
+                    }
                     return Err(e);
                 }
             };
@@ -723,7 +835,12 @@ impl Renderer {
             self.write_composite_set();
         }
         if let Some(scene) = &mut self.scene {
+            warn_unknown_materials(&style, &scene.materials);
             scene.gpu.restyle(&scene.materials, &style);
+            if let Some(shading) = shading {
+                let old = scene.gpu.use_shading(shading);
+                self.retire(Retired::Buffers(old));
+            }
         }
         if method_changed {
             let old = self
@@ -740,7 +857,7 @@ impl Renderer {
 
     /// Points the composite at the passes' current images and the silk image.
     fn write_composite_set(&self) {
-        let uniforms = self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default();
+        let buffers = self.frame_buffers();
         if let (Some(g), Some(s), Some(e), Some(d), Some(k), Some(c), Some(silk)) = (
             &self.gbuffer,
             &self.shading,
@@ -757,9 +874,17 @@ impl Renderer {
                 distance: d,
                 contours: k,
                 silk: (silk.image.view, silk.sampler),
-                frame_uniforms: uniforms,
+                buffers,
             };
             c.write_set(self.ctx.device(), &inputs);
+        }
+    }
+
+    /// The frame uniforms and the material table.
+    fn frame_buffers(&self) -> FrameBuffers {
+        FrameBuffers {
+            frame_uniforms: self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default(),
+            materials: self.materials.as_ref().map(|b| b.raw).unwrap_or_default(),
         }
     }
 
@@ -789,7 +914,8 @@ impl Renderer {
         self.wait_idle()?;
         self.free_retired(None);
         let ctx = &self.ctx;
-        let uniforms = self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default();
+        let buffers = self.frame_buffers();
+        let uniforms = buffers.frame_uniforms;
         // Every new image first, so that a failure changes nothing.
         let images = SizedImages::create(ctx, extent)?;
         if let (Some(g), Some(s), Some(e), Some(d), Some(k)) = (
@@ -800,8 +926,8 @@ impl Renderer {
             &mut self.contours,
         ) {
             g.replace_images(ctx, images.gbuffer);
-            s.replace_image(ctx, images.shaded, &g.images, uniforms);
-            e.replace_image(ctx, images.edges, &g.images, uniforms);
+            s.replace_image(ctx, images.shaded, &g.images, buffers);
+            e.replace_image(ctx, images.edges, &g.images, buffers);
             k.replace_images(ctx, images.contours, &g.images, uniforms);
             d.replace_images(ctx, images.distance, &e.edges, &k.centres, uniforms);
             self.write_composite_set();
@@ -823,12 +949,30 @@ impl Renderer {
             Some(rig) => rig.to_lights(camera),
             None => self.scene.as_ref().map(|s| s.lights.clone()).unwrap_or_default(),
         };
-        ShadingInputs::new(&lights, view, &self.style)
+        let mut inputs = ShadingInputs::new(&lights, view, &self.style);
+        if let Some(scene) = &self.scene {
+            inputs.material_steps =
+                scene.materials.iter().map(|m| self.style.resolve(&m.name).steps).collect();
+        }
+        inputs
     }
 
     /// The edge-detection inputs of a frame seen by `camera`.
     pub fn edge_params(&self, camera: &Camera) -> EdgeParams {
         EdgeParams::new(&self.style.lines, camera, self.extent)
+    }
+
+    /// Each material's line widths in pixels at this output size (silhouette, crease,
+    /// material boundary; 0 when off), by material id: what the composite draws the
+    /// screen-space ink with ([`crate::reference::ink_coverage`]'s `widths`).
+    pub fn ink_widths(&self) -> Vec<[f32; 3]> {
+        self.material_table().iter().map(|m| m.ink.map(|ink| ink[3])).collect()
+    }
+
+    /// Each material's inks, linear RGB (silhouette, crease, material boundary), by material
+    /// id.
+    pub fn inks(&self) -> Vec<[[f32; 3]; 3]> {
+        self.material_table().iter().map(|m| m.ink.map(|ink| [ink[0], ink[1], ink[2]])).collect()
     }
 
     fn frame_uniforms(&self, camera: &Camera) -> FrameUniforms {
@@ -846,6 +990,7 @@ impl Renderer {
             ],
             extent: [self.extent.width as f32, self.extent.height as f32],
             curvature_strength: self.style.curvature_strength,
+            smoothed: f32::from(self.style.shading.smoothing > 0.0),
             ..Default::default()
         };
         let tan_y = (camera.fov_y_deg.to_radians() * 0.5).tan();
@@ -862,33 +1007,25 @@ impl Renderer {
         }
         u.mean_light = inputs.mean_light_color().extend(1.0).to_array();
         let lines = &self.style.lines;
-        let widths = lines.scaled_widths(self.extent.height);
-        for (i, line) in [lines.silhouette, lines.crease, lines.material].iter().enumerate() {
-            let ink = line.ink.map(srgb_to_linear);
-            let width = if line.enabled { widths[i] } else { 0.0 };
-            u.ink[i] = [ink[0], ink[1], ink[2], width];
-        }
+        u.ink = inks(&[lines.silhouette, lines.crease, lines.material], self.extent.height);
         let edges = self.edge_params(camera);
         u.edge_params =
             [edges.convex_limit, edges.concave_limit, edges.depth_threshold, edges.pixel_angle];
-        // Unused thresholds are +inf: the shader compares against all of them.
-        u.thresholds = [[f32::INFINITY; 4]; shared::MAX_STEP_LEVELS as usize / 4];
-        for (i, t) in self.style.steps.thresholds.iter().enumerate() {
-            u.thresholds[i / 4][i % 4] = *t;
-        }
-        for (i, l) in self.style.steps.levels.iter().enumerate() {
-            u.levels[i / 4][i % 4] = *l;
-        }
         let paper = self.style.paper_color.map(srgb_to_linear);
         u.paper = [paper[0], paper[1], paper[2], 1.0];
         let scale = self.extent.height as f32 / 1080.0;
-        let (wash, water) = (&self.style.wash, &self.style.water_line);
-        u.wash = [
-            if wash.enabled { wash.distance * scale } else { 0.0 },
-            wash.strength,
-            wash.curve,
+        let water = &self.style.water_line;
+        u.water_line = [
             if water.enabled { water.width * scale } else { 0.0 },
+            0.5 * self.style.widest_line(self.extent.height),
+            0.0,
+            0.0,
         ];
+        // The distance view: white at twice the longest wash (32 px without one).
+        let reach = self.style.distance_reach(self.extent.height);
+        let washes = self.style.wash.enabled
+            || self.style.materials.iter().any(|(n, _)| self.style.resolve(n).wash.enabled);
+        u.distance_view = [if washes { 2.0 * reach } else { 32.0 }, 0.0, 0.0, 0.0];
         let silk = &self.style.silk;
         if let (true, Some(image)) = (silk.enabled, self.silk.as_ref().filter(|s| s.path.is_some()))
         {
@@ -903,6 +1040,23 @@ impl Renderer {
         let (near, far) = self.scene.as_ref().map_or((0.0, 1.0), |s| depth_range(&s.bounds, view));
         u.depth_range = [near, far.max(near * (1.0 + 1e-6) + f32::MIN_POSITIVE), 0.0, 0.0];
         u
+    }
+
+    /// The material table of the current style and scene: per material of the scene (at
+    /// least one entry, for a renderer without a scene), its resolved style in pixels of this
+    /// output size.
+    fn material_table(&self) -> Vec<MaterialStyle> {
+        let names: Vec<&str> = match &self.scene {
+            Some(scene) if !scene.materials.is_empty() => {
+                scene.materials.iter().map(|m| m.name.as_str()).collect()
+            }
+            _ => vec![""],
+        };
+        names
+            .iter()
+            .take(MAX_MATERIALS)
+            .map(|name| material_style(&self.style.resolve(name), self.extent.height))
+            .collect()
     }
 
     /// Records a whole frame into `cmd`, drawing into `target`, and returns its number;
@@ -957,6 +1111,7 @@ impl Renderer {
         self.free_retired(Some(frame_id.0));
         let (
             Some(uniforms),
+            Some(materials),
             Some(gbuffer),
             Some(shading),
             Some(edges),
@@ -965,6 +1120,7 @@ impl Renderer {
             Some(composite),
         ) = (
             &self.frame_uniforms,
+            &self.materials,
             &self.gbuffer,
             &self.shading,
             &self.edges,
@@ -977,6 +1133,7 @@ impl Renderer {
         };
         let device = self.ctx.device();
         let frame = self.frame_uniforms(camera);
+        let material_table = self.material_table();
         let first_query = self.first_query(frame_id.0);
         let timestamps = self.ctx.info().timestamps;
         let timestamp = |index: u32| {
@@ -997,10 +1154,17 @@ impl Renderer {
         // query slot (frame − N) has finished; the buffer and pool are ours.
         unsafe {
             device.reset_query_pool(self.timestamps, first_query, TIMESTAMPS);
-            // The previous frame's uniform reads finish before the update overwrites them.
-            sync::memory_barrier(device, cmd, Access::UNIFORM_READ, Access::TRANSFER_WRITE);
+            // The previous frame's uniform and table reads finish before the updates overwrite
+            // them.
+            let reads = Access::UNIFORM_READ.and(Access::COMPUTE_READ).and(Access::FRAGMENT_READ);
+            sync::memory_barrier(device, cmd, reads, Access::TRANSFER_WRITE);
             device.cmd_update_buffer(cmd, uniforms.raw, 0, bytes_of(&frame));
-            sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, Access::UNIFORM_READ);
+            // vkCmdUpdateBuffer takes at most 65536 bytes (a multiple of 4) at a time.
+            let table = slice_bytes(&material_table);
+            for (k, chunk) in table.chunks(65536).enumerate() {
+                device.cmd_update_buffer(cmd, materials.raw, (k * 65536) as u64, chunk);
+            }
+            sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, reads);
         }
         timestamp(0);
         gbuffer.record(device, cmd, self.scene.as_ref().map(|s| &s.gpu));
@@ -1242,11 +1406,25 @@ impl Renderer {
                 [c(0), c(1), c(2), t[3] as f32 / 255.0]
             })
             .collect();
+        let mut facet = decode_rgba16f(&read(&images.facet, 8)?);
+        let facing = facet
+            .iter_mut()
+            .map(|f| {
+                let away = f[3].is_sign_negative();
+                f[3] = if f[3] == -1.0 { -1.0 } else { f[3].abs() };
+                if away {
+                    -1.0
+                } else {
+                    1.0
+                }
+            })
+            .collect();
         Ok(GBufferReadback {
             width: self.extent.width,
             height: self.extent.height,
             normal: decode_rgba16f(&read(&images.normal, 8)?),
-            facet: decode_rgba16f(&read(&images.facet, 8)?),
+            facet,
+            facing,
             surface,
             albedo,
         })
@@ -1376,10 +1554,43 @@ impl Drop for Renderer {
         }
         // SAFETY: our own pool, idle.
         unsafe { ctx.device().destroy_query_pool(self.timestamps, None) };
-        if let Some(buffer) = self.frame_uniforms.take() {
+        for buffer in [self.frame_uniforms.take(), self.materials.take()].into_iter().flatten() {
             ctx.destroy_buffer(buffer);
         }
     }
+}
+
+/// Each line type's ink (linear) and width in pixels on an output `height` pixels high (0
+/// when off), as the shaders take them.
+fn inks(lines: &[crate::style::LineType; 3], height: u32) -> [[f32; 4]; 3] {
+    let scale = height as f32 / 1080.0;
+    lines.map(|line| {
+        let ink = line.ink.map(srgb_to_linear);
+        let width = (line.width * scale).min(crate::style::MAX_LINE_WIDTH_PX);
+        [ink[0], ink[1], ink[2], if line.enabled { width } else { 0.0 }]
+    })
+}
+
+/// A material's entry of the material table on an output `height` pixels high.
+fn material_style(resolved: &crate::style::ResolvedMaterial, height: u32) -> MaterialStyle {
+    let mut m = MaterialStyle { ink: inks(&resolved.lines, height), ..Default::default() };
+    // Unused thresholds are +inf: the shader compares against all of them.
+    m.thresholds = [[f32::INFINITY; 4]; shared::MAX_STEP_LEVELS as usize / 4];
+    for (i, t) in resolved.steps.thresholds.iter().enumerate() {
+        m.thresholds[i / 4][i % 4] = *t;
+    }
+    for (i, l) in resolved.steps.levels.iter().enumerate() {
+        m.levels[i / 4][i % 4] = *l;
+    }
+    let wash = &resolved.wash;
+    let scale = height as f32 / 1080.0;
+    m.wash = [
+        if wash.enabled { wash.distance * scale } else { 0.0 },
+        wash.strength,
+        wash.curve,
+        resolved.steps.feather,
+    ];
+    m
 }
 
 /// Read-back `R16G16B16A16_SFLOAT` texels as f32.

@@ -34,6 +34,12 @@ pub struct StepFunction {
     /// The levels `k_s`, darkest band first: unitless factors, finite and ≥ 0, 1 to
     /// [`MAX_STEP_LEVELS`] of them. Default the paper's 0.1, 0.3, 0.6, 0.8, 1.0.
     pub levels: Vec<f32>,
+    /// How wide the transition between two bands is, in step-input units (Unity Toon Shader's
+    /// "step & feather"): the level ramps linearly from one band's to the next's over
+    /// `feather` around each threshold. Every band edge is anti-aliased whatever this is (the
+    /// ramp is at least the step input's change across one pixel); 0 adds nothing to that.
+    /// Range [0, 0.5]; default 0.04 in the `gongbi` preset, 0 in `paper`.
+    pub feather: f32,
 }
 
 impl StepFunction {
@@ -42,6 +48,7 @@ impl StepFunction {
         StepFunction {
             thresholds: vec![0.18, 0.46, 0.71, 0.84],
             levels: vec![0.1, 0.3, 0.6, 0.8, 1.0],
+            feather: 0.0,
         }
     }
 
@@ -75,6 +82,12 @@ impl StepFunction {
                 format!("{:?} (must be finite and ≥ 0)", self.levels),
             ));
         }
+        if !(0.0..=0.5).contains(&self.feather) {
+            return Err(Error::invalid(
+                "steps.feather",
+                format!("{} (allowed: 0 to 0.5)", self.feather),
+            ));
+        }
         Ok(())
     }
 
@@ -88,6 +101,34 @@ impl StepFunction {
     pub fn level(&self, x: f32) -> f32 {
         self.levels[self.index(x)]
     }
+
+    /// The level with soft band edges: `k_s(x)` wherever `x` is at least `width / 2` from
+    /// every threshold; within `width / 2` of a threshold the level ramps linearly from the
+    /// band below's to the band above's (half way at the threshold). Only a band's own
+    /// thresholds blend, with its neighbours. `width` ≤ 0 gives the hard step. The shading
+    /// pass computes the same, with `width = max(feather, the input's change over a pixel)`.
+    pub fn soft_level(&self, x: f32, width: f32) -> f32 {
+        let index = self.index(x);
+        let level = self.levels[index];
+        if width.is_nan() || width <= 0.0 {
+            return level;
+        }
+        let half = 0.5 * width;
+        if index > 0 && x - self.thresholds[index - 1] < half {
+            let t = (x - self.thresholds[index - 1]) / width + 0.5;
+            return mix(self.levels[index - 1], level, t);
+        }
+        if index < self.thresholds.len() && self.thresholds[index] - x < half {
+            let t = (x - self.thresholds[index]) / width + 0.5;
+            return mix(level, self.levels[index + 1], t);
+        }
+        level
+    }
+}
+
+/// GLSL's `mix`: `a · (1 − t) + b · t`.
+fn mix(a: f32, b: f32, t: f32) -> f32 {
+    a * (1.0 - t) + b * t
 }
 
 impl Default for StepFunction {
@@ -285,6 +326,25 @@ impl Silk {
     }
 }
 
+/// How the shading field is prepared before it is stepped (SPEC §5, "broad washes").
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Shading {
+    /// How far the shading normals and the curvature behind `k_v` are smoothed over the
+    /// surface, as a fraction of each mesh's bounding-box diagonal: the standard deviation of
+    /// the smoothing, so a scan's small bumps do not cut the bands into specks
+    /// ([`crate::smoothing`]). The geometry and the lines are not smoothed. 0 turns it off.
+    /// Range [0, 0.25]; default 0.03 in the `gongbi` preset, 0 in `paper` (the paper's field,
+    /// literally).
+    pub smoothing: f32,
+}
+
+impl Default for Shading {
+    fn default() -> Self {
+        Shading { smoothing: 0.03 }
+    }
+}
+
 /// 分染 graded wash (SPEC §5): each colour region deepens towards its outline, over a distance
 /// from the ink lines measured by the distance-field pass.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -323,6 +383,141 @@ impl Default for WaterLine {
     fn default() -> Self {
         WaterLine { enabled: true, width: 1.0 }
     }
+}
+
+/// What lies behind the model (SPEC §5, "transparent ground"). In style files `"silk"` or
+/// `"transparent"`; on the command line `--background`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Background {
+    /// The style's ground: the silk weave (or its image) when [`Silk::enabled`], else a plain
+    /// ground of [`Style::paper_color`].
+    #[default]
+    Silk,
+    /// Nothing: alpha 0 where neither model nor ink is, the ink's coverage at its
+    /// anti-aliased edges, 1 on the model (straight alpha: colour values are not
+    /// premultiplied). The silk, the wash and the water line stay on the model, which is
+    /// painted as on the silk ground.
+    Transparent,
+}
+
+/// One line type's overrides for a material: each key replaces the style's where given.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LineOverride {
+    /// Drawn or not.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub enabled: Option<bool>,
+    /// Width in px at 1080 p, range (0, 4].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<f32>,
+    /// The ink, sRGB (`"#RRGGBB"` in style files).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        with = "crate::style_file::hex_color_option"
+    )]
+    pub ink: Option<[f32; 3]>,
+}
+
+impl LineOverride {
+    fn apply(&self, line: &LineType) -> LineType {
+        LineType {
+            enabled: self.enabled.unwrap_or(line.enabled),
+            width: self.width.unwrap_or(line.width),
+            ink: self.ink.unwrap_or(line.ink),
+        }
+    }
+}
+
+/// A material's line overrides, per line type.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialLines {
+    /// Silhouettes the material's pixels carry.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub silhouette: Option<LineOverride>,
+    /// Creases on the material.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crease: Option<LineOverride>,
+    /// Material boundaries on the material's side.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<LineOverride>,
+}
+
+/// A material's step-function overrides.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StepsOverride {
+    /// Replaces [`StepFunction::thresholds`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thresholds: Option<Vec<f32>>,
+    /// Replaces [`StepFunction::levels`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub levels: Option<Vec<f32>>,
+    /// Replaces [`StepFunction::feather`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub feather: Option<f32>,
+}
+
+/// A material's wash overrides.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WashOverride {
+    /// Replaces [`Wash::enabled`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub enabled: Option<bool>,
+    /// Replaces [`Wash::distance`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distance: Option<f32>,
+    /// Replaces [`Wash::strength`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strength: Option<f32>,
+    /// Replaces [`Wash::curve`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curve: Option<f32>,
+}
+
+/// The overrides of one material (SPEC §5, "per-material style"): a `[materials."NAME"]`
+/// table of a style file. Every key is optional and replaces the style's value for the pixels
+/// of that material; what a material leaves out is the style's.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialStyle {
+    /// Its lines: each type's `enabled`, `width` and `ink`. A line belongs to the material of
+    /// the pixel that carries it: the nearer side of a silhouette or crease, either side of a
+    /// material boundary (each side draws its half). Screen-space lines only: object-space
+    /// lines ([`LineMethod::Object`]) take the style's.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub lines: MaterialLines,
+    /// Its step function.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steps: Option<StepsOverride>,
+    /// Its wash.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wash: Option<WashOverride>,
+    /// Its ambient factor `m.k_a` in [0, 1], in place of the material's own (and of an
+    /// [`Style::ambient_overrides`] entry).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k_a: Option<f32>,
+}
+
+fn is_default<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
+}
+
+/// What a material is painted with: the style's values with the material's overrides applied
+/// ([`Style::resolve`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResolvedMaterial {
+    /// Silhouette, crease and material-boundary lines.
+    pub lines: [LineType; 3],
+    /// The step function.
+    pub steps: StepFunction,
+    /// The wash.
+    pub wash: Wash,
+    /// The ambient factor override, if any.
+    pub k_a: Option<f32>,
 }
 
 /// The coordinates a style's light directions are in.
@@ -573,6 +768,8 @@ pub struct Style {
     /// σ, unitless: the curvature weight `k_v` spans `[1 − σ, 1]`, darkening concave folds; 0
     /// turns it off. Range [0, 1], default 0.35.
     pub curvature_strength: f32,
+    /// How the shading field is smoothed before it is stepped.
+    pub shading: Shading,
     /// The ground's colour (the silk's base colour, or the plain ground's), sRGB in [0, 1]
     /// (`"#RRGGBB"` in style files). Default `#ECE2CC`, a warm raw-silk tone.
     #[serde(with = "crate::style_file::hex_color")]
@@ -590,6 +787,19 @@ pub struct Style {
     pub ambient_overrides: Vec<(String, f32)>,
     /// The ink outlines.
     pub lines: Lines,
+    /// What lies behind the model: `"silk"` (the style's ground, default) or
+    /// `"transparent"`.
+    #[serde(default)]
+    pub background: Background,
+    /// Per-material overrides (`[materials."NAME"]` tables), by material name, sorted by
+    /// name. A name that no material of the scene has is a warning when the style meets the
+    /// scene, not an error. Default none.
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        with = "crate::style_file::materials_table"
+    )]
+    pub materials: Vec<(String, MaterialStyle)>,
     /// A light rig in place of the scene's lights; default none (the scene's). Neither preset
     /// has one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -615,14 +825,17 @@ impl Style {
     pub fn gongbi() -> Self {
         Style {
             step_input: StepInput::Lit,
-            steps: StepFunction::paper(),
+            steps: StepFunction { feather: 0.04, ..StepFunction::paper() },
             curvature_strength: 0.35,
+            shading: Shading::default(),
             paper_color: srgb_hex(0xECE2CC),
             silk: Silk::default(),
             wash: Wash::default(),
             water_line: WaterLine::default(),
             ambient_overrides: Vec::new(),
             lines: Lines::default(),
+            background: Background::Silk,
+            materials: Vec::new(),
             lights: None,
         }
     }
@@ -632,6 +845,8 @@ impl Style {
     pub fn paper() -> Self {
         Style {
             step_input: StepInput::Reflectance,
+            steps: StepFunction::paper(),
+            shading: Shading { smoothing: 0.0 },
             silk: Silk { enabled: false, ..Silk::default() },
             wash: Wash { enabled: false, ..Wash::default() },
             water_line: WaterLine { enabled: false, ..WaterLine::default() },
@@ -664,6 +879,7 @@ impl Style {
             ("wash.strength", self.wash.strength, 0.0, 1.0),
             ("wash.curve", self.wash.curve, 0.25, 4.0),
             ("water_line.width", self.water_line.width, 0.0, 4.0),
+            ("shading.smoothing", self.shading.smoothing, 0.0, crate::smoothing::MAX_SMOOTHING),
         ];
         for (key, value, lo, hi) in ranges {
             if !(lo..=hi).contains(&value) || (key == "water_line.width" && value == 0.0) {
@@ -682,6 +898,9 @@ impl Style {
                 format!("{:?} (each channel 0 to 1)", self.paper_color),
             ));
         }
+        for (name, material) in &self.materials {
+            self.validate_material(name, material)?;
+        }
         for (name, value) in &self.ambient_overrides {
             if !(0.0..=1.0).contains(value) {
                 return Err(Error::invalid(
@@ -693,25 +912,120 @@ impl Style {
         Ok(())
     }
 
+    /// Checks one material's overrides, each against its range, and the step function they
+    /// make with the style's; errors name `materials."NAME".key`.
+    fn validate_material(&self, name: &str, material: &MaterialStyle) -> Result<()> {
+        let key = |k: &str| format!("materials.{}.{k}", crate::style_file::quote_key(name));
+        let prefixed = |e: Error| match e {
+            Error::Invalid { what, reason } => Error::Invalid { what: key(&what), reason },
+            other => other,
+        };
+        let resolved = self.resolve(name);
+        let lines = Lines {
+            silhouette: resolved.lines[0],
+            crease: resolved.lines[1],
+            material: resolved.lines[2],
+            ..self.lines.clone()
+        };
+        lines.validate().map_err(prefixed)?;
+        resolved.steps.validate().map_err(prefixed)?;
+        for (k, value, lo, hi) in [
+            ("wash.distance", resolved.wash.distance, 1.0, 64.0),
+            ("wash.strength", resolved.wash.strength, 0.0, 1.0),
+            ("wash.curve", resolved.wash.curve, 0.25, 4.0),
+        ] {
+            if !(lo..=hi).contains(&value) {
+                return Err(Error::invalid(key(k), format!("{value} (allowed: {lo} to {hi})")));
+            }
+        }
+        if let Some(k_a) = material.k_a {
+            if !(0.0..=1.0).contains(&k_a) {
+                return Err(Error::invalid(key("k_a"), format!("{k_a} (allowed: 0 to 1)")));
+            }
+        }
+        Ok(())
+    }
+
     /// How far the distance field must reach on an output `height` pixels high, in pixels
-    /// (0: nothing needs it): the wash's distance, or the water line beyond the ink.
+    /// (0: nothing needs it): the longest wash of the style and its materials, or the water
+    /// line beyond the widest ink.
     pub fn distance_reach(&self, height: u32) -> f32 {
         let scale = height as f32 / 1080.0;
-        let wash = if self.wash.enabled { self.wash.distance * scale } else { 0.0 };
+        let washes = std::iter::once(self.wash)
+            .chain(self.materials.iter().map(|(name, _)| self.resolve(name).wash));
+        let wash = washes.filter(|w| w.enabled).map(|w| w.distance * scale).fold(0.0, f32::max);
         let water = if self.water_line.enabled {
-            self.lines.widest(height) * 0.5 + self.water_line.width * scale + 1.0
+            self.widest_line(height) * 0.5 + self.water_line.width * scale + 1.0
         } else {
             0.0
         };
         wash.max(water)
     }
 
-    /// The ambient factor for a material: the style's override, else the material's own.
+    /// The widest enabled line of the style and its materials on an output `height` pixels
+    /// high, in pixels.
+    pub fn widest_line(&self, height: u32) -> f32 {
+        let scale = height as f32 / 1080.0;
+        let materials = self.materials.iter().flat_map(|(name, _)| self.resolve(name).lines);
+        let widest = materials
+            .filter(|l| l.enabled)
+            .map(|l| (l.width * scale).min(MAX_LINE_WIDTH_PX))
+            .fold(0.0, f32::max);
+        widest.max(self.lines.widest(height))
+    }
+
+    /// The ambient factor for a material: its `[materials."NAME"]` table's `k_a`, else its
+    /// `ambient_overrides` entry, else the material's own.
     pub fn ambient_factor(&self, material: &crate::scene::Material) -> f32 {
+        if let Some(k_a) = self.material_style(&material.name).and_then(|m| m.k_a) {
+            return k_a;
+        }
         self.ambient_overrides
             .iter()
             .find(|(name, _)| *name == material.name)
             .map_or(material.ambient_factor, |(_, v)| *v)
+    }
+
+    /// The overrides of the material named `name`, if the style has any.
+    pub fn material_style(&self, name: &str) -> Option<&MaterialStyle> {
+        self.materials.iter().find(|(n, _)| n == name).map(|(_, m)| m)
+    }
+
+    /// What the material named `name` is painted with: the style's lines, steps and wash with
+    /// the material's overrides applied.
+    pub fn resolve(&self, name: &str) -> ResolvedMaterial {
+        let lines = [self.lines.silhouette, self.lines.crease, self.lines.material];
+        let Some(m) = self.material_style(name) else {
+            return ResolvedMaterial {
+                lines,
+                steps: self.steps.clone(),
+                wash: self.wash,
+                k_a: None,
+            };
+        };
+        let overrides = [m.lines.silhouette, m.lines.crease, m.lines.material];
+        let lines = std::array::from_fn(|t| overrides[t].map_or(lines[t], |o| o.apply(&lines[t])));
+        let mut steps = self.steps.clone();
+        if let Some(o) = &m.steps {
+            steps.thresholds = o.thresholds.clone().unwrap_or(steps.thresholds);
+            steps.levels = o.levels.clone().unwrap_or(steps.levels);
+            steps.feather = o.feather.unwrap_or(steps.feather);
+        }
+        let mut wash = self.wash;
+        if let Some(o) = &m.wash {
+            wash = Wash {
+                enabled: o.enabled.unwrap_or(wash.enabled),
+                distance: o.distance.unwrap_or(wash.distance),
+                strength: o.strength.unwrap_or(wash.strength),
+                curve: o.curve.unwrap_or(wash.curve),
+            };
+        }
+        ResolvedMaterial { lines, steps, wash, k_a: m.k_a }
+    }
+
+    /// The names of the style's `[materials."NAME"]` tables that none of `names` is.
+    pub fn unknown_materials<'a>(&'a self, names: &[&str]) -> Vec<&'a str> {
+        self.materials.iter().map(|(n, _)| n.as_str()).filter(|n| !names.contains(n)).collect()
     }
 }
 
@@ -738,10 +1052,13 @@ mod tests {
         steps.thresholds[2] = 0.2;
         let message = steps.validate().unwrap_err().to_string();
         assert!(message.contains("steps.thresholds"), "{message}");
-        let steps = StepFunction { thresholds: vec![0.5], levels: vec![1.0] };
+        let steps = StepFunction { thresholds: vec![0.5], levels: vec![1.0], feather: 0.0 };
         assert!(steps.validate().unwrap_err().to_string().contains("1 thresholds for 1 levels"));
-        let steps =
-            StepFunction { thresholds: (0..16).map(|i| i as f32).collect(), levels: vec![0.5; 17] };
+        let steps = StepFunction {
+            thresholds: (0..16).map(|i| i as f32).collect(),
+            levels: vec![0.5; 17],
+            feather: 0.0,
+        };
         assert!(steps.validate().is_err());
         assert!(Style { curvature_strength: 1.5, ..Style::gongbi() }.validate().is_err());
         assert!(Style::preset("watercolour").unwrap_err().to_string().contains("gongbi, paper"));

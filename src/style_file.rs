@@ -135,7 +135,8 @@ fn merge<'a>(base: &mut DeTable<'a>, user: DeTable<'a>) {
 /// The dotted path of the deepest key in `table` whose key or value holds byte `offset`.
 fn key_at(table: &DeTable<'_>, offset: usize) -> Option<String> {
     for (key, value) in table {
-        let name = key.get_ref().as_ref();
+        let name = quote_key(key.get_ref().as_ref());
+        let name = name.as_str();
         if let DeValue::Table(inner) = value.get_ref() {
             if let Some(path) = key_at(inner, offset) {
                 return Some(format!("{name}.{path}"));
@@ -148,12 +149,48 @@ fn key_at(table: &DeTable<'_>, offset: usize) -> Option<String> {
     None
 }
 
+/// A key as a part of a dotted path: bare when TOML allows (`A-Za-z0-9_-`), else quoted.
+pub fn quote_key(name: &str) -> String {
+    let bare = !name.is_empty()
+        && name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-');
+    if bare {
+        name.to_owned()
+    } else {
+        format!("{name:?}")
+    }
+}
+
+/// The parts of a dotted path, with quoted parts (`materials."lotus bud".k_a`) unquoted.
+fn split_key(key: &str) -> Vec<String> {
+    let mut parts = Vec::new();
+    let mut rest = key;
+    while !rest.is_empty() {
+        if let Some(quoted) = rest.strip_prefix('"') {
+            let end = quoted.find('"').unwrap_or(quoted.len());
+            parts.push(quoted[..end].to_owned());
+            rest = quoted.get(end + 1..).unwrap_or("");
+            // What follows a quoted part up to the next dot (an index such as `[1]`).
+            let next = rest.find('.').unwrap_or(rest.len());
+            if let Some(last) = parts.last_mut() {
+                last.push_str(&rest[..next]);
+            }
+            rest = rest.get(next + 1..).unwrap_or("");
+        } else {
+            let end = rest.find('.').unwrap_or(rest.len());
+            parts.push(rest[..end].to_owned());
+            rest = rest.get(end + 1..).unwrap_or("");
+        }
+    }
+    parts
+}
+
 /// The span of the value at dotted path `key` in `table` (a part may index an array of
-/// tables: `lights.directional[1].intensity`), or of the nearest enclosing value the file
-/// holds that is not a table.
+/// tables: `lights.directional[1].intensity`, and be quoted: `materials."lotus bud".k_a`), or
+/// of the nearest enclosing value the file holds that is not a table.
 fn span_of(table: &DeTable<'_>, key: &str) -> Option<Range<usize>> {
     let mut table = table;
-    let mut parts = key.split('.').peekable();
+    let parts = split_key(key);
+    let mut parts = parts.iter().map(String::as_str).peekable();
     while let Some(part) = parts.next() {
         let (name, index) = match part.strip_suffix(']').and_then(|p| p.split_once('[')) {
             Some((name, index)) => (name, index.parse::<usize>().ok()),
@@ -237,6 +274,53 @@ pub mod hex_color {
             }
         }
         deserializer.deserialize_str(Hex)
+    }
+}
+
+/// Optional colours in style files, as [`hex_color`].
+pub mod hex_color_option {
+    use serde::{Deserializer, Serializer};
+
+    /// Serde's `serialize_with` (only called for `Some`: the field skips `None`).
+    pub fn serialize<S: Serializer>(
+        color: &Option<[f32; 3]>,
+        serializer: S,
+    ) -> Result<S::Ok, S::Error> {
+        match color {
+            Some(color) => super::hex_color::serialize(color, serializer),
+            None => serializer.serialize_none(),
+        }
+    }
+
+    /// Serde's `deserialize_with`: a present key is a colour.
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Option<[f32; 3]>, D::Error> {
+        super::hex_color::deserialize(deserializer).map(Some)
+    }
+}
+
+/// `materials` in style files: a table of `[materials."NAME"]` tables.
+pub mod materials_table {
+    use std::collections::BTreeMap;
+
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    use crate::style::MaterialStyle;
+
+    /// Serde's `serialize_with`.
+    pub fn serialize<S: Serializer>(
+        materials: &[(String, MaterialStyle)],
+        serializer: S,
+    ) -> Result<S::Ok, S::Error> {
+        serializer.collect_map(materials.iter().map(|(name, style)| (name, style)))
+    }
+
+    /// Serde's `deserialize_with`: the entries sorted by name.
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Vec<(String, MaterialStyle)>, D::Error> {
+        Ok(BTreeMap::<String, MaterialStyle>::deserialize(deserializer)?.into_iter().collect())
     }
 }
 

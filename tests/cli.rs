@@ -43,7 +43,11 @@ fn render_writes_the_default_scene_and_its_camera() {
         camera.to_str().unwrap(),
     ]);
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
-    assert!(output.stderr.is_empty(), "{}", String::from_utf8_lossy(&output.stderr));
+    // One line says what was written: the path, the size, the time.
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    let said = format!("gongbi: wrote {} (200×120, ", png.display());
+    assert!(stderr.starts_with(&said) && stderr.trim_end().ends_with(" s)"), "{stderr}");
     let image = image::open(&png).unwrap().to_rgba8();
     assert_eq!(image.dimensions(), (200, 120));
     let painted = image.pixels().filter(|p| p.0 != image.get_pixel(0, 0).0).count();
@@ -140,8 +144,10 @@ fn a_turntable_writes_numbered_frames_around_the_model() {
     let args = ["render", "-o", out.to_str().unwrap(), "--width", "64", "--height", "48"];
     let output = gongbi(&[&args[..], &["--turntable", "4"]].concat());
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
-    // stderr is not a terminal here: no progress bar.
-    assert!(output.stderr.is_empty(), "{}", String::from_utf8_lossy(&output.stderr));
+    // stderr is not a terminal here: no progress bar, only the line that says what was written.
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    let said = format!("gongbi: wrote 4 frames in {} (64×48, ", dir.display());
+    assert!(stderr.starts_with(&said) && stderr.lines().count() == 1, "{stderr}");
     assert!(!out.exists());
     let frames: Vec<_> = (0..4)
         .map(|i| {
@@ -293,4 +299,82 @@ fn bench_json_has_the_passes_and_the_forward_baseline() {
     assert_eq!(json["skipped"], serde_json::json!(["contours"]), "{json}");
     assert_eq!((json["width"].as_u64(), json["height"].as_u64()), (Some(64), Some(48)));
     assert!(json["triangles"].as_u64().is_some_and(|t| t > 1000));
+}
+
+/// The format follows the extension; a JPEG replaces a JPEG; a file that cannot be written
+/// leaves the old one as it was.
+#[test]
+fn images_are_written_whole_in_the_format_their_name_says() {
+    let dir = scratch("formats");
+    let jpg = dir.join("picture.jpg");
+    let small = ["--width", "96", "--height", "64"];
+    for _ in 0..2 {
+        // The second run replaces the first's JPEG (once failed with "Jpeg does not support
+        // Rgba8", leaving the old file truncated).
+        let output = gongbi(&[&["render", "-o", jpg.to_str().unwrap()], &small[..]].concat());
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        let image = image::open(&jpg).unwrap();
+        assert_eq!(image.color(), image::ColorType::Rgb8);
+        assert_eq!((image.width(), image.height()), (96, 64));
+    }
+    let before = std::fs::read(&jpg).unwrap();
+    // A transparent JPEG and an unknown format are refused before anything is written.
+    let output = gongbi(
+        &[&["render", "-o", jpg.to_str().unwrap(), "--background", "transparent"], &small[..]]
+            .concat(),
+    );
+    assert_one_line_error(&output, "transparent");
+    let bmp = dir.join("picture.bmp");
+    std::fs::write(&bmp, b"not an image, but someone's file").unwrap();
+    let output = gongbi(&[&["render", "-o", bmp.to_str().unwrap()], &small[..]].concat());
+    assert_one_line_error(&output, "cannot write .bmp images");
+    assert_eq!(std::fs::read(&bmp).unwrap(), b"not an image, but someone's file");
+    assert_eq!(std::fs::read(&jpg).unwrap(), before);
+    // Nothing but the two files is in the folder: no temporary file was left behind.
+    let mut names: Vec<_> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    names.sort();
+    assert_eq!(names, ["picture.bmp", "picture.jpg"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A size whose images do not fit the device's memory is refused before anything is
+/// allocated, in one line naming the size and both amounts.
+#[test]
+fn a_size_beyond_the_devices_memory_is_refused() {
+    let output =
+        gongbi(&["render", "-o", "/dev/null/never.png", "--width", "16384", "--height", "16384"]);
+    assert_one_line_error(&output, "16384x16384 needs ");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("GB of images, the device has "), "{stderr}");
+}
+
+/// `--background transparent`: alpha 0 on the ground, 255 on the model, and a turntable
+/// says where its frames went.
+#[test]
+fn a_transparent_turntable_says_what_it_wrote() {
+    let dir = scratch("transparent");
+    let output = gongbi(&[
+        "render",
+        "--turntable",
+        "2",
+        "--background",
+        "transparent",
+        "-o",
+        &format!("{}/", dir.display()),
+        "--width",
+        "96",
+        "--height",
+        "64",
+    ]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.starts_with(&format!("gongbi: wrote 2 frames in {}", dir.display())),
+        "{stderr}"
+    );
+    let frame = image::open(dir.join("frame-001.png")).unwrap().to_rgba8();
+    assert_eq!(frame.get_pixel(0, 0).0[3], 0);
+    assert_eq!(frame.get_pixel(48, 40).0[3], 255);
+    std::fs::remove_dir_all(&dir).ok();
 }

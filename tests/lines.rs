@@ -214,7 +214,7 @@ fn ink_coverage_matches_the_reference_and_lines_scale_with_height() {
         let flags = renderer.read_edges().unwrap();
         let widths = style.lines.scaled_widths(h);
         let radius = gongbi::passes::composite::ink_radius(widths);
-        let coverage = reference::ink_coverage(&flags, w, h, widths, radius);
+        let coverage = reference::ink_coverage(&flags, w, h, &renderer.ink_widths(), radius);
         let paper = Vec3::from(style.paper_color.map(srgb_to_linear));
         let colors = line_colors().map(|c| Vec3::from(c.map(|v| srgb_to_linear(v as f32 / 255.0))));
         for (i, pixel) in image.pixels().enumerate() {
@@ -260,7 +260,9 @@ fn disabled_line_types_draw_no_ink() {
 #[test]
 fn degenerate_gbuffer_normals_make_no_nan_and_no_flood_of_lines() {
     // A G-buffer as the GPU could never write it, straight into the reference: zero and NaN
-    // normals must neither panic nor mark every pixel. The shader has the same guards.
+    // normals must neither panic nor mark every pixel. The shader has the same guards. (The
+    // silhouette test reads only the sign of n·v, which the G-buffer pass makes, so the shading
+    // normals here do not reach it; the facets do.)
     let (w, h) = (16u32, 8u32);
     let n = (w * h) as usize;
     let gbuffer = GBufferReadback {
@@ -272,6 +274,7 @@ fn degenerate_gbuffer_normals_make_no_nan_and_no_flood_of_lines() {
         facet: (0..n)
             .map(|i| if i % 3 == 0 { [0.0, 0.0, 0.0, 0.0] } else { [f32::NAN; 4] })
             .collect(),
+        facing: vec![1.0; n],
         surface: vec![[2.0, 1.0]; n],
         albedo: vec![[0.5; 4]; n],
     };
@@ -285,6 +288,6 @@ fn degenerate_gbuffer_normals_make_no_nan_and_no_flood_of_lines() {
     let crease_or_silhouette =
         flags.iter().filter(|f| *f & (EDGE_CREASE | EDGE_SILHOUETTE) != 0).count();
     assert_eq!(crease_or_silhouette, 0, "degenerate normals made lines: {flags:?}");
-    let coverage = reference::ink_coverage(&flags, w, h, [1.0; 3], 1);
+    let coverage = reference::ink_coverage(&flags, w, h, &[[1.0; 3]], 1);
     assert!(coverage.iter().flatten().all(|c| c.is_finite()));
 }

@@ -228,3 +228,58 @@ fn a_silk_image_replaces_the_weave_and_a_missing_one_is_named() {
     common::assert_silent(&ctx.validation());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `background = "transparent"`: alpha 0 where neither model nor ink is, 255 on the model,
+/// the silhouette ink's coverage (straight alpha, the ink's colour) on the ground beside the
+/// outline; the model itself painted exactly as on the silk (its silk, wash and water line).
+#[test]
+fn a_transparent_ground_keeps_the_model_and_its_inks_coverage() {
+    let ctx = common::context();
+    let sphere = shapes::uv_sphere(Vec3::ZERO, 1.2, 48, 24);
+    let scene = common::one_mesh_scene(
+        shapes::mesh("sphere", &sphere, 0).unwrap(),
+        Material { diffuse: [0.6, 0.35, 0.3], ..Material::default() },
+        Lights::default(),
+    );
+    let (w, h) = (400, 400);
+    let mut silk = Style::gongbi();
+    // 4 px at 1080 p is 1.5 px here: the outline's ink covers a quarter of the ground pixels
+    // beside it.
+    silk.lines.silhouette.width = 4.0;
+    let transparent = Style { background: gongbi::style::Background::Transparent, ..silk.clone() };
+    let mut renderer = common::renderer(&ctx, &scene, w, h, silk);
+    let on_silk = renderer.render(&camera()).unwrap();
+    renderer.set_style(transparent).unwrap();
+    let image = renderer.render(&camera()).unwrap();
+    let g = renderer.read_gbuffer().unwrap();
+    let flags = renderer.read_edges().unwrap();
+    let coverage = gongbi::reference::ink_coverage(&flags, w, h, &renderer.ink_widths(), 1);
+    let ink = gongbi::reference::linear_to_srgb8(glam::Vec3::from(
+        Style::gongbi().lines.silhouette.ink.map(gongbi::reference::srgb_to_linear),
+    ));
+    let mut fractional = 0;
+    for (i, pixel) in image.pixels().enumerate() {
+        let alpha = pixel[3];
+        if g.surface[i][0] > 0.0 {
+            assert_eq!(alpha, 255, "pixel {i} of the model");
+            assert_eq!(pixel.0, on_silk.as_raw()[i * 4..i * 4 + 4], "pixel {i}: as on the silk");
+            continue;
+        }
+        let expected = (coverage[i][0] * 255.0).round() as i32;
+        assert!(
+            (alpha as i32 - expected).abs() <= 1,
+            "pixel {i}: alpha {alpha}, coverage {expected}"
+        );
+        if alpha > 0 {
+            // Straight alpha: the colour is the ink's whatever the coverage.
+            let close = (0..3).all(|k| (pixel[k] as i32 - ink[k] as i32).abs() <= 2);
+            assert!(close, "pixel {i}: {pixel:?}, ink {ink:?}");
+            fractional += usize::from(alpha < 255);
+        }
+    }
+    assert_eq!(image.get_pixel(0, 0).0[3], 0);
+    assert_eq!(image.get_pixel(w - 1, h - 1).0[3], 0);
+    assert_eq!(image.get_pixel(w / 2, h / 2).0[3], 255);
+    assert!(fractional > 100, "{fractional} pixels of fractional alpha along the outline");
+    common::assert_silent(&ctx.validation());
+}

@@ -13,7 +13,9 @@ fn scene(scale: f32) -> Scene {
 /// The same two shapes from 1e-18 to 1e18 times their size, each framed by the default
 /// camera: every frame is the unit-scale frame but for at most 0.1 % of its pixels (where the
 /// positions' rounding at that scale moves a line's edge; on lavapipe one pixel at 1e-18, none
-/// elsewhere).
+/// elsewhere), and for pixels off by 1/255 on at most 1 %: the band edges are soft, so the
+/// step input's rounding at another scale (the positions, the smoothing's solve) moves their
+/// blend continuously instead of flipping a hard edge (19 such pixels at 1e-18 on lavapipe).
 #[test]
 fn a_model_paints_the_same_at_any_scale_from_1e_minus_18_to_1e18() {
     let ctx = common::context();
@@ -31,10 +33,11 @@ fn a_model_paints_the_same_at_any_scale_from_1e_minus_18_to_1e18() {
         let diff: Vec<u8> =
             image.as_raw().iter().zip(unit.as_raw()).map(|(a, b)| a.abs_diff(*b)).collect();
         let max = diff.iter().copied().max().unwrap_or(0);
-        let off = diff.chunks(4).filter(|px| px.iter().any(|&d| d > 0)).count();
+        let off = diff.chunks(4).filter(|px| px.iter().any(|&d| d > 1)).count();
+        let nudged = diff.chunks(4).filter(|px| px.contains(&1)).count();
         assert!(
-            off * 1000 <= diff.len() / 4,
-            "1e{exponent}: {off} pixels differ, by up to {max}/255"
+            off * 1000 <= diff.len() / 4 && nudged * 100 <= diff.len() / 4,
+            "1e{exponent}: {off} pixels differ by more than 1/255 (up to {max}), {nudged} by 1"
         );
     }
     common::assert_silent(&ctx.validation());

@@ -69,61 +69,85 @@ fn ramp_scene() -> (Scene, gongbi::Camera) {
     (scene, camera)
 }
 
-/// Texel `i` of `g`, its view-space position from the depth and `tan_half_fov`.
-fn texel(g: &gongbi::renderer::GBufferReadback, i: usize, tan_half_fov: [f32; 2]) -> ShadingTexel {
-    let [nx, ny, nz, k_v] = g.normal[i];
-    let [r, gg, b, _] = g.albedo[i];
-    let (x, y) = (i as u32 % g.width, i as u32 / g.width);
-    let ray = reference::view_ray(x, y, g.width, g.height, tan_half_fov);
-    ShadingTexel {
-        normal: Vec3::new(nx, ny, nz),
-        curvature_weight: k_v,
-        ambient_factor: g.surface[i][1],
-        diffuse: Vec3::new(r, gg, b),
-        position: ray * g.surface[i][0],
-    }
-}
-
 /// Compares every geometry pixel's level and colour with the reference; returns the levels
 /// seen. Pixels whose `Lit` exposure lies within `band` of a threshold may differ in level by
 /// float rounding (GPU and CPU evaluate dot products in different orders); they are counted,
 /// and must be rare.
+///
+/// Band edges are soft (`steps.feather` and the anti-aliasing): away from them every pixel
+/// must equal the hard reference (within 1 in 255, the sRGB rounding); on them it must lie
+/// between its band's colour and its neighbour's, and equal the reference of the soft edge
+/// (`reference::shade_soft` with `reference::edge_widths`, which recomputes the GPU's
+/// derivatives from the readback) within 2 in 255.
 fn compare(renderer: &mut Renderer, camera: &gongbi::Camera, band: f32) -> [usize; 16] {
+    compare_edges(renderer, camera, band).0
+}
+
+/// [`compare`], and how many pixels lie on a soft band edge.
+fn compare_edges(
+    renderer: &mut Renderer,
+    camera: &gongbi::Camera,
+    band: f32,
+) -> ([usize; 16], usize) {
     let image = renderer.render(camera).expect("render");
     let gbuffer = renderer.read_gbuffer().expect("gbuffer");
     let shaded = renderer.read_shaded().expect("shaded");
     let inputs = renderer.shading_inputs(camera);
     let tan_half_fov = renderer.edge_params(camera).tan_half_fov;
+    let widths = reference::edge_widths(&inputs, &gbuffer, tan_half_fov);
     let mut levels = [0usize; 16];
-    let (mut geometry, mut near_threshold) = (0, 0);
+    let (mut geometry, mut near_threshold, mut on_edge) = (0, 0, 0);
     for (i, pixel) in image.pixels().enumerate() {
-        if gbuffer.surface[i][0] <= 0.0 {
+        let Some(texel) = ShadingTexel::of(&gbuffer, i, tan_half_fov) else {
             assert_eq!(shaded[i][3], -1.0, "pixel {i}: background must have level -1");
             continue;
-        }
+        };
         geometry += 1;
-        let texel = texel(&gbuffer, i, tan_half_fov);
-        let (level, radiance) = reference::shade(&inputs, &texel);
+        let (level, hard) = reference::shade(&inputs, &texel);
+        let (_, soft) = reference::shade_soft(&inputs, &texel, widths[i]);
         let gpu_level = shaded[i][3] as usize;
         if gpu_level != level {
             let e = reference::exposure(&inputs, &texel);
+            let steps = inputs.steps_of(texel.material);
             let close = inputs.style.step_input == StepInput::Lit
-                && inputs.style.steps.thresholds.iter().any(|t| (e - t).abs() < band);
+                && steps.thresholds.iter().any(|t| (e - t).abs() < band);
             assert!(close, "pixel {i}: GPU level {gpu_level}, reference {level} ({texel:?})");
             near_threshold += 1;
             continue;
         }
         levels[level] += 1;
-        let expected = linear_to_srgb8(radiance);
-        for c in 0..3 {
-            let diff = (pixel[c] as i32 - expected[c] as i32).abs();
-            assert!(diff <= 1, "pixel {i} channel {c}: GPU {pixel:?}, reference {expected:?}");
+        let close = |expected: [u8; 3], tolerance: i32| {
+            (0..3).all(|c| (pixel[c] as i32 - expected[c] as i32).abs() <= tolerance)
+        };
+        if soft == hard {
+            let expected = linear_to_srgb8(hard);
+            assert!(close(expected, 1), "pixel {i}: GPU {pixel:?}, reference {expected:?}");
+            continue;
         }
+        on_edge += 1;
+        // Between this band's colour and a neighbour's.
+        let steps = inputs.steps_of(texel.material);
+        let unstepped = reference::unstepped(&inputs, &texel);
+        let scale = |k: f32| linear_to_srgb8(unstepped * k);
+        let neighbours = [level.saturating_sub(1), (level + 1).min(steps.levels.len() - 1)];
+        let between = neighbours.iter().any(|&n| {
+            let (a, b) = (scale(steps.levels[level]), scale(steps.levels[n]));
+            (0..3).all(|c| {
+                let (lo, hi) = (a[c].min(b[c]) as i32 - 1, a[c].max(b[c]) as i32 + 1);
+                (lo..=hi).contains(&(pixel[c] as i32))
+            })
+        });
+        assert!(between, "pixel {i} on a band edge: GPU {pixel:?} not between its levels");
+        let expected = linear_to_srgb8(soft);
+        assert!(
+            close(expected, 2),
+            "pixel {i} on a band edge: GPU {pixel:?}, reference {expected:?}"
+        );
     }
     assert!(geometry > 0, "nothing was drawn");
     assert!(near_threshold * 1000 <= geometry, "{near_threshold} of {geometry} pixels off");
     common::assert_silent(&renderer.context().validation());
-    levels
+    (levels, on_edge)
 }
 
 #[test]
@@ -177,8 +201,11 @@ fn custom_step_lists_are_used() {
     let ctx = common::context();
     let (scene, camera) = ramp_scene();
     let mut style = shading_only(Style::paper());
-    style.steps =
-        gongbi::style::StepFunction { thresholds: vec![0.25, 0.5], levels: vec![0.2, 0.5, 0.9] };
+    style.steps = gongbi::style::StepFunction {
+        thresholds: vec![0.25, 0.5],
+        levels: vec![0.2, 0.5, 0.9],
+        feather: 0.0,
+    };
     let mut renderer = common::renderer(&ctx, &scene, RAMP_W, RAMP_H, style);
     let levels = compare(&mut renderer, &camera, 1e-5);
     assert!(
@@ -372,4 +399,39 @@ fn point_lights_match_the_reference_and_turn_the_bands_round_them() {
     let message = renderer.set_lights(&point_at(Vec3::NAN)).unwrap_err().to_string();
     assert!(message.contains("lights.point[0]"), "{message}");
     common::assert_silent(&ctx.validation());
+}
+
+/// Band edges are anti-aliased over about one pixel at every output size (the step input's
+/// change across a pixel), and `steps.feather` widens them; both match the reference.
+#[test]
+fn band_edges_are_about_a_pixel_wide_at_every_size_and_feathered_wider() {
+    let ctx = common::context();
+    let sphere = shapes::uv_sphere(Vec3::ZERO, 1.0, 64, 32);
+    let material = Material { diffuse: [0.6, 0.3, 0.2], ..Material::default() };
+    let scene = common::one_mesh_scene(
+        shapes::mesh("sphere", &sphere, 0).unwrap(),
+        material,
+        Lights::default(),
+    );
+    let camera = common::front_camera(4.0, 35.0);
+    let edge_share = |feather: f32, w: u32, h: u32| {
+        let mut style = shading_only(Style::gongbi());
+        style.steps.feather = feather;
+        let mut renderer = common::renderer(&ctx, &scene, w, h, style);
+        let (_, on_edge) = compare_edges(&mut renderer, &camera, 1e-4);
+        let bands: Vec<Option<u32>> = renderer
+            .read_shaded()
+            .unwrap()
+            .iter()
+            .map(|t| (t[3] >= 0.0).then_some(t[3] as u32))
+            .collect();
+        let quality = gongbi::bands::band_quality(&bands, w as usize, h as usize);
+        on_edge as f64 / quality.boundary_px as f64
+    };
+    for (w, h) in [(160, 120), (480, 360)] {
+        let share = edge_share(0.0, w, h);
+        assert!((0.7..2.5).contains(&share), "{w}x{h}: {share} soft pixels per boundary pixel");
+    }
+    let feathered = edge_share(0.1, 160, 120);
+    assert!(feathered > 3.0, "feather 0.1: {feathered} soft pixels per boundary pixel");
 }

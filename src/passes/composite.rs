@@ -139,12 +139,14 @@ pub struct Layers {
     pub wash: bool,
     /// The 留水线 water line.
     pub water_line: bool,
+    /// A transparent ground in place of the silk around the model.
+    pub transparent: bool,
 }
 
 impl Default for Layers {
-    /// Every layer, the weave for the silk.
+    /// Every layer, the weave for the silk, on the silk ground.
     fn default() -> Self {
-        Layers { silk: SilkLayer::Weave, wash: true, water_line: true }
+        Layers { silk: SilkLayer::Weave, wash: true, water_line: true, transparent: false }
     }
 }
 
@@ -156,7 +158,14 @@ impl Layers {
             (true, false) => SilkLayer::Weave,
             (true, true) => SilkLayer::Image,
         };
-        Layers { silk, wash: style.wash.enabled, water_line: style.water_line.enabled }
+        let materials = style.materials.iter().map(|(name, _)| style.resolve(name).wash);
+        let wash = std::iter::once(style.wash).chain(materials).any(|w| w.enabled);
+        Layers {
+            silk,
+            wash,
+            water_line: style.water_line.enabled,
+            transparent: style.background == crate::style::Background::Transparent,
+        }
     }
 }
 
@@ -194,7 +203,7 @@ pub fn ink_radius(widths: [f32; 3]) -> u32 {
     ((widest * 0.5 + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_INK_RADIUS)
 }
 
-const BINDINGS: [descriptors::Binding; 9] = [
+const BINDINGS: [descriptors::Binding; 10] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::FRAGMENT),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
@@ -204,6 +213,7 @@ const BINDINGS: [descriptors::Binding; 9] = [
     (6, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (7, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
     (8, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (9, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::FRAGMENT),
 ];
 
 /// Whether a format stores sRGB-encoded values (the hardware encodes on write).
@@ -232,8 +242,8 @@ pub struct CompositeInputs<'a> {
     pub contours: &'a ContourPass,
     /// The silk image (or a white texel) and its sampler.
     pub silk: (vk::ImageView, vk::Sampler),
-    /// The frame uniforms.
-    pub frame_uniforms: vk::Buffer,
+    /// The frame uniforms and the material table.
+    pub buffers: crate::passes::FrameBuffers,
 }
 
 /// The composite pass, built for one target format.
@@ -300,6 +310,11 @@ impl CompositePass {
             vk::Bool32::from(variant.layers.wash),
             vk::Bool32::from(variant.layers.water_line),
             vk::Bool32::from(variant.object_lines),
+            if variant.layers.transparent {
+                shared::GROUND_TRANSPARENT
+            } else {
+                shared::GROUND_SILK
+            },
         ];
         let entries: Vec<_> = (0..constants.len() as u32)
             .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
@@ -331,7 +346,7 @@ impl CompositePass {
             device,
             set.set,
             &[
-                (0, Resource::UniformBuffer(inputs.frame_uniforms)),
+                (0, Resource::UniformBuffer(inputs.buffers.frame_uniforms)),
                 (1, Resource::StorageImage(inputs.gbuffer.normal.view)),
                 (2, Resource::StorageImage(inputs.gbuffer.facet.view)),
                 (3, Resource::StorageImage(inputs.gbuffer.surface.view)),
@@ -340,6 +355,7 @@ impl CompositePass {
                 (6, Resource::StorageImage(inputs.distance.seeds.view)),
                 (7, Resource::SampledImage(inputs.silk.0, inputs.silk.1)),
                 (8, Resource::StorageImage(inputs.contours.contours.view)),
+                (9, Resource::StorageBuffer(inputs.buffers.materials)),
             ],
         );
     }

@@ -1,7 +1,9 @@
 //! The edge-detection pass (compute): SPEC §4's silhouette, crease and material-boundary tests
 //! between each pixel and its 4-neighbours in the G-buffer, into `edges` (`R32_UINT`, the
-//! `EDGE_*` bits of `glsl/shared.h`). A pair's line goes on its nearer pixel; the composite
-//! turns the bits into anti-aliased ink. [`crate::reference::edge_flags`] is its CPU reference.
+//! `EDGE_*` bits of `glsl/shared.h`, and the pixel's material id). A pair's line goes on its
+//! nearer pixel; the composite turns the bits into anti-aliased ink of that pixel's
+//! material's width and colour (none for a line type the material has off, though the wash
+//! still deepens towards it). [`crate::reference::edge_flags`] is its CPU reference.
 
 use ash::vk;
 
@@ -9,7 +11,7 @@ use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::memory::{Image, ImageDesc};
-use crate::passes::gbuffer::GBuffer;
+use crate::passes::{gbuffer::GBuffer, FrameBuffers};
 use crate::pipeline::ComputeKernel;
 use crate::shaders::{shared::EDGE_GROUP_SIZE, spirv};
 use crate::sync::{self, Access};
@@ -34,8 +36,8 @@ pub struct EdgePass {
 }
 
 impl EdgePass {
-    /// Creates the pass reading `gbuffer` and the frame uniforms.
-    pub fn new(ctx: &Context, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) -> Result<Self> {
+    /// Creates the pass reading `gbuffer` and `buffers`.
+    pub fn new(ctx: &Context, gbuffer: &GBuffer, buffers: FrameBuffers) -> Result<Self> {
         ctx.require_format(
             EDGES_FORMAT,
             vk::FormatFeatureFlags::STORAGE_IMAGE | vk::FormatFeatureFlags::TRANSFER_SRC,
@@ -45,7 +47,7 @@ impl EdgePass {
         match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 0, spirv::EDGES_COMP, &[0]) {
             Ok(kernel) => {
                 let pass = EdgePass { kernel, edges };
-                pass.write_set(ctx.device(), gbuffer, frame_uniforms);
+                pass.write_set(ctx.device(), gbuffer, buffers);
                 Ok(pass)
             }
             Err(e) => {
@@ -55,12 +57,12 @@ impl EdgePass {
         }
     }
 
-    fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) {
+    fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, buffers: FrameBuffers) {
         descriptors::write(
             device,
             self.kernel.sets[0],
             &[
-                (0, Resource::UniformBuffer(frame_uniforms)),
+                (0, Resource::UniformBuffer(buffers.frame_uniforms)),
                 (1, Resource::StorageImage(gbuffer.normal.view)),
                 (2, Resource::StorageImage(gbuffer.facet.view)),
                 (3, Resource::StorageImage(gbuffer.surface.view)),
@@ -77,10 +79,10 @@ impl EdgePass {
         ctx: &Context,
         edges: Image,
         gbuffer: &GBuffer,
-        frame_uniforms: vk::Buffer,
+        buffers: FrameBuffers,
     ) {
         ctx.destroy_image(std::mem::replace(&mut self.edges, edges));
-        self.write_set(ctx.device(), gbuffer, frame_uniforms);
+        self.write_set(ctx.device(), gbuffer, buffers);
     }
 
     /// Records the pass, or with `needed` false only moves `edges` to `GENERAL` (no data: with

@@ -7,8 +7,8 @@
 //!
 //! | image | format | contents |
 //! |---|---|---|
-//! | `normal` | `R16G16B16A16_SFLOAT` | xyz: shading normal, view space, unit; w: `k_v` |
-//! | `facet` | `R16G16B16A16_SFLOAT` | xyz: facet normal, view space, facing the viewer; w: material id (−1: background; exact up to 2048) |
+//! | `normal` | `R16G16B16A16_SFLOAT` | xyz: shading normal (smoothed by `shading.smoothing`), view space, unit; w: `k_v` (from the smoothed curvature) |
+//! | `facet` | `R16G16B16A16_SFLOAT` | xyz: facet normal, view space, facing the viewer; w: material id (−1: background; exact up to 2048), its sign bit set where the mesh's own (unsmoothed) shading normal faces away from the eye (n·v < 0: the silhouette test's input, made once here) |
 //! | `surface` | `R32G32_SFLOAT` | x: linear view depth (0: background); y: `k_a` in full f32, so `k_s(k_a)` matches the CPU reference for every 8-bit texel |
 //! | `albedo` | `R8G8B8A8_UNORM` | rgb: `c_d` sRGB-encoded (8 bits where the eye needs them); a: coverage |
 //! | `depth` | `D32_SFLOAT` | the depth test |
@@ -219,11 +219,13 @@ impl GBufferPass {
                 );
                 // The scene's meshes share one pair of buffers, added meshes have their own:
                 // bind only on a change.
-                let mut bound = (vk::Buffer::null(), vk::Buffer::null());
+                let mut bound = [vk::Buffer::null(); 3];
                 for draw in &scene.draws {
-                    if bound != (draw.vertex_buffer, draw.index_buffer) {
-                        bound = (draw.vertex_buffer, draw.index_buffer);
-                        device.cmd_bind_vertex_buffers(cmd, 0, &[draw.vertex_buffer], &[0]);
+                    let buffers = [draw.vertex_buffer, draw.shading_buffer, draw.index_buffer];
+                    if bound != buffers {
+                        bound = buffers;
+                        let vertex_buffers = [draw.vertex_buffer, draw.shading_buffer];
+                        device.cmd_bind_vertex_buffers(cmd, 0, &vertex_buffers, &[0, 0]);
                         let index_type = vk::IndexType::UINT32;
                         device.cmd_bind_index_buffer(cmd, draw.index_buffer, 0, index_type);
                     }
@@ -316,8 +318,25 @@ pub fn vertex_input(
     (bindings, attributes)
 }
 
+/// The G-buffer's vertex input: [`vertex_input`]'s binding 0, and binding 1, the shading field
+/// (`[f32; 4]` per vertex: the smoothed shading normal and curvature, location 5).
+fn gbuffer_vertex_input(
+) -> ([vk::VertexInputBindingDescription; 2], [vk::VertexInputAttributeDescription; 6]) {
+    let ([vertices], [a0, a1, a2, a3, a4]) = vertex_input();
+    let shading = vk::VertexInputBindingDescription::default()
+        .binding(1)
+        .stride(std::mem::size_of::<[f32; 4]>() as u32)
+        .input_rate(vk::VertexInputRate::VERTEX);
+    let field = vk::VertexInputAttributeDescription::default()
+        .location(5)
+        .binding(1)
+        .format(vk::Format::R32G32B32A32_SFLOAT)
+        .offset(0);
+    ([vertices, shading], [a0, a1, a2, a3, a4, field])
+}
+
 fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<vk::Pipeline> {
-    let (bindings, attributes) = vertex_input();
+    let (bindings, attributes) = gbuffer_vertex_input();
     pipeline::graphics_pipeline(
         device,
         &pipeline::GraphicsDesc {

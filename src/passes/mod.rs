@@ -8,3 +8,14 @@ pub mod distance;
 pub mod edges;
 pub mod gbuffer;
 pub mod shading;
+
+/// The buffers every frame's passes read besides their images: the frame uniforms
+/// (`FrameUniforms` of `glsl/shared.h`) and the material table (one `MaterialStyle` per
+/// material id, the style with each material's overrides).
+#[derive(Clone, Copy, Debug)]
+pub struct FrameBuffers {
+    /// The frame uniforms.
+    pub frame_uniforms: ash::vk::Buffer,
+    /// The material table.
+    pub materials: ash::vk::Buffer,
+}

@@ -1,7 +1,11 @@
-//! The stepped-shading pass (compute): SPEC §3's formula 15 with the step function, per
-//! G-buffer pixel, into `shaded` (`R16G16B16A16_SFLOAT`: rgb = `L_o` linear, a = the step
-//! level index, −1 for background). The step input and the number of point-light slots summed
-//! ([`POINT_SLOTS`]) are specialization constants; every variant is built up front, so
+//! The stepped-shading pass (graphics, one full-screen triangle): SPEC §3's formula 15 with the
+//! step function, per G-buffer pixel, into `shaded` (`R16G16B16A16_SFLOAT`: rgb = `L_o` linear,
+//! a = the step level index, −1 for background). Each pixel takes its material's step function
+//! from the material table (`MaterialStyle` of `glsl/shared.h`, indexed by the G-buffer's
+//! material id); band edges are anti-aliased over the step input's change across a pixel (its
+//! screen-space derivative, which is why this is a fragment pass) or the material's
+//! `steps.feather`, whichever is wider. The step input and the number of point-light slots
+//! summed ([`POINT_SLOTS`]) are specialization constants; every variant is built up front, so
 //! switching styles or lights rebuilds nothing. A frame without point lights pays nothing for
 //! them, one with one point light for one.
 
@@ -11,10 +15,10 @@ use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::memory::{Image, ImageDesc};
-use crate::passes::gbuffer::GBuffer;
-use crate::pipeline::ComputeKernel;
+use crate::passes::{gbuffer::GBuffer, FrameBuffers};
+use crate::pipeline;
 use crate::shaders::shared::{
-    MAX_POINT_LIGHTS, SHADE_POINT_SHIFT, SHADING_GROUP_SIZE, STEP_INPUT_LIT, STEP_INPUT_REFLECTANCE,
+    MAX_POINT_LIGHTS, SHADE_POINT_SHIFT, STEP_INPUT_LIT, STEP_INPUT_REFLECTANCE,
 };
 use crate::shaders::spirv;
 use crate::style::StepInput;
@@ -28,61 +32,77 @@ pub const POINT_SLOTS: [u32; 3] = [0, 1, MAX_POINT_LIGHTS];
 /// The format of the shaded image.
 pub const SHADED_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
-const BINDINGS: [descriptors::Binding; 5] = [
-    (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
-    (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
-    (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
-    (4, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+const BINDINGS: [descriptors::Binding; 6] = [
+    (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::FRAGMENT),
+    (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (4, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::FRAGMENT),
 ];
 
 /// The stepped-shading pass.
 pub struct ShadingPass {
-    /// Its set, layout and pipelines, indexed by [`variant`].
-    kernel: ComputeKernel,
+    set: Option<descriptors::OwnedSet>,
+    layout: vk::PipelineLayout,
+    /// The pipelines, indexed by [`variant`].
+    pipelines: Vec<vk::Pipeline>,
     /// The shaded colour and step index, sized to the output.
     pub shaded: Image,
 }
 
 impl ShadingPass {
-    /// Creates the pass reading `gbuffer` and the frame uniforms.
-    pub fn new(ctx: &Context, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) -> Result<Self> {
+    /// Creates the pass reading `gbuffer` and `inputs`.
+    pub fn new(ctx: &Context, gbuffer: &GBuffer, inputs: FrameBuffers) -> Result<Self> {
         ctx.require_format(
             SHADED_FORMAT,
-            vk::FormatFeatureFlags::STORAGE_IMAGE | vk::FormatFeatureFlags::TRANSFER_SRC,
+            vk::FormatFeatureFlags::COLOR_ATTACHMENT
+                | vk::FormatFeatureFlags::STORAGE_IMAGE
+                | vk::FormatFeatureFlags::TRANSFER_SRC,
             "the shaded image",
         )?;
-        let shaded = create_image(ctx, gbuffer.normal.desc.extent)?;
-        // In the order of `variant`.
-        let constants: Vec<u32> = POINT_SLOTS
-            .iter()
-            .flat_map(|slots| {
-                [STEP_INPUT_REFLECTANCE, STEP_INPUT_LIT].map(|s| s | slots << SHADE_POINT_SHIFT)
-            })
-            .collect();
-        match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 0, spirv::SHADE_COMP, &constants) {
-            Ok(kernel) => {
-                let pass = ShadingPass { kernel, shaded };
-                pass.write_set(ctx.device(), gbuffer, frame_uniforms);
-                Ok(pass)
+        let device = ctx.device();
+        let mut pass = ShadingPass {
+            set: None,
+            layout: vk::PipelineLayout::null(),
+            pipelines: Vec::new(),
+            shaded: create_image(ctx, gbuffer.normal.desc.extent)?,
+        };
+        // Every handle above is destroyed by `destroy` if a later step fails.
+        let built = (|| {
+            let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
+            pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
+            // In the order of `variant`.
+            for slots in POINT_SLOTS {
+                for input in [STEP_INPUT_REFLECTANCE, STEP_INPUT_LIT] {
+                    let constant = input | slots << SHADE_POINT_SHIFT;
+                    pass.pipelines.push(create_pipeline(device, pass.layout, constant)?);
+                }
             }
+            pass.write_set(device, gbuffer, inputs);
+            Ok(())
+        })();
+        match built {
+            Ok(()) => Ok(pass),
             Err(e) => {
-                ctx.destroy_image(shaded);
+                pass.destroy(ctx);
                 Err(e)
             }
         }
     }
 
-    fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) {
+    fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, inputs: FrameBuffers) {
+        let Some(set) = &self.set else { return };
         descriptors::write(
             device,
-            self.kernel.sets[0],
+            set.set,
             &[
-                (0, Resource::UniformBuffer(frame_uniforms)),
+                (0, Resource::UniformBuffer(inputs.frame_uniforms)),
                 (1, Resource::StorageImage(gbuffer.normal.view)),
                 (2, Resource::StorageImage(gbuffer.surface.view)),
                 (3, Resource::StorageImage(gbuffer.albedo.view)),
-                (4, Resource::StorageImage(self.shaded.view)),
+                (4, Resource::StorageImage(gbuffer.facet.view)),
+                (5, Resource::StorageBuffer(inputs.materials)),
             ],
         );
     }
@@ -95,16 +115,16 @@ impl ShadingPass {
         ctx: &Context,
         shaded: Image,
         gbuffer: &GBuffer,
-        frame_uniforms: vk::Buffer,
+        inputs: FrameBuffers,
     ) {
         ctx.destroy_image(std::mem::replace(&mut self.shaded, shaded));
-        self.write_set(ctx.device(), gbuffer, frame_uniforms);
+        self.write_set(ctx.device(), gbuffer, inputs);
     }
 
-    /// Records the pass. The G-buffer must be in `GENERAL`, written before a barrier to compute
-    /// reads (the G-buffer pass records that barrier); leaves `shaded` in `GENERAL` ready for
-    /// fragment and transfer reads. `points`: how many point-light slots the frame uses (at
-    /// most [`MAX_POINT_LIGHTS`]).
+    /// Records the pass. The G-buffer must be in `GENERAL`, written before a barrier to
+    /// fragment reads (the G-buffer pass records that barrier); leaves `shaded` in `GENERAL`
+    /// ready for fragment and transfer reads. `points`: how many point-light slots the frame
+    /// uses (at most [`MAX_POINT_LIGHTS`]).
     pub fn record(
         &self,
         device: &ash::Device,
@@ -119,29 +139,87 @@ impl ShadingPass {
             self.shaded.raw,
             self.shaded.range(),
             Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
-            Access::COMPUTE_WRITE,
+            Access::COLOR_ATTACHMENT_WRITE,
             vk::ImageLayout::UNDEFINED,
-            vk::ImageLayout::GENERAL,
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
-        let pipeline = (variant(step_input, points), 0);
-        self.kernel.dispatch(device, cmd, pipeline, &[], extent, SHADING_GROUP_SIZE);
+        let attachment = vk::RenderingAttachmentInfo::default()
+            .image_view(self.shaded.view)
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::DONT_CARE)
+            .store_op(vk::AttachmentStoreOp::STORE);
+        let rendering = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .layer_count(1)
+            .color_attachments(std::slice::from_ref(&attachment));
+        // SAFETY: a command buffer in the recording state; handles owned by this pass.
+        unsafe {
+            device.cmd_begin_rendering(cmd, &rendering);
+            let pipeline = self.pipelines[variant(step_input, points)];
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+            pipeline::set_viewport(device, cmd, extent);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.layout,
+                0,
+                &[self.set.as_ref().map(|s| s.set).unwrap_or_default()],
+                &[],
+            );
+            device.cmd_draw(cmd, 3, 1, 0, 0);
+            device.cmd_end_rendering(cmd);
+        }
         sync::image_barrier(
             device,
             cmd,
             self.shaded.raw,
             self.shaded.range(),
-            Access::COMPUTE_WRITE,
+            Access::COLOR_ATTACHMENT_WRITE,
             Access::FRAGMENT_READ,
-            vk::ImageLayout::GENERAL,
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             vk::ImageLayout::GENERAL,
         );
     }
 
     /// Destroys everything the pass created. The GPU must be done with it.
     pub fn destroy(self, ctx: &Context) {
-        self.kernel.destroy(ctx.device());
+        let device = ctx.device();
+        // SAFETY: created by this pass; null handles are ignored.
+        unsafe {
+            for pipeline in &self.pipelines {
+                device.destroy_pipeline(*pipeline, None);
+            }
+            device.destroy_pipeline_layout(self.layout, None);
+        }
+        if let Some(set) = &self.set {
+            set.destroy(device);
+        }
         ctx.destroy_image(self.shaded);
     }
+}
+
+fn create_pipeline(
+    device: &ash::Device,
+    layout: vk::PipelineLayout,
+    constant: u32,
+) -> Result<vk::Pipeline> {
+    let (entry, data) = pipeline::specialize_u32(&constant);
+    let entries = [entry];
+    let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
+    pipeline::graphics_pipeline(
+        device,
+        &pipeline::GraphicsDesc {
+            vertex: spirv::FULLSCREEN_VERT,
+            fragment: spirv::SHADE_FRAG,
+            fragment_specialization: Some(&specialization),
+            vertex_bindings: &[],
+            vertex_attributes: &[],
+            color_formats: &[SHADED_FORMAT],
+            depth_format: None,
+            blend_max: false,
+            layout,
+        },
+    )
 }
 
 /// The index of the pipeline for a step input and a number of point-light slots in use.
@@ -156,7 +234,9 @@ fn variant(input: StepInput, points: usize) -> usize {
 
 /// Creates a shaded image for outputs of `extent`.
 pub fn create_image(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
-    let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
+    let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
+        | vk::ImageUsageFlags::STORAGE
+        | vk::ImageUsageFlags::TRANSFER_SRC;
     ctx.create_image("shaded", ImageDesc::new_2d(SHADED_FORMAT, extent).usage(usage))
 }
 

@@ -115,7 +115,7 @@ pub fn sheet_grid(n: u32) -> (u32, u32) {
 }
 
 fn save(image: &image::RgbaImage, path: &Path) -> Result<(), String> {
-    image.save(path).map_err(|e| format!("{}: cannot write PNG: {e}", path.display()))?;
+    crate::output::write_image(path, image, crate::output::Format::Png)?;
     println!("{}", path.display());
     Ok(())
 }

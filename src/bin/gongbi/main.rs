@@ -3,6 +3,7 @@
 
 mod bench;
 mod gallery;
+mod output;
 mod turntable;
 
 use std::path::{Path, PathBuf};
@@ -26,7 +27,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Render a model (or the built-in scene) to a PNG.
+    /// Render a model (or the built-in scene) to a PNG (or JPEG).
     Render(RenderArgs),
     /// Time each pass on the GPU (timestamp queries), median over many frames.
     Bench(BenchArgs),
@@ -34,6 +35,10 @@ enum Command {
     /// screen-space silhouettes and creases against the mesh's visible silhouette and crease
     /// edges, depth-tested against the frame's own depth buffer.
     LineQuality(LineQualityArgs),
+    /// Measure how broad the bands are: the step level regions of `--view steps`, how many
+    /// are specks under 64 px, and the length of the band boundaries over the square root of
+    /// the model's area in pixels.
+    BandQuality(BandQualityArgs),
     /// Show the Vulkan device gongbi would use, its limits and what gongbi enables.
     Info,
     /// Render the README's gallery: the built-in scene in each preset, a contact sheet of
@@ -58,6 +63,25 @@ struct LineQualityArgs {
     /// A line pixel counts as found (or as true) within this many pixels of the other set.
     #[arg(long, default_value_t = 1.5)]
     tolerance: f32,
+    /// Read the camera from a JSON file (as written by `render --camera-out`).
+    #[arg(long)]
+    camera: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct BandQualityArgs {
+    /// An OBJ file. Without one: the built-in scene.
+    model: Option<PathBuf>,
+    /// Output width in pixels.
+    #[arg(long, default_value_t = 1920)]
+    width: u32,
+    /// Output height in pixels.
+    #[arg(long, default_value_t = 1080)]
+    height: u32,
+    /// The style: a preset (gongbi, paper) or a style file FILE.toml (see
+    /// assets/styles/gongbi.toml).
+    #[arg(long, default_value = "gongbi")]
+    style: String,
     /// Read the camera from a JSON file (as written by `render --camera-out`).
     #[arg(long)]
     camera: Option<PathBuf>,
@@ -96,8 +120,10 @@ struct BenchArgs {
 struct RenderArgs {
     /// An OBJ file (with its MTL and textures beside it). Without one: the built-in scene.
     model: Option<PathBuf>,
-    /// The PNG to write. With --turntable: `out.png` writes out-000.png, out-001.png, …; a
-    /// folder (an existing one, or a path ending in /) gets frame-000.png, … inside.
+    /// The image to write: .png (or no extension) or .jpg/.jpeg, written whole or not at all
+    /// (an existing file is replaced only once the new one is complete). With --turntable:
+    /// `out.png` writes out-000.png, out-001.png, …; a folder (an existing one, or a path
+    /// ending in /) gets frame-000.png, … inside.
     #[arg(short, long, default_value = "gongbi.png")]
     output: PathBuf,
     /// Output width in pixels.
@@ -113,6 +139,11 @@ struct RenderArgs {
     /// What to show: final, normal, facet-normal, depth, ambient, curvature, steps, lines or distance.
     #[arg(long, default_value = "final")]
     view: String,
+    /// What lies behind the model: silk (the style's ground) or transparent (alpha 0 where
+    /// neither model nor ink is, the ink's coverage at its edges; PNG only). Default: the
+    /// style's (`background` in a style file; silk in both presets).
+    #[arg(long, value_name = "silk|transparent")]
+    background: Option<String>,
     /// Read the camera from a JSON file (as written by --camera-out).
     #[arg(long)]
     camera: Option<PathBuf>,
@@ -151,6 +182,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render(&args),
         Command::Bench(args) => run_bench(&args),
         Command::LineQuality(args) => line_quality(&args),
+        Command::BandQuality(args) => band_quality(&args),
         Command::Info => info(),
         Command::Gallery(args) => gallery::run(&args),
     };
@@ -331,16 +363,28 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
 }
 
 fn render(args: &RenderArgs) -> Result<(), String> {
+    let started = std::time::Instant::now();
     let view = View::from_name(&args.view).ok_or_else(|| {
         let names: Vec<_> = View::ALL.iter().map(|(_, n)| *n).collect();
         format!("unknown view {:?} (views: {})", args.view, names.join(", "))
     })?;
-    let style = parse_style(&args.style)?;
+    let mut style = parse_style(&args.style)?;
+    if let Some(background) = &args.background {
+        style.background = match background.as_str() {
+            "silk" => gongbi::style::Background::Silk,
+            "transparent" => gongbi::style::Background::Transparent,
+            other => return Err(format!("--background {other:?} (silk or transparent)")),
+        };
+    }
+    let transparent = style.background == gongbi::style::Background::Transparent;
+    // The format is known before anything is opened, from the (first) file's extension.
     let frames = match args.turntable {
         Some(0) => return Err("--turntable 0: at least 1 frame".into()),
         Some(n) => Some(turntable::frame_paths(&args.output, n)?),
         None => None,
     };
+    let first = frames.as_ref().and_then(|f| f.first()).unwrap_or(&args.output);
+    let format = output::format_of(first, transparent)?;
     let scene = load_scene(args.model.as_deref())?;
     let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
     let ctx = context()?;
@@ -349,10 +393,20 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         {
             let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
             renderer.set_view(view).map_err(|e| e.to_string())?;
-            turntable::render(&mut renderer, &camera, &paths)?;
+            turntable::render(&mut renderer, &camera, &paths, format)?;
         }
         write_camera(args, &camera)?;
-        return check_validation(&validation);
+        check_validation(&validation)?;
+        let folder = paths[0].parent().filter(|p| !p.as_os_str().is_empty());
+        eprintln!(
+            "gongbi: wrote {} frames in {} ({}×{}, {:.1} s)",
+            paths.len(),
+            folder.map_or(".".into(), |p| p.display().to_string()),
+            args.width,
+            args.height,
+            started.elapsed().as_secs_f64()
+        );
+        return Ok(());
     }
     let image = {
         let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
@@ -360,11 +414,17 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         renderer.render(&camera).map_err(|e| e.to_string())?
     };
     drop(ctx);
-    image
-        .save(&args.output)
-        .map_err(|e| format!("{}: cannot write PNG: {e}", args.output.display()))?;
+    output::write_image(&args.output, &image, format)?;
     write_camera(args, &camera)?;
-    check_validation(&validation)
+    check_validation(&validation)?;
+    eprintln!(
+        "gongbi: wrote {} ({}×{}, {:.1} s)",
+        args.output.display(),
+        args.width,
+        args.height,
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
 }
 
 /// `--camera-out`: the camera as JSON.
@@ -372,8 +432,7 @@ fn write_camera(args: &RenderArgs, camera: &Camera) -> Result<(), String> {
     if let Some(path) = &args.camera_out {
         let json = serde_json::to_string_pretty(&camera.to_file(args.width, args.height))
             .map_err(|e| e.to_string())?;
-        std::fs::write(path, json + "\n")
-            .map_err(|e| format!("{}: cannot write camera file: {e}", path.display()))?;
+        output::write_text(path, &(json + "\n"), "camera file")?;
     }
     Ok(())
 }
@@ -416,6 +475,27 @@ fn line_quality(args: &LineQualityArgs) -> Result<(), String> {
     check_validation(&ctx.validation())
 }
 
+fn band_quality(args: &BandQualityArgs) -> Result<(), String> {
+    let style = parse_style(&args.style)?;
+    let scene = load_scene(args.model.as_deref())?;
+    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
+    let ctx = context()?;
+    let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
+    let q = gongbi::bands::measure(&mut renderer, &camera).map_err(|e| e.to_string())?;
+    println!("{}x{}, {} triangles", args.width, args.height, scene.triangle_count());
+    println!(
+        "model {} px, {} band regions, {} under {} px, boundary {} px = {:.1} x sqrt(area)",
+        q.area_px,
+        q.regions,
+        q.small_regions,
+        gongbi::bands::SMALL_REGION_PX,
+        q.boundary_px,
+        q.boundary_ratio()
+    );
+    drop(renderer);
+    check_validation(&ctx.validation())
+}
+
 fn info() -> Result<(), String> {
     let ctx = context()?;
     let info = ctx.info();
@@ -431,6 +511,10 @@ fn info() -> Result<(), String> {
     println!("driver:      {}", info.driver);
     println!("vulkan:      {}", version(info.api_version));
     println!("max image:   {} px", info.max_image_dimension_2d);
+    println!(
+        "memory:      {:.1} GB (the largest device-local heap)",
+        info.device_memory_bytes as f64 / 1e9
+    );
     match info.timestamps {
         true => println!("timestamps:  yes, {} ns per tick", info.timestamp_period_ns),
         false => println!("timestamps:  no (per-pass GPU times unavailable)"),

@@ -34,8 +34,14 @@ pub fn turn(camera: &Camera, radians: f32) -> Camera {
     Camera { eye: camera.target + rotation * (camera.eye - camera.target), ..*camera }
 }
 
-/// Renders one frame per path, the camera orbiting, with a progress bar on a terminal.
-pub fn render(renderer: &mut Renderer, camera: &Camera, paths: &[PathBuf]) -> Result<(), String> {
+/// Renders one frame per path in `format`, the camera orbiting, with a progress bar on a
+/// terminal.
+pub fn render(
+    renderer: &mut Renderer,
+    camera: &Camera,
+    paths: &[PathBuf],
+    format: crate::output::Format,
+) -> Result<(), String> {
     let target = match std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         true => ProgressDrawTarget::stderr(),
         false => ProgressDrawTarget::hidden(),
@@ -48,7 +54,7 @@ pub fn render(renderer: &mut Renderer, camera: &Camera, paths: &[PathBuf]) -> Re
     }
     for (i, path) in paths.iter().enumerate() {
         let image = renderer.render(&orbit(camera, i, paths.len())).map_err(|e| e.to_string())?;
-        image.save(path).map_err(|e| format!("{}: cannot write PNG: {e}", path.display()))?;
+        crate::output::write_image(path, &image, format)?;
         progress.inc(1);
     }
     progress.finish_and_clear();

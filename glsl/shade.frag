@@ -1,0 +1,154 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// The stepped-shading pass: SPEC section 3, the paper's formula 15, per G-buffer pixel, as a
+// full-screen fragment pass (lavapipe shades fragments in 4x4 blocks through the rasteriser's
+// vectorised store, and fragments have screen-space derivatives: the band edges are
+// anti-aliased from the step input's). src/reference.rs is the CPU reference of the same
+// arithmetic.
+#include "shared.h"
+
+layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
+layout(set = 0, binding = 1, rgba16f) uniform readonly image2D gbuffer_normal;
+layout(set = 0, binding = 2, rg32f) uniform readonly image2D gbuffer_surface;
+layout(set = 0, binding = 3, rgba8) uniform readonly image2D gbuffer_albedo;
+layout(set = 0, binding = 4, rgba16f) uniform readonly image2D gbuffer_facet;
+layout(set = 0, binding = 5, std430) readonly buffer Materials { MaterialStyle materials[]; };
+
+// rgb: L_o, linear; a: the step level index (the hard band, for the steps view), or -1 for
+// background.
+layout(location = 0) out vec4 out_shaded;
+
+#include "common.glsl"
+
+// The step input, and how many point-light slots are summed (a frame pays only for the point
+// lights it has).
+layout(constant_id = 0) const uint VARIANT = STEP_INPUT_LIT;
+const uint STEP_INPUT = VARIANT & 1u;
+const uint POINT_LIGHTS = VARIANT >> SHADE_POINT_SHIFT;
+
+const float PI = 3.14159265358979;
+
+// The step input changes by at most this much across a pixel where a band edge is still
+// anti-aliased; a steeper change is a discontinuity of the surface, left hard.
+const float MAX_EDGE_WIDTH = 0.25;
+// Neighbours whose linear depths differ by more than this fraction are different surfaces: the
+// derivative across them means nothing.
+const float DEPTH_JUMP = 0.05;
+
+// The unit direction from `position` towards point light j; 0 where the light sits on it (an
+// unused slot has zero intensity, so it adds nothing either way).
+vec3 point_direction(uint j, vec3 position) {
+    vec3 to = frame.point_position[j].xyz - position;
+    float length2 = dot(to, to);
+    return length2 > 0.0 ? to * inversesqrt(length2) : vec3(0.0);
+}
+
+// Material m's threshold i (+inf past the last), selected with constant indices.
+float threshold(uint m, int i) {
+    float t = 1.0 / 0.0;
+    for (int k = 0; k < MAX_STEP_LEVELS - 1; ++k) {
+        t = i == k ? materials[m].thresholds[k / 4][k % 4] : t;
+    }
+    return t;
+}
+
+// Material m's level `index`, selected with constant indices.
+float level(uint m, uint index) {
+    float l = materials[m].levels[0].x;
+    for (uint i = 1u; i < MAX_STEP_LEVELS; ++i) {
+        l = index == i ? materials[m].levels[i / 4u][i % 4u] : l;
+    }
+    return l;
+}
+
+// The band index of x under material m's thresholds.
+uint band(uint m, float x) {
+    float index = 0.0;
+    for (uint i = 0u; i < MAX_STEP_LEVELS / 4u; ++i) {
+        index += dot(vec4(greaterThan(vec4(x), materials[m].thresholds[i])), vec4(1.0));
+    }
+    return uint(index);
+}
+
+// StepFunction::soft_level in src/style.rs: the band's level, ramping to a neighbour's within
+// width / 2 of the threshold between them.
+float soft_level(uint m, float x, uint index, float width) {
+    float own = level(m, index);
+    if (!(width > 0.0)) {
+        return own;
+    }
+    float half_width = 0.5 * width;
+    float below = threshold(m, int(index) - 1);
+    float above = threshold(m, int(index));
+    if (index > 0u && x - below < half_width) {
+        return mix(level(m, index - 1u), own, (x - below) / width + 0.5);
+    }
+    if (above - x < half_width) {
+        return mix(own, level(m, index + 1u), (x - above) / width + 0.5);
+    }
+    return own;
+}
+
+void main() {
+    ivec2 pixel = ivec2(gl_FragCoord.xy);
+    vec2 surface = imageLoad(gbuffer_surface, pixel).xy;
+    vec4 normal_kv = imageLoad(gbuffer_normal, pixel);
+    float normal_length = length(normal_kv.xyz);
+    vec3 n = normal_length > 0.0 ? normal_kv.xyz / normal_length : vec3(0.0);
+    float k_v = normal_kv.w;
+    float k_a = surface.y;
+    vec3 c_d = srgb_to_linear(imageLoad(gbuffer_albedo, pixel).rgb);
+    bool background = surface.x <= 0.0;
+    uint m = background ? 0u : uint(abs(imageLoad(gbuffer_facet, pixel).w));
+
+    // Where point lights are seen from: the surface point, view space.
+    vec3 position = view_ray(pixel) * surface.x;
+    float l_s = frame.ambient.a;
+    vec3 c_l = frame.ambient.rgb;
+
+    // All MAX_DIRECTIONAL_LIGHTS slots are summed (unused ones have zero intensity): a constant
+    // trip count unrolls, which matters on SIMD CPU drivers where loops cost per lane.
+    float x;          // the step input
+    vec3 light;       // Reflectance: the continuous lighting term
+    if (STEP_INPUT == STEP_INPUT_REFLECTANCE) {
+        // Formula 15 literally: k_s = k_s(k_a), the lighting stays continuous.
+        x = k_a;
+        light = l_s * c_l;
+        for (uint j = 0u; j < MAX_DIRECTIONAL_LIGHTS; ++j) {
+            float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
+            light += (frame.light_color[j].a * frame.light_color[j].rgb) * (cosine * k_v / PI);
+        }
+        for (uint j = 0u; j < POINT_LIGHTS; ++j) {
+            float cosine = max(0.0, dot(n, point_direction(j, position)));
+            light += (frame.point_color[j].a * frame.point_color[j].rgb) * (cosine * k_v / PI);
+        }
+    } else {
+        // Lit: the scalar exposure E is stepped; colour comes from the mean light colour.
+        float exposure = l_s;
+        for (uint j = 0u; j < MAX_DIRECTIONAL_LIGHTS; ++j) {
+            float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
+            exposure += (frame.light_color[j].a / PI) * cosine * k_v;
+        }
+        for (uint j = 0u; j < POINT_LIGHTS; ++j) {
+            float cosine = max(0.0, dot(n, point_direction(j, position)));
+            exposure += (frame.point_color[j].a / PI) * cosine * k_v;
+        }
+        x = clamp(k_a * exposure, 0.0, 1.0);
+        light = frame.mean_light.rgb;
+    }
+
+    // The band edge's width: the step input's change across one pixel (its gradient from the
+    // 2x2 quad's fine derivatives), or the style's feather where that is wider. Across the
+    // model's outline or a jump in depth the quad spans two surfaces: the edge stays hard there
+    // (the ink covers it).
+    float depth = background ? 0.0 : surface.x;
+    float depth_change = max(abs(dFdxFine(depth)), abs(dFdyFine(depth)));
+    vec2 gradient = vec2(dFdxFine(x), dFdyFine(x));
+    float width = length(gradient);
+    bool continuous = !background && depth_change <= DEPTH_JUMP * depth && width <= MAX_EDGE_WIDTH;
+    width = max(continuous ? width : 0.0, materials[m].wash.w);
+
+    uint index = band(m, x);
+    vec3 radiance = soft_level(m, x, index, width) * c_d * light;
+    out_shaded = background ? vec4(0.0, 0.0, 0.0, -1.0) : vec4(radiance, float(index));
+}

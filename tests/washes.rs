@@ -1,0 +1,99 @@
+//! Broad washes on real meshes (SPEC §5): the shading field smoothed over the surface turns a
+//! scanned surface's confetti back into the bands of the smooth shape, and leaves the lines and
+//! the paper preset alone.
+
+mod common;
+
+use glam::Vec3;
+use gongbi::geometry::IndexedMesh;
+use gongbi::scene::{Lights, Material};
+use gongbi::style::Shading;
+use gongbi::{bands, shapes, Style};
+
+/// A unit sphere (an icosphere-like UV sphere of 96 × 48 segments, without normals: the loader
+/// makes them, as for a scan), its radius displaced by `amplitude` times a sum of 400 small
+/// bumps at seeded directions, each about 4° across: a scan's noise.
+fn sphere(amplitude: f32) -> gongbi::scene::Mesh {
+    let smooth = shapes::uv_sphere(Vec3::ZERO, 1.0, 96, 48);
+    // A fixed linear congruential sequence: the same bumps every run.
+    let mut state = 0x2545_f491_u64;
+    let mut next = || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 33) as f32) / (1u64 << 31) as f32
+    };
+    let bumps: Vec<(Vec3, f32)> = (0..400)
+        .map(|_| {
+            let z = next() * 2.0 - 1.0;
+            let phi = next() * std::f32::consts::TAU;
+            let r = (1.0 - z * z).sqrt();
+            (Vec3::new(r * phi.cos(), r * phi.sin(), z), next() * 2.0 - 1.0)
+        })
+        .collect();
+    let positions: Vec<Vec3> = smooth
+        .positions
+        .iter()
+        .map(|&p| {
+            let d = p.normalize();
+            let bump: f32 =
+                bumps.iter().map(|&(c, sign)| sign * (-(1.0 - d.dot(c)) / 0.0012).exp()).sum();
+            d * (1.0 + amplitude * bump)
+        })
+        .collect();
+    let triangles: Vec<[u32; 3]> = smooth.triangles.iter().map(|t| t.map(|c| c.position)).collect();
+    let indexed = IndexedMesh::from_triangles(positions, &triangles);
+    shapes::mesh("sphere", &indexed, 0).unwrap()
+}
+
+fn band_regions(mesh: gongbi::scene::Mesh, style: Style) -> bands::BandQuality {
+    let ctx = common::context();
+    let scene = common::one_mesh_scene(mesh, Material::default(), Lights::default());
+    let mut renderer = common::renderer(&ctx, &scene, 256, 256, style);
+    let camera = common::front_camera(3.2, 45.0);
+    let quality = bands::measure(&mut renderer, &camera).unwrap();
+    drop(renderer);
+    common::assert_silent(&ctx.validation());
+    quality
+}
+
+#[test]
+fn a_bumpy_sphere_gets_the_bands_of_the_smooth_one() {
+    let smooth = band_regions(sphere(0.0), Style::gongbi());
+    let unsmoothed = Style { shading: Shading { smoothing: 0.0 }, ..Style::gongbi() };
+    let raw = band_regions(sphere(0.03), unsmoothed);
+    let smoothed = band_regions(sphere(0.03), Style::gongbi());
+    eprintln!("smooth {smooth:?}\nbumpy, unsmoothed {raw:?}\nbumpy, smoothed {smoothed:?}");
+    // The smooth sphere under one light: its five bands, and slivers where they meet the
+    // outline (the same on every sphere here).
+    // The bumps cut the bands into confetti when the field is the scan's own...
+    assert!(raw.regions >= smooth.regions + 30, "{raw:?} vs {smooth:?}");
+    assert!(raw.boundary_px * 2 >= smooth.boundary_px * 3, "{raw:?} vs {smooth:?}");
+    // ... and smoothed at the preset's scale the bands are the smooth sphere's: the same
+    // number of regions within 3, the boundary's length within 10 %.
+    assert!(smoothed.regions.abs_diff(smooth.regions) <= 3, "{smoothed:?} vs {smooth:?}");
+    let ratio = smoothed.boundary_px as f64 / smooth.boundary_px as f64;
+    assert!((0.9..1.1).contains(&ratio), "boundary {ratio}: {smoothed:?} vs {smooth:?}");
+}
+
+/// The smoothing is the shading's alone: the facet normals, the silhouette test's n·v and so
+/// every edge flag are the same whatever it is, while the shading normals change.
+#[test]
+fn smoothing_moves_no_line() {
+    let ctx = common::context();
+    let scene = common::one_mesh_scene(sphere(0.03), Material::default(), Lights::default());
+    let camera = common::front_camera(3.2, 45.0);
+    let frame = |smoothing: f32| {
+        let style = Style { shading: Shading { smoothing }, ..Style::gongbi() };
+        let mut renderer = common::renderer(&ctx, &scene, 192, 192, style);
+        renderer.render(&camera).unwrap();
+        (renderer.read_edges().unwrap(), renderer.read_gbuffer().unwrap())
+    };
+    let (raw_flags, raw) = frame(0.0);
+    let (smooth_flags, smooth) = frame(0.1);
+    assert_eq!(raw_flags, smooth_flags, "the lines moved");
+    assert_eq!(raw.facet, smooth.facet);
+    assert_eq!(raw.facing, smooth.facing);
+    let moved = raw.normal.iter().zip(&smooth.normal).filter(|(a, b)| a != b).count();
+    assert!(moved > 10_000, "only {moved} shading normals changed");
+    assert!(raw_flags.iter().any(|&f| f != 0));
+    common::assert_silent(&ctx.validation());
+}
