@@ -128,6 +128,24 @@ float value_noise(vec2 p) {
     return mix(a, b, f.y);
 }
 
+// Ageing: a warm tea-brown tint, mottled over the canvas in clouds of several sizes and
+// deepest towards the margins, as old silk browns unevenly where it was handled and hung.
+vec3 ageing_tint(vec2 pixel) {
+    vec2 p = pixel / frame.extent.y;
+    float clouds = 0.0;
+    float weight = 0.5;
+    for (int octave = 0; octave < 4; ++octave) {
+        clouds += weight * value_noise(p * (3.0 * exp2(float(octave))) + float(octave) * 17.0);
+        weight *= 0.5;
+    }
+    clouds = clamp((clouds / 0.9375 - 0.3) / 0.6, 0.0, 1.0);
+    // Distance to the nearest margin, in units of the short side.
+    vec2 edge = min(pixel, frame.extent - pixel) / min(frame.extent.x, frame.extent.y);
+    float margin = 1.0 - smoothstep(0.0, 0.22, min(edge.x, edge.y));
+    float age = frame.silk.w * clamp(0.25 + 0.55 * clouds + 0.45 * margin * margin, 0.0, 1.0);
+    return mix(vec3(1.0), vec3(0.88, 0.80, 0.66), age);
+}
+
 // The silk's brightness and tint at a pixel, to multiply the ground (or the pigment glazed
 // over it): a plain weave of warp (vertical) and weft (horizontal) threads, each brightest at
 // its centre, the thread on top alternating cell by cell; slub makes each thread's thickness
@@ -151,11 +169,12 @@ vec3 silk_weave(vec2 pixel) {
     float weave = max(sqrt(top), 0.55 * sqrt(under));
     // Threads finer than 2 px would alias: the weave fades out instead.
     float contrast = frame.silk.y * clamp(1.0 / per_pixel - 1.0, 0.0, 1.0);
-    float brightness = 1.0 + contrast * (weave - 0.75) * 2.0;
-    float age = value_noise(pixel / (frame.extent.y * 0.18)) * value_noise(pixel / (frame.extent.y * 0.05) + 11.0);
-    vec3 tint = mix(vec3(1.0), vec3(0.90, 0.84, 0.72), frame.silk.w * age);
-    return brightness * tint;
+    // Each warp thread's own faint tone: old silk is streaked along the warp.
+    float streak = 1.0 + contrast * 0.25 * (hash(vec2(cell.x, 7.0)) - 0.5);
+    float brightness = (1.0 + contrast * (weave - 0.75) * 2.0) * streak;
+    return brightness * ageing_tint(pixel);
 }
+
 
 // The distance in pixels to the nearest pixel carrying a line (1e9 beyond the field's reach).
 float line_distance(ivec2 pixel) {
@@ -174,9 +193,12 @@ vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, uint m) {
         pigment *= 1.0 - wash.y * w;
     }
     if (WATER_LINE && frame.water_line.x > 0.0) {
-        // The pixel's overlap with the band [h, h + width] beyond the widest ink's half width.
+        // The pixel's overlap with the band [h, h + width] beyond the widest ink's half width;
+        // the width wanders along the line (noise fixed to the canvas, ~40 px at 1080 p).
         float h = frame.water_line.y;
-        float gap = clamp(min(d + 0.5, h + frame.water_line.x) - max(d - 0.5, h), 0.0, 1.0);
+        float wander = value_noise(gl_FragCoord.xy * (27.0 / frame.extent.y)) * 2.0 - 1.0;
+        float width = frame.water_line.x * max(1.0 + frame.water_line.z * wander, 0.0);
+        float gap = clamp(min(d + 0.5, h + width) - max(d - 0.5, h), 0.0, 1.0);
         pigment = mix(pigment, silk, gap);
     }
     return pigment;

@@ -95,5 +95,6 @@ void main() {
     vec4 c = vec4(0.0);
     c[in_kind] = coverage;
     out_coverage = c;
-    out_centre = centre ? 1.0 : 0.0;
+    // Ridges (convex creases) carry ink only: the wash and the water line do not follow them.
+    out_centre = centre && in_kind != 1u ? 1.0 : 0.0;
 }

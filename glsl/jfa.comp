@@ -35,7 +35,9 @@ uint seed_at(ivec2 q) {
     }
     uint value = imageLoad(source, q).r;
     if (SEED == SEED_FLAGS) {
-        return value != 0u ? itself : NO_SEED;
+        // Outlines, boundaries and valleys; not ridges (see EDGE_WASH_LINES).
+        bool valley = (value & (EDGE_CREASE | EDGE_CONCAVE)) == (EDGE_CREASE | EDGE_CONCAVE);
+        return (value & EDGE_WASH_LINES) != 0u || valley ? itself : NO_SEED;
     }
     return value;
 }

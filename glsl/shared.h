@@ -53,6 +53,10 @@
 #define EDGE_CONCAVE 8u
 #define EDGE_LINES 7u
 #define EDGE_MATERIAL_SHIFT 16
+// The lines the wash and the water line measure their distance to: outlines, material
+// boundaries and valleys (concave creases) — where a painter deepens the colour. Ridges
+// (convex creases) stay light; they carry ink only.
+#define EDGE_WASH_LINES 5u  // EDGE_SILHOUETTE | EDGE_MATERIAL
 #define EDGE_GROUP_SIZE 8
 #define DISTANCE_GROUP_SIZE 8
 // The distance field's first flood seeds from: nothing (a later flood), the edge flags, the
@@ -124,7 +128,7 @@ struct FrameUniforms {
     vec4 silk;             // x: threads per output pixel (0: plain ground), y: contrast, z: slub, w: ageing
     vec4 silk_image;       // xy: the image's size on the output in px, z: 1 when an image replaces the weave
     vec4 silk_mean;        // rgb: the image's mean colour, linear (the glaze divides by it)
-    vec4 water_line;       // x: water-line width in px (0: off), y: the widest ink's half width in px
+    vec4 water_line;       // x: water-line width in px (0: off), y: the widest ink's half width in px, z: variation
     vec4 distance_view;    // x: the distance the distance view shows as white, px
     vec4 ink[3];           // the style's silhouette, crease, material: rgb ink (linear), a: width in px (0: off); object-space lines use these, screen-space lines their material's
     vec4 edge_params;      // x: cos limit convex, y: cos limit concave, z: tau_z, w: pixel angle

@@ -26,28 +26,88 @@ pub struct Camera {
 /// The default vertical field of view.
 pub const DEFAULT_FOV_Y_DEG: f32 = 30.0;
 
+/// Where a framing camera puts the model in the picture ([`Camera::framing_scene_in`]): how
+/// much of the frame it may span and where its centre goes. A style carries one
+/// ([`crate::Style::framing`]); the command line frames with it when no camera file is
+/// given.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Framing {
+    /// The model fits within this share of the frame around its centre's place: 0.9 keeps
+    /// every point inside the central 90 % when centred. Range (0.2, 1].
+    pub fill: f32,
+    /// Where the model's centre goes, in half-widths and half-heights of the frame from its
+    /// centre: x to the right, y up; `[0, 0]` centres it. Each `|offset| + fill` is at most 1,
+    /// so that nothing leaves the frame.
+    pub offset: [f32; 2],
+}
+
+impl Default for Framing {
+    /// Centred, within the central 90 %: what [`Camera::framing`] does.
+    fn default() -> Self {
+        Framing { fill: 0.9, offset: [0.0, 0.0] }
+    }
+}
+
+impl Framing {
+    /// Checks the ranges; errors name `framing.fill` or `framing.offset`.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.fill > 0.2 && self.fill <= 1.0) {
+            return Err(Error::invalid(
+                "framing.fill",
+                format!("{} (allowed: 0.2 < fill ≤ 1)", self.fill),
+            ));
+        }
+        if self.offset.iter().any(|o| !o.is_finite() || o.abs() + self.fill > 1.0 + 1e-6) {
+            return Err(Error::invalid(
+                "framing.offset",
+                format!("{:?} (each |offset| + fill at most 1)", self.offset),
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl Camera {
     /// A camera that frames `bounds` for an image of `aspect` = width / height: a three-quarter
     /// view from the front (+z), a little to the right and above, at the distance where every
     /// corner of the box falls inside the central 90 % of the image.
     pub fn framing(bounds: &Bounds, aspect: f32) -> Camera {
-        Self::framing_points(bounds, corners(bounds), aspect)
+        Self::framing_points(bounds, corners(bounds), aspect, &Framing::default())
     }
 
     /// Like [`Camera::framing`], but fits the scene's vertices rather than its box's corners:
     /// tighter for shapes that fill their box poorly.
     pub fn framing_scene(scene: &crate::scene::Scene, aspect: f32) -> Option<Camera> {
+        Self::framing_scene_in(scene, aspect, &Framing::default())
+    }
+
+    /// Like [`Camera::framing_scene`], placing the model as `framing` says: the camera moves
+    /// parallel to the picture so that the centre of the scene's box lands at
+    /// `framing.offset`, at the distance where every vertex falls within `framing.fill` of
+    /// the frame around that place.
+    pub fn framing_scene_in(
+        scene: &crate::scene::Scene,
+        aspect: f32,
+        framing: &Framing,
+    ) -> Option<Camera> {
         let bounds = scene.bounds()?;
         let points =
             scene.meshes.iter().flat_map(|m| m.vertices.iter().map(|v| Vec3::from(v.position)));
-        Some(Self::framing_points(&bounds, points, aspect))
+        Some(Self::framing_points(&bounds, points, aspect, framing))
     }
 
     /// Looks at the centre of `bounds` from the default direction, from where every point of
-    /// `points` falls inside the central 90 % of the image. In double precision, so that models
+    /// `points` falls inside the window `framing` gives. In double precision, so that models
     /// of any size `f32` holds are framed alike (squares of 1e20 or 1e-20 overflow `f32`).
-    fn framing_points(bounds: &Bounds, points: impl Iterator<Item = Vec3>, aspect: f32) -> Camera {
-        const MARGIN: f64 = 0.9;
+    fn framing_points(
+        bounds: &Bounds,
+        points: impl Iterator<Item = Vec3>,
+        aspect: f32,
+        framing: &Framing,
+    ) -> Camera {
+        let margin = f64::from(framing.fill.clamp(0.2, 1.0));
+        let [ox, oy] = framing.offset.map(|o| f64::from(if o.is_finite() { o } else { 0.0 }));
         let (min, max) = (bounds.min.as_dvec3(), bounds.max.as_dvec3());
         let center = (min + max) * 0.5;
         // A box of one point has no size: frame a little of the space around it instead.
@@ -55,8 +115,9 @@ impl Camera {
             r if r > 0.0 => r,
             _ => center.abs().max_element().max(1.0) * 1e-3,
         };
-        let tan_y = (f64::from(DEFAULT_FOV_Y_DEG).to_radians() * 0.5).tan() * MARGIN;
-        let tan_x = tan_y * f64::from(aspect).max(1e-3);
+        let full_tan_y = (f64::from(DEFAULT_FOV_Y_DEG).to_radians() * 0.5).tan();
+        let full_tan_x = full_tan_y * f64::from(aspect).max(1e-3);
+        let (tan_x, tan_y) = (full_tan_x * margin, full_tan_y * margin);
         let (azimuth, elevation) = (20f64.to_radians(), 15f64.to_radians());
         let back = DVec3::new(
             azimuth.sin() * elevation.cos(),
@@ -65,18 +126,23 @@ impl Camera {
         );
         let right = DVec3::Y.cross(back).normalize();
         let up = back.cross(right);
-        // A corner at offset p from the centre is inside the frustum of a camera at distance d
-        // when |p·right| ≤ tan_x (d − p·back) and |p·up| ≤ tan_y (d − p·back).
+        // The camera sits at distance d, moved parallel to the picture by −(ox tan_x' d) right
+        // and −(oy tan_y' d) up (tan' the whole frame's), so the centre lands at the offset.
+        // A point at offset p from the centre is inside the window about it when
+        // |p·right + ox tan_x' (p·back)| ≤ tan_x (d − p·back), and the same for up.
         let distance = points
             .map(|point| {
                 let p = point.as_dvec3() - center;
                 let depth = p.dot(back);
-                (depth + p.dot(right).abs() / tan_x).max(depth + p.dot(up).abs() / tan_y)
+                let x = (p.dot(right) + ox * full_tan_x * depth).abs() / tan_x;
+                let y = (p.dot(up) + oy * full_tan_y * depth).abs() / tan_y;
+                depth + x.max(y)
             })
             .fold(radius * 1e-3, f64::max);
+        let shift = -right * (ox * full_tan_x * distance) - up * (oy * full_tan_y * distance);
         Camera {
-            eye: (center + back * distance).as_vec3(),
-            target: center.as_vec3(),
+            eye: (center + back * distance + shift).as_vec3(),
+            target: (center + shift).as_vec3(),
             up: Vec3::Y,
             fov_y_deg: DEFAULT_FOV_Y_DEG,
             near: (distance - radius * 1.5).max(distance * 0.01) as f32,
@@ -237,6 +303,38 @@ mod tests {
             }
             assert!(extent > 0.899, "the box should touch the margin, reaches {extent}");
         }
+    }
+
+    #[test]
+    fn an_offset_framing_puts_the_centre_there_and_keeps_the_model_in_its_window() {
+        let mesh = crate::shapes::mesh(
+            "box",
+            &crate::shapes::cuboid(Vec3::new(-1.0, 0.0, -0.5), Vec3::new(1.0, 3.0, 0.5)),
+            0,
+        )
+        .unwrap();
+        let scene = crate::scene::Scene { meshes: vec![mesh], ..Default::default() };
+        let framing = Framing { fill: 0.7, offset: [-0.25, 0.2] };
+        framing.validate().unwrap();
+        for aspect in [0.5, 1.0, 16.0 / 9.0] {
+            let camera = Camera::framing_scene_in(&scene, aspect, &framing).unwrap();
+            camera.validate().unwrap();
+            let clip = camera.proj(aspect) * camera.view();
+            let bounds = scene.bounds().unwrap();
+            let centre = clip.project_point3(bounds.center());
+            // Vulkan's clip space has y down: up 0.2 is −0.2.
+            assert!((centre.x + 0.25).abs() < 1e-4 && (centre.y + 0.2).abs() < 1e-4, "{centre}");
+            let mut reach = 0f32;
+            for corner in corners(&bounds) {
+                let p = clip.project_point3(corner);
+                let (dx, dy) = ((p.x + 0.25).abs(), (p.y + 0.2).abs());
+                assert!(dx <= 0.7001 && dy <= 0.7001 && (0.0..1.0).contains(&p.z), "{p}");
+                reach = reach.max(dx).max(dy);
+            }
+            assert!(reach > 0.699, "the box should touch the window, reaches {reach}");
+        }
+        let bad = Framing { fill: 0.9, offset: [0.2, 0.0] };
+        assert!(bad.validate().unwrap_err().to_string().contains("framing.offset"));
     }
 
     #[test]

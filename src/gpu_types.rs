@@ -32,7 +32,7 @@ pub struct FrameUniforms {
     /// rgb: the silk image's mean colour, linear.
     pub silk_mean: [f32; 4],
     /// x: the water line's width in pixels (0: off); y: the widest ink's half width in
-    /// pixels (where the water line starts).
+    /// pixels (where the water line starts); z: how much its width wanders (0 to 1).
     pub water_line: [f32; 4],
     /// x: the distance in pixels the distance view shows as white.
     pub distance_view: [f32; 4],

@@ -476,6 +476,16 @@ pub fn edge_flags(g: &crate::renderer::GBufferReadback, params: &EdgeParams) -> 
     flags
 }
 
+/// Whether a pixel of edge flags `bits` seeds the distance field, that is whether the wash and
+/// the water line measure their distance to it: it carries a silhouette, a material boundary
+/// or a valley (a concave crease), where a painter deepens the colour; a ridge (a convex
+/// crease) carries ink only.
+pub fn wash_seed(bits: u32) -> bool {
+    use crate::shaders::shared::{EDGE_CONCAVE, EDGE_CREASE, EDGE_WASH_LINES};
+    let valley = EDGE_CREASE | EDGE_CONCAVE;
+    bits & EDGE_WASH_LINES != 0 || bits & valley == valley
+}
+
 /// The composite's ink coverage per pixel (silhouette, crease, material) from edge flags: the
 /// overlap of the pixel `[−0.5, 0.5]` with the line's cross-section `[d − w/2, d + w/2]`, with
 /// `d` the distance to the nearest pixel carrying the line within `radius` pixels (per axis;

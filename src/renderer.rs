@@ -1018,7 +1018,7 @@ impl Renderer {
         u.water_line = [
             if water.enabled { water.width * scale } else { 0.0 },
             0.5 * self.style.widest_line(self.extent.height),
-            0.0,
+            water.variation,
             0.0,
         ];
         // The distance view: white at twice the longest wash (32 px without one).

@@ -32,13 +32,15 @@ pub struct StepFunction {
     /// 0.84.
     pub thresholds: Vec<f32>,
     /// The levels `k_s`, darkest band first: unitless factors, finite and ≥ 0, 1 to
-    /// [`MAX_STEP_LEVELS`] of them. Default the paper's 0.1, 0.3, 0.6, 0.8, 1.0.
+    /// [`MAX_STEP_LEVELS`] of them. Default (and `paper`) the paper's 0.1, 0.3, 0.6, 0.8,
+    /// 1.0; the `gongbi` preset 0.6, 0.72, 0.84, 0.93, 1.0, so that the light's bands are
+    /// secondary to the wash.
     pub levels: Vec<f32>,
     /// How wide the transition between two bands is, in step-input units (Unity Toon Shader's
     /// "step & feather"): the level ramps linearly from one band's to the next's over
     /// `feather` around each threshold. Every band edge is anti-aliased whatever this is (the
     /// ramp is at least the step input's change across one pixel); 0 adds nothing to that.
-    /// Range [0, 0.5]; default 0.04 in the `gongbi` preset, 0 in `paper`.
+    /// Range [0, 0.5]; 0.06 in the `gongbi` preset, 0 in `paper` (and by default).
     pub feather: f32,
 }
 
@@ -144,11 +146,12 @@ pub struct LineType {
     /// Drawn or not. Default true for every type.
     pub enabled: bool,
     /// Width in pixels at a 1080-pixel-high output; scales with the output height. Range
-    /// (0, 4] at 1080 p; the scaled width is capped at [`MAX_LINE_WIDTH_PX`]. Default 1.6 for
-    /// silhouettes, 1.1 for creases and material boundaries.
+    /// (0, 4] at 1080 p; the scaled width is capped at [`MAX_LINE_WIDTH_PX`]. Default (and
+    /// `paper`) 1.6 for silhouettes, 1.1 for creases and material boundaries; the `gongbi`
+    /// preset 2.6 and 1.6, an iron-wire weight that reads as ink.
     pub width: f32,
-    /// The ink, sRGB in [0, 1] (`"#RRGGBB"` in style files). Default `#291F1A`, a warm
-    /// brown-black.
+    /// The ink, sRGB in [0, 1] (`"#RRGGBB"` in style files). Default (and `paper`)
+    /// `#291F1A`, a warm brown-black; the `gongbi` preset `#14100E`, near-black.
     #[serde(with = "crate::style_file::hex_color")]
     pub ink: [f32; 3],
 }
@@ -188,7 +191,8 @@ pub struct Lines {
     /// How silhouettes and creases are found: `Screen` (default) or `Object`.
     pub method: LineMethod,
     /// Convex pairs of faces meeting at less than this are creases, degrees in (0, 180).
-    /// Default 134.43° (Blender Freestyle's).
+    /// Default (and `paper`) 134.43° (Blender Freestyle's); the `gongbi` preset 120°, so
+    /// that a scan's small sharp ridges draw no specks.
     pub convex_crease_deg: f32,
     /// Concave pairs (valleys) meeting at less than this are creases, degrees in (0, 180).
     /// Default 75° (the paper's valley rule).
@@ -291,8 +295,8 @@ pub struct Silk {
     pub contrast: f32,
     /// Slub: how irregular the threads' thickness is along their length, [0, 1], default 0.4.
     pub slub: f32,
-    /// Ageing: the strength of a large, soft, warm-brown tint across the canvas, [0, 1],
-    /// default 0.3.
+    /// Ageing: the strength of a warm tea-brown tint, mottled over the canvas and deepest at
+    /// its margins, [0, 1], default 0.3 (the `gongbi` preset 0.6).
     pub ageing: f32,
     /// An image (PNG or JPEG, sRGB) that replaces the procedural weave and its colour: tiled
     /// over the canvas, one image pixel per output pixel at 1080 p (scaled with the output
@@ -353,12 +357,14 @@ pub struct Wash {
     /// Off: flat colour up to the line. On in the `gongbi` preset, off in `paper`.
     pub enabled: bool,
     /// How far in from a line the wash reaches, px at 1080 p (scaled with the output height).
-    /// Range [1, 64], default 22.
+    /// Range [1, 128], default 22 (the `gongbi` preset 90: the dominant tone of the form).
     pub distance: f32,
     /// How much darker the colour is at the line: the colour is multiplied by
-    /// `1 − strength · (1 − d / distance)^curve`. Range [0, 1], default 0.3.
+    /// `1 − strength · (1 − d / distance)^curve`. Range [0, 1], default 0.3 (`gongbi`
+    /// 0.65).
     pub strength: f32,
-    /// The falloff's exponent: 1 linear, above 1 hugging the line. Range [0.25, 4], default 1.6.
+    /// The falloff's exponent: 1 linear, above 1 hugging the line. Range [0.25, 4], default
+    /// 1.6 (`gongbi` 1.5).
     pub curve: f32,
 }
 
@@ -375,13 +381,18 @@ impl Default for Wash {
 pub struct WaterLine {
     /// Off: the colour runs up to the ink. On in the `gongbi` preset, off in `paper`.
     pub enabled: bool,
-    /// The gap's width, px at 1080 p (scaled with the output height). Range (0, 4], default 1.
+    /// The gap's width, px at 1080 p (scaled with the output height). Range (0, 4], default 1
+    /// (`gongbi` 0.8).
     pub width: f32,
+    /// How unevenly the gap runs, as a brush leaves it: its width wanders along the line by up
+    /// to this fraction either way (a smooth noise fixed to the canvas, a few tens of pixels
+    /// long). Range [0, 1], default 0 (an even gap; `gongbi` 0.6).
+    pub variation: f32,
 }
 
 impl Default for WaterLine {
     fn default() -> Self {
-        WaterLine { enabled: true, width: 1.0 }
+        WaterLine { enabled: true, width: 1.0, variation: 0.0 }
     }
 }
 
@@ -791,6 +802,11 @@ pub struct Style {
     /// `"transparent"`.
     #[serde(default)]
     pub background: Background,
+    /// Where a camera that frames the model puts it in the picture: `gongbi render`'s and
+    /// `gongbi gallery`'s default camera (a camera file overrides it; the demo, which orbits
+    /// its target, and the measuring commands frame centred). `gongbi`: off centre, with
+    /// empty silk beside it; `paper`: centred.
+    pub framing: crate::camera::Framing,
     /// Per-material overrides (`[materials."NAME"]` tables), by material name, sorted by
     /// name. A name that no material of the scene has is a warning when the style meets the
     /// scene, not an error. Default none.
@@ -823,34 +839,59 @@ pub const PRESETS: &[&str] = &["gongbi", "paper"];
 impl Style {
     /// The default look: `Lit` steps with the paper's levels.
     pub fn gongbi() -> Self {
+        // Chosen by looking, against 工笔 practice (assets/styles/gongbi.toml says why, key by
+        // key): form from the contour inwards (a strong, wide 分染 wash) with the light's
+        // bands secondary and soft; near-black iron-wire ink of a steady weight; a narrow,
+        // uneven water line; aged silk; the subject off centre with empty silk beside it.
+        let ink = srgb_hex(0x14100E);
+        let paper = Lines::default();
         Style {
             step_input: StepInput::Lit,
-            steps: StepFunction { feather: 0.04, ..StepFunction::paper() },
+            steps: StepFunction {
+                levels: vec![0.6, 0.72, 0.84, 0.93, 1.0],
+                feather: 0.06,
+                ..StepFunction::paper()
+            },
             curvature_strength: 0.35,
             shading: Shading::default(),
             paper_color: srgb_hex(0xECE2CC),
-            silk: Silk::default(),
-            wash: Wash::default(),
-            water_line: WaterLine::default(),
+            silk: Silk { ageing: 0.6, ..Silk::default() },
+            wash: Wash { enabled: true, distance: 90.0, strength: 0.65, curve: 1.5 },
+            water_line: WaterLine { enabled: true, width: 0.8, variation: 0.6 },
             ambient_overrides: Vec::new(),
-            lines: Lines::default(),
+            lines: Lines {
+                silhouette: LineType { enabled: true, width: 2.6, ink },
+                crease: LineType { enabled: true, width: 1.6, ink },
+                material: LineType { enabled: true, width: 1.6, ink },
+                convex_crease_deg: 120.0,
+                ..paper
+            },
             background: Background::Silk,
+            framing: crate::camera::Framing { fill: 0.8, offset: [-0.15, -0.06] },
             materials: Vec::new(),
             lights: None,
         }
     }
 
-    /// Formula 15 literally: `Reflectance` steps with the paper's thresholds, on a plain
-    /// ground.
+    /// Formula 15 literally: `Reflectance` steps with the paper's thresholds and levels on a
+    /// plain ground, the paper's lines (Blender's convex crease angle, the 75° valley rule),
+    /// centred.
     pub fn paper() -> Self {
         Style {
             step_input: StepInput::Reflectance,
             steps: StepFunction::paper(),
+            curvature_strength: 0.35,
             shading: Shading { smoothing: 0.0 },
+            paper_color: srgb_hex(0xECE2CC),
             silk: Silk { enabled: false, ..Silk::default() },
             wash: Wash { enabled: false, ..Wash::default() },
             water_line: WaterLine { enabled: false, ..WaterLine::default() },
-            ..Self::gongbi()
+            ambient_overrides: Vec::new(),
+            lines: Lines::default(),
+            background: Background::Silk,
+            framing: crate::camera::Framing::default(),
+            materials: Vec::new(),
+            lights: None,
         }
     }
 
@@ -875,10 +916,11 @@ impl Style {
             lights.validate()?;
         }
         let ranges = [
-            ("wash.distance", self.wash.distance, 1.0, 64.0),
+            ("wash.distance", self.wash.distance, 1.0, 128.0),
             ("wash.strength", self.wash.strength, 0.0, 1.0),
             ("wash.curve", self.wash.curve, 0.25, 4.0),
             ("water_line.width", self.water_line.width, 0.0, 4.0),
+            ("water_line.variation", self.water_line.variation, 0.0, 1.0),
             ("shading.smoothing", self.shading.smoothing, 0.0, crate::smoothing::MAX_SMOOTHING),
         ];
         for (key, value, lo, hi) in ranges {
@@ -886,6 +928,7 @@ impl Style {
                 return Err(Error::invalid(key, format!("{value} (allowed: {lo} to {hi})")));
             }
         }
+        self.framing.validate()?;
         if !(0.0..=1.0).contains(&self.curvature_strength) {
             return Err(Error::invalid(
                 "curvature_strength",
@@ -930,7 +973,7 @@ impl Style {
         lines.validate().map_err(prefixed)?;
         resolved.steps.validate().map_err(prefixed)?;
         for (k, value, lo, hi) in [
-            ("wash.distance", resolved.wash.distance, 1.0, 64.0),
+            ("wash.distance", resolved.wash.distance, 1.0, 128.0),
             ("wash.strength", resolved.wash.strength, 0.0, 1.0),
             ("wash.curve", resolved.wash.curve, 0.25, 4.0),
         ] {
@@ -955,7 +998,8 @@ impl Style {
             .chain(self.materials.iter().map(|(name, _)| self.resolve(name).wash));
         let wash = washes.filter(|w| w.enabled).map(|w| w.distance * scale).fold(0.0, f32::max);
         let water = if self.water_line.enabled {
-            self.widest_line(height) * 0.5 + self.water_line.width * scale + 1.0
+            let widest_gap = self.water_line.width * (1.0 + self.water_line.variation);
+            self.widest_line(height) * 0.5 + widest_gap * scale + 1.0
         } else {
             0.0
         };

@@ -40,10 +40,11 @@ fn scene() -> Scene {
     }
 }
 
-/// The exact distance from each pixel to the nearest flagged pixel, by brute force.
+/// The exact distance from each pixel to the nearest pixel that seeds the wash
+/// (`reference::wash_seed`), by brute force.
 fn brute_force(flags: &[u32], w: u32) -> Vec<f32> {
     let lines: Vec<(i64, i64)> = (0..flags.len())
-        .filter(|&i| flags[i] != 0)
+        .filter(|&i| gongbi::reference::wash_seed(flags[i]))
         .map(|i| ((i as u32 % w) as i64, (i as u32 / w) as i64))
         .collect();
     (0..flags.len())
@@ -153,7 +154,7 @@ fn the_water_line_shows_the_ground_between_colour_and_ink() {
     let mut style = bare();
     style.lines.material.enabled = true;
     style.lines.material.width = 4.0;
-    style.water_line = gongbi::style::WaterLine { enabled: true, width: 4.0 };
+    style.water_line = gongbi::style::WaterLine { enabled: true, width: 4.0, variation: 0.0 };
     let paper = style.paper_color.map(|c| (c * 255.0).round() as i32);
     let (image, distance, geometry) = paint(style, w, h);
     let (flat, _, _) = paint(bare(), w, h);
@@ -176,6 +177,42 @@ fn the_water_line_shows_the_ground_between_colour_and_ink() {
         }
     }
     assert!(gap > 100 && colour > 1000, "gap {gap}, colour {colour}");
+}
+
+/// `water_line.variation`: the gap's width wanders along the line, and without it the gap is
+/// the same all along.
+#[test]
+fn an_uneven_water_line_wanders_and_an_even_one_does_not() {
+    let (w, h) = (270, 540);
+    // The silk pixels beside the material boundary down the middle, row by row, in the lower
+    // half (the flat quads only).
+    let gap_per_row = |variation: f32| {
+        let mut style = bare();
+        style.lines.material.enabled = true;
+        style.lines.material.width = 4.0;
+        style.water_line = gongbi::style::WaterLine { enabled: true, width: 4.0, variation };
+        let paper = style.paper_color.map(|c| (c * 255.0).round() as i32);
+        let (image, distance, geometry) = paint(style, w, h);
+        (h * 5 / 8..h * 7 / 8)
+            .map(|y| {
+                (0..w)
+                    .filter(|&x| {
+                        let i = (y * w + x) as usize;
+                        let pixel = image.get_pixel(x, y).0;
+                        geometry[i]
+                            && distance[i] > 0.5
+                            && (0..3).all(|c| (pixel[c] as i32 - paper[c]).abs() <= 6)
+                    })
+                    .count()
+            })
+            .collect::<Vec<usize>>()
+    };
+    let even = gap_per_row(0.0);
+    let uneven = gap_per_row(0.8);
+    let spread = |rows: &[usize]| rows.iter().max().unwrap() - rows.iter().min().unwrap();
+    assert_eq!(spread(&even), 0, "an even gap varies: {even:?}");
+    assert!(spread(&uneven) >= 2, "an uneven gap does not wander: {uneven:?}");
+    assert!(uneven.iter().all(|&n| n <= 2 * even[0] + 2), "{uneven:?} vs {}", even[0]);
 }
 
 #[test]

@@ -583,7 +583,20 @@ impl Viewer {
                 }
             },
         };
-        image.save(&path).map_err(|e| format!("{}: cannot write PNG: {e}", path.display()))?;
+        // Whole or not at all: an interrupted write leaves an older screenshot as it was.
+        gongbi::files::write_atomically(&path, |writer| {
+            let encoder = image::codecs::png::PngEncoder::new(writer);
+            let (w, h) = image.dimensions();
+            image::ImageEncoder::write_image(
+                encoder,
+                image.as_raw(),
+                w,
+                h,
+                image::ExtendedColorType::Rgba8,
+            )
+            .map_err(std::io::Error::other)
+        })
+        .map_err(|e| format!("{}: cannot write PNG: {e}", path.display()))?;
         if !last {
             println!("demo: saved {}", path.display());
         }

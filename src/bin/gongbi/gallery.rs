@@ -28,8 +28,13 @@ pub struct GalleryArgs {
 /// The example light rig, as shipped.
 const SIDE_LIGHT: &str = include_str!("../../../assets/styles/side-light.toml");
 
+/// The example per-material style, as shipped.
+const LOTUS_MATERIALS: &str = include_str!("../../../assets/styles/lotus-materials.toml");
+
 /// Writes, into `args.dir`: `default-<preset>.png`, the built-in scene in each preset;
 /// `default-side-light.png`, the gongbi preset lit by `assets/styles/side-light.toml`'s rig;
+/// `default-materials.png`, the per-material styles of `assets/styles/lotus-materials.toml`;
+/// `default-transparent.png`, the gongbi preset on a transparent ground;
 /// `views.png`, a contact sheet of every view in [`View::ALL`]'s order, row by row, as square
 /// as the count allows (3 × 3 for 9 views), without labels, spare cells the ground colour;
 /// `lines-screen.png` and `lines-object.png`, the lines view of each line method at 1080 p,
@@ -40,15 +45,16 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
     std::fs::create_dir_all(&args.dir)
         .map_err(|e| format!("{}: cannot create the folder: {e}", args.dir.display()))?;
     let scene = crate::load_scene(None)?;
-    let camera = crate::camera(None, &scene, w, h)?;
+    // Each picture frames the model as its style says (`gongbi render` would).
+    let camera = crate::camera(None, &scene, w, h, &Style::gongbi().framing)?;
     let ctx = crate::context()?;
     let validation = ctx.validation();
     {
         let mut renderer = crate::renderer(&ctx, &scene, w, h, Style::gongbi())?;
         for preset in PRESETS {
-            renderer
-                .set_style(Style::preset(preset).map_err(|e| e.to_string())?)
-                .map_err(|e| e.to_string())?;
+            let style = Style::preset(preset).map_err(|e| e.to_string())?;
+            let camera = crate::camera(None, &scene, w, h, &style.framing)?;
+            renderer.set_style(style).map_err(|e| e.to_string())?;
             let image = renderer.render(&camera).map_err(|e| e.to_string())?;
             save(&image, &args.dir.join(format!("default-{preset}.png")))?;
         }
@@ -57,6 +63,17 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
         renderer.set_style(side_light).map_err(|e| e.to_string())?;
         let image = renderer.render(&camera).map_err(|e| e.to_string())?;
         save(&image, &args.dir.join("default-side-light.png"))?;
+        let materials =
+            Style::from_toml(LOTUS_MATERIALS, Path::new("assets/styles/lotus-materials.toml"))
+                .map_err(|e| e.to_string())?;
+        renderer.set_style(materials).map_err(|e| e.to_string())?;
+        let image = renderer.render(&camera).map_err(|e| e.to_string())?;
+        save(&image, &args.dir.join("default-materials.png"))?;
+        let transparent =
+            Style { background: gongbi::style::Background::Transparent, ..Style::gongbi() };
+        renderer.set_style(transparent).map_err(|e| e.to_string())?;
+        let image = renderer.render(&camera).map_err(|e| e.to_string())?;
+        save(&image, &args.dir.join("default-transparent.png"))?;
 
         renderer.set_style(Style::gongbi()).map_err(|e| e.to_string())?;
         let (columns, rows) = sheet_grid(View::ALL.len() as u32);
@@ -76,7 +93,8 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
         // their nominal pixels), the vase's neck and lip, doubled.
         let (cw, ch) = (w / 2, h / 2);
         let (fw, fh) = (1920, 1080);
-        let camera = crate::camera(None, &scene, fw, fh)?;
+        // Centred: the crop below is of the neck where the centred framing puts it.
+        let camera = crate::camera(None, &scene, fw, fh, &Default::default())?;
         let mut renderer = crate::renderer(&ctx, &scene, fw, fh, Style::gongbi())?;
         renderer.set_view(View::Lines).map_err(|e| e.to_string())?;
         for (method, name) in [(LineMethod::Screen, "screen"), (LineMethod::Object, "object")] {
@@ -96,8 +114,9 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
         renderer.set_view(View::Final).map_err(|e| e.to_string())?;
         for model in &args.model {
             let scene = crate::load_scene(Some(model))?;
-            let camera = crate::camera(None, &scene, w, h)?;
-            let camera = crate::turntable::turn(&camera, args.turn.to_radians());
+            let camera = crate::camera(None, &scene, w, h, &Style::gongbi().framing)?;
+            let pivot = scene.bounds().map_or(camera.target, |b| b.center());
+            let camera = crate::turntable::turn(&camera, pivot, args.turn.to_radians());
             renderer.set_scene(&scene).map_err(|e| e.to_string())?;
             let image = renderer.render(&camera).map_err(|e| e.to_string())?;
             let name = model.file_stem().map_or("model".into(), |s| s.to_string_lossy());

@@ -207,12 +207,13 @@ pub(crate) fn load_scene(model: Option<&Path>) -> Result<Scene, String> {
     loaded.map(|(scene, _report)| scene).map_err(|e| e.to_string())
 }
 
-/// The camera from `--camera`, or one that frames the scene.
+/// The camera from `--camera`, or one that frames the scene as `framing` says.
 pub(crate) fn camera(
     file: Option<&Path>,
     scene: &Scene,
     width: u32,
     height: u32,
+    framing: &gongbi::camera::Framing,
 ) -> Result<Camera, String> {
     match file {
         Some(path) => {
@@ -222,7 +223,8 @@ pub(crate) fn camera(
         }
         None => {
             let aspect = width as f32 / height.max(1) as f32;
-            Camera::framing_scene(scene, aspect).ok_or_else(|| "the scene has no vertices".into())
+            Camera::framing_scene_in(scene, aspect, framing)
+                .ok_or_else(|| "the scene has no vertices".into())
         }
     }
 }
@@ -270,7 +272,9 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
         None => load_scene(args.model.as_deref())?,
     };
     let load_ms = started.elapsed().as_secs_f64() * 1e3;
-    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
+    // Measurements frame alike whatever the style, so that their figures compare.
+    let centred = gongbi::camera::Framing::default();
+    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height, &centred)?;
     let ctx = context()?;
     let started = std::time::Instant::now();
     let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
@@ -386,14 +390,20 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     let first = frames.as_ref().and_then(|f| f.first()).unwrap_or(&args.output);
     let format = output::format_of(first, transparent)?;
     let scene = load_scene(args.model.as_deref())?;
-    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
+    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height, &style.framing)?;
     let ctx = context()?;
     let validation = ctx.validation();
     if let Some(paths) = frames {
         {
             let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
             renderer.set_view(view).map_err(|e| e.to_string())?;
-            turntable::render(&mut renderer, &camera, &paths, format)?;
+            // The camera turns about the model's centre (its target without a framing offset
+            // or a camera file of the user's).
+            let pivot = match args.camera {
+                Some(_) => camera.target,
+                None => scene.bounds().map_or(camera.target, |b| b.center()),
+            };
+            turntable::render(&mut renderer, &camera, pivot, &paths, format)?;
         }
         write_camera(args, &camera)?;
         check_validation(&validation)?;
@@ -448,7 +458,9 @@ fn line_quality(args: &LineQualityArgs) -> Result<(), String> {
     }
     let style = parse_style(&args.style)?;
     let scene = load_scene(args.model.as_deref())?;
-    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
+    // Measurements frame alike whatever the style, so that their figures compare.
+    let centred = gongbi::camera::Framing::default();
+    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height, &centred)?;
     let ctx = context()?;
     let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
     let quality =
@@ -478,7 +490,9 @@ fn line_quality(args: &LineQualityArgs) -> Result<(), String> {
 fn band_quality(args: &BandQualityArgs) -> Result<(), String> {
     let style = parse_style(&args.style)?;
     let scene = load_scene(args.model.as_deref())?;
-    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height)?;
+    // Measurements frame alike whatever the style, so that their figures compare.
+    let centred = gongbi::camera::Framing::default();
+    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height, &centred)?;
     let ctx = context()?;
     let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
     let q = gongbi::bands::measure(&mut renderer, &camera).map_err(|e| e.to_string())?;

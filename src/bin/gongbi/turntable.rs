@@ -23,22 +23,29 @@ pub fn frame_paths(output: &Path, n: usize) -> Result<Vec<PathBuf>, String> {
 }
 
 /// The camera of frame `i` of `n`: `camera` turned by `i / n` of a full turn about its up
-/// axis through its target, keeping the distance and the elevation.
-pub fn orbit(camera: &Camera, i: usize, n: usize) -> Camera {
-    turn(camera, std::f32::consts::TAU * i as f32 / n.max(1) as f32)
+/// axis through `pivot`, keeping the distance and the elevation.
+pub fn orbit(camera: &Camera, pivot: Vec3, i: usize, n: usize) -> Camera {
+    turn(camera, pivot, std::f32::consts::TAU * i as f32 / n.max(1) as f32)
 }
 
-/// `camera` turned by `radians` about its up axis through its target.
-pub fn turn(camera: &Camera, radians: f32) -> Camera {
+/// `camera` turned by `radians` about its up axis through `pivot`: eye and target turn
+/// together, so a model framed off centre about `pivot` (its centre) stays where the framing
+/// put it in the picture.
+pub fn turn(camera: &Camera, pivot: Vec3, radians: f32) -> Camera {
     let rotation = Quat::from_axis_angle(camera.up.normalize_or(Vec3::Y), radians);
-    Camera { eye: camera.target + rotation * (camera.eye - camera.target), ..*camera }
+    Camera {
+        eye: pivot + rotation * (camera.eye - pivot),
+        target: pivot + rotation * (camera.target - pivot),
+        ..*camera
+    }
 }
 
-/// Renders one frame per path in `format`, the camera orbiting, with a progress bar on a
-/// terminal.
+/// Renders one frame per path in `format`, the camera orbiting about `pivot`, with a progress
+/// bar on a terminal.
 pub fn render(
     renderer: &mut Renderer,
     camera: &Camera,
+    pivot: Vec3,
     paths: &[PathBuf],
     format: crate::output::Format,
 ) -> Result<(), String> {
@@ -53,7 +60,8 @@ pub fn render(
         progress.set_style(style.progress_chars("=> "));
     }
     for (i, path) in paths.iter().enumerate() {
-        let image = renderer.render(&orbit(camera, i, paths.len())).map_err(|e| e.to_string())?;
+        let frame = orbit(camera, pivot, i, paths.len());
+        let image = renderer.render(&frame).map_err(|e| e.to_string())?;
         crate::output::write_image(path, &image, format)?;
         progress.inc(1);
     }
@@ -91,7 +99,7 @@ mod tests {
             far: 10.0,
         };
         for i in 0..8 {
-            let frame = orbit(&camera, i, 8);
+            let frame = orbit(&camera, camera.target, i, 8);
             assert_eq!(frame.target, camera.target);
             assert!((frame.eye.y - camera.eye.y).abs() < 1e-5);
             assert!(
@@ -99,7 +107,14 @@ mod tests {
                     < 1e-5
             );
         }
-        assert!(orbit(&camera, 4, 8).eye.abs_diff_eq(Vec3::new(-1.0, 2.0, -3.0), 1e-5));
-        assert!(orbit(&camera, 8, 8).eye.abs_diff_eq(camera.eye, 1e-5));
+        assert!(orbit(&camera, camera.target, 4, 8)
+            .eye
+            .abs_diff_eq(Vec3::new(-1.0, 2.0, -3.0), 1e-5));
+        assert!(orbit(&camera, camera.target, 8, 8).eye.abs_diff_eq(camera.eye, 1e-5));
+        // About another pivot the target turns too, and the pivot's view is kept.
+        let pivot = Vec3::new(0.5, 1.0, 0.0);
+        let half = orbit(&camera, pivot, 4, 8);
+        assert!(half.target.abs_diff_eq(Vec3::new(1.0, 1.0, 0.0), 1e-5), "{}", half.target);
+        assert!((half.eye.distance(pivot) - camera.eye.distance(pivot)).abs() < 1e-5);
     }
 }
