@@ -262,7 +262,6 @@ impl GpuScene {
     ) -> Result<Self> {
         validate(scene)?;
         let mut vertices = Vec::new();
-        let mut shading = Vec::new();
         let mut drawn = Vec::new();
         let mut indices = Vec::new();
         let mut draws = Vec::new();
@@ -284,9 +283,6 @@ impl GpuScene {
             drawn.push(mesh);
             indices.extend_from_slice(&mesh.indices);
         }
-        for field in crate::smoothing::smooth_meshes(&drawn, style.shading.smoothing) {
-            shading.extend(field);
-        }
         if draws.is_empty() {
             return Err(Error::invalid("scene", "no triangles to draw"));
         }
@@ -300,92 +296,24 @@ impl GpuScene {
             }
         }
 
-        // Built step by step; on any failure `partial` destroys what exists.
+        // Built step by step; on any failure `partial` destroys what exists. The shading field
+        // is smoothed on other threads meanwhile, and uploaded last.
         let mut partial = Partial::default();
-        let result = (|| {
-            let vertex_usage = vk::BufferUsageFlags::VERTEX_BUFFER;
-            partial.vertices =
-                Some(ctx.upload_buffer("vertices", slice_bytes(&vertices), vertex_usage)?);
+        let smoothing = style.shading.smoothing;
+        let result = std::thread::scope(|scope| {
+            let fields = scope.spawn(|| crate::smoothing::smooth_meshes(&drawn, smoothing));
+            let uploaded =
+                upload_parts(ctx, scene, style, material_layout, &vertices, &indices, &mut partial);
+            let fields = match fields.join() {
+                Ok(fields) => fields,
+                Err(panic) => std::panic::resume_unwind(panic),
+            };
+            let shading: Vec<[f32; 4]> = fields.into_iter().flatten().collect();
+            let materials = uploaded?;
             partial.shading =
                 Some(ctx.upload_buffer("shading field", slice_bytes(&shading), SHADING_USAGE)?);
-            let index_usage = vk::BufferUsageFlags::INDEX_BUFFER;
-            partial.indices =
-                Some(ctx.upload_buffer("indices", slice_bytes(&indices), index_usage)?);
-            partial.white =
-                Some(upload_texture(ctx, "white", vk::Format::R8G8B8A8_UNORM, 1, 1, &[255; 4])?);
-            // The same texel data may serve as sRGB colour (map_Kd) and as linear data (map_Ka):
-            // each use gets an image of the right format.
-            let mut uses: Vec<(usize, vk::Format)> = Vec::new();
-            for m in &scene.materials {
-                if let Some(t) = m.diffuse_texture {
-                    uses.push((t, vk::Format::R8G8B8A8_SRGB));
-                }
-                if let Some(t) = m.ambient_texture {
-                    uses.push((t, vk::Format::R8G8B8A8_UNORM));
-                }
-            }
-            uses.sort_by_key(|&(t, f)| (t, f.as_raw()));
-            uses.dedup();
-            for &(t, format) in &uses {
-                let texture = &scene.textures[t];
-                let image = upload_texture(
-                    ctx,
-                    &texture.name,
-                    format,
-                    texture.width,
-                    texture.height,
-                    &texture.rgba8,
-                )?;
-                partial.textures.push(image);
-            }
-            for filter in [vk::Filter::LINEAR, vk::Filter::NEAREST] {
-                partial.samplers.push(create_sampler(ctx.device(), filter)?);
-            }
-            let count = scene.materials.len().max(1) as u32;
-            partial.pool =
-                descriptors::pool(ctx.device(), &crate::passes::gbuffer::MATERIAL_BINDINGS, count)?;
-            let sets = descriptors::allocate(
-                ctx.device(),
-                partial.pool,
-                material_layout,
-                scene.materials.len(),
-            )?;
-            let white = partial.white.as_ref().map(|w| w.view).unwrap_or_default();
-            let mut materials = Vec::new();
-            for (index, (material, set)) in scene.materials.iter().zip(sets).enumerate() {
-                let binding = |texture: Option<usize>, format: vk::Format| match texture {
-                    Some(t) => {
-                        let slot = uses.iter().position(|&u| u == (t, format)).unwrap_or(0);
-                        let sampler = match scene.textures[t].filter {
-                            Filter::Linear => partial.samplers[0],
-                            Filter::Nearest => partial.samplers[1],
-                        };
-                        Resource::SampledImage(partial.textures[slot].view, sampler)
-                    }
-                    None => Resource::SampledImage(white, partial.samplers[1]),
-                };
-                descriptors::write(
-                    ctx.device(),
-                    set,
-                    &[
-                        (0, binding(material.diffuse_texture, vk::Format::R8G8B8A8_SRGB)),
-                        (1, binding(material.ambient_texture, vk::Format::R8G8B8A8_UNORM)),
-                    ],
-                );
-                let [r, g, b] = material.diffuse;
-                materials.push(GpuMaterial {
-                    set,
-                    uniforms: MaterialUniforms {
-                        diffuse: [r, g, b, 1.0],
-                        ambient_factor: style.ambient_factor(material).clamp(0.0, 1.0),
-                        has_diffuse_texture: material.diffuse_texture.is_some() as u32,
-                        has_ambient_texture: material.ambient_texture.is_some() as u32,
-                        index: index as u32,
-                    },
-                });
-            }
             Ok(materials)
-        })();
+        });
         let buffers = (partial.vertices.take(), partial.shading.take(), partial.indices.take());
         match (result, buffers, partial.white.take()) {
             (Ok(materials), (Some(vertices), Some(shading), Some(indices)), Some(white)) => {
@@ -612,6 +540,93 @@ impl Partial {
         let buffers = self.vertices.into_iter().chain(self.shading).chain(self.indices);
         buffers.for_each(|b| ctx.destroy_buffer(b));
     }
+}
+
+/// The scene's vertices, indices, textures, samplers and material sets, into `partial` (which
+/// destroys them if a later step fails); the materials' GPU state.
+fn upload_parts(
+    ctx: &Context,
+    scene: &Scene,
+    style: &Style,
+    material_layout: vk::DescriptorSetLayout,
+    vertices: &[Vertex],
+    indices: &[u32],
+    partial: &mut Partial,
+) -> Result<Vec<GpuMaterial>> {
+    let vertex_usage = vk::BufferUsageFlags::VERTEX_BUFFER;
+    partial.vertices = Some(ctx.upload_buffer("vertices", slice_bytes(vertices), vertex_usage)?);
+    let index_usage = vk::BufferUsageFlags::INDEX_BUFFER;
+    partial.indices = Some(ctx.upload_buffer("indices", slice_bytes(indices), index_usage)?);
+    partial.white =
+        Some(upload_texture(ctx, "white", vk::Format::R8G8B8A8_UNORM, 1, 1, &[255; 4])?);
+    // The same texel data may serve as sRGB colour (map_Kd) and as linear data (map_Ka):
+    // each use gets an image of the right format.
+    let mut uses: Vec<(usize, vk::Format)> = Vec::new();
+    for m in &scene.materials {
+        if let Some(t) = m.diffuse_texture {
+            uses.push((t, vk::Format::R8G8B8A8_SRGB));
+        }
+        if let Some(t) = m.ambient_texture {
+            uses.push((t, vk::Format::R8G8B8A8_UNORM));
+        }
+    }
+    uses.sort_by_key(|&(t, f)| (t, f.as_raw()));
+    uses.dedup();
+    for &(t, format) in &uses {
+        let texture = &scene.textures[t];
+        let image = upload_texture(
+            ctx,
+            &texture.name,
+            format,
+            texture.width,
+            texture.height,
+            &texture.rgba8,
+        )?;
+        partial.textures.push(image);
+    }
+    for filter in [vk::Filter::LINEAR, vk::Filter::NEAREST] {
+        partial.samplers.push(create_sampler(ctx.device(), filter)?);
+    }
+    let count = scene.materials.len().max(1) as u32;
+    partial.pool =
+        descriptors::pool(ctx.device(), &crate::passes::gbuffer::MATERIAL_BINDINGS, count)?;
+    let sets =
+        descriptors::allocate(ctx.device(), partial.pool, material_layout, scene.materials.len())?;
+    let white = partial.white.as_ref().map(|w| w.view).unwrap_or_default();
+    let mut materials = Vec::new();
+    for (index, (material, set)) in scene.materials.iter().zip(sets).enumerate() {
+        let binding = |texture: Option<usize>, format: vk::Format| match texture {
+            Some(t) => {
+                let slot = uses.iter().position(|&u| u == (t, format)).unwrap_or(0);
+                let sampler = match scene.textures[t].filter {
+                    Filter::Linear => partial.samplers[0],
+                    Filter::Nearest => partial.samplers[1],
+                };
+                Resource::SampledImage(partial.textures[slot].view, sampler)
+            }
+            None => Resource::SampledImage(white, partial.samplers[1]),
+        };
+        descriptors::write(
+            ctx.device(),
+            set,
+            &[
+                (0, binding(material.diffuse_texture, vk::Format::R8G8B8A8_SRGB)),
+                (1, binding(material.ambient_texture, vk::Format::R8G8B8A8_UNORM)),
+            ],
+        );
+        let [r, g, b] = material.diffuse;
+        materials.push(GpuMaterial {
+            set,
+            uniforms: MaterialUniforms {
+                diffuse: [r, g, b, 1.0],
+                ambient_factor: style.ambient_factor(material).clamp(0.0, 1.0),
+                has_diffuse_texture: material.diffuse_texture.is_some() as u32,
+                has_ambient_texture: material.ambient_texture.is_some() as u32,
+                index: index as u32,
+            },
+        });
+    }
+    Ok(materials)
 }
 
 fn upload_texture(

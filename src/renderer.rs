@@ -501,7 +501,9 @@ impl Renderer {
         let buffers = FrameBuffers { frame_uniforms: uniforms_raw, materials: materials.raw };
         renderer.materials = Some(materials);
         let gbuffer = renderer.gbuffer.insert(GBufferPass::new(&ctx, desc.extent, uniforms_raw)?);
-        let shading = renderer.shading.insert(ShadingPass::new(&ctx, &gbuffer.images, buffers)?);
+        let step_input = desc.style.step_input;
+        let shading =
+            renderer.shading.insert(ShadingPass::new(&ctx, &gbuffer.images, buffers, step_input)?);
         let edges = renderer.edges.insert(EdgePass::new(&ctx, &gbuffer.images, buffers)?);
         let contours =
             renderer.contours.insert(ContourPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
@@ -573,6 +575,7 @@ impl Renderer {
     /// this also builds and uploads the scene's edge records.
     pub fn set_scene(&mut self, scene: &Scene) -> Result<()> {
         let bounds = scene.bounds().ok_or_else(|| Error::invalid("scene", "no vertices"))?;
+        self.prepare_shading(&self.style.clone(), Some(&scene.lights))?;
         let layout = self.gbuffer.as_ref().map(|g| g.material_layout).unwrap_or_default();
         let gpu = GpuScene::new(&self.ctx, scene, &self.style, layout, MeshId(self.next_mesh))?;
         // The drawn meshes, in the order GpuScene gave them ids.
@@ -768,20 +771,40 @@ impl Renderer {
     /// ([`Style::lights`](crate::style::Style::lights)), frames are lit by that instead.
     pub fn set_lights(&mut self, lights: &Lights) -> Result<()> {
         crate::gpu_scene::validate_lights(lights)?;
+        self.prepare_shading(&self.style.clone(), Some(lights))?;
         if let Some(scene) = &mut self.scene {
             scene.lights = lights.clone();
         }
         Ok(())
     }
 
-    /// Changes the style for the next frame. Only line widths that need a wider ink window
-    /// than any used before build a pipeline (once).
+    /// Builds the shading pipeline a frame of `style` lit by `scene_lights` (the scene's,
+    /// unless the style has its own rig) needs, if it is new.
+    fn prepare_shading(&mut self, style: &Style, scene_lights: Option<&Lights>) -> Result<()> {
+        let intensities: Vec<f32> = match (&style.lights, scene_lights) {
+            (Some(rig), _) => rig.point.iter().map(|l| l.intensity).collect(),
+            (None, Some(lights)) => lights.point.iter().map(|l| l.intensity).collect(),
+            (None, None) => Vec::new(),
+        };
+        let lit = &intensities[..intensities.len().min(shared::MAX_POINT_LIGHTS as usize)];
+        let points = lit.iter().rposition(|&i| i > 0.0).map_or(0, |j| j + 1);
+        match &mut self.shading {
+            Some(shading) => shading.prepare(self.ctx.device(), style.step_input, points),
+            None => Ok(()),
+        }
+    }
+
+    /// Changes the style for the next frame. Only a pipeline not built before is built (once):
+    /// a composite for line widths that need a wider ink window than any used before or for
+    /// other layers, a shading pass for another step input or more point lights.
     ///
     /// A new silk image is loaded here (an unreadable one is an error naming it, and the style
     /// in use is kept), and then the device is waited for while the composite is pointed at it.
     pub fn set_style(&mut self, style: Style) -> Result<()> {
         style.validate()?;
         self.prepare_composite(self.view, &style, self.extent)?;
+        let lights = self.scene.as_ref().map(|s| s.lights.clone());
+        self.prepare_shading(&style, lights.as_ref())?;
         // A change to the object-space method makes the scene's contour records first.
         let method_changed = style.lines.method != self.style.lines.method;
         let records = match (&self.scene, method_changed, style.lines.method) {
@@ -1171,7 +1194,7 @@ impl Renderer {
         timestamp(1);
         // The slots up to the last lit one are summed: a point light of zero intensity (and a
         // slot past the scene's) adds nothing.
-        let points = frame.point_color.iter().rposition(|c| c[3] > 0.0).map_or(0, |j| j + 1);
+        let points = point_slots(&frame);
         shading.record(device, cmd, self.style.step_input, points);
         timestamp(2);
         let run = self.passes_run();
@@ -1558,6 +1581,12 @@ impl Drop for Renderer {
             ctx.destroy_buffer(buffer);
         }
     }
+}
+
+/// The point-light slots a frame sums: up to its last lit one (a point light of zero
+/// intensity, and a slot past the scene's, adds nothing).
+fn point_slots(frame: &FrameUniforms) -> usize {
+    frame.point_color.iter().rposition(|c| c[3] > 0.0).map_or(0, |j| j + 1)
 }
 
 /// Each line type's ink (linear) and width in pixels on an output `height` pixels high (0

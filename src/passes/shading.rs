@@ -5,9 +5,10 @@
 //! material id); band edges are anti-aliased over the step input's change across a pixel (its
 //! screen-space derivative, which is why this is a fragment pass) or the material's
 //! `steps.feather`, whichever is wider. The step input and the number of point-light slots
-//! summed ([`POINT_SLOTS`]) are specialization constants; every variant is built up front, so
-//! switching styles or lights rebuilds nothing. A frame without point lights pays nothing for
-//! them, one with one point light for one.
+//! summed ([`POINT_SLOTS`]) are specialization constants: a frame without point lights pays
+//! nothing for them, one with one point light for one. Each variant is built when first
+//! prepared ([`ShadingPass::prepare`], which the renderer calls when the style, the scene or
+//! the lights change), never while a frame is recorded.
 
 use ash::vk;
 
@@ -45,15 +46,21 @@ const BINDINGS: [descriptors::Binding; 6] = [
 pub struct ShadingPass {
     set: Option<descriptors::OwnedSet>,
     layout: vk::PipelineLayout,
-    /// The pipelines, indexed by [`variant`].
-    pipelines: Vec<vk::Pipeline>,
+    /// The pipelines built so far, indexed by [`variant`].
+    pipelines: Vec<Option<vk::Pipeline>>,
     /// The shaded colour and step index, sized to the output.
     pub shaded: Image,
 }
 
 impl ShadingPass {
-    /// Creates the pass reading `gbuffer` and `inputs`.
-    pub fn new(ctx: &Context, gbuffer: &GBuffer, inputs: FrameBuffers) -> Result<Self> {
+    /// Creates the pass reading `gbuffer` and `inputs`, with the pipeline of `step_input`
+    /// without point lights.
+    pub fn new(
+        ctx: &Context,
+        gbuffer: &GBuffer,
+        inputs: FrameBuffers,
+        step_input: StepInput,
+    ) -> Result<Self> {
         ctx.require_format(
             SHADED_FORMAT,
             vk::FormatFeatureFlags::COLOR_ATTACHMENT
@@ -65,20 +72,14 @@ impl ShadingPass {
         let mut pass = ShadingPass {
             set: None,
             layout: vk::PipelineLayout::null(),
-            pipelines: Vec::new(),
+            pipelines: vec![None; 2 * POINT_SLOTS.len()],
             shaded: create_image(ctx, gbuffer.normal.desc.extent)?,
         };
         // Every handle above is destroyed by `destroy` if a later step fails.
         let built = (|| {
             let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
             pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
-            // In the order of `variant`.
-            for slots in POINT_SLOTS {
-                for input in [STEP_INPUT_REFLECTANCE, STEP_INPUT_LIT] {
-                    let constant = input | slots << SHADE_POINT_SHIFT;
-                    pass.pipelines.push(create_pipeline(device, pass.layout, constant)?);
-                }
-            }
+            pass.prepare(device, step_input, 0)?;
             pass.write_set(device, gbuffer, inputs);
             Ok(())
         })();
@@ -89,6 +90,26 @@ impl ShadingPass {
                 Err(e)
             }
         }
+    }
+
+    /// Builds the pipeline for `step_input` and `points` point-light slots in use if it does
+    /// not exist yet.
+    pub fn prepare(
+        &mut self,
+        device: &ash::Device,
+        step_input: StepInput,
+        points: usize,
+    ) -> Result<()> {
+        let index = variant(step_input, points);
+        if self.pipelines[index].is_none() {
+            let input = match step_input {
+                StepInput::Reflectance => STEP_INPUT_REFLECTANCE,
+                StepInput::Lit => STEP_INPUT_LIT,
+            };
+            let constant = input | POINT_SLOTS[index / 2] << SHADE_POINT_SHIFT;
+            self.pipelines[index] = Some(create_pipeline(device, self.layout, constant)?);
+        }
+        Ok(())
     }
 
     fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, inputs: FrameBuffers) {
@@ -124,7 +145,8 @@ impl ShadingPass {
     /// Records the pass. The G-buffer must be in `GENERAL`, written before a barrier to
     /// fragment reads (the G-buffer pass records that barrier); leaves `shaded` in `GENERAL`
     /// ready for fragment and transfer reads. `points`: how many point-light slots the frame
-    /// uses (at most [`MAX_POINT_LIGHTS`]).
+    /// uses (at most [`MAX_POINT_LIGHTS`]); its variant must have been prepared (else the
+    /// nearest prepared one with more slots, or any, draws).
     pub fn record(
         &self,
         device: &ash::Device,
@@ -155,7 +177,14 @@ impl ShadingPass {
         // SAFETY: a command buffer in the recording state; handles owned by this pass.
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
-            let pipeline = self.pipelines[variant(step_input, points)];
+            let wanted = variant(step_input, points);
+            // Unprepared (a caller's mistake): the same step input with more slots sums the
+            // same lights; failing that, whatever exists.
+            let pipeline = (wanted..self.pipelines.len())
+                .step_by(2)
+                .chain(0..self.pipelines.len())
+                .find_map(|i| self.pipelines[i])
+                .unwrap_or_default();
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
             pipeline::set_viewport(device, cmd, extent);
             device.cmd_bind_descriptor_sets(
@@ -186,7 +215,7 @@ impl ShadingPass {
         let device = ctx.device();
         // SAFETY: created by this pass; null handles are ignored.
         unsafe {
-            for pipeline in &self.pipelines {
+            for pipeline in self.pipelines.iter().flatten() {
                 device.destroy_pipeline(*pipeline, None);
             }
             device.destroy_pipeline_layout(self.layout, None);
