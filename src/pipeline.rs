@@ -173,6 +173,43 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
         .map_err(|(_, result)| Error::Vulkan { call: "vkCreateGraphicsPipelines", result })
 }
 
+/// Records one full-screen triangle (`glsl/fullscreen.vert`) into `view` (a colour attachment
+/// of `extent` in `COLOR_ATTACHMENT_OPTIMAL`, its old contents discarded) with `pipeline` and
+/// its one descriptor set.
+pub fn draw_fullscreen(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
+    (view, extent): (vk::ImageView, vk::Extent2D),
+    pipeline: vk::Pipeline,
+    (layout, set): (vk::PipelineLayout, vk::DescriptorSet),
+) {
+    let attachment = vk::RenderingAttachmentInfo::default()
+        .image_view(view)
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::DONT_CARE)
+        .store_op(vk::AttachmentStoreOp::STORE);
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+        .layer_count(1)
+        .color_attachments(std::slice::from_ref(&attachment));
+    // SAFETY: a command buffer in the recording state; the handles are the caller's, live.
+    unsafe {
+        device.cmd_begin_rendering(cmd, &rendering);
+        device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+        set_viewport(device, cmd, extent);
+        device.cmd_bind_descriptor_sets(
+            cmd,
+            vk::PipelineBindPoint::GRAPHICS,
+            layout,
+            0,
+            &[set],
+            &[],
+        );
+        device.cmd_draw(cmd, 3, 1, 0, 0);
+        device.cmd_end_rendering(cmd);
+    }
+}
+
 /// Sets a full-target viewport and scissor.
 pub fn set_viewport(device: &ash::Device, cmd: vk::CommandBuffer, extent: vk::Extent2D) {
     let viewport = vk::Viewport {

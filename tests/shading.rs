@@ -177,9 +177,8 @@ fn ramp_steps_match_the_reference_for_every_byte_in_both_step_inputs() {
     }
 }
 
-#[test]
-fn lit_sphere_matches_the_reference_and_shows_all_five_levels() {
-    let ctx = common::context();
+/// A terracotta sphere under the default lights, and a camera in front of it.
+fn lit_sphere() -> (Scene, gongbi::Camera) {
     let sphere = shapes::uv_sphere(Vec3::ZERO, 1.0, 64, 32);
     let material = Material { diffuse: [0.6, 0.3, 0.2], ..Material::default() };
     let scene = common::one_mesh_scene(
@@ -187,7 +186,13 @@ fn lit_sphere_matches_the_reference_and_shows_all_five_levels() {
         material,
         Lights::default(),
     );
-    let camera = common::front_camera(4.0, 35.0);
+    (scene, common::front_camera(4.0, 35.0))
+}
+
+#[test]
+fn lit_sphere_matches_the_reference_and_shows_all_five_levels() {
+    let ctx = common::context();
+    let (scene, camera) = lit_sphere();
     let mut renderer = common::renderer(&ctx, &scene, 160, 120, shading_only(Style::gongbi()));
     let levels = compare(&mut renderer, &camera, 1e-4);
     assert!(levels[..5].iter().all(|&n| n > 20), "levels {levels:?}");
@@ -406,14 +411,7 @@ fn point_lights_match_the_reference_and_turn_the_bands_round_them() {
 #[test]
 fn band_edges_are_about_a_pixel_wide_at_every_size_and_feathered_wider() {
     let ctx = common::context();
-    let sphere = shapes::uv_sphere(Vec3::ZERO, 1.0, 64, 32);
-    let material = Material { diffuse: [0.6, 0.3, 0.2], ..Material::default() };
-    let scene = common::one_mesh_scene(
-        shapes::mesh("sphere", &sphere, 0).unwrap(),
-        material,
-        Lights::default(),
-    );
-    let camera = common::front_camera(4.0, 35.0);
+    let (scene, camera) = lit_sphere();
     let edge_share = |feather: f32, w: u32, h: u32| {
         let mut style = shading_only(Style::gongbi());
         style.steps.feather = feather;

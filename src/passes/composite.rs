@@ -371,38 +371,14 @@ impl CompositePass {
         extent: vk::Extent2D,
         variant: Variant,
     ) {
-        let attachment = vk::RenderingAttachmentInfo::default()
-            .image_view(target_view)
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::DONT_CARE)
-            .store_op(vk::AttachmentStoreOp::STORE);
-        let rendering = vk::RenderingInfo::default()
-            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
-            .layer_count(1)
-            .color_attachments(std::slice::from_ref(&attachment));
-        // SAFETY: a command buffer in the recording state; handles owned by this pass or the
-        // caller's target view.
-        unsafe {
-            device.cmd_begin_rendering(cmd, &rendering);
-            let pipeline = self
-                .pipelines
-                .iter()
-                .find(|(v, _)| *v == variant)
-                .or(self.pipelines.first())
-                .map_or(vk::Pipeline::null(), |(_, p)| *p);
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
-            pipeline::set_viewport(device, cmd, extent);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout,
-                0,
-                &[self.set.as_ref().map(|s| s.set).unwrap_or_default()],
-                &[],
-            );
-            device.cmd_draw(cmd, 3, 1, 0, 0);
-            device.cmd_end_rendering(cmd);
-        }
+        let pipeline = self
+            .pipelines
+            .iter()
+            .find(|(v, _)| *v == variant)
+            .or(self.pipelines.first())
+            .map_or(vk::Pipeline::null(), |(_, p)| *p);
+        let set = self.set.as_ref().map(|s| s.set).unwrap_or_default();
+        pipeline::draw_fullscreen(device, cmd, (target_view, extent), pipeline, (self.layout, set));
     }
 
     /// Destroys everything the pass created. The GPU must be done with it.

@@ -165,39 +165,22 @@ impl ShadingPass {
             vk::ImageLayout::UNDEFINED,
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
-        let attachment = vk::RenderingAttachmentInfo::default()
-            .image_view(self.shaded.view)
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::DONT_CARE)
-            .store_op(vk::AttachmentStoreOp::STORE);
-        let rendering = vk::RenderingInfo::default()
-            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
-            .layer_count(1)
-            .color_attachments(std::slice::from_ref(&attachment));
-        // SAFETY: a command buffer in the recording state; handles owned by this pass.
-        unsafe {
-            device.cmd_begin_rendering(cmd, &rendering);
-            let wanted = variant(step_input, points);
-            // Unprepared (a caller's mistake): the same step input with more slots sums the
-            // same lights; failing that, whatever exists.
-            let pipeline = (wanted..self.pipelines.len())
-                .step_by(2)
-                .chain(0..self.pipelines.len())
-                .find_map(|i| self.pipelines[i])
-                .unwrap_or_default();
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
-            pipeline::set_viewport(device, cmd, extent);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout,
-                0,
-                &[self.set.as_ref().map(|s| s.set).unwrap_or_default()],
-                &[],
-            );
-            device.cmd_draw(cmd, 3, 1, 0, 0);
-            device.cmd_end_rendering(cmd);
-        }
+        let wanted = variant(step_input, points);
+        // Unprepared (a caller's mistake): the same step input with more slots sums the same
+        // lights; failing that, whatever exists.
+        let pipeline = (wanted..self.pipelines.len())
+            .step_by(2)
+            .chain(0..self.pipelines.len())
+            .find_map(|i| self.pipelines[i])
+            .unwrap_or_default();
+        let set = self.set.as_ref().map(|s| s.set).unwrap_or_default();
+        pipeline::draw_fullscreen(
+            device,
+            cmd,
+            (self.shaded.view, extent),
+            pipeline,
+            (self.layout, set),
+        );
         sync::image_barrier(
             device,
             cmd,

@@ -46,8 +46,9 @@ enum Command {
     Gallery(gallery::GalleryArgs),
 }
 
+/// What a measuring command renders: a model, a size, a style, a camera.
 #[derive(clap::Args)]
-struct LineQualityArgs {
+struct MeasuredFrame {
     /// An OBJ file. Without one: the built-in scene.
     model: Option<PathBuf>,
     /// Output width in pixels.
@@ -60,31 +61,39 @@ struct LineQualityArgs {
     /// assets/styles/gongbi.toml).
     #[arg(long, default_value = "gongbi")]
     style: String,
-    /// A line pixel counts as found (or as true) within this many pixels of the other set.
-    #[arg(long, default_value_t = 1.5)]
-    tolerance: f32,
-    /// Read the camera from a JSON file (as written by `render --camera-out`).
+    /// Read the camera from a JSON file (as written by `render --camera-out`). Without one
+    /// the model is framed centred, whatever the style's framing, so that the figures of
+    /// different styles compare.
     #[arg(long)]
     camera: Option<PathBuf>,
 }
 
+impl MeasuredFrame {
+    /// The scene, its camera, a context and a renderer with the scene uploaded.
+    fn open(&self) -> Result<(Scene, Camera, Arc<Context>, Renderer), String> {
+        let style = parse_style(&self.style)?;
+        let scene = load_scene(self.model.as_deref())?;
+        let centred = gongbi::camera::Framing::default();
+        let camera = camera(self.camera.as_deref(), &scene, self.width, self.height, &centred)?;
+        let ctx = context()?;
+        let renderer = renderer(&ctx, &scene, self.width, self.height, style)?;
+        Ok((scene, camera, ctx, renderer))
+    }
+}
+
+#[derive(clap::Args)]
+struct LineQualityArgs {
+    #[command(flatten)]
+    frame: MeasuredFrame,
+    /// A line pixel counts as found (or as true) within this many pixels of the other set.
+    #[arg(long, default_value_t = 1.5)]
+    tolerance: f32,
+}
+
 #[derive(clap::Args)]
 struct BandQualityArgs {
-    /// An OBJ file. Without one: the built-in scene.
-    model: Option<PathBuf>,
-    /// Output width in pixels.
-    #[arg(long, default_value_t = 1920)]
-    width: u32,
-    /// Output height in pixels.
-    #[arg(long, default_value_t = 1080)]
-    height: u32,
-    /// The style: a preset (gongbi, paper) or a style file FILE.toml (see
-    /// assets/styles/gongbi.toml).
-    #[arg(long, default_value = "gongbi")]
-    style: String,
-    /// Read the camera from a JSON file (as written by `render --camera-out`).
-    #[arg(long)]
-    camera: Option<PathBuf>,
+    #[command(flatten)]
+    frame: MeasuredFrame,
 }
 
 #[derive(clap::Args)]
@@ -456,20 +465,14 @@ fn line_quality(args: &LineQualityArgs) -> Result<(), String> {
     if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
         return Err(format!("--tolerance {}: a distance in pixels, 0 or more", args.tolerance));
     }
-    let style = parse_style(&args.style)?;
-    let scene = load_scene(args.model.as_deref())?;
-    // Measurements frame alike whatever the style, so that their figures compare.
-    let centred = gongbi::camera::Framing::default();
-    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height, &centred)?;
-    let ctx = context()?;
-    let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
+    let (scene, camera, ctx, mut renderer) = args.frame.open()?;
     let quality =
         gongbi::ground_truth::line_quality(&mut renderer, &scene, &camera, args.tolerance)
             .map_err(|e| e.to_string())?;
     println!(
         "{}x{}, {} triangles, tolerance {} px",
-        args.width,
-        args.height,
+        args.frame.width,
+        args.frame.height,
         scene.triangle_count(),
         args.tolerance
     );
@@ -488,15 +491,10 @@ fn line_quality(args: &LineQualityArgs) -> Result<(), String> {
 }
 
 fn band_quality(args: &BandQualityArgs) -> Result<(), String> {
-    let style = parse_style(&args.style)?;
-    let scene = load_scene(args.model.as_deref())?;
-    // Measurements frame alike whatever the style, so that their figures compare.
-    let centred = gongbi::camera::Framing::default();
-    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height, &centred)?;
-    let ctx = context()?;
-    let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
+    let (scene, camera, ctx, mut renderer) = args.frame.open()?;
     let q = gongbi::bands::measure(&mut renderer, &camera).map_err(|e| e.to_string())?;
-    println!("{}x{}, {} triangles", args.width, args.height, scene.triangle_count());
+    let (width, height) = (args.frame.width, args.frame.height);
+    println!("{width}x{height}, {} triangles", scene.triangle_count());
     println!(
         "model {} px, {} band regions, {} under {} px, boundary {} px = {:.1} x sqrt(area)",
         q.area_px,
