@@ -23,4 +23,84 @@ vec3 view_ray(ivec2 pixel) {
     return vec3(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y, -1.0);
 }
 
+// Octahedral normal encoding (Meyer et al. 2010): a unit vector to a point of [-1, 1]^2, and
+// back. The decode uses only +, -, *, / and sqrt, as src/gbuffer_codec.rs does, so both give
+// the same bits.
+vec2 oct_encode(vec3 n) {
+    n /= abs(n.x) + abs(n.y) + abs(n.z);
+    vec2 folded = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+    return n.z >= 0.0 ? n.xy : folded;
+}
+
+vec3 oct_decode(vec2 e) {
+    vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+    float t = max(-n.z, 0.0);
+    n.x += n.x >= 0.0 ? -t : t;
+    n.y += n.y >= 0.0 ? -t : t;
+    return n / sqrt(dot(n, n));
+}
+
+// A value of [-1, 1] in `bits` bits, and back (the centre of each step).
+uint quantize_snorm(float v, int bits) {
+    float top = float((1 << bits) - 1);
+    return uint(clamp(v * 0.5 + 0.5, 0.0, 1.0) * top + 0.5);
+}
+
+float dequantize_snorm(uint q, int bits) {
+    return float(q) / float((1 << bits) - 1) * 2.0 - 1.0;
+}
+
+// The shading texel: the normal and k_v.
+uint pack_shading(vec3 normal, float k_v) {
+    vec2 e = oct_encode(normal);
+    uint kv = uint(clamp(k_v, 0.0, 1.0) * 255.0 + 0.5);
+    return quantize_snorm(e.x, GBUFFER_NORMAL_BITS)
+        | (quantize_snorm(e.y, GBUFFER_NORMAL_BITS) << GBUFFER_NORMAL_BITS)
+        | (kv << GBUFFER_KV_SHIFT);
+}
+
+vec3 shading_normal(uint texel) {
+    uint mask = (1u << GBUFFER_NORMAL_BITS) - 1u;
+    return oct_decode(vec2(dequantize_snorm(texel & mask, GBUFFER_NORMAL_BITS),
+        dequantize_snorm((texel >> GBUFFER_NORMAL_BITS) & mask, GBUFFER_NORMAL_BITS)));
+}
+
+float curvature_weight(uint texel) {
+    return float(texel >> GBUFFER_KV_SHIFT) / 255.0;
+}
+
+// The lines texel: the facet normal, the material id and whether the mesh's own normal faces
+// away from the eye.
+uint pack_lines(vec3 facet, uint material, bool faces_away) {
+    vec2 e = oct_encode(facet);
+    return quantize_snorm(e.x, GBUFFER_FACET_BITS)
+        | (quantize_snorm(e.y, GBUFFER_FACET_BITS) << GBUFFER_FACET_BITS)
+        | ((material & GBUFFER_MATERIAL_MASK) << GBUFFER_MATERIAL_SHIFT)
+        | (faces_away ? GBUFFER_FACING_AWAY : 0u);
+}
+
+vec3 facet_normal(uint texel) {
+    uint mask = (1u << GBUFFER_FACET_BITS) - 1u;
+    return oct_decode(vec2(dequantize_snorm(texel & mask, GBUFFER_FACET_BITS),
+        dequantize_snorm((texel >> GBUFFER_FACET_BITS) & mask, GBUFFER_FACET_BITS)));
+}
+
+uint material_id(uint texel) {
+    return (texel >> GBUFFER_MATERIAL_SHIFT) & GBUFFER_MATERIAL_MASK;
+}
+
+bool faces_away(uint texel) {
+    return (texel & GBUFFER_FACING_AWAY) != 0u;
+}
+
+// The paint texel: c_d stored as its square root (a gamma of 2: cheap both ways, finer where
+// the eye needs it), and the ambient texture's factor t in alpha (exact for 8-bit texels).
+vec4 pack_paint(vec3 diffuse, float ambient_texture) {
+    return vec4(sqrt(clamp(diffuse, 0.0, 1.0)), ambient_texture);
+}
+
+vec3 paint_diffuse(vec4 texel) {
+    return texel.rgb * texel.rgb;
+}
+
 #endif

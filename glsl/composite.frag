@@ -23,9 +23,9 @@ layout(constant_id = 6) const bool OBJECT_LINES = false;
 layout(constant_id = 7) const uint GROUND = GROUND_SILK;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
-layout(set = 0, binding = 1, rgba16f) uniform readonly image2D gbuffer_normal;
-layout(set = 0, binding = 2, rgba16f) uniform readonly image2D gbuffer_facet;
-layout(set = 0, binding = 3, rg32f) uniform readonly image2D gbuffer_surface;
+layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D gbuffer_shading;
+layout(set = 0, binding = 2, r32ui) uniform readonly uimage2D gbuffer_lines;
+layout(set = 0, binding = 3, r32f) uniform readonly image2D gbuffer_view_depth;
 layout(set = 0, binding = 4, rgba16f) uniform readonly image2D shaded;
 layout(set = 0, binding = 5, r32ui) uniform readonly uimage2D edges;
 // The nearest line pixel, x | y << 16 (NO_SEED: none within reach); see glsl/jfa.comp.
@@ -37,6 +37,7 @@ layout(set = 0, binding = 7) uniform sampler2D silk_image;
 layout(set = 0, binding = 8, rgba8) uniform readonly image2D contours;
 // How each material is painted: its inks and widths, its wash.
 layout(set = 0, binding = 9, std430) readonly buffer Materials { MaterialStyle materials[]; };
+layout(set = 0, binding = 10, rgba8) uniform readonly image2D gbuffer_paint;
 
 #include "common.glsl"
 
@@ -223,8 +224,8 @@ vec4 data_output(vec3 value) {
 
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
-    vec2 surface = imageLoad(gbuffer_surface, pixel).xy;
-    bool geometry = surface.x > 0.0;
+    float view_depth = imageLoad(gbuffer_view_depth, pixel).x;
+    bool geometry = view_depth > 0.0;
     if (VIEW == VIEW_FINAL || VIEW == VIEW_LINES) {
         Ink ink = ink_at(pixel);
         vec3 coverage = ink.coverage;
@@ -245,7 +246,7 @@ void main() {
             vec3 color = silk;
             if (geometry) {
                 vec3 pigment = imageLoad(shaded, pixel).rgb * weave;
-                uint m = uint(abs(imageLoad(gbuffer_facet, pixel).w));
+                uint m = material_id(imageLoad(gbuffer_lines, pixel).x);
                 color = WASH || WATER_LINE
                     ? wash_and_water_line(pigment, silk, line_distance(pixel), m)
                     : pigment;
@@ -284,21 +285,26 @@ void main() {
     }
     switch (VIEW) {
     case VIEW_NORMAL:
-        out_color = data_output(imageLoad(gbuffer_normal, pixel).xyz * 0.5 + 0.5);
+        out_color = data_output(shading_normal(imageLoad(gbuffer_shading, pixel).x) * 0.5 + 0.5);
         break;
     case VIEW_FACET_NORMAL:
-        out_color = data_output(imageLoad(gbuffer_facet, pixel).xyz * 0.5 + 0.5);
+        out_color = data_output(facet_normal(imageLoad(gbuffer_lines, pixel).x) * 0.5 + 0.5);
         break;
     case VIEW_DEPTH: {
-        float t = (surface.x - frame.depth_range.x) / (frame.depth_range.y - frame.depth_range.x);
+        float t = (view_depth - frame.depth_range.x) / (frame.depth_range.y - frame.depth_range.x);
         out_color = data_output(vec3(t));
         break;
     }
     case VIEW_AMBIENT:
-        out_color = data_output(vec3(surface.y));
+    {
+        // k_a as the shading pass makes it: the material's m.k_a times the texture's factor.
+        uint m = material_id(imageLoad(gbuffer_lines, pixel).x);
+        float k_a = clamp(materials[m].factors.x * imageLoad(gbuffer_paint, pixel).a, 0.0, 1.0);
+        out_color = data_output(vec3(k_a));
+    }
         break;
     case VIEW_CURVATURE:
-        out_color = data_output(vec3(imageLoad(gbuffer_normal, pixel).w));
+        out_color = data_output(vec3(curvature_weight(imageLoad(gbuffer_shading, pixel).x)));
         break;
     case VIEW_STEPS: {
         uint index = uint(max(imageLoad(shaded, pixel).a, 0.0));

@@ -10,7 +10,7 @@
 #include "shared.h"
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
-layout(set = 0, binding = 1, rg32f) uniform readonly image2D gbuffer_surface;
+layout(set = 0, binding = 1, r32f) uniform readonly image2D gbuffer_view_depth;
 
 layout(location = 0) flat in vec4 in_segment;
 layout(location = 1) flat in vec3 in_line;
@@ -53,7 +53,7 @@ bool visible(ivec2 sample_pixel, float depth) {
             if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, size))) {
                 continue;
             }
-            float d = imageLoad(gbuffer_surface, q).x;
+            float d = imageLoad(gbuffer_view_depth, q).x;
             if (!(d > 0.0) || isinf(d)) {
                 return true;
             }

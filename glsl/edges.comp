@@ -7,9 +7,9 @@
 layout(local_size_x = EDGE_GROUP_SIZE, local_size_y = EDGE_GROUP_SIZE) in;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
-layout(set = 0, binding = 2, rgba16f) uniform readonly image2D gbuffer_facet;
-layout(set = 0, binding = 3, rg32f) uniform readonly image2D gbuffer_surface;
-layout(set = 0, binding = 4, r32ui) uniform writeonly uimage2D edges;
+layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D gbuffer_lines;
+layout(set = 0, binding = 2, r32f) uniform readonly image2D gbuffer_view_depth;
+layout(set = 0, binding = 3, r32ui) uniform writeonly uimage2D edges;
 
 #include "common.glsl"
 
@@ -18,31 +18,29 @@ struct Texel {
     float depth;     // linear view depth
     vec3 position;   // view space
     float n_dot_v;   // the sign of the mesh's own normal · view vector: ±1
-    vec3 facet;      // unit facet normal, or 0 when degenerate
+    vec3 facet;      // unit facet normal
     float grazing;   // tan of the angle between the facet and the view ray, capped
     uint material;
 };
 
 Texel fetch(ivec2 pixel) {
     Texel t;
-    vec2 surface = imageLoad(gbuffer_surface, pixel).xy;
-    vec4 facet = imageLoad(gbuffer_facet, pixel);
-    t.depth = surface.x;
-    t.geometry = surface.x > 0.0;
+    float depth = imageLoad(gbuffer_view_depth, pixel).x;
+    uint lines = imageLoad(gbuffer_lines, pixel).x;
+    t.depth = depth;
+    t.geometry = depth > 0.0;
     // The view ray through the pixel centre, scaled to depth 1: position = ray * depth.
     vec3 ray = view_ray(pixel);
-    t.position = ray * surface.x;
-    // Only the sign of n·v is used: the G-buffer pass keeps it in the material id's sign bit
-    // (from the mesh's own normal, not the smoothed one that shading uses).
-    t.n_dot_v = (floatBitsToUint(facet.w) >> 31) != 0u ? -1.0 : 1.0;
-    float facet_length = length(facet.xyz);
-    bool facet_ok = facet_length > 0.5 && facet_length < 2.0;
-    t.facet = facet_ok ? facet.xyz / facet_length : vec3(0.0);
+    t.position = ray * depth;
+    // Only the sign of n·v is used: the G-buffer pass keeps it (from the mesh's own normal,
+    // not the smoothed one that shading uses).
+    t.n_dot_v = faces_away(lines) ? -1.0 : 1.0;
+    t.facet = facet_normal(lines);
     // cos² of the angle between facet and ray, then tan = sqrt(1 - cos²) / cos.
     float f_dot_ray = dot(t.facet, ray);
     float cos2 = f_dot_ray * f_dot_ray / dot(ray, ray);
-    t.grazing = facet_ok ? min(sqrt(max(1.0 - cos2, 0.0) / max(cos2, 1e-6)), 1e3) : 0.0;
-    t.material = uint(abs(facet.w));
+    t.grazing = min(sqrt(max(1.0 - cos2, 0.0) / max(cos2, 1e-6)), 1e3);
+    t.material = material_id(lines);
     return t;
 }
 
@@ -69,7 +67,7 @@ uint pair_edges(Texel p, Texel q, bool q_after_p) {
     bool jump = abs(p.depth - q.depth) > tau * min(p.depth, q.depth);
     if (jump) {
         bits |= EDGE_SILHOUETTE;
-    } else if (dot(p.facet, p.facet) > 0.0 && dot(q.facet, q.facet) > 0.0) {
+    } else {
         // A crease between continuous surfaces: concave when q lies above p's plane.
         bool concave = dot(q.position - p.position, p.facet) > 0.0;
         float limit = concave ? frame.edge_params.y : frame.edge_params.x;

@@ -16,11 +16,11 @@ layout(location = 3) in float in_curvature_weight;
 layout(location = 4) in vec3 in_color;
 layout(location = 5) in vec3 in_own_normal;
 
-// The G-buffer; src/passes/gbuffer.rs documents the formats.
-layout(location = 0) out vec4 out_normal;   // shading normal, k_v
-layout(location = 1) out vec4 out_facet;    // facet normal, material id
-layout(location = 2) out vec2 out_surface;  // linear depth, k_a
-layout(location = 3) out vec4 out_albedo;   // c_d sRGB-encoded, coverage
+// The G-buffer, packed; src/passes/gbuffer.rs documents the layout.
+layout(location = 0) out uint out_shading;  // shading normal, k_v
+layout(location = 1) out uint out_lines;    // facet normal, material id, n.v < 0
+layout(location = 2) out float out_depth;   // linear view depth
+layout(location = 3) out vec4 out_paint;    // sqrt(c_d), the ambient texture's factor
 
 void main() {
     // The triangle's plane from screen-space derivatives of the view-space position: exact for
@@ -49,21 +49,20 @@ void main() {
     own = gl_FrontFacing ? own : -own;
     bool faces_away = dot(own, in_position) > 0.0;
 
+    // t(uv): the material's scalar m.k_a multiplies it in the shading pass (the material
+    // table), so that the G-buffer's 8 bits hold every 8-bit texel exactly.
     float reflectance = 1.0;
     if (material.has_ambient_texture != 0u) {
         reflectance = dot(texture(ambient_texture, in_uv).rgb, LUMA);
     }
-    float ambient_factor = clamp(material.ambient_factor * reflectance, 0.0, 1.0);
 
     vec3 diffuse = material.diffuse.rgb * in_color;
     if (material.has_diffuse_texture != 0u) {
         diffuse *= texture(diffuse_texture, in_uv).rgb;
     }
 
-    out_normal = vec4(normal, in_curvature_weight);
-    // The sign bit of the material id carries n·v < 0 (-0.0 for material 0).
-    float id = float(material.index);
-    out_facet = vec4(facet, faces_away ? uintBitsToFloat(floatBitsToUint(id) | 0x80000000u) : id);
-    out_surface = vec2(-in_position.z, ambient_factor);
-    out_albedo = vec4(linear_to_srgb(diffuse), 1.0);
+    out_shading = pack_shading(normal, in_curvature_weight);
+    out_lines = pack_lines(facet, material.index, faces_away);
+    out_depth = -in_position.z;
+    out_paint = pack_paint(diffuse, reflectance);
 }

@@ -8,10 +8,10 @@
 #include "shared.h"
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
-layout(set = 0, binding = 1, rgba16f) uniform readonly image2D gbuffer_normal;
-layout(set = 0, binding = 2, rg32f) uniform readonly image2D gbuffer_surface;
-layout(set = 0, binding = 3, rgba8) uniform readonly image2D gbuffer_albedo;
-layout(set = 0, binding = 4, rgba16f) uniform readonly image2D gbuffer_facet;
+layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D gbuffer_shading;
+layout(set = 0, binding = 2, r32f) uniform readonly image2D gbuffer_view_depth;
+layout(set = 0, binding = 3, rgba8) uniform readonly image2D gbuffer_paint;
+layout(set = 0, binding = 4, r32ui) uniform readonly uimage2D gbuffer_lines;
 layout(set = 0, binding = 5, std430) readonly buffer Materials { MaterialStyle materials[]; };
 
 // rgb: L_o, linear; a: the step level index (the hard band, for the steps view), or -1 for
@@ -43,76 +43,89 @@ vec3 point_direction(uint j, vec3 position) {
     return length2 > 0.0 ? to * inversesqrt(length2) : vec3(0.0);
 }
 
-// Material m's threshold i (+inf past the last), selected with constant indices.
-float threshold(uint m, int i) {
+// A material's step function, loaded once per pixel (a storage-buffer read is a gather per
+// lane on a CPU driver: the loops below select from these registers with constant indices).
+struct Steps {
+    vec4 thresholds[MAX_STEP_LEVELS / 4];
+    vec4 levels[MAX_STEP_LEVELS / 4];
+};
+
+// Threshold i (+inf past the last).
+float threshold(Steps s, int i) {
     float t = 1.0 / 0.0;
     for (int k = 0; k < MAX_STEP_LEVELS - 1; ++k) {
-        t = i == k ? materials[m].thresholds[k / 4][k % 4] : t;
+        t = i == k ? s.thresholds[k / 4][k % 4] : t;
     }
     return t;
 }
 
-// Material m's level `index`, selected with constant indices.
-float level(uint m, uint index) {
-    float l = materials[m].levels[0].x;
+// Level `index`.
+float level(Steps s, uint index) {
+    float l = s.levels[0].x;
     for (uint i = 1u; i < MAX_STEP_LEVELS; ++i) {
-        l = index == i ? materials[m].levels[i / 4u][i % 4u] : l;
+        l = index == i ? s.levels[i / 4u][i % 4u] : l;
     }
     return l;
 }
 
-// The band index of x under material m's thresholds.
-uint band(uint m, float x) {
+// The band index of x.
+uint band(Steps s, float x) {
     float index = 0.0;
     for (uint i = 0u; i < MAX_STEP_LEVELS / 4u; ++i) {
-        index += dot(vec4(greaterThan(vec4(x), materials[m].thresholds[i])), vec4(1.0));
+        index += dot(vec4(greaterThan(vec4(x), s.thresholds[i])), vec4(1.0));
     }
     return uint(index);
 }
 
 // StepFunction::soft_level in src/style.rs: the band's level, ramping to a neighbour's within
 // width / 2 of the threshold between them.
-float soft_level(uint m, float x, uint index, float width) {
-    float own = level(m, index);
+float soft_level(Steps s, float x, uint index, float width) {
+    float own = level(s, index);
     if (!(width > 0.0)) {
         return own;
     }
     float half_width = 0.5 * width;
-    float below = threshold(m, int(index) - 1);
-    float above = threshold(m, int(index));
+    float below = threshold(s, int(index) - 1);
+    float above = threshold(s, int(index));
     if (index > 0u && x - below < half_width) {
-        return mix(level(m, index - 1u), own, (x - below) / width + 0.5);
+        return mix(level(s, index - 1u), own, (x - below) / width + 0.5);
     }
     if (above - x < half_width) {
-        return mix(own, level(m, index + 1u), (x - above) / width + 0.5);
+        return mix(own, level(s, index + 1u), (x - above) / width + 0.5);
     }
     return own;
 }
 
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
-    vec2 surface = imageLoad(gbuffer_surface, pixel).xy;
-    vec4 normal_kv = imageLoad(gbuffer_normal, pixel);
-    float normal_length = length(normal_kv.xyz);
-    vec3 n = normal_length > 0.0 ? normal_kv.xyz / normal_length : vec3(0.0);
-    float k_v = normal_kv.w;
-    float k_a = surface.y;
-    vec3 c_d = srgb_to_linear(imageLoad(gbuffer_albedo, pixel).rgb);
-    bool background = surface.x <= 0.0;
-    uint m = background ? 0u : uint(abs(imageLoad(gbuffer_facet, pixel).w));
+    float view_depth = imageLoad(gbuffer_view_depth, pixel).x;
+    uint shading = imageLoad(gbuffer_shading, pixel).x;
+    vec3 n = shading_normal(shading);
+    float k_v = curvature_weight(shading);
+    vec4 paint = imageLoad(gbuffer_paint, pixel);
+    vec3 c_d = paint_diffuse(paint);
+    bool background = view_depth <= 0.0;
+    uint m = background ? 0u : material_id(imageLoad(gbuffer_lines, pixel).x);
+    // k_a = m.k_a t(uv): the material's scalar (the material table) times the G-buffer's
+    // texture factor.
+    float m_k_a = materials[m].factors.x;
+    float t = paint.a;
+    float k_a = clamp(m_k_a * t, 0.0, 1.0);
 
     // Where point lights are seen from: the surface point, view space.
-    vec3 position = view_ray(pixel) * surface.x;
+    vec3 position = view_ray(pixel) * view_depth;
     float l_s = frame.ambient.a;
     vec3 c_l = frame.ambient.rgb;
 
     // All MAX_DIRECTIONAL_LIGHTS slots are summed (unused ones have zero intensity): a constant
     // trip count unrolls, which matters on SIMD CPU drivers where loops cost per lane.
     float x;          // the step input
+    float u;          // the step input before m.k_a and the clamp: what its derivative is of
     vec3 light;       // Reflectance: the continuous lighting term
     if (STEP_INPUT == STEP_INPUT_REFLECTANCE) {
         // Formula 15 literally: k_s = k_s(k_a), the lighting stays continuous.
         x = k_a;
+        u = t;
         light = l_s * c_l;
         for (uint j = 0u; j < MAX_DIRECTIONAL_LIGHTS; ++j) {
             float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
@@ -134,21 +147,27 @@ void main() {
             exposure += (frame.point_color[j].a / PI) * cosine * k_v;
         }
         x = clamp(k_a * exposure, 0.0, 1.0);
+        u = t * exposure;
         light = frame.mean_light.rgb;
     }
 
     // The band edge's width: the step input's change across one pixel (its gradient from the
     // 2x2 quad's fine derivatives), or the style's feather where that is wider. Across the
     // model's outline or a jump in depth the quad spans two surfaces: the edge stays hard there
-    // (the ink covers it).
-    float depth = background ? 0.0 : surface.x;
+    // (the ink covers it). The derivative is of u, which comes from images and uniforms only,
+    // times the material's m.k_a: lavapipe 22.3 differentiates a value loaded from a storage
+    // buffer wrongly in a quad's first two rows of a frame (their partner reads 0).
+    float depth = background ? 0.0 : view_depth;
     float depth_change = max(abs(dFdxFine(depth)), abs(dFdyFine(depth)));
-    vec2 gradient = vec2(dFdxFine(x), dFdyFine(x));
-    float width = length(gradient);
+    vec2 gradient = vec2(dFdxFine(u), dFdyFine(u));
+    float width = m_k_a * length(gradient);
     bool continuous = !background && depth_change <= DEPTH_JUMP * depth && width <= MAX_EDGE_WIDTH;
     width = max(continuous ? width : 0.0, materials[m].wash.w);
 
-    uint index = band(m, x);
-    vec3 radiance = soft_level(m, x, index, width) * c_d * light;
+    Steps steps;
+    steps.thresholds = materials[m].thresholds;
+    steps.levels = materials[m].levels;
+    uint index = band(steps, x);
+    vec3 radiance = soft_level(steps, x, index, width) * c_d * light;
     out_shaded = background ? vec4(0.0, 0.0, 0.0, -1.0) : vec4(radiance, float(index));
 }

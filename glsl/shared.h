@@ -5,6 +5,17 @@
 #define GONGBI_SHARED_H
 
 #define MAX_STEP_LEVELS 16
+
+// The G-buffer's packed texels (src/passes/gbuffer.rs has the table):
+// shading (r32ui): the shading normal, octahedral, 12 + 12 bits; k_v in the top 8 bits.
+#define GBUFFER_NORMAL_BITS 12
+#define GBUFFER_KV_SHIFT 24
+// lines (r32ui): the facet normal, octahedral, 10 + 10 bits; the material id in 11 bits from
+// bit 20; bit 31 set where the mesh's own normal faces away from the eye (n.v < 0).
+#define GBUFFER_FACET_BITS 10
+#define GBUFFER_MATERIAL_SHIFT 20
+#define GBUFFER_MATERIAL_MASK 2047u
+#define GBUFFER_FACING_AWAY 2147483648u
 // Every slot is evaluated for every pixel (a constant loop unrolls; a dynamic one costs more
 // on SIMD CPU drivers), so the cap is small: key, fill and rim light, plus one.
 #define MAX_DIRECTIONAL_LIGHTS 4
@@ -148,12 +159,13 @@ struct MaterialStyle {
     vec4 levels[MAX_STEP_LEVELS / 4];      // step levels k_s, 4 per vec4
     vec4 ink[3];        // silhouette, crease, material: rgb ink (linear), a: width in px (0: off)
     vec4 wash;          // x: wash distance in px (0: off), y: strength, z: curve, w: steps.feather
+    vec4 factors;       // x: m.k_a (the style's override applied), the G-buffer's t(uv) times it
 };
 
 // Per material, in a uniform buffer bound with the material's textures.
 struct MaterialUniforms {
     vec4 diffuse;          // rgb: Kd (linear), a: unused
-    float ambient_factor;  // m.k_a
+    float _pad;            // (m.k_a is the material table's: the shading pass applies it)
     uint has_diffuse_texture;
     uint has_ambient_texture;
     uint index;            // material id written to the G-buffer

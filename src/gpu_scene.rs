@@ -303,7 +303,7 @@ impl GpuScene {
         let result = std::thread::scope(|scope| {
             let fields = scope.spawn(|| crate::smoothing::smooth_meshes(&drawn, smoothing));
             let uploaded =
-                upload_parts(ctx, scene, style, material_layout, &vertices, &indices, &mut partial);
+                upload_parts(ctx, scene, material_layout, &vertices, &indices, &mut partial);
             let fields = match fields.join() {
                 Ok(fields) => fields,
                 Err(panic) => std::panic::resume_unwind(panic),
@@ -350,21 +350,10 @@ impl GpuScene {
         }
     }
 
-    /// Updates the materials' push constants for a new style (ambient-factor overrides).
-    pub fn restyle(&mut self, materials: &[crate::scene::Material], style: &Style) {
-        for (gpu, material) in self.materials.iter_mut().zip(materials) {
-            gpu.uniforms.ambient_factor = style.ambient_factor(material).clamp(0.0, 1.0);
-        }
-    }
-
-    /// Sets material `index`'s colour and ambient factor (push constants; no upload). Its
-    /// textures stay the ones it was uploaded with: the caller checks they did not change.
-    pub fn set_material(
-        &mut self,
-        index: usize,
-        material: &crate::scene::Material,
-        style: &Style,
-    ) -> Result<()> {
+    /// Sets material `index`'s colour (push constants; no upload; its ambient factor is the
+    /// material table's, made each frame). Its textures stay the ones it was uploaded with:
+    /// the caller checks they did not change.
+    pub fn set_material(&mut self, index: usize, material: &crate::scene::Material) -> Result<()> {
         let gpu = self
             .materials
             .get_mut(index)
@@ -377,7 +366,6 @@ impl GpuScene {
             ));
         }
         gpu.uniforms.diffuse = [r, g, b, 1.0];
-        gpu.uniforms.ambient_factor = style.ambient_factor(material).clamp(0.0, 1.0);
         Ok(())
     }
 
@@ -547,7 +535,6 @@ impl Partial {
 fn upload_parts(
     ctx: &Context,
     scene: &Scene,
-    style: &Style,
     material_layout: vk::DescriptorSetLayout,
     vertices: &[Vertex],
     indices: &[u32],
@@ -619,7 +606,7 @@ fn upload_parts(
             set,
             uniforms: MaterialUniforms {
                 diffuse: [r, g, b, 1.0],
-                ambient_factor: style.ambient_factor(material).clamp(0.0, 1.0),
+                _pad: 0.0,
                 has_diffuse_texture: material.diffuse_texture.is_some() as u32,
                 has_ambient_texture: material.ambient_texture.is_some() as u32,
                 index: index as u32,

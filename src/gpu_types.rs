@@ -71,6 +71,9 @@ pub struct MaterialStyle {
     /// x: the wash's distance in pixels (0: off), y: its strength, z: its curve; w: the
     /// steps' feather.
     pub wash: [f32; 4],
+    /// x: the ambient factor `m.k_a` (the style's override applied), in [0, 1]: `k_a` is it
+    /// times the G-buffer's texture factor `t(uv)`.
+    pub factors: [f32; 4],
 }
 
 /// `MaterialUniforms` of `glsl/shared.h`: per-draw push constants.
@@ -79,8 +82,9 @@ pub struct MaterialStyle {
 pub struct MaterialUniforms {
     /// rgb: diffuse colour (linear).
     pub diffuse: [f32; 4],
-    /// The scalar ambient factor.
-    pub ambient_factor: f32,
+    /// Padding (the ambient factor `m.k_a` is the material table's,
+    /// [`MaterialStyle::factors`]).
+    pub _pad: f32,
     /// 1 when the diffuse texture is bound.
     pub has_diffuse_texture: u32,
     /// 1 when the ambient-factor texture is bound.
@@ -115,8 +119,8 @@ mod tests {
         // std140: 2 mat4 + vec4 + 2 × 4 vec4 (directional) + 2 × 4 vec4 (point) + 12 vec4
         // + 2 vec2 + 4 float.
         assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 16 + 128 + 128 + 192 + 16 + 16);
-        // std430: 4 + 4 vec4 (steps) + 3 vec4 (ink) + 1 vec4.
-        assert_eq!(std::mem::size_of::<MaterialStyle>(), 64 + 64 + 48 + 16);
+        // std430: 4 + 4 vec4 (steps) + 3 vec4 (ink) + 2 vec4.
+        assert_eq!(std::mem::size_of::<MaterialStyle>(), 64 + 64 + 48 + 32);
         assert_eq!(std::mem::size_of::<MaterialUniforms>(), 32);
         assert_eq!(std::mem::size_of::<crate::scene::Vertex>(), 40);
         assert_eq!(MAX_STEP_LEVELS % 4, 0);

@@ -170,6 +170,11 @@ pub struct ShadingTexel {
     pub position: Vec3,
     /// The material id (whose step function the pixel takes, [`ShadingInputs::steps_of`]).
     pub material: usize,
+    /// The material's scalar ambient factor `m.k_a`: `ambient_factor` is it times
+    /// `ambient_texture`, clamped.
+    pub material_ambient_factor: f32,
+    /// The ambient texture's factor `t(uv)` (1 without one).
+    pub ambient_texture: f32,
 }
 
 impl ShadingTexel {
@@ -185,7 +190,7 @@ impl ShadingTexel {
             return None;
         }
         let [nx, ny, nz, k_v] = g.normal[i];
-        let [r, gg, b, _] = g.albedo[i];
+        let [r, gg, b, t] = g.albedo[i];
         let (x, y) = (i as u32 % g.width, i as u32 / g.width);
         let ray = view_ray(x, y, g.width, g.height, tan_half_fov);
         Some(ShadingTexel {
@@ -195,6 +200,12 @@ impl ShadingTexel {
             diffuse: Vec3::new(r, gg, b),
             position: ray * depth,
             material: g.facet[i][3].max(0.0) as usize,
+            material_ambient_factor: g
+                .material_ambient_factors
+                .get(g.facet[i][3].max(0.0) as usize)
+                .copied()
+                .unwrap_or(1.0),
+            ambient_texture: t,
         })
     }
 }
@@ -245,6 +256,26 @@ pub fn step_input(inputs: &ShadingInputs, texel: &ShadingTexel) -> f32 {
     }
 }
 
+/// The step input before the material's `m.k_a` and the clamp: `t(uv)` (`Reflectance`) or
+/// `t(uv) · (l_s + Σ …)` (`Lit`), what the shading pass differentiates.
+fn unscaled_input(inputs: &ShadingInputs, texel: &ShadingTexel) -> f32 {
+    match inputs.style.step_input {
+        StepInput::Reflectance => texel.ambient_texture,
+        StepInput::Lit => texel.ambient_texture * unscaled_exposure(inputs, texel),
+    }
+}
+
+/// `l_s + Σ_j (l_{s,j} / π) max(0, n·l_j) k_v`: the exposure before `k_a` and the clamp.
+fn unscaled_exposure(inputs: &ShadingInputs, texel: &ShadingTexel) -> f32 {
+    let n = texel.normal.normalize_or_zero();
+    let mut e = inputs.ambient_intensity;
+    for (direction, intensity, _) in inputs.lights_at(texel.position) {
+        e +=
+            (intensity / std::f32::consts::PI) * n.dot(direction).max(0.0) * texel.curvature_weight;
+    }
+    e
+}
+
 /// What `k_s c_d` is multiplied by: the continuous lighting term of formula 15
 /// (`Reflectance`), or the mean light colour `c̄_l` (`Lit`).
 fn lighting(inputs: &ShadingInputs, texel: &ShadingTexel) -> Vec3 {
@@ -287,8 +318,10 @@ pub fn edge_widths(
         (0..w * h).map(|i| ShadingTexel::of(g, i, tan_half_fov)).collect();
     // The GPU's background input is whatever its arithmetic makes of the cleared texel; it
     // only matters through the continuity test, which rejects the quad anyway.
+    // The derivative is of the step input before the material's m.k_a and the clamp, times
+    // m.k_a (as the shader takes it).
     let input: Vec<f32> =
-        texels.iter().map(|t| t.as_ref().map_or(0.0, |t| step_input(inputs, t))).collect();
+        texels.iter().map(|t| t.as_ref().map_or(0.0, |t| unscaled_input(inputs, t))).collect();
     let depth: Vec<f32> = texels.iter().map(|t| t.as_ref().map_or(0.0, |_| 1.0)).collect();
     let depth: Vec<f32> = depth.iter().zip(&g.surface).map(|(m, s)| m * s[0]).collect();
     // A quad's partner outside the image (an odd width or height) is a helper invocation
@@ -306,7 +339,7 @@ pub fn edge_widths(
             let (x, y) = (i % w, i / w);
             let (dzx, dzy) = fine(&depth, x, y);
             let (dx, dy) = fine(&input, x, y);
-            let width = (dx * dx + dy * dy).sqrt();
+            let width = texel.material_ambient_factor * (dx * dx + dy * dy).sqrt();
             let continuous =
                 dzx.abs().max(dzy.abs()) <= DEPTH_JUMP * depth[i] && width <= MAX_EDGE_WIDTH;
             let feather = inputs.steps_of(texel.material).feather;
@@ -317,13 +350,7 @@ pub fn edge_widths(
 
 /// The exposure `E` the `Lit` input steps (for tests that need its distance to a threshold).
 pub fn exposure(inputs: &ShadingInputs, texel: &ShadingTexel) -> f32 {
-    let n = texel.normal.normalize_or_zero();
-    let mut e = inputs.ambient_intensity;
-    for (direction, intensity, _) in inputs.lights_at(texel.position) {
-        e +=
-            (intensity / std::f32::consts::PI) * n.dot(direction).max(0.0) * texel.curvature_weight;
-    }
-    (texel.ambient_factor * e).clamp(0.0, 1.0)
+    (texel.ambient_factor * unscaled_exposure(inputs, texel)).clamp(0.0, 1.0)
 }
 
 /// What the edge-detection pass needs besides the G-buffer.
@@ -618,6 +645,8 @@ mod tests {
         };
         let texel = |nz: f32| ShadingTexel {
             material: 0,
+            material_ambient_factor: 1.0,
+            ambient_texture: 1.0,
             normal: Vec3::new((1.0 - nz * nz).sqrt(), 0.0, nz),
             curvature_weight: 1.0,
             ambient_factor: 1.0,
@@ -649,6 +678,8 @@ mod tests {
         };
         let at = |position: Vec3, normal: Vec3| ShadingTexel {
             material: 0,
+            material_ambient_factor: 1.0,
+            ambient_texture: 1.0,
             normal,
             curvature_weight: 1.0,
             ambient_factor: 1.0,
@@ -677,6 +708,8 @@ mod tests {
         };
         let texel = ShadingTexel {
             material: 0,
+            material_ambient_factor: 1.0,
+            ambient_texture: 1.0,
             normal: Vec3::Y * 3.0,
             curvature_weight: 0.5,
             ambient_factor: 0.5,

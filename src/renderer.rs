@@ -158,18 +158,23 @@ pub struct GBufferReadback {
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// xyz shading normal (smoothed by the style's `shading.smoothing`), w `k_v`.
+    /// xyz shading normal (smoothed by the style's `shading.smoothing`), unit, w `k_v`: as the
+    /// passes decode them.
     pub normal: Vec<[f32; 4]>,
-    /// xyz facet normal, w material id (−1 background).
+    /// xyz facet normal, unit, w material id (−1 background).
     pub facet: Vec<[f32; 4]>,
     /// The sign of n·v for the silhouette test, from the mesh's own (unsmoothed) normal: −1
-    /// where it faces away from the eye, else 1 (the G-buffer keeps it in the material id's
-    /// sign bit).
+    /// where it faces away from the eye, else 1 (0 on the ground).
     pub facing: Vec<f32>,
-    /// x linear depth (0 background), y `k_a`.
+    /// x linear depth (0 background), y `k_a` as the shading pass makes it (the material
+    /// table's `m.k_a` times the stored texture factor, clamped; 0 on the ground).
     pub surface: Vec<[f32; 2]>,
-    /// rgb `c_d` linear (decoded from the stored sRGB bytes), a coverage.
+    /// rgb `c_d` linear (decoded from the stored square roots), a the ambient texture's
+    /// factor `t(uv)`.
     pub albedo: Vec<[f32; 4]>,
+    /// Each material's `m.k_a` as the frame's material table held it, by material id: `k_a` is
+    /// it times `t(uv)`, clamped.
+    pub material_ambient_factors: Vec<f32>,
 }
 
 /// Timestamps per frame: before the G-buffer pass, after each of the six passes.
@@ -740,7 +745,7 @@ impl Renderer {
                 "its textures change only with set_scene",
             ));
         }
-        scene.gpu.set_material(index, material, &self.style)?;
+        scene.gpu.set_material(index, material)?;
         scene.materials[index] = material.clone();
         Ok(())
     }
@@ -859,7 +864,6 @@ impl Renderer {
         }
         if let Some(scene) = &mut self.scene {
             warn_unknown_materials(&style, &scene.materials);
-            scene.gpu.restyle(&scene.materials, &style);
             if let Some(shading) = shading {
                 let old = scene.gpu.use_shading(shading);
                 self.retire(Retired::Buffers(old));
@@ -1069,17 +1073,27 @@ impl Renderer {
     /// least one entry, for a renderer without a scene), its resolved style in pixels of this
     /// output size.
     fn material_table(&self) -> Vec<MaterialStyle> {
-        let names: Vec<&str> = match &self.scene {
-            Some(scene) if !scene.materials.is_empty() => {
-                scene.materials.iter().map(|m| m.name.as_str()).collect()
-            }
-            _ => vec![""],
+        let fallback = [Material::default()];
+        let materials = match &self.scene {
+            Some(scene) if !scene.materials.is_empty() => &scene.materials[..],
+            _ => &fallback[..],
         };
-        names
+        materials
             .iter()
             .take(MAX_MATERIALS)
-            .map(|name| material_style(&self.style.resolve(name), self.extent.height))
+            .map(|material| {
+                let mut entry =
+                    material_style(&self.style.resolve(&material.name), self.extent.height);
+                entry.factors[0] = self.style.ambient_factor(material).clamp(0.0, 1.0);
+                entry
+            })
             .collect()
+    }
+
+    /// Each material's ambient factor `m.k_a` as the shading pass multiplies the G-buffer's
+    /// texture factor by it (the style's overrides applied, clamped to [0, 1]), by material id.
+    pub fn ambient_factors(&self) -> Vec<f32> {
+        self.material_table().iter().map(|m| m.factors[0]).collect()
     }
 
     /// Records a whole frame into `cmd`, drawing into `target`, and returns its number;
@@ -1415,41 +1429,52 @@ impl Renderer {
                 vk::ImageLayout::GENERAL,
             )
         };
-        let surface = read(&images.surface, 8)?
-            .chunks_exact(8)
-            .map(|t| {
-                let f = |i: usize| f32::from_le_bytes([t[i], t[i + 1], t[i + 2], t[i + 3]]);
-                [f(0), f(4)]
-            })
-            .collect();
-        let albedo = read(&images.albedo, 4)?
-            .chunks_exact(4)
-            .map(|t| {
-                let c = |i: usize| srgb_to_linear(t[i] as f32 / 255.0);
-                [c(0), c(1), c(2), t[3] as f32 / 255.0]
-            })
-            .collect();
-        let mut facet = decode_rgba16f(&read(&images.facet, 8)?);
-        let facing = facet
-            .iter_mut()
-            .map(|f| {
-                let away = f[3].is_sign_negative();
-                f[3] = if f[3] == -1.0 { -1.0 } else { f[3].abs() };
+        let words = |bytes: Vec<u8>| -> Vec<u32> {
+            bytes.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect()
+        };
+        let depth: Vec<f32> =
+            words(read(&images.view_depth, 4)?).into_iter().map(f32::from_bits).collect();
+        let lines = words(read(&images.lines, 4)?);
+        let shading = words(read(&images.shading, 4)?);
+        let paint = read(&images.paint, 4)?;
+        let factors = self.ambient_factors();
+        let n = depth.len();
+        let (mut normal, mut facet, mut facing) =
+            (vec![[0.0; 4]; n], vec![[0.0; 4]; n], vec![0.0; n]);
+        let (mut surface, mut albedo) = (vec![[0.0; 2]; n], vec![[0.0; 4]; n]);
+        for i in 0..n {
+            let geometry = depth[i] > 0.0;
+            let (n_shading, k_v) = gbuffer::decode_shading(shading[i]);
+            let (n_facet, material, away) = gbuffer::decode_lines(lines[i]);
+            let p = &paint[i * 4..i * 4 + 4];
+            let unorm = |b: u8| f32::from(b) / 255.0;
+            let root = [unorm(p[0]), unorm(p[1]), unorm(p[2])];
+            let t = unorm(p[3]);
+            let m_k_a = factors.get(material as usize).copied().unwrap_or(1.0);
+            normal[i] = [n_shading[0], n_shading[1], n_shading[2], k_v];
+            facet[i] =
+                [n_facet[0], n_facet[1], n_facet[2], if geometry { material as f32 } else { -1.0 }];
+            facing[i] = if geometry {
                 if away {
                     -1.0
                 } else {
                     1.0
                 }
-            })
-            .collect();
+            } else {
+                0.0
+            };
+            surface[i] = [depth[i], if geometry { (m_k_a * t).clamp(0.0, 1.0) } else { 0.0 }];
+            albedo[i] = [root[0] * root[0], root[1] * root[1], root[2] * root[2], t];
+        }
         Ok(GBufferReadback {
             width: self.extent.width,
             height: self.extent.height,
-            normal: decode_rgba16f(&read(&images.normal, 8)?),
+            normal,
             facet,
             facing,
             surface,
             albedo,
+            material_ambient_factors: factors,
         })
     }
 

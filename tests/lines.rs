@@ -277,6 +277,7 @@ fn degenerate_gbuffer_normals_make_no_nan_and_no_flood_of_lines() {
         facing: vec![1.0; n],
         surface: vec![[2.0, 1.0]; n],
         albedo: vec![[0.5; 4]; n],
+        material_ambient_factors: vec![1.0],
     };
     let camera = looking_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO);
     let params = reference::EdgeParams::new(

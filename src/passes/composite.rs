@@ -203,7 +203,7 @@ pub fn ink_radius(widths: [f32; 3]) -> u32 {
     ((widest * 0.5 + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_INK_RADIUS)
 }
 
-const BINDINGS: [descriptors::Binding; 10] = [
+const BINDINGS: [descriptors::Binding; 11] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::FRAGMENT),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
@@ -214,6 +214,7 @@ const BINDINGS: [descriptors::Binding; 10] = [
     (7, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
     (8, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (9, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::FRAGMENT),
+    (10, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
 ];
 
 /// Whether a format stores sRGB-encoded values (the hardware encodes on write).
@@ -347,15 +348,16 @@ impl CompositePass {
             set.set,
             &[
                 (0, Resource::UniformBuffer(inputs.buffers.frame_uniforms)),
-                (1, Resource::StorageImage(inputs.gbuffer.normal.view)),
-                (2, Resource::StorageImage(inputs.gbuffer.facet.view)),
-                (3, Resource::StorageImage(inputs.gbuffer.surface.view)),
+                (1, Resource::StorageImage(inputs.gbuffer.shading.view)),
+                (2, Resource::StorageImage(inputs.gbuffer.lines.view)),
+                (3, Resource::StorageImage(inputs.gbuffer.view_depth.view)),
                 (4, Resource::StorageImage(inputs.shading.shaded.view)),
                 (5, Resource::StorageImage(inputs.edges.edges.view)),
                 (6, Resource::StorageImage(inputs.distance.seeds.view)),
                 (7, Resource::SampledImage(inputs.silk.0, inputs.silk.1)),
                 (8, Resource::StorageImage(inputs.contours.contours.view)),
                 (9, Resource::StorageBuffer(inputs.buffers.materials)),
+                (10, Resource::StorageImage(inputs.gbuffer.paint.view)),
             ],
         );
     }

@@ -203,7 +203,8 @@ impl ContourPass {
             "the contour centre lines",
         )?;
         let device = ctx.device();
-        let ContourImages { contours, centres } = create_images(ctx, gbuffer.surface.desc.extent)?;
+        let ContourImages { contours, centres } =
+            create_images(ctx, gbuffer.view_depth.desc.extent)?;
         let mut pass = ContourPass {
             set: None,
             record_layout: vk::DescriptorSetLayout::null(),
@@ -243,7 +244,7 @@ impl ContourPass {
             set.set,
             &[
                 (0, Resource::UniformBuffer(frame_uniforms)),
-                (1, Resource::StorageImage(gbuffer.surface.view)),
+                (1, Resource::StorageImage(gbuffer.view_depth.view)),
             ],
         );
     }

@@ -19,12 +19,11 @@ use crate::sync::{self, Access};
 /// The format of the edge flags.
 pub const EDGES_FORMAT: vk::Format = vk::Format::R32_UINT;
 
-const BINDINGS: [descriptors::Binding; 5] = [
+const BINDINGS: [descriptors::Binding; 4] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
-    (4, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
 ];
 
 /// The edge-detection pass.
@@ -43,7 +42,7 @@ impl EdgePass {
             vk::FormatFeatureFlags::STORAGE_IMAGE | vk::FormatFeatureFlags::TRANSFER_SRC,
             "the edge flags",
         )?;
-        let edges = create_image(ctx, gbuffer.normal.desc.extent)?;
+        let edges = create_image(ctx, gbuffer.lines.desc.extent)?;
         match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 0, spirv::EDGES_COMP, &[0]) {
             Ok(kernel) => {
                 let pass = EdgePass { kernel, edges };
@@ -63,10 +62,9 @@ impl EdgePass {
             self.kernel.sets[0],
             &[
                 (0, Resource::UniformBuffer(buffers.frame_uniforms)),
-                (1, Resource::StorageImage(gbuffer.normal.view)),
-                (2, Resource::StorageImage(gbuffer.facet.view)),
-                (3, Resource::StorageImage(gbuffer.surface.view)),
-                (4, Resource::StorageImage(self.edges.view)),
+                (1, Resource::StorageImage(gbuffer.lines.view)),
+                (2, Resource::StorageImage(gbuffer.view_depth.view)),
+                (3, Resource::StorageImage(self.edges.view)),
             ],
         );
     }

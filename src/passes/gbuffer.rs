@@ -1,16 +1,19 @@
 //! The G-buffer pass (graphics, dynamic rendering): per pixel, the shading normal, the facet
 //! normal, linear depth, the ambient factor `k_a`, the curvature weight `k_v`, the diffuse
-//! colour `c_d` and the material id.
+//! colour `c_d` and the material id, packed into four 32-bit texels (16 bytes a pixel).
 //!
-//! Formats, chosen for what lavapipe (and every desktop driver) can both render to and read as
-//! a storage image with a declared format (lavapipe has no `shaderStorageImageReadWithoutFormat`):
+//! Every target is 32 bits a texel: a CPU driver stores and gathers wider texels lane by lane,
+//! two to four times over. The formats are ones lavapipe (and every desktop driver) can both
+//! render to and read as a storage image with a declared format (lavapipe has no
+//! `shaderStorageImageReadWithoutFormat`); `glsl/common.glsl` packs and unpacks them and
+//! [`crate::renderer::Renderer::read_gbuffer`] decodes them the same way.
 //!
 //! | image | format | contents |
 //! |---|---|---|
-//! | `normal` | `R16G16B16A16_SFLOAT` | xyz: shading normal (smoothed by `shading.smoothing`), view space, unit; w: `k_v` (from the smoothed curvature) |
-//! | `facet` | `R16G16B16A16_SFLOAT` | xyz: facet normal, view space, facing the viewer; w: material id (−1: background; exact up to 2048), its sign bit set where the mesh's own (unsmoothed) shading normal faces away from the eye (n·v < 0: the silhouette test's input, made once here) |
-//! | `surface` | `R32G32_SFLOAT` | x: linear view depth (0: background); y: `k_a` in full f32, so `k_s(k_a)` matches the CPU reference for every 8-bit texel |
-//! | `albedo` | `R8G8B8A8_UNORM` | rgb: `c_d` sRGB-encoded (8 bits where the eye needs them); a: coverage |
+//! | `shading` | `R32_UINT` | bits 0–23: the shading normal (smoothed by `shading.smoothing`), view space, octahedral, 12 + 12 bits; bits 24–31: `k_v` (from the smoothed curvature), 8 bits |
+//! | `lines` | `R32_UINT` | bits 0–19: the facet normal, view space, facing the viewer, octahedral, 10 + 10 bits; bits 20–30: the material id (at most 2048); bit 31: the mesh's own (unsmoothed) normal faces away from the eye (n·v < 0: the silhouette test's input, made once here) |
+//! | `view_depth` | `R32_SFLOAT` | linear view depth (0: background) |
+//! | `paint` | `R8G8B8A8_UNORM` | rgb: `√c_d` (a gamma of 2: 8 bits where the eye needs them, and cheap both ways); a: `t(uv)`, the luminance of the material's `map_Ka` (1 without one): `k_a = clamp(m.k_a · t)` is made in the shading pass from the material table's `m.k_a` in full f32, so `k_s(k_a)` matches the CPU reference for every 8-bit texel |
 //! | `depth` | `D32_SFLOAT` | the depth test |
 
 use ash::vk;
@@ -28,36 +31,41 @@ use crate::sync::{self, Access};
 
 /// The colour targets, in attachment order.
 pub const COLOR_FORMATS: [vk::Format; 4] = [
-    vk::Format::R16G16B16A16_SFLOAT,
-    vk::Format::R16G16B16A16_SFLOAT,
-    vk::Format::R32G32_SFLOAT,
+    vk::Format::R32_UINT,
+    vk::Format::R32_UINT,
+    vk::Format::R32_SFLOAT,
     vk::Format::R8G8B8A8_UNORM,
 ];
 
 /// The depth buffer's format.
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
-/// What each colour target is cleared to: "background" in every channel.
-const CLEAR: [[f32; 4]; 4] =
-    [[0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, -1.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]];
+/// What each colour target is cleared to: zeros, "background" (a view depth of 0) for all.
+const CLEAR: [vk::ClearColorValue; 4] = [
+    vk::ClearColorValue { uint32: [0; 4] },
+    vk::ClearColorValue { uint32: [0; 4] },
+    vk::ClearColorValue { float32: [0.0; 4] },
+    vk::ClearColorValue { float32: [0.0; 4] },
+];
 
-/// The G-buffer images, read by the later passes as storage images in `GENERAL` layout.
+/// The G-buffer images, read by the later passes as storage images in `GENERAL` layout (the
+/// module docs give their layout).
 pub struct GBuffer {
     /// Shading normal and `k_v`.
-    pub normal: Image,
-    /// Facet normal and material id.
-    pub facet: Image,
-    /// Linear depth and `k_a`.
-    pub surface: Image,
-    /// `c_d` (sRGB-encoded) and coverage.
-    pub albedo: Image,
+    pub shading: Image,
+    /// Facet normal, material id and the sign of n·v.
+    pub lines: Image,
+    /// Linear view depth.
+    pub view_depth: Image,
+    /// `√c_d` and the ambient texture's factor.
+    pub paint: Image,
     /// The depth buffer.
     pub depth: Image,
 }
 
 impl GBuffer {
     fn colors(&self) -> [&Image; 4] {
-        [&self.normal, &self.facet, &self.surface, &self.albedo]
+        [&self.shading, &self.lines, &self.view_depth, &self.paint]
     }
 }
 
@@ -145,7 +153,7 @@ impl GBufferPass {
     /// Records the pass: transitions the images to attachments, draws every mesh, and leaves
     /// the colour images in `GENERAL` for the compute and fragment reads that follow.
     pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, scene: Option<&GpuScene>) {
-        let extent = self.images.normal.desc.extent;
+        let extent = self.images.shading.desc.extent;
         // The previous frame's readers (shading, composite, readback copies) must finish before
         // the images are overwritten; their old contents are discarded.
         let earlier_reads =
@@ -186,7 +194,7 @@ impl GBufferPass {
                     .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
                     .load_op(vk::AttachmentLoadOp::CLEAR)
                     .store_op(vk::AttachmentStoreOp::STORE)
-                    .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })
+                    .clear_value(vk::ClearValue { color: clear })
             })
             .collect();
         let depth_attachment = vk::RenderingAttachmentInfo::default()
@@ -292,6 +300,42 @@ impl GBufferPass {
     }
 }
 
+/// `oct_decode` of `glsl/common.glsl`, with the same operations in the same order (so the
+/// same bits): a point of [−1, 1]² to a unit vector.
+pub fn oct_decode(e: [f32; 2]) -> [f32; 3] {
+    let mut n = [e[0], e[1], 1.0 - e[0].abs() - e[1].abs()];
+    let t = (-n[2]).max(0.0);
+    n[0] += if n[0] >= 0.0 { -t } else { t };
+    n[1] += if n[1] >= 0.0 { -t } else { t };
+    let length = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+    n.map(|c| c / length)
+}
+
+/// `dequantize_snorm` of `glsl/common.glsl`.
+fn dequantize(q: u32, bits: u32) -> f32 {
+    q as f32 / ((1u32 << bits) - 1) as f32 * 2.0 - 1.0
+}
+
+/// A `shading` texel: the unit shading normal and `k_v`.
+pub fn decode_shading(texel: u32) -> ([f32; 3], f32) {
+    use crate::shaders::shared::{GBUFFER_KV_SHIFT, GBUFFER_NORMAL_BITS};
+    let (bits, mask) = (GBUFFER_NORMAL_BITS, (1u32 << GBUFFER_NORMAL_BITS) - 1);
+    let e = [dequantize(texel & mask, bits), dequantize((texel >> bits) & mask, bits)];
+    (oct_decode(e), (texel >> GBUFFER_KV_SHIFT) as f32 / 255.0)
+}
+
+/// A `lines` texel: the unit facet normal, the material id and whether the mesh's own normal
+/// faces away from the eye.
+pub fn decode_lines(texel: u32) -> ([f32; 3], u32, bool) {
+    use crate::shaders::shared::{
+        GBUFFER_FACET_BITS, GBUFFER_FACING_AWAY, GBUFFER_MATERIAL_MASK, GBUFFER_MATERIAL_SHIFT,
+    };
+    let (bits, mask) = (GBUFFER_FACET_BITS, (1u32 << GBUFFER_FACET_BITS) - 1);
+    let e = [dequantize(texel & mask, bits), dequantize((texel >> bits) & mask, bits)];
+    let material = (texel >> GBUFFER_MATERIAL_SHIFT) & GBUFFER_MATERIAL_MASK;
+    (oct_decode(e), material, texel & GBUFFER_FACING_AWAY != 0)
+}
+
 /// How a [`Vertex`] buffer feeds a vertex shader: one binding, and the attributes position
 /// (location 0), normal (1), uv (2) and curvature (3), in that order, so a shader that reads
 /// only the first few can take a prefix.
@@ -358,7 +402,7 @@ pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<GBuffer> {
     let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
         | vk::ImageUsageFlags::STORAGE
         | vk::ImageUsageFlags::TRANSFER_SRC;
-    let names = ["gbuffer normal", "gbuffer facet", "gbuffer surface", "gbuffer albedo"];
+    let names = ["gbuffer shading", "gbuffer lines", "gbuffer view depth", "gbuffer paint"];
     let mut made = Vec::new();
     for (name, format) in names.iter().zip(COLOR_FORMATS) {
         match ctx.create_image(name, ImageDesc::new_2d(format, extent).usage(usage)) {
@@ -384,13 +428,13 @@ pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<GBuffer> {
     };
     let mut made = made.into_iter();
     let mut next = || made.next().ok_or_else(|| Error::invalid("gbuffer", "missing image"));
-    Ok(GBuffer { normal: next()?, facet: next()?, surface: next()?, albedo: next()?, depth })
+    Ok(GBuffer { shading: next()?, lines: next()?, view_depth: next()?, paint: next()?, depth })
 }
 
 /// Destroys images of [`create_images`]. The GPU must be done with them.
 pub fn destroy_images(ctx: &Context, images: GBuffer) {
-    let GBuffer { normal, facet, surface, albedo, depth } = images;
-    for image in [normal, facet, surface, albedo, depth] {
+    let GBuffer { shading, lines, view_depth, paint, depth } = images;
+    for image in [shading, lines, view_depth, paint, depth] {
         ctx.destroy_image(image);
     }
 }

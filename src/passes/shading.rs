@@ -73,7 +73,7 @@ impl ShadingPass {
             set: None,
             layout: vk::PipelineLayout::null(),
             pipelines: vec![None; 2 * POINT_SLOTS.len()],
-            shaded: create_image(ctx, gbuffer.normal.desc.extent)?,
+            shaded: create_image(ctx, gbuffer.shading.desc.extent)?,
         };
         // Every handle above is destroyed by `destroy` if a later step fails.
         let built = (|| {
@@ -119,10 +119,10 @@ impl ShadingPass {
             set.set,
             &[
                 (0, Resource::UniformBuffer(inputs.frame_uniforms)),
-                (1, Resource::StorageImage(gbuffer.normal.view)),
-                (2, Resource::StorageImage(gbuffer.surface.view)),
-                (3, Resource::StorageImage(gbuffer.albedo.view)),
-                (4, Resource::StorageImage(gbuffer.facet.view)),
+                (1, Resource::StorageImage(gbuffer.shading.view)),
+                (2, Resource::StorageImage(gbuffer.view_depth.view)),
+                (3, Resource::StorageImage(gbuffer.paint.view)),
+                (4, Resource::StorageImage(gbuffer.lines.view)),
                 (5, Resource::StorageBuffer(inputs.materials)),
             ],
         );
