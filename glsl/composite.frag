@@ -21,6 +21,13 @@ layout(constant_id = 5) const bool WATER_LINE = true;
 layout(constant_id = 6) const bool OBJECT_LINES = false;
 // GROUND_SILK: the style's ground; GROUND_TRANSPARENT: alpha 0 where neither model nor ink is.
 layout(constant_id = 7) const uint GROUND = GROUND_SILK;
+// The materials differ: each pixel reads its material's entry of the material table (a gather
+// per vec4 on a CPU driver); alike, they are all frame.material.
+layout(constant_id = 8) const bool PER_MATERIAL = false;
+// How far around a pixel the distance to the nearest line is exact, from the line mask: the
+// water line's outer edge, 1 to MAX_WATER_RADIUS. Beyond it the quarter-resolution seeds
+// measure it (the wash).
+layout(constant_id = 9) const int WATER_RADIUS = 3;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D gbuffer_shading;
@@ -28,7 +35,8 @@ layout(set = 0, binding = 2, r32ui) uniform readonly uimage2D gbuffer_lines;
 layout(set = 0, binding = 3, r32f) uniform readonly image2D gbuffer_view_depth;
 layout(set = 0, binding = 4, rgba16f) uniform readonly image2D shaded;
 layout(set = 0, binding = 5, r32ui) uniform readonly uimage2D edges;
-// The nearest line pixel, x | y << 16 (NO_SEED: none within reach); see glsl/jfa.comp.
+// Per 4 x 4 block of pixels, the line pixel nearest its centre, x | y << 16 (NO_SEED: none
+// within reach); see glsl/distance.comp.
 layout(set = 0, binding = 6, r32ui) uniform readonly uimage2D seeds;
 // The style's silk image (sRGB, repeating), or 1 white texel without one.
 layout(set = 0, binding = 7) uniform sampler2D silk_image;
@@ -38,10 +46,19 @@ layout(set = 0, binding = 8, rgba8) uniform readonly image2D contours;
 // How each material is painted: its inks and widths, its wash.
 layout(set = 0, binding = 9, std430) readonly buffer Materials { MaterialStyle materials[]; };
 layout(set = 0, binding = 10, rgba8) uniform readonly image2D gbuffer_paint;
+// The line mask: a bit a pixel, a texel per 8 x 4 block (glsl/distance.comp).
+layout(set = 0, binding = 11, r32ui) uniform readonly uimage2D line_mask;
 
 #include "common.glsl"
 
 layout(location = 0) out vec4 out_color;
+
+MaterialStyle material_of(uint m) {
+    if (PER_MATERIAL) {
+        return materials[m];
+    }
+    return frame.material;
+}
 
 const uint STEP_COLORS[16] = uint[](STEP_COLOR_0, STEP_COLOR_1, STEP_COLOR_2, STEP_COLOR_3,
     STEP_COLOR_4, STEP_COLOR_5, STEP_COLOR_6, STEP_COLOR_7, STEP_COLOR_8, STEP_COLOR_9,
@@ -94,9 +111,9 @@ Ink ink_at(ivec2 pixel) {
         }
     }
     ink.concave = concave_distance <= nearest.y;
-    vec4 silhouette = materials[owner.x].ink[0];
-    vec4 crease = materials[owner.y].ink[1];
-    vec4 boundary = materials[owner.z].ink[2];
+    vec4 silhouette = material_of(owner.x).ink[0];
+    vec4 crease = material_of(owner.y).ink[1];
+    vec4 boundary = material_of(owner.z).ink[2];
     vec3 width = vec3(silhouette.a, crease.a, boundary.a);
     // The overlap of the pixel [-0.5, 0.5] with the line's cross-section [d - w/2, d + w/2]:
     // w for a thin line through the pixel centre, 1 inside a wide one. (A type with no pixel
@@ -177,18 +194,66 @@ vec3 silk_weave(vec2 pixel) {
 }
 
 
-// The distance in pixels to the nearest pixel carrying a line (1e9 beyond the field's reach).
-float line_distance(ivec2 pixel) {
-    uint seed = imageLoad(seeds, pixel).r;
+// One texel of the line mask; none outside it.
+uint mask_word(ivec2 block) {
+    ivec2 size = imageSize(line_mask);
+    bool inside = all(greaterThanEqual(block, ivec2(0))) && all(lessThan(block, size));
+    return inside ? imageLoad(line_mask, clamp(block, ivec2(0), size - 1)).r : 0u;
+}
+
+// The exact distance in pixels to the nearest line pixel at most WATER_RADIUS pixels away in
+// x and in y (1e9: none), from the 2 x 3 mask texels that cover the window: per row of the
+// window, the row's 16 bits from two texels, and the set bits nearest the pixel's column on
+// either side (findMSB, findLSB) instead of a loop over pixels.
+float near_line_distance(ivec2 pixel) {
+    const int R = WATER_RADIUS;
+    ivec2 first = ivec2((pixel.x - R) >> 3, (pixel.y - R) >> 2);
+    uint left0 = mask_word(first);
+    uint right0 = mask_word(first + ivec2(1, 0));
+    uint left1 = mask_word(first + ivec2(0, 1));
+    uint right1 = mask_word(first + ivec2(1, 1));
+    uint left2 = mask_word(first + ivec2(0, 2));
+    uint right2 = mask_word(first + ivec2(1, 2));
+    // The pixel's column in the two texels' 16 (R to R + 7).
+    int column = pixel.x - first.x * 8;
+    int best = 1 << 20;
+    for (int dy = -R; dy <= R; ++dy) {
+        int y = pixel.y + dy;
+        int r = (y >> 2) - first.y;
+        uint shift = uint(y & 3) * 8u;
+        uint left = r == 0 ? left0 : (r == 1 ? left1 : left2);
+        uint right = r == 0 ? right0 : (r == 1 ? right1 : right2);
+        uint row = ((left >> shift) & 0xFFu) | (((right >> shift) & 0xFFu) << 8);
+        uint at_or_left = row & ((2u << uint(column)) - 1u);
+        uint at_or_right = row >> uint(column);
+        int dx = min(at_or_left != 0u ? column - findMSB(at_or_left) : R + 1,
+            at_or_right != 0u ? findLSB(at_or_right) : R + 1);
+        best = dx <= R ? min(best, dx * dx + dy * dy) : best;
+    }
+    return best < (1 << 20) ? sqrt(float(best)) : 1e9;
+}
+
+// The distance in pixels to the seed of the pixel's 4 x 4 block (1e9 beyond the field's
+// reach): a line pixel within a few pixels of the nearest, by the block's centre.
+float seed_distance(ivec2 pixel) {
+    uint seed = imageLoad(seeds, pixel / SEED_BLOCK).r;
     vec2 offset = vec2(ivec2(seed & 0xFFFFu, seed >> 16) - pixel);
     return seed != 0xFFFFFFFFu ? length(offset) : 1e9;
+}
+
+// The distance to the nearest line as the painting uses it: exact up to WATER_RADIUS pixels
+// (the water line; `exact` false: the wash alone, which does not need it), by the block's
+// seed beyond.
+float line_distance(ivec2 pixel, bool exact) {
+    float d = seed_distance(pixel);
+    return exact ? min(d, near_line_distance(pixel)) : d;
 }
 
 // 分染 and 留水线 on the pigment of a pixel of material m, `d` pixels from the nearest line:
 // the colour deepens towards the line (the material's wash), and a thin gap beyond the widest
 // ink's half width shows the silk.
 vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, uint m) {
-    vec4 wash = materials[m].wash;
+    vec4 wash = material_of(m).wash;
     if (WASH && wash.x > 0.0) {
         float w = pow(1.0 - clamp(d / wash.x, 0.0, 1.0), wash.z);
         pigment *= 1.0 - wash.y * w;
@@ -248,7 +313,7 @@ void main() {
                 vec3 pigment = imageLoad(shaded, pixel).rgb * weave;
                 uint m = material_id(imageLoad(gbuffer_lines, pixel).x);
                 color = WASH || WATER_LINE
-                    ? wash_and_water_line(pigment, silk, line_distance(pixel), m)
+                    ? wash_and_water_line(pigment, silk, line_distance(pixel, WATER_LINE), m)
                     : pigment;
             }
             if (GROUND == GROUND_TRANSPARENT && !geometry) {
@@ -276,7 +341,7 @@ void main() {
         // Distance to the nearest line, black at the line, white at twice the wash's reach
         // (or 32 px without a wash); the ground too.
         float reach = frame.distance_view.x;
-        out_color = data_output(vec3(clamp(line_distance(pixel) / reach, 0.0, 1.0)));
+        out_color = data_output(vec3(clamp(line_distance(pixel, true) / reach, 0.0, 1.0)));
         return;
     }
     if (!geometry) {
@@ -299,7 +364,7 @@ void main() {
     {
         // k_a as the shading pass makes it: the material's m.k_a times the texture's factor.
         uint m = material_id(imageLoad(gbuffer_lines, pixel).x);
-        float k_a = clamp(materials[m].factors.x * imageLoad(gbuffer_paint, pixel).a, 0.0, 1.0);
+        float k_a = clamp(material_of(m).factors.x * imageLoad(gbuffer_paint, pixel).a, 0.0, 1.0);
         out_color = data_output(vec3(k_a));
     }
         break;

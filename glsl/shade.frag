@@ -24,7 +24,8 @@ layout(location = 0) out vec4 out_shaded;
 // lights it has).
 layout(constant_id = 0) const uint VARIANT = STEP_INPUT_LIT;
 const uint STEP_INPUT = VARIANT & 1u;
-const uint POINT_LIGHTS = VARIANT >> SHADE_POINT_SHIFT;
+const uint POINT_LIGHTS = (VARIANT >> SHADE_POINT_SHIFT) & 7u;
+const bool PER_MATERIAL = (VARIANT & SHADE_PER_MATERIAL) != 0u;
 
 const float PI = 3.14159265358979;
 
@@ -108,7 +109,11 @@ void main() {
     uint m = background ? 0u : material_id(imageLoad(gbuffer_lines, pixel).x);
     // k_a = m.k_a t(uv): the material's scalar (the material table) times the G-buffer's
     // texture factor.
-    float m_k_a = materials[m].factors.x;
+    MaterialStyle material = frame.material;
+    if (PER_MATERIAL) {
+        material = materials[m];
+    }
+    float m_k_a = material.factors.x;
     float t = paint.a;
     float k_a = clamp(m_k_a * t, 0.0, 1.0);
 
@@ -162,11 +167,11 @@ void main() {
     vec2 gradient = vec2(dFdxFine(u), dFdyFine(u));
     float width = m_k_a * length(gradient);
     bool continuous = !background && depth_change <= DEPTH_JUMP * depth && width <= MAX_EDGE_WIDTH;
-    width = max(continuous ? width : 0.0, materials[m].wash.w);
+    width = max(continuous ? width : 0.0, material.wash.w);
 
     Steps steps;
-    steps.thresholds = materials[m].thresholds;
-    steps.levels = materials[m].levels;
+    steps.thresholds = material.thresholds;
+    steps.levels = material.levels;
     uint index = band(steps, x);
     vec3 radiance = soft_level(steps, x, index, width) * c_d * light;
     out_shaded = background ? vec4(0.0, 0.0, 0.0, -1.0) : vec4(radiance, float(index));

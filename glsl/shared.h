@@ -30,8 +30,11 @@
 #define STEP_INPUT_REFLECTANCE 0u
 #define STEP_INPUT_LIT 1u
 // The shading pass's variant: the step input in bit 0, the number of point-light slots it sums
-// from bit 1 up (0 to MAX_POINT_LIGHTS).
+// in bits 1-3 (0 to MAX_POINT_LIGHTS), SHADE_PER_MATERIAL when the materials differ (each
+// pixel then reads its material's entry of the material table, which costs a CPU driver a
+// gather per vec4; alike, they are all frame.material).
 #define SHADE_POINT_SHIFT 1u
+#define SHADE_PER_MATERIAL 16u
 
 // The composite's views (a specialization constant).
 #define VIEW_FINAL 0u
@@ -70,11 +73,23 @@
 #define EDGE_WASH_LINES 5u  // EDGE_SILHOUETTE | EDGE_MATERIAL
 #define EDGE_GROUP_SIZE 8
 #define DISTANCE_GROUP_SIZE 8
-// The distance field's first flood seeds from: nothing (a later flood), the edge flags, the
-// contour pass's centre-line mask.
-#define SEED_NONE 0u
-#define SEED_FLAGS 1u
-#define SEED_CENTRES 2u
+// The distance field's kinds of dispatch (glsl/distance.comp), in bits 0-3 of its
+// specialization constant, and where its line mask comes from in bits 4-7: the edge flags or
+// the contour pass's centre-line mask.
+#define DISTANCE_MASK 0u
+#define DISTANCE_SEED 1u
+#define DISTANCE_FLOOD 2u
+#define DISTANCE_SOURCE_SHIFT 4u
+#define SEED_FLAGS 0u
+#define SEED_CENTRES 1u
+// The line mask's texel: a block of pixels this wide and high (32 bits).
+#define LINE_MASK_WIDTH 8
+#define LINE_MASK_HEIGHT 4
+// The quarter-resolution seeds: one texel per block of pixels this wide and high.
+#define SEED_BLOCK 4
+// The composite finds the exact distance to the nearest line up to this many pixels away from
+// the line mask (a specialization constant from 1 up): a window of 2 x 3 mask texels at most.
+#define MAX_WATER_RADIUS 4
 
 // The composite's ink window: coverage looks this many pixels around (a specialization
 // constant from 1 up to this), so lines are at most 2 * MAX_INK_RADIUS + 1 px wide.
@@ -125,6 +140,16 @@
 #define STEP_COLOR_14 0x666666u
 #define STEP_COLOR_15 0xFFFFFFu
 
+// How one material is painted (the style with the material's [materials."NAME"] overrides),
+// in a storage buffer indexed by the G-buffer's material id, std430.
+struct MaterialStyle {
+    vec4 thresholds[MAX_STEP_LEVELS / 4];  // step thresholds, 4 per vec4, increasing; unused +inf
+    vec4 levels[MAX_STEP_LEVELS / 4];      // step levels k_s, 4 per vec4
+    vec4 ink[3];        // silhouette, crease, material: rgb ink (linear), a: width in px (0: off)
+    vec4 wash;          // x: wash distance in px (0: off), y: strength, z: curve, w: steps.feather
+    vec4 factors;       // x: m.k_a (the style's override applied), the G-buffer's t(uv) times it
+};
+
 // One frame's inputs, updated inside the command buffer (vkCmdUpdateBuffer), std140.
 struct FrameUniforms {
     mat4 view;             // world -> view (right-handed, camera looks down -z)
@@ -144,22 +169,13 @@ struct FrameUniforms {
     vec4 ink[3];           // the style's silhouette, crease, material: rgb ink (linear), a: width in px (0: off); object-space lines use these, screen-space lines their material's
     vec4 edge_params;      // x: cos limit convex, y: cos limit concave, z: tau_z, w: pixel angle
     vec4 depth_range;      // x, y: linear depth shown as black and white by the depth view
+    MaterialStyle material; // every material's, when they are all alike (no per-material reads)
     vec2 extent;           // output size in pixels
     vec2 tan_half_fov;     // tan(fov_x / 2), tan(fov_y / 2): pixel -> view ray
     float curvature_strength;
     float smoothed;        // 1: shade from the shading field's smoothed stream; 0: from the vertices' own
     float _pad1;
     float _pad2;
-};
-
-// How one material is painted (the style with the material's [materials."NAME"] overrides),
-// in a storage buffer indexed by the G-buffer's material id, std430.
-struct MaterialStyle {
-    vec4 thresholds[MAX_STEP_LEVELS / 4];  // step thresholds, 4 per vec4, increasing; unused +inf
-    vec4 levels[MAX_STEP_LEVELS / 4];      // step levels k_s, 4 per vec4
-    vec4 ink[3];        // silhouette, crease, material: rgb ink (linear), a: width in px (0: off)
-    vec4 wash;          // x: wash distance in px (0: off), y: strength, z: curve, w: steps.feather
-    vec4 factors;       // x: m.k_a (the style's override applied), the G-buffer's t(uv) times it
 };
 
 // Per material, in a uniform buffer bound with the material's textures.

@@ -45,6 +45,9 @@ pub struct FrameUniforms {
     pub edge_params: [f32; 4],
     /// x, y: the linear depths the depth view shows as black and white.
     pub depth_range: [f32; 4],
+    /// Every material's entry of the material table, when they are all alike: the passes then
+    /// read this, not the table.
+    pub material: MaterialStyle,
     /// Output size in pixels.
     pub extent: [f32; 2],
     /// tan(fov_x / 2), tan(fov_y / 2).
@@ -118,7 +121,10 @@ mod tests {
     fn layouts_match_std140_sizes_in_shared_h() {
         // std140: 2 mat4 + vec4 + 2 × 4 vec4 (directional) + 2 × 4 vec4 (point) + 12 vec4
         // + 2 vec2 + 4 float.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 128 + 16 + 128 + 128 + 192 + 16 + 16);
+        assert_eq!(
+            std::mem::size_of::<FrameUniforms>(),
+            128 + 16 + 128 + 128 + 192 + 208 + 16 + 16
+        );
         // std430: 4 + 4 vec4 (steps) + 3 vec4 (ink) + 2 vec4.
         assert_eq!(std::mem::size_of::<MaterialStyle>(), 64 + 64 + 48 + 32);
         assert_eq!(std::mem::size_of::<MaterialUniforms>(), 32);

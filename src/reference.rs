@@ -585,6 +585,42 @@ pub fn ink(
     out
 }
 
+/// The distance in pixels from each pixel of a `width` × `height` image to the nearest line
+/// the wash and the water line follow, as the composite measures it (SPEC §2: exact where the
+/// picture needs it, approximate where it is soft): the smaller of the exact distance to the
+/// nearest pixel of `mask` at most `radius` pixels away in x and in y (the water line's reach;
+/// `None`: the wash alone, which does not look) and the distance to `seeds[i]`, the line pixel
+/// the pixel's block found ([`crate::Renderer::read_nearest_lines`]); 1e9 where neither finds
+/// one.
+pub fn line_distances(
+    mask: &[bool],
+    seeds: &[Option<(u32, u32)>],
+    width: u32,
+    height: u32,
+    radius: Option<u32>,
+) -> Vec<f32> {
+    let distance = |(x, y): (i64, i64), (sx, sy): (i64, i64)| {
+        (((sx - x).pow(2) + (sy - y).pow(2)) as f32).sqrt()
+    };
+    let (w, h) = (width as i64, height as i64);
+    (0..w * h)
+        .map(|i| {
+            let p = (i % w, i / w);
+            let seed = seeds[i as usize];
+            let mut d = seed.map_or(1e9, |(sx, sy)| distance(p, (sx as i64, sy as i64)));
+            let r = radius.map_or(-1, |r| r as i64);
+            for qy in (p.1 - r).max(0)..=(p.1 + r).min(h - 1) {
+                for qx in (p.0 - r).max(0)..=(p.0 + r).min(w - 1) {
+                    if mask[(qy * w + qx) as usize] {
+                        d = d.min(distance(p, (qx, qy)));
+                    }
+                }
+            }
+            d
+        })
+        .collect()
+}
+
 /// IEEE 754 half → f32 (for reading back 16-bit float images).
 pub fn f16_to_f32(bits: u16) -> f32 {
     let sign = if bits & 0x8000 != 0 { -1.0 } else { 1.0 };

@@ -42,7 +42,9 @@ pub use crate::gpu_scene::MeshId;
 use crate::gpu_scene::{GpuScene, MeshBuffers, MAX_MATERIALS};
 use crate::gpu_types::{bytes_of, slice_bytes, FrameUniforms, MaterialStyle};
 use crate::memory::{Buffer, Image, ImageDesc};
-use crate::passes::composite::{ink_radius, CompositeInputs, CompositePass, Layers, Variant};
+use crate::passes::composite::{
+    ink_radius, water_radius, CompositeInputs, CompositePass, Layers, Variant,
+};
 pub use crate::passes::composite::{line_colors, step_color, View};
 use crate::passes::contours::{self, ContourPass, EdgeRecords};
 use crate::passes::distance::{self, DistanceImages, DistancePass, Seeds};
@@ -396,10 +398,35 @@ pub struct Renderer {
     offscreen: Option<Offscreen>,
 }
 
-/// The composite pipeline a frame of `view` with `style` at `extent` needs.
-fn composite_variant(view: View, style: &Style, extent: vk::Extent2D) -> Variant {
+/// The composite pipeline a frame of `view` with `style` at `extent` needs, `per_material`
+/// when the materials differ ([`materials_differ`]).
+fn composite_variant(
+    view: View,
+    style: &Style,
+    extent: vk::Extent2D,
+    per_material: bool,
+) -> Variant {
     let radius = ink_radius([style.widest_line(extent.height), 0.0, 0.0]);
-    Variant::new(view, radius, Layers::of(style), style.lines.method == LineMethod::Object)
+    let object_lines = style.lines.method == LineMethod::Object;
+    Variant::new(view, radius, Layers::of(style), object_lines)
+        .per_material(per_material)
+        .water_radius(water_radius(style, extent.height))
+}
+
+/// Whether `materials` are painted differently by `style` (their entries of the material
+/// table differ): the passes then read each pixel's entry, a gather per vec4 on a CPU driver,
+/// instead of the frame's one entry.
+fn materials_differ(style: &Style, materials: &[Material]) -> bool {
+    let entry = |material: &Material| {
+        let mut entry = material_style(&style.resolve(&material.name), 1080);
+        entry.factors[0] = style.ambient_factor(material).clamp(0.0, 1.0);
+        entry
+    };
+    let mut entries = materials.iter().map(entry);
+    match entries.next() {
+        Some(first) => entries.any(|e| e != first),
+        None => false,
+    }
 }
 
 fn check_extent(ctx: &Context, extent: vk::Extent2D) -> Result<()> {
@@ -444,15 +471,20 @@ pub fn sized_bytes(extent: vk::Extent2D) -> u64 {
         gbuffer::DEPTH_FORMAT,
         shading::SHADED_FORMAT,
         edges::EDGES_FORMAT,
-        distance::SEEDS_FORMAT,
-        distance::SEEDS_FORMAT,
         contours::CONTOURS_FORMAT,
         contours::CENTRES_FORMAT,
         vk::Format::R8G8B8A8_SRGB,
     ]);
     // The readback buffer of `render`: 4 bytes a pixel.
     let per_pixel: u64 = formats.map(texel_bytes).sum::<u64>() + 4;
-    per_pixel * u64::from(extent.width) * u64::from(extent.height)
+    // The distance field: two quarter-resolution seed images and the line mask, 4 bytes a
+    // texel each.
+    let quarter = distance::seeds_extent(extent);
+    let mask = distance::mask_extent(extent);
+    let field = 4
+        * (2 * u64::from(quarter.width) * u64::from(quarter.height)
+            + u64::from(mask.width) * u64::from(mask.height));
+    per_pixel * u64::from(extent.width) * u64::from(extent.height) + field
 }
 
 impl Renderer {
@@ -528,7 +560,7 @@ impl Renderer {
             silk: (silk.image.view, silk.sampler),
             buffers,
         };
-        let variant = composite_variant(View::Final, &desc.style, desc.extent);
+        let variant = composite_variant(View::Final, &desc.style, desc.extent, false);
         renderer.composite = Some(CompositePass::new(&ctx, desc.target_format, &inputs, variant)?);
         let query_info = vk::QueryPoolCreateInfo::default()
             .query_type(vk::QueryType::TIMESTAMP)
@@ -580,7 +612,8 @@ impl Renderer {
     /// this also builds and uploads the scene's edge records.
     pub fn set_scene(&mut self, scene: &Scene) -> Result<()> {
         let bounds = scene.bounds().ok_or_else(|| Error::invalid("scene", "no vertices"))?;
-        self.prepare_shading(&self.style.clone(), Some(&scene.lights))?;
+        self.prepare_shading(&self.style.clone(), Some(&scene.lights), &scene.materials)?;
+        self.prepare_composite_for(self.view, &self.style.clone(), self.extent, &scene.materials)?;
         let layout = self.gbuffer.as_ref().map(|g| g.material_layout).unwrap_or_default();
         let gpu = GpuScene::new(&self.ctx, scene, &self.style, layout, MeshId(self.next_mesh))?;
         // The drawn meshes, in the order GpuScene gave them ids.
@@ -727,7 +760,8 @@ impl Renderer {
     }
 
     /// Changes material `index` of the scene (its colour, ambient factor and name) from the
-    /// next recorded frame on, with no upload. Its textures cannot change this way (they are
+    /// next recorded frame on, with no upload (and a pipeline built only the first time the
+    /// scene's materials come to be painted differently). Its textures cannot change this way (they are
     /// bound when the scene is uploaded): a `material` whose `diffuse_texture` or
     /// `ambient_texture` differs from the scene's is an [`Error::Invalid`]; use
     /// [`Renderer::set_scene`] for that.
@@ -745,6 +779,15 @@ impl Renderer {
                 "its textures change only with set_scene",
             ));
         }
+        // The pipelines that read each pixel's material, if the materials now differ and none
+        // were built before (once).
+        let mut materials = scene.materials.clone();
+        materials[index] = material.clone();
+        let lights = scene.lights.clone();
+        self.prepare_shading(&self.style.clone(), Some(&lights), &materials)?;
+        self.prepare_composite_for(self.view, &self.style.clone(), self.extent, &materials)?;
+        let scene =
+            self.scene.as_mut().ok_or_else(|| Error::invalid("material", "no scene yet"))?;
         scene.gpu.set_material(index, material)?;
         scene.materials[index] = material.clone();
         Ok(())
@@ -776,25 +819,50 @@ impl Renderer {
     /// ([`Style::lights`](crate::style::Style::lights)), frames are lit by that instead.
     pub fn set_lights(&mut self, lights: &Lights) -> Result<()> {
         crate::gpu_scene::validate_lights(lights)?;
-        self.prepare_shading(&self.style.clone(), Some(lights))?;
+        let materials = self.materials().to_vec();
+        self.prepare_shading(&self.style.clone(), Some(lights), &materials)?;
         if let Some(scene) = &mut self.scene {
             scene.lights = lights.clone();
         }
         Ok(())
     }
 
-    /// Builds the shading pipeline a frame of `style` lit by `scene_lights` (the scene's,
-    /// unless the style has its own rig) needs, if it is new.
-    fn prepare_shading(&mut self, style: &Style, scene_lights: Option<&Lights>) -> Result<()> {
+    /// The scene's materials (none without a scene).
+    fn materials(&self) -> &[Material] {
+        self.scene.as_ref().map_or(&[], |s| &s.materials[..])
+    }
+
+    /// The shading variant a frame of `style` lit by `scene_lights` (the scene's, unless the
+    /// style has its own rig) with `materials` needs.
+    fn shading_variant(
+        style: &Style,
+        scene_lights: Option<&Lights>,
+        materials: &[Material],
+    ) -> shading::Variant {
         let intensities: Vec<f32> = match (&style.lights, scene_lights) {
             (Some(rig), _) => rig.point.iter().map(|l| l.intensity).collect(),
             (None, Some(lights)) => lights.point.iter().map(|l| l.intensity).collect(),
             (None, None) => Vec::new(),
         };
         let lit = &intensities[..intensities.len().min(shared::MAX_POINT_LIGHTS as usize)];
-        let points = lit.iter().rposition(|&i| i > 0.0).map_or(0, |j| j + 1);
+        shading::Variant {
+            step_input: style.step_input,
+            points: lit.iter().rposition(|&i| i > 0.0).map_or(0, |j| j + 1),
+            per_material: materials_differ(style, materials),
+        }
+    }
+
+    /// Builds the shading pipeline a frame of `style` lit by `scene_lights` with `materials`
+    /// needs, if it is new.
+    fn prepare_shading(
+        &mut self,
+        style: &Style,
+        scene_lights: Option<&Lights>,
+        materials: &[Material],
+    ) -> Result<()> {
+        let variant = Self::shading_variant(style, scene_lights, materials);
         match &mut self.shading {
-            Some(shading) => shading.prepare(self.ctx.device(), style.step_input, points),
+            Some(shading) => shading.prepare(self.ctx.device(), variant),
             None => Ok(()),
         }
     }
@@ -809,7 +877,8 @@ impl Renderer {
         style.validate()?;
         self.prepare_composite(self.view, &style, self.extent)?;
         let lights = self.scene.as_ref().map(|s| s.lights.clone());
-        self.prepare_shading(&style, lights.as_ref())?;
+        let materials = self.materials().to_vec();
+        self.prepare_shading(&style, lights.as_ref(), &materials)?;
         // A change to the object-space method makes the scene's contour records first.
         let method_changed = style.lines.method != self.style.lines.method;
         let records = match (&self.scene, method_changed, style.lines.method) {
@@ -924,7 +993,19 @@ impl Renderer {
 
     /// Builds the composite pipeline a frame with these settings needs, if it is new.
     fn prepare_composite(&mut self, view: View, style: &Style, extent: vk::Extent2D) -> Result<()> {
-        let variant = composite_variant(view, style, extent);
+        let materials = self.materials().to_vec();
+        self.prepare_composite_for(view, style, extent, &materials)
+    }
+
+    /// [`Renderer::prepare_composite`] for a scene of `materials`.
+    fn prepare_composite_for(
+        &mut self,
+        view: View,
+        style: &Style,
+        extent: vk::Extent2D,
+        materials: &[Material],
+    ) -> Result<()> {
+        let variant = composite_variant(view, style, extent, materials_differ(style, materials));
         match &mut self.composite {
             Some(composite) => composite.prepare(self.ctx.device(), variant),
             None => Ok(()),
@@ -1169,8 +1250,9 @@ impl Renderer {
             return Err(Error::invalid("renderer", "not fully created"));
         };
         let device = self.ctx.device();
-        let frame = self.frame_uniforms(camera);
+        let mut frame = self.frame_uniforms(camera);
         let material_table = self.material_table();
+        frame.material = material_table[0];
         let first_query = self.first_query(frame_id.0);
         let timestamps = self.ctx.info().timestamps;
         let timestamp = |index: u32| {
@@ -1208,8 +1290,10 @@ impl Renderer {
         timestamp(1);
         // The slots up to the last lit one are summed: a point light of zero intensity (and a
         // slot past the scene's) adds nothing.
-        let points = point_slots(&frame);
-        shading.record(device, cmd, self.style.step_input, points);
+        let lights = self.scene.as_ref().map(|s| &s.lights);
+        let mut variant = Self::shading_variant(&self.style, lights, self.materials());
+        variant.points = point_slots(&frame);
+        shading.record(device, cmd, variant);
         timestamp(2);
         let run = self.passes_run();
         edges.record(device, cmd, run.edges);
@@ -1235,7 +1319,8 @@ impl Renderer {
             target.layout_before,
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
-        let variant = composite_variant(self.view, &self.style, self.extent);
+        let per_material = materials_differ(&self.style, self.materials());
+        let variant = composite_variant(self.view, &self.style, self.extent, per_material);
         composite.record(device, cmd, target.view, target.extent, variant);
         sync::image_barrier(
             device,
@@ -1493,18 +1578,48 @@ impl Renderer {
         Ok(decode_rgba16f(&bytes))
     }
 
-    /// Reads back the distance field of the last completed frame: per pixel the nearest pixel
-    /// carrying a line, `(x, y)`, or `None` beyond the field's reach (or when the style needs
-    /// no field and the pass did not run).
+    /// Reads back the distance field of the last completed frame: per pixel the line pixel
+    /// the wash measures its distance to, `(x, y)` — the seed of the pixel's 4 × 4 block (the
+    /// line pixel nearest the block's centre, see [`crate::passes::distance`]) — or `None`
+    /// beyond the field's reach (or when the style needs no field and the pass did not run).
     pub fn read_nearest_lines(&self) -> Result<Vec<Option<(u32, u32)>>> {
         let Some(pass) = &self.distance else {
             return Err(Error::invalid("renderer", "not fully created"));
         };
         let access = Access::FRAGMENT_READ.and(Access::TRANSFER_READ);
-        let bytes = self.ctx.read_image(&pass.seeds, 4, access, vk::ImageLayout::GENERAL)?;
-        Ok(decode_u32(&bytes)
-            .into_iter()
-            .map(|seed| (seed != distance::NO_SEED).then_some((seed & 0xFFFF, seed >> 16)))
+        let bytes = self.ctx.read_image(pass.seeds(), 4, access, vk::ImageLayout::GENERAL)?;
+        let seeds = decode_u32(&bytes);
+        let quarter = distance::seeds_extent(self.extent);
+        let block = shared::SEED_BLOCK;
+        let vk::Extent2D { width, height } = self.extent;
+        Ok((0..width * height)
+            .map(|i| {
+                let (x, y) = (i % width / block, i / width / block);
+                let seed = seeds[(y * quarter.width + x) as usize];
+                (seed != distance::NO_SEED).then_some((seed & 0xFFFF, seed >> 16))
+            })
+            .collect())
+    }
+
+    /// Reads back the line mask of the last completed frame: per pixel whether it carries a
+    /// line the wash and the water line follow (an outline, a material boundary or a valley;
+    /// false everywhere when the style needs no field and the pass did not run).
+    pub fn read_line_mask(&self) -> Result<Vec<bool>> {
+        let Some(pass) = &self.distance else {
+            return Err(Error::invalid("renderer", "not fully created"));
+        };
+        let access = Access::FRAGMENT_READ.and(Access::TRANSFER_READ);
+        let bytes = self.ctx.read_image(pass.mask(), 4, access, vk::ImageLayout::GENERAL)?;
+        let words = decode_u32(&bytes);
+        let mask = distance::mask_extent(self.extent);
+        let (bw, bh) = (shared::LINE_MASK_WIDTH, shared::LINE_MASK_HEIGHT);
+        let vk::Extent2D { width, height } = self.extent;
+        Ok((0..width * height)
+            .map(|i| {
+                let (x, y) = (i % width, i / width);
+                let word = words[(y / bh * mask.width + x / bw) as usize];
+                word >> ((y % bh) * bw + x % bw) & 1 != 0
+            })
             .collect())
     }
 

@@ -209,19 +209,20 @@ fn object_lines_need_no_edge_flags_and_seed_the_distance_field() {
     renderer.render(&camera(&scene, w, h)).unwrap();
     assert!(renderer.read_edges().unwrap().iter().all(|&f| f == 0), "the edge pass ran");
     let contours = renderer.read_contours().unwrap();
+    let mask = renderer.read_line_mask().unwrap();
     let nearest = renderer.read_nearest_lines().unwrap();
-    let mut seeds: Vec<(u32, u32)> = nearest.iter().flatten().copied().collect();
-    seeds.sort_unstable();
-    seeds.dedup();
-    assert!(seeds.len() > 300, "{} seeds", seeds.len());
-    for &(x, y) in &seeds {
-        let c = contours[(y * w + x) as usize];
-        assert!(c.iter().any(|&v| v > 0), "seed ({x}, {y}) is not on a line: {c:?}");
+    assert!(mask.iter().filter(|&&m| m).count() > 300, "the mask has lines");
+    for (i, _) in mask.iter().enumerate().filter(|(_, &m)| m) {
+        let c = contours[i];
+        let (x, y) = (i as u32 % w, i as u32 / w);
+        assert!(c.iter().any(|&v| v > 0), "mask pixel ({x}, {y}) is not on a line: {c:?}");
+        // A block with a line pixel finds one of its own.
+        let Some((sx, sy)) = nearest[i] else { panic!("pixel ({x}, {y}) has no seed") };
+        assert_eq!((sx / 4, sy / 4), (x / 4, y / 4), "pixel ({x}, {y})");
     }
-    // A pixel on a line is its own nearest line pixel.
-    let on_line =
-        nearest.iter().enumerate().filter(|(i, n)| **n == Some((*i as u32 % w, *i as u32 / w)));
-    assert_eq!(on_line.count(), seeds.len());
+    for &(x, y) in nearest.iter().flatten() {
+        assert!(mask[(y * w + x) as usize], "seed ({x}, {y}) is not in the mask");
+    }
 
     // The paper preset, without a distance field, draws the same lines.
     let mut paper = Style::paper();

@@ -41,37 +41,63 @@ fn scene() -> Scene {
 }
 
 /// The exact distance from each pixel to the nearest pixel that seeds the wash
-/// (`reference::wash_seed`), by brute force.
+/// (`reference::wash_seed`), by brute force: every line pixel of the rows outwards from the
+/// pixel's, until a row is farther than the nearest found.
 fn brute_force(flags: &[u32], w: u32) -> Vec<f32> {
-    let lines: Vec<(i64, i64)> = (0..flags.len())
-        .filter(|&i| gongbi::reference::wash_seed(flags[i]))
-        .map(|i| ((i as u32 % w) as i64, (i as u32 / w) as i64))
-        .collect();
+    let h = flags.len() as i64 / w as i64;
+    let mut rows = vec![Vec::new(); h as usize];
+    for i in (0..flags.len()).filter(|&i| gongbi::reference::wash_seed(flags[i])) {
+        rows[i / w as usize].push((i % w as usize) as i64);
+    }
     (0..flags.len())
         .map(|i| {
-            let (x, y) = ((i as u32 % w) as i64, (i as u32 / w) as i64);
-            lines
-                .iter()
-                .map(|(lx, ly)| (((lx - x).pow(2) + (ly - y).pow(2)) as f32).sqrt())
-                .fold(f32::MAX, f32::min)
+            let (x, y) = ((i % w as usize) as i64, (i / w as usize) as i64);
+            let mut best = i64::MAX;
+            for k in 0..h {
+                if k * k >= best {
+                    break;
+                }
+                for row in [y - k, y + k].into_iter().filter(|r| (0..h).contains(r)) {
+                    for lx in &rows[row as usize] {
+                        best = best.min((lx - x).pow(2) + k * k);
+                    }
+                }
+            }
+            if best == i64::MAX {
+                f32::MAX
+            } else {
+                (best as f32).sqrt()
+            }
         })
         .collect()
 }
 
 #[test]
-fn the_distance_field_is_within_a_pixel_of_the_exact_distance() {
+fn the_distance_field_is_exact_near_the_lines_and_close_beyond() {
     let ctx = common::context();
-    let (w, h) = (200, 150);
+    let (w, h) = (576, 432);
     let mut style = Style::gongbi();
-    style.wash.distance = 64.0; // the widest reach: 64 px at 1080 p → 8.9 px here
+    style.wash.distance = 64.0; // 25.6 px here
+                                // The widest water line (0.4 · 4 · 2 px past the ink): the widest exact window.
+    style.water_line.width = 4.0;
+    style.water_line.variation = 1.0;
+    let radius = gongbi::passes::composite::water_radius(&style, h);
+    assert_eq!(radius, gongbi::shaders::shared::MAX_WATER_RADIUS);
     let mut renderer = common::renderer(&ctx, &scene(), w, h, style.clone());
     renderer.render(&camera()).unwrap();
     let flags = renderer.read_edges().unwrap();
+    let mask = renderer.read_line_mask().unwrap();
     let nearest = renderer.read_nearest_lines().unwrap();
-    let exact = brute_force(&flags, w);
-    let reach = style.distance_reach(h);
     assert!(flags.iter().filter(|f| **f != 0).count() > 100, "the scene has lines");
-    let (mut checked, mut exact_hits, mut worst) = (0, 0, 0f32);
+    // The mask is the wash's lines, pixel for pixel.
+    for (i, (&bits, &line)) in flags.iter().zip(&mask).enumerate() {
+        let what = format!("pixel ({}, {}), flags {bits:#x}", i as u32 % w, i as u32 / w);
+        assert_eq!(line, gongbi::reference::wash_seed(bits), "{what}");
+    }
+    let exact = brute_force(&flags, w);
+    let measured = gongbi::reference::line_distances(&mask, &nearest, w, h, Some(radius));
+    let reach = style.distance_reach(h);
+    let (mut checked, mut exact_hits, mut worst, mut total) = (0, 0, 0f32, 0f32);
     for i in 0..flags.len() {
         if exact[i] > reach {
             continue;
@@ -81,14 +107,36 @@ fn the_distance_field_is_within_a_pixel_of_the_exact_distance() {
         let Some((sx, sy)) = nearest[i] else {
             panic!("pixel ({x}, {y}) at {} px has no seed", exact[i])
         };
-        assert_ne!(flags[(sy * w + sx) as usize], 0, "pixel ({x}, {y}): its seed carries no line");
-        let d = ((sx as f32 - x as f32).powi(2) + (sy as f32 - y as f32).powi(2)).sqrt();
-        assert!(d >= exact[i] - 1e-4, "closer than exact?");
-        worst = worst.max(d - exact[i]);
-        exact_hits += (d - exact[i] < 1e-4) as usize;
+        assert!(mask[(sy * w + sx) as usize], "pixel ({x}, {y}): its seed carries no line");
+        let error = measured[i] - exact[i];
+        assert!(error >= -1e-4, "pixel ({x}, {y}): closer than exact?");
+        if exact[i] <= radius as f32 {
+            // Within the water line's window the distance is exact.
+            assert!(error < 1e-4, "pixel ({x}, {y}): {} px, exact {}", measured[i], exact[i]);
+        }
+        worst = worst.max(error);
+        total += error;
+        exact_hits += (error < 1e-4) as usize;
     }
-    eprintln!("{checked} pixels within reach, {exact_hits} exact, worst error {worst} px");
-    assert!(worst <= 1.0, "worst error {worst} px");
+    let mean = total / checked as f32;
+    eprintln!(
+        "{checked} pixels within reach, {exact_hits} exact, mean error {mean} px, worst {worst} px"
+    );
+    // The seed is the line pixel nearest the block's centre c, at most 1.5√2 px from the
+    // pixel p: |p − seed| ≤ |p − c| + |c − nearest to p| ≤ exact + 2 · 1.5√2.
+    assert!(worst <= 3.0 * 2f32.sqrt() + 1e-3, "worst error {worst} px");
+    assert!(mean <= 0.25, "mean error {mean} px");
+
+    // The composite measures the same distances: the distance view shows them, black at the
+    // line, white at twice the wash's reach (a byte is a fifth of a pixel here).
+    renderer.set_view(View::Distance).unwrap();
+    let image = renderer.render(&camera()).unwrap();
+    let white = 2.0 * style.wash.distance * h as f32 / 1080.0;
+    for (i, pixel) in image.pixels().enumerate() {
+        let expected = (measured[i] / white).min(1.0) * 255.0;
+        let what = format!("pixel ({}, {})", i as u32 % w, i as u32 / w);
+        assert!((pixel[0] as f32 - expected).abs() <= 1.0, "{what}: {pixel:?}, {expected}");
+    }
     common::assert_silent(&ctx.validation());
 }
 

@@ -46,7 +46,14 @@ fn every_view_shows_its_channel() {
         let image = renderer.render(&camera).unwrap();
         let g = renderer.read_gbuffer().unwrap();
         let shaded = renderer.read_shaded().unwrap();
-        let nearest = renderer.read_nearest_lines().unwrap();
+        let radius = gongbi::passes::composite::water_radius(renderer.style(), H);
+        let distances = gongbi::reference::line_distances(
+            &renderer.read_line_mask().unwrap(),
+            &renderer.read_nearest_lines().unwrap(),
+            W,
+            H,
+            Some(radius),
+        );
         let mut depth_pairs = Vec::new();
         for (i, pixel) in image.pixels().enumerate() {
             let what = format!("view {name}, pixel ({}, {})", i as u32 % W, i as u32 / W);
@@ -78,11 +85,7 @@ fn every_view_shows_its_channel() {
                 View::Distance => {
                     // Black at the line, white at twice the wash's reach.
                     let reach = 2.0 * renderer.style().wash.distance * H as f32 / 1080.0;
-                    let (x, y) = (i as u32 % W, i as u32 / W);
-                    let d = nearest[i].map_or(1e9, |(sx, sy)| {
-                        ((sx as f32 - x as f32).powi(2) + (sy as f32 - y as f32).powi(2)).sqrt()
-                    });
-                    assert_close(&pixel.0, data([(d / reach).min(1.0); 3]), &what)
+                    assert_close(&pixel.0, data([(distances[i] / reach).min(1.0); 3]), &what)
                 }
                 View::Final | View::Lines => {}
             }

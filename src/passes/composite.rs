@@ -176,6 +176,8 @@ pub struct Variant {
     ink_radius: u32,
     layers: Layers,
     object_lines: bool,
+    per_material: bool,
+    water_radius: u32,
 }
 
 impl Variant {
@@ -191,7 +193,24 @@ impl Variant {
             ink_radius: if window { ink_radius.clamp(1, shared::MAX_INK_RADIUS) } else { 1 },
             layers: if view == View::Final { layers } else { Layers::default() },
             object_lines: inked && object_lines,
+            per_material: false,
+            water_radius: 1,
         }
+    }
+
+    /// The same, with the distance to the nearest line exact up to `radius` pixels (see
+    /// [`water_radius`]); only the final view with a water line and the distance view use it.
+    pub fn water_radius(self, radius: u32) -> Variant {
+        let used =
+            (self.view == View::Final && self.layers.water_line) || self.view == View::Distance;
+        let water_radius = if used { radius.clamp(1, shared::MAX_WATER_RADIUS) } else { 1 };
+        Variant { water_radius, ..self }
+    }
+
+    /// The same, reading each pixel's material's entry of the material table (the materials
+    /// differ) instead of the frame's one entry.
+    pub fn per_material(self, per_material: bool) -> Variant {
+        Variant { per_material, ..self }
     }
 }
 
@@ -203,7 +222,22 @@ pub fn ink_radius(widths: [f32; 3]) -> u32 {
     ((widest * 0.5 + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_INK_RADIUS)
 }
 
-const BINDINGS: [descriptors::Binding; 11] = [
+/// How far around a pixel the composite's distance to the nearest line must be exact for the
+/// water line of `style` on an output `height` pixels high: the pixel overlaps the gap
+/// `[h, h + width]` beyond the widest ink's half width `h` while its distance is under
+/// `h + width + 0.5`, with the width at its widest (`1 + variation` times); at least 1, at most
+/// `MAX_WATER_RADIUS` (beyond it the seeds measure the distance, within a pixel or two).
+pub fn water_radius(style: &crate::style::Style, height: u32) -> u32 {
+    let water = &style.water_line;
+    if !water.enabled {
+        return 1;
+    }
+    let scale = height as f32 / 1080.0;
+    let outer = 0.5 * style.widest_line(height) + water.width * (1.0 + water.variation) * scale;
+    ((outer + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_WATER_RADIUS)
+}
+
+const BINDINGS: [descriptors::Binding; 12] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::FRAGMENT),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
@@ -215,6 +249,7 @@ const BINDINGS: [descriptors::Binding; 11] = [
     (8, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (9, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::FRAGMENT),
     (10, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (11, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
 ];
 
 /// Whether a format stores sRGB-encoded values (the hardware encodes on write).
@@ -316,6 +351,8 @@ impl CompositePass {
             } else {
                 shared::GROUND_SILK
             },
+            vk::Bool32::from(variant.per_material),
+            variant.water_radius,
         ];
         let entries: Vec<_> = (0..constants.len() as u32)
             .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
@@ -353,11 +390,12 @@ impl CompositePass {
                 (3, Resource::StorageImage(inputs.gbuffer.view_depth.view)),
                 (4, Resource::StorageImage(inputs.shading.shaded.view)),
                 (5, Resource::StorageImage(inputs.edges.edges.view)),
-                (6, Resource::StorageImage(inputs.distance.seeds.view)),
+                (6, Resource::StorageImage(inputs.distance.seeds().view)),
                 (7, Resource::SampledImage(inputs.silk.0, inputs.silk.1)),
                 (8, Resource::StorageImage(inputs.contours.contours.view)),
                 (9, Resource::StorageBuffer(inputs.buffers.materials)),
                 (10, Resource::StorageImage(inputs.gbuffer.paint.view)),
+                (11, Resource::StorageImage(inputs.distance.mask().view)),
             ],
         );
     }

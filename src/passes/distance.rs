@@ -1,8 +1,22 @@
-//! The distance field to the ink lines (compute, jump flooding): per pixel, the nearest pixel
-//! that carries a line — by the edge flags, or with object-space lines by the contour pass's
-//! centre-line mask — (`seeds`, `R32_UINT`, x | y << 16, `u32::MAX`: none within reach). The
-//! composite turns it into the 分染 wash and the 留水线 water line. Runs only when the style
-//! needs it; [`steps`] says how many floods a reach takes.
+//! The distance field to the lines the wash and the water line follow (compute): outlines,
+//! material boundaries and valleys, by the edge flags or, with object-space lines, by the
+//! contour pass's centre-line mask. Exact where the picture needs it, approximate where it is
+//! soft (SPEC §2), from two results:
+//!
+//! - **The line mask** (`mask`, `R32_UINT`, one texel per 8 × 4 pixels, a bit a pixel): the
+//!   composite finds the exact distance to the nearest line up to a few pixels away from at
+//!   most 2 × 3 of its texels ([`crate::passes::composite::water_radius`]): the 留水线 water
+//!   line, a pixel-wide gap beside the ink, needs no more.
+//! - **The seeds** (`seeds`, `R32_UINT`, one texel per 4 × 4 pixels: the line pixel nearest the
+//!   block's centre, packed x | y << 16 in full-size pixels, `u32::MAX`: none within reach), by
+//!   jump flooding at quarter resolution: a sixteenth of the pixels a full-size flood visits.
+//!   The 分染 wash, a soft falloff over tens of pixels, takes its distance from the seed of the
+//!   pixel's block: at most 3√2 px more than the exact distance (the block's centre is
+//!   within 1.5√2 px of the pixel), a fraction of a pixel on average (`tests/painting.rs`
+//!   bounds both), which the falloff does not show.
+//!
+//! [`crate::reference::line_distances`] is the composite's distance from the two. Runs only
+//! when the style needs it; [`steps`] says how many floods a reach takes.
 
 use ash::vk;
 
@@ -11,11 +25,14 @@ use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::memory::{Image, ImageDesc};
 use crate::pipeline::ComputeKernel;
-use crate::shaders::shared::{DISTANCE_GROUP_SIZE, SEED_CENTRES, SEED_FLAGS, SEED_NONE};
+use crate::shaders::shared::{
+    DISTANCE_FLOOD, DISTANCE_GROUP_SIZE, DISTANCE_MASK, DISTANCE_SEED, DISTANCE_SOURCE_SHIFT,
+    LINE_MASK_HEIGHT, LINE_MASK_WIDTH, SEED_BLOCK, SEED_CENTRES, SEED_FLAGS,
+};
 use crate::shaders::spirv;
 use crate::sync::{self, Access};
 
-/// The format of the seed images.
+/// The format of the seed images and of the line mask.
 pub const SEEDS_FORMAT: vk::Format = vk::Format::R32_UINT;
 
 /// A texel with no seed within reach.
@@ -28,7 +45,7 @@ const BINDINGS: [descriptors::Binding; 4] = [
     (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
 ];
 
-/// Where the first flood finds the lines.
+/// Where the line mask comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Seeds {
     /// The edge pass's flags (screen-space lines).
@@ -37,18 +54,30 @@ pub enum Seeds {
     Centres,
 }
 
-/// The kernel's pipelines, by specialization: the first flood from each source, then the rest.
-const SPECIALIZATIONS: [u32; 3] = [SEED_FLAGS, SEED_CENTRES, SEED_NONE];
-const FLOOD: usize = 2;
+/// The kernel's pipelines, by specialization: the mask from each source, the seeds, a flood.
+const SPECIALIZATIONS: [u32; 4] = [
+    DISTANCE_MASK | SEED_FLAGS << DISTANCE_SOURCE_SHIFT,
+    DISTANCE_MASK | SEED_CENTRES << DISTANCE_SOURCE_SHIFT,
+    DISTANCE_SEED,
+    DISTANCE_FLOOD,
+];
+const SEED: usize = 2;
+const FLOOD: usize = 3;
 
-/// The flood steps that find every seed within `reach` pixels: K, K/2, …, 1 carry a seed up
-/// to 2K − 1 pixels, so K is the power of two at or above (reach + 1) / 2; then 1 once more
-/// (JFA+1). The first step seeds from the lines as it floods. Empty for no reach.
+/// The kernel's sets: flags → mask, mask → seeds, mask → scratch, seeds → scratch,
+/// scratch → seeds (each also binds the centre-line mask).
+const MASK_SET: usize = 0;
+
+/// The flood steps, in quarter-resolution texels, that find every seed within `reach` pixels:
+/// K, K/2, …, 1 carry a seed up to 2K − 1 texels, so K is the power of two at or above
+/// (reach / 4 + 2) / 2 (a texel more than the reach, for the block's size); then 1 once more
+/// (JFA+1). Empty for no reach.
 pub fn steps(reach: f32) -> Vec<i32> {
     if reach <= 0.0 {
         return Vec::new();
     }
-    let mut k = (((reach + 1.0) * 0.5).ceil() as u32).max(1).next_power_of_two() as i32;
+    let texels = reach / SEED_BLOCK as f32 + 1.0;
+    let mut k = (((texels + 1.0) * 0.5).ceil() as u32).max(1).next_power_of_two() as i32;
     let mut steps = Vec::new();
     while k >= 1 {
         steps.push(k);
@@ -58,15 +87,26 @@ pub fn steps(reach: f32) -> Vec<i32> {
     steps
 }
 
+/// The size of the line mask for outputs of `extent`.
+pub fn mask_extent(extent: vk::Extent2D) -> vk::Extent2D {
+    vk::Extent2D {
+        width: extent.width.div_ceil(LINE_MASK_WIDTH),
+        height: extent.height.div_ceil(LINE_MASK_HEIGHT),
+    }
+}
+
+/// The size of the seed images for outputs of `extent`.
+pub fn seeds_extent(extent: vk::Extent2D) -> vk::Extent2D {
+    let block = SEED_BLOCK;
+    vk::Extent2D { width: extent.width.div_ceil(block), height: extent.height.div_ceil(block) }
+}
+
 /// The distance-field pass.
 pub struct DistancePass {
-    /// Its sets — the first flood, from the lines: lines → seeds, lines → scratch; then
-    /// seeds → scratch, scratch → seeds (each also binds the centre-line mask) — and its
-    /// pipelines ([`SPECIALIZATIONS`]).
+    /// Its sets (see [`MASK_SET`]) and pipelines ([`SPECIALIZATIONS`]).
     kernel: ComputeKernel,
-    /// The result (and the even floods' target).
-    pub seeds: Image,
-    scratch: Image,
+    /// The images.
+    images: DistanceImages,
 }
 
 impl DistancePass {
@@ -84,11 +124,11 @@ impl DistancePass {
             "the distance field",
         )?;
         let images = create_images(ctx, edges.desc.extent)?;
-        // The push constant is the flood's step; the specialization constant SEED.
-        match ComputeKernel::new(ctx.device(), &BINDINGS, 4, 4, spirv::JFA_COMP, &SPECIALIZATIONS) {
+        // The push constant is the flood's step.
+        let spirv = spirv::DISTANCE_COMP;
+        match ComputeKernel::new(ctx.device(), &BINDINGS, 5, 4, spirv, &SPECIALIZATIONS) {
             Ok(kernel) => {
-                let DistanceImages { seeds, scratch } = images;
-                let pass = DistancePass { kernel, seeds, scratch };
+                let pass = DistancePass { kernel, images };
                 pass.write_sets(ctx.device(), edges, centres, frame_uniforms);
                 Ok(pass)
             }
@@ -99,6 +139,16 @@ impl DistancePass {
         }
     }
 
+    /// The quarter-resolution seeds (the wash's distance).
+    pub fn seeds(&self) -> &Image {
+        &self.images.seeds
+    }
+
+    /// The line mask (the water line's exact distance).
+    pub fn mask(&self) -> &Image {
+        &self.images.mask
+    }
+
     /// Points the sets at the images.
     fn write_sets(
         &self,
@@ -107,11 +157,13 @@ impl DistancePass {
         centres: &Image,
         frame_uniforms: vk::Buffer,
     ) {
+        let DistanceImages { mask, seeds, scratch } = &self.images;
         let pairs = [
-            (edges.view, self.seeds.view),
-            (edges.view, self.scratch.view),
-            (self.seeds.view, self.scratch.view),
-            (self.scratch.view, self.seeds.view),
+            (edges.view, mask.view),
+            (mask.view, seeds.view),
+            (mask.view, scratch.view),
+            (seeds.view, scratch.view),
+            (scratch.view, seeds.view),
         ];
         for (set, (source, target)) in self.kernel.sets.iter().zip(pairs) {
             descriptors::write(
@@ -138,16 +190,15 @@ impl DistancePass {
         centres: &Image,
         frame_uniforms: vk::Buffer,
     ) {
-        ctx.destroy_image(std::mem::replace(&mut self.seeds, images.seeds));
-        ctx.destroy_image(std::mem::replace(&mut self.scratch, images.scratch));
+        std::mem::replace(&mut self.images, images).destroy(ctx);
         self.write_sets(ctx.device(), edges, centres, frame_uniforms);
     }
 
-    /// Records the floods of `steps` (see [`steps`]; nothing when empty), seeded from `from`.
-    /// The edge flags (`edges`) must be written before a barrier to compute reads (the edge
-    /// pass's barrier covers fragment reads; this one adds its own); the centre lines are
-    /// ready for compute reads (the contour pass leaves them so). Leaves `seeds` ready for
-    /// fragment reads.
+    /// Records the mask, the seeds and the floods of `steps` (see [`steps`]; nothing when
+    /// empty), from `from`. The edge flags (`edges`) must be written before a barrier to
+    /// compute reads (the edge pass's barrier covers fragment reads; this one adds its own);
+    /// the centre lines are ready for compute reads (the contour pass leaves them so). Leaves
+    /// the mask and the seeds ready for fragment reads.
     pub fn record(
         &self,
         device: &ash::Device,
@@ -159,122 +210,128 @@ impl DistancePass {
         if steps.is_empty() {
             return;
         }
-        let extent = self.seeds.desc.extent;
-        let flags_ready = (from == Seeds::Flags).then(|| {
+        let DistanceImages { mask, seeds, scratch } = &self.images;
+        let extent = edges.desc.extent;
+        let image_barrier = |image: &Image, src: Access, dst: Access| {
             sync::image_barrier_info(
-                edges.raw,
-                edges.range(),
-                Access::COMPUTE_WRITE,
-                Access::COMPUTE_READ,
+                image.raw,
+                image.range(),
+                src,
+                dst,
                 vk::ImageLayout::GENERAL,
                 vk::ImageLayout::GENERAL,
             )
-        });
-        let earlier_reads = sync::image_barrier_info(
-            self.seeds.raw,
-            self.seeds.range(),
-            Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
-            Access::COMPUTE_WRITE,
-            vk::ImageLayout::GENERAL,
-            vk::ImageLayout::GENERAL,
-        );
-        let barriers: Vec<_> = flags_ready.into_iter().chain([earlier_reads]).collect();
+        };
+        let earlier_reads =
+            Access::FRAGMENT_READ.and(Access::TRANSFER_READ).and(Access::COMPUTE_READ);
+        let mut barriers = vec![image_barrier(mask, earlier_reads, Access::COMPUTE_WRITE)];
+        if from == Seeds::Flags {
+            barriers.push(image_barrier(edges, Access::COMPUTE_WRITE, Access::COMPUTE_READ));
+        }
         sync::image_barriers(device, cmd, &barriers);
-        let dispatch = |pipeline: (usize, usize), step: i32| {
-            let push = step.to_ne_bytes();
-            self.kernel.dispatch(device, cmd, pipeline, &push, extent, DISTANCE_GROUP_SIZE);
-        };
-        let between = |written: &Image, next: &Image| {
-            // The pass just written is read next; the one about to be written was read by the
-            // pass before (or the previous frame's composite).
-            let written = sync::image_barrier_info(
-                written.raw,
-                written.range(),
-                Access::COMPUTE_WRITE,
-                Access::COMPUTE_READ,
-                vk::ImageLayout::GENERAL,
-                vk::ImageLayout::GENERAL,
-            );
-            let next = sync::image_barrier_info(
-                next.raw,
-                next.range(),
-                Access::COMPUTE_READ.and(Access::FRAGMENT_READ),
-                Access::COMPUTE_WRITE,
-                vk::ImageLayout::GENERAL,
-                vk::ImageLayout::GENERAL,
-            );
-            sync::image_barriers(device, cmd, &[written, next]);
-        };
-        // Each flood after the first swaps the images: the first writes the one that makes the
-        // last write `seeds`.
-        let mut in_seeds = (steps.len() - 1) % 2 == 0;
-        let first = match from {
+        let mask_pipeline = match from {
             Seeds::Flags => 0,
             Seeds::Centres => 1,
         };
-        dispatch((first, if in_seeds { 0 } else { 1 }), steps[0]);
-        for &step in &steps[1..] {
-            let (set, written, next) = if in_seeds {
-                (2, &self.seeds, &self.scratch)
-            } else {
-                (3, &self.scratch, &self.seeds)
-            };
-            between(written, next);
-            dispatch((FLOOD, set), step);
+        let group = DISTANCE_GROUP_SIZE;
+        let quarter = seeds_extent(extent);
+        self.kernel.dispatch(
+            device,
+            cmd,
+            (mask_pipeline, MASK_SET),
+            &[],
+            mask_extent(extent),
+            group,
+        );
+        // The seeds go where the floods' alternation ends in `seeds`.
+        let mut in_seeds = steps.len() % 2 == 0;
+        let (set, first) = if in_seeds { (1, seeds) } else { (2, scratch) };
+        sync::image_barriers(
+            device,
+            cmd,
+            &[
+                image_barrier(mask, Access::COMPUTE_WRITE, Access::COMPUTE_READ),
+                image_barrier(first, earlier_reads, Access::COMPUTE_WRITE),
+            ],
+        );
+        self.kernel.dispatch(device, cmd, (SEED, set), &[], quarter, group);
+        for &step in steps {
+            let (set, written, next) =
+                if in_seeds { (3, seeds, scratch) } else { (4, scratch, seeds) };
+            // The texels just written are read next; those about to be written were read by
+            // the dispatch before (or the previous frame's composite).
+            sync::image_barriers(
+                device,
+                cmd,
+                &[
+                    image_barrier(written, Access::COMPUTE_WRITE, Access::COMPUTE_READ),
+                    image_barrier(next, earlier_reads, Access::COMPUTE_WRITE),
+                ],
+            );
+            self.kernel.dispatch(device, cmd, (FLOOD, set), &step.to_ne_bytes(), quarter, group);
             in_seeds = !in_seeds;
         }
         debug_assert!(in_seeds, "the last flood wrote `seeds`");
-        sync::image_barrier(
+        let done = Access::FRAGMENT_READ.and(Access::TRANSFER_READ);
+        sync::image_barriers(
             device,
             cmd,
-            self.seeds.raw,
-            self.seeds.range(),
-            Access::COMPUTE_WRITE,
-            Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
-            vk::ImageLayout::GENERAL,
-            vk::ImageLayout::GENERAL,
+            &[
+                image_barrier(seeds, Access::COMPUTE_WRITE, done),
+                image_barrier(mask, Access::COMPUTE_READ, done),
+            ],
         );
     }
 
     /// Destroys everything the pass created. The GPU must be done with it.
     pub fn destroy(self, ctx: &Context) {
         self.kernel.destroy(ctx.device());
-        ctx.destroy_image(self.seeds);
-        ctx.destroy_image(self.scratch);
+        self.images.destroy(ctx);
     }
 }
 
-/// The pass's two seed images: the result and the scratch image the floods alternate with.
+/// The pass's images: the line mask, the seeds and the scratch image the floods alternate
+/// with.
 pub struct DistanceImages {
+    mask: Image,
     seeds: Image,
     scratch: Image,
 }
 
 impl DistanceImages {
-    /// Destroys both images. The GPU must be done with them.
+    /// Destroys the images. The GPU must be done with them.
     pub fn destroy(self, ctx: &Context) {
+        ctx.destroy_image(self.mask);
         ctx.destroy_image(self.seeds);
         ctx.destroy_image(self.scratch);
     }
 }
 
-/// Creates the seed images for outputs of `extent`, both in `GENERAL` (so the composite may
-/// read `seeds` even on frames that skip the pass); on failure, none is left behind.
+/// Creates the images for outputs of `extent`, all in `GENERAL` (so the composite may read
+/// them even on frames that skip the pass); on failure, none is left behind.
 pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<DistanceImages> {
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
     let create =
-        |name| ctx.create_image(name, ImageDesc::new_2d(SEEDS_FORMAT, extent).usage(usage));
-    let seeds = create("distance seeds")?;
-    let scratch = match create("distance scratch") {
+        |name, extent| ctx.create_image(name, ImageDesc::new_2d(SEEDS_FORMAT, extent).usage(usage));
+    let mask = create("distance line mask", mask_extent(extent))?;
+    let seeds = match create("distance seeds", seeds_extent(extent)) {
+        Ok(seeds) => seeds,
+        Err(e) => {
+            ctx.destroy_image(mask);
+            return Err(e);
+        }
+    };
+    let scratch = match create("distance scratch", seeds_extent(extent)) {
         Ok(scratch) => scratch,
         Err(e) => {
+            ctx.destroy_image(mask);
             ctx.destroy_image(seeds);
             return Err(e);
         }
     };
-    let images = DistanceImages { seeds, scratch };
+    let images = DistanceImages { mask, seeds, scratch };
     let transitioned = ctx.submit_once(|cmd| {
-        let barriers = [&images.seeds, &images.scratch].map(|image| {
+        let barriers = [&images.mask, &images.seeds, &images.scratch].map(|image| {
             sync::image_barrier_info(
                 image.raw,
                 image.range(),
@@ -300,16 +357,20 @@ mod tests {
     use super::*;
 
     #[test]
-    fn steps_cover_the_reach_and_end_with_two_unit_steps() {
+    fn steps_cover_the_reach_in_quarter_texels_and_end_with_two_unit_steps() {
         assert!(steps(0.0).is_empty());
-        assert_eq!(steps(1.0), vec![1, 1]);
-        assert_eq!(steps(22.0), vec![16, 8, 4, 2, 1, 1]);
-        assert_eq!(steps(31.0), vec![16, 8, 4, 2, 1, 1]);
-        assert_eq!(steps(32.0), vec![32, 16, 8, 4, 2, 1, 1]);
-        for reach in [0.5, 3.0, 5.0, 44.0, 64.0] {
+        assert_eq!(steps(1.0), vec![2, 1, 1]);
+        // 90 px: 23.5 texels of 4 px.
+        assert_eq!(steps(90.0), vec![16, 8, 4, 2, 1, 1]);
+        for reach in [0.5, 3.0, 5.0, 44.0, 64.0, 128.0] {
             let s = steps(reach);
-            assert!((2 * s[0] - 1) as f32 >= reach, "{reach}: {s:?}");
+            let texels = reach / SEED_BLOCK as f32 + 1.0;
+            assert!((2 * s[0] - 1) as f32 >= texels, "{reach}: {s:?}");
             assert_eq!(s.last(), Some(&1), "{reach}: {s:?}");
         }
+        let quarter = seeds_extent(vk::Extent2D { width: 1921, height: 1080 });
+        assert_eq!((quarter.width, quarter.height), (481, 270));
+        let mask = mask_extent(vk::Extent2D { width: 1921, height: 1081 });
+        assert_eq!((mask.width, mask.height), (241, 271));
     }
 }

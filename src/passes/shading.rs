@@ -19,7 +19,7 @@ use crate::memory::{Image, ImageDesc};
 use crate::passes::{gbuffer::GBuffer, FrameBuffers};
 use crate::pipeline;
 use crate::shaders::shared::{
-    MAX_POINT_LIGHTS, SHADE_POINT_SHIFT, STEP_INPUT_LIT, STEP_INPUT_REFLECTANCE,
+    MAX_POINT_LIGHTS, SHADE_PER_MATERIAL, SHADE_POINT_SHIFT, STEP_INPUT_LIT, STEP_INPUT_REFLECTANCE,
 };
 use crate::shaders::spirv;
 use crate::style::StepInput;
@@ -72,14 +72,14 @@ impl ShadingPass {
         let mut pass = ShadingPass {
             set: None,
             layout: vk::PipelineLayout::null(),
-            pipelines: vec![None; 2 * POINT_SLOTS.len()],
+            pipelines: vec![None; 4 * POINT_SLOTS.len()],
             shaded: create_image(ctx, gbuffer.shading.desc.extent)?,
         };
         // Every handle above is destroyed by `destroy` if a later step fails.
         let built = (|| {
             let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
             pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
-            pass.prepare(device, step_input, 0)?;
+            pass.prepare(device, Variant { step_input, points: 0, per_material: false })?;
             pass.write_set(device, gbuffer, inputs);
             Ok(())
         })();
@@ -92,21 +92,11 @@ impl ShadingPass {
         }
     }
 
-    /// Builds the pipeline for `step_input` and `points` point-light slots in use if it does
-    /// not exist yet.
-    pub fn prepare(
-        &mut self,
-        device: &ash::Device,
-        step_input: StepInput,
-        points: usize,
-    ) -> Result<()> {
-        let index = variant(step_input, points);
+    /// Builds the pipeline of `variant` if it does not exist yet.
+    pub fn prepare(&mut self, device: &ash::Device, variant: Variant) -> Result<()> {
+        let index = variant.index();
         if self.pipelines[index].is_none() {
-            let input = match step_input {
-                StepInput::Reflectance => STEP_INPUT_REFLECTANCE,
-                StepInput::Lit => STEP_INPUT_LIT,
-            };
-            let constant = input | POINT_SLOTS[index / 2] << SHADE_POINT_SHIFT;
+            let constant = variant.constant();
             self.pipelines[index] = Some(create_pipeline(device, self.layout, constant)?);
         }
         Ok(())
@@ -144,16 +134,9 @@ impl ShadingPass {
 
     /// Records the pass. The G-buffer must be in `GENERAL`, written before a barrier to
     /// fragment reads (the G-buffer pass records that barrier); leaves `shaded` in `GENERAL`
-    /// ready for fragment and transfer reads. `points`: how many point-light slots the frame
-    /// uses (at most [`MAX_POINT_LIGHTS`]); its variant must have been prepared (else the
-    /// nearest prepared one with more slots, or any, draws).
-    pub fn record(
-        &self,
-        device: &ash::Device,
-        cmd: vk::CommandBuffer,
-        step_input: StepInput,
-        points: usize,
-    ) {
+    /// ready for fragment and transfer reads. `variant` must have been prepared (else one that
+    /// computes the same, with more slots or per-material reads, or at worst any, draws).
+    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, variant: Variant) {
         let extent = self.shaded.desc.extent;
         sync::image_barrier(
             device,
@@ -165,9 +148,9 @@ impl ShadingPass {
             vk::ImageLayout::UNDEFINED,
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
-        let wanted = variant(step_input, points);
-        // Unprepared (a caller's mistake): the same step input with more slots sums the same
-        // lights; failing that, whatever exists.
+        // Unprepared (a caller's mistake): the same step input with more slots or with
+        // per-material reads computes the same; failing that, whatever exists.
+        let wanted = variant.index();
         let pipeline = (wanted..self.pipelines.len())
             .step_by(2)
             .chain(0..self.pipelines.len())
@@ -234,14 +217,42 @@ fn create_pipeline(
     )
 }
 
-/// The index of the pipeline for a step input and a number of point-light slots in use.
-fn variant(input: StepInput, points: usize) -> usize {
-    let input = match input {
-        StepInput::Reflectance => 0,
-        StepInput::Lit => 1,
-    };
-    let slots = POINT_SLOTS.iter().position(|&s| s as usize >= points);
-    2 * slots.unwrap_or(POINT_SLOTS.len() - 1) + input
+/// What one shading pipeline is specialised for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Variant {
+    /// What is stepped.
+    pub step_input: StepInput,
+    /// How many point-light slots the frame uses (at most [`MAX_POINT_LIGHTS`]): the variant
+    /// sums the fewest of [`POINT_SLOTS`] that hold them.
+    pub points: usize,
+    /// The materials differ: each pixel reads its material's entry of the material table
+    /// instead of the frame's one entry.
+    pub per_material: bool,
+}
+
+impl Variant {
+    /// The index of its pipeline: the step input in bit 0, then the slot count, then
+    /// per-material reads (so that stepping by 2 from an index keeps the step input).
+    fn index(self) -> usize {
+        let input = match self.step_input {
+            StepInput::Reflectance => 0,
+            StepInput::Lit => 1,
+        };
+        let slots = POINT_SLOTS.iter().position(|&s| s as usize >= self.points);
+        let slots = slots.unwrap_or(POINT_SLOTS.len() - 1);
+        2 * (slots + POINT_SLOTS.len() * usize::from(self.per_material)) + input
+    }
+
+    /// Its specialization constant (`VARIANT` of `glsl/shade.frag`).
+    fn constant(self) -> u32 {
+        let input = match self.step_input {
+            StepInput::Reflectance => STEP_INPUT_REFLECTANCE,
+            StepInput::Lit => STEP_INPUT_LIT,
+        };
+        let slots = POINT_SLOTS[(self.index() / 2) % POINT_SLOTS.len()];
+        let per_material = if self.per_material { SHADE_PER_MATERIAL } else { 0 };
+        input | slots << SHADE_POINT_SHIFT | per_material
+    }
 }
 
 /// Creates a shaded image for outputs of `extent`.
@@ -258,9 +269,18 @@ mod tests {
 
     #[test]
     fn a_frame_takes_the_fewest_slots_that_hold_its_point_lights() {
-        let slots = |points| POINT_SLOTS[variant(StepInput::Lit, points) / 2];
+        let variant =
+            |points, per_material| Variant { step_input: StepInput::Lit, points, per_material };
+        let slots = |points| POINT_SLOTS[variant(points, false).index() / 2];
         assert_eq!([0, 1, 2, 3, 4].map(slots), [0, 1, 4, 4, 4]);
-        assert_eq!(variant(StepInput::Reflectance, 0), 0);
-        assert_eq!(variant(StepInput::Lit, 1), 3);
+        let reflectance =
+            Variant { step_input: StepInput::Reflectance, points: 0, per_material: false };
+        assert_eq!(reflectance.index(), 0);
+        assert_eq!(variant(1, false).index(), 3);
+        assert_eq!(variant(1, true).index(), 9);
+        assert_eq!(
+            variant(4, true).constant(),
+            STEP_INPUT_LIT | 4 << SHADE_POINT_SHIFT | SHADE_PER_MATERIAL
+        );
     }
 }

@@ -1,0 +1,105 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// The distance field to the lines the wash and the water line follow (SPEC section 5), in three
+// kinds of dispatch (the specialization constant MODE):
+//
+// DISTANCE_MASK: the line mask, one R32_UINT texel per 8 x 4 block of pixels, bit ry * 8 + rx
+//   set where pixel (8 bx + rx, 4 by + ry) carries such a line (EDGE_WASH_LINES or a valley in
+//   the edge flags; with object-space lines, the contour pass's centre-line mask). The
+//   composite finds the exact distance to the nearest line within a few pixels from it (the
+//   water line).
+// DISTANCE_SEED: the quarter-resolution seeds, one texel per 4 x 4 block of pixels: of the
+//   block's line pixels, the one nearest the block's centre, packed x | y << 16 in full-size
+//   pixels (NO_SEED: none).
+// DISTANCE_FLOOD: a jump flood of the seeds at quarter resolution: each texel keeps, of the
+//   seeds of the 3 x 3 texels `step` apart, the one nearest its block's centre. The wash, soft
+//   over tens of pixels, takes its distance from the seed of the pixel's block.
+#include "shared.h"
+
+layout(local_size_x = DISTANCE_GROUP_SIZE, local_size_y = DISTANCE_GROUP_SIZE) in;
+// The kind of dispatch in bits 0-3; where the mask comes from in bits 4-7: the edge flags
+// (SEED_FLAGS) or the centre lines (SEED_CENTRES).
+layout(constant_id = 0) const uint VARIANT = DISTANCE_FLOOD;
+const uint MODE = VARIANT & 15u;
+const uint SOURCE = VARIANT >> DISTANCE_SOURCE_SHIFT;
+
+layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
+layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D source;  // flags, mask or seeds
+layout(set = 0, binding = 2, r32ui) uniform writeonly uimage2D target;
+layout(set = 0, binding = 3, r8) uniform readonly image2D centres;  // glsl/contour.frag
+layout(push_constant) uniform Push { int step; };
+
+const uint NO_SEED = 0xFFFFFFFFu;
+
+// Whether pixel q (inside the output) carries a line the wash follows: an outline, a material
+// boundary or a valley; ridges carry ink only.
+bool wash_line(ivec2 q) {
+    if (SOURCE == SEED_CENTRES) {
+        return imageLoad(centres, q).r > 0.5;
+    }
+    uint bits = imageLoad(source, q).r;
+    bool valley = (bits & (EDGE_CREASE | EDGE_CONCAVE)) == (EDGE_CREASE | EDGE_CONCAVE);
+    return (bits & EDGE_WASH_LINES) != 0u || valley;
+}
+
+ivec2 unpack_seed(uint seed) {
+    return ivec2(seed & 0xFFFFu, seed >> 16);
+}
+
+void main() {
+    ivec2 texel = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 size = imageSize(target);
+    if (any(greaterThanEqual(texel, size))) {
+        return;
+    }
+    ivec2 extent = ivec2(frame.extent);
+    if (MODE == DISTANCE_MASK) {
+        uint bits = 0u;
+        for (int ry = 0; ry < 4; ++ry) {
+            for (int rx = 0; rx < 8; ++rx) {
+                ivec2 q = texel * ivec2(8, 4) + ivec2(rx, ry);
+                bool inside = all(lessThan(q, extent));
+                bool line = inside && wash_line(min(q, extent - 1));
+                bits |= line ? 1u << uint(ry * 8 + rx) : 0u;
+            }
+        }
+        imageStore(target, texel, uvec4(bits));
+        return;
+    }
+    // The block's centre, in full-size pixels.
+    vec2 centre = vec2(texel * 4) + 1.5;
+    uint best = NO_SEED;
+    float best_d2 = 3.0e38;
+    if (MODE == DISTANCE_SEED) {
+        // The block is one half of a mask texel.
+        uint word = imageLoad(source, ivec2(texel.x >> 1, texel.y)).r;
+        int half_shift = (texel.x & 1) * 4;
+        for (int ry = 0; ry < 4; ++ry) {
+            for (int rx = 0; rx < 4; ++rx) {
+                bool line = ((word >> uint(ry * 8 + half_shift + rx)) & 1u) != 0u;
+                ivec2 q = texel * 4 + ivec2(rx, ry);
+                vec2 offset = vec2(q) - centre;
+                float d2 = dot(offset, offset);
+                bool better = line && d2 < best_d2;
+                best = better ? uint(q.x) | (uint(q.y) << 16) : best;
+                best_d2 = better ? d2 : best_d2;
+            }
+        }
+        imageStore(target, texel, uvec4(best));
+        return;
+    }
+    for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+            ivec2 q = texel + ivec2(dx, dy) * step;
+            bool inside = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
+            uint seed = inside ? imageLoad(source, clamp(q, ivec2(0), size - 1)).r : NO_SEED;
+            vec2 offset = vec2(unpack_seed(seed)) - centre;
+            float d2 = seed != NO_SEED ? dot(offset, offset) : 3.0e38;
+            // Ties go to the smaller packed seed, so the result does not depend on the order.
+            bool better = d2 < best_d2 || (d2 == best_d2 && seed < best);
+            best = better ? seed : best;
+            best_d2 = better ? d2 : best_d2;
+        }
+    }
+    imageStore(target, texel, uvec4(best));
+}
