@@ -48,6 +48,8 @@ layout(set = 0, binding = 9, std430) readonly buffer Materials { MaterialStyle m
 layout(set = 0, binding = 10, rgba8) uniform readonly image2D gbuffer_paint;
 // The line mask: a bit a pixel, a texel per 8 x 4 block (glsl/distance.comp).
 layout(set = 0, binding = 11, r32ui) uniform readonly uimage2D line_mask;
+// The silk ground, made once for the size and the style (glsl/ground.comp).
+layout(set = 0, binding = 12, r32ui) uniform readonly uimage2D ground;
 
 #include "common.glsl"
 
@@ -127,72 +129,17 @@ Ink ink_at(ivec2 pixel) {
     return ink;
 }
 
-// A hash of a 2D lattice point in [0, 1) (integer arithmetic: the same on every driver).
-float hash(vec2 p) {
-    uvec2 q = uvec2(ivec2(p) + 32768);
-    uint h = q.x * 0x8da6b343u ^ q.y * 0xd8163841u;
-    h = (h ^ (h >> 15)) * 0x2c1b3c6du;
-    h = (h ^ (h >> 12)) * 0x297a2d39u;
-    return float(h >> 8) / 16777216.0;
+// The silk ground's texel (glsl/ground.comp): the weave's brightness times the ageing's tint,
+// to multiply the ground (or the pigment glazed over it); the water line's wander in -1..1.
+vec3 ground_weave(uint texel) {
+    float brightness = float(texel & 0xFFFu) * (GROUND_BRIGHTNESS_MAX / 4095.0);
+    float age = float((texel >> 12) & 0x3FFu) / 1023.0;
+    return brightness * mix(vec3(1.0), GROUND_AGED_TINT, age);
 }
 
-// Smooth value noise: hashes on the integer lattice, blended with a smoothstep.
-float value_noise(vec2 p) {
-    vec2 i = floor(p);
-    vec2 f = p - i;
-    f = f * f * (3.0 - 2.0 * f);
-    float a = mix(hash(i), hash(i + vec2(1.0, 0.0)), f.x);
-    float b = mix(hash(i + vec2(0.0, 1.0)), hash(i + vec2(1.0, 1.0)), f.x);
-    return mix(a, b, f.y);
+float ground_wander(uint texel) {
+    return float(texel >> 22) * (2.0 / 1023.0) - 1.0;
 }
-
-// Ageing: a warm tea-brown tint, mottled over the canvas in clouds of several sizes and
-// deepest towards the margins, as old silk browns unevenly where it was handled and hung.
-vec3 ageing_tint(vec2 pixel) {
-    vec2 p = pixel / frame.extent.y;
-    float clouds = 0.0;
-    float weight = 0.5;
-    for (int octave = 0; octave < 4; ++octave) {
-        clouds += weight * value_noise(p * (3.0 * exp2(float(octave))) + float(octave) * 17.0);
-        weight *= 0.5;
-    }
-    clouds = clamp((clouds / 0.9375 - 0.3) / 0.6, 0.0, 1.0);
-    // Distance to the nearest margin, in units of the short side.
-    vec2 edge = min(pixel, frame.extent - pixel) / min(frame.extent.x, frame.extent.y);
-    float margin = 1.0 - smoothstep(0.0, 0.22, min(edge.x, edge.y));
-    float age = frame.silk.w * clamp(0.25 + 0.55 * clouds + 0.45 * margin * margin, 0.0, 1.0);
-    return mix(vec3(1.0), vec3(0.88, 0.80, 0.66), age);
-}
-
-// The silk's brightness and tint at a pixel, to multiply the ground (or the pigment glazed
-// over it): a plain weave of warp (vertical) and weft (horizontal) threads, each brightest at
-// its centre, the thread on top alternating cell by cell; slub makes each thread's thickness
-// wander along its length; ageing is a large soft warm tint. 1 on a plain ground.
-vec3 silk_weave(vec2 pixel) {
-    float per_pixel = frame.silk.x;
-    if (per_pixel <= 0.0) {
-        return vec3(1.0);
-    }
-    vec2 t = pixel * per_pixel;
-    vec2 cell = floor(t);
-    vec2 f = t - cell;
-    float slub = frame.silk.z;
-    float warp_width = 0.8 - slub * 0.45 * value_noise(vec2(cell.x * 17.0, t.y * 0.11));
-    float weft_width = 0.8 - slub * 0.45 * value_noise(vec2(t.x * 0.11, cell.y * 17.0 + 5.0));
-    float warp = clamp(1.0 - abs(f.x - 0.5) * 2.0 / warp_width, 0.0, 1.0);
-    float weft = clamp(1.0 - abs(f.y - 0.5) * 2.0 / weft_width, 0.0, 1.0);
-    bool warp_on_top = mod(cell.x + cell.y, 2.0) < 1.0;
-    float top = warp_on_top ? warp : weft;
-    float under = warp_on_top ? weft : warp;
-    float weave = max(sqrt(top), 0.55 * sqrt(under));
-    // Threads finer than 2 px would alias: the weave fades out instead.
-    float contrast = frame.silk.y * clamp(1.0 / per_pixel - 1.0, 0.0, 1.0);
-    // Each warp thread's own faint tone: old silk is streaked along the warp.
-    float streak = 1.0 + contrast * 0.25 * (hash(vec2(cell.x, 7.0)) - 0.5);
-    float brightness = (1.0 + contrast * (weave - 0.75) * 2.0) * streak;
-    return brightness * ageing_tint(pixel);
-}
-
 
 // One texel of the line mask; none outside it.
 uint mask_word(ivec2 block) {
@@ -252,7 +199,7 @@ float line_distance(ivec2 pixel, bool exact) {
 // 分染 and 留水线 on the pigment of a pixel of material m, `d` pixels from the nearest line:
 // the colour deepens towards the line (the material's wash), and a thin gap beyond the widest
 // ink's half width shows the silk.
-vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, uint m) {
+vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, uint m, float wander) {
     vec4 wash = material_of(m).wash;
     if (WASH && wash.x > 0.0) {
         float w = pow(1.0 - clamp(d / wash.x, 0.0, 1.0), wash.z);
@@ -260,9 +207,8 @@ vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, uint m) {
     }
     if (WATER_LINE && frame.water_line.x > 0.0) {
         // The pixel's overlap with the band [h, h + width] beyond the widest ink's half width;
-        // the width wanders along the line (noise fixed to the canvas, ~40 px at 1080 p).
+        // the width wanders along the line (the ground's noise, fixed to the canvas).
         float h = frame.water_line.y;
-        float wander = value_noise(gl_FragCoord.xy * (27.0 / frame.extent.y)) * 2.0 - 1.0;
         float width = frame.water_line.x * max(1.0 + frame.water_line.z * wander, 0.0);
         float gap = clamp(min(d + 0.5, h + width) - max(d - 0.5, h), 0.0, 1.0);
         pigment = mix(pigment, silk, gap);
@@ -298,8 +244,9 @@ void main() {
             // The pigment is glazed over the silk: the weave shows through it.
             vec3 weave = vec3(1.0);
             vec3 silk = frame.paper.rgb;
+            uint ground_texel = SILK == SILK_WEAVE || WATER_LINE ? imageLoad(ground, pixel).r : 0u;
             if (SILK == SILK_WEAVE) {
-                weave = silk_weave(gl_FragCoord.xy);
+                weave = ground_weave(ground_texel);
                 silk = frame.paper.rgb * weave;
             }
             if (SILK == SILK_IMAGE && frame.silk_image.z > 0.0) {
@@ -313,7 +260,8 @@ void main() {
                 vec3 pigment = imageLoad(shaded, pixel).rgb * weave;
                 uint m = material_id(imageLoad(gbuffer_lines, pixel).x);
                 color = WASH || WATER_LINE
-                    ? wash_and_water_line(pigment, silk, line_distance(pixel, WATER_LINE), m)
+                    ? wash_and_water_line(pigment, silk, line_distance(pixel, WATER_LINE), m,
+                        ground_wander(ground_texel))
                     : pigment;
             }
             if (GROUND == GROUND_TRANSPARENT && !geometry) {

@@ -73,6 +73,12 @@
 #define EDGE_WASH_LINES 5u  // EDGE_SILHOUETTE | EDGE_MATERIAL
 #define EDGE_GROUP_SIZE 8
 #define DISTANCE_GROUP_SIZE 8
+// The silk ground (glsl/ground.comp), one R32_UINT a pixel: bits 0-11 the weave's brightness
+// over GROUND_BRIGHTNESS_MAX, 12-21 the ageing's depth (0 to 1: the tint from white to
+// GROUND_AGED_TINT), 22-31 the water line's wander (-1 to 1).
+#define GROUND_GROUP_SIZE 8
+#define GROUND_BRIGHTNESS_MAX 2.0
+#define GROUND_AGED_TINT vec3(0.88, 0.80, 0.66)
 // The distance field's kinds of dispatch (glsl/distance.comp), in bits 0-3 of its
 // specialization constant, and where its line mask comes from in bits 4-7: the edge flags or
 // the contour pass's centre-line mask.

@@ -50,6 +50,7 @@ use crate::passes::contours::{self, ContourPass, EdgeRecords};
 use crate::passes::distance::{self, DistanceImages, DistancePass, Seeds};
 use crate::passes::edges::{self, EdgePass};
 use crate::passes::gbuffer::{self, GBuffer, GBufferPass};
+use crate::passes::ground::{self, GroundPass};
 use crate::passes::shading::{self, ShadingPass};
 use crate::passes::FrameBuffers;
 use crate::reference::{f16_to_f32, srgb_to_linear, EdgeParams, ShadingInputs};
@@ -381,6 +382,7 @@ pub struct Renderer {
     gbuffer: Option<GBufferPass>,
     shading: Option<ShadingPass>,
     edges: Option<EdgePass>,
+    ground: Option<GroundPass>,
     distance: Option<DistancePass>,
     contours: Option<ContourPass>,
     silk: Option<SilkImage>,
@@ -471,6 +473,7 @@ pub fn sized_bytes(extent: vk::Extent2D) -> u64 {
         gbuffer::DEPTH_FORMAT,
         shading::SHADED_FORMAT,
         edges::EDGES_FORMAT,
+        ground::GROUND_FORMAT,
         contours::CONTOURS_FORMAT,
         contours::CENTRES_FORMAT,
         vk::Format::R8G8B8A8_SRGB,
@@ -508,6 +511,7 @@ impl Renderer {
             gbuffer: None,
             shading: None,
             edges: None,
+            ground: None,
             distance: None,
             contours: None,
             silk: None,
@@ -551,6 +555,7 @@ impl Renderer {
             uniforms_raw,
         )?);
         let silk = renderer.silk.insert(SilkImage::load(&ctx, desc.style.silk.image.as_deref())?);
+        let ground = renderer.ground.insert(GroundPass::new(&ctx, desc.extent, uniforms_raw)?);
         let inputs = CompositeInputs {
             gbuffer: &gbuffer.images,
             shading,
@@ -558,6 +563,7 @@ impl Renderer {
             distance,
             contours,
             silk: (silk.image.view, silk.sampler),
+            ground,
             buffers,
         };
         let variant = composite_variant(View::Final, &desc.style, desc.extent, false);
@@ -954,7 +960,7 @@ impl Renderer {
     /// Points the composite at the passes' current images and the silk image.
     fn write_composite_set(&self) {
         let buffers = self.frame_buffers();
-        if let (Some(g), Some(s), Some(e), Some(d), Some(k), Some(c), Some(silk)) = (
+        if let (Some(g), Some(s), Some(e), Some(d), Some(k), Some(c), Some(silk), Some(ground)) = (
             &self.gbuffer,
             &self.shading,
             &self.edges,
@@ -962,6 +968,7 @@ impl Renderer {
             &self.contours,
             &self.composite,
             &self.silk,
+            &self.ground,
         ) {
             let inputs = CompositeInputs {
                 gbuffer: &g.images,
@@ -970,6 +977,7 @@ impl Renderer {
                 distance: d,
                 contours: k,
                 silk: (silk.image.view, silk.sampler),
+                ground,
                 buffers,
             };
             c.write_set(self.ctx.device(), &inputs);
@@ -1026,18 +1034,20 @@ impl Renderer {
         let uniforms = buffers.frame_uniforms;
         // Every new image first, so that a failure changes nothing.
         let images = SizedImages::create(ctx, extent)?;
-        if let (Some(g), Some(s), Some(e), Some(d), Some(k)) = (
+        if let (Some(g), Some(s), Some(e), Some(d), Some(k), Some(ground)) = (
             &mut self.gbuffer,
             &mut self.shading,
             &mut self.edges,
             &mut self.distance,
             &mut self.contours,
+            &mut self.ground,
         ) {
             g.replace_images(ctx, images.gbuffer);
             s.replace_image(ctx, images.shaded, &g.images, buffers);
             e.replace_image(ctx, images.edges, &g.images, buffers);
             k.replace_images(ctx, images.contours, &g.images, uniforms);
             d.replace_images(ctx, images.distance, &e.edges, &k.centres, uniforms);
+            ground.replace_image(ctx, images.ground, uniforms);
             self.write_composite_set();
         } else {
             images.destroy(ctx);
@@ -1235,6 +1245,7 @@ impl Renderer {
             Some(edges),
             Some(distance),
             Some(contours),
+            Some(ground),
             Some(composite),
         ) = (
             &self.frame_uniforms,
@@ -1244,6 +1255,7 @@ impl Renderer {
             &self.edges,
             &self.distance,
             &self.contours,
+            &self.ground,
             &self.composite,
         )
         else {
@@ -1285,6 +1297,8 @@ impl Renderer {
             }
             sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, reads);
         }
+        // Only when the size or the silk changed: not part of a frame's timings.
+        ground.record(device, cmd, &frame);
         timestamp(0);
         gbuffer.record(device, cmd, self.scene.as_ref().map(|s| &s.gpu));
         timestamp(1);
@@ -1706,6 +1720,9 @@ impl Drop for Renderer {
         if let Some(silk) = self.silk.take() {
             silk.destroy(&ctx);
         }
+        if let Some(pass) = self.ground.take() {
+            pass.destroy(&ctx);
+        }
         if let Some(pass) = self.edges.take() {
             pass.destroy(&ctx);
         }
@@ -1791,6 +1808,7 @@ struct SizedImages {
     gbuffer: GBuffer,
     shaded: Image,
     edges: Image,
+    ground: Image,
     distance: DistanceImages,
     contours: contours::ContourImages,
 }
@@ -1801,6 +1819,7 @@ struct PartialImages {
     gbuffer: Option<GBuffer>,
     shaded: Option<Image>,
     edges: Option<Image>,
+    ground: Option<Image>,
     distance: Option<DistanceImages>,
     contours: Option<contours::ContourImages>,
 }
@@ -1810,7 +1829,7 @@ impl PartialImages {
         if let Some(gbuffer) = self.gbuffer {
             gbuffer::destroy_images(ctx, gbuffer);
         }
-        for image in [self.shaded, self.edges].into_iter().flatten() {
+        for image in [self.shaded, self.edges, self.ground].into_iter().flatten() {
             ctx.destroy_image(image);
         }
         if let Some(distance) = self.distance {
@@ -1829,6 +1848,7 @@ impl SizedImages {
             made.gbuffer = Some(gbuffer::create_images(ctx, extent)?);
             made.shaded = Some(shading::create_image(ctx, extent)?);
             made.edges = Some(edges::create_image(ctx, extent)?);
+            made.ground = Some(ground::create_image(ctx, extent)?);
             made.distance = Some(distance::create_images(ctx, extent)?);
             made.contours = Some(contours::create_images(ctx, extent)?);
             Ok(())
@@ -1840,10 +1860,11 @@ impl SizedImages {
                     gbuffer: Some(gbuffer),
                     shaded: Some(shaded),
                     edges: Some(edges),
+                    ground: Some(ground),
                     distance: Some(distance),
                     contours: Some(contours),
                 },
-            ) => Ok(SizedImages { gbuffer, shaded, edges, distance, contours }),
+            ) => Ok(SizedImages { gbuffer, shaded, edges, ground, distance, contours }),
             (result, made) => {
                 made.destroy(ctx);
                 Err(result.err().unwrap_or_else(|| Error::invalid("images", "not all made")))
@@ -1852,11 +1873,12 @@ impl SizedImages {
     }
 
     fn destroy(self, ctx: &Context) {
-        let SizedImages { gbuffer, shaded, edges, distance, contours } = self;
+        let SizedImages { gbuffer, shaded, edges, ground, distance, contours } = self;
         PartialImages {
             gbuffer: Some(gbuffer),
             shaded: Some(shaded),
             edges: Some(edges),
+            ground: Some(ground),
             distance: Some(distance),
             contours: Some(contours),
         }

@@ -263,6 +263,30 @@ fn an_uneven_water_line_wanders_and_an_even_one_does_not() {
     assert!(uneven.iter().all(|&n| n <= 2 * even[0] + 2), "{uneven:?} vs {}", even[0]);
 }
 
+/// The silk ground is made once for a size and a silk, not every frame: a restyle or a resize
+/// must remake it, so that the frame is the one a new renderer draws.
+#[test]
+fn the_silk_ground_follows_a_restyle_and_a_resize() {
+    let ctx = common::context();
+    let mut coarse = Style::gongbi();
+    coarse.silk.threads = 120.0;
+    coarse.silk.ageing = 1.0;
+    let fresh = |style: &Style, w: u32, h: u32| {
+        common::renderer(&ctx, &scene(), w, h, style.clone()).render(&camera()).unwrap()
+    };
+    let mut renderer = common::renderer(&ctx, &scene(), 160, 120, Style::gongbi());
+    let first = renderer.render(&camera()).unwrap();
+    assert!(first == renderer.render(&camera()).unwrap(), "the same frame twice differs");
+    renderer.set_style(coarse.clone()).unwrap();
+    let restyled = renderer.render(&camera()).unwrap();
+    assert!(restyled != first, "the restyle changed nothing");
+    assert!(restyled == fresh(&coarse, 160, 120), "a stale ground after a restyle");
+    renderer.resize(ash::vk::Extent2D { width: 200, height: 100 }).unwrap();
+    let resized = renderer.render(&camera()).unwrap();
+    assert!(resized == fresh(&coarse, 200, 100), "a stale ground after a resize");
+    common::assert_silent(&ctx.validation());
+}
+
 #[test]
 fn a_silk_image_replaces_the_weave_and_a_missing_one_is_named() {
     let ctx = common::context();

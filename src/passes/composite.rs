@@ -10,7 +10,7 @@ use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::passes::{
     contours::ContourPass, distance::DistancePass, edges::EdgePass, gbuffer::GBuffer,
-    shading::ShadingPass,
+    ground::GroundPass, shading::ShadingPass,
 };
 use crate::pipeline;
 use crate::shaders::{shared, spirv};
@@ -237,7 +237,7 @@ pub fn water_radius(style: &crate::style::Style, height: u32) -> u32 {
     ((outer + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_WATER_RADIUS)
 }
 
-const BINDINGS: [descriptors::Binding; 12] = [
+const BINDINGS: [descriptors::Binding; 13] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::FRAGMENT),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
@@ -250,6 +250,7 @@ const BINDINGS: [descriptors::Binding; 12] = [
     (9, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::FRAGMENT),
     (10, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (11, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (12, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
 ];
 
 /// Whether a format stores sRGB-encoded values (the hardware encodes on write).
@@ -278,6 +279,8 @@ pub struct CompositeInputs<'a> {
     pub contours: &'a ContourPass,
     /// The silk image (or a white texel) and its sampler.
     pub silk: (vk::ImageView, vk::Sampler),
+    /// The silk ground.
+    pub ground: &'a GroundPass,
     /// The frame uniforms and the material table.
     pub buffers: crate::passes::FrameBuffers,
 }
@@ -396,6 +399,7 @@ impl CompositePass {
                 (9, Resource::StorageBuffer(inputs.buffers.materials)),
                 (10, Resource::StorageImage(inputs.gbuffer.paint.view)),
                 (11, Resource::StorageImage(inputs.distance.mask().view)),
+                (12, Resource::StorageImage(inputs.ground.ground.view)),
             ],
         );
     }

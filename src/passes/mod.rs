@@ -1,12 +1,14 @@
 //! One file per pass of the frame, in frame order: G-buffer → stepped shading → edge detection
 //! (screen-space lines) → object-space contours (object-space lines) → distance field (when the
-//! style needs it) → composite.
+//! style needs it) → composite, which also reads the silk ground (made when the size or the
+//! silk changes).
 
 pub mod composite;
 pub mod contours;
 pub mod distance;
 pub mod edges;
 pub mod gbuffer;
+pub mod ground;
 pub mod shading;
 
 /// The buffers every frame's passes read besides their images: the frame uniforms
