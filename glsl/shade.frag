@@ -20,12 +20,15 @@ layout(location = 0) out vec4 out_shaded;
 
 #include "common.glsl"
 
-// The step input, and how many point-light slots are summed (a frame pays only for the point
-// lights it has).
-layout(constant_id = 0) const uint VARIANT = STEP_INPUT_LIT;
-const uint STEP_INPUT = VARIANT & 1u;
-const uint POINT_LIGHTS = (VARIANT >> SHADE_POINT_SHIFT) & 7u;
-const bool PER_MATERIAL = (VARIANT & SHADE_PER_MATERIAL) != 0u;
+// What a frame pays for is what it has (CPU drivers run every iteration of a loop and every
+// arm of a branch): the step input (STEP_INPUT_*), the point-light and directional-light slots
+// summed, whether each pixel reads its material's entry of the material table (the materials
+// differ), and how many levels the step functions have (the most of any material's).
+layout(constant_id = 0) const uint STEP_INPUT = STEP_INPUT_LIT;
+layout(constant_id = 1) const uint POINT_LIGHTS = 0u;
+layout(constant_id = 2) const bool PER_MATERIAL = false;
+layout(constant_id = 3) const uint DIRECTIONAL_LIGHTS = MAX_DIRECTIONAL_LIGHTS;
+layout(constant_id = 4) const uint STEP_LEVELS = MAX_STEP_LEVELS;
 
 const float PI = 3.14159265358979;
 
@@ -54,7 +57,7 @@ struct Steps {
 // Threshold i (+inf past the last).
 float threshold(Steps s, int i) {
     float t = 1.0 / 0.0;
-    for (int k = 0; k < MAX_STEP_LEVELS - 1; ++k) {
+    for (int k = 0; k < int(STEP_LEVELS) - 1; ++k) {
         t = i == k ? s.thresholds[k / 4][k % 4] : t;
     }
     return t;
@@ -63,16 +66,16 @@ float threshold(Steps s, int i) {
 // Level `index`.
 float level(Steps s, uint index) {
     float l = s.levels[0].x;
-    for (uint i = 1u; i < MAX_STEP_LEVELS; ++i) {
+    for (uint i = 1u; i < STEP_LEVELS; ++i) {
         l = index == i ? s.levels[i / 4u][i % 4u] : l;
     }
     return l;
 }
 
-// The band index of x.
+// The band index of x (the thresholds past the last level's are +inf).
 uint band(Steps s, float x) {
     float index = 0.0;
-    for (uint i = 0u; i < MAX_STEP_LEVELS / 4u; ++i) {
+    for (uint i = 0u; i < (STEP_LEVELS + 2u) / 4u; ++i) {
         index += dot(vec4(greaterThan(vec4(x), s.thresholds[i])), vec4(1.0));
     }
     return uint(index);
@@ -122,8 +125,8 @@ void main() {
     float l_s = frame.ambient.a;
     vec3 c_l = frame.ambient.rgb;
 
-    // All MAX_DIRECTIONAL_LIGHTS slots are summed (unused ones have zero intensity): a constant
-    // trip count unrolls, which matters on SIMD CPU drivers where loops cost per lane.
+    // The first DIRECTIONAL_LIGHTS slots are summed (unused ones have zero intensity): a
+    // constant trip count unrolls, which matters on SIMD CPU drivers where loops cost per lane.
     float x;          // the step input
     float u;          // the step input before m.k_a and the clamp: what its derivative is of
     vec3 light;       // Reflectance: the continuous lighting term
@@ -132,7 +135,7 @@ void main() {
         x = k_a;
         u = t;
         light = l_s * c_l;
-        for (uint j = 0u; j < MAX_DIRECTIONAL_LIGHTS; ++j) {
+        for (uint j = 0u; j < DIRECTIONAL_LIGHTS; ++j) {
             float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
             light += (frame.light_color[j].a * frame.light_color[j].rgb) * (cosine * k_v / PI);
         }
@@ -143,7 +146,7 @@ void main() {
     } else {
         // Lit: the scalar exposure E is stepped; colour comes from the mean light colour.
         float exposure = l_s;
-        for (uint j = 0u; j < MAX_DIRECTIONAL_LIGHTS; ++j) {
+        for (uint j = 0u; j < DIRECTIONAL_LIGHTS; ++j) {
             float cosine = max(0.0, dot(n, frame.light_dir[j].xyz));
             exposure += (frame.light_color[j].a / PI) * cosine * k_v;
         }

@@ -29,12 +29,6 @@
 // The shading pass's specialization constant: both variants are built, chosen per frame.
 #define STEP_INPUT_REFLECTANCE 0u
 #define STEP_INPUT_LIT 1u
-// The shading pass's variant: the step input in bit 0, the number of point-light slots it sums
-// in bits 1-3 (0 to MAX_POINT_LIGHTS), SHADE_PER_MATERIAL when the materials differ (each
-// pixel then reads its material's entry of the material table, which costs a CPU driver a
-// gather per vec4; alike, they are all frame.material).
-#define SHADE_POINT_SHIFT 1u
-#define SHADE_PER_MATERIAL 16u
 
 // The composite's views (a specialization constant).
 #define VIEW_FINAL 0u

@@ -845,15 +845,29 @@ impl Renderer {
         scene_lights: Option<&Lights>,
         materials: &[Material],
     ) -> shading::Variant {
-        let intensities: Vec<f32> = match (&style.lights, scene_lights) {
-            (Some(rig), _) => rig.point.iter().map(|l| l.intensity).collect(),
-            (None, Some(lights)) => lights.point.iter().map(|l| l.intensity).collect(),
-            (None, None) => Vec::new(),
+        // The point and directional intensities, in slot order.
+        let (points, directional): (Vec<f32>, Vec<f32>) = match (&style.lights, scene_lights) {
+            (Some(rig), _) => (
+                rig.point.iter().map(|l| l.intensity).collect(),
+                rig.directional.iter().map(|l| l.intensity).collect(),
+            ),
+            (None, Some(lights)) => (
+                lights.point.iter().map(|l| l.intensity).collect(),
+                lights.directional.iter().map(|l| l.intensity).collect(),
+            ),
+            (None, None) => (Vec::new(), Vec::new()),
         };
-        let lit = &intensities[..intensities.len().min(shared::MAX_POINT_LIGHTS as usize)];
+        // The slots up to the last lit one (as the frame uniforms fill them).
+        let used = |intensities: Vec<f32>, max: u32| {
+            let lit = &intensities[..intensities.len().min(max as usize)];
+            lit.iter().rposition(|&i| i > 0.0).map_or(0, |j| j + 1)
+        };
+        let levels = materials.iter().map(|m| style.resolve(&m.name).steps.levels.len());
         shading::Variant {
             step_input: style.step_input,
-            points: lit.iter().rposition(|&i| i > 0.0).map_or(0, |j| j + 1),
+            points: used(points, shared::MAX_POINT_LIGHTS),
+            directional: used(directional, shared::MAX_DIRECTIONAL_LIGHTS),
+            levels: levels.fold(style.steps.levels.len(), usize::max),
             per_material: materials_differ(style, materials),
         }
     }
@@ -1307,6 +1321,7 @@ impl Renderer {
         let lights = self.scene.as_ref().map(|s| &s.lights);
         let mut variant = Self::shading_variant(&self.style, lights, self.materials());
         variant.points = point_slots(&frame);
+        variant.directional = directional_slots(&frame);
         shading.record(device, cmd, variant);
         timestamp(2);
         let run = self.passes_run();
@@ -1744,6 +1759,11 @@ impl Drop for Renderer {
 /// intensity, and a slot past the scene's, adds nothing).
 fn point_slots(frame: &FrameUniforms) -> usize {
     frame.point_color.iter().rposition(|c| c[3] > 0.0).map_or(0, |j| j + 1)
+}
+
+/// The directional-light slots a frame uses: up to its last lit one.
+fn directional_slots(frame: &FrameUniforms) -> usize {
+    frame.light_color.iter().rposition(|c| c[3] > 0.0).map_or(0, |j| j + 1)
 }
 
 /// Each line type's ink (linear) and width in pixels on an output `height` pixels high (0

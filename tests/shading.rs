@@ -433,3 +433,64 @@ fn band_edges_are_about_a_pixel_wide_at_every_size_and_feathered_wider() {
     let feathered = edge_share(0.1, 160, 120);
     assert!(feathered > 3.0, "feather 0.1: {feathered} soft pixels per boundary pixel");
 }
+
+/// The shading pass is specialised for what a frame has (its directional and point lights,
+/// its step levels): each change of those still gives the reference's frame, so no variant
+/// sums too few lights or levels.
+#[test]
+fn each_count_of_lights_and_levels_matches_the_reference() {
+    use gongbi::scene::PointLight;
+    let ctx = common::context();
+    let (scene, camera) = lit_sphere();
+    let ambient = AmbientLight { intensity: 0.1, color: [1.0; 3] };
+    let light = |direction: [f32; 3], share: f32| DirectionalLight {
+        direction,
+        intensity: share * std::f32::consts::PI,
+        color: [1.0; 3],
+    };
+    // Three directional lights, the middle one dark, from three sides.
+    let three = Lights {
+        ambient,
+        directional: vec![
+            light([1.0, 0.2, 0.8], 0.4),
+            light([0.0, 1.0, 0.0], 0.0),
+            light([-0.8, -0.3, 0.6], 0.5),
+        ],
+        point: Vec::new(),
+    };
+    let mut style = shading_only(Style::gongbi());
+    style.steps = gongbi::style::StepFunction {
+        thresholds: vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8],
+        levels: vec![0.3, 0.38, 0.46, 0.54, 0.62, 0.7, 0.78, 0.86, 0.94],
+        feather: 0.0,
+    };
+    let mut renderer = common::renderer(&ctx, &scene, 160, 120, style.clone());
+    renderer.set_lights(&three).unwrap();
+    let levels = compare(&mut renderer, &camera, 1e-4);
+    // Bands past the fifth: thresholds from the second group of four.
+    assert!(levels[5..9].iter().filter(|&&n| n > 0).count() >= 2, "levels {levels:?}");
+    // The last light alone: a frame of one slot.
+    let last = Lights { directional: vec![three.directional[2]], ..three.clone() };
+    renderer.set_lights(&last).unwrap();
+    compare(&mut renderer, &camera, 1e-4);
+    // No directional light, a point light: none summed but the point's.
+    let point = Lights {
+        directional: Vec::new(),
+        point: vec![PointLight { position: [2.0, 1.0, 3.0], intensity: 8.0, color: [1.0; 3] }],
+        ..three.clone()
+    };
+    renderer.set_lights(&point).unwrap();
+    compare(&mut renderer, &camera, 1e-4);
+    // Two levels, then the three lights again with them.
+    style.steps = gongbi::style::StepFunction {
+        thresholds: vec![0.45],
+        levels: vec![0.4, 0.9],
+        feather: 0.0,
+    };
+    renderer.set_style(style).unwrap();
+    let levels = compare(&mut renderer, &camera, 1e-4);
+    assert!(levels[0] > 0 && levels[1] > 0 && levels[2..].iter().all(|&n| n == 0), "{levels:?}");
+    renderer.set_lights(&three).unwrap();
+    compare(&mut renderer, &camera, 1e-4);
+    common::assert_silent(&ctx.validation());
+}

@@ -4,11 +4,13 @@
 //! from the material table (`MaterialStyle` of `glsl/shared.h`, indexed by the G-buffer's
 //! material id); band edges are anti-aliased over the step input's change across a pixel (its
 //! screen-space derivative, which is why this is a fragment pass) or the material's
-//! `steps.feather`, whichever is wider. The step input and the number of point-light slots
-//! summed ([`POINT_SLOTS`]) are specialization constants: a frame without point lights pays
-//! nothing for them, one with one point light for one. Each variant is built when first
-//! prepared ([`ShadingPass::prepare`], which the renderer calls when the style, the scene or
-//! the lights change), never while a frame is recorded.
+//! `steps.feather`, whichever is wider. What a frame has is specialised ([`Variant`]): the step
+//! input, the point-light slots summed ([`POINT_SLOTS`]) and the directional ones, the number
+//! of step levels, whether the materials differ. A CPU driver runs every iteration of a loop,
+//! so a frame with one light and five levels pays for one and five, not for the most the
+//! pass can take. Each variant is built when first prepared ([`ShadingPass::prepare`], which
+//! the renderer calls when the style, the scene or the lights change), never while a frame is
+//! recorded.
 
 use ash::vk;
 
@@ -19,15 +21,15 @@ use crate::memory::{Image, ImageDesc};
 use crate::passes::{gbuffer::GBuffer, FrameBuffers};
 use crate::pipeline;
 use crate::shaders::shared::{
-    MAX_POINT_LIGHTS, SHADE_PER_MATERIAL, SHADE_POINT_SHIFT, STEP_INPUT_LIT, STEP_INPUT_REFLECTANCE,
+    MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_STEP_LEVELS, STEP_INPUT_LIT,
+    STEP_INPUT_REFLECTANCE,
 };
 use crate::shaders::spirv;
 use crate::style::StepInput;
 use crate::sync::{self, Access};
 
 /// The numbers of point-light slots a variant sums, increasing: a frame takes the first that
-/// holds its point lights. No more, so that making a renderer stays quick (each pipeline is
-/// compiled up front): 0 and 1 are the common cases, and 2 to 4 lights share the last.
+/// holds its point lights (0 and 1 are the common cases, and 2 to 4 lights share the last).
 pub const POINT_SLOTS: [u32; 3] = [0, 1, MAX_POINT_LIGHTS];
 
 /// The format of the shaded image.
@@ -46,8 +48,8 @@ const BINDINGS: [descriptors::Binding; 6] = [
 pub struct ShadingPass {
     set: Option<descriptors::OwnedSet>,
     layout: vk::PipelineLayout,
-    /// The pipelines built so far, indexed by [`variant`].
-    pipelines: Vec<Option<vk::Pipeline>>,
+    /// The pipelines built so far, each for its variant's [`Variant::key`].
+    pipelines: Vec<(Variant, vk::Pipeline)>,
     /// The shaded colour and step index, sized to the output.
     pub shaded: Image,
 }
@@ -72,14 +74,14 @@ impl ShadingPass {
         let mut pass = ShadingPass {
             set: None,
             layout: vk::PipelineLayout::null(),
-            pipelines: vec![None; 4 * POINT_SLOTS.len()],
+            pipelines: Vec::new(),
             shaded: create_image(ctx, gbuffer.shading.desc.extent)?,
         };
         // Every handle above is destroyed by `destroy` if a later step fails.
         let built = (|| {
             let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
             pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
-            pass.prepare(device, Variant { step_input, points: 0, per_material: false })?;
+            pass.prepare(device, Variant::new(step_input))?;
             pass.write_set(device, gbuffer, inputs);
             Ok(())
         })();
@@ -94,10 +96,10 @@ impl ShadingPass {
 
     /// Builds the pipeline of `variant` if it does not exist yet.
     pub fn prepare(&mut self, device: &ash::Device, variant: Variant) -> Result<()> {
-        let index = variant.index();
-        if self.pipelines[index].is_none() {
-            let constant = variant.constant();
-            self.pipelines[index] = Some(create_pipeline(device, self.layout, constant)?);
+        let key = variant.key();
+        if !self.pipelines.iter().any(|(v, _)| *v == key) {
+            let pipeline = create_pipeline(device, self.layout, &key.constants())?;
+            self.pipelines.push((key, pipeline));
         }
         Ok(())
     }
@@ -135,7 +137,7 @@ impl ShadingPass {
     /// Records the pass. The G-buffer must be in `GENERAL`, written before a barrier to
     /// fragment reads (the G-buffer pass records that barrier); leaves `shaded` in `GENERAL`
     /// ready for fragment and transfer reads. `variant` must have been prepared (else one that
-    /// computes the same, with more slots or per-material reads, or at worst any, draws).
+    /// computes the same, [`Variant::covers`] it, or at worst any, draws).
     pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, variant: Variant) {
         let extent = self.shaded.desc.extent;
         sync::image_barrier(
@@ -148,14 +150,16 @@ impl ShadingPass {
             vk::ImageLayout::UNDEFINED,
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
-        // Unprepared (a caller's mistake): the same step input with more slots or with
-        // per-material reads computes the same; failing that, whatever exists.
-        let wanted = variant.index();
-        let pipeline = (wanted..self.pipelines.len())
-            .step_by(2)
-            .chain(0..self.pipelines.len())
-            .find_map(|i| self.pipelines[i])
-            .unwrap_or_default();
+        // Unprepared (a caller's mistake): one that covers it computes the same; failing that,
+        // whatever exists.
+        let key = variant.key();
+        let pipeline = self
+            .pipelines
+            .iter()
+            .find(|(v, _)| *v == key)
+            .or_else(|| self.pipelines.iter().find(|(v, _)| v.covers(key)))
+            .or(self.pipelines.first())
+            .map_or(vk::Pipeline::null(), |(_, p)| *p);
         let set = self.set.as_ref().map(|s| s.set).unwrap_or_default();
         pipeline::draw_fullscreen(
             device,
@@ -181,7 +185,7 @@ impl ShadingPass {
         let device = ctx.device();
         // SAFETY: created by this pass; null handles are ignored.
         unsafe {
-            for pipeline in self.pipelines.iter().flatten() {
+            for (_, pipeline) in &self.pipelines {
                 device.destroy_pipeline(*pipeline, None);
             }
             device.destroy_pipeline_layout(self.layout, None);
@@ -196,10 +200,12 @@ impl ShadingPass {
 fn create_pipeline(
     device: &ash::Device,
     layout: vk::PipelineLayout,
-    constant: u32,
+    constants: &[u32; 5],
 ) -> Result<vk::Pipeline> {
-    let (entry, data) = pipeline::specialize_u32(&constant);
-    let entries = [entry];
+    let entries: Vec<_> = (0..constants.len() as u32)
+        .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
+        .collect();
+    let data = crate::gpu_types::slice_bytes(constants);
     let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
     pipeline::graphics_pipeline(
         device,
@@ -225,33 +231,65 @@ pub struct Variant {
     /// How many point-light slots the frame uses (at most [`MAX_POINT_LIGHTS`]): the variant
     /// sums the fewest of [`POINT_SLOTS`] that hold them.
     pub points: usize,
+    /// How many directional-light slots the frame uses (at most `MAX_DIRECTIONAL_LIGHTS`).
+    pub directional: usize,
+    /// The most levels of any material's step function (1 to `MAX_STEP_LEVELS`).
+    pub levels: usize,
     /// The materials differ: each pixel reads its material's entry of the material table
     /// instead of the frame's one entry.
     pub per_material: bool,
 }
 
 impl Variant {
-    /// The index of its pipeline: the step input in bit 0, then the slot count, then
-    /// per-material reads (so that stepping by 2 from an index keeps the step input).
-    fn index(self) -> usize {
-        let input = match self.step_input {
-            StepInput::Reflectance => 0,
-            StepInput::Lit => 1,
-        };
-        let slots = POINT_SLOTS.iter().position(|&s| s as usize >= self.points);
-        let slots = slots.unwrap_or(POINT_SLOTS.len() - 1);
-        2 * (slots + POINT_SLOTS.len() * usize::from(self.per_material)) + input
+    /// The variant that takes whatever a frame of `step_input` may have: every light slot and
+    /// step level, per-material reads.
+    pub fn new(step_input: StepInput) -> Variant {
+        Variant {
+            step_input,
+            points: MAX_POINT_LIGHTS as usize,
+            directional: MAX_DIRECTIONAL_LIGHTS as usize,
+            levels: MAX_STEP_LEVELS as usize,
+            per_material: true,
+        }
     }
 
-    /// Its specialization constant (`VARIANT` of `glsl/shade.frag`).
-    fn constant(self) -> u32 {
+    /// The pipeline it takes: the point lights rounded up to a slot count, the counts within
+    /// their ranges.
+    pub fn key(self) -> Variant {
+        let slots = POINT_SLOTS.iter().find(|&&s| s as usize >= self.points);
+        Variant {
+            points: *slots.unwrap_or(&MAX_POINT_LIGHTS) as usize,
+            directional: self.directional.min(MAX_DIRECTIONAL_LIGHTS as usize),
+            levels: self.levels.clamp(1, MAX_STEP_LEVELS as usize),
+            ..self
+        }
+    }
+
+    /// Whether this variant's pipeline computes what `other`'s does: the same step input, at
+    /// least as many slots and levels (the unused ones add nothing), per-material reads if
+    /// `other` has them.
+    pub fn covers(self, other: Variant) -> bool {
+        self.step_input == other.step_input
+            && self.points >= other.points
+            && self.directional >= other.directional
+            && self.levels >= other.levels
+            && (self.per_material || !other.per_material)
+    }
+
+    /// Its specialization constants, in `constant_id` order (`glsl/shade.frag`).
+    fn constants(self) -> [u32; 5] {
         let input = match self.step_input {
             StepInput::Reflectance => STEP_INPUT_REFLECTANCE,
             StepInput::Lit => STEP_INPUT_LIT,
         };
-        let slots = POINT_SLOTS[(self.index() / 2) % POINT_SLOTS.len()];
-        let per_material = if self.per_material { SHADE_PER_MATERIAL } else { 0 };
-        input | slots << SHADE_POINT_SHIFT | per_material
+        let key = self.key();
+        [
+            input,
+            key.points as u32,
+            vk::Bool32::from(key.per_material),
+            key.directional as u32,
+            key.levels as u32,
+        ]
     }
 }
 
@@ -268,19 +306,20 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_frame_takes_the_fewest_slots_that_hold_its_point_lights() {
-        let variant =
-            |points, per_material| Variant { step_input: StepInput::Lit, points, per_material };
-        let slots = |points| POINT_SLOTS[variant(points, false).index() / 2];
+    fn a_frame_takes_the_fewest_slots_that_hold_its_lights_and_levels() {
+        let variant = |points, directional, levels| Variant {
+            points,
+            directional,
+            levels,
+            per_material: false,
+            ..Variant::new(StepInput::Lit)
+        };
+        let slots = |points| variant(points, 1, 5).key().points;
         assert_eq!([0, 1, 2, 3, 4].map(slots), [0, 1, 4, 4, 4]);
-        let reflectance =
-            Variant { step_input: StepInput::Reflectance, points: 0, per_material: false };
-        assert_eq!(reflectance.index(), 0);
-        assert_eq!(variant(1, false).index(), 3);
-        assert_eq!(variant(1, true).index(), 9);
-        assert_eq!(
-            variant(4, true).constant(),
-            STEP_INPUT_LIT | 4 << SHADE_POINT_SHIFT | SHADE_PER_MATERIAL
-        );
+        assert_eq!(variant(9, 7, 40).key(), variant(4, 4, 16));
+        assert_eq!(variant(1, 2, 5).constants(), [STEP_INPUT_LIT, 1, 0, 2, 5]);
+        let full = Variant::new(StepInput::Lit);
+        assert!(full.covers(variant(3, 2, 5)) && !variant(3, 2, 5).covers(full));
+        assert!(!Variant::new(StepInput::Reflectance).covers(variant(0, 0, 1)));
     }
 }
