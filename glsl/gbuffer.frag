@@ -6,6 +6,11 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 1, binding = 0) uniform sampler2D diffuse_texture;  // sRGB format: decoded here
 layout(set = 1, binding = 1) uniform sampler2D ambient_texture;  // UNORM: linear data
 layout(push_constant) uniform Push { MaterialUniforms material; };
+// What the draws of this pipeline read (src/passes/gbuffer.rs DrawFeatures): their material's
+// textures, their vertex colours. Off, the texture coordinates or the colour are not even
+// interpolated.
+layout(constant_id = 0) const bool TEXTURED = true;
+layout(constant_id = 1) const bool COLOURED = true;
 
 #include "common.glsl"
 
@@ -52,12 +57,12 @@ void main() {
     // t(uv): the material's scalar m.k_a multiplies it in the shading pass (the material
     // table), so that the G-buffer's 8 bits hold every 8-bit texel exactly.
     float reflectance = 1.0;
-    if (material.has_ambient_texture != 0u) {
+    if (TEXTURED && material.has_ambient_texture != 0u) {
         reflectance = dot(texture(ambient_texture, in_uv).rgb, LUMA);
     }
 
-    vec3 diffuse = material.diffuse.rgb * in_color;
-    if (material.has_diffuse_texture != 0u) {
+    vec3 diffuse = COLOURED ? material.diffuse.rgb * in_color : material.diffuse.rgb;
+    if (TEXTURED && material.has_diffuse_texture != 0u) {
         diffuse *= texture(diffuse_texture, in_uv).rgb;
     }
 

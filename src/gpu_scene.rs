@@ -47,6 +47,14 @@ pub struct Draw {
     pub vertex_offset: i32,
     /// Index into [`GpuScene::materials`].
     pub material: usize,
+    /// Whether any of its vertices has a colour other than white (else the G-buffer draws it
+    /// with a pipeline that does not read the colour).
+    pub coloured: bool,
+}
+
+/// Whether any vertex of `mesh` has a colour other than white.
+fn coloured(mesh: &crate::scene::Mesh) -> bool {
+    mesh.vertices.iter().any(|v| v.color != crate::scene::WHITE)
 }
 
 /// A material's GPU state.
@@ -250,6 +258,15 @@ fn mesh_bounds(mesh: &Mesh) -> Option<Bounds> {
 }
 
 impl GpuScene {
+    /// What the G-buffer pass must read to draw `draw`: its material's textures, its vertex
+    /// colours.
+    pub fn features(&self, draw: &Draw) -> crate::passes::gbuffer::DrawFeatures {
+        let uniforms = self.materials.get(draw.material).map(|m| m.uniforms);
+        let textured =
+            uniforms.is_some_and(|u| u.has_diffuse_texture != 0 || u.has_ambient_texture != 0);
+        crate::passes::gbuffer::DrawFeatures { textured, coloured: draw.coloured }
+    }
+
     /// Uploads `scene`; `material_layout` is the G-buffer pass's material set layout. The
     /// meshes with triangles get the ids `first_id`, `first_id + 1`, … in scene order (empty
     /// meshes get none).
@@ -278,6 +295,7 @@ impl GpuScene {
                 index_count: mesh.indices.len() as u32,
                 vertex_offset: vertices.len() as i32,
                 material: mesh.material,
+                coloured: coloured(mesh),
             });
             vertices.extend_from_slice(&mesh.vertices);
             drawn.push(mesh);
@@ -413,6 +431,7 @@ impl GpuScene {
             index_count: mesh.indices.len() as u32,
             vertex_offset: 0,
             material: mesh.material,
+            coloured: coloured(mesh),
         });
         self.added.push((id, MeshBuffers { vertices, shading, indices }));
         Ok(())

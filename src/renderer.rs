@@ -622,6 +622,11 @@ impl Renderer {
         self.prepare_composite_for(self.view, &self.style.clone(), self.extent, &scene.materials)?;
         let layout = self.gbuffer.as_ref().map(|g| g.material_layout).unwrap_or_default();
         let gpu = GpuScene::new(&self.ctx, scene, &self.style, layout, MeshId(self.next_mesh))?;
+        let features: Vec<_> = gpu.draws.iter().map(|d| gpu.features(d)).collect();
+        if let Err(e) = self.prepare_gbuffer(&features) {
+            gpu.destroy(&self.ctx);
+            return Err(e);
+        }
         // The drawn meshes, in the order GpuScene gave them ids.
         let drawn = scene.meshes.iter().filter(|m| !m.indices.is_empty() && !m.vertices.is_empty());
         let geometry: Vec<_> =
@@ -676,12 +681,23 @@ impl Renderer {
         self.next_mesh += 1;
         scene.geometry.push((id, Geometry::of(mesh)));
         scene.refresh();
-        if let Err(e) = self.refresh_contours() {
+        let features = scene.gpu.draws.last().map(|d| scene.gpu.features(d));
+        let prepared = self.prepare_gbuffer(features.as_slice());
+        if let Err(e) = prepared.and_then(|()| self.refresh_contours()) {
             // Back to the scene as it was: the mesh's buffers go once no frame reads them.
             self.remove_mesh(id)?;
             return Err(e);
         }
         Ok(id)
+    }
+
+    /// Builds the G-buffer pipelines for draws of `features`, those not built before.
+    fn prepare_gbuffer(&mut self, features: &[crate::passes::gbuffer::DrawFeatures]) -> Result<()> {
+        let Some(gbuffer) = self.gbuffer.as_mut() else { return Ok(()) };
+        for &f in features {
+            gbuffer.prepare(self.ctx.device(), f)?;
+        }
+        Ok(())
     }
 
     /// Removes a mesh from the scene from the next recorded frame on. Its buffers (if it was

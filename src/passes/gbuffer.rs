@@ -69,13 +69,35 @@ impl GBuffer {
     }
 }
 
-/// The G-buffer pass: pipeline, layouts, its frame descriptor set and its images.
+/// What a draw makes the G-buffer pass read besides positions and normals: its material's
+/// textures (and so the texture coordinates), its vertex colours. A pipeline that reads less is
+/// a CPU driver's saving (every interpolated input and texture read costs each fragment); one
+/// that reads more draws the same.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DrawFeatures {
+    /// The material has a diffuse or an ambient texture.
+    pub textured: bool,
+    /// Some vertex colour is not white.
+    pub coloured: bool,
+}
+
+impl DrawFeatures {
+    /// Everything: draws any mesh.
+    pub const ALL: DrawFeatures = DrawFeatures { textured: true, coloured: true };
+
+    fn covers(self, other: DrawFeatures) -> bool {
+        (self.textured || !other.textured) && (self.coloured || !other.coloured)
+    }
+}
+
+/// The G-buffer pass: pipelines, layouts, its frame descriptor set and its images.
 pub struct GBufferPass {
     frame_set: Option<descriptors::OwnedSet>,
     /// The layout of each material's set (diffuse and ambient textures).
     pub material_layout: vk::DescriptorSetLayout,
     layout: vk::PipelineLayout,
-    pipeline: vk::Pipeline,
+    /// The pipelines built so far, each for what its draws read; the first reads everything.
+    pipelines: Vec<(DrawFeatures, vk::Pipeline)>,
     /// The images written, sized to the output.
     pub images: GBuffer,
 }
@@ -113,7 +135,7 @@ impl GBufferPass {
             frame_set: None,
             material_layout: vk::DescriptorSetLayout::null(),
             layout: vk::PipelineLayout::null(),
-            pipeline: vk::Pipeline::null(),
+            pipelines: Vec::new(),
             images: create_images(ctx, extent)?,
         };
         // Every handle above is destroyed by `destroy` if a later step fails.
@@ -132,7 +154,7 @@ impl GBufferPass {
                 .size(std::mem::size_of::<crate::gpu_types::MaterialUniforms>() as u32);
             pass.layout =
                 pipeline::pipeline_layout(device, &[frame_layout, pass.material_layout], &[push])?;
-            pass.pipeline = create_pipeline(device, pass.layout)?;
+            pass.prepare(device, DrawFeatures::ALL)?;
             Ok(())
         })();
         match built {
@@ -142,6 +164,22 @@ impl GBufferPass {
                 Err(e)
             }
         }
+    }
+
+    /// Builds the pipeline for draws of `features` if it does not exist yet.
+    pub fn prepare(&mut self, device: &ash::Device, features: DrawFeatures) -> Result<()> {
+        if !self.pipelines.iter().any(|(f, _)| *f == features) {
+            let pipeline = create_pipeline(device, self.layout, features)?;
+            self.pipelines.push((features, pipeline));
+        }
+        Ok(())
+    }
+
+    /// The pipeline for draws of `features`: its own if prepared, else one that reads more.
+    fn pipeline_for(&self, features: DrawFeatures) -> vk::Pipeline {
+        let own = self.pipelines.iter().find(|(f, _)| *f == features);
+        own.or_else(|| self.pipelines.iter().find(|(f, _)| f.covers(features)))
+            .map_or(vk::Pipeline::null(), |(_, p)| *p)
     }
 
     /// Replaces the images with `images` (from [`create_images`], for a new output size) and
@@ -215,7 +253,6 @@ impl GBufferPass {
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
             if let Some(scene) = scene {
-                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
                 pipeline::set_viewport(device, cmd, extent);
                 device.cmd_bind_descriptor_sets(
                     cmd,
@@ -228,7 +265,14 @@ impl GBufferPass {
                 // The scene's meshes share one pair of buffers, added meshes have their own:
                 // bind only on a change.
                 let mut bound = [vk::Buffer::null(); 3];
+                let mut bound_pipeline = vk::Pipeline::null();
                 for draw in &scene.draws {
+                    let pipeline = self.pipeline_for(scene.features(draw));
+                    if pipeline != bound_pipeline {
+                        bound_pipeline = pipeline;
+                        let point = vk::PipelineBindPoint::GRAPHICS;
+                        device.cmd_bind_pipeline(cmd, point, pipeline);
+                    }
                     let buffers = [draw.vertex_buffer, draw.shading_buffer, draw.index_buffer];
                     if bound != buffers {
                         bound = buffers;
@@ -289,7 +333,9 @@ impl GBufferPass {
         let device = ctx.device();
         // SAFETY: created by this pass on this device; null handles are ignored by Vulkan.
         unsafe {
-            device.destroy_pipeline(self.pipeline, None);
+            for (_, pipeline) in &self.pipelines {
+                device.destroy_pipeline(*pipeline, None);
+            }
             device.destroy_pipeline_layout(self.layout, None);
             device.destroy_descriptor_set_layout(self.material_layout, None);
         }
@@ -379,14 +425,24 @@ fn gbuffer_vertex_input(
     ([vertices, shading], [a0, a1, a2, a3, a4, field])
 }
 
-fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<vk::Pipeline> {
+fn create_pipeline(
+    device: &ash::Device,
+    layout: vk::PipelineLayout,
+    features: DrawFeatures,
+) -> Result<vk::Pipeline> {
     let (bindings, attributes) = gbuffer_vertex_input();
+    let constants = [features.textured, features.coloured].map(vk::Bool32::from);
+    let entries: Vec<_> = (0..constants.len() as u32)
+        .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
+        .collect();
+    let data = crate::gpu_types::slice_bytes(&constants);
+    let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
     pipeline::graphics_pipeline(
         device,
         &pipeline::GraphicsDesc {
             vertex: spirv::GBUFFER_VERT,
             fragment: spirv::GBUFFER_FRAG,
-            fragment_specialization: None,
+            fragment_specialization: Some(&specialization),
             vertex_bindings: &bindings,
             vertex_attributes: &attributes,
             color_formats: &COLOR_FORMATS,

@@ -20,15 +20,22 @@ fn stat(mut values: Vec<f64>) -> Stat {
     Stat { median, min: values[0], max: values[n - 1] }
 }
 
-/// Bytes each screen-space pass must read and write per pixel: its G-buffer inputs and its
-/// outputs, each once (the formats in src/passes/*.rs). The G-buffer pass rasterises: no floor.
-pub const PASS_BYTES_PER_PIXEL: &[(&str, u32)] = &[
-    // normal 8 + surface 8 + albedo 4 in, shaded 8 out.
-    ("shading", 28),
-    // normal 8 + facet 8 + surface 8 in, flags 4 out.
-    ("edges", 28),
-    // surface 8 + shaded 8 + flags 4 in, target 4 out.
-    ("composite", 24),
+/// Bytes each pass must read and write per pixel: its inputs and its outputs, each once (the
+/// formats in src/passes/*.rs). Their sum over the copy bandwidth is the frame's floor.
+pub const PASS_BYTES_PER_PIXEL: &[(&str, f64)] = &[
+    // Written only: shading, lines, view depth and paint 4 each, the depth buffer 4 (the
+    // rasterisation itself has no floor here).
+    ("gbuffer", 20.0),
+    // The four G-buffer texels in, shaded (RGBA16F) 8 out.
+    ("shading", 24.0),
+    // Lines and view depth in, flags 4 out.
+    ("edges", 12.0),
+    // Flags 4 in, the line mask (1/8) and the quarter-resolution seeds (1/4) out, then six
+    // floods of the seeds in and out (1/2 each) at the default reach.
+    ("distance", 7.5),
+    // View depth, lines, flags, ground 4 each and shaded 8 in (the seeds and the mask a
+    // fraction), the target 4 out.
+    ("composite", 28.4),
 ];
 
 /// The per-pass statistics of a run.

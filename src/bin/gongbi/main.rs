@@ -308,8 +308,15 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
         bench::PASS_BYTES_PER_PIXEL
             .iter()
             .find(|(n, _)| *n == name)
-            .map(|(_, bytes)| *bytes as f64 * pixels / (bandwidth * 1e9) * 1e3)
+            .map(|(_, bytes)| bytes * pixels / (bandwidth * 1e9) * 1e3)
     };
+    // The frame's floor: the sum of the floors of the passes it runs.
+    let frame_floor: f64 = report
+        .passes
+        .iter()
+        .filter(|(name, _)| !skipped(name))
+        .filter_map(|(name, _)| floor(name))
+        .sum();
     if args.json {
         let passes: serde_json::Map<_, _> =
             report.passes.iter().map(|(name, s)| (name.to_string(), s.median.into())).collect();
@@ -333,6 +340,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
             "skipped": skipped,
             "copy_bandwidth_gb_s": bandwidth,
             "floor_ms": floors,
+            "frame_floor_ms": frame_floor,
             "baseline_forward_ms": baseline.median,
             "load_ms": load_ms,
             "upload_ms": upload_ms,
@@ -362,9 +370,14 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
                 s.median, s.min, s.max
             );
         }
-        for (name, s) in [("frame (GPU)", &report.frame), ("frame (CPU)", &report.cpu_frame)] {
-            println!("{name:<12} {:>10.3} {:>10.3} {:>10.3}", s.median, s.min, s.max);
-        }
+        let s = &report.frame;
+        let ratio = s.median / frame_floor;
+        println!(
+            "{:<12} {:>10.3} {:>10.3} {:>10.3} {frame_floor:>10.2} {ratio:>7.1}x",
+            "frame (GPU)", s.median, s.min, s.max
+        );
+        let s = &report.cpu_frame;
+        println!("{:<12} {:>10.3} {:>10.3} {:>10.3}", "frame (CPU)", s.median, s.min, s.max);
         let (b, ratio) = (&baseline, report.frame.median / baseline.median);
         println!(
             "{:<12} {:>10.3} {:>10.3} {:>10.3}   frame / forward {ratio:.2}x",
