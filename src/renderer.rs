@@ -415,20 +415,32 @@ fn composite_variant(
         .water_radius(water_radius(style, extent.height))
 }
 
+/// The entries of the material table for `materials` as `style` paints them on an output
+/// `height` pixels high: each material's style (the style with its overrides) and `m.k_a`.
+fn material_table_of(style: &Style, materials: &[Material], height: u32) -> Vec<MaterialStyle> {
+    materials
+        .iter()
+        .take(MAX_MATERIALS)
+        .map(|material| {
+            let mut entry = material_style(&style.resolve(&material.name), height);
+            entry.factors[0] = style.ambient_factor(material).clamp(0.0, 1.0);
+            entry
+        })
+        .collect()
+}
+
 /// Whether `materials` are painted differently by `style` (their entries of the material
-/// table differ): the passes then read each pixel's entry, a gather per vec4 on a CPU driver,
-/// instead of the frame's one entry.
+/// table differ, compared at 1080 p): the passes then read each pixel's entry, a gather per
+/// vec4 on a CPU driver, instead of the frame's one entry.
 fn materials_differ(style: &Style, materials: &[Material]) -> bool {
-    let entry = |material: &Material| {
-        let mut entry = material_style(&style.resolve(&material.name), 1080);
-        entry.factors[0] = style.ambient_factor(material).clamp(0.0, 1.0);
-        entry
-    };
-    let mut entries = materials.iter().map(entry);
-    match entries.next() {
-        Some(first) => entries.any(|e| e != first),
-        None => false,
-    }
+    let table = material_table_of(style, materials, 1080);
+    table.first().is_some_and(|first| table.iter().any(|e| e != first))
+}
+
+/// The most levels of the step function of `style` and of any of `materials`' overrides.
+fn step_levels(style: &Style, materials: &[Material]) -> usize {
+    let levels = materials.iter().map(|m| style.resolve(&m.name).steps.levels.len());
+    levels.fold(style.steps.levels.len(), usize::max)
 }
 
 fn check_extent(ctx: &Context, extent: vk::Extent2D) -> Result<()> {
@@ -878,12 +890,11 @@ impl Renderer {
             let lit = &intensities[..intensities.len().min(max as usize)];
             lit.iter().rposition(|&i| i > 0.0).map_or(0, |j| j + 1)
         };
-        let levels = materials.iter().map(|m| style.resolve(&m.name).steps.levels.len());
         shading::Variant {
             step_input: style.step_input,
             points: used(points, shared::MAX_POINT_LIGHTS),
             directional: used(directional, shared::MAX_DIRECTIONAL_LIGHTS),
-            levels: levels.fold(style.steps.levels.len(), usize::max),
+            levels: step_levels(style, materials),
             per_material: materials_differ(style, materials),
         }
     }
@@ -1199,16 +1210,7 @@ impl Renderer {
             Some(scene) if !scene.materials.is_empty() => &scene.materials[..],
             _ => &fallback[..],
         };
-        materials
-            .iter()
-            .take(MAX_MATERIALS)
-            .map(|material| {
-                let mut entry =
-                    material_style(&self.style.resolve(&material.name), self.extent.height);
-                entry.factors[0] = self.style.ambient_factor(material).clamp(0.0, 1.0);
-                entry
-            })
-            .collect()
+        material_table_of(&self.style, materials, self.extent.height)
     }
 
     /// Each material's ambient factor `m.k_a` as the shading pass multiplies the G-buffer's
@@ -1332,12 +1334,18 @@ impl Renderer {
         timestamp(0);
         gbuffer.record(device, cmd, self.scene.as_ref().map(|s| &s.gpu));
         timestamp(1);
-        // The slots up to the last lit one are summed: a point light of zero intensity (and a
-        // slot past the scene's) adds nothing.
-        let lights = self.scene.as_ref().map(|s| &s.lights);
-        let mut variant = Self::shading_variant(&self.style, lights, self.materials());
-        variant.points = point_slots(&frame);
-        variant.directional = directional_slots(&frame);
+        // The slots up to the last lit one are summed: a light of zero intensity (and a slot
+        // past the frame's) adds nothing.
+        // As the pipelines were prepared (the table at 1080 p: capped widths may meet at
+        // other heights).
+        let per_material = materials_differ(&self.style, self.materials());
+        let variant = shading::Variant {
+            step_input: self.style.step_input,
+            points: point_slots(&frame),
+            directional: directional_slots(&frame),
+            levels: step_levels(&self.style, self.materials()),
+            per_material,
+        };
         shading.record(device, cmd, variant);
         timestamp(2);
         let run = self.passes_run();
@@ -1364,7 +1372,6 @@ impl Renderer {
             target.layout_before,
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
-        let per_material = materials_differ(&self.style, self.materials());
         let variant = composite_variant(self.view, &self.style, self.extent, per_material);
         composite.record(device, cmd, target.view, target.extent, variant);
         sync::image_barrier(
@@ -1623,17 +1630,22 @@ impl Renderer {
         Ok(decode_rgba16f(&bytes))
     }
 
+    /// Reads back one of the distance field's `R32_UINT` images (`which`) as it is.
+    fn read_distance_image(&self, which: fn(&DistancePass) -> &Image) -> Result<Vec<u32>> {
+        let Some(pass) = &self.distance else {
+            return Err(Error::invalid("renderer", "not fully created"));
+        };
+        let access = Access::FRAGMENT_READ.and(Access::TRANSFER_READ);
+        let bytes = self.ctx.read_image(which(pass), 4, access, vk::ImageLayout::GENERAL)?;
+        Ok(decode_u32(&bytes))
+    }
+
     /// Reads back the distance field of the last completed frame: per pixel the line pixel
     /// the wash measures its distance to, `(x, y)` — the seed of the pixel's 4 × 4 block (the
     /// line pixel nearest the block's centre, see [`crate::passes::distance`]) — or `None`
     /// beyond the field's reach (or when the style needs no field and the pass did not run).
     pub fn read_nearest_lines(&self) -> Result<Vec<Option<(u32, u32)>>> {
-        let Some(pass) = &self.distance else {
-            return Err(Error::invalid("renderer", "not fully created"));
-        };
-        let access = Access::FRAGMENT_READ.and(Access::TRANSFER_READ);
-        let bytes = self.ctx.read_image(pass.seeds(), 4, access, vk::ImageLayout::GENERAL)?;
-        let seeds = decode_u32(&bytes);
+        let seeds = self.read_distance_image(DistancePass::seeds)?;
         let quarter = distance::seeds_extent(self.extent);
         let block = shared::SEED_BLOCK;
         let vk::Extent2D { width, height } = self.extent;
@@ -1650,12 +1662,7 @@ impl Renderer {
     /// line the wash and the water line follow (an outline, a material boundary or a valley;
     /// false everywhere when the style needs no field and the pass did not run).
     pub fn read_line_mask(&self) -> Result<Vec<bool>> {
-        let Some(pass) = &self.distance else {
-            return Err(Error::invalid("renderer", "not fully created"));
-        };
-        let access = Access::FRAGMENT_READ.and(Access::TRANSFER_READ);
-        let bytes = self.ctx.read_image(pass.mask(), 4, access, vk::ImageLayout::GENERAL)?;
-        let words = decode_u32(&bytes);
+        let words = self.read_distance_image(DistancePass::mask)?;
         let mask = distance::mask_extent(self.extent);
         let (bw, bh) = (shared::LINE_MASK_WIDTH, shared::LINE_MASK_HEIGHT);
         let vk::Extent2D { width, height } = self.extent;

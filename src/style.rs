@@ -794,7 +794,7 @@ pub struct Style {
     /// Per-material overrides of the ambient factor `m.k_a`: (material name, unitless value in
     /// [0, 1]). In style files a table `[ambient_overrides]` of `name = value`; kept sorted by
     /// name when read from one. Default none.
-    #[serde(with = "crate::style_file::overrides_table")]
+    #[serde(with = "crate::style_file::sorted_table")]
     pub ambient_overrides: Vec<(String, f32)>,
     /// The ink outlines.
     pub lines: Lines,
@@ -813,7 +813,7 @@ pub struct Style {
     #[serde(
         default,
         skip_serializing_if = "Vec::is_empty",
-        with = "crate::style_file::materials_table"
+        with = "crate::style_file::sorted_table"
     )]
     pub materials: Vec<(String, MaterialStyle)>,
     /// A light rig in place of the scene's lights; default none (the scene's). Neither preset

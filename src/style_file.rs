@@ -300,49 +300,26 @@ pub mod hex_color_option {
     }
 }
 
-/// `materials` in style files: a table of `[materials."NAME"]` tables.
-pub mod materials_table {
+/// `materials` (a table of `[materials."NAME"]` tables) and `ambient_overrides` (a table of
+/// `material name = value`) in style files: a table by name, held as its entries sorted by name.
+pub mod sorted_table {
     use std::collections::BTreeMap;
 
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    use crate::style::MaterialStyle;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
     /// Serde's `serialize_with`.
-    pub fn serialize<S: Serializer>(
-        materials: &[(String, MaterialStyle)],
+    pub fn serialize<S: Serializer, V: Serialize>(
+        entries: &[(String, V)],
         serializer: S,
     ) -> Result<S::Ok, S::Error> {
-        serializer.collect_map(materials.iter().map(|(name, style)| (name, style)))
+        serializer.collect_map(entries.iter().map(|(name, value)| (name, value)))
     }
 
     /// Serde's `deserialize_with`: the entries sorted by name.
-    pub fn deserialize<'de, D: Deserializer<'de>>(
+    pub fn deserialize<'de, D: Deserializer<'de>, V: Deserialize<'de>>(
         deserializer: D,
-    ) -> Result<Vec<(String, MaterialStyle)>, D::Error> {
-        Ok(BTreeMap::<String, MaterialStyle>::deserialize(deserializer)?.into_iter().collect())
-    }
-}
-
-/// `ambient_overrides` in style files: a table of `material name = value`.
-pub mod overrides_table {
-    use std::collections::BTreeMap;
-
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    /// Serde's `serialize_with`.
-    pub fn serialize<S: Serializer>(
-        overrides: &[(String, f32)],
-        serializer: S,
-    ) -> Result<S::Ok, S::Error> {
-        serializer.collect_map(overrides.iter().map(|(name, value)| (name, value)))
-    }
-
-    /// Serde's `deserialize_with`: the entries sorted by name.
-    pub fn deserialize<'de, D: Deserializer<'de>>(
-        deserializer: D,
-    ) -> Result<Vec<(String, f32)>, D::Error> {
-        Ok(BTreeMap::<String, f32>::deserialize(deserializer)?.into_iter().collect())
+    ) -> Result<Vec<(String, V)>, D::Error> {
+        Ok(BTreeMap::<String, V>::deserialize(deserializer)?.into_iter().collect())
     }
 }
 
