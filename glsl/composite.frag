@@ -28,6 +28,14 @@ layout(constant_id = 8) const bool PER_MATERIAL = false;
 // water line's outer edge, 1 to MAX_WATER_RADIUS. Beyond it the quarter-resolution seeds
 // measure it (the wash).
 layout(constant_id = 9) const int WATER_RADIUS = 3;
+// The pixels this pipeline draws (src/passes/classes.rs): CLASS_ALL any; CLASS_GEOMETRY and
+// CLASS_GROUND only the model's or the ground's with no line within the ink's and the water
+// line's reach, where the ink and the exact distance are known to be none.
+layout(constant_id = 10) const uint CLASS = CLASS_ALL;
+
+// The stencil test that picks the class runs before the shader: a CPU driver skips the
+// shader for a block of pixels that all fail it.
+layout(early_fragment_tests) in;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D gbuffer_shading;
@@ -235,10 +243,20 @@ vec4 data_output(vec3 value) {
 
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
-    float view_depth = imageLoad(gbuffer_view_depth, pixel).x;
-    bool geometry = view_depth > 0.0;
+    float view_depth = CLASS == CLASS_ALL ? imageLoad(gbuffer_view_depth, pixel).x : 0.0;
+    bool geometry = CLASS == CLASS_ALL ? view_depth > 0.0 : CLASS == CLASS_GEOMETRY;
     if (VIEW == VIEW_FINAL || VIEW == VIEW_LINES) {
-        Ink ink = ink_at(pixel);
+        Ink ink;
+        if (CLASS == CLASS_ALL) {
+            ink = ink_at(pixel);
+        } else {
+            // No line within reach: what ink_at gives a pixel whose window is empty.
+            ink.coverage = vec3(0.0);
+            ink.silhouette = vec3(0.0);
+            ink.crease = vec3(0.0);
+            ink.material = vec3(0.0);
+            ink.concave = false;
+        }
         vec3 coverage = ink.coverage;
         if (VIEW == VIEW_FINAL) {
             // The pigment is glazed over the silk: the weave shows through it.
@@ -260,7 +278,8 @@ void main() {
                 vec3 pigment = imageLoad(shaded, pixel).rgb * weave;
                 uint m = material_id(imageLoad(gbuffer_lines, pixel).x);
                 color = WASH || WATER_LINE
-                    ? wash_and_water_line(pigment, silk, line_distance(pixel, WATER_LINE), m,
+                    ? wash_and_water_line(pigment, silk,
+                        line_distance(pixel, WATER_LINE && CLASS == CLASS_ALL), m,
                         ground_wander(ground_texel))
                     : pigment;
             }

@@ -18,6 +18,10 @@ layout(set = 0, binding = 5, std430) readonly buffer Materials { MaterialStyle m
 // background.
 layout(location = 0) out vec4 out_shaded;
 
+// The stencil test runs before the shader: a CPU driver skips the shader for a block of pixels
+// that all fail it (the background).
+layout(early_fragment_tests) in;
+
 #include "common.glsl"
 
 // What a frame pays for is what it has (CPU drivers run every iteration of a loop and every

@@ -91,6 +91,24 @@
 // the line mask (a specialization constant from 1 up): a window of 2 x 3 mask texels at most.
 #define MAX_WATER_RADIUS 4
 
+// The composite's classes of pixels (src/passes/classes.rs): each class has its own pipeline
+// (a specialization constant), drawn where the stencil says. CLASS_ALL computes everything and
+// draws the pixels with a line within reach (STENCIL_NEAR); CLASS_GEOMETRY the model's pixels
+// with none (no ink, the distance from the seeds alone); CLASS_GROUND the ground's with none.
+#define CLASS_ALL 0u
+#define CLASS_GEOMETRY 1u
+#define CLASS_GROUND 2u
+// The stencil bits: the G-buffer pass sets STENCIL_GEOMETRY where a mesh covers the pixel; the
+// composite sets STENCIL_NEAR on the runs of line-mask blocks within reach of a line.
+#define STENCIL_GEOMETRY 1u
+#define STENCIL_NEAR 2u
+// glsl/classes.comp's kinds of dispatch: the mask of every inked pixel, then its runs.
+#define CLASSES_MASK 0u
+#define CLASSES_RUNS 1u
+#define CLASSES_GROUP_SIZE 8
+// A runs dispatch's workgroup scans this many rows of the mask, one an invocation.
+#define CLASSES_ROWS_PER_GROUP 64
+
 // The composite's ink window: coverage looks this many pixels around (a specialization
 // constant from 1 up to this), so lines are at most 2 * MAX_INK_RADIUS + 1 px wide.
 #define MAX_INK_RADIUS 3

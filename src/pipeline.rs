@@ -74,13 +74,58 @@ pub struct GraphicsDesc<'a> {
     pub vertex_attributes: &'a [vk::VertexInputAttributeDescription],
     /// The colour attachments' formats.
     pub color_formats: &'a [vk::Format],
-    /// The depth attachment's format, with depth test and write on.
-    pub depth_format: Option<vk::Format>,
+    /// The depth/stencil attachment and what the pipeline does with it.
+    pub depth: Option<DepthStencil>,
+    /// Write the colour attachments (false: the pipeline writes only depth or stencil).
+    pub write_color: bool,
     /// Blend the colour attachments with `MAX` (each channel keeps the larger value) instead
     /// of writing them.
     pub blend_max: bool,
     /// The layout.
     pub layout: vk::PipelineLayout,
+}
+
+/// A pipeline's depth/stencil attachment: its format, whether depth is tested (and written),
+/// and the stencil test.
+#[derive(Clone, Copy, Debug)]
+pub struct DepthStencil {
+    /// The attachment's format; a format with a stencil aspect is also the stencil attachment.
+    pub format: vk::Format,
+    /// Depth test (`LESS`) and write.
+    pub depth_test: bool,
+    /// The stencil test, the same for both faces; `None`: off.
+    pub stencil: Option<StencilTest>,
+}
+
+impl DepthStencil {
+    /// Depth test and write, no stencil.
+    pub const fn depth(format: vk::Format) -> DepthStencil {
+        DepthStencil { format, depth_test: true, stencil: None }
+    }
+}
+
+/// A stencil test: a fragment passes where `stencil & compare_mask == reference &
+/// compare_mask` (always, with a `compare_mask` of 0), and writes the `write_mask` bits of
+/// `reference` where it passes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StencilTest {
+    /// The bits compared.
+    pub compare_mask: u32,
+    /// The bits written.
+    pub write_mask: u32,
+    /// The value compared and written.
+    pub reference: u32,
+}
+
+/// Whether `format` has a stencil aspect.
+pub fn has_stencil(format: vk::Format) -> bool {
+    matches!(
+        format,
+        vk::Format::D32_SFLOAT_S8_UINT
+            | vk::Format::D24_UNORM_S8_UINT
+            | vk::Format::D16_UNORM_S8_UINT
+            | vk::Format::S8_UINT
+    )
 }
 
 /// Creates a graphics pipeline for dynamic rendering: triangle lists, no culling (open
@@ -123,16 +168,34 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
         .line_width(1.0);
     let multisample = vk::PipelineMultisampleStateCreateInfo::default()
         .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+    let depth_test = desc.depth.is_some_and(|d| d.depth_test);
+    let stencil = desc.depth.and_then(|d| d.stencil);
+    let stencil_op = stencil.map_or(vk::StencilOpState::default(), |s| vk::StencilOpState {
+        fail_op: vk::StencilOp::KEEP,
+        pass_op: vk::StencilOp::REPLACE,
+        depth_fail_op: vk::StencilOp::KEEP,
+        compare_op: vk::CompareOp::EQUAL,
+        compare_mask: s.compare_mask,
+        write_mask: s.write_mask,
+        reference: s.reference,
+    });
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
-        .depth_test_enable(desc.depth_format.is_some())
-        .depth_write_enable(desc.depth_format.is_some())
-        .depth_compare_op(vk::CompareOp::LESS);
+        .depth_test_enable(depth_test)
+        .depth_write_enable(depth_test)
+        .depth_compare_op(vk::CompareOp::LESS)
+        .stencil_test_enable(stencil.is_some())
+        .front(stencil_op)
+        .back(stencil_op);
     let blend_attachments: Vec<_> = desc
         .color_formats
         .iter()
         .map(|_| {
             vk::PipelineColorBlendAttachmentState::default()
-                .color_write_mask(vk::ColorComponentFlags::RGBA)
+                .color_write_mask(if desc.write_color {
+                    vk::ColorComponentFlags::RGBA
+                } else {
+                    vk::ColorComponentFlags::empty()
+                })
                 .blend_enable(desc.blend_max)
                 .color_blend_op(vk::BlendOp::MAX)
                 .alpha_blend_op(vk::BlendOp::MAX)
@@ -147,7 +210,10 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
     let mut rendering = vk::PipelineRenderingCreateInfo::default()
         .color_attachment_formats(desc.color_formats)
-        .depth_attachment_format(desc.depth_format.unwrap_or(vk::Format::UNDEFINED));
+        .depth_attachment_format(desc.depth.map_or(vk::Format::UNDEFINED, |d| d.format))
+        .stencil_attachment_format(
+            desc.depth.map(|d| d.format).filter(|&f| has_stencil(f)).unwrap_or_default(),
+        );
     let info = vk::GraphicsPipelineCreateInfo::default()
         .stages(&stages)
         .vertex_input_state(&vertex_input)
@@ -173,25 +239,47 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
         .map_err(|(_, result)| Error::Vulkan { call: "vkCreateGraphicsPipelines", result })
 }
 
+/// A depth/stencil attachment a full-screen draw tests against: its view and the layout it is
+/// in (`DEPTH_STENCIL_READ_ONLY_OPTIMAL`: read only, its contents kept without a store).
+pub type DepthView = (vk::ImageView, vk::ImageLayout);
+
 /// Records one full-screen triangle (`glsl/fullscreen.vert`) into `view` (a colour attachment
-/// of `extent` in `COLOR_ATTACHMENT_OPTIMAL`, its old contents discarded) with `pipeline` and
-/// its one descriptor set.
+/// of `extent` in `COLOR_ATTACHMENT_OPTIMAL`, cleared to `clear` first, else its old contents
+/// discarded) with `pipeline` and its one descriptor set, tested against `depth` where given
+/// (loaded, as both the depth and the stencil attachment).
 pub fn draw_fullscreen(
     device: &ash::Device,
     cmd: vk::CommandBuffer,
-    (view, extent): (vk::ImageView, vk::Extent2D),
+    (view, extent, clear): (vk::ImageView, vk::Extent2D, Option<vk::ClearColorValue>),
+    depth: Option<DepthView>,
     pipeline: vk::Pipeline,
     (layout, set): (vk::PipelineLayout, vk::DescriptorSet),
 ) {
     let attachment = vk::RenderingAttachmentInfo::default()
         .image_view(view)
         .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::DONT_CARE)
+        .load_op(clear.map_or(vk::AttachmentLoadOp::DONT_CARE, |_| vk::AttachmentLoadOp::CLEAR))
+        .clear_value(vk::ClearValue { color: clear.unwrap_or_default() })
         .store_op(vk::AttachmentStoreOp::STORE);
-    let rendering = vk::RenderingInfo::default()
+    let depth_attachment = depth.map(|(view, layout)| {
+        let read_only = layout == vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL;
+        vk::RenderingAttachmentInfo::default()
+            .image_view(view)
+            .image_layout(layout)
+            .load_op(vk::AttachmentLoadOp::LOAD)
+            .store_op(if read_only {
+                vk::AttachmentStoreOp::NONE
+            } else {
+                vk::AttachmentStoreOp::STORE
+            })
+    });
+    let mut rendering = vk::RenderingInfo::default()
         .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
         .layer_count(1)
         .color_attachments(std::slice::from_ref(&attachment));
+    if let Some(depth) = &depth_attachment {
+        rendering = rendering.depth_attachment(depth).stencil_attachment(depth);
+    }
     // SAFETY: a command buffer in the recording state; the handles are the caller's, live.
     unsafe {
         device.cmd_begin_rendering(cmd, &rendering);

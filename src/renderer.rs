@@ -42,6 +42,7 @@ pub use crate::gpu_scene::MeshId;
 use crate::gpu_scene::{GpuScene, MeshBuffers, MAX_MATERIALS};
 use crate::gpu_types::{bytes_of, slice_bytes, FrameUniforms, MaterialStyle};
 use crate::memory::{Buffer, Image, ImageDesc};
+use crate::passes::classes::{self, ClassImages, ClassesPass};
 use crate::passes::composite::{
     ink_radius, water_radius, CompositeInputs, CompositePass, Layers, Variant,
 };
@@ -375,6 +376,8 @@ pub struct Renderer {
     extent: vk::Extent2D,
     style: Style,
     view: View,
+    /// The composite draws in classes (see [`crate::passes::classes`]).
+    composite_classes: bool,
     frame_uniforms: Option<Buffer>,
     /// The material table: one `MaterialStyle` per material id, updated in each frame's
     /// commands.
@@ -384,6 +387,7 @@ pub struct Renderer {
     edges: Option<EdgePass>,
     ground: Option<GroundPass>,
     distance: Option<DistancePass>,
+    classes: Option<ClassesPass>,
     contours: Option<ContourPass>,
     silk: Option<SilkImage>,
     composite: Option<CompositePass>,
@@ -413,6 +417,33 @@ fn composite_variant(
     Variant::new(view, radius, Layers::of(style), object_lines)
         .per_material(per_material)
         .water_radius(water_radius(style, extent.height))
+}
+
+impl Renderer {
+    /// The composite variant of the renderer's next frames with `style` at `extent`.
+    fn composite_variant(
+        &self,
+        view: View,
+        style: &Style,
+        extent: vk::Extent2D,
+        per_material: bool,
+    ) -> Variant {
+        composite_variant(view, style, extent, per_material).classes(self.composite_classes)
+    }
+
+    /// Whether the composite draws in classes (the default: see [`crate::passes::classes`]),
+    /// or every pixel with one pipeline that computes everything. The picture is the same bit
+    /// for bit (`tests/classes.rs`); off is for checking that, and for measuring what the
+    /// classes save (`gongbi bench --no-classes`). The first frame after a change builds the
+    /// pipelines it needs.
+    pub fn set_composite_classes(&mut self, classes: bool) -> Result<()> {
+        let previous = std::mem::replace(&mut self.composite_classes, classes);
+        if let Err(e) = self.prepare_composite(self.view, &self.style.clone(), self.extent) {
+            self.composite_classes = previous;
+            return Err(e);
+        }
+        Ok(())
+    }
 }
 
 /// The entries of the material table for `materials` as `style` paints them on an output
@@ -518,6 +549,7 @@ impl Renderer {
             extent: desc.extent,
             style: desc.style.clone(),
             view: View::Final,
+            composite_classes: true,
             frame_uniforms: None,
             materials: None,
             gbuffer: None,
@@ -525,6 +557,7 @@ impl Renderer {
             edges: None,
             ground: None,
             distance: None,
+            classes: None,
             contours: None,
             silk: None,
             composite: None,
@@ -566,6 +599,7 @@ impl Renderer {
             &contours.centres,
             uniforms_raw,
         )?);
+        let classes = renderer.classes.insert(ClassesPass::new(&ctx, &edges.edges)?);
         let silk = renderer.silk.insert(SilkImage::load(&ctx, desc.style.silk.image.as_deref())?);
         let ground = renderer.ground.insert(GroundPass::new(&ctx, desc.extent, uniforms_raw)?);
         let inputs = CompositeInputs {
@@ -576,6 +610,7 @@ impl Renderer {
             contours,
             silk: (silk.image.view, silk.sampler),
             ground,
+            classes,
             buffers,
         };
         let variant = composite_variant(View::Final, &desc.style, desc.extent, false);
@@ -1001,7 +1036,17 @@ impl Renderer {
     /// Points the composite at the passes' current images and the silk image.
     fn write_composite_set(&self) {
         let buffers = self.frame_buffers();
-        if let (Some(g), Some(s), Some(e), Some(d), Some(k), Some(c), Some(silk), Some(ground)) = (
+        if let (
+            Some(g),
+            Some(s),
+            Some(e),
+            Some(d),
+            Some(k),
+            Some(c),
+            Some(silk),
+            Some(ground),
+            Some(classes),
+        ) = (
             &self.gbuffer,
             &self.shading,
             &self.edges,
@@ -1010,6 +1055,7 @@ impl Renderer {
             &self.composite,
             &self.silk,
             &self.ground,
+            &self.classes,
         ) {
             let inputs = CompositeInputs {
                 gbuffer: &g.images,
@@ -1019,6 +1065,7 @@ impl Renderer {
                 contours: k,
                 silk: (silk.image.view, silk.sampler),
                 ground,
+                classes,
                 buffers,
             };
             c.write_set(self.ctx.device(), &inputs);
@@ -1054,7 +1101,8 @@ impl Renderer {
         extent: vk::Extent2D,
         materials: &[Material],
     ) -> Result<()> {
-        let variant = composite_variant(view, style, extent, materials_differ(style, materials));
+        let per_material = materials_differ(style, materials);
+        let variant = self.composite_variant(view, style, extent, per_material);
         match &mut self.composite {
             Some(composite) => composite.prepare(self.ctx.device(), variant),
             None => Ok(()),
@@ -1075,19 +1123,21 @@ impl Renderer {
         let uniforms = buffers.frame_uniforms;
         // Every new image first, so that a failure changes nothing.
         let images = SizedImages::create(ctx, extent)?;
-        if let (Some(g), Some(s), Some(e), Some(d), Some(k), Some(ground)) = (
+        if let (Some(g), Some(s), Some(e), Some(d), Some(k), Some(ground), Some(classes)) = (
             &mut self.gbuffer,
             &mut self.shading,
             &mut self.edges,
             &mut self.distance,
             &mut self.contours,
             &mut self.ground,
+            &mut self.classes,
         ) {
             g.replace_images(ctx, images.gbuffer);
             s.replace_image(ctx, images.shaded, &g.images, buffers);
             e.replace_image(ctx, images.edges, &g.images, buffers);
             k.replace_images(ctx, images.contours, &g.images, uniforms);
             d.replace_images(ctx, images.distance, &e.edges, &k.centres, uniforms);
+            classes.replace_images(ctx, images.classes, &e.edges);
             ground.replace_image(ctx, images.ground, uniforms);
             self.write_composite_set();
         } else {
@@ -1279,6 +1329,7 @@ impl Renderer {
             Some(contours),
             Some(ground),
             Some(composite),
+            Some(classes),
         ) = (
             &self.frame_uniforms,
             &self.materials,
@@ -1289,6 +1340,7 @@ impl Renderer {
             &self.contours,
             &self.ground,
             &self.composite,
+            &self.classes,
         )
         else {
             return Err(Error::invalid("renderer", "not fully created"));
@@ -1346,7 +1398,7 @@ impl Renderer {
             levels: step_levels(&self.style, self.materials()),
             per_material,
         };
-        shading.record(device, cmd, variant);
+        shading.record(device, cmd, variant, gbuffer.images.depth.view);
         timestamp(2);
         let run = self.passes_run();
         edges.record(device, cmd, run.edges);
@@ -1372,8 +1424,14 @@ impl Renderer {
             target.layout_before,
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
-        let variant = composite_variant(self.view, &self.style, self.extent, per_material);
-        composite.record(device, cmd, target.view, target.extent, variant);
+        let variant = self.composite_variant(self.view, &self.style, self.extent, per_material);
+        // The composite's classes are part of its time.
+        if variant.classified() {
+            classes.record(device, cmd, &edges.edges, variant.reach());
+        }
+        let depth = &gbuffer.images.depth;
+        let runs = classes.runs();
+        composite.record(device, cmd, (target.view, target.extent), variant, depth, runs);
         sync::image_barrier(
             device,
             cmd,
@@ -1752,6 +1810,9 @@ impl Drop for Renderer {
         if let Some(pass) = self.distance.take() {
             pass.destroy(&ctx);
         }
+        if let Some(pass) = self.classes.take() {
+            pass.destroy(&ctx);
+        }
         if let Some(pass) = self.contours.take() {
             pass.destroy(&ctx);
         }
@@ -1854,6 +1915,7 @@ struct SizedImages {
     ground: Image,
     distance: DistanceImages,
     contours: contours::ContourImages,
+    classes: ClassImages,
 }
 
 /// [`SizedImages`] as they are made, for the cleanup of a failed [`SizedImages::create`].
@@ -1865,6 +1927,7 @@ struct PartialImages {
     ground: Option<Image>,
     distance: Option<DistanceImages>,
     contours: Option<contours::ContourImages>,
+    classes: Option<ClassImages>,
 }
 
 impl PartialImages {
@@ -1881,6 +1944,9 @@ impl PartialImages {
         if let Some(contours) = self.contours {
             contours.destroy(ctx);
         }
+        if let Some(classes) = self.classes {
+            classes.destroy(ctx);
+        }
     }
 }
 
@@ -1894,6 +1960,7 @@ impl SizedImages {
             made.ground = Some(ground::create_image(ctx, extent)?);
             made.distance = Some(distance::create_images(ctx, extent)?);
             made.contours = Some(contours::create_images(ctx, extent)?);
+            made.classes = Some(classes::create_images(ctx, extent)?);
             Ok(())
         })();
         match (result, made) {
@@ -1906,8 +1973,9 @@ impl SizedImages {
                     ground: Some(ground),
                     distance: Some(distance),
                     contours: Some(contours),
+                    classes: Some(classes),
                 },
-            ) => Ok(SizedImages { gbuffer, shaded, edges, ground, distance, contours }),
+            ) => Ok(SizedImages { gbuffer, shaded, edges, ground, distance, contours, classes }),
             (result, made) => {
                 made.destroy(ctx);
                 Err(result.err().unwrap_or_else(|| Error::invalid("images", "not all made")))
@@ -1916,7 +1984,7 @@ impl SizedImages {
     }
 
     fn destroy(self, ctx: &Context) {
-        let SizedImages { gbuffer, shaded, edges, ground, distance, contours } = self;
+        let SizedImages { gbuffer, shaded, edges, ground, distance, contours, classes } = self;
         PartialImages {
             gbuffer: Some(gbuffer),
             shaded: Some(shaded),
@@ -1924,6 +1992,7 @@ impl SizedImages {
             ground: Some(ground),
             distance: Some(distance),
             contours: Some(contours),
+            classes: Some(classes),
         }
         .destroy(ctx);
     }

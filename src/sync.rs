@@ -44,6 +44,16 @@ impl Access {
                 | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE.as_raw(),
         ),
     };
+    /// An indirect draw's read of its parameters.
+    pub const INDIRECT_READ: Access = Access {
+        stage: vk::PipelineStageFlags2::DRAW_INDIRECT,
+        access: vk::AccessFlags2::INDIRECT_COMMAND_READ,
+    };
+    /// A storage-buffer read in a vertex shader.
+    pub const VERTEX_READ: Access = Access {
+        stage: vk::PipelineStageFlags2::VERTEX_SHADER,
+        access: vk::AccessFlags2::SHADER_STORAGE_READ,
+    };
     /// A storage-image or sampled read in a compute shader.
     pub const COMPUTE_READ: Access = Access {
         stage: vk::PipelineStageFlags2::COMPUTE_SHADER,

@@ -8,12 +8,19 @@ use ash::vk;
 use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::Result;
+use crate::memory::Image;
 use crate::passes::{
-    contours::ContourPass, distance::DistancePass, edges::EdgePass, gbuffer::GBuffer,
-    ground::GroundPass, shading::ShadingPass,
+    classes::ClassesPass,
+    contours::ContourPass,
+    distance::DistancePass,
+    edges::EdgePass,
+    gbuffer::{self, GBuffer},
+    ground::GroundPass,
+    shading::ShadingPass,
 };
 use crate::pipeline;
 use crate::shaders::{shared, spirv};
+use crate::sync::{self, Access};
 
 /// What the composite shows: the painting or one channel of a pass (SPEC §2 "debug views").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -169,6 +176,35 @@ impl Layers {
     }
 }
 
+/// The pixels one composite pipeline draws (see [`crate::passes::classes`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Class {
+    /// Every pixel, computing everything, without a stencil test.
+    #[default]
+    All,
+    /// The pixels with a line within reach (the stencil's `STENCIL_NEAR`), computing
+    /// everything.
+    Near,
+    /// The model's pixels with none: no ink, the distance from the seeds alone.
+    Geometry,
+    /// The ground's pixels with none: the silk alone.
+    Ground,
+}
+
+impl Class {
+    /// The classes a classified composite draws, in order.
+    pub const DRAWN: [Class; 3] = [Class::Near, Class::Geometry, Class::Ground];
+
+    /// The `CLASS_*` constant of `glsl/shared.h`.
+    fn shader_value(self) -> u32 {
+        match self {
+            Class::All | Class::Near => shared::CLASS_ALL,
+            Class::Geometry => shared::CLASS_GEOMETRY,
+            Class::Ground => shared::CLASS_GROUND,
+        }
+    }
+}
+
 /// What one composite pipeline is specialised for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Variant {
@@ -178,6 +214,9 @@ pub struct Variant {
     object_lines: bool,
     per_material: bool,
     water_radius: u32,
+    class: Class,
+    /// Drawn in classes where it can be.
+    classes: bool,
 }
 
 impl Variant {
@@ -195,7 +234,31 @@ impl Variant {
             object_lines: inked && object_lines,
             per_material: false,
             water_radius: 1,
+            class: Class::All,
+            classes: true,
         }
+    }
+
+    /// Whether the composite draws this variant in classes: the ink from the edge flags
+    /// (the final and lines views with screen-space lines).
+    pub fn classified(self) -> bool {
+        self.classes && matches!(self.view, View::Final | View::Lines) && !self.object_lines
+    }
+
+    /// The same, drawn in classes where it can be (`true`, the default) or in one draw.
+    pub fn classes(self, classes: bool) -> Variant {
+        Variant { classes, ..self }
+    }
+
+    /// How far from a line a pixel's ink window or exact distance window reaches, in pixels
+    /// (at most `LINE_MASK_HEIGHT`): the near class's reach.
+    pub fn reach(self) -> u32 {
+        self.ink_radius.max(self.water_radius)
+    }
+
+    /// The same, drawing `class`.
+    pub fn class(self, class: Class) -> Variant {
+        Variant { class, ..self }
     }
 
     /// The same, with the distance to the nearest line exact up to `radius` pixels (see
@@ -237,8 +300,14 @@ pub fn water_radius(style: &crate::style::Style, height: u32) -> u32 {
     ((outer + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_WATER_RADIUS)
 }
 
-const BINDINGS: [descriptors::Binding; 13] = [
-    (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::FRAGMENT),
+const BINDINGS: [descriptors::Binding; 14] = [
+    (
+        0,
+        vk::DescriptorType::UNIFORM_BUFFER,
+        vk::ShaderStageFlags::from_raw(
+            vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::FRAGMENT.as_raw(),
+        ),
+    ),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
@@ -251,6 +320,7 @@ const BINDINGS: [descriptors::Binding; 13] = [
     (10, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (11, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (12, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (13, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::VERTEX),
 ];
 
 /// Whether a format stores sRGB-encoded values (the hardware encodes on write).
@@ -281,6 +351,8 @@ pub struct CompositeInputs<'a> {
     pub silk: (vk::ImageView, vk::Sampler),
     /// The silk ground.
     pub ground: &'a GroundPass,
+    /// The near runs.
+    pub classes: &'a ClassesPass,
     /// The frame uniforms and the material table.
     pub buffers: crate::passes::FrameBuffers,
 }
@@ -291,6 +363,8 @@ pub struct CompositePass {
     layout: vk::PipelineLayout,
     /// The variants built so far, each when first needed.
     pipelines: Vec<(Variant, vk::Pipeline)>,
+    /// Draws the near runs into the stencil.
+    mark: vk::Pipeline,
     /// The target format the pipeline was built for.
     pub target_format: vk::Format,
 }
@@ -313,11 +387,35 @@ impl CompositePass {
             set: None,
             layout: vk::PipelineLayout::null(),
             pipelines: Vec::new(),
+            mark: vk::Pipeline::null(),
             target_format,
         };
         let built = (|| {
             let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
             pass.layout = pipeline::pipeline_layout(device, &[set.layout], &[])?;
+            pass.mark = pipeline::graphics_pipeline(
+                device,
+                &pipeline::GraphicsDesc {
+                    vertex: spirv::CLASSES_VERT,
+                    fragment: spirv::STENCIL_FRAG,
+                    fragment_specialization: None,
+                    vertex_bindings: &[],
+                    vertex_attributes: &[],
+                    color_formats: &[target_format],
+                    depth: Some(pipeline::DepthStencil {
+                        format: gbuffer::DEPTH_FORMAT,
+                        depth_test: false,
+                        stencil: Some(pipeline::StencilTest {
+                            compare_mask: 0,
+                            write_mask: shared::STENCIL_NEAR,
+                            reference: shared::STENCIL_NEAR,
+                        }),
+                    }),
+                    write_color: false,
+                    blend_max: false,
+                    layout: pass.layout,
+                },
+            )?;
             pass.prepare(device, variant)?;
             pass.write_set(device, inputs);
             Ok(())
@@ -331,8 +429,19 @@ impl CompositePass {
         }
     }
 
-    /// Builds the pipeline of `variant` if it does not exist yet.
+    /// Builds the pipelines of `variant` if they do not exist yet: its classes' if it is
+    /// drawn in classes.
     pub fn prepare(&mut self, device: &ash::Device, variant: Variant) -> Result<()> {
+        if variant.classified() {
+            for class in Class::DRAWN {
+                self.prepare_one(device, variant.class(class))?;
+            }
+            return Ok(());
+        }
+        self.prepare_one(device, variant)
+    }
+
+    fn prepare_one(&mut self, device: &ash::Device, variant: Variant) -> Result<()> {
         if self.pipelines.iter().any(|(v, _)| *v == variant) {
             return Ok(());
         }
@@ -356,6 +465,7 @@ impl CompositePass {
             },
             vk::Bool32::from(variant.per_material),
             variant.water_radius,
+            variant.class.shader_value(),
         ];
         let entries: Vec<_> = (0..constants.len() as u32)
             .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
@@ -371,7 +481,20 @@ impl CompositePass {
                 vertex_bindings: &[],
                 vertex_attributes: &[],
                 color_formats: &[self.target_format],
-                depth_format: None,
+                depth: (variant.class != Class::All).then(|| {
+                    let (compare_mask, reference) =
+                        crate::passes::classes::stencil_of(variant.class);
+                    pipeline::DepthStencil {
+                        format: gbuffer::DEPTH_FORMAT,
+                        depth_test: false,
+                        stencil: Some(pipeline::StencilTest {
+                            compare_mask,
+                            write_mask: 0,
+                            reference,
+                        }),
+                    }
+                }),
+                write_color: true,
                 blend_max: false,
                 layout: self.layout,
             },
@@ -400,29 +523,82 @@ impl CompositePass {
                 (10, Resource::StorageImage(inputs.gbuffer.paint.view)),
                 (11, Resource::StorageImage(inputs.distance.mask().view)),
                 (12, Resource::StorageImage(inputs.ground.ground.view)),
+                (13, Resource::StorageBuffer(inputs.classes.runs())),
             ],
         );
     }
 
     /// Records the pass into `target_view` (in `COLOR_ATTACHMENT_OPTIMAL`) of `extent` with the
-    /// pipeline of `variant` (prepared with [`CompositePass::prepare`]; an unprepared one falls
-    /// back to the first prepared).
+    /// pipelines of `variant` (prepared with [`CompositePass::prepare`]; an unprepared one falls
+    /// back to the first prepared). A classified variant draws `runs` (the classes pass's, ready
+    /// for the draw) into the stencil of `depth` (the G-buffer's, read-only after the shading
+    /// pass's test), then each class where the stencil says.
+    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
-        target_view: vk::ImageView,
-        extent: vk::Extent2D,
+        (target_view, extent): (vk::ImageView, vk::Extent2D),
         variant: Variant,
+        depth: &Image,
+        runs: vk::Buffer,
     ) {
-        let pipeline = self
-            .pipelines
-            .iter()
-            .find(|(v, _)| *v == variant)
-            .or(self.pipelines.first())
-            .map_or(vk::Pipeline::null(), |(_, p)| *p);
+        let pipeline_of = |variant: Variant| {
+            self.pipelines
+                .iter()
+                .find(|(v, _)| *v == variant)
+                .or(self.pipelines.first())
+                .map_or(vk::Pipeline::null(), |(_, p)| *p)
+        };
         let set = self.set.as_ref().map(|s| s.set).unwrap_or_default();
-        pipeline::draw_fullscreen(device, cmd, (target_view, extent), pipeline, (self.layout, set));
+        if !variant.classified() {
+            let target = (target_view, extent, None);
+            let pipeline = pipeline_of(variant);
+            pipeline::draw_fullscreen(device, cmd, target, None, pipeline, (self.layout, set));
+            return;
+        }
+        let layout = vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+        sync::image_barrier(
+            device,
+            cmd,
+            depth.raw,
+            depth.range(),
+            Access::DEPTH_ATTACHMENT,
+            Access::DEPTH_ATTACHMENT,
+            vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
+            layout,
+        );
+        let color = vk::RenderingAttachmentInfo::default()
+            .image_view(target_view)
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::DONT_CARE)
+            .store_op(vk::AttachmentStoreOp::STORE);
+        let stencil = vk::RenderingAttachmentInfo::default()
+            .image_view(depth.view)
+            .image_layout(layout)
+            .load_op(vk::AttachmentLoadOp::LOAD)
+            .store_op(vk::AttachmentStoreOp::STORE);
+        let rendering = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .layer_count(1)
+            .color_attachments(std::slice::from_ref(&color))
+            .depth_attachment(&stencil)
+            .stencil_attachment(&stencil);
+        let point = vk::PipelineBindPoint::GRAPHICS;
+        // SAFETY: a command buffer in the recording state; every handle is this pass's or the
+        // caller's and lives until the frame completes.
+        unsafe {
+            device.cmd_begin_rendering(cmd, &rendering);
+            pipeline::set_viewport(device, cmd, extent);
+            device.cmd_bind_descriptor_sets(cmd, point, self.layout, 0, &[set], &[]);
+            device.cmd_bind_pipeline(cmd, point, self.mark);
+            device.cmd_draw_indirect(cmd, runs, 0, 1, 16);
+            for class in Class::DRAWN {
+                device.cmd_bind_pipeline(cmd, point, pipeline_of(variant.class(class)));
+                device.cmd_draw(cmd, 3, 1, 0, 0);
+            }
+            device.cmd_end_rendering(cmd);
+        }
     }
 
     /// Destroys everything the pass created. The GPU must be done with it.
@@ -433,6 +609,7 @@ impl CompositePass {
             for (_, pipeline) in self.pipelines {
                 device.destroy_pipeline(pipeline, None);
             }
+            device.destroy_pipeline(self.mark, None);
             device.destroy_pipeline_layout(self.layout, None);
         }
         if let Some(set) = &self.set {

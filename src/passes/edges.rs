@@ -101,7 +101,7 @@ impl EdgePass {
             cmd,
             self.edges.raw,
             self.edges.range(),
-            Access::FRAGMENT_READ.and(Access::TRANSFER_READ),
+            Access::FRAGMENT_READ.and(Access::TRANSFER_READ).and(Access::COMPUTE_READ),
             next,
             vk::ImageLayout::UNDEFINED,
             vk::ImageLayout::GENERAL,

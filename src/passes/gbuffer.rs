@@ -14,7 +14,7 @@
 //! | `lines` | `R32_UINT` | bits 0–19: the facet normal, view space, facing the viewer, octahedral, 10 + 10 bits; bits 20–30: the material id (at most 2048); bit 31: the mesh's own (unsmoothed) normal faces away from the eye (n·v < 0: the silhouette test's input, made once here) |
 //! | `view_depth` | `R32_SFLOAT` | linear view depth (0: background) |
 //! | `paint` | `R8G8B8A8_UNORM` | rgb: `√c_d` (a gamma of 2: 8 bits where the eye needs them, and cheap both ways); a: `t(uv)`, the luminance of the material's `map_Ka` (1 without one): `k_a = clamp(m.k_a · t)` is made in the shading pass from the material table's `m.k_a` in full f32, so `k_s(k_a)` matches the CPU reference for every 8-bit texel |
-//! | `depth` | `D32_SFLOAT` | the depth test |
+//! | `depth` | `D32_SFLOAT_S8_UINT` | the depth test; stencil `STENCIL_GEOMETRY` where a mesh covers the pixel (the later full-screen passes' stencil tests) |
 
 use ash::vk;
 
@@ -26,6 +26,7 @@ use crate::gpu_types::bytes_of;
 use crate::memory::{Image, ImageDesc};
 use crate::pipeline;
 use crate::scene::Vertex;
+use crate::shaders::shared::STENCIL_GEOMETRY;
 use crate::shaders::spirv;
 use crate::sync::{self, Access};
 
@@ -37,8 +38,11 @@ pub const COLOR_FORMATS: [vk::Format; 4] = [
     vk::Format::R8G8B8A8_UNORM,
 ];
 
-/// The depth buffer's format.
-pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// The depth buffer's format: depth for the test, and a stencil the pass sets to
+/// `STENCIL_GEOMETRY` wherever a mesh covers the pixel, so that the full-screen passes after it
+/// draw only the pixels they need (a CPU driver skips the shader for a block of pixels that all
+/// fail the stencil test).
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
 
 /// What each colour target is cleared to: zeros, "background" (a view depth of 0) for all.
 const CLEAR: [vk::ClearColorValue; 4] = [
@@ -217,7 +221,7 @@ impl GBufferPass {
             Access::DEPTH_ATTACHMENT,
             Access::DEPTH_ATTACHMENT,
             vk::ImageLayout::UNDEFINED,
-            vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
+            vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
         ));
         sync::image_barriers(device, cmd, &barriers);
 
@@ -237,9 +241,9 @@ impl GBufferPass {
             .collect();
         let depth_attachment = vk::RenderingAttachmentInfo::default()
             .image_view(self.images.depth.view)
-            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+            .image_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .store_op(vk::AttachmentStoreOp::STORE)
             .clear_value(vk::ClearValue {
                 depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 },
             });
@@ -247,7 +251,8 @@ impl GBufferPass {
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
             .layer_count(1)
             .color_attachments(&color_attachments)
-            .depth_attachment(&depth_attachment);
+            .depth_attachment(&depth_attachment)
+            .stencil_attachment(&depth_attachment);
         // SAFETY: a command buffer in the recording state; every handle belongs to this device
         // and lives until the frame completes (owners wait for the device before destroying).
         unsafe {
@@ -325,6 +330,16 @@ impl GBufferPass {
                 )
             })
             .collect();
+        let mut barriers = barriers;
+        // The stencil is read by the full-screen passes' tests.
+        barriers.push(sync::image_barrier_info(
+            self.images.depth.raw,
+            self.images.depth.range(),
+            Access::DEPTH_ATTACHMENT,
+            Access::DEPTH_ATTACHMENT,
+            vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+            vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
+        ));
         sync::image_barriers(device, cmd, &barriers);
     }
 
@@ -446,7 +461,16 @@ fn create_pipeline(
             vertex_bindings: &bindings,
             vertex_attributes: &attributes,
             color_formats: &COLOR_FORMATS,
-            depth_format: Some(DEPTH_FORMAT),
+            depth: Some(pipeline::DepthStencil {
+                format: DEPTH_FORMAT,
+                depth_test: true,
+                stencil: Some(pipeline::StencilTest {
+                    compare_mask: 0,
+                    write_mask: STENCIL_GEOMETRY,
+                    reference: STENCIL_GEOMETRY,
+                }),
+            }),
+            write_color: true,
             blend_max: false,
             layout,
         },
@@ -473,7 +497,7 @@ pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<GBuffer> {
         "gbuffer depth",
         ImageDesc::new_2d(DEPTH_FORMAT, extent)
             .usage(vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT)
-            .aspect(vk::ImageAspectFlags::DEPTH),
+            .aspect(vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL),
     );
     let depth = match depth {
         Ok(depth) => depth,

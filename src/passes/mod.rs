@@ -3,6 +3,7 @@
 //! style needs it) → composite, which also reads the silk ground (made when the size or the
 //! silk changes).
 
+pub mod classes;
 pub mod composite;
 pub mod contours;
 pub mod distance;

@@ -18,10 +18,13 @@ use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::memory::{Image, ImageDesc};
-use crate::passes::{gbuffer::GBuffer, FrameBuffers};
+use crate::passes::{
+    gbuffer::{self, GBuffer},
+    FrameBuffers,
+};
 use crate::pipeline;
 use crate::shaders::shared::{
-    MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_STEP_LEVELS, STEP_INPUT_LIT,
+    MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_STEP_LEVELS, STENCIL_GEOMETRY, STEP_INPUT_LIT,
     STEP_INPUT_REFLECTANCE,
 };
 use crate::shaders::spirv;
@@ -138,7 +141,13 @@ impl ShadingPass {
     /// fragment reads (the G-buffer pass records that barrier); leaves `shaded` in `GENERAL`
     /// ready for fragment and transfer reads. `variant` must have been prepared (else one that
     /// computes the same, [`Variant::covers`] it, or at worst any, draws).
-    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, variant: Variant) {
+    pub fn record(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        variant: Variant,
+        stencil: vk::ImageView,
+    ) {
         let extent = self.shaded.desc.extent;
         sync::image_barrier(
             device,
@@ -161,10 +170,13 @@ impl ShadingPass {
             .or(self.pipelines.first())
             .map_or(vk::Pipeline::null(), |(_, p)| *p);
         let set = self.set.as_ref().map(|s| s.set).unwrap_or_default();
+        // Background pixels keep the clear colour (level -1): the stencil test skips them.
+        let background = vk::ClearColorValue { float32: [0.0, 0.0, 0.0, -1.0] };
         pipeline::draw_fullscreen(
             device,
             cmd,
-            (self.shaded.view, extent),
+            (self.shaded.view, extent, Some(background)),
+            Some((stencil, vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL)),
             pipeline,
             (self.layout, set),
         );
@@ -216,7 +228,16 @@ fn create_pipeline(
             vertex_bindings: &[],
             vertex_attributes: &[],
             color_formats: &[SHADED_FORMAT],
-            depth_format: None,
+            depth: Some(pipeline::DepthStencil {
+                format: gbuffer::DEPTH_FORMAT,
+                depth_test: false,
+                stencil: Some(pipeline::StencilTest {
+                    compare_mask: STENCIL_GEOMETRY,
+                    write_mask: 0,
+                    reference: STENCIL_GEOMETRY,
+                }),
+            }),
+            write_color: true,
             blend_max: false,
             layout,
         },

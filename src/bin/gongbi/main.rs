@@ -123,6 +123,10 @@ struct BenchArgs {
     /// Read the camera from a JSON file (as written by `render --camera-out`).
     #[arg(long)]
     camera: Option<PathBuf>,
+    /// Draw the composite in one pass that computes every pixel, without its classes (the same
+    /// picture): to measure what the classes save.
+    #[arg(long)]
+    no_classes: bool,
 }
 
 #[derive(clap::Args)]
@@ -288,6 +292,9 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
     let started = std::time::Instant::now();
     let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
     let upload_ms = started.elapsed().as_secs_f64() * 1e3;
+    if args.no_classes {
+        renderer.set_composite_classes(false).map_err(|e| e.to_string())?;
+    }
     let report = bench::run(&mut renderer, &camera, args.frames)?;
     let extent = vk::Extent2D { width: args.width, height: args.height };
     let baseline = bench::baseline(&ctx, &scene, extent, &camera, args.frames)?;

@@ -1,0 +1,71 @@
+//! The composite's classes (src/passes/classes.rs) change no pixel: every style, view and size
+//! draws the same bytes with the classes as with one pipeline that computes every pixel. A
+//! pixel the near runs missed would lose its ink or its water line and differ here.
+
+mod common;
+
+use std::path::Path;
+
+use gongbi::style::Background;
+use gongbi::{Camera, Style, View};
+
+/// A style from a style file's text.
+fn style(text: &str) -> Style {
+    Style::from_toml(text, Path::new("test.toml")).expect("the style reads")
+}
+
+/// Renders `view` of the built-in scene with and without the classes, and asserts that the
+/// frames are identical and that something was inked.
+fn same_with_and_without_classes(style: Style, view: View, width: u32, height: u32, what: &str) {
+    let ctx = common::context();
+    let (scene, _) = gongbi::default_scene::load().expect("the built-in scene");
+    let mut renderer = common::renderer(&ctx, &scene, width, height, style);
+    renderer.set_view(view).unwrap();
+    let camera = Camera::framing_scene(&scene, width as f32 / height as f32).expect("a camera");
+    let classed = renderer.render(&camera).unwrap();
+    renderer.set_composite_classes(false).unwrap();
+    let whole = renderer.render(&camera).unwrap();
+    renderer.set_composite_classes(true).unwrap();
+    let again = renderer.render(&camera).unwrap();
+    let differing = classed.pixels().zip(whole.pixels()).filter(|(a, b)| a != b).count();
+    assert_eq!(differing, 0, "{what}: {differing} pixels differ with the classes");
+    assert!(again == classed, "{what}: the classes again draw another frame");
+    // The frame has ink: dark pixels (the presets' inks are near black), or in the lines view
+    // pixels off the paper (the top-left corner's colour).
+    let paper = classed.get_pixel(0, 0).0;
+    let inked = classed
+        .pixels()
+        .filter(|p| match view {
+            View::Lines => (0..3).any(|k| p[k].abs_diff(paper[k]) > 20),
+            _ => p.0[..3].iter().all(|&c| c < 80),
+        })
+        .count();
+    assert!(inked > 100, "{what}: only {inked} inked pixels");
+    common::assert_silent(&ctx.validation());
+}
+
+#[test]
+fn the_gongbi_preset_draws_the_same_frame_with_classes() {
+    same_with_and_without_classes(Style::gongbi(), View::Final, 320, 180, "gongbi");
+    // Sizes that are not whole blocks of the mask (8 x 4) leave partial runs at the edges.
+    same_with_and_without_classes(Style::gongbi(), View::Final, 203, 97, "gongbi 203x97");
+}
+
+#[test]
+fn the_paper_preset_and_the_lines_view_draw_the_same_frame_with_classes() {
+    same_with_and_without_classes(Style::paper(), View::Final, 320, 180, "paper");
+    same_with_and_without_classes(Style::gongbi(), View::Lines, 257, 143, "lines view");
+}
+
+#[test]
+fn wide_lines_a_wide_water_line_and_a_transparent_ground_draw_the_same_frame() {
+    // The widest ink window (radius 3) and water-line window (4): the runs' widest reach.
+    let wide = style(
+        "preset = \"gongbi\"\n[lines.silhouette]\nwidth = 4.0\n[water_line]\nwidth = 3.0\n\
+         variation = 1.0\n",
+    );
+    same_with_and_without_classes(wide, View::Final, 400, 300, "wide lines");
+    let mut transparent = Style::gongbi();
+    transparent.background = Background::Transparent;
+    same_with_and_without_classes(transparent, View::Final, 320, 180, "transparent ground");
+}
