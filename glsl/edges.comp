@@ -1,15 +1,30 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // The edge-detection pass: SPEC section 4. Per pixel, the line types it carries, from its
-// 4-neighbours in the G-buffer. src/reference.rs (edge_flags) is the CPU reference.
+// 4-neighbours in the G-buffer. src/reference.rs (edge_flags) is the CPU reference. Only a
+// pixel of the model carries lines, so the pass runs in two dispatches (MODE):
+//
+// EDGES_TILES: one invocation per tile of EDGE_GROUP_SIZE x EDGE_GROUP_SIZE pixels: the tiles
+//   with a pixel of the model, appended to `tiles` and counted in its indirect dispatch.
+// EDGES_FLAGS: one workgroup per listed tile (the dispatch is indirect): the flags. The other
+//   pixels keep the zero the pass clears the image to.
 #include "shared.h"
 
 layout(local_size_x = EDGE_GROUP_SIZE, local_size_y = EDGE_GROUP_SIZE) in;
+layout(constant_id = 0) const uint MODE = EDGES_FLAGS;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D gbuffer_lines;
 layout(set = 0, binding = 2, r32f) uniform readonly image2D gbuffer_view_depth;
 layout(set = 0, binding = 3, r32ui) uniform writeonly uimage2D edges;
+// A VkDispatchIndirectCommand (the tiles listed, 1, 1) and a pad, then the tiles: x | y << 16.
+layout(set = 0, binding = 4, std430) buffer Tiles {
+    uint groups_x;
+    uint groups_y;
+    uint groups_z;
+    uint pad;
+    uint tiles[];
+};
 
 #include "common.glsl"
 
@@ -81,8 +96,35 @@ uint pair_edges(Texel p, Texel q, bool q_after_p) {
     return bits;
 }
 
+// Lists the tile of `tile` if a pixel of it shows the model.
+void list_tile(ivec2 tile) {
+    ivec2 size = ivec2(frame.extent);
+    ivec2 first = tile * EDGE_GROUP_SIZE;
+    if (any(greaterThanEqual(first, size))) {
+        return;
+    }
+    bool covered = false;
+    for (int y = 0; y < EDGE_GROUP_SIZE; ++y) {
+        for (int x = 0; x < EDGE_GROUP_SIZE; ++x) {
+            ivec2 q = min(first + ivec2(x, y), size - 1);
+            covered = covered || imageLoad(gbuffer_view_depth, q).x > 0.0;
+        }
+    }
+    if (covered) {
+        uint i = atomicAdd(groups_x, 1u);
+        if (i < tiles.length()) {
+            tiles[i] = uint(tile.x) | (uint(tile.y) << 16);
+        }
+    }
+}
+
 void main() {
-    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+    if (MODE == EDGES_TILES) {
+        list_tile(ivec2(gl_GlobalInvocationID.xy));
+        return;
+    }
+    uint tile = tiles[gl_WorkGroupID.x];
+    ivec2 pixel = ivec2(tile & 0xFFFFu, tile >> 16) * EDGE_GROUP_SIZE + ivec2(gl_LocalInvocationID.xy);
     ivec2 size = ivec2(frame.extent);
     if (any(greaterThanEqual(pixel, size))) {
         return;

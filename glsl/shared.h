@@ -66,6 +66,10 @@
 // (convex creases) stay light; they carry ink only.
 #define EDGE_WASH_LINES 5u  // EDGE_SILHOUETTE | EDGE_MATERIAL
 #define EDGE_GROUP_SIZE 8
+// glsl/edges.comp's kinds of dispatch: the tiles (EDGE_GROUP_SIZE squared pixels) the model
+// covers, listed; then the flags of the listed tiles, one workgroup a tile.
+#define EDGES_TILES 0u
+#define EDGES_FLAGS 1u
 #define DISTANCE_GROUP_SIZE 8
 // The silk ground (glsl/ground.comp), one R32_UINT a pixel: bits 0-11 the weave's brightness
 // over GROUND_BRIGHTNESS_MAX, 12-21 the ageing's depth (0 to 1: the tint from white to

@@ -403,6 +403,32 @@ impl ComputeKernel {
         }
     }
 
+    /// Records an indirect dispatch of pipeline `pipeline` with set `set`, its group counts a
+    /// `VkDispatchIndirectCommand` at `offset` in `buffer` (written before a barrier to
+    /// indirect reads).
+    pub fn dispatch_indirect(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        (pipeline, set): (usize, usize),
+        (buffer, offset): (vk::Buffer, u64),
+    ) {
+        // SAFETY: a command buffer in the recording state; handles owned by this kernel or
+        // the caller's, live.
+        unsafe {
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipelines[pipeline]);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                self.layout,
+                0,
+                &[self.sets[set]],
+                &[],
+            );
+            device.cmd_dispatch_indirect(cmd, buffer, offset);
+        }
+    }
+
     /// Destroys the pipelines, layouts and pool (freeing the sets). The GPU must be done with
     /// them.
     pub fn destroy(&self, device: &ash::Device) {

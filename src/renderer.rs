@@ -595,11 +595,11 @@ impl Renderer {
             renderer.contours.insert(ContourPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
         let distance = renderer.distance.insert(DistancePass::new(
             &ctx,
-            &edges.edges,
+            edges.edges(),
             &contours.centres,
             uniforms_raw,
         )?);
-        let classes = renderer.classes.insert(ClassesPass::new(&ctx, &edges.edges)?);
+        let classes = renderer.classes.insert(ClassesPass::new(&ctx, edges.edges())?);
         let silk = renderer.silk.insert(SilkImage::load(&ctx, desc.style.silk.image.as_deref())?);
         let ground = renderer.ground.insert(GroundPass::new(&ctx, desc.extent, uniforms_raw)?);
         let inputs = CompositeInputs {
@@ -1134,10 +1134,10 @@ impl Renderer {
         ) {
             g.replace_images(ctx, images.gbuffer);
             s.replace_image(ctx, images.shaded, &g.images, buffers);
-            e.replace_image(ctx, images.edges, &g.images, buffers);
+            e.replace_images(ctx, images.edges, &g.images, buffers);
             k.replace_images(ctx, images.contours, &g.images, uniforms);
-            d.replace_images(ctx, images.distance, &e.edges, &k.centres, uniforms);
-            classes.replace_images(ctx, images.classes, &e.edges);
+            d.replace_images(ctx, images.distance, e.edges(), &k.centres, uniforms);
+            classes.replace_images(ctx, images.classes, e.edges());
             ground.replace_image(ctx, images.ground, uniforms);
             self.write_composite_set();
         } else {
@@ -1411,7 +1411,7 @@ impl Renderer {
         contours.record(device, cmd, lines);
         timestamp(4);
         let steps = distance::steps(self.style.distance_reach(self.extent.height));
-        distance.record(device, cmd, &edges.edges, seeds, &steps);
+        distance.record(device, cmd, edges.edges(), seeds, &steps);
         timestamp(5);
         let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
         sync::image_barrier(
@@ -1427,7 +1427,7 @@ impl Renderer {
         let variant = self.composite_variant(self.view, &self.style, self.extent, per_material);
         // The composite's classes are part of its time.
         if variant.classified() {
-            classes.record(device, cmd, &edges.edges, variant.reach());
+            classes.record(device, cmd, edges.edges(), variant.reach());
         }
         let depth = &gbuffer.images.depth;
         let runs = classes.runs();
@@ -1755,7 +1755,7 @@ impl Renderer {
             return Ok(vec![0; e.width as usize * e.height as usize]);
         }
         let bytes = self.ctx.read_image(
-            &edges.edges,
+            edges.edges(),
             4,
             Access::FRAGMENT_READ,
             vk::ImageLayout::GENERAL,
@@ -1911,7 +1911,7 @@ fn depth_range(bounds: &Bounds, view: Mat4) -> (f32, f32) {
 struct SizedImages {
     gbuffer: GBuffer,
     shaded: Image,
-    edges: Image,
+    edges: edges::EdgeImages,
     ground: Image,
     distance: DistanceImages,
     contours: contours::ContourImages,
@@ -1923,7 +1923,7 @@ struct SizedImages {
 struct PartialImages {
     gbuffer: Option<GBuffer>,
     shaded: Option<Image>,
-    edges: Option<Image>,
+    edges: Option<edges::EdgeImages>,
     ground: Option<Image>,
     distance: Option<DistanceImages>,
     contours: Option<contours::ContourImages>,
@@ -1935,8 +1935,11 @@ impl PartialImages {
         if let Some(gbuffer) = self.gbuffer {
             gbuffer::destroy_images(ctx, gbuffer);
         }
-        for image in [self.shaded, self.edges, self.ground].into_iter().flatten() {
+        for image in [self.shaded, self.ground].into_iter().flatten() {
             ctx.destroy_image(image);
+        }
+        if let Some(edges) = self.edges {
+            edges.destroy(ctx);
         }
         if let Some(distance) = self.distance {
             distance.destroy(ctx);
@@ -1956,7 +1959,7 @@ impl SizedImages {
         let result = (|| {
             made.gbuffer = Some(gbuffer::create_images(ctx, extent)?);
             made.shaded = Some(shading::create_image(ctx, extent)?);
-            made.edges = Some(edges::create_image(ctx, extent)?);
+            made.edges = Some(edges::create_images(ctx, extent)?);
             made.ground = Some(ground::create_image(ctx, extent)?);
             made.distance = Some(distance::create_images(ctx, extent)?);
             made.contours = Some(contours::create_images(ctx, extent)?);

@@ -515,7 +515,7 @@ impl CompositePass {
                 (2, Resource::StorageImage(inputs.gbuffer.lines.view)),
                 (3, Resource::StorageImage(inputs.gbuffer.view_depth.view)),
                 (4, Resource::StorageImage(inputs.shading.shaded.view)),
-                (5, Resource::StorageImage(inputs.edges.edges.view)),
+                (5, Resource::StorageImage(inputs.edges.edges().view)),
                 (6, Resource::StorageImage(inputs.distance.seeds().view)),
                 (7, Resource::SampledImage(inputs.silk.0, inputs.silk.1)),
                 (8, Resource::StorageImage(inputs.contours.contours.view)),

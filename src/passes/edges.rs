@@ -4,34 +4,60 @@
 //! nearer pixel; the composite turns the bits into anti-aliased ink of that pixel's
 //! material's width and colour (none for a line type the material has off, though the wash
 //! still deepens towards it). [`crate::reference::edge_flags`] is its CPU reference.
+//!
+//! Only the model's pixels carry lines, and a CPU driver pays for every invocation it runs: the
+//! pass lists the 8 × 8 tiles the model covers (one invocation a tile), clears the flags, and
+//! computes the listed tiles only, by an indirect dispatch (a bunny at 1080 p covers 18 % of
+//! the tiles).
 
 use ash::vk;
 
 use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::Result;
-use crate::memory::{Image, ImageDesc};
+use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::{gbuffer::GBuffer, FrameBuffers};
 use crate::pipeline::ComputeKernel;
-use crate::shaders::{shared::EDGE_GROUP_SIZE, spirv};
+use crate::shaders::shared::{EDGES_FLAGS, EDGES_TILES, EDGE_GROUP_SIZE};
+use crate::shaders::spirv;
 use crate::sync::{self, Access};
+use gpu_allocator::MemoryLocation;
 
 /// The format of the edge flags.
 pub const EDGES_FORMAT: vk::Format = vk::Format::R32_UINT;
 
-const BINDINGS: [descriptors::Binding; 4] = [
+const BINDINGS: [descriptors::Binding; 5] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+    (4, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
 ];
+
+/// The bytes before the tiles: a `VkDispatchIndirectCommand` and a pad.
+const HEADER_BYTES: u64 = 16;
 
 /// The edge-detection pass.
 pub struct EdgePass {
-    /// Its set, layout and pipeline.
+    /// Its set, layout and pipelines (tiles, flags).
     kernel: ComputeKernel,
-    /// The per-pixel line flags, sized to the output.
+    /// The per-pixel line flags and the tiles, sized to the output.
+    images: EdgeImages,
+}
+
+/// The flags and the tile list (the flags' indirect dispatch, then the tiles).
+pub struct EdgeImages {
+    /// The per-pixel line flags.
     pub edges: Image,
+    tiles: Buffer,
+}
+
+impl EdgeImages {
+    /// Destroys them. The GPU must be done with them.
+    pub fn destroy(self, ctx: &Context) {
+        ctx.destroy_image(self.edges);
+        ctx.destroy_buffer(self.tiles);
+    }
 }
 
 impl EdgePass {
@@ -42,18 +68,24 @@ impl EdgePass {
             vk::FormatFeatureFlags::STORAGE_IMAGE | vk::FormatFeatureFlags::TRANSFER_SRC,
             "the edge flags",
         )?;
-        let edges = create_image(ctx, gbuffer.lines.desc.extent)?;
-        match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 0, spirv::EDGES_COMP, &[0]) {
+        let images = create_images(ctx, gbuffer.lines.desc.extent)?;
+        let constants = [EDGES_TILES, EDGES_FLAGS];
+        match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 0, spirv::EDGES_COMP, &constants) {
             Ok(kernel) => {
-                let pass = EdgePass { kernel, edges };
+                let pass = EdgePass { kernel, images };
                 pass.write_set(ctx.device(), gbuffer, buffers);
                 Ok(pass)
             }
             Err(e) => {
-                ctx.destroy_image(edges);
+                images.destroy(ctx);
                 Err(e)
             }
         }
+    }
+
+    /// The per-pixel line flags.
+    pub fn edges(&self) -> &Image {
+        &self.images.edges
     }
 
     fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, buffers: FrameBuffers) {
@@ -64,22 +96,23 @@ impl EdgePass {
                 (0, Resource::UniformBuffer(buffers.frame_uniforms)),
                 (1, Resource::StorageImage(gbuffer.lines.view)),
                 (2, Resource::StorageImage(gbuffer.view_depth.view)),
-                (3, Resource::StorageImage(self.edges.view)),
+                (3, Resource::StorageImage(self.images.edges.view)),
+                (4, Resource::StorageBuffer(self.images.tiles.raw)),
             ],
         );
     }
 
-    /// Replaces the flags image with `edges` (from [`create_image`], of the new G-buffer's
-    /// size), destroys the old one and reads `gbuffer` from now on. The GPU must be done with
-    /// the old images.
-    pub fn replace_image(
+    /// Replaces the flags and the tiles with `images` (from [`create_images`], of the new
+    /// G-buffer's size), destroys the old ones and reads `gbuffer` from now on. The GPU must be
+    /// done with the old ones.
+    pub fn replace_images(
         &mut self,
         ctx: &Context,
-        edges: Image,
+        images: EdgeImages,
         gbuffer: &GBuffer,
         buffers: FrameBuffers,
     ) {
-        ctx.destroy_image(std::mem::replace(&mut self.edges, edges));
+        std::mem::replace(&mut self.images, images).destroy(ctx);
         self.write_set(ctx.device(), gbuffer, buffers);
     }
 
@@ -88,33 +121,59 @@ impl EdgePass {
     /// in `GENERAL`, its writes made visible to compute reads (the G-buffer pass does that);
     /// leaves `edges` in `GENERAL` for fragment reads.
     pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, needed: bool) {
-        let extent = self.edges.desc.extent;
-        // Unneeded, the flags are still bound: the distance field's sets bind them (its first
-        // flood then reads the centre lines) and so does the composite.
-        let next = if needed {
-            Access::COMPUTE_WRITE
-        } else {
-            Access::FRAGMENT_READ.and(Access::COMPUTE_READ)
-        };
+        let EdgeImages { edges, tiles } = &self.images;
+        let extent = edges.desc.extent;
+        let earlier_reads =
+            Access::FRAGMENT_READ.and(Access::TRANSFER_READ).and(Access::COMPUTE_READ);
+        if !needed {
+            // Unneeded, the flags are still bound: the distance field's sets bind them (its
+            // first flood then reads the centre lines) and so does the composite.
+            sync::image_barrier(
+                device,
+                cmd,
+                edges.raw,
+                edges.range(),
+                earlier_reads,
+                Access::FRAGMENT_READ.and(Access::COMPUTE_READ),
+                vk::ImageLayout::UNDEFINED,
+                vk::ImageLayout::GENERAL,
+            );
+            return;
+        }
+        // The list starts again at 0 tiles once the previous frame's dispatch has read it.
+        let list_reads = Access::INDIRECT_READ.and(Access::COMPUTE_READ);
+        sync::memory_barrier(device, cmd, list_reads, Access::TRANSFER_WRITE);
+        let command = [0u32, 1, 1, 0];
+        let zero = vk::ClearColorValue { uint32: [0; 4] };
+        // SAFETY: a command buffer in the recording state; the buffer and image are ours.
+        unsafe {
+            device.cmd_update_buffer(cmd, tiles.raw, 0, crate::gpu_types::slice_bytes(&command));
+        }
         sync::image_barrier(
             device,
             cmd,
-            self.edges.raw,
-            self.edges.range(),
-            Access::FRAGMENT_READ.and(Access::TRANSFER_READ).and(Access::COMPUTE_READ),
-            next,
+            edges.raw,
+            edges.range(),
+            earlier_reads,
+            Access::TRANSFER_WRITE,
             vk::ImageLayout::UNDEFINED,
             vk::ImageLayout::GENERAL,
         );
-        if !needed {
-            return;
+        // SAFETY: as above; the image is in GENERAL, which clears allow.
+        unsafe {
+            let range = [edges.range()];
+            device.cmd_clear_color_image(cmd, edges.raw, vk::ImageLayout::GENERAL, &zero, &range);
         }
-        self.kernel.dispatch(device, cmd, (0, 0), &[], extent, EDGE_GROUP_SIZE);
+        let all = Access::COMPUTE_READ.and(Access::COMPUTE_WRITE);
+        sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, all);
+        self.kernel.dispatch(device, cmd, (0, 0), &[], tile_grid(extent), EDGE_GROUP_SIZE);
+        sync::memory_barrier(device, cmd, Access::COMPUTE_WRITE, list_reads);
+        self.kernel.dispatch_indirect(device, cmd, (1, 0), (tiles.raw, 0));
         sync::image_barrier(
             device,
             cmd,
-            self.edges.raw,
-            self.edges.range(),
+            edges.raw,
+            edges.range(),
             Access::COMPUTE_WRITE,
             Access::FRAGMENT_READ,
             vk::ImageLayout::GENERAL,
@@ -125,12 +184,35 @@ impl EdgePass {
     /// Destroys everything the pass created. The GPU must be done with it.
     pub fn destroy(self, ctx: &Context) {
         self.kernel.destroy(ctx.device());
-        ctx.destroy_image(self.edges);
+        self.images.destroy(ctx);
     }
 }
 
-/// Creates a flags image for outputs of `extent`.
-pub fn create_image(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
-    let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
-    ctx.create_image("edges", ImageDesc::new_2d(EDGES_FORMAT, extent).usage(usage))
+/// The grid of tiles over outputs of `extent`.
+fn tile_grid(extent: vk::Extent2D) -> vk::Extent2D {
+    vk::Extent2D {
+        width: extent.width.div_ceil(EDGE_GROUP_SIZE),
+        height: extent.height.div_ceil(EDGE_GROUP_SIZE),
+    }
+}
+
+/// Creates the flags image and the tile list for outputs of `extent`; on failure, nothing is
+/// left behind.
+pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<EdgeImages> {
+    let usage = vk::ImageUsageFlags::STORAGE
+        | vk::ImageUsageFlags::TRANSFER_SRC
+        | vk::ImageUsageFlags::TRANSFER_DST;
+    let edges = ctx.create_image("edges", ImageDesc::new_2d(EDGES_FORMAT, extent).usage(usage))?;
+    let grid = tile_grid(extent);
+    let bytes = HEADER_BYTES + 4 * u64::from(grid.width) * u64::from(grid.height);
+    let usage = vk::BufferUsageFlags::STORAGE_BUFFER
+        | vk::BufferUsageFlags::INDIRECT_BUFFER
+        | vk::BufferUsageFlags::TRANSFER_DST;
+    match ctx.create_buffer("edge tiles", bytes, usage, MemoryLocation::GpuOnly) {
+        Ok(tiles) => Ok(EdgeImages { edges, tiles }),
+        Err(e) => {
+            ctx.destroy_image(edges);
+            Err(e)
+        }
+    }
 }
