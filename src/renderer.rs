@@ -504,7 +504,9 @@ fn check_extent(ctx: &Context, extent: vk::Extent2D) -> Result<()> {
 fn texel_bytes(format: vk::Format) -> u64 {
     match format {
         vk::Format::R8_UNORM => 1,
-        vk::Format::R16G16B16A16_SFLOAT | vk::Format::R32G32_SFLOAT => 8,
+        vk::Format::R16G16B16A16_SFLOAT
+        | vk::Format::R32G32_SFLOAT
+        | vk::Format::D32_SFLOAT_S8_UINT => 8,
         _ => 4,
     }
 }
@@ -513,7 +515,7 @@ fn texel_bytes(format: vk::Format) -> u64 {
 /// passes' images and [`Renderer::render`]'s target and readback.
 pub fn sized_bytes(extent: vk::Extent2D) -> u64 {
     let formats = gbuffer::COLOR_FORMATS.into_iter().chain([
-        gbuffer::DEPTH_FORMAT,
+        vk::Format::D32_SFLOAT_S8_UINT,
         shading::SHADED_FORMAT,
         edges::EDGES_FORMAT,
         ground::GROUND_FORMAT,

@@ -10,13 +10,8 @@ use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::memory::Image;
 use crate::passes::{
-    classes::ClassesPass,
-    contours::ContourPass,
-    distance::DistancePass,
-    edges::EdgePass,
-    gbuffer::{self, GBuffer},
-    ground::GroundPass,
-    shading::ShadingPass,
+    classes::ClassesPass, contours::ContourPass, distance::DistancePass, edges::EdgePass,
+    gbuffer::GBuffer, ground::GroundPass, shading::ShadingPass,
 };
 use crate::pipeline;
 use crate::shaders::{shared, spirv};
@@ -365,6 +360,8 @@ pub struct CompositePass {
     pipelines: Vec<(Variant, vk::Pipeline)>,
     /// Draws the near runs into the stencil.
     mark: vk::Pipeline,
+    /// The G-buffer's depth format (the classes' stencil tests).
+    depth_format: vk::Format,
     /// The target format the pipeline was built for.
     pub target_format: vk::Format,
 }
@@ -388,6 +385,7 @@ impl CompositePass {
             layout: vk::PipelineLayout::null(),
             pipelines: Vec::new(),
             mark: vk::Pipeline::null(),
+            depth_format: inputs.gbuffer.depth.desc.format,
             target_format,
         };
         let built = (|| {
@@ -403,7 +401,7 @@ impl CompositePass {
                     vertex_attributes: &[],
                     color_formats: &[target_format],
                     depth: Some(pipeline::DepthStencil {
-                        format: gbuffer::DEPTH_FORMAT,
+                        format: pass.depth_format,
                         depth_test: false,
                         stencil: Some(pipeline::StencilTest {
                             compare_mask: 0,
@@ -485,7 +483,7 @@ impl CompositePass {
                     let (compare_mask, reference) =
                         crate::passes::classes::stencil_of(variant.class);
                     pipeline::DepthStencil {
-                        format: gbuffer::DEPTH_FORMAT,
+                        format: self.depth_format,
                         depth_test: false,
                         stencil: Some(pipeline::StencilTest {
                             compare_mask,

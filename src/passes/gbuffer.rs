@@ -14,7 +14,7 @@
 //! | `lines` | `R32_UINT` | bits 0–19: the facet normal, view space, facing the viewer, octahedral, 10 + 10 bits; bits 20–30: the material id (at most 2048); bit 31: the mesh's own (unsmoothed) normal faces away from the eye (n·v < 0: the silhouette test's input, made once here) |
 //! | `view_depth` | `R32_SFLOAT` | linear view depth (0: background) |
 //! | `paint` | `R8G8B8A8_UNORM` | rgb: `√c_d` (a gamma of 2: 8 bits where the eye needs them, and cheap both ways); a: `t(uv)`, the luminance of the material's `map_Ka` (1 without one): `k_a = clamp(m.k_a · t)` is made in the shading pass from the material table's `m.k_a` in full f32, so `k_s(k_a)` matches the CPU reference for every 8-bit texel |
-//! | `depth` | `D32_SFLOAT_S8_UINT` | the depth test; stencil `STENCIL_GEOMETRY` where a mesh covers the pixel (the later full-screen passes' stencil tests) |
+//! | `depth` | `D24_UNORM_S8_UINT` (or `D32_SFLOAT_S8_UINT`) | the depth test; stencil `STENCIL_GEOMETRY` where a mesh covers the pixel (the later full-screen passes' stencil tests) |
 
 use ash::vk;
 
@@ -38,11 +38,26 @@ pub const COLOR_FORMATS: [vk::Format; 4] = [
     vk::Format::R8G8B8A8_UNORM,
 ];
 
-/// The depth buffer's format: depth for the test, and a stencil the pass sets to
+/// The depth buffer's formats: depth for the test, and a stencil the pass sets to
 /// `STENCIL_GEOMETRY` wherever a mesh covers the pixel, so that the full-screen passes after it
 /// draw only the pixels they need (a CPU driver skips the shader for a block of pixels that all
-/// fail the stencil test).
-pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT_S8_UINT;
+/// fail the stencil test). The buffer takes the first of them the device can use: a 32-bit `D24_UNORM_S8_UINT` costs the full-screen
+/// passes' stencil tests half the bytes of a 64-bit `D32_SFLOAT_S8_UINT` texel, and for depths
+/// near 1 (where a perspective projection puts most) a float has no more precision than 24
+/// bits. Vulkan guarantees one of the two.
+pub const DEPTH_FORMATS: [vk::Format; 2] =
+    [vk::Format::D24_UNORM_S8_UINT, vk::Format::D32_SFLOAT_S8_UINT];
+
+/// The depth buffer's format on this device: the first of [`DEPTH_FORMATS`] it can use.
+pub fn depth_format(ctx: &Context) -> Result<vk::Format> {
+    let usage = vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT;
+    DEPTH_FORMATS
+        .into_iter()
+        .find(|&format| ctx.require_format(format, usage, "the depth buffer").is_ok())
+        .ok_or_else(|| {
+            Error::unsupported(format!("{DEPTH_FORMATS:?} with {usage:?} (for the depth buffer)"))
+        })
+}
 
 /// What each colour target is cleared to: zeros, "background" (a view depth of 0) for all.
 const CLEAR: [vk::ClearColorValue; 4] = [
@@ -102,6 +117,8 @@ pub struct GBufferPass {
     layout: vk::PipelineLayout,
     /// The pipelines built so far, each for what its draws read; the first reads everything.
     pipelines: Vec<(DrawFeatures, vk::Pipeline)>,
+    /// The depth buffer's format ([`depth_format`]).
+    depth_format: vk::Format,
     /// The images written, sized to the output.
     pub images: GBuffer,
 }
@@ -129,17 +146,14 @@ impl GBufferPass {
         for format in COLOR_FORMATS {
             ctx.require_format(format, usage, "the G-buffer")?;
         }
-        ctx.require_format(
-            DEPTH_FORMAT,
-            vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT,
-            "the depth buffer",
-        )?;
+        let depth_format = depth_format(ctx)?;
         let device = ctx.device();
         let mut pass = GBufferPass {
             frame_set: None,
             material_layout: vk::DescriptorSetLayout::null(),
             layout: vk::PipelineLayout::null(),
             pipelines: Vec::new(),
+            depth_format,
             images: create_images(ctx, extent)?,
         };
         // Every handle above is destroyed by `destroy` if a later step fails.
@@ -173,7 +187,7 @@ impl GBufferPass {
     /// Builds the pipeline for draws of `features` if it does not exist yet.
     pub fn prepare(&mut self, device: &ash::Device, features: DrawFeatures) -> Result<()> {
         if !self.pipelines.iter().any(|(f, _)| *f == features) {
-            let pipeline = create_pipeline(device, self.layout, features)?;
+            let pipeline = create_pipeline(device, self.layout, features, self.depth_format)?;
             self.pipelines.push((features, pipeline));
         }
         Ok(())
@@ -444,6 +458,7 @@ fn create_pipeline(
     device: &ash::Device,
     layout: vk::PipelineLayout,
     features: DrawFeatures,
+    depth_format: vk::Format,
 ) -> Result<vk::Pipeline> {
     let (bindings, attributes) = gbuffer_vertex_input();
     let constants = [features.textured, features.coloured].map(vk::Bool32::from);
@@ -462,7 +477,7 @@ fn create_pipeline(
             vertex_attributes: &attributes,
             color_formats: &COLOR_FORMATS,
             depth: Some(pipeline::DepthStencil {
-                format: DEPTH_FORMAT,
+                format: depth_format,
                 depth_test: true,
                 stencil: Some(pipeline::StencilTest {
                     compare_mask: 0,
@@ -479,6 +494,7 @@ fn create_pipeline(
 
 /// Creates the G-buffer images for outputs of `extent`; on failure, none is left behind.
 pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<GBuffer> {
+    let depth = depth_format(ctx)?;
     let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
         | vk::ImageUsageFlags::STORAGE
         | vk::ImageUsageFlags::TRANSFER_SRC;
@@ -495,7 +511,7 @@ pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<GBuffer> {
     }
     let depth = ctx.create_image(
         "gbuffer depth",
-        ImageDesc::new_2d(DEPTH_FORMAT, extent)
+        ImageDesc::new_2d(depth, extent)
             .usage(vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT)
             .aspect(vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL),
     );

@@ -18,10 +18,7 @@ use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::memory::{Image, ImageDesc};
-use crate::passes::{
-    gbuffer::{self, GBuffer},
-    FrameBuffers,
-};
+use crate::passes::{gbuffer::GBuffer, FrameBuffers};
 use crate::pipeline;
 use crate::shaders::shared::{
     MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_STEP_LEVELS, STENCIL_GEOMETRY, STEP_INPUT_LIT,
@@ -55,6 +52,8 @@ pub struct ShadingPass {
     pipelines: Vec<(Variant, vk::Pipeline)>,
     /// The shaded colour and step index, sized to the output.
     pub shaded: Image,
+    /// The G-buffer's depth format (its stencil test).
+    depth_format: vk::Format,
 }
 
 impl ShadingPass {
@@ -79,6 +78,7 @@ impl ShadingPass {
             layout: vk::PipelineLayout::null(),
             pipelines: Vec::new(),
             shaded: create_image(ctx, gbuffer.shading.desc.extent)?,
+            depth_format: gbuffer.depth.desc.format,
         };
         // Every handle above is destroyed by `destroy` if a later step fails.
         let built = (|| {
@@ -101,7 +101,8 @@ impl ShadingPass {
     pub fn prepare(&mut self, device: &ash::Device, variant: Variant) -> Result<()> {
         let key = variant.key();
         if !self.pipelines.iter().any(|(v, _)| *v == key) {
-            let pipeline = create_pipeline(device, self.layout, &key.constants())?;
+            let depth = self.depth_format;
+            let pipeline = create_pipeline(device, self.layout, &key.constants(), depth)?;
             self.pipelines.push((key, pipeline));
         }
         Ok(())
@@ -213,6 +214,7 @@ fn create_pipeline(
     device: &ash::Device,
     layout: vk::PipelineLayout,
     constants: &[u32; 5],
+    depth_format: vk::Format,
 ) -> Result<vk::Pipeline> {
     let entries: Vec<_> = (0..constants.len() as u32)
         .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
@@ -229,7 +231,7 @@ fn create_pipeline(
             vertex_attributes: &[],
             color_formats: &[SHADED_FORMAT],
             depth: Some(pipeline::DepthStencil {
-                format: gbuffer::DEPTH_FORMAT,
+                format: depth_format,
                 depth_test: false,
                 stencil: Some(pipeline::StencilTest {
                     compare_mask: STENCIL_GEOMETRY,
