@@ -4,7 +4,8 @@
 // specialization constant MODE):
 //
 // CLASSES_MASK: the ink mask, one R32_UINT texel per 8 x 4 block of pixels, bit ry * 8 + rx set
-//   where pixel (8 bx + rx, 4 by + ry) carries a line of any type (EDGE_LINES).
+//   where pixel (8 bx + rx, 4 by + ry) carries a line of any type (EDGE_LINES): of the tiles the
+//   edge pass listed (the others' flags are 0, and the pass clears the mask first).
 // CLASSES_RUNS: one invocation per row of the mask: the runs of consecutive blocks with an
 //   inked pixel at most `radius` pixels away in x and in y (radius <= LINE_MASK_HEIGHT, so the
 //   3 x 3 blocks around a block hold every such pixel), appended to the runs buffer and counted
@@ -27,6 +28,8 @@ layout(set = 0, binding = 2, std430) buffer Runs {
     uvec2 runs[];
 };
 layout(push_constant) uniform Push { uint radius; };
+#define EDGE_TILES_BINDING 3
+#include "edge_tiles.glsl"
 
 // The three mask texels of column x around `row`, the rows within `radius` of the row's
 // block kept from the texels above and below, ORed (0 outside the mask).
@@ -42,9 +45,9 @@ uint column(int x, int row, ivec2 size, uint above, uint below) {
 
 void main() {
     if (MODE == CLASSES_MASK) {
-        ivec2 texel = ivec2(gl_GlobalInvocationID.xy);
+        ivec2 texel = listed_mask_texel();
         ivec2 size = imageSize(mask);
-        if (any(greaterThanEqual(texel, size))) {
+        if (texel.x < 0 || any(greaterThanEqual(texel, size))) {
             return;
         }
         ivec2 extent = imageSize(edges);

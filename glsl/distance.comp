@@ -28,6 +28,8 @@ layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D source;  // flags,
 layout(set = 0, binding = 2, r32ui) uniform writeonly uimage2D target;
 layout(set = 0, binding = 3, r8) uniform readonly image2D centres;  // glsl/contour.frag
 layout(push_constant) uniform Push { int step; };
+#define EDGE_TILES_BINDING 4
+#include "edge_tiles.glsl"
 
 const uint NO_SEED = 0xFFFFFFFFu;
 
@@ -49,11 +51,19 @@ ivec2 unpack_seed(uint seed) {
 void main() {
     ivec2 texel = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = imageSize(target);
-    if (any(greaterThanEqual(texel, size))) {
+    if (any(greaterThanEqual(texel, size)) && !(MODE == DISTANCE_MASK && SOURCE == SEED_FLAGS)) {
         return;
     }
     ivec2 extent = ivec2(frame.extent);
     if (MODE == DISTANCE_MASK) {
+        if (SOURCE == SEED_FLAGS) {
+            // Of the tiles the edge pass listed: the others' flags are 0, and the pass clears
+            // the mask first.
+            texel = listed_mask_texel();
+            if (texel.x < 0 || any(greaterThanEqual(texel, size))) {
+                return;
+            }
+        }
         uint bits = 0u;
         for (int ry = 0; ry < 4; ++ry) {
             for (int rx = 0; rx < 8; ++rx) {

@@ -17,12 +17,16 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D gbuffer_lines;
 layout(set = 0, binding = 2, r32f) uniform readonly image2D gbuffer_view_depth;
 layout(set = 0, binding = 3, r32ui) uniform writeonly uimage2D edges;
-// A VkDispatchIndirectCommand (the tiles listed, 1, 1) and a pad, then the tiles: x | y << 16.
+// The tile list (EDGE_TILES_HEADER in glsl/shared.h).
 layout(set = 0, binding = 4, std430) buffer Tiles {
     uint groups_x;
     uint groups_y;
     uint groups_z;
     uint pad;
+    uint mask_groups_x;
+    uint mask_groups_y;
+    uint mask_groups_z;
+    uint mask_pad;
     uint tiles[];
 };
 
@@ -114,6 +118,9 @@ void list_tile(ivec2 tile) {
         uint i = atomicAdd(groups_x, 1u);
         if (i < tiles.length()) {
             tiles[i] = uint(tile.x) | (uint(tile.y) << 16);
+        }
+        if (i % uint(EDGE_TILES_PER_MASK_GROUP) == 0u) {
+            atomicAdd(mask_groups_x, 1u);
         }
     }
 }

@@ -70,6 +70,11 @@
 // covers, listed; then the flags of the listed tiles, one workgroup a tile.
 #define EDGES_TILES 0u
 #define EDGES_FLAGS 1u
+// The edge pass's tile list (src/passes/edges.rs): the flags' VkDispatchIndirectCommand (its x
+// the tiles listed) and a pad, the line masks' (one workgroup per EDGE_TILES_PER_MASK_GROUP
+// tiles, two mask texels a tile) and a pad, then the tiles, x | y << 16.
+#define EDGE_TILES_HEADER 8
+#define EDGE_TILES_PER_MASK_GROUP 32
 #define DISTANCE_GROUP_SIZE 8
 // The silk ground (glsl/ground.comp), one R32_UINT a pixel: bits 0-11 the weave's brightness
 // over GROUND_BRIGHTNESS_MAX, 12-21 the ageing's depth (0 to 1: the tint from white to

@@ -597,11 +597,11 @@ impl Renderer {
             renderer.contours.insert(ContourPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
         let distance = renderer.distance.insert(DistancePass::new(
             &ctx,
-            edges.edges(),
+            edges,
             &contours.centres,
             uniforms_raw,
         )?);
-        let classes = renderer.classes.insert(ClassesPass::new(&ctx, edges.edges())?);
+        let classes = renderer.classes.insert(ClassesPass::new(&ctx, edges)?);
         let silk = renderer.silk.insert(SilkImage::load(&ctx, desc.style.silk.image.as_deref())?);
         let ground = renderer.ground.insert(GroundPass::new(&ctx, desc.extent, uniforms_raw)?);
         let inputs = CompositeInputs {
@@ -1138,8 +1138,8 @@ impl Renderer {
             s.replace_image(ctx, images.shaded, &g.images, buffers);
             e.replace_images(ctx, images.edges, &g.images, buffers);
             k.replace_images(ctx, images.contours, &g.images, uniforms);
-            d.replace_images(ctx, images.distance, e.edges(), &k.centres, uniforms);
-            classes.replace_images(ctx, images.classes, e.edges());
+            d.replace_images(ctx, images.distance, e, &k.centres, uniforms);
+            classes.replace_images(ctx, images.classes, e);
             ground.replace_image(ctx, images.ground, uniforms);
             self.write_composite_set();
         } else {
@@ -1413,7 +1413,7 @@ impl Renderer {
         contours.record(device, cmd, lines);
         timestamp(4);
         let steps = distance::steps(self.style.distance_reach(self.extent.height));
-        distance.record(device, cmd, edges.edges(), seeds, &steps);
+        distance.record(device, cmd, edges, seeds, &steps);
         timestamp(5);
         let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
         sync::image_barrier(
@@ -1429,7 +1429,7 @@ impl Renderer {
         let variant = self.composite_variant(self.view, &self.style, self.extent, per_material);
         // The composite's classes are part of its time.
         if variant.classified() {
-            classes.record(device, cmd, edges.edges(), variant.reach());
+            classes.record(device, cmd, edges, variant.reach());
         }
         let depth = &gbuffer.images.depth;
         let runs = classes.runs();

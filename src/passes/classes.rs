@@ -30,6 +30,7 @@ use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::distance::mask_extent;
+use crate::passes::edges::{EdgePass, MASK_DISPATCH};
 use crate::pipeline::ComputeKernel;
 use crate::shaders::shared::{
     CLASSES_GROUP_SIZE, CLASSES_MASK, CLASSES_ROWS_PER_GROUP, CLASSES_RUNS, STENCIL_GEOMETRY,
@@ -44,10 +45,11 @@ pub const MASK_FORMAT: vk::Format = vk::Format::R32_UINT;
 /// The bytes before the runs: a `VkDrawIndirectCommand`.
 const HEADER_BYTES: u64 = 16;
 
-const BINDINGS: [descriptors::Binding; 3] = [
+const BINDINGS: [descriptors::Binding; 4] = [
     (0, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (2, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (3, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
 ];
 
 /// The pass.
@@ -77,7 +79,7 @@ impl ClassImages {
 /// failure, nothing is left behind.
 pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<ClassImages> {
     let blocks = mask_extent(extent);
-    let usage = vk::ImageUsageFlags::STORAGE;
+    let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_DST;
     let mask = ctx.create_image("ink mask", ImageDesc::new_2d(MASK_FORMAT, blocks).usage(usage))?;
     // A row has at most one run per two blocks (a run, then a gap).
     let runs = u64::from(blocks.height) * u64::from(blocks.width.div_ceil(2)) * 8;
@@ -115,10 +117,10 @@ pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<ClassImages>
 }
 
 impl ClassesPass {
-    /// Creates the pass reading the edge flags `edges`.
-    pub fn new(ctx: &Context, edges: &Image) -> Result<Self> {
+    /// Creates the pass reading the edge pass's flags and tiles.
+    pub fn new(ctx: &Context, edges: &EdgePass) -> Result<Self> {
         ctx.require_format(MASK_FORMAT, vk::FormatFeatureFlags::STORAGE_IMAGE, "the ink mask")?;
-        let images = create_images(ctx, edges.desc.extent)?;
+        let images = create_images(ctx, edges.edges().desc.extent)?;
         let constants = [CLASSES_MASK, CLASSES_RUNS];
         match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 4, spirv::CLASSES_COMP, &constants) {
             Ok(kernel) => {
@@ -133,14 +135,15 @@ impl ClassesPass {
         }
     }
 
-    fn write_set(&self, device: &ash::Device, edges: &Image) {
+    fn write_set(&self, device: &ash::Device, edges: &EdgePass) {
         descriptors::write(
             device,
             self.kernel.sets[0],
             &[
-                (0, Resource::StorageImage(edges.view)),
+                (0, Resource::StorageImage(edges.edges().view)),
                 (1, Resource::StorageImage(self.images.mask.view)),
                 (2, Resource::StorageBuffer(self.images.runs.raw)),
+                (3, Resource::StorageBuffer(edges.tiles())),
             ],
         );
     }
@@ -153,17 +156,26 @@ impl ClassesPass {
     /// Replaces the images with `images` (from [`create_images`], of the new edge flags'
     /// size), destroys the old ones and reads `edges` from now on. The GPU must be done with
     /// the old ones.
-    pub fn replace_images(&mut self, ctx: &Context, images: ClassImages, edges: &Image) {
+    pub fn replace_images(&mut self, ctx: &Context, images: ClassImages, edges: &EdgePass) {
         std::mem::replace(&mut self.images, images).destroy(ctx);
         self.write_set(ctx.device(), edges);
     }
 
-    /// Records the mask and the runs of blocks with a line at most `reach` pixels away (1 to
-    /// `LINE_MASK_HEIGHT`), from `edges` (written by the edge pass). Leaves the runs ready
-    /// for the composite's indirect draw and vertex reads.
-    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, edges: &Image, reach: u32) {
+    /// Records the mask (of the tiles the edge pass listed) and the runs of blocks with a line
+    /// at most `reach` pixels away (1 to `LINE_MASK_HEIGHT`), from the flags of `edges` (whose
+    /// pass ran this frame). Leaves the runs ready for the composite's indirect draw and
+    /// vertex reads.
+    pub fn record(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        edges: &EdgePass,
+        reach: u32,
+    ) {
         let ClassImages { mask, runs } = &self.images;
-        let extent = edges.desc.extent;
+        let extent = edges.edges().desc.extent;
+        let tiles = edges.tiles();
+        let edges = edges.edges();
         let general = vk::ImageLayout::GENERAL;
         let barrier = |image: &Image, src: Access, dst: Access| {
             sync::image_barrier_info(image.raw, image.range(), src, dst, general, general)
@@ -174,8 +186,19 @@ impl ClassesPass {
             cmd,
             &[
                 barrier(edges, Access::COMPUTE_WRITE, Access::COMPUTE_READ),
-                barrier(mask, Access::COMPUTE_READ, Access::COMPUTE_WRITE),
+                barrier(mask, Access::COMPUTE_READ, Access::TRANSFER_WRITE),
             ],
+        );
+        // Only the listed tiles' texels are written: the rest are 0.
+        // SAFETY: a command buffer in the recording state; the image is ours, in GENERAL.
+        unsafe {
+            let zero = vk::ClearColorValue { uint32: [0; 4] };
+            device.cmd_clear_color_image(cmd, mask.raw, general, &zero, &[mask.range()]);
+        }
+        sync::image_barriers(
+            device,
+            cmd,
+            &[barrier(mask, Access::TRANSFER_WRITE, Access::COMPUTE_WRITE)],
         );
         // The previous frame's draw has read the runs before the count starts again at 0.
         sync::memory_barrier(device, cmd, run_reads, Access::TRANSFER_WRITE);
@@ -192,7 +215,8 @@ impl ClassesPass {
             Access::COMPUTE_READ.and(Access::COMPUTE_WRITE),
         );
         let group = CLASSES_GROUP_SIZE;
-        self.kernel.dispatch(device, cmd, (0, 0), &[], mask_extent(extent), group);
+        let listed = (tiles, MASK_DISPATCH);
+        self.kernel.dispatch_indirect(device, cmd, (0, 0), listed);
         sync::image_barriers(
             device,
             cmd,

@@ -24,6 +24,7 @@ use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::Result;
 use crate::memory::{Image, ImageDesc};
+use crate::passes::edges::{EdgePass, MASK_DISPATCH};
 use crate::pipeline::ComputeKernel;
 use crate::shaders::shared::{
     DISTANCE_FLOOD, DISTANCE_GROUP_SIZE, DISTANCE_MASK, DISTANCE_SEED, DISTANCE_SOURCE_SHIFT,
@@ -38,11 +39,12 @@ pub const SEEDS_FORMAT: vk::Format = vk::Format::R32_UINT;
 /// A texel with no seed within reach.
 pub const NO_SEED: u32 = u32::MAX;
 
-const BINDINGS: [descriptors::Binding; 4] = [
+const BINDINGS: [descriptors::Binding; 5] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+    (4, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
 ];
 
 /// Where the line mask comes from.
@@ -110,11 +112,11 @@ pub struct DistancePass {
 }
 
 impl DistancePass {
-    /// Creates the pass reading the edge flags `edges` or the centre-line mask `centres`, and
-    /// the frame uniforms.
+    /// Creates the pass reading the edge pass's flags and tiles or the centre-line mask
+    /// `centres`, and the frame uniforms.
     pub fn new(
         ctx: &Context,
-        edges: &Image,
+        edges: &EdgePass,
         centres: &Image,
         frame_uniforms: vk::Buffer,
     ) -> Result<Self> {
@@ -123,7 +125,7 @@ impl DistancePass {
             vk::FormatFeatureFlags::STORAGE_IMAGE,
             "the distance field",
         )?;
-        let images = create_images(ctx, edges.desc.extent)?;
+        let images = create_images(ctx, edges.edges().desc.extent)?;
         // The push constant is the flood's step.
         let spirv = spirv::DISTANCE_COMP;
         match ComputeKernel::new(ctx.device(), &BINDINGS, 5, 4, spirv, &SPECIALIZATIONS) {
@@ -153,13 +155,13 @@ impl DistancePass {
     fn write_sets(
         &self,
         device: &ash::Device,
-        edges: &Image,
+        edges: &EdgePass,
         centres: &Image,
         frame_uniforms: vk::Buffer,
     ) {
         let DistanceImages { mask, seeds, scratch } = &self.images;
         let pairs = [
-            (edges.view, mask.view),
+            (edges.edges().view, mask.view),
             (mask.view, seeds.view),
             (mask.view, scratch.view),
             (seeds.view, scratch.view),
@@ -174,6 +176,7 @@ impl DistancePass {
                     (1, Resource::StorageImage(source)),
                     (2, Resource::StorageImage(target)),
                     (3, Resource::StorageImage(centres.view)),
+                    (4, Resource::StorageBuffer(edges.tiles())),
                 ],
             );
         }
@@ -186,7 +189,7 @@ impl DistancePass {
         &mut self,
         ctx: &Context,
         images: DistanceImages,
-        edges: &Image,
+        edges: &EdgePass,
         centres: &Image,
         frame_uniforms: vk::Buffer,
     ) {
@@ -195,15 +198,15 @@ impl DistancePass {
     }
 
     /// Records the mask, the seeds and the floods of `steps` (see [`steps`]; nothing when
-    /// empty), from `from`. The edge flags (`edges`) must be written before a barrier to
-    /// compute reads (the edge pass's barrier covers fragment reads; this one adds its own);
-    /// the centre lines are ready for compute reads (the contour pass leaves them so). Leaves
-    /// the mask and the seeds ready for fragment reads.
+    /// empty), from `from`: the flags of the tiles `edges` listed (its pass ran this frame:
+    /// its barriers cover fragment reads of the flags, this pass adds its own) or the centre
+    /// lines (ready for compute reads: the contour pass leaves them so). Leaves the mask and
+    /// the seeds ready for fragment reads.
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
-        edges: &Image,
+        edge_pass: &EdgePass,
         from: Seeds,
         steps: &[i32],
     ) {
@@ -211,6 +214,7 @@ impl DistancePass {
             return;
         }
         let DistanceImages { mask, seeds, scratch } = &self.images;
+        let edges = edge_pass.edges();
         let extent = edges.desc.extent;
         let image_barrier = |image: &Image, src: Access, dst: Access| {
             sync::image_barrier_info(
@@ -226,23 +230,38 @@ impl DistancePass {
             Access::FRAGMENT_READ.and(Access::TRANSFER_READ).and(Access::COMPUTE_READ);
         let mut barriers = vec![image_barrier(mask, earlier_reads, Access::COMPUTE_WRITE)];
         if from == Seeds::Flags {
+            // The listed tiles' texels are written, the others cleared.
+            barriers[0] = image_barrier(mask, earlier_reads, Access::TRANSFER_WRITE);
             barriers.push(image_barrier(edges, Access::COMPUTE_WRITE, Access::COMPUTE_READ));
         }
         sync::image_barriers(device, cmd, &barriers);
+        if from == Seeds::Flags {
+            let general = vk::ImageLayout::GENERAL;
+            let zero = vk::ClearColorValue { uint32: [0; 4] };
+            // SAFETY: a command buffer in the recording state; the image is ours, in GENERAL.
+            unsafe { device.cmd_clear_color_image(cmd, mask.raw, general, &zero, &[mask.range()]) };
+            sync::image_barriers(
+                device,
+                cmd,
+                &[image_barrier(mask, Access::TRANSFER_WRITE, Access::COMPUTE_WRITE)],
+            );
+        }
         let mask_pipeline = match from {
             Seeds::Flags => 0,
             Seeds::Centres => 1,
         };
         let group = DISTANCE_GROUP_SIZE;
         let quarter = seeds_extent(extent);
-        self.kernel.dispatch(
-            device,
-            cmd,
-            (mask_pipeline, MASK_SET),
-            &[],
-            mask_extent(extent),
-            group,
-        );
+        match from {
+            Seeds::Flags => {
+                let listed = (edge_pass.tiles(), MASK_DISPATCH);
+                self.kernel.dispatch_indirect(device, cmd, (mask_pipeline, MASK_SET), listed);
+            }
+            Seeds::Centres => {
+                let set = (mask_pipeline, MASK_SET);
+                self.kernel.dispatch(device, cmd, set, &[], mask_extent(extent), group);
+            }
+        }
         // The seeds go where the floods' alternation ends in `seeds`.
         let mut in_seeds = steps.len() % 2 == 0;
         let (set, first) = if in_seeds { (1, seeds) } else { (2, scratch) };
@@ -310,7 +329,9 @@ impl DistanceImages {
 /// Creates the images for outputs of `extent`, all in `GENERAL` (so the composite may read
 /// them even on frames that skip the pass); on failure, none is left behind.
 pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<DistanceImages> {
-    let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
+    let usage = vk::ImageUsageFlags::STORAGE
+        | vk::ImageUsageFlags::TRANSFER_SRC
+        | vk::ImageUsageFlags::TRANSFER_DST;
     let create =
         |name, extent| ctx.create_image(name, ImageDesc::new_2d(SEEDS_FORMAT, extent).usage(usage));
     let mask = create("distance line mask", mask_extent(extent))?;

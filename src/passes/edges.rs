@@ -18,7 +18,7 @@ use crate::error::Result;
 use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::{gbuffer::GBuffer, FrameBuffers};
 use crate::pipeline::ComputeKernel;
-use crate::shaders::shared::{EDGES_FLAGS, EDGES_TILES, EDGE_GROUP_SIZE};
+use crate::shaders::shared::{EDGES_FLAGS, EDGES_TILES, EDGE_GROUP_SIZE, EDGE_TILES_HEADER};
 use crate::shaders::spirv;
 use crate::sync::{self, Access};
 use gpu_allocator::MemoryLocation;
@@ -34,8 +34,13 @@ const BINDINGS: [descriptors::Binding; 5] = [
     (4, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
 ];
 
-/// The bytes before the tiles: a `VkDispatchIndirectCommand` and a pad.
-const HEADER_BYTES: u64 = 16;
+/// The bytes before the tiles (`EDGE_TILES_HEADER` words): the flags' dispatch and the line
+/// masks' ([`MASK_DISPATCH`]), each a `VkDispatchIndirectCommand` and a pad.
+const HEADER_BYTES: u64 = EDGE_TILES_HEADER as u64 * 4;
+
+/// Where in [`EdgePass::tiles`] the line masks' indirect dispatch is: one workgroup of 64
+/// invocations per `EDGE_TILES_PER_MASK_GROUP` listed tiles (`glsl/edge_tiles.glsl`).
+pub const MASK_DISPATCH: u64 = 16;
 
 /// The edge-detection pass.
 pub struct EdgePass {
@@ -86,6 +91,13 @@ impl EdgePass {
     /// The per-pixel line flags.
     pub fn edges(&self) -> &Image {
         &self.images.edges
+    }
+
+    /// The tiles the model covers, as the frame's edge pass listed them (`glsl/shared.h`'s
+    /// `EDGE_TILES_HEADER`), ready for indirect dispatches and compute reads after it; the
+    /// next frame's pass waits for those before it lists again.
+    pub fn tiles(&self) -> vk::Buffer {
+        self.images.tiles.raw
     }
 
     fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, buffers: FrameBuffers) {
@@ -143,7 +155,7 @@ impl EdgePass {
         // The list starts again at 0 tiles once the previous frame's dispatch has read it.
         let list_reads = Access::INDIRECT_READ.and(Access::COMPUTE_READ);
         sync::memory_barrier(device, cmd, list_reads, Access::TRANSFER_WRITE);
-        let command = [0u32, 1, 1, 0];
+        let command = [0u32, 1, 1, 0, 0, 1, 1, 0];
         let zero = vk::ClearColorValue { uint32: [0; 4] };
         // SAFETY: a command buffer in the recording state; the buffer and image are ours.
         unsafe {
@@ -169,6 +181,8 @@ impl EdgePass {
         self.kernel.dispatch(device, cmd, (0, 0), &[], tile_grid(extent), EDGE_GROUP_SIZE);
         sync::memory_barrier(device, cmd, Access::COMPUTE_WRITE, list_reads);
         self.kernel.dispatch_indirect(device, cmd, (1, 0), (tiles.raw, 0));
+        // The list is read again by the line masks' dispatches (the flags' binds it writable).
+        sync::memory_barrier(device, cmd, Access::COMPUTE_WRITE, list_reads);
         sync::image_barrier(
             device,
             cmd,
@@ -208,10 +222,25 @@ pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<EdgeImages> 
     let usage = vk::BufferUsageFlags::STORAGE_BUFFER
         | vk::BufferUsageFlags::INDIRECT_BUFFER
         | vk::BufferUsageFlags::TRANSFER_DST;
-    match ctx.create_buffer("edge tiles", bytes, usage, MemoryLocation::GpuOnly) {
-        Ok(tiles) => Ok(EdgeImages { edges, tiles }),
+    let tiles = match ctx.create_buffer("edge tiles", bytes, usage, MemoryLocation::GpuOnly) {
+        Ok(tiles) => tiles,
         Err(e) => {
             ctx.destroy_image(edges);
+            return Err(e);
+        }
+    };
+    let images = EdgeImages { edges, tiles };
+    // No tiles until the pass first runs: a dispatch over the list is then empty.
+    let zeroed = ctx.submit_once(|cmd| {
+        // SAFETY: a command buffer in the recording state; the buffer is ours.
+        unsafe { ctx.device().cmd_fill_buffer(cmd, images.tiles.raw, 0, vk::WHOLE_SIZE, 0) };
+        let reads = Access::INDIRECT_READ.and(Access::COMPUTE_READ);
+        sync::memory_barrier(ctx.device(), cmd, Access::TRANSFER_WRITE, reads);
+    });
+    match zeroed {
+        Ok(()) => Ok(images),
+        Err(e) => {
+            images.destroy(ctx);
             Err(e)
         }
     }
