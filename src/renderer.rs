@@ -1433,7 +1433,9 @@ impl Renderer {
         }
         let depth = &gbuffer.images.depth;
         let runs = classes.runs();
-        composite.record(device, cmd, (target.view, target.extent), variant, depth, runs);
+        let target_view = (target.view, target.extent);
+        let paper = [frame.paper[0], frame.paper[1], frame.paper[2]];
+        composite.record(device, cmd, target_view, variant, (depth, runs), paper);
         sync::image_barrier(
             device,
             cmd,

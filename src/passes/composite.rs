@@ -530,7 +530,9 @@ impl CompositePass {
     /// pipelines of `variant` (prepared with [`CompositePass::prepare`]; an unprepared one falls
     /// back to the first prepared). A classified variant draws `runs` (the classes pass's, ready
     /// for the draw) into the stencil of `depth` (the G-buffer's, read-only after the shading
-    /// pass's test), then each class where the stencil says.
+    /// pass's test), then each class where the stencil says; where the ground is one colour
+    /// (`paper`, linear, for the paper colour: see [`CompositePass::flat_ground`]), the
+    /// target is cleared to it instead of drawing the ground's class.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
@@ -538,8 +540,8 @@ impl CompositePass {
         cmd: vk::CommandBuffer,
         (target_view, extent): (vk::ImageView, vk::Extent2D),
         variant: Variant,
-        depth: &Image,
-        runs: vk::Buffer,
+        (depth, runs): (&Image, vk::Buffer),
+        paper: [f32; 3],
     ) {
         let pipeline_of = |variant: Variant| {
             self.pipelines
@@ -566,10 +568,12 @@ impl CompositePass {
             vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
             layout,
         );
+        let flat = self.flat_ground(variant, paper);
         let color = vk::RenderingAttachmentInfo::default()
             .image_view(target_view)
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::DONT_CARE)
+            .load_op(flat.map_or(vk::AttachmentLoadOp::DONT_CARE, |_| vk::AttachmentLoadOp::CLEAR))
+            .clear_value(vk::ClearValue { color: flat.unwrap_or_default() })
             .store_op(vk::AttachmentStoreOp::STORE);
         let stencil = vk::RenderingAttachmentInfo::default()
             .image_view(depth.view)
@@ -592,11 +596,29 @@ impl CompositePass {
             device.cmd_bind_pipeline(cmd, point, self.mark);
             device.cmd_draw_indirect(cmd, runs, 0, 1, 16);
             for class in Class::DRAWN {
+                if class == Class::Ground && flat.is_some() {
+                    continue;
+                }
                 device.cmd_bind_pipeline(cmd, point, pipeline_of(variant.class(class)));
                 device.cmd_draw(cmd, 3, 1, 0, 0);
             }
             device.cmd_end_rendering(cmd);
         }
+    }
+
+    /// The colour the ground's class of `variant` draws when it is one colour: the paper
+    /// (`paper`, linear) without silk or in the lines view, nothing on a transparent ground.
+    /// Only for sRGB targets, which encode a clear value as they encode the shader's output;
+    /// `None` otherwise (the class is drawn).
+    pub fn flat_ground(&self, variant: Variant, paper: [f32; 3]) -> Option<vk::ClearColorValue> {
+        let [r, g, b] = paper;
+        let flat = match variant.view {
+            View::Lines => Some([r, g, b, 1.0]),
+            View::Final if variant.layers.transparent => Some([0.0; 4]),
+            View::Final if variant.layers.silk == SilkLayer::None => Some([r, g, b, 1.0]),
+            _ => None,
+        };
+        flat.filter(|_| is_srgb(self.target_format)).map(|float32| vk::ClearColorValue { float32 })
     }
 
     /// Destroys everything the pass created. The GPU must be done with it.
