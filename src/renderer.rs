@@ -44,7 +44,7 @@ use crate::gpu_types::{bytes_of, slice_bytes, FrameUniforms, MaterialStyle};
 use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::classes::{self, ClassImages, ClassesPass};
 use crate::passes::composite::{
-    ink_radius, water_radius, CompositeInputs, CompositePass, Layers, Variant,
+    ink_radius, water_radius, CompositeInputs, CompositePass, GroundCopy, Layers, Variant,
 };
 pub use crate::passes::composite::{line_colors, step_color, View};
 use crate::passes::contours::{self, ContourPass, EdgeRecords};
@@ -364,6 +364,9 @@ impl SilkImage {
 /// The offscreen target of [`Renderer::render`], kept between frames of one size.
 struct Offscreen {
     target: Image,
+    /// The ground as the composite paints it, copied into `target` before each frame's
+    /// composite (see [`GroundCopy`]).
+    ground: Image,
     readback: Buffer,
     pool: vk::CommandPool,
     cmd: vk::CommandBuffer,
@@ -1297,6 +1300,23 @@ impl Renderer {
         target: &Target,
         camera: &Camera,
     ) -> Result<FrameId> {
+        // SAFETY: the caller's contract.
+        unsafe { self.record_into(cmd, target, camera, None) }
+    }
+
+    /// [`Renderer::record`], with the ground copied from `ground` into `target` (which then
+    /// has `TRANSFER_DST` usage) instead of drawn, where the style paints one (the offscreen
+    /// target of [`Renderer::render`]).
+    ///
+    /// # Safety
+    /// As [`Renderer::record`].
+    unsafe fn record_into(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        target: &Target,
+        camera: &Camera,
+        painted_ground: Option<GroundCopy>,
+    ) -> Result<FrameId> {
         camera.validate()?;
         if target.extent != self.extent {
             return Err(Error::invalid(
@@ -1434,8 +1454,8 @@ impl Renderer {
         let depth = &gbuffer.images.depth;
         let runs = classes.runs();
         let target_view = (target.view, target.extent);
-        let paper = [frame.paper[0], frame.paper[1], frame.paper[2]];
-        composite.record(device, cmd, target_view, variant, (depth, runs), paper);
+        let painted = painted_ground.map(|g| (g, target.image));
+        composite.record(device, cmd, target_view, variant, (depth, runs), &frame, painted);
         sync::image_barrier(
             device,
             cmd,
@@ -1460,6 +1480,10 @@ impl Renderer {
         }
         if self.offscreen.is_none() {
             self.offscreen = Some(create_offscreen(&self.ctx, self.extent)?);
+            // A new image, maybe with an old one's handle: not painted yet.
+            if let Some(composite) = &self.composite {
+                composite.forget_ground();
+            }
         }
         let Some(offscreen) = &self.offscreen else {
             return Err(Error::invalid("renderer", "no offscreen target"));
@@ -1471,6 +1495,7 @@ impl Renderer {
             offscreen.cmd,
             offscreen.fence,
         );
+        let ground = GroundCopy { image: offscreen.ground.raw, view: offscreen.ground.view };
         let ctx = self.ctx.clone();
         let device = ctx.device();
         let vk::Extent2D { width, height } = self.extent;
@@ -1492,7 +1517,7 @@ impl Renderer {
             let begin = vk::CommandBufferBeginInfo::default()
                 .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
             device.begin_command_buffer(cmd, &begin).vk("vkBeginCommandBuffer")?;
-            let recorded = self.record(cmd, &target, camera);
+            let recorded = self.record_into(cmd, &target, camera, Some(ground));
             if recorded.is_ok() {
                 let region = vk::BufferImageCopy::default()
                     .image_subresource(
@@ -2011,11 +2036,19 @@ fn create_offscreen(ctx: &Context, extent: vk::Extent2D) -> Result<Offscreen> {
         vk::FormatFeatureFlags::COLOR_ATTACHMENT | vk::FormatFeatureFlags::TRANSFER_SRC,
         "the offscreen target",
     )?;
-    let target = ctx.create_image(
-        "offscreen target",
-        ImageDesc::new_2d(vk::Format::R8G8B8A8_SRGB, extent)
-            .usage(vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC),
-    )?;
+    let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
+        | vk::ImageUsageFlags::TRANSFER_SRC
+        | vk::ImageUsageFlags::TRANSFER_DST;
+    let desc = ImageDesc::new_2d(vk::Format::R8G8B8A8_SRGB, extent).usage(usage);
+    let target = ctx.create_image("offscreen target", desc)?;
+    let ground =
+        match crate::passes::composite::create_ground(ctx, vk::Format::R8G8B8A8_SRGB, extent) {
+            Ok(ground) => ground,
+            Err(e) => {
+                ctx.destroy_image(target);
+                return Err(e);
+            }
+        };
     let size = extent.width as u64 * extent.height as u64 * 4;
     let readback = match ctx.create_buffer(
         "offscreen readback",
@@ -2026,6 +2059,7 @@ fn create_offscreen(ctx: &Context, extent: vk::Extent2D) -> Result<Offscreen> {
         Ok(b) => b,
         Err(e) => {
             ctx.destroy_image(target);
+            ctx.destroy_image(ground);
             return Err(e);
         }
     };
@@ -2053,10 +2087,11 @@ fn create_offscreen(ctx: &Context, extent: vk::Extent2D) -> Result<Offscreen> {
             }
         });
         match made {
-            Ok((pool, cmd, fence)) => Ok(Offscreen { target, readback, pool, cmd, fence }),
+            Ok((pool, cmd, fence)) => Ok(Offscreen { target, ground, readback, pool, cmd, fence }),
             Err(result) => {
                 ctx.destroy_buffer(readback);
                 ctx.destroy_image(target);
+                ctx.destroy_image(ground);
                 Err(Error::Vulkan { call: "offscreen command buffer", result })
             }
         }
@@ -2071,4 +2106,5 @@ fn destroy_offscreen(ctx: &Context, offscreen: Offscreen) {
     }
     ctx.destroy_buffer(offscreen.readback);
     ctx.destroy_image(offscreen.target);
+    ctx.destroy_image(offscreen.ground);
 }

@@ -69,3 +69,24 @@ fn wide_lines_a_wide_water_line_and_a_transparent_ground_draw_the_same_frame() {
     transparent.background = Background::Transparent;
     same_with_and_without_classes(transparent, View::Final, 320, 180, "transparent ground");
 }
+
+#[test]
+fn a_moved_camera_leaves_no_trace_of_the_frame_before() {
+    // The ground is painted once and copied under each frame: what the model covered in the
+    // first frame must be ground again in the second.
+    let ctx = common::context();
+    let (scene, _) = gongbi::default_scene::load().expect("the built-in scene");
+    let (width, height) = (240, 160);
+    let mut renderer = common::renderer(&ctx, &scene, width, height, Style::gongbi());
+    let first = Camera::framing_scene(&scene, width as f32 / height as f32).expect("a camera");
+    let mut second = first;
+    second.eye = first.target + glam::Quat::from_rotation_y(0.9) * (first.eye - first.target);
+    second.eye.x += 0.4 * (first.eye - first.target).length();
+    renderer.render(&first).unwrap();
+    let moved = renderer.render(&second).unwrap();
+    renderer.set_composite_classes(false).unwrap();
+    let whole = renderer.render(&second).unwrap();
+    let differing = moved.pixels().zip(whole.pixels()).filter(|(a, b)| a != b).count();
+    assert_eq!(differing, 0, "{differing} pixels differ after the camera moved");
+    common::assert_silent(&ctx.validation());
+}

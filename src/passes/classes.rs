@@ -242,7 +242,7 @@ impl ClassesPass {
 pub fn stencil_of(class: crate::passes::composite::Class) -> (u32, u32) {
     use crate::passes::composite::Class;
     match class {
-        Class::All => (0, 0),
+        Class::All | Class::Silk => (0, 0),
         Class::Near => (STENCIL_NEAR, STENCIL_NEAR),
         Class::Geometry => (STENCIL_NEAR | STENCIL_GEOMETRY, STENCIL_GEOMETRY),
         Class::Ground => (STENCIL_NEAR | STENCIL_GEOMETRY, 0),

@@ -8,7 +8,8 @@ use ash::vk;
 use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::Result;
-use crate::memory::Image;
+use crate::gpu_types::FrameUniforms;
+use crate::memory::{Image, ImageDesc};
 use crate::passes::{
     classes::ClassesPass, contours::ContourPass, distance::DistancePass, edges::EdgePass,
     gbuffer::GBuffer, ground::GroundPass, shading::ShadingPass,
@@ -16,6 +17,7 @@ use crate::passes::{
 use crate::pipeline;
 use crate::shaders::{shared, spirv};
 use crate::sync::{self, Access};
+use std::cell::Cell;
 
 /// What the composite shows: the painting or one channel of a pass (SPEC §2 "debug views").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -184,6 +186,9 @@ pub enum Class {
     Geometry,
     /// The ground's pixels with none: the silk alone.
     Ground,
+    /// The ground's colour on every pixel, without tests: the ground a composite that copies
+    /// it paints once ([`GroundCopy`]).
+    Silk,
 }
 
 impl Class {
@@ -195,7 +200,7 @@ impl Class {
         match self {
             Class::All | Class::Near => shared::CLASS_ALL,
             Class::Geometry => shared::CLASS_GEOMETRY,
-            Class::Ground => shared::CLASS_GROUND,
+            Class::Ground | Class::Silk => shared::CLASS_GROUND,
         }
     }
 }
@@ -318,6 +323,45 @@ const BINDINGS: [descriptors::Binding; 14] = [
     (13, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::VERTEX),
 ];
 
+/// An image of the target's format and size that the composite paints the ground into (the
+/// ground's class on every pixel), once for the style and size, and copies into targets that
+/// take copies, instead of drawing it every frame: its handles ([`create_ground`] makes it).
+/// It is in `TRANSFER_SRC_OPTIMAL` between frames.
+#[derive(Clone, Copy, Debug)]
+pub struct GroundCopy {
+    /// The image.
+    pub image: vk::Image,
+    /// Its colour view.
+    pub view: vk::ImageView,
+}
+
+/// Creates the image of a [`GroundCopy`] for targets of `format` and `extent`.
+pub fn create_ground(ctx: &Context, format: vk::Format, extent: vk::Extent2D) -> Result<Image> {
+    let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+    ctx.create_image("painted ground", ImageDesc::new_2d(format, extent).usage(usage))
+}
+
+/// What a painted ground is painted from: the variant, the frame's size, paper and silk, and
+/// the silk image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct GroundKey {
+    variant: Variant,
+    frame: [u32; 18],
+    silk: vk::ImageView,
+}
+
+impl GroundKey {
+    fn of(variant: Variant, frame: &FrameUniforms, silk: vk::ImageView) -> GroundKey {
+        let mut bits = [0u32; 18];
+        let values = frame.extent.iter().chain(&frame.paper).chain(&frame.silk);
+        let values = values.chain(&frame.silk_image).chain(&frame.silk_mean);
+        for (bit, value) in bits.iter_mut().zip(values) {
+            *bit = value.to_bits();
+        }
+        GroundKey { variant, frame: bits, silk }
+    }
+}
+
 /// Whether a format stores sRGB-encoded values (the hardware encodes on write).
 pub fn is_srgb(format: vk::Format) -> bool {
     matches!(
@@ -362,6 +406,10 @@ pub struct CompositePass {
     mark: vk::Pipeline,
     /// The G-buffer's depth format (the classes' stencil tests).
     depth_format: vk::Format,
+    /// The silk image the set binds (a ground painted from another is stale).
+    silk_view: Cell<vk::ImageView>,
+    /// The ground image last painted for a [`GroundCopy`], and what from.
+    ground_made: Cell<Option<(vk::Image, GroundKey)>>,
     /// The target format the pipeline was built for.
     pub target_format: vk::Format,
 }
@@ -386,6 +434,8 @@ impl CompositePass {
             pipelines: Vec::new(),
             mark: vk::Pipeline::null(),
             depth_format: inputs.gbuffer.depth.desc.format,
+            silk_view: Cell::new(vk::ImageView::null()),
+            ground_made: Cell::new(None),
             target_format,
         };
         let built = (|| {
@@ -431,7 +481,7 @@ impl CompositePass {
     /// drawn in classes.
     pub fn prepare(&mut self, device: &ash::Device, variant: Variant) -> Result<()> {
         if variant.classified() {
-            for class in Class::DRAWN {
+            for class in Class::DRAWN.into_iter().chain([Class::Silk]) {
                 self.prepare_one(device, variant.class(class))?;
             }
             return Ok(());
@@ -479,7 +529,7 @@ impl CompositePass {
                 vertex_bindings: &[],
                 vertex_attributes: &[],
                 color_formats: &[self.target_format],
-                depth: (variant.class != Class::All).then(|| {
+                depth: (!matches!(variant.class, Class::All | Class::Silk)).then(|| {
                     let (compare_mask, reference) =
                         crate::passes::classes::stencil_of(variant.class);
                     pipeline::DepthStencil {
@@ -524,6 +574,7 @@ impl CompositePass {
                 (13, Resource::StorageBuffer(inputs.classes.runs())),
             ],
         );
+        self.silk_view.set(inputs.silk.0);
     }
 
     /// Records the pass into `target_view` (in `COLOR_ATTACHMENT_OPTIMAL`) of `extent` with the
@@ -541,8 +592,10 @@ impl CompositePass {
         (target_view, extent): (vk::ImageView, vk::Extent2D),
         variant: Variant,
         (depth, runs): (&Image, vk::Buffer),
-        paper: [f32; 3],
+        frame: &FrameUniforms,
+        ground: Option<(GroundCopy, vk::Image)>,
     ) {
+        let paper = [frame.paper[0], frame.paper[1], frame.paper[2]];
         let pipeline_of = |variant: Variant| {
             self.pipelines
                 .iter()
@@ -569,10 +622,22 @@ impl CompositePass {
             layout,
         );
         let flat = self.flat_ground(variant, paper);
+        let copied = match ground {
+            Some((ground, target)) if flat.is_none() => {
+                self.copy_ground(device, cmd, (ground, target, extent), variant, frame, set);
+                true
+            }
+            _ => false,
+        };
+        let load = match (flat, copied) {
+            (Some(_), _) => vk::AttachmentLoadOp::CLEAR,
+            (None, true) => vk::AttachmentLoadOp::LOAD,
+            (None, false) => vk::AttachmentLoadOp::DONT_CARE,
+        };
         let color = vk::RenderingAttachmentInfo::default()
             .image_view(target_view)
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(flat.map_or(vk::AttachmentLoadOp::DONT_CARE, |_| vk::AttachmentLoadOp::CLEAR))
+            .load_op(load)
             .clear_value(vk::ClearValue { color: flat.unwrap_or_default() })
             .store_op(vk::AttachmentStoreOp::STORE);
         let stencil = vk::RenderingAttachmentInfo::default()
@@ -596,7 +661,7 @@ impl CompositePass {
             device.cmd_bind_pipeline(cmd, point, self.mark);
             device.cmd_draw_indirect(cmd, runs, 0, 1, 16);
             for class in Class::DRAWN {
-                if class == Class::Ground && flat.is_some() {
+                if class == Class::Ground && (flat.is_some() || copied) {
                     continue;
                 }
                 device.cmd_bind_pipeline(cmd, point, pipeline_of(variant.class(class)));
@@ -604,6 +669,104 @@ impl CompositePass {
             }
             device.cmd_end_rendering(cmd);
         }
+    }
+
+    /// Paints the ground of `variant` into `ground` if it is not painted from the same inputs
+    /// yet (the ground's class on every pixel), and copies it into `target` (in
+    /// `COLOR_ATTACHMENT_OPTIMAL` before and after).
+    fn copy_ground(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        (ground, target, extent): (GroundCopy, vk::Image, vk::Extent2D),
+        variant: Variant,
+        frame: &FrameUniforms,
+        set: vk::DescriptorSet,
+    ) {
+        let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
+        let key = GroundKey::of(variant, frame, self.silk_view.get());
+        if self.ground_made.get() != Some((ground.image, key)) {
+            let silk = self
+                .pipelines
+                .iter()
+                .find(|(v, _)| *v == variant.class(Class::Silk))
+                .map_or(vk::Pipeline::null(), |(_, p)| *p);
+            sync::image_barrier(
+                device,
+                cmd,
+                ground.image,
+                range,
+                Access::TRANSFER_READ,
+                Access::COLOR_ATTACHMENT_WRITE,
+                vk::ImageLayout::UNDEFINED,
+                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+            );
+            let painted = (ground.view, extent, None);
+            pipeline::draw_fullscreen(device, cmd, painted, None, silk, (self.layout, set));
+            sync::image_barrier(
+                device,
+                cmd,
+                ground.image,
+                range,
+                Access::COLOR_ATTACHMENT_WRITE,
+                Access::TRANSFER_READ,
+                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            );
+            self.ground_made.set(Some((ground.image, key)));
+        }
+        sync::image_barrier(
+            device,
+            cmd,
+            target,
+            range,
+            Access::COLOR_ATTACHMENT_WRITE,
+            Access::TRANSFER_WRITE,
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+        );
+        let layers = vk::ImageSubresourceLayers::default()
+            .aspect_mask(vk::ImageAspectFlags::COLOR)
+            .layer_count(1);
+        let region = vk::ImageCopy::default()
+            .src_subresource(layers)
+            .dst_subresource(layers)
+            .extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+        // SAFETY: a command buffer in the recording state; both images live, of `extent`, in
+        // the layouts named.
+        unsafe {
+            device.cmd_copy_image(
+                cmd,
+                ground.image,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                target,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &[region],
+            );
+        }
+        // The classes' draws load what the copy wrote.
+        let attachment = Access {
+            stage: vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
+            access: vk::AccessFlags2::from_raw(
+                vk::AccessFlags2::COLOR_ATTACHMENT_READ.as_raw()
+                    | vk::AccessFlags2::COLOR_ATTACHMENT_WRITE.as_raw(),
+            ),
+        };
+        sync::image_barrier(
+            device,
+            cmd,
+            target,
+            range,
+            Access::TRANSFER_WRITE,
+            attachment,
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+        );
+    }
+
+    /// Forgets the ground last painted (its image is about to be replaced).
+    pub fn forget_ground(&self) {
+        self.ground_made.set(None);
     }
 
     /// The colour the ground's class of `variant` draws when it is one colour: the paper
