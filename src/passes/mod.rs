@@ -1,7 +1,13 @@
 //! One file per pass of the frame, in frame order: G-buffer → stepped shading → edge detection
 //! (screen-space lines) → object-space contours (object-space lines) → distance field (when the
-//! style needs it) → composite, which also reads the silk ground (made when the size or the
-//! silk changes).
+//! style needs it) → the composite's classes (screen-space lines) → composite, which also reads
+//! the silk ground (made when the size or the silk changes).
+//!
+//! On a CPU driver a pixel pays for every branch of a shader and a dispatch for every
+//! invocation, so the passes after the G-buffer give each pixel only the work it needs: the
+//! G-buffer's stencil marks the model (the shading pass draws there only), the edge pass works
+//! on the tiles the model covers, and the composite draws its classes of pixels
+//! ([`classes`]) with their own pipelines.
 
 pub mod classes;
 pub mod composite;
