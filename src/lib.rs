@@ -108,6 +108,12 @@
 //! lights without fall-off in [`scene::PointLight`]. A style may carry its own light rig
 //! ([`style::StyleLights`]), which then lights the frame in place of the scene's lights.
 //!
+//! Files are untrusted input: every load reads only regular files (checked on the opened file)
+//! within the byte, triangle and texture-pixel limits of a [`LoadLimits`]
+//! ([`obj::load_obj_with_limits`]; [`obj::load_obj`] takes the defaults), each refusal one
+//! line naming the file and the limit. See [`files`]. The time a huge concave polygon takes to
+//! triangulate and a load's peak memory are not bounded yet (the README's "Untrusted input").
+//!
 //! The cargo feature `window` (on by default) adds `surface` and `swapchain`: a context
 //! that presents to a window (`Context::new_for_window`) and a swapchain with frames in
 //! flight, for the winit demo (`examples/demo`). A backend that draws into its own images
@@ -152,6 +158,7 @@ pub mod sync;
 pub use camera::Camera;
 pub use context::{Context, ContextDesc, HostVulkan};
 pub use error::{Error, Result};
+pub use files::LoadLimits;
 pub use renderer::{FrameId, MeshId, Renderer, RendererDesc, Target, View};
 pub use scene::Scene;
 pub use style::Style;

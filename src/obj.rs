@@ -44,6 +44,7 @@ use std::path::{Component, Path, PathBuf};
 use glam::{Vec2, Vec3};
 
 use crate::error::{Error, Result};
+use crate::files::{read_regular, LoadLimits, ReadError};
 use crate::geometry::{
     build_mesh, triangulate_polygon, Corner, IndexedMesh, DEFAULT_SMOOTH_ANGLE_DEG,
 };
@@ -70,10 +71,24 @@ impl LoadReport {
 /// Errors: [`Error::Asset`] naming the file (and line where known) for a file that cannot be
 /// read or parsed, an index out of range, non-finite coordinates, or a file without faces.
 pub fn load_obj(path: &Path) -> Result<(Scene, LoadReport)> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| Error::asset(path, format!("cannot read the file: {e}")))?;
-    load(path, &bytes, &|p: &Path| std::fs::read(p).map_err(|e| e.to_string()))
+    load_obj_with_limits(path, &LoadLimits::default())
 }
+
+/// [`load_obj`] within `limits` (see [`LoadLimits`]): only regular files are read (a device,
+/// pipe, socket or folder, as the model, a material library or a texture, is an error naming
+/// its path), each within its byte limit (a model or library over it is an error, a texture a
+/// warning), textures within the pixel limit (a warning), the model within the triangle limit
+/// (an error).
+pub fn load_obj_with_limits(path: &Path, limits: &LoadLimits) -> Result<(Scene, LoadReport)> {
+    let bytes = read_regular(path, limits.max_model_bytes, MODEL_LIMIT)
+        .map_err(|e| Error::asset(path, format!("cannot read the file: {e}")))?;
+    let read = |p: &Path, limit: u64, raise: &str| read_regular(p, limit, raise);
+    load(path, &bytes, &read, limits)
+}
+
+/// How to raise each limit, as the messages say.
+const MODEL_LIMIT: &str = "--max-file-size, or LoadLimits::max_model_bytes";
+const IMAGE_LIMIT: &str = "LoadLimits::max_image_bytes";
 
 /// Loads an OBJ file held in memory (the crate's built-in scene is embedded this way).
 ///
@@ -87,15 +102,16 @@ pub fn load_obj_from_memory(
     obj: &[u8],
     files: impl Fn(&str) -> Option<Vec<u8>>,
 ) -> Result<(Scene, LoadReport)> {
-    let read = |p: &Path| {
+    let read = |p: &Path, _limit: u64, _raise: &str| {
         let key = p.to_string_lossy().replace('\\', "/");
-        files(&key).ok_or_else(|| "not found".to_owned())
+        files(&key).ok_or_else(|| ReadError::Unreadable("not found".to_owned()))
     };
-    load(Path::new(name), obj, &read)
+    load(Path::new(name), obj, &read, &LoadLimits::default())
 }
 
-/// Reads a file the OBJ refers to: its bytes, or a one-line reason.
-type ReadFile<'a> = dyn Fn(&Path) -> std::result::Result<Vec<u8>, String> + 'a;
+/// Reads a file the OBJ refers to within a byte limit (and how to raise it): its bytes, or why
+/// not.
+type ReadFile<'a> = dyn Fn(&Path, u64, &str) -> std::result::Result<Vec<u8>, ReadError> + 'a;
 
 /// What the MTL callback learns while `tobj` runs (the callback is a `Fn`, hence the cell).
 #[derive(Default)]
@@ -107,7 +123,12 @@ struct MtlState {
     warnings: Vec<String>,
 }
 
-fn load(obj_path: &Path, bytes: &[u8], read: &ReadFile) -> Result<(Scene, LoadReport)> {
+fn load(
+    obj_path: &Path,
+    bytes: &[u8],
+    read: &ReadFile,
+    limits: &LoadLimits,
+) -> Result<(Scene, LoadReport)> {
     let at = |line: Option<usize>, reason: String| Error::Asset {
         path: obj_path.to_path_buf(),
         line,
@@ -122,6 +143,18 @@ fn load(obj_path: &Path, bytes: &[u8], read: &ReadFile) -> Result<(Scene, LoadRe
             String::new()
         };
         return Err(at(None, format!("no faces{what}")));
+    }
+    // Each face of n corners is n - 2 triangles.
+    let triangles = scan.corner_flags.len().saturating_sub(2 * scan.faces) as u64;
+    if triangles > limits.max_triangles {
+        return Err(at(
+            None,
+            format!(
+                "{triangles} triangles, over the limit of {} (raise it with --max-triangles, or \
+                 LoadLimits::max_triangles)",
+                limits.max_triangles
+            ),
+        ));
     }
     for (line, message) in &scan.warnings {
         report.warn(format!("{}:{line}: {message}", obj_path.display()));
@@ -142,7 +175,8 @@ fn load(obj_path: &Path, bytes: &[u8], read: &ReadFile) -> Result<(Scene, LoadRe
         ignore_points: true,
         ignore_lines: true,
     };
-    let load_mtl = |name: &Path| load_mtl_libraries(dir, name, read, &mut state.borrow_mut());
+    let load_mtl =
+        |name: &Path| load_mtl_libraries(dir, name, (read, limits), &mut state.borrow_mut());
     // The scan removes every input known to make tobj panic; this is the last line of defence
     // for a backend that must not bring its host down.
     let parsed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -182,7 +216,7 @@ fn load(obj_path: &Path, bytes: &[u8], read: &ReadFile) -> Result<(Scene, LoadRe
 
     let mut scene = Scene { lights: Lights::default(), ..Scene::default() };
     let mut material_of: HashMap<Option<usize>, usize> = HashMap::new();
-    let mut textures = TextureCache::default();
+    let mut textures = TextureCache { limits: *limits, ..TextureCache::default() };
     let mut first_corner = 0;
     let stem = obj_path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     for model in &models {
@@ -560,11 +594,24 @@ fn scan_obj(bytes: &[u8]) -> std::result::Result<ObjScan, (Option<usize>, String
 fn load_mtl_libraries(
     dir: &Path,
     name: &Path,
-    read: &ReadFile,
+    (read, limits): (&ReadFile, &LoadLimits),
     state: &mut MtlState,
 ) -> tobj::MTLLoadResult {
     let written = name.to_string_lossy().replace('\\', "/");
-    let attempt = |file: &str| read(&clean(&dir.join(file))).ok();
+    // A library that cannot be read is a warning (its materials fall back); one refused (not
+    // a regular file, over the limit) is an error.
+    let refused = std::cell::RefCell::new(None);
+    let attempt = |file: &str| {
+        let path = clean(&dir.join(file));
+        match read(&path, limits.max_model_bytes, MODEL_LIMIT) {
+            Ok(bytes) => Some(bytes),
+            Err(ReadError::Refused(reason)) => {
+                refused.borrow_mut().get_or_insert(Error::asset(&path, reason));
+                None
+            }
+            Err(ReadError::Unreadable(_)) => None,
+        }
+    };
     let mut files = Vec::new();
     if let Some(bytes) = attempt(&written) {
         files.push((written.clone(), bytes));
@@ -577,6 +624,10 @@ fn load_mtl_libraries(
         }
     } else {
         state.warnings.push(missing_mtl(&clean(&dir.join(&written))));
+    }
+    if let Some(error) = refused.into_inner() {
+        state.error.get_or_insert(error);
+        return Err(tobj::LoadError::OpenFileFailed);
     }
     if files.is_empty() {
         return Err(tobj::LoadError::OpenFileFailed);
@@ -737,6 +788,7 @@ fn texture_file_name(arguments: &str) -> String {
 #[derive(Default)]
 struct TextureCache {
     by_path: HashMap<PathBuf, Option<usize>>,
+    limits: LoadLimits,
 }
 
 impl TextureCache {
@@ -755,7 +807,22 @@ impl TextureCache {
         if let Some(&known) = self.by_path.get(&path) {
             return known;
         }
-        let loaded = read(&path).and_then(|bytes| {
+        let limits = self.limits;
+        let read = read(&path, limits.max_image_bytes, IMAGE_LIMIT).map_err(String::from);
+        let loaded = read.and_then(|bytes| {
+            // The size is in the header: a texture over the pixel limit is not decoded.
+            let reader = image::ImageReader::new(std::io::Cursor::new(&bytes[..]))
+                .with_guessed_format()
+                .map_err(|e| e.to_string())?;
+            let (w, h) = reader.into_dimensions().map_err(|e| e.to_string())?;
+            let pixels = u64::from(w) * u64::from(h);
+            if pixels > limits.max_texture_pixels {
+                return Err(format!(
+                    "{w}x{h} pixels, over the limit of {} (raise it with --max-texture-pixels, \
+                     or LoadLimits::max_texture_pixels)",
+                    limits.max_texture_pixels
+                ));
+            }
             let image = image::load_from_memory(&bytes).map_err(|e| e.to_string())?.to_rgba8();
             let (width, height) = image.dimensions();
             if width == 0 || height == 0 {

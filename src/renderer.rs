@@ -311,9 +311,14 @@ impl SilkImage {
     fn load(ctx: &Context, path: Option<&std::path::Path>) -> Result<Self> {
         let (rgba, size) = match path {
             Some(path) => {
-                let image = image::open(path)
-                    .map_err(|e| Error::asset(path, format!("cannot read the silk image: {e}")))?
-                    .to_rgba8();
+                let cannot =
+                    |e: String| Error::asset(path, format!("cannot read the silk image: {e}"));
+                let limit = crate::files::LoadLimits::default().max_image_bytes;
+                let raise = "LoadLimits::max_image_bytes";
+                let bytes =
+                    crate::files::read_regular(path, limit, raise).map_err(|e| cannot(e.into()))?;
+                let image =
+                    image::load_from_memory(&bytes).map_err(|e| cannot(e.to_string()))?.to_rgba8();
                 let size = image.dimensions();
                 (image.into_raw(), size)
             }

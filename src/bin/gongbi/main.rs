@@ -23,6 +23,24 @@ use gongbi::{Camera, Context, ContextDesc, Renderer, RendererDesc, Scene, Style,
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// The most bytes a model file or material library may have (files are untrusted input:
+    /// only regular files are read, each within its limits).
+    #[arg(long, global = true, default_value_t = gongbi::LoadLimits::default().max_model_bytes)]
+    max_file_size: u64,
+    /// The most triangles a model may have.
+    #[arg(long, global = true, default_value_t = gongbi::LoadLimits::default().max_triangles)]
+    max_triangles: u64,
+    /// The most pixels a texture may have (a larger one is a warning, its material used
+    /// without it).
+    #[arg(long, global = true, default_value_t = gongbi::LoadLimits::default().max_texture_pixels)]
+    max_texture_pixels: u64,
+}
+
+/// The limits the command line's loads obey (`--max-file-size` and the others).
+static LIMITS: std::sync::OnceLock<gongbi::LoadLimits> = std::sync::OnceLock::new();
+
+fn limits() -> gongbi::LoadLimits {
+    LIMITS.get().copied().unwrap_or_default()
 }
 
 #[derive(Subcommand)]
@@ -191,6 +209,12 @@ fn main() -> ExitCode {
     static LOGGER: StderrLog = StderrLog;
     let _ = log::set_logger(&LOGGER).map(|()| log::set_max_level(log::LevelFilter::Warn));
     let cli = Cli::parse();
+    let _ = LIMITS.set(gongbi::LoadLimits {
+        max_model_bytes: cli.max_file_size,
+        max_triangles: cli.max_triangles,
+        max_texture_pixels: cli.max_texture_pixels,
+        ..gongbi::LoadLimits::default()
+    });
     let result = match cli.command {
         Command::Render(args) => render(&args),
         Command::Bench(args) => run_bench(&args),
@@ -214,7 +238,7 @@ pub(crate) fn context() -> Result<Arc<Context>, String> {
 
 pub(crate) fn load_scene(model: Option<&Path>) -> Result<Scene, String> {
     let loaded = match model {
-        Some(path) => gongbi::obj::load_obj(path),
+        Some(path) => gongbi::obj::load_obj_with_limits(path, &limits()),
         None => gongbi::default_scene::load(),
     };
     loaded.map(|(scene, _report)| scene).map_err(|e| e.to_string())
@@ -230,7 +254,8 @@ pub(crate) fn camera(
 ) -> Result<Camera, String> {
     match file {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
+            let limit = limits().max_image_bytes;
+            let text = gongbi::files::read_regular_text(path, limit, "LoadLimits::max_image_bytes")
                 .map_err(|e| format!("{}: cannot read camera file: {e}", path.display()))?;
             Camera::from_json(&text, path).map_err(|e| e.to_string())
         }
