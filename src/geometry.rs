@@ -202,6 +202,10 @@ fn corner_angle(p: DVec3, q: DVec3, r: DVec3) -> f64 {
     u.cross(v).length().atan2(u.dot(v))
 }
 
+/// Polygons with more corners than this are split into a strip, not a fan (see
+/// [`triangulate_polygon`]): files' polygons are almost all smaller, and keep their fans.
+pub const STRIP_FROM: usize = 64;
+
 /// Turns one polygon into triangles, as indices into `points` (its corners in order,
 /// counter-clockwise seen from the front). The result keeps the polygon's winding.
 ///
@@ -214,6 +218,8 @@ fn corner_angle(p: DVec3, q: DVec3, r: DVec3) -> f64 {
 /// the degenerate triangles this may produce are then dropped by [`build_mesh`]. Convex polygons
 /// take a linear-time shortcut to the same fan, and a huge concave one (tens of thousands of
 /// corners) is fanned once a fixed amount of ear-clipping work is spent, so no input hangs.
+/// Past [`STRIP_FROM`] corners the "fan" is a zigzag strip, so that no corner joins more than
+/// four triangles.
 pub fn triangulate_polygon(points: &[Vec3]) -> Vec<[usize; 3]> {
     let n = points.len();
     if n < 3 {
@@ -222,9 +228,28 @@ pub fn triangulate_polygon(points: &[Vec3]) -> Vec<[usize; 3]> {
     if n == 3 {
         return vec![[0, 1, 2]];
     }
+    // A convex polygon's (or a fallback's) triangles. Up to STRIP_FROM corners a fan from the
+    // first; beyond, a zigzag strip between the two ends, so that no corner is in more than four
+    // triangles: a fan's apex in 600,000 of them made the per-vertex work after it (normals,
+    // curvature, smoothing) quadratic.
     let fan = |rest: &[usize], out: &mut Vec<[usize; 3]>| {
-        for w in 1..rest.len().saturating_sub(1) {
-            out.push([rest[0], rest[w], rest[w + 1]]);
+        if rest.len() <= STRIP_FROM {
+            for w in 1..rest.len().saturating_sub(1) {
+                out.push([rest[0], rest[w], rest[w + 1]]);
+            }
+            return;
+        }
+        let (mut i, mut j) = (0, rest.len() - 1);
+        let mut front = true;
+        while i + 1 < j {
+            if front {
+                out.push([rest[i], rest[i + 1], rest[j]]);
+                i += 1;
+            } else {
+                out.push([rest[i], rest[j - 1], rest[j]]);
+                j -= 1;
+            }
+            front = !front;
         }
     };
     let mut out = Vec::with_capacity(n - 2);

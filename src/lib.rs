@@ -111,8 +111,8 @@
 //! Files are untrusted input: every load reads only regular files (checked on the opened file)
 //! within the byte, triangle and texture-pixel limits of a [`LoadLimits`]
 //! ([`obj::load_obj_with_limits`]; [`obj::load_obj`] takes the defaults), each refusal one
-//! line naming the file and the limit. See [`files`]. The time a huge concave polygon takes to
-//! triangulate and a load's peak memory are not bounded yet (the README's "Untrusted input").
+//! line naming the file and the limit. See [`files`]. A load's peak memory is not bounded yet,
+//! nor the smoothing of a huge polygon's slivers (the README's "Untrusted input").
 //!
 //! The cargo feature `window` (on by default) adds `surface` and `swapchain`: a context
 //! that presents to a window (`Context::new_for_window`) and a swapchain with frames in

@@ -114,3 +114,35 @@ fn a_texture_that_is_a_device_or_over_the_pixel_limit_is_a_warning_and_the_mater
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_face_of_200000_corners_loads_in_linear_time_without_a_huge_fan() {
+    // Past geometry::STRIP_FROM corners a convex face is a strip, not a fan: a fan's apex in
+    // every triangle made the per-vertex work after it quadratic (600,000 corners: over 60 s).
+    let n = 200_000;
+    let mut obj = String::with_capacity(n * 40);
+    for i in 0..n {
+        let a = i as f64 / n as f64 * std::f64::consts::TAU;
+        obj.push_str(&format!("v {:.7} {:.7} 0\n", a.cos(), a.sin()));
+    }
+    obj.push('f');
+    for i in 1..=n {
+        obj.push_str(&format!(" {i}"));
+    }
+    obj.push('\n');
+    let started = Instant::now();
+    let (scene, _) = gongbi::obj::load_obj_from_memory("disc.obj", obj.as_bytes(), |_| None)
+        .expect("the disc loads");
+    let elapsed = started.elapsed();
+    assert!(elapsed < Duration::from_secs(10), "took {elapsed:?}");
+    let mesh = &scene.meshes[0];
+    let mut valence = vec![0u32; mesh.vertices.len()];
+    for corner in &mesh.indices {
+        valence[*corner as usize] += 1;
+    }
+    // A strip's corner is in at most four triangles; the few ears clipped first (the rounded
+    // circle is not quite convex) add a few more.
+    let most = valence.iter().max().copied().unwrap_or(0);
+    assert!(most <= 32, "a corner is in {most} triangles");
+    assert!(mesh.indices.len() / 3 > n - 100, "{} triangles", mesh.indices.len() / 3);
+}
