@@ -32,6 +32,22 @@ pub fn check(data: &[u8]) {
         "t.png" => Some(texture.to_vec()),
         _ => None,
     };
+    // Limits the input may go over, from its first byte: each refusal is one line too.
+    let k = u64::from(data.first().copied().unwrap_or(0));
+    let tight = gongbi::LoadLimits {
+        max_model_bytes: obj.len() as u64 / 2 + k,
+        max_image_bytes: 16 * k,
+        max_texture_pixels: k / 4,
+        max_triangles: k / 8,
+    };
+    match gongbi::obj::load_obj_from_memory_with_limits("fuzz.obj", obj, files, &tight) {
+        Ok(_) => {}
+        Err(e @ (Error::Asset { .. } | Error::Invalid { .. })) => {
+            let message = e.to_string();
+            assert!(!message.contains('\n'), "a message of more than one line: {message:?}");
+        }
+        Err(e) => panic!("the loader within limits failed with another error: {e}"),
+    }
     let scene = match gongbi::obj::load_obj_from_memory("fuzz.obj", obj, files) {
         Ok((scene, _report)) => scene,
         Err(e @ (Error::Asset { .. } | Error::Invalid { .. })) => {

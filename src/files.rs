@@ -76,11 +76,7 @@ pub fn read_regular(path: &Path, limit: u64, raise: &str) -> Result<Vec<u8>, Rea
     let unreadable = |e: std::io::Error| ReadError::Unreadable(e.to_string());
     let file = open_regular(path)?;
     let size = file.metadata().map_err(unreadable)?.len();
-    let over = |size: u64| {
-        ReadError::Refused(format!(
-            "{size} bytes or more, over the limit of {limit} bytes (raise it with {raise})"
-        ))
-    };
+    let over = |size: u64| ReadError::Refused(over_limit(size, limit, raise));
     if size > limit {
         return Err(over(size));
     }
@@ -91,6 +87,11 @@ pub fn read_regular(path: &Path, limit: u64, raise: &str) -> Result<Vec<u8>, Rea
         return Err(over(bytes.len() as u64));
     }
     Ok(bytes)
+}
+
+/// The message of a file of `size` bytes over a `limit` that `raise` raises.
+pub fn over_limit(size: u64, limit: u64, raise: &str) -> String {
+    format!("{size} bytes or more, over the limit of {limit} bytes (raise it with {raise})")
 }
 
 /// [`read_regular`] as UTF-8 text.

@@ -102,11 +102,33 @@ pub fn load_obj_from_memory(
     obj: &[u8],
     files: impl Fn(&str) -> Option<Vec<u8>>,
 ) -> Result<(Scene, LoadReport)> {
-    let read = |p: &Path, _limit: u64, _raise: &str| {
+    load_obj_from_memory_with_limits(name, obj, files, &LoadLimits::default())
+}
+
+/// [`load_obj_from_memory`] within `limits`, which it applies to the bytes it is given as
+/// [`load_obj_with_limits`] applies them to files.
+pub fn load_obj_from_memory_with_limits(
+    name: &str,
+    obj: &[u8],
+    files: impl Fn(&str) -> Option<Vec<u8>>,
+    limits: &LoadLimits,
+) -> Result<(Scene, LoadReport)> {
+    let size = obj.len() as u64;
+    if size > limits.max_model_bytes {
+        let reason = crate::files::over_limit(size, limits.max_model_bytes, MODEL_LIMIT);
+        return Err(Error::asset(Path::new(name), format!("cannot read the file: {reason}")));
+    }
+    let read = |p: &Path, limit: u64, raise: &str| {
         let key = p.to_string_lossy().replace('\\', "/");
-        files(&key).ok_or_else(|| ReadError::Unreadable("not found".to_owned()))
+        let bytes = files(&key).ok_or_else(|| ReadError::Unreadable("not found".to_owned()))?;
+        match bytes.len() as u64 {
+            size if size > limit => {
+                Err(ReadError::Refused(crate::files::over_limit(size, limit, raise)))
+            }
+            _ => Ok(bytes),
+        }
     };
-    load(Path::new(name), obj, &read, &LoadLimits::default())
+    load(Path::new(name), obj, &read, limits)
 }
 
 /// Reads a file the OBJ refers to within a byte limit (and how to raise it): its bytes, or why
