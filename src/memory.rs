@@ -515,3 +515,12 @@ impl Context {
         result
     }
 }
+
+/// Records a clear of every texel of `image` (a colour image in `GENERAL`, with
+/// `TRANSFER_DST` usage) to zero: a transfer write, for the caller's barriers.
+pub fn clear_to_zero(device: &ash::Device, cmd: vk::CommandBuffer, image: &Image) {
+    let zero = vk::ClearColorValue { uint32: [0; 4] };
+    let layout = vk::ImageLayout::GENERAL;
+    // SAFETY: a command buffer in the recording state; the image is the caller's, live.
+    unsafe { device.cmd_clear_color_image(cmd, image.raw, layout, &zero, &[image.range()]) };
+}

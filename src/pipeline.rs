@@ -384,17 +384,9 @@ impl ComputeKernel {
         group_size: u32,
     ) {
         let groups = |n: u32| n.div_ceil(group_size);
+        self.bind(device, cmd, (pipeline, set));
         // SAFETY: a command buffer in the recording state; handles owned by this kernel.
         unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipelines[pipeline]);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                self.layout,
-                0,
-                &[self.sets[set]],
-                &[],
-            );
             if !push.is_empty() {
                 let stage = vk::ShaderStageFlags::COMPUTE;
                 device.cmd_push_constants(cmd, self.layout, stage, 0, push);
@@ -413,19 +405,18 @@ impl ComputeKernel {
         (pipeline, set): (usize, usize),
         (buffer, offset): (vk::Buffer, u64),
     ) {
-        // SAFETY: a command buffer in the recording state; handles owned by this kernel or
-        // the caller's, live.
+        self.bind(device, cmd, (pipeline, set));
+        // SAFETY: a command buffer in the recording state; the buffer is the caller's, live.
+        unsafe { device.cmd_dispatch_indirect(cmd, buffer, offset) };
+    }
+
+    /// Binds pipeline `pipeline` and set `set` for the dispatch that follows.
+    fn bind(&self, device: &ash::Device, cmd: vk::CommandBuffer, (pipeline, set): (usize, usize)) {
+        let point = vk::PipelineBindPoint::COMPUTE;
+        // SAFETY: a command buffer in the recording state; handles owned by this kernel.
         unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipelines[pipeline]);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                self.layout,
-                0,
-                &[self.sets[set]],
-                &[],
-            );
-            device.cmd_dispatch_indirect(cmd, buffer, offset);
+            device.cmd_bind_pipeline(cmd, point, self.pipelines[pipeline]);
+            device.cmd_bind_descriptor_sets(cmd, point, self.layout, 0, &[self.sets[set]], &[]);
         }
     }
 

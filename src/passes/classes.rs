@@ -173,9 +173,8 @@ impl ClassesPass {
         reach: u32,
     ) {
         let ClassImages { mask, runs } = &self.images;
-        let extent = edges.edges().desc.extent;
-        let tiles = edges.tiles();
-        let edges = edges.edges();
+        let (tiles, edges) = (edges.tiles(), edges.edges());
+        let extent = edges.desc.extent;
         let general = vk::ImageLayout::GENERAL;
         let barrier = |image: &Image, src: Access, dst: Access| {
             sync::image_barrier_info(image.raw, image.range(), src, dst, general, general)
@@ -190,11 +189,7 @@ impl ClassesPass {
             ],
         );
         // Only the listed tiles' texels are written: the rest are 0.
-        // SAFETY: a command buffer in the recording state; the image is ours, in GENERAL.
-        unsafe {
-            let zero = vk::ClearColorValue { uint32: [0; 4] };
-            device.cmd_clear_color_image(cmd, mask.raw, general, &zero, &[mask.range()]);
-        }
+        crate::memory::clear_to_zero(device, cmd, mask);
         sync::image_barriers(
             device,
             cmd,

@@ -596,17 +596,10 @@ impl CompositePass {
         ground: Option<(GroundCopy, vk::Image)>,
     ) {
         let paper = [frame.paper[0], frame.paper[1], frame.paper[2]];
-        let pipeline_of = |variant: Variant| {
-            self.pipelines
-                .iter()
-                .find(|(v, _)| *v == variant)
-                .or(self.pipelines.first())
-                .map_or(vk::Pipeline::null(), |(_, p)| *p)
-        };
         let set = self.set.as_ref().map(|s| s.set).unwrap_or_default();
         if !variant.classified() {
             let target = (target_view, extent, None);
-            let pipeline = pipeline_of(variant);
+            let pipeline = self.pipeline_of(variant);
             pipeline::draw_fullscreen(device, cmd, target, None, pipeline, (self.layout, set));
             return;
         }
@@ -664,7 +657,7 @@ impl CompositePass {
                 if class == Class::Ground && (flat.is_some() || copied) {
                     continue;
                 }
-                device.cmd_bind_pipeline(cmd, point, pipeline_of(variant.class(class)));
+                device.cmd_bind_pipeline(cmd, point, self.pipeline_of(variant.class(class)));
                 device.cmd_draw(cmd, 3, 1, 0, 0);
             }
             device.cmd_end_rendering(cmd);
@@ -686,11 +679,7 @@ impl CompositePass {
         let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
         let key = GroundKey::of(variant, frame, self.silk_view.get());
         if self.ground_made.get() != Some((ground.image, key)) {
-            let silk = self
-                .pipelines
-                .iter()
-                .find(|(v, _)| *v == variant.class(Class::Silk))
-                .map_or(vk::Pipeline::null(), |(_, p)| *p);
+            let silk = self.pipeline_of(variant.class(Class::Silk));
             sync::image_barrier(
                 device,
                 cmd,
@@ -762,6 +751,12 @@ impl CompositePass {
             vk::ImageLayout::TRANSFER_DST_OPTIMAL,
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
+    }
+
+    /// The pipeline of `variant`, or (unprepared: a caller's mistake) the first prepared.
+    fn pipeline_of(&self, variant: Variant) -> vk::Pipeline {
+        let own = self.pipelines.iter().find(|(v, _)| *v == variant);
+        own.or(self.pipelines.first()).map_or(vk::Pipeline::null(), |(_, p)| *p)
     }
 
     /// Forgets the ground last painted (its image is about to be replaced).

@@ -228,18 +228,18 @@ impl DistancePass {
         };
         let earlier_reads =
             Access::FRAGMENT_READ.and(Access::TRANSFER_READ).and(Access::COMPUTE_READ);
-        let mut barriers = vec![image_barrier(mask, earlier_reads, Access::COMPUTE_WRITE)];
+        // From the flags, the listed tiles' texels are written, the others cleared first.
+        let mask_first = match from {
+            Seeds::Flags => Access::TRANSFER_WRITE,
+            Seeds::Centres => Access::COMPUTE_WRITE,
+        };
+        let mut barriers = vec![image_barrier(mask, earlier_reads, mask_first)];
         if from == Seeds::Flags {
-            // The listed tiles' texels are written, the others cleared.
-            barriers[0] = image_barrier(mask, earlier_reads, Access::TRANSFER_WRITE);
             barriers.push(image_barrier(edges, Access::COMPUTE_WRITE, Access::COMPUTE_READ));
         }
         sync::image_barriers(device, cmd, &barriers);
         if from == Seeds::Flags {
-            let general = vk::ImageLayout::GENERAL;
-            let zero = vk::ClearColorValue { uint32: [0; 4] };
-            // SAFETY: a command buffer in the recording state; the image is ours, in GENERAL.
-            unsafe { device.cmd_clear_color_image(cmd, mask.raw, general, &zero, &[mask.range()]) };
+            crate::memory::clear_to_zero(device, cmd, mask);
             sync::image_barriers(
                 device,
                 cmd,

@@ -135,47 +135,36 @@ impl EdgePass {
     pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, needed: bool) {
         let EdgeImages { edges, tiles } = &self.images;
         let extent = edges.desc.extent;
-        let earlier_reads =
-            Access::FRAGMENT_READ.and(Access::TRANSFER_READ).and(Access::COMPUTE_READ);
+        // Unneeded, the flags are still bound: the distance field's sets bind them (its first
+        // flood then reads the centre lines) and so does the composite. Needed, they are
+        // cleared first.
+        let next = if needed {
+            Access::TRANSFER_WRITE
+        } else {
+            Access::FRAGMENT_READ.and(Access::COMPUTE_READ)
+        };
+        sync::image_barrier(
+            device,
+            cmd,
+            edges.raw,
+            edges.range(),
+            Access::FRAGMENT_READ.and(Access::TRANSFER_READ).and(Access::COMPUTE_READ),
+            next,
+            vk::ImageLayout::UNDEFINED,
+            vk::ImageLayout::GENERAL,
+        );
         if !needed {
-            // Unneeded, the flags are still bound: the distance field's sets bind them (its
-            // first flood then reads the centre lines) and so does the composite.
-            sync::image_barrier(
-                device,
-                cmd,
-                edges.raw,
-                edges.range(),
-                earlier_reads,
-                Access::FRAGMENT_READ.and(Access::COMPUTE_READ),
-                vk::ImageLayout::UNDEFINED,
-                vk::ImageLayout::GENERAL,
-            );
             return;
         }
         // The list starts again at 0 tiles once the previous frame's dispatch has read it.
         let list_reads = Access::INDIRECT_READ.and(Access::COMPUTE_READ);
         sync::memory_barrier(device, cmd, list_reads, Access::TRANSFER_WRITE);
         let command = [0u32, 1, 1, 0, 0, 1, 1, 0];
-        let zero = vk::ClearColorValue { uint32: [0; 4] };
-        // SAFETY: a command buffer in the recording state; the buffer and image are ours.
+        // SAFETY: a command buffer in the recording state; the buffer is ours.
         unsafe {
             device.cmd_update_buffer(cmd, tiles.raw, 0, crate::gpu_types::slice_bytes(&command));
         }
-        sync::image_barrier(
-            device,
-            cmd,
-            edges.raw,
-            edges.range(),
-            earlier_reads,
-            Access::TRANSFER_WRITE,
-            vk::ImageLayout::UNDEFINED,
-            vk::ImageLayout::GENERAL,
-        );
-        // SAFETY: as above; the image is in GENERAL, which clears allow.
-        unsafe {
-            let range = [edges.range()];
-            device.cmd_clear_color_image(cmd, edges.raw, vk::ImageLayout::GENERAL, &zero, &range);
-        }
+        crate::memory::clear_to_zero(device, cmd, edges);
         let all = Access::COMPUTE_READ.and(Access::COMPUTE_WRITE);
         sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, all);
         self.kernel.dispatch(device, cmd, (0, 0), &[], tile_grid(extent), EDGE_GROUP_SIZE);
