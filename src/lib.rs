@@ -132,12 +132,15 @@ pub mod descriptors;
 pub mod error;
 pub mod files;
 pub mod geometry;
+#[cfg(feature = "gltf")]
+pub mod gltf;
 pub mod gpu_scene;
 pub mod gpu_types;
 pub mod ground_truth;
 #[cfg(feature = "test-hooks")]
 pub mod hooks;
 pub mod memory;
+pub mod model;
 pub mod obj;
 pub mod passes;
 pub mod pipeline;
@@ -159,6 +162,7 @@ pub use camera::Camera;
 pub use context::{Context, ContextDesc, HostVulkan};
 pub use error::{Error, Result};
 pub use files::LoadLimits;
+pub use model::load_model;
 pub use renderer::{FrameId, MeshId, Renderer, RendererDesc, Target, View};
 pub use scene::Scene;
 pub use style::Style;

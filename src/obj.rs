@@ -51,15 +51,17 @@ use crate::geometry::{
 use crate::scene::{Filter, Lights, Material, Scene, Texture, MAX_COORDINATE, MIN_EXTENT};
 
 /// What the loader had to work around: one line per problem, each naming the file. Also logged
-/// with `log::warn!` as it happens.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+/// with `log::warn!` as it happens. And the cameras the file holds (glTF; OBJ has none).
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct LoadReport {
     /// The warnings, in the order they arose.
     pub warnings: Vec<String>,
+    /// The file's cameras, in its order (see [`crate::gltf`]); empty for OBJ.
+    pub cameras: Vec<crate::Camera>,
 }
 
 impl LoadReport {
-    fn warn(&mut self, message: String) {
+    pub(crate) fn warn(&mut self, message: String) {
         log::warn!("{message}");
         self.warnings.push(message);
     }
@@ -831,33 +833,8 @@ impl TextureCache {
         }
         let limits = self.limits;
         let read = read(&path, limits.max_image_bytes, IMAGE_LIMIT).map_err(String::from);
-        let loaded = read.and_then(|bytes| {
-            // The size is in the header: a texture over the pixel limit is not decoded.
-            let reader = image::ImageReader::new(std::io::Cursor::new(&bytes[..]))
-                .with_guessed_format()
-                .map_err(|e| e.to_string())?;
-            let (w, h) = reader.into_dimensions().map_err(|e| e.to_string())?;
-            let pixels = u64::from(w) * u64::from(h);
-            if pixels > limits.max_texture_pixels {
-                return Err(format!(
-                    "{w}x{h} pixels, over the limit of {} (raise it with --max-texture-pixels, \
-                     or LoadLimits::max_texture_pixels)",
-                    limits.max_texture_pixels
-                ));
-            }
-            let image = image::load_from_memory(&bytes).map_err(|e| e.to_string())?.to_rgba8();
-            let (width, height) = image.dimensions();
-            if width == 0 || height == 0 {
-                return Err("the image is empty".to_owned());
-            }
-            Ok(Texture {
-                name: path.display().to_string(),
-                width,
-                height,
-                rgba8: image.into_raw(),
-                filter: Filter::Linear,
-            })
-        });
+        let loaded =
+            read.and_then(|bytes| decode_texture(&bytes, path.display().to_string(), &limits));
         let index = match loaded {
             Ok(texture) => {
                 textures.push(texture);
@@ -875,6 +852,33 @@ impl TextureCache {
         self.by_path.insert(path, index);
         index
     }
+}
+
+/// Decodes an image file's bytes into a [`Texture`] named `name`, within the pixel limit of
+/// `limits` (read from the header, before anything is decoded); why not, in one line.
+pub(crate) fn decode_texture(
+    bytes: &[u8],
+    name: String,
+    limits: &LoadLimits,
+) -> std::result::Result<Texture, String> {
+    let reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| e.to_string())?;
+    let (w, h) = reader.into_dimensions().map_err(|e| e.to_string())?;
+    let pixels = u64::from(w) * u64::from(h);
+    if pixels > limits.max_texture_pixels {
+        return Err(format!(
+            "{w}x{h} pixels, over the limit of {} (raise it with --max-texture-pixels, or \
+             LoadLimits::max_texture_pixels)",
+            limits.max_texture_pixels
+        ));
+    }
+    let image = image::load_from_memory(bytes).map_err(|e| e.to_string())?.to_rgba8();
+    let (width, height) = image.dimensions();
+    if width == 0 || height == 0 {
+        return Err("the image is empty".to_owned());
+    }
+    Ok(Texture { name, width, height, rgba8: image.into_raw(), filter: Filter::Linear })
 }
 
 /// A `tobj` material as a gongbi [`Material`] (SPEC §3), loading its textures relative to

@@ -36,7 +36,8 @@ use viewer::Viewer;
 #[derive(Parser)]
 #[command(name = "demo", about = "The gongbi renderer in a window")]
 struct Args {
-    /// An OBJ file (with its MTL and textures beside it). Without one: the built-in scene.
+    /// A model: OBJ (with its MTL and textures beside it) or glTF 2.0 (.gltf, .glb). Without
+    /// one: the built-in scene.
     model: Option<PathBuf>,
     /// The window's initial width in pixels.
     #[arg(long, default_value_t = 1280)]
@@ -123,7 +124,7 @@ fn main() -> ExitCode {
 fn run(args: Args) -> Result<(), String> {
     let options = options(&args)?;
     let scene = match &args.model {
-        Some(path) => gongbi::obj::load_obj(path),
+        Some(path) => gongbi::load_model(path, &gongbi::LoadLimits::default()),
         None => gongbi::default_scene::load(),
     }
     .map(|(scene, _report)| scene)

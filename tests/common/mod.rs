@@ -2,6 +2,8 @@
 
 #![allow(dead_code)]
 
+pub mod gltf;
+
 use std::sync::Arc;
 
 use ash::vk;

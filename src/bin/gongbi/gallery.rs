@@ -44,16 +44,16 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
     let (w, h) = (args.width, args.height);
     std::fs::create_dir_all(&args.dir)
         .map_err(|e| format!("{}: cannot create the folder: {e}", args.dir.display()))?;
-    let scene = crate::load_scene(None)?;
+    let (scene, _) = crate::load_scene(None)?;
     // Each picture frames the model as its style says (`gongbi render` would).
-    let camera = crate::camera(None, &scene, w, h, &Style::gongbi().framing)?;
+    let camera = crate::camera(None, (&scene, &[]), w, h, &Style::gongbi().framing)?;
     let ctx = crate::context()?;
     let validation = ctx.validation();
     {
         let mut renderer = crate::renderer(&ctx, &scene, w, h, Style::gongbi())?;
         for preset in PRESETS {
             let style = Style::preset(preset).map_err(|e| e.to_string())?;
-            let camera = crate::camera(None, &scene, w, h, &style.framing)?;
+            let camera = crate::camera(None, (&scene, &[]), w, h, &style.framing)?;
             renderer.set_style(style).map_err(|e| e.to_string())?;
             let image = renderer.render(&camera).map_err(|e| e.to_string())?;
             save(&image, &args.dir.join(format!("default-{preset}.png")))?;
@@ -94,7 +94,7 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
         let (cw, ch) = (w / 2, h / 2);
         let (fw, fh) = (1920, 1080);
         // Centred: the crop below is of the neck where the centred framing puts it.
-        let camera = crate::camera(None, &scene, fw, fh, &Default::default())?;
+        let camera = crate::camera(None, (&scene, &[]), fw, fh, &Default::default())?;
         let mut renderer = crate::renderer(&ctx, &scene, fw, fh, Style::gongbi())?;
         renderer.set_view(View::Lines).map_err(|e| e.to_string())?;
         for (method, name) in [(LineMethod::Screen, "screen"), (LineMethod::Object, "object")] {
@@ -113,8 +113,8 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
 
         renderer.set_view(View::Final).map_err(|e| e.to_string())?;
         for model in &args.model {
-            let scene = crate::load_scene(Some(model))?;
-            let camera = crate::camera(None, &scene, w, h, &Style::gongbi().framing)?;
+            let (scene, _) = crate::load_scene(Some(model))?;
+            let camera = crate::camera(None, (&scene, &[]), w, h, &Style::gongbi().framing)?;
             let pivot = scene.bounds().map_or(camera.target, |b| b.center());
             let camera = crate::turntable::turn(&camera, pivot, args.turn.to_radians());
             renderer.set_scene(&scene).map_err(|e| e.to_string())?;

@@ -67,7 +67,7 @@ enum Command {
 /// What a measuring command renders: a model, a size, a style, a camera.
 #[derive(clap::Args)]
 struct MeasuredFrame {
-    /// An OBJ file. Without one: the built-in scene.
+    /// A model: OBJ, or glTF 2.0 (.gltf, .glb). Without one: the built-in scene.
     model: Option<PathBuf>,
     /// Output width in pixels.
     #[arg(long, default_value_t = 1920)]
@@ -79,8 +79,9 @@ struct MeasuredFrame {
     /// assets/styles/gongbi.toml).
     #[arg(long, default_value = "gongbi")]
     style: String,
-    /// Read the camera from a JSON file (as written by `render --camera-out`). Without one
-    /// the model is framed centred, whatever the style's framing, so that the figures of
+    /// Read the camera from a JSON file (as written by `render --camera-out`), or `gltf` /
+    /// `gltf:N` for a glTF model's first or Nth camera (from 0). Without one the model is
+    /// framed centred, whatever the style's framing, so that the figures of
     /// different styles compare.
     #[arg(long)]
     camera: Option<PathBuf>,
@@ -90,9 +91,10 @@ impl MeasuredFrame {
     /// The scene, its camera, a context and a renderer with the scene uploaded.
     fn open(&self) -> Result<(Scene, Camera, Arc<Context>, Renderer), String> {
         let style = parse_style(&self.style)?;
-        let scene = load_scene(self.model.as_deref())?;
+        let (scene, cameras) = load_scene(self.model.as_deref())?;
         let centred = gongbi::camera::Framing::default();
-        let camera = camera(self.camera.as_deref(), &scene, self.width, self.height, &centred)?;
+        let framed = (&scene, cameras.as_slice());
+        let camera = camera(self.camera.as_deref(), framed, self.width, self.height, &centred)?;
         let ctx = context()?;
         let renderer = renderer(&ctx, &scene, self.width, self.height, style)?;
         Ok((scene, camera, ctx, renderer))
@@ -116,7 +118,7 @@ struct BandQualityArgs {
 
 #[derive(clap::Args)]
 struct BenchArgs {
-    /// An OBJ file. Without one: the built-in scene.
+    /// A model: OBJ, or glTF 2.0 (.gltf, .glb). Without one: the built-in scene.
     model: Option<PathBuf>,
     /// Instead of a model: a project-made benchmark scene of about this many triangles (a grid
     /// of smooth spheres, `gongbi::shapes::benchmark_scene`), e.g. 10000, 100000, 1000000.
@@ -138,7 +140,8 @@ struct BenchArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
-    /// Read the camera from a JSON file (as written by `render --camera-out`).
+    /// Read the camera from a JSON file (as written by `render --camera-out`), or `gltf` /
+    /// `gltf:N` for a glTF model's first or Nth camera (from 0).
     #[arg(long)]
     camera: Option<PathBuf>,
     /// Draw the composite in one pass that computes every pixel, without its classes (the same
@@ -149,7 +152,8 @@ struct BenchArgs {
 
 #[derive(clap::Args)]
 struct RenderArgs {
-    /// An OBJ file (with its MTL and textures beside it). Without one: the built-in scene.
+    /// A model: OBJ (with its MTL and textures beside it) or glTF 2.0 (.gltf with its buffers
+    /// and images, .glb). Without one: the built-in scene.
     model: Option<PathBuf>,
     /// The image to write: .png (or no extension) or .jpg/.jpeg, written whole or not at all
     /// (an existing file is replaced only once the new one is complete). With --turntable:
@@ -175,7 +179,8 @@ struct RenderArgs {
     /// style's (`background` in a style file; silk in both presets).
     #[arg(long, value_name = "silk|transparent")]
     background: Option<String>,
-    /// Read the camera from a JSON file (as written by --camera-out).
+    /// Read the camera from a JSON file (as written by --camera-out), or `gltf` / `gltf:N`
+    /// for a glTF model's first or Nth camera (from 0).
     #[arg(long)]
     camera: Option<PathBuf>,
     /// Write the camera used to a JSON file (with --turntable: the first frame's).
@@ -236,22 +241,37 @@ pub(crate) fn context() -> Result<Arc<Context>, String> {
     Context::new(&ContextDesc::from_env()).map(Arc::new).map_err(|e| e.to_string())
 }
 
-pub(crate) fn load_scene(model: Option<&Path>) -> Result<Scene, String> {
+/// The model (OBJ, glTF) or the built-in scene, and the cameras the file holds.
+pub(crate) fn load_scene(model: Option<&Path>) -> Result<(Scene, Vec<Camera>), String> {
     let loaded = match model {
-        Some(path) => gongbi::obj::load_obj_with_limits(path, &limits()),
+        Some(path) => gongbi::load_model(path, &limits()),
         None => gongbi::default_scene::load(),
     };
-    loaded.map(|(scene, _report)| scene).map_err(|e| e.to_string())
+    loaded.map(|(scene, report)| (scene, report.cameras)).map_err(|e| e.to_string())
 }
 
-/// The camera from `--camera`, or one that frames the scene as `framing` says.
+/// The camera from `--camera` (a camera file, or `gltf` / `gltf:N` for the model's first or
+/// Nth camera, counted from 0), or one that frames the scene as `framing` says.
 pub(crate) fn camera(
     file: Option<&Path>,
-    scene: &Scene,
+    (scene, cameras): (&Scene, &[Camera]),
     width: u32,
     height: u32,
     framing: &gongbi::camera::Framing,
 ) -> Result<Camera, String> {
+    if let Some(which) = file.and_then(|f| f.to_str()).and_then(|f| f.strip_prefix("gltf")) {
+        let n = match which {
+            "" => 0,
+            _ => which
+                .strip_prefix(':')
+                .and_then(|n| n.parse::<usize>().ok())
+                .ok_or_else(|| format!("--camera gltf{which}: expected gltf or gltf:N"))?,
+        };
+        return cameras.get(n).copied().ok_or_else(|| match cameras.len() {
+            0 => "--camera gltf: the model has no perspective camera".to_owned(),
+            k => format!("--camera gltf:{n}: the model has {k} camera(s), numbered from 0"),
+        });
+    }
     match file {
         Some(path) => {
             let limit = limits().max_image_bytes;
@@ -302,17 +322,18 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
     // Loading (parsing and preprocessing: welding, normals, curvature) and uploading are
     // timed by the wall clock, once.
     let started = std::time::Instant::now();
-    let scene = match args.triangles {
+    let (scene, cameras) = match args.triangles {
         Some(n) if n == 0 || n > 20_000_000 => {
             return Err(format!("--triangles {n} (allowed: 1 to 20000000)"));
         }
-        Some(n) => gongbi::shapes::benchmark_scene(n).map_err(|e| e.to_string())?,
+        Some(n) => (gongbi::shapes::benchmark_scene(n).map_err(|e| e.to_string())?, Vec::new()),
         None => load_scene(args.model.as_deref())?,
     };
     let load_ms = started.elapsed().as_secs_f64() * 1e3;
     // Measurements frame alike whatever the style, so that their figures compare.
     let centred = gongbi::camera::Framing::default();
-    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height, &centred)?;
+    let framed = (&scene, cameras.as_slice());
+    let camera = camera(args.camera.as_deref(), framed, args.width, args.height, &centred)?;
     let ctx = context()?;
     let started = std::time::Instant::now();
     let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
@@ -443,8 +464,9 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     };
     let first = frames.as_ref().and_then(|f| f.first()).unwrap_or(&args.output);
     let format = output::format_of(first, transparent)?;
-    let scene = load_scene(args.model.as_deref())?;
-    let camera = camera(args.camera.as_deref(), &scene, args.width, args.height, &style.framing)?;
+    let (scene, cameras) = load_scene(args.model.as_deref())?;
+    let framed = (&scene, cameras.as_slice());
+    let camera = camera(args.camera.as_deref(), framed, args.width, args.height, &style.framing)?;
     let ctx = context()?;
     let validation = ctx.validation();
     if let Some(paths) = frames {
