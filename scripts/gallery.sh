@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Renders the README's gallery into docs/gallery/: the built-in scene in each preset, a contact
-# sheet of every debug view, and the real models in ../shared/models (fandisk, spot) when that
-# folder is there (GONGBI_MODELS names another). Every picture is 640x360, the contact sheet
-# 3x3 of them.
+# sheet of every debug view, the real models in ../shared/models (fandisk, spot) when that
+# folder is there (GONGBI_MODELS names another), and two glTF files the project writes with
+# examples/write_gltf.rs: spot with its texture, and the built-in scene four times under a
+# node hierarchy. Every picture is 640x360, the contact sheet 3x3 of them.
 #
 #   scripts/gallery.sh            # from the repository root, after scripts/setup.sh
 set -euo pipefail
@@ -17,6 +18,20 @@ for model in "$models_dir/fandisk/fandisk.obj" "$models_dir/spot/spot_triangulat
     echo "gallery: $model is not here; skipping it" >&2
   fi
 done
+
+# Two glTF files, written by the project (target/gallery-gltf/).
+gltf_dir=target/gallery-gltf
+mkdir -p "$gltf_dir"
+cargo build --release --quiet --example write_gltf
+write_gltf=target/release/examples/write_gltf
+spot_dir="$models_dir/spot"
+if [ -f "$spot_dir/spot_triangulated.obj" ]; then
+  "$write_gltf" "$spot_dir/spot_triangulated.obj" "$gltf_dir/spot-textured.glb" \
+    --texture "$spot_dir/spot_texture.png"
+  models+=(--model "$gltf_dir/spot-textured.glb")
+fi
+"$write_gltf" assets/default_scene.obj "$gltf_dir/vases-2x2.glb" --grid 2
+models+=(--model "$gltf_dir/vases-2x2.glb")
 
 # --turn 225: both models face away from the camera that frames them; 5/8 of a turn shows
 # fandisk's creases and spot's face.

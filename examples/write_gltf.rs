@@ -1,0 +1,131 @@
+//! Writes a model (any file `gongbi render` reads, or `--triangles N` for one of `gongbi bench
+//! --triangles N`'s project-made scenes) as a binary glTF, for trying and measuring the glTF
+//! path on real data:
+//!
+//! ```text
+//! cargo run --release --example write_gltf -- --triangles 1000000 /tmp/spheres-1m.glb
+//! cargo run --release --example write_gltf -- MODEL.obj /tmp/grid.glb --grid 3
+//! cargo run --release --example write_gltf -- spot_triangulated.obj /tmp/spot.glb \
+//!     --texture spot_texture.png
+//! ./target/release/gongbi render /tmp/spot.glb -o spot.png
+//! ```
+//!
+//! Each mesh is a glTF mesh of one primitive (positions, normals, the diffuse texture's uvs,
+//! vertex colours where they are not white), each material a glTF material (its diffuse colour
+//! as `baseColorFactor`, its diffuse texture as a PNG in the file, a scalar `k_a` other than 1
+//! as a 1 × 1 occlusion texture; ambient textures are not written). `--grid N` places the
+//! whole model N × N times under one root node, a row node per row: a multi-node file whose
+//! meshes every instance shares. `--texture IMAGE` puts an image on every material (for a model
+//! whose OBJ comes without its MTL, such as spot).
+
+#[allow(dead_code)] // The tests use the rest of the writer.
+#[path = "../tests/common/gltf.rs"]
+mod gltf_writer;
+
+use serde_json::json;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let usage = "usage: write_gltf (MODEL | --triangles N) OUT.glb [--grid N] [--texture IMAGE]";
+    let grid = match args.iter().position(|a| a == "--grid") {
+        Some(i) => args.get(i + 1).ok_or(usage)?.parse::<usize>()?,
+        None => 1,
+    };
+    let mut scene = match args.iter().position(|a| a == "--triangles") {
+        Some(i) => gongbi::shapes::benchmark_scene(args.get(i + 1).ok_or(usage)?.parse()?)?,
+        None => gongbi::load_model(args.first().ok_or(usage)?.as_ref(), &Default::default())?.0,
+    };
+    if let Some(i) = args.iter().position(|a| a == "--texture") {
+        // A model whose OBJ comes without its MTL (spot) gets its texture on every material.
+        let image = image::open(args.get(i + 1).ok_or(usage)?)?.to_rgba8();
+        scene.textures.push(gongbi::scene::Texture {
+            name: args[i + 1].clone(),
+            width: image.width(),
+            height: image.height(),
+            rgba8: image.into_raw(),
+            filter: gongbi::scene::Filter::Linear,
+        });
+        for m in &mut scene.materials {
+            m.diffuse_texture = Some(scene.textures.len() - 1);
+            m.diffuse = [1.0; 3];
+        }
+    }
+    let out = args.iter().find(|a| a.ends_with(".glb")).ok_or(usage)?.clone();
+
+    let mut w = gltf_writer::Writer::new();
+    let mut texture_of = std::collections::HashMap::new();
+    for (i, texture) in scene.textures.iter().enumerate() {
+        let png = gltf_writer::png(texture.width, texture.height, &texture.rgba8);
+        let view = w.view(&png);
+        let image = w.push("images", json!({ "bufferView": view, "mimeType": "image/png" }));
+        texture_of.insert(i, w.push("textures", json!({ "source": image })));
+    }
+    for m in &scene.materials {
+        let [r, g, b] = m.diffuse;
+        let mut pbr = json!({ "baseColorFactor": [r, g, b, 1.0], "metallicFactor": 0.0 });
+        if let Some(t) = m.diffuse_texture {
+            pbr["baseColorTexture"] = json!({ "index": texture_of[&t] });
+        }
+        let mut material = json!({ "name": m.name, "pbrMetallicRoughness": pbr });
+        if m.ambient_factor != 1.0 && m.ambient_texture.is_none() {
+            // glTF has no scalar occlusion: a 1 × 1 occlusion texture of k_a (8 bits) is one.
+            let v = (m.ambient_factor * 255.0).round() as u8;
+            let view = w.view(&gltf_writer::png(1, 1, &[v, v, v, 255]));
+            let image = w.push("images", json!({ "bufferView": view, "mimeType": "image/png" }));
+            let texture = w.push("textures", json!({ "source": image }));
+            material["occlusionTexture"] = json!({ "index": texture });
+        }
+        w.push("materials", material);
+    }
+    let mut meshes = Vec::new();
+    for mesh in &scene.meshes {
+        let floats = |f: fn(&gongbi::scene::Vertex) -> Vec<f32>| -> Vec<f32> {
+            mesh.vertices.iter().flat_map(f).collect()
+        };
+        let mut attributes = json!({
+            "POSITION": w.floats(&floats(|v| v.position.to_vec()), "VEC3"),
+            "NORMAL": w.floats(&floats(|v| v.normal.to_vec()), "VEC3"),
+        });
+        if scene.materials[mesh.material].diffuse_texture.is_some() {
+            // gongbi's uvs, like glTF's, have (0, 0) at the image's top left.
+            attributes["TEXCOORD_0"] = json!(w.floats(&floats(|v| v.uv.to_vec()), "VEC2"));
+        }
+        if mesh.vertices.iter().any(|v| v.color != gongbi::scene::WHITE) {
+            let linear = floats(|v| {
+                let [r, g, b, _] = v.color;
+                [r, g, b].map(|c| gongbi::reference::srgb_to_linear(f32::from(c) / 255.0)).to_vec()
+            });
+            attributes["COLOR_0"] = json!(w.floats(&linear, "VEC3"));
+        }
+        let indices = w.indices(&mesh.indices, 5125);
+        let primitive =
+            json!({ "attributes": attributes, "indices": indices, "material": mesh.material });
+        meshes.push(w.push("meshes", json!({ "name": mesh.name, "primitives": [primitive] })));
+    }
+    let bounds = scene.bounds().ok_or("the model has no vertices")?;
+    let step = bounds.diagonal() * 0.8;
+    let mut rows = Vec::new();
+    for row in 0..grid {
+        let mut instances = Vec::new();
+        for column in 0..grid {
+            let children: Vec<usize> =
+                meshes.iter().map(|&m| w.push("nodes", json!({ "mesh": m }))).collect();
+            let x = (column as f32 - (grid - 1) as f32 * 0.5) * step;
+            instances.push(
+                w.push("nodes", json!({ "children": children, "translation": [x, 0.0, 0.0] })),
+            );
+        }
+        let z = -(row as f32) * step;
+        rows.push(w.push("nodes", json!({ "children": instances, "translation": [0.0, 0.0, z] })));
+    }
+    let root = w.push("nodes", json!({ "name": "root", "children": rows }));
+    w.scene(&[root]);
+    std::fs::write(&out, w.glb())?;
+    println!(
+        "{out}: {} meshes, {} triangles, {} instance(s)",
+        scene.meshes.len(),
+        scene.triangle_count() * grid * grid,
+        grid * grid
+    );
+    Ok(())
+}
