@@ -26,8 +26,11 @@
 //!
 //! **Fallbacks, each with a warning in the [`LoadReport`]** (and on `log::warn!`): a missing or
 //! unreadable `mtllib` (its meshes get the default material); a missing, unreadable or
-//! undecodable texture (the material is used without it); an unknown `usemtl`; degenerate
-//! triangles (dropped); zero or NaN normals (regenerated); ignored points and lines.
+//! undecodable texture (the material is used without it); an unknown `usemtl`; a `usemtl`
+//! without a name (the faces after it get the default material, as other loaders do); an OBJ
+//! or MTL file in UTF-16 with a byte-order mark (decoded; a UTF-8 byte-order mark is dropped
+//! without a warning); degenerate triangles (dropped); zero or NaN normals (regenerated);
+//! ignored points and lines.
 //!
 //! **Errors** are [`Error::Asset`] naming the file, with its line where it is known: a file that
 //! cannot be read, binary data, a malformed `v`/`vt`/`vn`/`f` line, an index out of range
@@ -448,9 +451,33 @@ fn floats<const N: usize>(words: &mut std::str::SplitWhitespace) -> Option<[f32;
     Some(out)
 }
 
+/// The `usemtl` line a bare `usemtl` becomes: a material name no real MTL file defines, so
+/// that tobj gives the faces after it no material.
+const NO_MATERIAL: &str = "usemtl \tgongbi: no material";
+
+/// A text file's bytes as UTF-8: a UTF-8 byte-order mark dropped, UTF-16 with a byte-order
+/// mark (either order) decoded (and which order, for a warning); anything else as it is.
+fn decode_text(bytes: &[u8]) -> (std::borrow::Cow<'_, [u8]>, Option<&'static str>) {
+    use std::borrow::Cow;
+    let utf16 = |order: &'static str, unit: fn([u8; 2]) -> u16| {
+        let units = bytes[2..].chunks_exact(2).map(|c| unit([c[0], c[1]]));
+        let text: String =
+            char::decode_utf16(units).map(|c| c.unwrap_or(char::REPLACEMENT_CHARACTER)).collect();
+        (Cow::Owned(text.into_bytes()), Some(order))
+    };
+    match bytes {
+        [0xEF, 0xBB, 0xBF, rest @ ..] => (Cow::Borrowed(rest), None),
+        [0xFF, 0xFE, ..] => utf16("little-endian", u16::from_le_bytes),
+        [0xFE, 0xFF, ..] => utf16("big-endian", u16::from_be_bytes),
+        _ => (Cow::Borrowed(bytes), None),
+    }
+}
+
 /// Checks every line the loader relies on and returns what `tobj` will need; an error is
 /// (line, reason).
 fn scan_obj(bytes: &[u8]) -> std::result::Result<ObjScan, (Option<usize>, String)> {
+    let (bytes, utf16) = decode_text(bytes);
+    let bytes = &bytes[..];
     if let Some(at) = bytes.iter().position(|&b| b == 0) {
         let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
         return Err((Some(line), "binary data (a NUL byte), not an OBJ text file".into()));
@@ -466,6 +493,9 @@ fn scan_obj(bytes: &[u8]) -> std::result::Result<ObjScan, (Option<usize>, String
         usemtl: Vec::new(),
         warnings: Vec::new(),
     };
+    if let Some(order) = utf16 {
+        scan.warnings.push((1, format!("UTF-16 text ({order}, with a byte-order mark), decoded")));
+    }
     // A colour on any vertex (`v x y z r g b`) makes every vertex carry one.
     let any_colors = source.lines().any(|line| {
         let mut words = line.split_whitespace();
@@ -580,13 +610,22 @@ fn scan_obj(bytes: &[u8]) -> std::result::Result<ObjScan, (Option<usize>, String
                 // tobj splits these at the first space only; a tab would lose the name.
                 if rest.is_empty() {
                     match keyword {
-                        "usemtl" => return Err(err("usemtl without a material name".into())),
+                        "usemtl" => {
+                            // What other loaders do: the faces after it get the default
+                            // material, under a name no MTL line can define (it has a tab).
+                            scan.warnings.push((
+                                number,
+                                "usemtl without a material name; the default material".into(),
+                            ));
+                            scan.text.push_str(NO_MATERIAL);
+                            copy = false;
+                        }
                         "mtllib" => {
-                            scan.warnings.push((number, "mtllib without a file name".into()))
+                            scan.warnings.push((number, "mtllib without a file name".into()));
+                            copy = false;
                         }
                         _ => {}
                     }
-                    copy = keyword != "mtllib";
                 } else {
                     if keyword == "usemtl" && !scan.usemtl.iter().any(|(n, _)| n == rest) {
                         scan.usemtl.push((rest.to_owned(), number));
@@ -703,10 +742,17 @@ fn scan_mtl(
     path: &Path,
     warnings: &mut Vec<String>,
 ) -> std::result::Result<String, (Option<usize>, String)> {
+    let (bytes, utf16) = decode_text(bytes);
+    if let Some(order) = utf16 {
+        warnings.push(format!(
+            "{}: UTF-16 text ({order}, with a byte-order mark), decoded",
+            path.display()
+        ));
+    }
     if bytes.contains(&0) {
         return Err((None, "binary data (a NUL byte), not an MTL text file".into()));
     }
-    let source = String::from_utf8_lossy(bytes);
+    let source = String::from_utf8_lossy(&bytes);
     let mut text = String::with_capacity(source.len() + 16);
     for (number, line) in source.lines().enumerate() {
         let number = number + 1;
@@ -1041,6 +1087,49 @@ mod tests {
     }
 
     #[test]
+    fn bare_usemtl_is_the_default_material() {
+        let mtl = [("m.mtl", b"newmtl red\nKd 1 0 0\n".to_vec())];
+        let obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nusemtl red\nf 1 2 3\n\
+                   usemtl\nf 1 3 4\n";
+        let (scene, report) = load_with(obj, &mtl).unwrap();
+        let names: Vec<&str> =
+            scene.meshes.iter().map(|m| &scene.materials[m.material].name[..]).collect();
+        assert_eq!(names, ["red", "default"]);
+        assert_eq!(report.warnings.len(), 1, "{:?}", report.warnings);
+        assert!(
+            report.warnings[0].contains(":8: usemtl without a material name"),
+            "{:?}",
+            report.warnings
+        );
+    }
+
+    #[test]
+    fn utf16_and_utf8_byte_order_marks_are_decoded() {
+        let obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl red\nf 1 2 3\n";
+        let mtl = "newmtl red\nKd 1 0 0\n";
+        let utf16 = |text: &str, big: bool| -> Vec<u8> {
+            let mut bytes = if big { vec![0xFE, 0xFF] } else { vec![0xFF, 0xFE] };
+            for unit in text.encode_utf16() {
+                bytes.extend(if big { unit.to_be_bytes() } else { unit.to_le_bytes() });
+            }
+            bytes
+        };
+        for (obj, mtl) in [
+            (utf16(obj, false), utf16(mtl, false)),
+            (utf16(obj, true), mtl.as_bytes().to_vec()),
+            ([&[0xEF, 0xBB, 0xBF][..], obj.as_bytes()].concat(), mtl.as_bytes().to_vec()),
+        ] {
+            let (scene, report) =
+                load_obj_from_memory("bom.obj", &obj, |n| (n == "m.mtl").then(|| mtl.clone()))
+                    .unwrap();
+            assert_eq!(scene.triangle_count(), 1);
+            assert_eq!(scene.materials[0].diffuse, [1.0, 0.0, 0.0], "{:?}", report.warnings);
+            let utf16_warnings = report.warnings.iter().filter(|w| w.contains("UTF-16")).count();
+            assert_eq!(utf16_warnings, usize::from(obj[0] != 0xEF) + usize::from(mtl[0] == 0xFF));
+        }
+    }
+
+    #[test]
     fn negative_indices_tabs_and_crlf() {
         let obj = "v\t0 0 0\r\nv 1 0 0\r\nv 1 1 0\r\ng\tpanel\r\nf -3 -2 -1\r\n";
         let (scene, _) = load_str(obj).unwrap();
@@ -1065,7 +1154,6 @@ mod tests {
             ("v 0 0\n", 1),
             ("vn 0 0\n", 1),
             ("v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 three\n", 4),
-            ("v 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl\nf 1 2 3\n", 4),
             ("v 0 0 0\nv 1 0 0\n\u{0}v 1 1 0\nf 1 2 3\n", 3),
         ];
         for (obj, line) in cases {
