@@ -1,11 +1,13 @@
-//! The property both the fuzz target (`fuzz_targets/load_obj.rs`) and the regular test suite
-//! (`tests/fuzz_corpus.rs`) check on any input: loading it as an OBJ (with an MTL and a
-//! texture cut from its tail) and preprocessing it either fails with a one-line asset or
-//! input error, or gives a scene that is renderable as it stands (the object-space lines'
-//! edge records included). Never a panic.
+//! The property the fuzz targets (`fuzz_targets/load_obj.rs`, `fuzz_targets/load_gltf.rs`)
+//! and the regular test suite (`tests/fuzz_corpus.rs`) check on any input: loading it as an
+//! OBJ (with an MTL and a texture cut from its tail), or as a glTF (with an external buffer
+//! cut from its tail), and preprocessing it either fails with a one-line asset or input
+//! error, or gives a scene that is renderable as it stands (the object-space lines' edge
+//! records included). Never a panic.
 //!
-//! An input is `OBJ [MTL_MARK MTL [TEXTURE_MARK TEXTURE]]`: the OBJ may say `mtllib m.mtl`
-//! and the MTL `map_Kd t.png` to reach the other two parts.
+//! An OBJ input is `OBJ [MTL_MARK MTL [TEXTURE_MARK TEXTURE]]`: the OBJ may say `mtllib m.mtl`
+//! and the MTL `map_Kd t.png` to reach the other two parts. A glTF input is `GLTF [BIN_MARK
+//! BIN]`: the `.gltf` or `.glb` may name the file `m.bin` as a buffer's or an image's URI.
 
 use glam::Vec3;
 use gongbi::ground_truth::{contour_edges, EdgeThresholds};
@@ -15,6 +17,9 @@ use gongbi::{Camera, Error};
 pub const MTL_MARK: &[u8] = b"\n#--mtl--\n";
 /// Where the texture part begins.
 pub const TEXTURE_MARK: &[u8] = b"\n#--tex--\n";
+/// Where a glTF input's external file begins.
+#[cfg(feature = "gltf")]
+pub const BIN_MARK: &[u8] = b"\n#--bin--\n";
 
 fn split<'a>(data: &'a [u8], mark: &[u8]) -> (&'a [u8], &'a [u8]) {
     match data.windows(mark.len()).position(|w| w == mark) {
@@ -23,7 +28,47 @@ fn split<'a>(data: &'a [u8], mark: &[u8]) -> (&'a [u8], &'a [u8]) {
     }
 }
 
-/// Loads and preprocesses `data`; panics where the property breaks.
+/// Limits an input may go over, from its first byte: each refusal is one line too.
+fn tight(data: &[u8], model: &[u8]) -> gongbi::LoadLimits {
+    let k = u64::from(data.first().copied().unwrap_or(0));
+    gongbi::LoadLimits {
+        max_model_bytes: model.len() as u64 / 2 + k,
+        max_image_bytes: 16 * k,
+        max_texture_pixels: k / 4,
+        max_triangles: k / 8,
+    }
+}
+
+/// Checks that `result` is a scene or a one-line asset or input error (never a panic the
+/// loader caught, which would hide a bug from the fuzzer); the scene, if any.
+fn loaded(
+    result: gongbi::Result<(gongbi::Scene, gongbi::obj::LoadReport)>,
+) -> Option<gongbi::Scene> {
+    match result {
+        Ok((scene, _report)) => Some(scene),
+        Err(e @ (Error::Asset { .. } | Error::Invalid { .. })) => {
+            let message = e.to_string();
+            assert!(!message.contains('\n'), "a message of more than one line: {message:?}");
+            assert!(!message.contains("failed on this file"), "a caught panic: {message}");
+            None
+        }
+        Err(e) => panic!("the loader failed with neither an asset nor an input error: {e}"),
+    }
+}
+
+/// Loads and preprocesses `data` as a glTF; panics where the property breaks.
+#[cfg(feature = "gltf")]
+pub fn check_gltf(data: &[u8]) {
+    let (gltf, bin) = split(data, BIN_MARK);
+    let files = |name: &str| (name == "m.bin").then(|| bin.to_vec());
+    let load = |limits| gongbi::gltf::load_gltf_from_memory("fuzz.gltf", gltf, files, &limits);
+    loaded(load(tight(data, gltf)));
+    if let Some(scene) = loaded(load(gongbi::LoadLimits::default())) {
+        check_scene(&scene);
+    }
+}
+
+/// Loads and preprocesses `data` as an OBJ; panics where the property breaks.
 pub fn check(data: &[u8]) {
     let (obj, rest) = split(data, MTL_MARK);
     let (mtl, texture) = split(rest, TEXTURE_MARK);
@@ -32,33 +77,19 @@ pub fn check(data: &[u8]) {
         "t.png" => Some(texture.to_vec()),
         _ => None,
     };
-    // Limits the input may go over, from its first byte: each refusal is one line too.
-    let k = u64::from(data.first().copied().unwrap_or(0));
-    let tight = gongbi::LoadLimits {
-        max_model_bytes: obj.len() as u64 / 2 + k,
-        max_image_bytes: 16 * k,
-        max_texture_pixels: k / 4,
-        max_triangles: k / 8,
-    };
-    match gongbi::obj::load_obj_from_memory_with_limits("fuzz.obj", obj, files, &tight) {
-        Ok(_) => {}
-        Err(e @ (Error::Asset { .. } | Error::Invalid { .. })) => {
-            let message = e.to_string();
-            assert!(!message.contains('\n'), "a message of more than one line: {message:?}");
-        }
-        Err(e) => panic!("the loader within limits failed with another error: {e}"),
+    let load =
+        |limits| gongbi::obj::load_obj_from_memory_with_limits("fuzz.obj", obj, files, &limits);
+    loaded(load(tight(data, obj)));
+    if let Some(scene) = loaded(load(gongbi::LoadLimits::default())) {
+        check_scene(&scene);
     }
-    let scene = match gongbi::obj::load_obj_from_memory("fuzz.obj", obj, files) {
-        Ok((scene, _report)) => scene,
-        Err(e @ (Error::Asset { .. } | Error::Invalid { .. })) => {
-            let message = e.to_string();
-            assert!(!message.contains('\n'), "a message of more than one line: {message:?}");
-            return;
-        }
-        Err(e) => panic!("the loader failed with neither an asset nor an input error: {e}"),
-    };
+}
+
+/// The property of a loaded scene: the renderer takes it as it is, and everything the frame
+/// derives from it is finite and in range.
+fn check_scene(scene: &gongbi::Scene) {
     // What the loader gives is what the renderer takes, unchanged.
-    if let Err(e) = gongbi::gpu_scene::validate(&scene) {
+    if let Err(e) = gongbi::gpu_scene::validate(scene) {
         panic!("the loader made a scene the renderer refuses: {e}");
     }
     for mesh in &scene.meshes {
@@ -80,11 +111,11 @@ pub fn check(data: &[u8]) {
     }
     // A camera frames whatever came out (huge, tiny or flat), and the object-space line
     // extraction (adjacency, facet normals) runs on it.
-    if let Some(camera) = Camera::framing_scene(&scene, 1.0) {
+    if let Some(camera) = Camera::framing_scene(scene, 1.0) {
         let finite = |v: Vec3| v.is_finite();
         assert!(finite(camera.eye) && finite(camera.target), "{camera:?}");
         assert!(camera.near > 0.0 && camera.far > camera.near, "{camera:?}");
-        let _ = contour_edges(&scene, camera.eye, &EdgeThresholds::default());
+        let _ = contour_edges(scene, camera.eye, &EdgeThresholds::default());
     }
     // The contour pass's edge records index only positions that exist.
     let meshes = scene

@@ -58,7 +58,7 @@ use crate::error::{Error, Result};
 use crate::files::{over_limit, read_regular, LoadLimits, ReadError};
 use crate::geometry::{build_mesh, Corner, IndexedMesh, DEFAULT_SMOOTH_ANGLE_DEG};
 use crate::obj::{decode_texture, LoadReport};
-use crate::scene::{Filter, Lights, Material, Mesh, Scene, Texture, MIN_EXTENT};
+use crate::scene::{Filter, Lights, Material, Mesh, Scene, Texture, MAX_COORDINATE, MIN_EXTENT};
 
 /// How to raise each limit, as the messages say.
 const MODEL_LIMIT: &str = "--max-file-size, or LoadLimits::max_model_bytes";
@@ -163,7 +163,25 @@ fn parse(
     report: &mut LoadReport,
 ) -> std::result::Result<(Document, Option<Vec<u8>>), Refusal> {
     check_version(bytes)?;
-    let ::gltf::Gltf { document, blob } = ::gltf::Gltf::from_slice(bytes).map_err(|e| match e {
+    let not_gltf = |e| format!("not valid glTF 2.0: {e}");
+    let ::gltf::Gltf { document, blob } =
+        ::gltf::Gltf::from_slice_without_validation(bytes).map_err(not_gltf)?;
+    let root = document.into_json();
+    // gltf-json's validation indexes the accessors by POSITION before it checks the index.
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let position = ::gltf::json::validation::Checked::Valid(Semantic::Positions);
+            if let Some(a) = primitive.attributes.get(&position) {
+                if a.value() >= root.accessors.len() {
+                    return Err(format!(
+                        "mesh {m} primitive {p}: POSITION names accessor {}, which does not exist",
+                        a.value()
+                    ));
+                }
+            }
+        }
+    }
+    let document = Document::from_json(root).map_err(|e| match e {
         ::gltf::Error::Validation(errors) => {
             // The crate's validation refuses extensions it does not know; name them as ours.
             let required: Vec<String> = errors
@@ -188,7 +206,7 @@ fn parse(
             };
             format!("not valid glTF 2.0: {}{more}", shown.join("; "))
         }
-        e => format!("not valid glTF 2.0: {e}"),
+        e => not_gltf(e),
     })?;
     let version = &document.as_json().asset.version;
     if !version.starts_with("2.") {
@@ -441,11 +459,23 @@ impl<'a> Loader<'a> {
                 self.built.insert((m, p), built);
             }
             let Some(mesh) = &self.built[&(m, p)] else { continue };
-            let placed = place(mesh, world, det < 0.0);
-            if placed.vertices.iter().any(|v| !v.position.iter().all(|c| c.is_finite())) {
-                return Err(format!(
-                    "node {} places mesh {m} at infinite positions",
+            let Some(placed) = place(mesh, world, det < 0.0) else {
+                let message = format!(
+                    "{}: node {} flattens mesh {m}'s normals; it is not drawn",
+                    self.file(),
                     placement.node
+                );
+                self.report.warn(message);
+                continue;
+            };
+            let far = placed
+                .vertices
+                .iter()
+                .find(|v| !v.position.iter().all(|c| c.abs() <= MAX_COORDINATE));
+            if let Some(v) = far {
+                return Err(format!(
+                    "node {} places mesh {m} at {:?}, beyond ±{MAX_COORDINATE:e} (gongbi's range)",
+                    placement.node, v.position
                 ));
             }
             self.scene.meshes.push(placed);
@@ -705,6 +735,22 @@ impl<'a> Loader<'a> {
         if let Some(&known) = self.textures.get(&key) {
             return known;
         }
+        // The `gltf` crate's `Image::source` unwraps what its validation does not check.
+        let json = &self.document.as_json().images[image.index()];
+        let malformed = match (&json.buffer_view, &json.uri, &json.mime_type) {
+            (Some(_), _, None) => Some("in a buffer view without its mimeType"),
+            (None, None, _) => Some("with neither a buffer view nor a URI"),
+            _ => None,
+        };
+        if let Some(reason) = malformed {
+            self.report.warn(format!(
+                "{}: image {} of material {material} is {reason}; the material is used without it",
+                self.file(),
+                image.index()
+            ));
+            self.textures.insert(key, None);
+            return None;
+        }
         let name = match image.source() {
             ::gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
                 self.files.dir.join(percent_decode(uri)).display().to_string()
@@ -848,24 +894,34 @@ fn triangles(mode: Mode, indices: &[u32]) -> Vec<[u32; 3]> {
 }
 
 /// `mesh` placed by `world` (positions by it, normals by its inverse transpose), its triangles
-/// turned over when `mirrored`. The identity leaves every bit as it is.
-fn place(mesh: &Mesh, world: DMat4, mirrored: bool) -> Mesh {
+/// turned over when `mirrored`; `None` when the matrix flattens a normal to nothing. The
+/// identity leaves every bit as it is.
+fn place(mesh: &Mesh, world: DMat4, mirrored: bool) -> Option<Mesh> {
     let mut placed = mesh.clone();
     if world == DMat4::IDENTITY {
-        return placed;
+        return Some(placed);
     }
-    let normal_matrix = DMat3::from_mat4(world).inverse().transpose();
+    // The inverse transpose up to a positive factor: the cofactor matrix (det · M⁻ᵀ), whose
+    // columns are products of two of M's (no inverse to overflow at tiny or huge scales),
+    // turned back where det < 0.
+    let m = DMat3::from_mat4(world);
+    let sign = if mirrored { -1.0 } else { 1.0 };
+    let normal_matrix = DMat3::from_cols(
+        m.y_axis.cross(m.z_axis),
+        m.z_axis.cross(m.x_axis),
+        m.x_axis.cross(m.y_axis),
+    ) * sign;
     for v in &mut placed.vertices {
         v.position = world.transform_point3(Vec3::from(v.position).as_dvec3()).as_vec3().to_array();
-        let n = (normal_matrix * Vec3::from(v.normal).as_dvec3()).normalize_or_zero();
-        v.normal = n.as_vec3().to_array();
+        let n = (normal_matrix * Vec3::from(v.normal).as_dvec3()).try_normalize()?.as_vec3();
+        v.normal = n.try_normalize()?.to_array();
     }
     if mirrored {
         for t in placed.indices.chunks_exact_mut(3) {
             t.swap(1, 2);
         }
     }
-    placed
+    Some(placed)
 }
 
 /// Turns an occlusion texture into grey `1 + strength · (R − 1)`, which the ambient

@@ -1,6 +1,6 @@
-//! The fuzz target's property (`fuzz/check.rs`) on its seed corpus and on deterministic
-//! mutations of it, so that the regular test run covers what `cargo fuzz` explores for longer
-//! (`fuzz/README.md`).
+//! The fuzz targets' property (`fuzz/check.rs`) on their seed corpora and on deterministic
+//! mutations of them, so that the regular test run covers what `cargo fuzz` explores for
+//! longer (`fuzz/README.md`).
 
 #[path = "../fuzz/check.rs"]
 mod check;
@@ -44,6 +44,41 @@ const TOKENS: &[&[u8]] = &[
     check::TEXTURE_MARK,
 ];
 
+#[cfg(feature = "gltf")]
+/// What glTF mutations insert: JSON keys and values at the edges of what the loader checks.
+const GLTF_TOKENS: &[&[u8]] = &[
+    b"\"count\": ",
+    b"\"bufferView\": ",
+    b"\"byteOffset\": ",
+    b"\"byteStride\": ",
+    b"\"byteLength\": ",
+    b"\"componentType\": ",
+    b"\"type\": \"VEC2\"",
+    b"\"mode\": ",
+    b"\"children\": [0]",
+    b"\"extensionsRequired\": [\"KHR_mesh_quantization\"], ",
+    b"\"uri\": \"m.bin\"",
+    b"\"sparse\": {\"count\": 1}",
+    b"5120",
+    b"5121",
+    b"5123",
+    b"5125",
+    b"5126",
+    b"-1",
+    b"0",
+    b"4294967295",
+    b"1e39",
+    b"null",
+    b"[",
+    b"]",
+    b"{",
+    b"}",
+    b",",
+    b"\"",
+    b"\x00",
+    check::BIN_MARK,
+];
+
 struct Rng(u64);
 
 impl Rng {
@@ -56,7 +91,7 @@ impl Rng {
     }
 }
 
-fn mutate(seed: &[u8], rng: &mut Rng) -> Vec<u8> {
+fn mutate(seed: &[u8], rng: &mut Rng, tokens: &[&[u8]]) -> Vec<u8> {
     let mut data = seed.to_vec();
     for _ in 0..1 + rng.next() % 4 {
         let at = if data.is_empty() { 0 } else { rng.next() % (data.len() + 1) };
@@ -66,7 +101,7 @@ fn mutate(seed: &[u8], rng: &mut Rng) -> Vec<u8> {
                 data[i] ^= 1 << (rng.next() % 8);
             }
             1 => {
-                let token = TOKENS[rng.next() % TOKENS.len()];
+                let token = tokens[rng.next() % tokens.len()];
                 data.splice(at..at, token.iter().copied());
             }
             2 if !data.is_empty() => {
@@ -87,8 +122,8 @@ fn mutate(seed: &[u8], rng: &mut Rng) -> Vec<u8> {
     data
 }
 
-fn corpus() -> Vec<(String, Vec<u8>)> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/load_obj");
+fn corpus(target: &str) -> Vec<(String, Vec<u8>)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus").join(target);
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .filter_map(|entry| entry.ok().map(|e| e.path()))
@@ -105,7 +140,7 @@ fn corpus() -> Vec<(String, Vec<u8>)> {
 
 #[test]
 fn the_seed_corpus_holds_the_property() {
-    let corpus = corpus();
+    let corpus = corpus("load_obj");
     assert!(corpus.len() >= 10, "the seed corpus has {} files", corpus.len());
     for (name, data) in &corpus {
         eprintln!("{name}");
@@ -117,10 +152,54 @@ fn the_seed_corpus_holds_the_property() {
 fn mutations_of_the_corpus_hold_the_property() {
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let mut checked = 0;
-    for (name, data) in corpus() {
+    for (name, data) in corpus("load_obj") {
         for round in 0..300 {
-            let mutated = mutate(&data, &mut rng);
+            let mutated = mutate(&data, &mut rng, TOKENS);
             let run = std::panic::catch_unwind(|| check::check(&mutated));
+            if run.is_err() {
+                panic!(
+                    "{name}, mutation {round} breaks the property; its bytes:\n{:?}",
+                    String::from_utf8_lossy(&mutated)
+                );
+            }
+            checked += 1;
+        }
+    }
+    eprintln!("{checked} mutated inputs checked");
+}
+
+#[cfg(feature = "gltf")]
+#[test]
+fn the_gltf_seed_corpus_loads_and_holds_the_property() {
+    let corpus = corpus("load_gltf");
+    assert!(corpus.len() >= 7, "the seed corpus has {} files", corpus.len());
+    for (name, data) in &corpus {
+        eprintln!("{name}");
+        let (gltf, bin) =
+            match data.windows(check::BIN_MARK.len()).position(|w| w == check::BIN_MARK) {
+                Some(at) => (&data[..at], data[at + check::BIN_MARK.len()..].to_vec()),
+                None => (&data[..], Vec::new()),
+            };
+        // Every seed is a file that loads: the mutations start from the loader's whole path.
+        let files = |n: &str| (n == "m.bin").then(|| bin.clone());
+        gongbi::gltf::load_gltf_from_memory(name, gltf, files, &Default::default())
+            .unwrap_or_else(|e| panic!("the seed {name} does not load: {e}"));
+        check::check_gltf(data);
+    }
+}
+
+#[cfg(feature = "gltf")]
+#[test]
+fn mutations_of_the_gltf_corpus_hold_the_property() {
+    // GONGBI_FUZZ_ROUNDS (default 400) runs more mutations of each seed, for a longer search.
+    let rounds =
+        std::env::var("GONGBI_FUZZ_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(400);
+    let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+    let mut checked = 0;
+    for (name, data) in corpus("load_gltf") {
+        for round in 0..rounds {
+            let mutated = mutate(&data, &mut rng, GLTF_TOKENS);
+            let run = std::panic::catch_unwind(|| check::check_gltf(&mutated));
             if run.is_err() {
                 panic!(
                     "{name}, mutation {round} breaks the property; its bytes:\n{:?}",

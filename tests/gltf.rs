@@ -518,6 +518,9 @@ fn every_refusal_is_one_line_naming_the_file() {
         w.scene(&[node]);
         cases.push(("a NaN position", bytes(&w), vec![], "not finite"));
         let mut w = cube_writer();
+        w.json["nodes"][0]["translation"] = json!([1e30, 0.0, 0.0]);
+        cases.push(("a position out of range", bytes(&w), vec![], "beyond ±1e18"));
+        let mut w = cube_writer();
         w.json["nodes"][0]["translation"] = json!([1e39, 0.0, 0.0]);
         cases.push(("an infinite transform", bytes(&w), vec![], "infinite"));
         let mut w = cube_writer();

@@ -1,5 +1,5 @@
 //! The soak: many frames (10,000 by default, `GONGBI_SOAK_FRAMES` to change) with scene
-//! changes, meshes added and removed, styles (a light rig among them), views and resizes, under
+//! changes (a glTF scene among them), meshes added and removed, styles (a light rig among them), views and resizes, under
 //! validation. Not in the default run (it takes minutes on lavapipe):
 //!
 //! ```text
@@ -40,6 +40,25 @@ fn scene(segments: u32) -> Scene {
     common::sphere_and_cube(1.0, segments)
 }
 
+/// The sphere and cube through the glTF loader: a `.glb` whose two nodes draw the same
+/// meshes, the second mirrored, turned and smaller.
+#[cfg(feature = "gltf")]
+fn gltf_scene() -> Scene {
+    let mut w = common::gltf::Writer::new();
+    let meshes = w.add_scene(&scene(24));
+    let nodes: Vec<usize> =
+        meshes.iter().map(|&m| w.push("nodes", serde_json::json!({ "mesh": m }))).collect();
+    let plain = w.push("nodes", serde_json::json!({ "children": nodes }));
+    let nodes: Vec<usize> =
+        meshes.iter().map(|&m| w.push("nodes", serde_json::json!({ "mesh": m }))).collect();
+    let mirrored = w.push("nodes", serde_json::json!({ "children": nodes,
+        "translation": [0.4, 0.3, -0.5], "scale": [-0.5, 0.5, 0.5], "rotation": [0.0, 0.38268343, 0.0, 0.9238795] }));
+    w.scene(&[plain, mirrored]);
+    gongbi::gltf::load_gltf_from_memory("soak.glb", &w.glb(), |_| None, &Default::default())
+        .unwrap()
+        .0
+}
+
 #[test]
 #[ignore = "minutes long; run with --ignored (see the file's docs)"]
 fn ten_thousand_frames_with_changes_stay_flat() {
@@ -50,6 +69,9 @@ fn ten_thousand_frames_with_changes_stay_flat() {
         .max(3 * PERIOD);
     let ctx = common::context();
     let log = ctx.validation();
+    #[cfg(feature = "gltf")]
+    let scenes = [scene(24), scene(48), gltf_scene()];
+    #[cfg(not(feature = "gltf"))]
     let scenes = [scene(24), scene(48)];
     let sizes = [(160, 120), (128, 128), (200, 96)];
     let mut object_lines = Style::gongbi();
@@ -72,7 +94,7 @@ fn ten_thousand_frames_with_changes_stay_flat() {
         // At the start of each period: the first scene, size, style and view.
         if phase % 100 == 0 {
             let i = (phase / 100) as usize;
-            renderer.set_scene(&scenes[i % 2]).unwrap();
+            renderer.set_scene(&scenes[i % scenes.len()]).unwrap();
             added = None;
             let (w, h) = sizes[i % sizes.len()];
             renderer.resize(vk::Extent2D { width: w, height: h }).unwrap();

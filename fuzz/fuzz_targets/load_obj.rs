@@ -6,6 +6,7 @@
 
 #![no_main]
 
+#[allow(dead_code)] // Each target uses one of check.rs's properties.
 #[path = "../check.rs"]
 mod check;
 

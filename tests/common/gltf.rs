@@ -106,6 +106,68 @@ impl Writer {
         self.push("meshes", json!({ "primitives": [primitive] }))
     }
 
+    /// Writes `scene`'s textures (as PNG), materials (diffuse colour as `baseColorFactor`, the
+    /// diffuse texture as `baseColorTexture`, a scalar `k_a` other than 1 as a 1 × 1 occlusion
+    /// texture; ambient textures are not written) and meshes (one primitive each: positions,
+    /// normals, the diffuse texture's uvs, vertex colours where they are not white); the glTF
+    /// mesh of each of its meshes. No nodes.
+    pub fn add_scene(&mut self, scene: &gongbi::Scene) -> Vec<usize> {
+        let mut texture_of = std::collections::HashMap::new();
+        for (i, texture) in scene.textures.iter().enumerate() {
+            let png = png(texture.width, texture.height, &texture.rgba8);
+            let view = self.view(&png);
+            let image = self.push("images", json!({ "bufferView": view, "mimeType": "image/png" }));
+            texture_of.insert(i, self.push("textures", json!({ "source": image })));
+        }
+        for m in &scene.materials {
+            let [r, g, b] = m.diffuse;
+            let mut pbr = json!({ "baseColorFactor": [r, g, b, 1.0], "metallicFactor": 0.0 });
+            if let Some(t) = m.diffuse_texture {
+                pbr["baseColorTexture"] = json!({ "index": texture_of[&t] });
+            }
+            let mut material = json!({ "name": m.name, "pbrMetallicRoughness": pbr });
+            if m.ambient_factor != 1.0 && m.ambient_texture.is_none() {
+                // glTF has no scalar occlusion: a 1 × 1 occlusion texture of k_a (8 bits) is one.
+                let v = (m.ambient_factor * 255.0).round() as u8;
+                let view = self.view(&png(1, 1, &[v, v, v, 255]));
+                let image =
+                    self.push("images", json!({ "bufferView": view, "mimeType": "image/png" }));
+                let texture = self.push("textures", json!({ "source": image }));
+                material["occlusionTexture"] = json!({ "index": texture });
+            }
+            self.push("materials", material);
+        }
+        let mut meshes = Vec::new();
+        for mesh in &scene.meshes {
+            let floats = |f: fn(&gongbi::scene::Vertex) -> Vec<f32>| -> Vec<f32> {
+                mesh.vertices.iter().flat_map(f).collect()
+            };
+            let mut attributes = json!({
+                "POSITION": self.floats(&floats(|v| v.position.to_vec()), "VEC3"),
+                "NORMAL": self.floats(&floats(|v| v.normal.to_vec()), "VEC3"),
+            });
+            if scene.materials[mesh.material].diffuse_texture.is_some() {
+                // gongbi's uvs, like glTF's, have (0, 0) at the image's top left.
+                attributes["TEXCOORD_0"] = json!(self.floats(&floats(|v| v.uv.to_vec()), "VEC2"));
+            }
+            if mesh.vertices.iter().any(|v| v.color != gongbi::scene::WHITE) {
+                let linear = floats(|v| {
+                    let [r, g, b, _] = v.color;
+                    [r, g, b]
+                        .map(|c| gongbi::reference::srgb_to_linear(f32::from(c) / 255.0))
+                        .to_vec()
+                });
+                attributes["COLOR_0"] = json!(self.floats(&linear, "VEC3"));
+            }
+            let indices = self.indices(&mesh.indices, 5125);
+            let primitive =
+                json!({ "attributes": attributes, "indices": indices, "material": mesh.material });
+            meshes
+                .push(self.push("meshes", json!({ "name": mesh.name, "primitives": [primitive] })));
+        }
+        meshes
+    }
+
     /// Makes `nodes` the document's one scene, its default.
     pub fn scene(&mut self, nodes: &[usize]) {
         self.push("scenes", json!({ "nodes": nodes }));
