@@ -378,3 +378,67 @@ fn a_transparent_turntable_says_what_it_wrote() {
     assert_eq!(frame.get_pixel(48, 40).0[3], 255);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[allow(dead_code)] // The glTF tests use the rest of the writer.
+#[path = "common/gltf.rs"]
+mod gltf_writer;
+
+#[cfg(feature = "gltf")]
+#[test]
+fn a_gltf_model_renders_from_its_own_camera() {
+    use serde_json::json;
+    let dir = scratch("gltf");
+    let mut w = gltf_writer::Writer::new();
+    let corners: Vec<[f32; 3]> = (0..8)
+        .map(|i| [(i & 1) as f32 - 0.5, ((i >> 1) & 1) as f32 - 0.5, ((i >> 2) & 1) as f32 - 0.5])
+        .collect();
+    let faces =
+        [[1, 3, 7, 5], [0, 4, 6, 2], [2, 6, 7, 3], [0, 1, 5, 4], [4, 5, 7, 6], [0, 2, 3, 1]];
+    let triangles: Vec<u32> =
+        faces.iter().flat_map(|f| [f[0], f[1], f[2], f[0], f[2], f[3]]).collect();
+    let cube = w.triangle_mesh(&corners, &triangles, None);
+    let node = w.push("nodes", json!({ "mesh": cube }));
+    w.scene(&[node]);
+    let plain = dir.join("cube.glb");
+    std::fs::write(&plain, w.glb()).unwrap();
+    w.push(
+        "cameras",
+        json!({ "type": "perspective", "perspective": { "yfov": 0.7, "znear": 0.1 } }),
+    );
+    let camera = w.push("nodes", json!({ "camera": 0, "translation": [1.0, 1.5, 4.0] }));
+    w.json["scenes"][0]["nodes"] = json!([node, camera]);
+    let with_camera = dir.join("cube-camera.gltf");
+    std::fs::write(&with_camera, w.gltf_embedded()).unwrap();
+
+    let png = dir.join("cube.png");
+    let camera_out = dir.join("camera.json");
+    let (png_arg, model, out) =
+        (png.to_str().unwrap(), with_camera.to_str().unwrap(), camera_out.to_str().unwrap());
+    let size = ["--width", "96", "--height", "64"];
+    let output = gongbi(
+        &[&["render", model, "-o", png_arg, "--camera", "gltf", "--camera-out", out], &size[..]]
+            .concat(),
+    );
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&camera_out).unwrap()).unwrap();
+    assert_eq!(json["eye"], json!([1.0, 1.5, 4.0]), "{json}");
+    let image = image::open(&png).unwrap().to_rgba8();
+    let painted = image.pixels().filter(|p| p.0 != image.get_pixel(0, 0).0).count();
+    assert!(painted > 300, "the cube covers {painted} pixels");
+
+    let output =
+        gongbi(&[&["render", model, "-o", png_arg, "--camera", "gltf:1"], &size[..]].concat());
+    assert_one_line_error(&output, "--camera gltf:1: the model has 1 camera(s)");
+    let output = gongbi(
+        &[&["render", plain.to_str().unwrap(), "-o", png_arg, "--camera", "gltf"], &size[..]]
+            .concat(),
+    );
+    assert_one_line_error(&output, "the model has no perspective camera");
+    let broken = dir.join("broken.glb");
+    std::fs::write(&broken, &w.glb()[..40]).unwrap();
+    let output =
+        gongbi(&[&["render", broken.to_str().unwrap(), "-o", png_arg], &size[..]].concat());
+    assert_one_line_error(&output, "broken.glb");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
