@@ -108,17 +108,21 @@
 //! lights without fall-off in [`scene::PointLight`]. A style may carry its own light rig
 //! ([`style::StyleLights`]), which then lights the frame in place of the scene's lights.
 //!
+//! Models are OBJ ([`obj`]) or glTF 2.0 (`gltf`, cargo feature `gltf`, on by default);
+//! [`load_model`] picks by the file's name. Both fill the same [`Scene`].
+//!
 //! Files are untrusted input: every load reads only regular files (checked on the opened file)
 //! within the byte, triangle and texture-pixel limits of a [`LoadLimits`]
-//! ([`obj::load_obj_with_limits`]; [`obj::load_obj`] takes the defaults), each refusal one
-//! line naming the file and the limit. See [`files`]. A load's peak memory is not bounded yet,
+//! ([`obj::load_obj_with_limits`], [`load_model`]; [`obj::load_obj`] takes the defaults), each
+//! refusal one line naming the file and the limit. See [`files`]. A load's peak memory is not bounded yet,
 //! nor the smoothing of a huge polygon's slivers (the README's "Untrusted input").
 //!
 //! The cargo feature `window` (on by default) adds `surface` and `swapchain`: a context
 //! that presents to a window (`Context::new_for_window`) and a swapchain with frames in
 //! flight, for the winit demo (`examples/demo`). A backend that draws into its own images
 //! builds with `default-features = false` and compiles no window code; the feature `cli` (on
-//! by default) is the `gongbi` command line's clap and indicatif.
+//! by default) is the `gongbi` command line's clap and indicatif, the feature `gltf` (on by
+//! default) the glTF loader.
 
 #![warn(missing_docs)]
 
