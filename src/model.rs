@@ -1,5 +1,5 @@
 //! A model file of any format gongbi reads, by its name: `.gltf` and `.glb` are glTF 2.0
-//! ([`crate::gltf`], with the cargo feature `gltf`), anything else is Wavefront OBJ
+//! (`gongbi::gltf`, with the cargo feature `gltf`), anything else is Wavefront OBJ
 //! ([`crate::obj`]). A file whose first bytes are binary glTF's magic is read as glTF whatever
 //! its name.
 
@@ -44,7 +44,7 @@ impl Format {
 /// Loads the model at `path` within `limits`, in the format [`Format::of`] says.
 ///
 /// Errors: those of [`crate::obj::load_obj_with_limits`] or
-/// [`crate::gltf::load_gltf_with_limits`]; a glTF file in a build without the `gltf` feature
+/// `gltf::load_gltf_with_limits`; a glTF file in a build without the `gltf` feature
 /// is an [`crate::Error::Asset`] saying so.
 pub fn load_model(path: &Path, limits: &LoadLimits) -> Result<(Scene, LoadReport)> {
     match Format::of(path) {

@@ -59,7 +59,7 @@ use crate::scene::{Filter, Lights, Material, Scene, Texture, MAX_COORDINATE, MIN
 pub struct LoadReport {
     /// The warnings, in the order they arose.
     pub warnings: Vec<String>,
-    /// The file's cameras, in its order (see [`crate::gltf`]); empty for OBJ.
+    /// The file's cameras, in its order (see the `gltf` module); empty for OBJ.
     pub cameras: Vec<crate::Camera>,
 }
 
