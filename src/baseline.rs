@@ -105,6 +105,7 @@ impl Parts {
                 write_color: true,
                 blend_max: false,
                 layout: self.layout,
+                dynamic_front_face: false,
             },
         )?;
         // SAFETY: plain object creation on a valid device; `destroy` frees what exists.
@@ -165,6 +166,8 @@ impl ForwardBaseline {
     /// Uploads `scene` and builds the pass for `extent`.
     pub fn new(ctx: &Context, scene: &Scene, extent: vk::Extent2D) -> Result<Self> {
         crate::gpu_scene::validate(scene)?;
+        // Instances as copies: the baseline draws the same triangles in world coordinates.
+        let scene = &*scene.flattened();
         let (mut vertices, mut indices, mut draws) = (Vec::<Vertex>::new(), Vec::new(), Vec::new());
         for mesh in scene.meshes.iter().filter(|m| !m.indices.is_empty()) {
             let color = scene.materials[mesh.material].diffuse;

@@ -92,8 +92,7 @@ impl Camera {
         framing: &Framing,
     ) -> Option<Camera> {
         let bounds = scene.bounds()?;
-        let points =
-            scene.meshes.iter().flat_map(|m| m.vertices.iter().map(|v| Vec3::from(v.position)));
+        let points = scene.meshes.iter().flat_map(crate::scene::Mesh::placed_positions);
         Some(Self::framing_points(&bounds, points, aspect, framing))
     }
 

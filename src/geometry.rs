@@ -472,7 +472,7 @@ pub fn build_mesh(
             indices.push(index);
         }
     }
-    Ok((Mesh { name: name.to_owned(), vertices, indices, material }, stats))
+    Ok((Mesh { name: name.to_owned(), vertices, indices, material, instances: Vec::new() }, stats))
 }
 
 /// What makes render vertices distinct: the welded position, and the bits of the normal, uv

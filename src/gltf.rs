@@ -7,10 +7,10 @@
 //! **What is read** (SPEC §6):
 //! - **The scene**: the file's default scene, else its first, else every root node; its node
 //!   hierarchy's world transforms. Each (mesh, primitive) is preprocessed once by
-//!   [`build_mesh`] (welding, normals, curvature) and then placed by each node that uses it:
-//!   positions by the node's world matrix, normals by its inverse transpose, triangles turned
-//!   over where the matrix mirrors. The meshes of a [`Scene`] are in world coordinates, so a
-//!   mesh used by several nodes is one [`Mesh`] per node (the renderer does not instance yet).
+//!   [`build_mesh`] (welding, normals, curvature) into one [`Mesh`] in its own coordinates,
+//!   and each node that uses it adds its world matrix to [`Mesh::instances`]: the renderer
+//!   uploads the mesh once and draws it once per node (a mesh drawn once where it is has no
+//!   instance). A node whose matrix is singular is skipped with a warning.
 //! - **Primitives**: every triangle primitive; strips and fans become triangles; points and
 //!   lines are skipped, said once. Index types u8, u16 and u32, or none; sparse accessors.
 //!   `NORMAL` where given, else generated at [`DEFAULT_SMOOTH_ANGLE_DEG`] as the OBJ path does
@@ -51,14 +51,16 @@ use ::gltf::accessor::{DataType, Dimensions};
 use ::gltf::mesh::Mode;
 use ::gltf::{Accessor, Document, Semantic};
 use base64::Engine as _;
-use glam::{DMat3, DMat4, DVec3, Vec2, Vec3};
+use glam::{DMat4, DVec3, Vec2, Vec3};
 
 use crate::camera::{corners, Camera};
 use crate::error::{Error, Result};
 use crate::files::{over_limit, read_regular, LoadLimits, ReadError};
 use crate::geometry::{build_mesh, Corner, IndexedMesh, DEFAULT_SMOOTH_ANGLE_DEG};
 use crate::obj::{decode_texture, LoadReport};
-use crate::scene::{Filter, Lights, Material, Mesh, Scene, Texture, MAX_COORDINATE, MIN_EXTENT};
+use crate::scene::{
+    Bounds, Filter, Lights, Material, Mesh, Scene, Texture, MAX_COORDINATE, MIN_EXTENT,
+};
 
 /// How to raise each limit, as the messages say.
 const MODEL_LIMIT: &str = "--max-file-size, or LoadLimits::max_model_bytes";
@@ -309,8 +311,9 @@ struct Loader<'a> {
     materials: HashMap<Option<usize>, (usize, u32)>,
     /// Scene texture of each (glTF image, occlusion strength bits or `None` for colour).
     textures: HashMap<(usize, Option<u32>), Option<usize>>,
-    /// Each (mesh, primitive) built once, before it is placed.
-    built: HashMap<(usize, usize), Option<Mesh>>,
+    /// The scene mesh of each (mesh, primitive), built on its first use (`None`: it draws
+    /// nothing); each node that uses it adds an instance.
+    built: HashMap<(usize, usize), Option<usize>>,
     skipped_primitives: usize,
 }
 
@@ -336,6 +339,12 @@ impl<'a> Loader<'a> {
             }
             if let Some(camera) = placement.camera {
                 cameras.push((camera, placement.world));
+            }
+        }
+        // A mesh drawn once where it is needs no instance (and draws with the plain pipeline).
+        for mesh in &mut self.scene.meshes {
+            if mesh.instances == [glam::Mat4::IDENTITY] {
+                mesh.instances.clear();
             }
         }
         if self.skipped_primitives > 0 {
@@ -439,7 +448,8 @@ impl<'a> Loader<'a> {
             .sum())
     }
 
-    /// Adds mesh `m`'s primitives to the scene as `placement` places them.
+    /// Adds `placement` as an instance of mesh `m`'s primitives, each built and added to the
+    /// scene on its first use.
     fn place_mesh(&mut self, m: usize, placement: &Placement) -> std::result::Result<(), Refusal> {
         let world = placement.world;
         let det = world.determinant();
@@ -455,30 +465,26 @@ impl<'a> Loader<'a> {
         let count = self.document.meshes().nth(m).map_or(0, |mesh| mesh.primitives().len());
         for p in 0..count {
             if !self.built.contains_key(&(m, p)) {
-                let built = self.build_primitive(m, p)?;
+                let built = self.build_primitive(m, p)?.map(|mesh| {
+                    self.scene.meshes.push(mesh);
+                    self.scene.meshes.len() - 1
+                });
                 self.built.insert((m, p), built);
             }
-            let Some(mesh) = &self.built[&(m, p)] else { continue };
-            let Some(placed) = place(mesh, world, det < 0.0) else {
-                let message = format!(
-                    "{}: node {} flattens mesh {m}'s normals; it is not drawn",
-                    self.file(),
-                    placement.node
-                );
-                self.report.warn(message);
-                continue;
-            };
-            let far = placed
-                .vertices
-                .iter()
-                .find(|v| !v.position.iter().all(|c| c.abs() <= MAX_COORDINATE));
-            if let Some(v) = far {
+            let Some(index) = self.built[&(m, p)] else { continue };
+            let mesh = &mut self.scene.meshes[index];
+            let local = Bounds::of_points(mesh.vertices.iter().map(|v| Vec3::from(v.position)));
+            let far = local.into_iter().flat_map(|b| corners(&b).collect::<Vec<_>>()).find(|&c| {
+                let placed = world.transform_point3(c.as_dvec3());
+                !placed.abs().max_element().le(&f64::from(MAX_COORDINATE))
+            });
+            if far.is_some() {
                 return Err(format!(
-                    "node {} places mesh {m} at {:?}, beyond ±{MAX_COORDINATE:e} (gongbi's range)",
-                    placement.node, v.position
+                    "node {} places mesh {m} beyond ±{MAX_COORDINATE:e} (gongbi's range)",
+                    placement.node
                 ));
             }
-            self.scene.meshes.push(placed);
+            mesh.instances.push(world.as_mat4());
         }
         Ok(())
     }
@@ -891,37 +897,6 @@ fn triangles(mode: Mode, indices: &[u32]) -> Vec<[u32; 3]> {
         }
         _ => Vec::new(),
     }
-}
-
-/// `mesh` placed by `world` (positions by it, normals by its inverse transpose), its triangles
-/// turned over when `mirrored`; `None` when the matrix flattens a normal to nothing. The
-/// identity leaves every bit as it is.
-fn place(mesh: &Mesh, world: DMat4, mirrored: bool) -> Option<Mesh> {
-    let mut placed = mesh.clone();
-    if world == DMat4::IDENTITY {
-        return Some(placed);
-    }
-    // The inverse transpose up to a positive factor: the cofactor matrix (det · M⁻ᵀ), whose
-    // columns are products of two of M's (no inverse to overflow at tiny or huge scales),
-    // turned back where det < 0.
-    let m = DMat3::from_mat4(world);
-    let sign = if mirrored { -1.0 } else { 1.0 };
-    let normal_matrix = DMat3::from_cols(
-        m.y_axis.cross(m.z_axis),
-        m.z_axis.cross(m.x_axis),
-        m.x_axis.cross(m.y_axis),
-    ) * sign;
-    for v in &mut placed.vertices {
-        v.position = world.transform_point3(Vec3::from(v.position).as_dvec3()).as_vec3().to_array();
-        let n = (normal_matrix * Vec3::from(v.normal).as_dvec3()).try_normalize()?.as_vec3();
-        v.normal = n.try_normalize()?.to_array();
-    }
-    if mirrored {
-        for t in placed.indices.chunks_exact_mut(3) {
-            t.swap(1, 2);
-        }
-    }
-    Some(placed)
 }
 
 /// Turns an occlusion texture into grey `1 + strength · (R − 1)`, which the ambient

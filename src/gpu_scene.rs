@@ -15,7 +15,7 @@ use ash::vk;
 use crate::context::Context;
 use crate::descriptors::{self, Resource};
 use crate::error::{Error, Result};
-use crate::gpu_types::{slice_bytes, MaterialUniforms};
+use crate::gpu_types::{slice_bytes, InstanceData, MaterialUniforms};
 use crate::memory::{Buffer, Image, ImageDesc};
 use crate::scene::{Bounds, Filter, Lights, Mesh, Scene, Vertex, MAX_COORDINATE, MIN_EXTENT};
 use crate::style::Style;
@@ -50,6 +50,37 @@ pub struct Draw {
     /// Whether any of its vertices has a colour other than white (else the G-buffer draws it
     /// with a pipeline that does not read the colour).
     pub coloured: bool,
+    /// Its instances ([`Mesh::instances`]); `None` for a mesh drawn once as it is.
+    pub instances: Option<Instances>,
+}
+
+/// The instances of one [`Draw`]: a range of an instance buffer ([`InstanceData`] each),
+/// those that do not mirror first.
+#[derive(Clone, Copy, Debug)]
+pub struct Instances {
+    /// The buffer.
+    pub buffer: vk::Buffer,
+    /// The first instance in it.
+    pub first: u32,
+    /// How many instances do not mirror (drawn first, counter-clockwise fronts).
+    pub direct: u32,
+    /// How many mirror (drawn after them, clockwise fronts).
+    pub mirrored: u32,
+}
+
+/// The instance data of `mesh` (none without instances), those that do not mirror first, and
+/// how many do not.
+fn instance_data(mesh: &Mesh) -> (Vec<InstanceData>, u32) {
+    let (mut direct, mut mirrored): (Vec<_>, Vec<_>) =
+        mesh.instances.iter().map(|&t| InstanceData::of(t)).partition(|(_, m)| !m);
+    let count = direct.len() as u32;
+    direct.append(&mut mirrored);
+    (direct.into_iter().map(|(d, _)| d).collect(), count)
+}
+
+/// The bounds of `mesh` at every placement.
+fn mesh_bounds(mesh: &Mesh) -> Option<Bounds> {
+    Bounds::of_points(mesh.placed_positions())
 }
 
 /// Whether any vertex of `mesh` has a colour other than white.
@@ -77,6 +108,8 @@ pub struct GpuScene {
     pub smoothing: f32,
     /// Every mesh's indices.
     pub indices: Buffer,
+    /// Every instanced mesh's instances (none when no mesh has instances).
+    pub instances: Option<Buffer>,
     /// The draws, one per non-empty mesh.
     pub draws: Vec<Draw>,
     /// The materials.
@@ -97,6 +130,8 @@ pub struct MeshBuffers {
     pub shading: Buffer,
     /// Its indices.
     pub indices: Buffer,
+    /// Its instances, if it has any.
+    pub instances: Option<Buffer>,
 }
 
 impl MeshBuffers {
@@ -105,6 +140,9 @@ impl MeshBuffers {
         ctx.destroy_buffer(self.vertices);
         ctx.destroy_buffer(self.shading);
         ctx.destroy_buffer(self.indices);
+        if let Some(instances) = self.instances {
+            ctx.destroy_buffer(instances);
+        }
     }
 }
 
@@ -190,9 +228,7 @@ pub fn validate(scene: &Scene) -> Result<()> {
         validate_mesh(mesh, &format!("mesh {i} ({})", mesh.name), scene.materials.len())?;
     }
     let drawn = scene.meshes.iter().filter(|m| !m.indices.is_empty());
-    let extent =
-        Bounds::of_points(drawn.flat_map(|m| m.vertices.iter().map(|v| v.position.into())))
-            .map(|b| b.diagonal());
+    let extent = Bounds::of_points(drawn.flat_map(Mesh::placed_positions)).map(|b| b.diagonal());
     if let Some(extent) = extent.filter(|&e| e < MIN_EXTENT) {
         return Err(Error::invalid(
             "scene",
@@ -243,18 +279,24 @@ pub fn validate_mesh(mesh: &Mesh, what: &str, materials: usize) -> Result<()> {
     if !finite {
         return Err(Error::invalid(what, "a vertex has a NaN or infinite value"));
     }
-    let beyond = |v: &Vertex| v.position.iter().any(|c| c.abs() > MAX_COORDINATE);
-    if let Some(v) = mesh.vertices.iter().find(|v| beyond(v)) {
+    for (i, t) in mesh.instances.iter().enumerate() {
+        let affine = t.row(3) == glam::Vec4::W;
+        let det = t.as_dmat4().determinant();
+        if !t.is_finite() || !affine || det == 0.0 || !det.is_finite() {
+            return Err(Error::invalid(
+                what,
+                format!("instance {i} is not a finite, affine, invertible matrix"),
+            ));
+        }
+    }
+    let beyond = |p: glam::Vec3| p.abs().max_element() > MAX_COORDINATE || !p.is_finite();
+    if let Some(p) = mesh.placed_positions().find(|&p| beyond(p)) {
         return Err(Error::invalid(
             what,
-            format!("a vertex at {:?} lies beyond ±{MAX_COORDINATE:e}", v.position),
+            format!("a vertex at {:?} lies beyond ±{MAX_COORDINATE:e}", p.to_array()),
         ));
     }
     Ok(())
-}
-
-fn mesh_bounds(mesh: &Mesh) -> Option<Bounds> {
-    Bounds::of_points(mesh.vertices.iter().map(|v| glam::Vec3::from(v.position)))
 }
 
 impl GpuScene {
@@ -264,7 +306,11 @@ impl GpuScene {
         let uniforms = self.materials.get(draw.material).map(|m| m.uniforms);
         let textured =
             uniforms.is_some_and(|u| u.has_diffuse_texture != 0 || u.has_ambient_texture != 0);
-        crate::passes::gbuffer::DrawFeatures { textured, coloured: draw.coloured }
+        crate::passes::gbuffer::DrawFeatures {
+            textured,
+            coloured: draw.coloured,
+            instanced: draw.instances.is_some(),
+        }
     }
 
     /// Uploads `scene`; `material_layout` is the G-buffer pass's material set layout. The
@@ -281,9 +327,19 @@ impl GpuScene {
         let mut vertices = Vec::new();
         let mut drawn = Vec::new();
         let mut indices = Vec::new();
+        let mut instances = Vec::new();
         let mut draws = Vec::new();
         for mesh in scene.meshes.iter().filter(|m| !m.indices.is_empty()) {
             let Some(bounds) = mesh_bounds(mesh) else { continue };
+            let (data, direct) = instance_data(mesh);
+            let placed = (!data.is_empty()).then(|| Instances {
+                // Filled in once the buffer exists.
+                buffer: vk::Buffer::null(),
+                first: instances.len() as u32,
+                direct,
+                mirrored: data.len() as u32 - direct,
+            });
+            instances.extend(data);
             draws.push(Draw {
                 mesh: MeshId(first_id.0 + draws.len() as u64),
                 // Filled in once the shared buffers exist.
@@ -296,6 +352,7 @@ impl GpuScene {
                 vertex_offset: vertices.len() as i32,
                 material: mesh.material,
                 coloured: coloured(mesh),
+                instances: placed,
             });
             vertices.extend_from_slice(&mesh.vertices);
             drawn.push(mesh);
@@ -320,8 +377,8 @@ impl GpuScene {
         let smoothing = style.shading.smoothing;
         let result = std::thread::scope(|scope| {
             let fields = scope.spawn(|| crate::smoothing::smooth_meshes(&drawn, smoothing));
-            let uploaded =
-                upload_parts(ctx, scene, material_layout, &vertices, &indices, &mut partial);
+            let parts = (&vertices[..], &indices[..], &instances[..]);
+            let uploaded = upload_parts(ctx, scene, material_layout, parts, &mut partial);
             let fields = match fields.join() {
                 Ok(fields) => fields,
                 Err(panic) => std::panic::resume_unwind(panic),
@@ -335,6 +392,8 @@ impl GpuScene {
         let buffers = (partial.vertices.take(), partial.shading.take(), partial.indices.take());
         match (result, buffers, partial.white.take()) {
             (Ok(materials), (Some(vertices), Some(shading), Some(indices)), Some(white)) => {
+                let instances = partial.instances.take();
+                let instance_buffer = instances.as_ref().map_or(vk::Buffer::null(), |b| b.raw);
                 Ok(GpuScene {
                     draws: draws
                         .into_iter()
@@ -342,6 +401,9 @@ impl GpuScene {
                             vertex_buffer: vertices.raw,
                             shading_buffer: shading.raw,
                             index_buffer: indices.raw,
+                            instances: d
+                                .instances
+                                .map(|i| Instances { buffer: instance_buffer, ..i }),
                             ..d
                         })
                         .collect(),
@@ -349,6 +411,7 @@ impl GpuScene {
                     shading,
                     smoothing: style.shading.smoothing,
                     indices,
+                    instances,
                     materials,
                     added: Vec::new(),
                     textures: std::mem::take(&mut partial.textures),
@@ -421,6 +484,21 @@ impl GpuScene {
                 return Err(e);
             }
         };
+        let (data, direct) = instance_data(mesh);
+        let instances = match data.is_empty() {
+            true => None,
+            false => match ctx.upload_buffer(
+                &name("instances"),
+                slice_bytes(&data),
+                vk::BufferUsageFlags::VERTEX_BUFFER,
+            ) {
+                Ok(instances) => Some(instances),
+                Err(e) => {
+                    MeshBuffers { vertices, shading, indices, instances: None }.destroy(ctx);
+                    return Err(e);
+                }
+            },
+        };
         self.draws.push(Draw {
             mesh: id,
             vertex_buffer: vertices.raw,
@@ -432,8 +510,14 @@ impl GpuScene {
             vertex_offset: 0,
             material: mesh.material,
             coloured: coloured(mesh),
+            instances: instances.as_ref().map(|b| Instances {
+                buffer: b.raw,
+                first: 0,
+                direct,
+                mirrored: data.len() as u32 - direct,
+            }),
         });
-        self.added.push((id, MeshBuffers { vertices, shading, indices }));
+        self.added.push((id, MeshBuffers { vertices, shading, indices, instances }));
         Ok(())
     }
 
@@ -514,6 +598,7 @@ impl GpuScene {
             vertices: Some(self.vertices),
             shading: Some(self.shading),
             indices: Some(self.indices),
+            instances: self.instances,
             textures: self.textures,
             white: Some(self.white),
             samplers: self.samplers.to_vec(),
@@ -528,6 +613,7 @@ struct Partial {
     vertices: Option<Buffer>,
     shading: Option<Buffer>,
     indices: Option<Buffer>,
+    instances: Option<Buffer>,
     textures: Vec<Image>,
     white: Option<Image>,
     samplers: Vec<vk::Sampler>,
@@ -545,22 +631,25 @@ impl Partial {
         }
         self.textures.into_iter().chain(self.white).for_each(|t| ctx.destroy_image(t));
         let buffers = self.vertices.into_iter().chain(self.shading).chain(self.indices);
-        buffers.for_each(|b| ctx.destroy_buffer(b));
+        buffers.chain(self.instances).for_each(|b| ctx.destroy_buffer(b));
     }
 }
 
-/// The scene's vertices, indices, textures, samplers and material sets, into `partial` (which
+/// The scene's vertices, indices, instances, textures, samplers and material sets, into `partial` (which
 /// destroys them if a later step fails); the materials' GPU state.
 fn upload_parts(
     ctx: &Context,
     scene: &Scene,
     material_layout: vk::DescriptorSetLayout,
-    vertices: &[Vertex],
-    indices: &[u32],
+    (vertices, indices, instances): (&[Vertex], &[u32], &[InstanceData]),
     partial: &mut Partial,
 ) -> Result<Vec<GpuMaterial>> {
     let vertex_usage = vk::BufferUsageFlags::VERTEX_BUFFER;
     partial.vertices = Some(ctx.upload_buffer("vertices", slice_bytes(vertices), vertex_usage)?);
+    if !instances.is_empty() {
+        let data = slice_bytes(instances);
+        partial.instances = Some(ctx.upload_buffer("instances", data, vertex_usage)?);
+    }
     let index_usage = vk::BufferUsageFlags::INDEX_BUFFER;
     partial.indices = Some(ctx.upload_buffer("indices", slice_bytes(indices), index_usage)?);
     partial.white =

@@ -79,6 +79,35 @@ pub struct MaterialStyle {
     pub factors: [f32; 4],
 }
 
+/// One instance of an instanced mesh, as the G-buffer's instanced vertex shader reads it
+/// (binding 2, per instance, locations 6–11): the rows of the affine matrix world ← mesh, then
+/// the rows of the matrix that takes normals (its cofactor matrix, turned back where it
+/// mirrors, scaled so that its largest entry is 1: the shader normalises). 96 bytes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct InstanceData {
+    /// Rows of the model matrix (world ← mesh); the fourth row is (0, 0, 0, 1).
+    pub model: [[f32; 4]; 3],
+    /// Rows of the normal matrix; `w` unused.
+    pub normal: [[f32; 4]; 3],
+}
+
+impl InstanceData {
+    /// The instance data of the affine `transform`, and whether it mirrors.
+    pub fn of(transform: glam::Mat4) -> (InstanceData, bool) {
+        let m = transform.transpose().to_cols_array_2d();
+        let (normal, mirrored) = crate::scene::normal_matrix(transform.as_dmat4());
+        let scale = normal.to_cols_array().iter().fold(0.0f64, |a, &c| a.max(c.abs()));
+        let rows = normal.transpose().to_cols_array_2d();
+        let row = |r: [f64; 3]| {
+            let [x, y, z] = r.map(|c| if scale > 0.0 { (c / scale) as f32 } else { 0.0 });
+            [x, y, z, 0.0]
+        };
+        let data = InstanceData { model: [m[0], m[1], m[2]], normal: rows.map(row) };
+        (data, mirrored)
+    }
+}
+
 /// `MaterialUniforms` of `glsl/shared.h`: per-draw push constants.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]

@@ -182,6 +182,7 @@ pub(crate) struct Welded {
 
 impl Welded {
     fn new(scene: &Scene) -> Welded {
+        let scene = scene.flattened();
         let meshes = scene.meshes.iter().map(|m| (&m.vertices[..], &m.indices[..], m.material));
         Welded::of(meshes.map(|(v, i, m)| (v.iter().map(|v| v.position), i, m)))
     }
@@ -629,7 +630,7 @@ mod tests {
         let (wf, hf) = (w as f32, h as f32);
         let mut depth = vec![0.0f32; (w * h) as usize];
         let edge = |a: Vec2, b: Vec2, p: Vec2| (b - a).perp_dot(p - a);
-        for mesh in &scene.meshes {
+        for mesh in &scene.flattened().meshes {
             for t in mesh.indices.chunks_exact(3) {
                 let c = [t[0], t[1], t[2]]
                     .map(|i| clip * Vec3::from(mesh.vertices[i as usize].position).extend(1.0));
@@ -1039,6 +1040,7 @@ mod tests {
                 0, 1, // not a whole triangle
             ],
             material: 7,
+            instances: Vec::new(),
         };
         let scene = scene(vec![broken.clone(), broken]);
         let n = (W * H) as usize;

@@ -83,6 +83,9 @@ pub struct GraphicsDesc<'a> {
     pub blend_max: bool,
     /// The layout.
     pub layout: vk::PipelineLayout,
+    /// The front face is dynamic state (`vkCmdSetFrontFace`, core in Vulkan 1.3), set before
+    /// each draw; otherwise counter-clockwise.
+    pub dynamic_front_face: bool,
 }
 
 /// A pipeline's depth/stencil attachment: its format, whether depth is tested (and written),
@@ -206,8 +209,11 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
         })
         .collect();
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
-    let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
-    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+    let dynamic_states =
+        [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR, vk::DynamicState::FRONT_FACE];
+    let dynamic_count = if desc.dynamic_front_face { 3 } else { 2 };
+    let dynamic = vk::PipelineDynamicStateCreateInfo::default()
+        .dynamic_states(&dynamic_states[..dynamic_count]);
     let mut rendering = vk::PipelineRenderingCreateInfo::default()
         .color_attachment_formats(desc.color_formats)
         .depth_attachment_format(desc.depth.map_or(vk::Format::UNDEFINED, |d| d.format))

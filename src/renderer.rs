@@ -204,6 +204,8 @@ struct Geometry {
     field: Vec<[f32; 4]>,
     indices: Vec<u32>,
     material: usize,
+    /// The mesh's instances ([`Mesh::instances`]): the positions are the mesh's own.
+    instances: Vec<Mat4>,
 }
 
 impl Geometry {
@@ -213,14 +215,37 @@ impl Geometry {
             field: crate::smoothing::own_field(mesh),
             indices: mesh.indices.clone(),
             material: mesh.material,
+            instances: mesh.instances.clone(),
         }
+    }
+
+    /// The positions and triangles at every placement, in world coordinates (the contour
+    /// pass's edges are the world's), the triangles turned over where a placement mirrors.
+    fn placed(&self) -> (Vec<[f32; 3]>, Vec<u32>) {
+        if self.instances.is_empty() {
+            return (self.positions.clone(), self.indices.clone());
+        }
+        let (mut positions, mut indices) = (Vec::new(), Vec::new());
+        for t in &self.instances {
+            let base = positions.len() as u32;
+            let world = t.as_dmat4();
+            positions.extend(self.positions.iter().map(|&p| {
+                world.transform_point3(glam::Vec3::from(p).as_dvec3()).as_vec3().to_array()
+            }));
+            let mirrored = world.determinant() < 0.0;
+            for tri in self.indices.chunks_exact(3) {
+                let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| i + base);
+                indices.extend(if mirrored { [a, c, b] } else { [a, b, c] });
+            }
+        }
+        (positions, indices)
     }
 }
 
 /// The edge records of `geometry` on the GPU (none without edges).
 fn edge_records(ctx: &Context, geometry: &[(MeshId, Geometry)]) -> Result<Option<EdgeRecords>> {
-    let meshes =
-        geometry.iter().map(|(_, g)| (g.positions.iter().copied(), &g.indices[..], g.material));
+    let placed: Vec<_> = geometry.iter().map(|(_, g)| (g.placed(), g.material)).collect();
+    let meshes = placed.iter().map(|((p, i), m)| (p.iter().copied(), &i[..], *m));
     let edges = crate::contours::records(meshes).ok_or_else(|| {
         Error::invalid("scene", "too many distinct positions for the contour pass (2^30)")
     })?;
@@ -260,7 +285,10 @@ impl SceneState {
     /// keeps its last bounds, for the depth view's range).
     fn refresh(&mut self) {
         let draws = &self.gpu.draws;
-        self.triangles = draws.iter().map(|d| d.index_count as usize / 3).sum();
+        let instances = |d: &crate::gpu_scene::Draw| {
+            d.instances.map_or(1, |i| (i.direct + i.mirrored) as usize)
+        };
+        self.triangles = draws.iter().map(|d| d.index_count as usize / 3 * instances(d)).sum();
         let union = draws
             .iter()
             .map(|d| d.bounds)

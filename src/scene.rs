@@ -3,7 +3,7 @@
 //! Colours are linear RGB. Directions are in the scene's own (world) coordinates, right-handed,
 //! any "up" (the camera says which way is up).
 
-use glam::Vec3;
+use glam::{DMat3, DMat4, Mat4, Vec3};
 
 /// The largest coordinate magnitude a scene may have. Beyond it the shaders' squares of
 /// view-space positions overflow `f32`; within it (and down to [`MIN_EXTENT`]) the frame is
@@ -45,17 +45,81 @@ impl Default for Vertex {
 /// [`Vertex::color`] that leaves the material's colour as it is.
 pub const WHITE: [u8; 4] = [255; 4];
 
-/// A triangle mesh drawn with one material.
+/// A triangle mesh drawn with one material, once or at several places.
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
     /// A name for error messages and debugging (the OBJ object or group name).
     pub name: String,
-    /// The vertices.
+    /// The vertices, in the mesh's own coordinates (the world's when it has no instances).
     pub vertices: Vec<Vertex>,
     /// Three indices per triangle, counter-clockwise when seen from the front.
     pub indices: Vec<u32>,
     /// Index into [`Scene::materials`].
     pub material: usize,
+    /// Where the mesh is drawn: one affine matrix (world ← mesh) per instance, each drawing
+    /// the same uploaded vertices. Empty: once, as it is (the identity). A matrix that mirrors
+    /// (negative determinant) keeps the triangles' fronts outside: the renderer turns their
+    /// winding over for it.
+    pub instances: Vec<Mat4>,
+}
+
+impl Mesh {
+    /// The matrices the mesh is drawn with: its instances, or the identity once.
+    pub fn placements(&self) -> impl Iterator<Item = Mat4> + '_ {
+        let once = self.instances.is_empty().then_some(Mat4::IDENTITY);
+        once.into_iter().chain(self.instances.iter().copied())
+    }
+
+    /// The vertices' positions at every placement, in world coordinates.
+    pub fn placed_positions(&self) -> impl Iterator<Item = Vec3> + '_ {
+        self.placements().flat_map(move |m| {
+            let m = m.as_dmat4();
+            self.vertices
+                .iter()
+                .map(move |v| m.transform_point3(Vec3::from(v.position).as_dvec3()).as_vec3())
+        })
+    }
+
+    /// The mesh without instances at `transform` (world ← mesh): positions by it, normals by
+    /// its inverse transpose, the triangles turned over where it mirrors. `None` when it
+    /// flattens a normal to nothing (a singular matrix). The identity leaves every bit as it
+    /// is.
+    pub fn placed(&self, transform: Mat4) -> Option<Mesh> {
+        let mut placed = Mesh { instances: Vec::new(), ..self.clone() };
+        if transform == Mat4::IDENTITY {
+            return Some(placed);
+        }
+        let world = transform.as_dmat4();
+        let (normals, mirrored) = normal_matrix(world);
+        for v in &mut placed.vertices {
+            let p = world.transform_point3(Vec3::from(v.position).as_dvec3());
+            v.position = p.as_vec3().to_array();
+            let n = (normals * Vec3::from(v.normal).as_dvec3()).try_normalize()?.as_vec3();
+            v.normal = n.try_normalize()?.to_array();
+        }
+        if mirrored {
+            for t in placed.indices.chunks_exact_mut(3) {
+                t.swap(1, 2);
+            }
+        }
+        Some(placed)
+    }
+}
+
+/// The matrix that takes a mesh's normals to the world's under `world` (its inverse transpose
+/// up to a positive factor), and whether `world` mirrors. It is the cofactor matrix (det · M⁻ᵀ),
+/// whose columns are products of two of M's (no inverse to overflow at tiny or huge scales),
+/// turned back where det < 0.
+pub fn normal_matrix(world: DMat4) -> (DMat3, bool) {
+    let m = DMat3::from_mat4(world);
+    let mirrored = m.determinant() < 0.0;
+    let sign = if mirrored { -1.0 } else { 1.0 };
+    let cofactor = DMat3::from_cols(
+        m.y_axis.cross(m.z_axis),
+        m.z_axis.cross(m.x_axis),
+        m.x_axis.cross(m.y_axis),
+    );
+    (cofactor * sign, mirrored)
 }
 
 /// How a texture is sampled.
@@ -219,15 +283,39 @@ impl Bounds {
 }
 
 impl Scene {
-    /// The bounds of every vertex of every mesh, or `None` for an empty scene.
+    /// The bounds of every vertex of every mesh at every placement, or `None` for an empty
+    /// scene.
     pub fn bounds(&self) -> Option<Bounds> {
-        Bounds::of_points(
-            self.meshes.iter().flat_map(|m| m.vertices.iter().map(|v| Vec3::from(v.position))),
-        )
+        Bounds::of_points(self.meshes.iter().flat_map(Mesh::placed_positions))
     }
 
-    /// The number of triangles in the scene.
+    /// The number of triangles the scene draws (each instance's).
     pub fn triangle_count(&self) -> usize {
-        self.meshes.iter().map(|m| m.indices.len() / 3).sum()
+        self.meshes.iter().map(|m| m.indices.len() / 3 * m.instances.len().max(1)).sum()
+    }
+
+    /// The scene with every instance made a mesh of its own in world coordinates (see
+    /// [`Mesh::placed`]; a placement that flattens its normals is left out): what code that
+    /// reads world positions from the meshes (the CPU references, the forward baseline)
+    /// works on. Borrowed when no mesh has instances.
+    pub fn flattened(&self) -> std::borrow::Cow<'_, Scene> {
+        if self.meshes.iter().all(|m| m.instances.is_empty()) {
+            return std::borrow::Cow::Borrowed(self);
+        }
+        let meshes = self
+            .meshes
+            .iter()
+            .flat_map(|m| m.placements().filter_map(move |t| m.placed(t)))
+            .collect();
+        std::borrow::Cow::Owned(Scene { meshes, ..self.clone_without_meshes() })
+    }
+
+    fn clone_without_meshes(&self) -> Scene {
+        Scene {
+            meshes: Vec::new(),
+            materials: self.materials.clone(),
+            textures: self.textures.clone(),
+            lights: self.lights.clone(),
+        }
     }
 }

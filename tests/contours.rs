@@ -250,6 +250,7 @@ fn a_scene_without_edges_draws_no_object_lines() {
         vertices: vec![vertex(-1.0), vertex(0.0), vertex(1.0)],
         indices: vec![0, 1, 2],
         material: 0,
+        instances: Vec::new(),
     };
     let scene = common::one_mesh_scene(mesh, Default::default(), gongbi::scene::Lights::default());
     let (w, h) = (64, 48);

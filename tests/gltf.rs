@@ -157,9 +157,13 @@ fn a_two_level_hierarchy_places_a_shared_mesh_at_each_node() {
     );
     w.scene(&[root]);
     let (scene, _) = load("two.glb", &w.glb(), &[]).expect("loads");
-    assert_eq!(scene.meshes.len(), 2, "one mesh per node that uses it");
+    assert_eq!(scene.meshes.len(), 1, "the mesh once, drawn at each node that uses it");
+    assert_eq!(scene.meshes[0].instances.len(), 2);
     assert_eq!(scene.materials.len(), 1);
-    for (mesh, x) in scene.meshes.iter().zip([-4.0, 4.0]) {
+    assert_eq!(scene.triangle_count(), 24);
+    let flattened = scene.flattened();
+    assert_eq!(flattened.meshes.len(), 2);
+    for (mesh, x) in flattened.meshes.iter().zip([-4.0, 4.0]) {
         let bounds =
             gongbi::scene::Bounds::of_points(mesh.vertices.iter().map(|v| Vec3::from(v.position)))
                 .unwrap();

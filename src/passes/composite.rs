@@ -462,6 +462,7 @@ impl CompositePass {
                     write_color: false,
                     blend_max: false,
                     layout: pass.layout,
+                    dynamic_front_face: false,
                 },
             )?;
             pass.prepare(device, variant)?;
@@ -545,6 +546,7 @@ impl CompositePass {
                 write_color: true,
                 blend_max: false,
                 layout: self.layout,
+                dynamic_front_face: false,
             },
         )?;
         self.pipelines.push((variant, pipeline));

@@ -477,6 +477,7 @@ fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<v
             write_color: true,
             blend_max: true,
             layout,
+            dynamic_front_face: false,
         },
     )
 }

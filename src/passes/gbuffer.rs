@@ -89,23 +89,29 @@ impl GBuffer {
 }
 
 /// What a draw makes the G-buffer pass read besides positions and normals: its material's
-/// textures (and so the texture coordinates), its vertex colours. A pipeline that reads less is
-/// a CPU driver's saving (every interpolated input and texture read costs each fragment); one
-/// that reads more draws the same.
+/// textures (and so the texture coordinates), its vertex colours, its instances. A pipeline
+/// that reads less is a CPU driver's saving (every interpolated input and texture read costs
+/// each fragment); one that reads more textures or colours draws the same. Instanced draws
+/// have pipelines of their own (another vertex shader, a third vertex binding, a dynamic front
+/// face for mirroring instances).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DrawFeatures {
     /// The material has a diffuse or an ambient texture.
     pub textured: bool,
     /// Some vertex colour is not white.
     pub coloured: bool,
+    /// The mesh is drawn at its instances ([`crate::scene::Mesh::instances`]).
+    pub instanced: bool,
 }
 
 impl DrawFeatures {
-    /// Everything: draws any mesh.
-    pub const ALL: DrawFeatures = DrawFeatures { textured: true, coloured: true };
+    /// Everything a mesh drawn once reads: draws any mesh without instances.
+    pub const ALL: DrawFeatures = DrawFeatures { textured: true, coloured: true, instanced: false };
 
     fn covers(self, other: DrawFeatures) -> bool {
-        (self.textured || !other.textured) && (self.coloured || !other.coloured)
+        (self.textured || !other.textured)
+            && (self.coloured || !other.coloured)
+            && self.instanced == other.instanced
     }
 }
 
@@ -284,6 +290,7 @@ impl GBufferPass {
                 // The scene's meshes share one pair of buffers, added meshes have their own:
                 // bind only on a change.
                 let mut bound = [vk::Buffer::null(); 3];
+                let mut bound_instances = vk::Buffer::null();
                 let mut bound_pipeline = vk::Pipeline::null();
                 for draw in &scene.draws {
                     let pipeline = self.pipeline_for(scene.features(draw));
@@ -292,11 +299,19 @@ impl GBufferPass {
                         let point = vk::PipelineBindPoint::GRAPHICS;
                         device.cmd_bind_pipeline(cmd, point, pipeline);
                     }
+                    let instances = draw.instances.map_or(vk::Buffer::null(), |i| i.buffer);
                     let buffers = [draw.vertex_buffer, draw.shading_buffer, draw.index_buffer];
-                    if bound != buffers {
+                    if bound != buffers || bound_instances != instances {
                         bound = buffers;
-                        let vertex_buffers = [draw.vertex_buffer, draw.shading_buffer];
-                        device.cmd_bind_vertex_buffers(cmd, 0, &vertex_buffers, &[0, 0]);
+                        bound_instances = instances;
+                        let vertex_buffers = [draw.vertex_buffer, draw.shading_buffer, instances];
+                        let count = if draw.instances.is_some() { 3 } else { 2 };
+                        device.cmd_bind_vertex_buffers(
+                            cmd,
+                            0,
+                            &vertex_buffers[..count],
+                            &[0, 0, 0][..count],
+                        );
                         let index_type = vk::IndexType::UINT32;
                         device.cmd_bind_index_buffer(cmd, draw.index_buffer, 0, index_type);
                     }
@@ -316,14 +331,33 @@ impl GBufferPass {
                         0,
                         bytes_of(&material.uniforms),
                     );
-                    device.cmd_draw_indexed(
-                        cmd,
-                        draw.index_count,
-                        1,
-                        draw.first_index,
-                        draw.vertex_offset,
-                        0,
-                    );
+                    let draw_indexed = |instances: u32, first_instance: u32| {
+                        device.cmd_draw_indexed(
+                            cmd,
+                            draw.index_count,
+                            instances,
+                            draw.first_index,
+                            draw.vertex_offset,
+                            first_instance,
+                        )
+                    };
+                    match draw.instances {
+                        None => draw_indexed(1, 0),
+                        Some(i) => {
+                            // A mirroring instance turns the winding over on screen: its fronts
+                            // are clockwise (gl_FrontFacing lights the back of an open surface).
+                            let sides = [
+                                (vk::FrontFace::COUNTER_CLOCKWISE, i.direct, i.first),
+                                (vk::FrontFace::CLOCKWISE, i.mirrored, i.first + i.direct),
+                            ];
+                            for (front, count, first) in sides {
+                                if count > 0 {
+                                    device.cmd_set_front_face(cmd, front);
+                                    draw_indexed(count, first);
+                                }
+                            }
+                        }
+                    }
                 }
             }
             device.cmd_end_rendering(cmd);
@@ -438,9 +472,12 @@ pub fn vertex_input(
 }
 
 /// The G-buffer's vertex input: [`vertex_input`]'s binding 0, and binding 1, the shading field
-/// (`[f32; 4]` per vertex: the smoothed shading normal and curvature, location 5).
+/// (`[f32; 4]` per vertex: the smoothed shading normal and curvature, location 5); `instanced`:
+/// binding 2, per instance, an [`crate::gpu_types::InstanceData`] (the model matrix's rows at
+/// locations 6–8, the normal matrix's at 9–11).
 fn gbuffer_vertex_input(
-) -> ([vk::VertexInputBindingDescription; 2], [vk::VertexInputAttributeDescription; 6]) {
+    instanced: bool,
+) -> (Vec<vk::VertexInputBindingDescription>, Vec<vk::VertexInputAttributeDescription>) {
     let ([vertices], [a0, a1, a2, a3, a4]) = vertex_input();
     let shading = vk::VertexInputBindingDescription::default()
         .binding(1)
@@ -451,7 +488,24 @@ fn gbuffer_vertex_input(
         .binding(1)
         .format(vk::Format::R32G32B32A32_SFLOAT)
         .offset(0);
-    ([vertices, shading], [a0, a1, a2, a3, a4, field])
+    let mut bindings = vec![vertices, shading];
+    let mut attributes = vec![a0, a1, a2, a3, a4, field];
+    if instanced {
+        bindings.push(
+            vk::VertexInputBindingDescription::default()
+                .binding(2)
+                .stride(std::mem::size_of::<crate::gpu_types::InstanceData>() as u32)
+                .input_rate(vk::VertexInputRate::INSTANCE),
+        );
+        attributes.extend((0..6).map(|row| {
+            vk::VertexInputAttributeDescription::default()
+                .location(6 + row)
+                .binding(2)
+                .format(vk::Format::R32G32B32A32_SFLOAT)
+                .offset(row * 16)
+        }));
+    }
+    (bindings, attributes)
 }
 
 fn create_pipeline(
@@ -460,7 +514,7 @@ fn create_pipeline(
     features: DrawFeatures,
     depth_format: vk::Format,
 ) -> Result<vk::Pipeline> {
-    let (bindings, attributes) = gbuffer_vertex_input();
+    let (bindings, attributes) = gbuffer_vertex_input(features.instanced);
     let constants = [features.textured, features.coloured].map(vk::Bool32::from);
     let entries: Vec<_> = (0..constants.len() as u32)
         .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
@@ -470,7 +524,11 @@ fn create_pipeline(
     pipeline::graphics_pipeline(
         device,
         &pipeline::GraphicsDesc {
-            vertex: spirv::GBUFFER_VERT,
+            vertex: if features.instanced {
+                spirv::GBUFFER_INSTANCED_VERT
+            } else {
+                spirv::GBUFFER_VERT
+            },
             fragment: spirv::GBUFFER_FRAG,
             fragment_specialization: Some(&specialization),
             vertex_bindings: &bindings,
@@ -488,6 +546,7 @@ fn create_pipeline(
             write_color: true,
             blend_max: false,
             layout,
+            dynamic_front_face: features.instanced,
         },
     )
 }

@@ -242,6 +242,7 @@ fn create_pipeline(
             write_color: true,
             blend_max: false,
             layout,
+            dynamic_front_face: false,
         },
     )
 }
