@@ -338,6 +338,8 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
     let started = std::time::Instant::now();
     let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
     let upload_ms = started.elapsed().as_secs_f64() * 1e3;
+    // The renderer's GPU memory: the frame's images and the scene (before the baseline's).
+    let gpu_mib = ctx.memory_in_use().allocated_bytes as f64 / f64::from(1 << 20);
     if args.no_classes {
         renderer.set_composite_classes(false).map_err(|e| e.to_string())?;
     }
@@ -397,6 +399,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
             "baseline_forward_ms": baseline.median,
             "load_ms": load_ms,
             "upload_ms": upload_ms,
+            "gpu_memory_mib": gpu_mib,
         });
         println!("{json}");
     } else {
@@ -406,7 +409,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
         );
         println!(
             "scene loaded (parsed and preprocessed) in {load_ms:.0} ms, renderer made and scene \
-             uploaded in {upload_ms:.0} ms"
+             uploaded in {upload_ms:.0} ms, {gpu_mib:.1} MiB of GPU memory"
         );
         println!(
             "{:<12} {:>10} {:>10} {:>10} {:>10} {:>8}",
