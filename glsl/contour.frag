@@ -12,6 +12,8 @@
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, r32f) uniform readonly image2D gbuffer_view_depth;
 
+#include "common.glsl"
+
 layout(location = 0) flat in vec4 in_segment;
 layout(location = 1) flat in vec3 in_line;
 layout(location = 2) flat in uint in_kind;
@@ -29,20 +31,21 @@ layout(location = 1) out float out_centre;
 const float SURFACE_TOLERANCE = 1e-4;
 const float DEPTH_TOLERANCE = 1e-3;
 
-// The view depth at which the ray t · ray (t > 0) crosses triangle (a, b, c), or 0 when it
-// misses (Möller–Trumbore).
-float ray_hit(vec3 ray, vec3 a, vec3 b, vec3 c) {
+// The view depth at which the ray origin + t · ray (t > 0) crosses triangle (a, b, c), or 0
+// when it misses (Möller–Trumbore). The origin is the eye (0) in perspective, the pixel's
+// place on the eye's plane in parallel.
+float ray_hit(vec3 origin, vec3 ray, vec3 a, vec3 b, vec3 c) {
     vec3 e1 = b - a;
     vec3 e2 = c - a;
     vec3 p = cross(ray, e2);
     float det = dot(e1, p);
-    vec3 s = -a;
+    vec3 s = origin - a;
     float u = dot(s, p) / det;
     vec3 q = cross(s, e1);
     float v = dot(ray, q) / det;
     float t = dot(e2, q) / det;
     bool inside = u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0 && !isinf(t) && !isnan(t);
-    return inside ? -(ray * t).z : 0.0;
+    return inside ? -(origin + ray * t).z : 0.0;
 }
 
 bool visible(ivec2 sample_pixel, float depth) {
@@ -57,10 +60,10 @@ bool visible(ivec2 sample_pixel, float depth) {
             if (!(d > 0.0) || isinf(d)) {
                 return true;
             }
-            vec2 ndc = (vec2(q) + 0.5) / frame.extent * 2.0 - 1.0;
-            vec3 ray = vec3(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y, -1.0);
-            float h0 = ray_hit(ray, in_a, in_b, in_c0);
-            float h1 = ray_hit(ray, in_a, in_b, in_c1);
+            vec3 ray = view_ray(q);
+            vec3 origin = frame.orthographic > 0.5 ? view_position(q, 0.0) : vec3(0.0);
+            float h0 = ray_hit(origin, ray, in_a, in_b, in_c0);
+            float h1 = ray_hit(origin, ray, in_a, in_b, in_c1);
             float hit = h0 > 0.0 && h1 > 0.0 ? min(h0, h1) : max(h0, h1);
             bool clear = hit > 0.0 && hit < depth ? d >= hit * (1.0 - SURFACE_TOLERANCE)
                                                   : d >= depth * (1.0 - DEPTH_TOLERANCE);

@@ -37,6 +37,7 @@ bool in_wedge(vec3 d, vec3 u, vec3 w, vec3 e) {
 // 2 concave crease, MATERIAL, or NO_LINE; `swapped` when its
 // faces run the other way round (c1 to c0 counter-clockwise) the eye's wedge.
 uint classify(Record r, vec3 eye, out bool swapped) {
+    // In parallel the eye is at infinity behind the view: `eye` is the direction to it.
     swapped = false;
     uint kind = uint(r.a.w);
     if (kind == CONTOUR_BOUNDARY) {
@@ -46,7 +47,7 @@ uint classify(Record r, vec3 eye, out bool swapped) {
     vec3 d = normalize(r.b.xyz - a);
     vec3 u = r.c0.xyz - a;
     vec3 w = r.c1.xyz - a;
-    vec3 e = eye - a;
+    vec3 e = frame.orthographic > 0.5 ? eye : eye - a;
     u -= d * dot(u, d);
     w -= d * dot(w, d);
     e -= d * dot(e, d);
@@ -89,8 +90,10 @@ void main() {
         return;
     }
     Record r = load_record(index);
-    // The eye in world space: the view matrix is rigid.
-    vec3 eye = -(transpose(mat3(frame.view)) * frame.view[3].xyz);
+    // The eye in world space (the view matrix is rigid); in parallel the direction to it (the
+    // view's +z).
+    vec3 eye = frame.orthographic > 0.5 ? transpose(mat3(frame.view)) * vec3(0.0, 0.0, 1.0)
+                                        : -(transpose(mat3(frame.view)) * frame.view[3].xyz);
     bool swapped;
     uint kind = classify(r, eye, swapped);
     uint ink = kind == 0u ? 0u : (kind == MATERIAL ? 2u : 1u);

@@ -48,9 +48,9 @@ Texel fetch(ivec2 pixel) {
     uint lines = imageLoad(gbuffer_lines, pixel).x;
     t.depth = depth;
     t.geometry = depth > 0.0;
-    // The view ray through the pixel centre, scaled to depth 1: position = ray * depth.
+    // The view ray through the pixel centre, scaled to z = -1, and the surface point on it.
     vec3 ray = view_ray(pixel);
-    t.position = ray * depth;
+    t.position = view_position(pixel, depth);
     // Only the sign of n·v is used: the G-buffer pass keeps it (from the mesh's own normal,
     // not the smoothed one that shading uses).
     t.n_dot_v = faces_away(lines) ? -1.0 : 1.0;
@@ -80,10 +80,15 @@ uint pair_edges(Texel p, Texel q, bool q_after_p) {
     if (p.n_dot_v * q.n_dot_v < 0.0) {
         bits |= EDGE_SILHOUETTE;
     }
-    // A plane seen at a grazing angle steps in depth by about depth * pixel angle * tan(angle)
-    // per pixel: twice that is allowed on top of tau_z.
-    float tau = frame.edge_params.z + 2.0 * frame.edge_params.w * min(p.grazing, q.grazing);
-    bool jump = abs(p.depth - q.depth) > tau * min(p.depth, q.depth);
+    // A plane seen at a grazing angle steps in depth by about its pixel footprint * tan(angle)
+    // per pixel (footprint: depth * pixel angle in perspective, the pixel's size, edge_params.w,
+    // in parallel): twice that is allowed on top of tau_z.
+    float grazing = min(p.grazing, q.grazing);
+    float near = min(p.depth, q.depth);
+    float limit = frame.orthographic > 0.5
+        ? frame.edge_params.z * near + 2.0 * frame.edge_params.w * grazing
+        : (frame.edge_params.z + 2.0 * frame.edge_params.w * grazing) * near;
+    bool jump = abs(p.depth - q.depth) > limit;
     if (jump) {
         bits |= EDGE_SILHOUETTE;
     } else {

@@ -52,7 +52,9 @@ void main() {
     // oriented as the shading normal is; only its sign is kept (the view vector is -position).
     vec3 own = dot(in_own_normal, in_own_normal) > 0.0 ? in_own_normal : facet;
     own = gl_FrontFacing ? own : -own;
-    bool faces_away = dot(own, in_position) > 0.0;
+    // The view vector: from the eye to the point in perspective, along -z in parallel.
+    vec3 from_eye = frame.orthographic > 0.5 ? vec3(0.0, 0.0, -1.0) : in_position;
+    bool faces_away = dot(own, from_eye) > 0.0;
 
     // t(uv): the material's scalar m.k_a multiplies it in the shading pass (the material
     // table), so that the G-buffer's 8 bits hold every 8-bit texel exactly.

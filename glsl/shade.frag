@@ -125,7 +125,7 @@ void main() {
     float k_a = clamp(m_k_a * t, 0.0, 1.0);
 
     // Where point lights are seen from: the surface point, view space.
-    vec3 position = view_ray(pixel) * view_depth;
+    vec3 position = view_position(pixel, view_depth);
     float l_s = frame.ambient.a;
     vec3 c_l = frame.ambient.rgb;
 

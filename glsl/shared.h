@@ -198,10 +198,10 @@ struct FrameUniforms {
     vec4 depth_range;      // x, y: linear depth shown as black and white by the depth view
     MaterialStyle material; // every material's, when they are all alike (no per-material reads)
     vec2 extent;           // output size in pixels
-    vec2 tan_half_fov;     // tan(fov_x / 2), tan(fov_y / 2): pixel -> view ray
+    vec2 tan_half_fov;     // tan(fov_x / 2), tan(fov_y / 2): pixel -> view ray; orthographic: the half width and height, world units
     float curvature_strength;
     float smoothed;        // 1: shade from the shading field's smoothed stream; 0: from the vertices' own
-    float _pad1;
+    float orthographic;    // 1: parallel rays along -z from the eye's plane; 0: perspective
     float _pad2;
 };
 

@@ -1,4 +1,6 @@
-//! The camera: where it is, what it looks at, and its projection (Vulkan clip space).
+//! The camera: where it is, what it looks at, and its projection (Vulkan clip space):
+//! perspective, or orthographic (parallel: the views of Chinese painting's scrolls and album
+//! leaves). [`Camera::from_matrices`] reads a host's own view and projection matrices.
 
 use glam::{DMat4, DVec3, DVec4, Mat4, Vec3};
 use serde::{Deserialize, Serialize};
@@ -6,7 +8,23 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::scene::Bounds;
 
-/// A perspective camera in the scene's own coordinates.
+/// How a camera projects: through a point (perspective) or along parallel rays.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Projection {
+    /// Perspective, with the camera's [`Camera::fov_y_deg`].
+    #[default]
+    Perspective,
+    /// Orthographic (parallel): the image spans `height` world units vertically (and height ·
+    /// aspect across), whatever the distance; [`Camera::fov_y_deg`] is not used. The linear
+    /// depth the passes see is the distance from the eye's plane, so the eye stands where a
+    /// perspective camera's would ([`Camera::orthographic`] keeps it).
+    Orthographic {
+        /// The vertical extent of the view, world units (> 0).
+        height: f32,
+    },
+}
+
+/// A camera in the scene's own coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
     /// The eye position.
@@ -21,6 +39,8 @@ pub struct Camera {
     pub near: f32,
     /// Far plane distance (> near).
     pub far: f32,
+    /// Perspective or orthographic.
+    pub projection: Projection,
 }
 
 /// The default vertical field of view.
@@ -146,6 +166,7 @@ impl Camera {
             fov_y_deg: DEFAULT_FOV_Y_DEG,
             near: (distance - radius * 1.5).max(distance * 0.01) as f32,
             far: (distance + radius * 1.5) as f32,
+            projection: Projection::Perspective,
         }
     }
 
@@ -163,7 +184,14 @@ impl Camera {
                 "eye, target and up must be finite, eye ≠ target, and up not along the view",
             ));
         }
-        if !(self.fov_y_deg > 0.0 && self.fov_y_deg < 180.0) {
+        if let Projection::Orthographic { height } = self.projection {
+            if !(height > 0.0 && height.is_finite()) {
+                return Err(Error::invalid(
+                    "camera.projection",
+                    format!("orthographic height {height} (allowed: finite, > 0)"),
+                ));
+            }
+        } else if !(self.fov_y_deg > 0.0 && self.fov_y_deg < 180.0) {
             return Err(Error::invalid(
                 "camera.fov_y_deg",
                 format!("{} (allowed: 0 < fov < 180)", self.fov_y_deg),
@@ -196,12 +224,165 @@ impl Camera {
 
     /// View → Vulkan clip space (y down, depth 0..1) for an image of `aspect` = width / height.
     pub fn proj(&self, aspect: f32) -> Mat4 {
-        glam::camera::rh::proj::vulkan::perspective(
-            self.fov_y_deg.to_radians(),
-            aspect,
-            self.near,
-            self.far,
-        )
+        match self.projection {
+            Projection::Perspective => glam::camera::rh::proj::vulkan::perspective(
+                self.fov_y_deg.to_radians(),
+                aspect,
+                self.near,
+                self.far,
+            ),
+            Projection::Orthographic { height } => {
+                let (half_w, half_h) = (0.5 * height * aspect, 0.5 * height);
+                glam::camera::rh::proj::vulkan::orthographic(
+                    -half_w, half_w, -half_h, half_h, self.near, self.far,
+                )
+            }
+        }
+    }
+
+    /// Whether the camera projects along parallel rays.
+    pub fn is_orthographic(&self) -> bool {
+        matches!(self.projection, Projection::Orthographic { .. })
+    }
+
+    /// The same camera, orthographic: the eye where it is, the view spanning vertically what the
+    /// perspective view spans at the target's distance (`2 · distance · tan(fov / 2)`). An
+    /// orthographic camera stays as it is.
+    pub fn orthographic(&self) -> Camera {
+        if self.is_orthographic() {
+            return *self;
+        }
+        let distance = (self.target - self.eye).length();
+        let height = 2.0 * distance * (self.fov_y_deg.to_radians() * 0.5).tan();
+        Camera { projection: Projection::Orthographic { height }, ..*self }
+    }
+
+    /// What one pixel's ray needs, for an image of `aspect`: for a perspective camera
+    /// tan(fov_x / 2) and tan(fov_y / 2) (a pixel's view ray at depth 1 is `(ndc.x · tx,
+    /// −ndc.y · ty, −1)`), for an orthographic one the view's half width and half height in
+    /// world units (the ray through a pixel starts at `(ndc.x · hx, −ndc.y · hy, 0)` and runs
+    /// along −z).
+    pub fn lens(&self, aspect: f32) -> crate::reference::Lens {
+        match self.projection {
+            Projection::Perspective => {
+                let tan_y = (self.fov_y_deg.to_radians() * 0.5).tan();
+                crate::reference::Lens { half: [tan_y * aspect, tan_y], orthographic: false }
+            }
+            Projection::Orthographic { height } => crate::reference::Lens {
+                half: [0.5 * height * aspect, 0.5 * height],
+                orthographic: true,
+            },
+        }
+    }
+
+    /// The camera of a host's own `view` (world → view, rigid, right-handed, looking down −z)
+    /// and `proj` (view → clip) matrices, for an image of `aspect` = width / height. `proj` may
+    /// be any common perspective or orthographic projection: Vulkan's clip space (y down,
+    /// depth 0..1) or OpenGL's y up (read as the same camera: gongbi's image is the right way
+    /// up), standard or reversed depth (1 at the near plane), a finite or infinite far plane
+    /// (an infinite one becomes `f32::MAX`'s reach: the renderer fits its depth to the scene).
+    /// The depth convention is read, not kept: gongbi draws with its own.
+    ///
+    /// Errors ([`Error::Invalid`], one line): a non-finite matrix; a view that is not rigid
+    /// (scale, shear, mirroring, projection); a projection that is singular, has no depth range
+    /// (near = far, or not both in front of the eye), is off centre (jittered, or an
+    /// asymmetric frustum) or oblique, or whose aspect ratio is not the image's.
+    pub fn from_matrices(view: Mat4, proj: Mat4, aspect: f32) -> Result<Camera> {
+        let invalid = |reason: String| Error::invalid("camera matrices", reason);
+        if !view.is_finite() || !proj.is_finite() || !(aspect > 0.0 && aspect.is_finite()) {
+            return Err(invalid("a NaN or infinite value (or aspect ratio)".into()));
+        }
+        let v = view.as_dmat4();
+        let r = glam::DMat3::from_mat4(v);
+        let orthonormal = (r.transpose() * r - glam::DMat3::IDENTITY)
+            .to_cols_array()
+            .iter()
+            .all(|e| e.abs() < 1e-4);
+        if !orthonormal || r.determinant() < 0.0 || v.row(3) != DVec4::W {
+            return Err(invalid(
+                "the view matrix is not rigid (a rotation and a translation only)".into(),
+            ));
+        }
+        let p = proj.as_dmat4();
+        let rows = [p.row(0), p.row(1), p.row(2), p.row(3)];
+        let tiny = |x: f64, scale: f64| x.abs() <= 1e-6 * scale.abs().max(1e-30);
+        let (sx, sy) = (rows[0].x, rows[1].y);
+        if sx == 0.0 || sy == 0.0 {
+            return Err(invalid("the projection is singular".into()));
+        }
+        let perspective = tiny(rows[3].x, 1.0)
+            && tiny(rows[3].y, 1.0)
+            && (rows[3].z + 1.0).abs() < 1e-6
+            && tiny(rows[3].w, 1.0);
+        let orthographic = tiny(rows[3].x, 1.0)
+            && tiny(rows[3].y, 1.0)
+            && tiny(rows[3].z, 1.0)
+            && (rows[3].w - 1.0).abs() < 1e-6;
+        if !perspective && !orthographic {
+            return Err(invalid(
+                "the projection is neither perspective (w = −z) nor orthographic (w = 1)".into(),
+            ));
+        }
+        // The x and y rows may only scale: an offset (jitter, an asymmetric frustum) or a
+        // shear along z (an oblique projection) is refused.
+        let skew = [rows[0].y, rows[0].z, rows[0].w, rows[1].x, rows[1].z, rows[1].w];
+        if !skew.iter().all(|&e| tiny(e, sx.abs().max(sy.abs()))) {
+            return Err(invalid(
+                "the projection is off centre or oblique (x and y may only be scaled)".into(),
+            ));
+        }
+        if ((sx * f64::from(aspect)).abs() - sy.abs()).abs() > 1e-4 * sy.abs() {
+            return Err(invalid(format!(
+                "the projection's aspect ratio {:.4} is not the image's {aspect:.4}",
+                sy.abs() / sx.abs()
+            )));
+        }
+        // Depth: z_clip = A z + B over the view z; where it reaches 0 and where w (the eye
+        // distance t for perspective, 1 for orthographic) are the near and far planes, in
+        // either order (reversed depth).
+        let (a, b) = (rows[2].z, rows[2].w);
+        let (t0, t1) = if perspective {
+            // depth(t) = −A + B / t for t = −z: 0 at B / A, 1 at B / (A + 1).
+            (b / a, b / (a + 1.0))
+        } else {
+            // depth(t) = −A t + B: 0 at B / A, 1 at (B − 1) / A.
+            (b / a, (b - 1.0) / a)
+        };
+        let (near, far) = (t0.min(t1), t0.max(t1));
+        let in_front = if perspective { near > 0.0 } else { near.is_finite() };
+        if !(in_front && far > near) || near.is_nan() {
+            return Err(invalid(format!(
+                "the projection has no depth range in front of the eye (planes at {t0} and {t1})"
+            )));
+        }
+        let inverse = v.inverse();
+        let forward = inverse.transform_vector3(-DVec3::Z);
+        let up = inverse.transform_vector3(DVec3::Y);
+        // The passes measure depth from the eye's plane, and need what they draw in front of
+        // it: an orthographic view whose near plane is not in front of the eye is drawn from
+        // an eye moved back along the axis (the parallel picture does not change).
+        let back = if perspective { 0.0 } else { (1e-3 - near).max(0.0) };
+        let eye = inverse.transform_point3(DVec3::ZERO) - forward * back;
+        let (near, far) = (near + back, far + back);
+        let far = if far.is_finite() { far as f32 } else { f32::MAX };
+        // The target: a point ahead on the axis (only turntables and framing offsets use it).
+        let reach = if far < f32::MAX { 0.5 * (near + f64::from(far)) } else { near * 100.0 };
+        let (projection, fov_y_deg) = if perspective {
+            (Projection::Perspective, (2.0 * (1.0 / sy.abs()).atan()).to_degrees() as f32)
+        } else {
+            (Projection::Orthographic { height: (2.0 / sy.abs()) as f32 }, DEFAULT_FOV_Y_DEG)
+        };
+        let camera = Camera {
+            eye: eye.as_vec3(),
+            target: (eye + forward * reach.max(1e-6)).as_vec3(),
+            up: up.as_vec3(),
+            fov_y_deg,
+            near: near as f32,
+            far,
+            projection,
+        };
+        camera.validate().map_err(|e| invalid(e.to_string()))?;
+        Ok(camera)
     }
 
     /// The camera as written by `--camera-out`, for an output of `width` × `height`.
@@ -218,6 +399,11 @@ impl Camera {
             far: self.far,
             view: self.view().to_cols_array(),
             proj: self.proj(aspect).to_cols_array(),
+            projection: self.is_orthographic().then(|| "ortho".to_owned()),
+            ortho_height: match self.projection {
+                Projection::Orthographic { height } => Some(height),
+                Projection::Perspective => None,
+            },
         }
     }
 
@@ -229,6 +415,19 @@ impl Camera {
             line: Some(e.line()),
             reason: format!("not a gongbi camera file: {e}"),
         })?;
+        let projection = match (file.projection.as_deref(), file.ortho_height) {
+            (None | Some("perspective"), _) => Projection::Perspective,
+            (Some("ortho" | "orthographic"), Some(height)) => Projection::Orthographic { height },
+            (Some("ortho" | "orthographic"), None) => {
+                return Err(Error::asset(path, "an \"ortho\" camera needs its \"ortho_height\""));
+            }
+            (Some(other), _) => {
+                return Err(Error::asset(
+                    path,
+                    format!("projection \"{other}\" (allowed: \"perspective\", \"ortho\")"),
+                ));
+            }
+        };
         let camera = Camera {
             eye: file.eye.into(),
             target: file.target.into(),
@@ -236,6 +435,7 @@ impl Camera {
             fov_y_deg: file.fov_y_deg,
             near: file.near,
             far: file.far,
+            projection,
         };
         camera.validate().map_err(|e| Error::asset(path, e.to_string()))?;
         Ok(camera)
@@ -278,6 +478,12 @@ pub struct CameraFile {
     /// View → clip, column-major.
     #[serde(default)]
     pub proj: [f32; 16],
+    /// `"perspective"` (the default, and what a file without it means) or `"ortho"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub projection: Option<String>,
+    /// An orthographic camera's vertical extent, world units (`height` is the image's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ortho_height: Option<f32>,
 }
 
 #[cfg(test)]

@@ -829,6 +829,7 @@ impl<'a> Loader<'a> {
             fov_y_deg: p.yfov().to_degrees(),
             near: near as f32,
             far: far as f32,
+            projection: Default::default(),
         };
         match camera.validate() {
             Ok(()) => self.report.cameras.push(camera),

@@ -50,15 +50,18 @@ pub struct FrameUniforms {
     pub material: MaterialStyle,
     /// Output size in pixels.
     pub extent: [f32; 2],
-    /// tan(fov_x / 2), tan(fov_y / 2).
+    /// tan(fov_x / 2), tan(fov_y / 2); for an orthographic camera the view's half width and
+    /// half height in world units ([`crate::reference::Lens`]).
     pub tan_half_fov: [f32; 2],
     /// The style's curvature strength σ.
     pub curvature_strength: f32,
     /// 1: the G-buffer shades from the shading-field stream (the style smooths); 0: from the
     /// vertices' own normals and curvature.
     pub smoothed: f32,
+    /// 1: the camera is orthographic (parallel rays along −z); 0: perspective.
+    pub orthographic: f32,
     /// Padding.
-    pub _pad: [f32; 2],
+    pub _pad: f32,
 }
 
 /// `MaterialStyle` of `glsl/shared.h`: how one material is painted (std430).

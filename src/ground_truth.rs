@@ -258,11 +258,49 @@ impl Welded {
     }
 }
 
+/// Where the lines are judged from: a perspective camera's eye, or for an orthographic camera
+/// the direction towards it (its eye is at infinity behind the view).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Viewer {
+    /// The eye's position.
+    Eye(Vec3),
+    /// The direction from the scene towards the camera.
+    Direction(Vec3),
+}
+
+impl Viewer {
+    /// The viewer of `camera`.
+    pub fn of(camera: &Camera) -> Viewer {
+        if camera.is_orthographic() {
+            Viewer::Direction((camera.eye - camera.target).normalize_or_zero())
+        } else {
+            Viewer::Eye(camera.eye)
+        }
+    }
+
+    /// The vector from `a` towards the viewer.
+    fn toward(self, a: DVec3) -> DVec3 {
+        match self {
+            Viewer::Eye(eye) => eye.as_dvec3() - a,
+            Viewer::Direction(d) => d.as_dvec3(),
+        }
+    }
+}
+
 /// The scene's mesh edges that are lines for an eye at `eye`, visible or not (module docs,
 /// steps 1–3): open boundaries and silhouettes as [`EdgeKind::Silhouette`], folds below the
 /// thresholds as [`EdgeKind::Crease`]. A NaN threshold finds no creases.
 pub fn contour_edges(scene: &Scene, eye: Vec3, thresholds: &EdgeThresholds) -> Vec<ContourEdge> {
-    let eye = eye.as_dvec3();
+    contour_edges_for(scene, Viewer::Eye(eye), thresholds)
+}
+
+/// [`contour_edges`] for any [`Viewer`]: an orthographic camera's lines are those for the
+/// direction towards it.
+pub fn contour_edges_for(
+    scene: &Scene,
+    viewer: Viewer,
+    thresholds: &EdgeThresholds,
+) -> Vec<ContourEdge> {
     let mut angles = Vec::new();
     let mut lines = Vec::new();
     let welded = Welded::new(scene);
@@ -273,7 +311,7 @@ pub fn contour_edges(scene: &Scene, eye: Vec3, thresholds: &EdgeThresholds) -> V
         far.clear();
         far.extend(corners.iter().map(|&v| at(v)));
         let far = &far[..];
-        if let Some((kind, seen)) = classify(a, b, far, eye, thresholds, &mut angles) {
+        if let Some((kind, seen)) = classify(a, b, far, viewer.toward(a), thresholds, &mut angles) {
             let faces = seen.map(|f| far[f].as_vec3());
             lines.push(ContourEdge { a: a.as_vec3(), b: b.as_vec3(), faces, kind });
         }
@@ -281,13 +319,14 @@ pub fn contour_edges(scene: &Scene, eye: Vec3, thresholds: &EdgeThresholds) -> V
     lines
 }
 
-/// The line an edge `a`–`b` is for an eye at `eye`, given the far corner of each face around it
-/// (module docs, step 3); `faces` is scratch, kept between calls to save an allocation per edge.
+/// The line an edge `a`–`b` is for a viewer `toward` from `a` (the eye minus `a`, or the
+/// direction to an orthographic camera), given the far corner of each face around it (module
+/// docs, step 3); `faces` is scratch, kept between calls to save an allocation per edge.
 fn classify(
     a: DVec3,
     b: DVec3,
     far: &[DVec3],
-    eye: DVec3,
+    toward: DVec3,
     thresholds: &EdgeThresholds,
     faces: &mut Vec<(f64, usize)>,
 ) -> Option<(EdgeKind, [usize; 2])> {
@@ -308,7 +347,7 @@ fn classify(
     faces.clear();
     faces.extend(far.iter().enumerate().map(|(i, &p)| (angle(p), i)));
     faces.sort_unstable_by(|p, q| p.0.total_cmp(&q.0));
-    let eye_angle = angle(eye);
+    let eye_angle = toward.dot(y).atan2(toward.dot(x));
     // The wedge the eye is in runs counter-clockwise from `start` to `end`.
     let (start, first) =
         faces.iter().rev().find(|&&(t, _)| t <= eye_angle).or(faces.last()).copied()?;
@@ -368,9 +407,14 @@ pub fn object_space_lines(
     }
     let view = camera.view().as_dmat4();
     let proj = camera.proj(width as f32 / height as f32).as_dmat4();
-    let raster =
-        Raster { width: width as usize, height: height as usize, depth, unproject: proj.inverse() };
-    for edge in contour_edges(scene, camera.eye, thresholds) {
+    let raster = Raster {
+        width: width as usize,
+        height: height as usize,
+        depth,
+        unproject: proj.inverse(),
+        orthographic: camera.is_orthographic(),
+    };
+    for edge in contour_edges_for(scene, Viewer::of(camera), thresholds) {
         let mask = match edge.kind {
             EdgeKind::Silhouette => &mut lines.silhouette,
             EdgeKind::Crease => &mut lines.crease,
@@ -390,6 +434,8 @@ struct Raster<'a> {
     depth: &'a [f32],
     /// Clip → view space, for the pixels' rays.
     unproject: DMat4,
+    /// The rays are parallel (along −z from the pixels' places on the near plane).
+    orthographic: bool,
 }
 
 impl Raster<'_> {
@@ -419,8 +465,13 @@ impl Raster<'_> {
         for i in 0..=steps {
             let s = i as f64 / steps as f64;
             let p = s0.lerp(s1, s);
-            // Clip w is the view depth; its reciprocal is linear on screen.
-            let depth = 1.0 / (inv0 + (inv1 - inv0) * s);
+            // Clip w is the view depth and its reciprocal is linear on screen; in parallel, w is
+            // 1 and the clip point itself is linear on screen.
+            let depth = if self.orthographic {
+                -(self.unproject * c0.lerp(c1, s)).z
+            } else {
+                1.0 / (inv0 + (inv1 - inv0) * s)
+            };
             let (x, y) = (p.x.floor(), p.y.floor());
             if x < 0.0 || y < 0.0 || x >= w || y >= h {
                 continue;
@@ -441,8 +492,8 @@ impl Raster<'_> {
                 if !(d > 0.0 && d.is_finite()) {
                     return true;
                 }
-                let ray = self.ray(nx, ny);
-                let on_face = faces.iter().filter_map(|t| ray_hit(ray, t)).reduce(f64::min);
+                let (origin, ray) = self.ray(nx, ny);
+                let on_face = faces.iter().filter_map(|t| ray_hit(origin, ray, t)).reduce(f64::min);
                 let clear = match on_face {
                     Some(f) if f < depth => d >= f * (1.0 - SURFACE_TOLERANCE),
                     _ => d >= depth * (1.0 - DEPTH_TOLERANCE),
@@ -455,28 +506,34 @@ impl Raster<'_> {
         false
     }
 
-    /// The view-space direction of the ray through the centre of pixel (x, y).
-    fn ray(&self, x: usize, y: usize) -> DVec3 {
+    /// The view-space origin and direction of the ray through the centre of pixel (x, y): from
+    /// the eye, or in parallel from the pixel's place on the near plane along −z.
+    fn ray(&self, x: usize, y: usize) -> (DVec3, DVec3) {
         let ndc = |i: usize, n: usize| (i as f64 + 0.5) / n as f64 * 2.0 - 1.0;
         let p = self.unproject * DVec4::new(ndc(x, self.width), ndc(y, self.height), 0.0, 1.0);
-        p.truncate() / p.w
+        let p = p.truncate() / p.w;
+        if self.orthographic {
+            (p, DVec3::NEG_Z)
+        } else {
+            (DVec3::ZERO, p)
+        }
     }
 }
 
-/// The view depth at which the ray `t · ray` (t > 0) from the eye crosses the triangle `tri`
+/// The view depth at which the ray `origin + t · ray` (t > 0) crosses the triangle `tri`
 /// (Möller–Trumbore), or `None` when it misses it or the triangle is edge-on.
-fn ray_hit(ray: DVec3, [a, b, c]: &[DVec3; 3]) -> Option<f64> {
+fn ray_hit(origin: DVec3, ray: DVec3, [a, b, c]: &[DVec3; 3]) -> Option<f64> {
     let (e1, e2) = (*b - *a, *c - *a);
     let p = ray.cross(e2);
     let det = e1.dot(p);
-    let s = -*a;
+    let s = origin - *a;
     let u = s.dot(p) / det;
     let q = s.cross(e1);
     let v = ray.dot(q) / det;
     let t = e2.dot(q) / det;
     // NaN (det = 0) fails every comparison.
     let inside = u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0 && t.is_finite();
-    inside.then(|| -(ray * t).z)
+    inside.then(|| -(origin + ray * t).z)
 }
 
 /// Clips the clip-space segment `c0`–`c1` (Liang–Barsky) to `0 ≤ z ≤ w` (Vulkan's near and far
@@ -619,7 +676,15 @@ mod tests {
     }
 
     fn camera(eye: Vec3, target: Vec3, up: Vec3) -> Camera {
-        Camera { eye, target, up, fov_y_deg: 30.0, near: 0.1, far: 50.0 }
+        Camera {
+            eye,
+            target,
+            up,
+            fov_y_deg: 30.0,
+            near: 0.1,
+            far: 50.0,
+            projection: Default::default(),
+        }
     }
 
     /// What the G-buffer pass writes to `surface.x`: the nearest view depth at each pixel centre

@@ -178,13 +178,9 @@ pub struct ShadingTexel {
 }
 
 impl ShadingTexel {
-    /// Pixel `i` of a G-buffer readback `g` (whose frame had `tan_half_fov`), or `None` for
+    /// Pixel `i` of a G-buffer readback `g` (whose frame's camera had `lens`), or `None` for
     /// the ground.
-    pub fn of(
-        g: &crate::renderer::GBufferReadback,
-        i: usize,
-        tan_half_fov: [f32; 2],
-    ) -> Option<Self> {
+    pub fn of(g: &crate::renderer::GBufferReadback, i: usize, lens: Lens) -> Option<Self> {
         let [depth, k_a] = g.surface[i];
         if depth.is_nan() || depth <= 0.0 {
             return None;
@@ -192,13 +188,12 @@ impl ShadingTexel {
         let [nx, ny, nz, k_v] = g.normal[i];
         let [r, gg, b, t] = g.albedo[i];
         let (x, y) = (i as u32 % g.width, i as u32 / g.width);
-        let ray = view_ray(x, y, g.width, g.height, tan_half_fov);
         Some(ShadingTexel {
             normal: Vec3::new(nx, ny, nz),
             curvature_weight: k_v,
             ambient_factor: k_a,
             diffuse: Vec3::new(r, gg, b),
-            position: ray * depth,
+            position: lens.position(x, y, g.width, g.height, depth),
             material: g.facet[i][3].max(0.0) as usize,
             material_ambient_factor: g
                 .material_ambient_factors
@@ -210,9 +205,47 @@ impl ShadingTexel {
     }
 }
 
-/// The view-space ray through the centre of pixel (`x`, `y`) of a `width` × `height` image,
-/// scaled to depth 1 (z = −1), so a surface point at linear depth `d` is `d` times it; the
-/// shaders' `view_ray`.
+/// What a pixel's view ray needs ([`crate::Camera::lens`]): for a perspective camera
+/// tan(fov_x / 2) and tan(fov_y / 2), for an orthographic one the view's half width and half
+/// height in world units. The shaders' twin is `frame.tan_half_fov` and `frame.orthographic`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lens {
+    /// tan(fov_x / 2), tan(fov_y / 2); or the half width and height (orthographic).
+    pub half: [f32; 2],
+    /// Rays are parallel (along −z), starting on the eye's plane.
+    pub orthographic: bool,
+}
+
+impl Lens {
+    /// The direction of the view ray through the centre of pixel (`x`, `y`) of a `width` ×
+    /// `height` image, scaled to z = −1: [`view_ray`] for a perspective camera, (0, 0, −1) for
+    /// an orthographic one. The shaders' `view_ray`.
+    pub fn ray(&self, x: u32, y: u32, width: u32, height: u32) -> Vec3 {
+        if self.orthographic {
+            Vec3::NEG_Z
+        } else {
+            view_ray(x, y, width, height, self.half)
+        }
+    }
+
+    /// The view-space point at linear depth `depth` on the ray through pixel (`x`, `y`): the
+    /// ray times the depth for a perspective camera (the same bits as before orthographic
+    /// cameras), `(ndc.x · hx, −ndc.y · hy, −depth)` for an orthographic one. The shaders'
+    /// `view_position`.
+    pub fn position(&self, x: u32, y: u32, width: u32, height: u32, depth: f32) -> Vec3 {
+        if self.orthographic {
+            let ndc_x = (x as f32 + 0.5) / width as f32 * 2.0 - 1.0;
+            let ndc_y = (y as f32 + 0.5) / height as f32 * 2.0 - 1.0;
+            Vec3::new(ndc_x * self.half[0], -ndc_y * self.half[1], -depth)
+        } else {
+            view_ray(x, y, width, height, self.half) * depth
+        }
+    }
+}
+
+/// The view-space ray through the centre of pixel (`x`, `y`) of a `width` × `height` image
+/// of a perspective camera, scaled to depth 1 (z = −1), so a surface point at linear depth `d`
+/// is `d` times it; the shaders' `view_ray`.
 pub fn view_ray(x: u32, y: u32, width: u32, height: u32, tan_half_fov: [f32; 2]) -> Vec3 {
     let ndc_x = (x as f32 + 0.5) / width as f32 * 2.0 - 1.0;
     let ndc_y = (y as f32 + 0.5) / height as f32 * 2.0 - 1.0;
@@ -311,11 +344,11 @@ pub const DEPTH_JUMP: f32 = 0.05;
 pub fn edge_widths(
     inputs: &ShadingInputs,
     g: &crate::renderer::GBufferReadback,
-    tan_half_fov: [f32; 2],
+    lens: Lens,
 ) -> Vec<f32> {
     let (w, h) = (g.width as usize, g.height as usize);
     let texels: Vec<Option<ShadingTexel>> =
-        (0..w * h).map(|i| ShadingTexel::of(g, i, tan_half_fov)).collect();
+        (0..w * h).map(|i| ShadingTexel::of(g, i, lens)).collect();
     // The GPU's background input is whatever its arithmetic makes of the cleared texel; it
     // only matters through the continuity test, which rejects the quad anyway.
     // The derivative is of the step input before the material's m.k_a and the clamp, times
@@ -360,8 +393,8 @@ pub struct EdgeParams {
     pub width: u32,
     /// Output size in pixels.
     pub height: u32,
-    /// tan(fov_x / 2), tan(fov_y / 2).
-    pub tan_half_fov: [f32; 2],
+    /// The camera's rays.
+    pub lens: Lens,
     /// A convex pair of facet normals with a dot product below this is a crease:
     /// `cos(180° − convex_crease_deg)`.
     pub convex_limit: f32,
@@ -369,7 +402,8 @@ pub struct EdgeParams {
     pub concave_limit: f32,
     /// τ_z.
     pub depth_threshold: f32,
-    /// The angle one pixel subtends vertically, radians (`2 tan(fov_y / 2) / height`).
+    /// The angle one pixel subtends vertically, radians (`2 tan(fov_y / 2) / height`); for an
+    /// orthographic camera the pixel's height in world units (`view height / height`).
     pub pixel_angle: f32,
 }
 
@@ -381,16 +415,16 @@ impl EdgeParams {
         extent: ash::vk::Extent2D,
     ) -> Self {
         let aspect = extent.width as f32 / extent.height.max(1) as f32;
-        let tan_y = (camera.fov_y_deg.to_radians() * 0.5).tan();
+        let lens = camera.lens(aspect);
         let limit = |deg: f32| (180.0 - deg).to_radians().cos();
         EdgeParams {
             width: extent.width,
             height: extent.height,
-            tan_half_fov: [tan_y * aspect, tan_y],
+            lens,
             convex_limit: limit(lines.convex_crease_deg),
             concave_limit: limit(lines.concave_crease_deg),
             depth_threshold: lines.depth_threshold,
-            pixel_angle: 2.0 * tan_y / extent.height.max(1) as f32,
+            pixel_angle: 2.0 * lens.half[1] / extent.height.max(1) as f32,
         }
     }
 }
@@ -414,7 +448,7 @@ fn edge_texel(
 ) -> EdgeTexel {
     let i = (y * g.width + x) as usize;
     let depth = g.surface[i][0];
-    let ray = view_ray(x, y, params.width, params.height, params.tan_half_fov);
+    let ray = params.lens.ray(x, y, params.width, params.height);
     // Only the sign of n·v matters, and the G-buffer keeps only that.
     let n_dot_v = g.facing[i];
     let [fx, fy, fz, material] = g.facet[i];
@@ -429,7 +463,7 @@ fn edge_texel(
     EdgeTexel {
         geometry: depth > 0.0,
         depth,
-        position: ray * depth,
+        position: params.lens.position(x, y, params.width, params.height, depth),
         n_dot_v,
         facet,
         grazing,
@@ -453,8 +487,15 @@ fn pair_edges(p: &EdgeTexel, q: &EdgeTexel, q_after_p: bool, params: &EdgeParams
     if p.n_dot_v * q.n_dot_v < 0.0 {
         bits |= EDGE_SILHOUETTE;
     }
-    let tau = params.depth_threshold + 2.0 * params.pixel_angle * p.grazing.min(q.grazing);
-    if (p.depth - q.depth).abs() > tau * p.depth.min(q.depth) {
+    let grazing = p.grazing.min(q.grazing);
+    let near = p.depth.min(q.depth);
+    // A pixel's footprint is depth · pixel angle in perspective, the pixel's size in parallel.
+    let limit = if params.lens.orthographic {
+        params.depth_threshold * near + 2.0 * params.pixel_angle * grazing
+    } else {
+        (params.depth_threshold + 2.0 * params.pixel_angle * grazing) * near
+    };
+    if (p.depth - q.depth).abs() > limit {
         bits |= EDGE_SILHOUETTE;
     } else if p.facet != Vec3::ZERO && q.facet != Vec3::ZERO {
         let concave = (q.position - p.position).dot(p.facet) > 0.0;

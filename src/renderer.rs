@@ -1240,8 +1240,9 @@ impl Renderer {
             smoothed: f32::from(self.style.shading.smoothing > 0.0),
             ..Default::default()
         };
-        let tan_y = (camera.fov_y_deg.to_radians() * 0.5).tan();
-        u.tan_half_fov = [tan_y * aspect, tan_y];
+        let lens = camera.lens(aspect);
+        u.tan_half_fov = lens.half;
+        u.orthographic = f32::from(lens.orthographic);
         for (j, light) in
             inputs.lights.iter().take(shared::MAX_DIRECTIONAL_LIGHTS as usize).enumerate()
         {

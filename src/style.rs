@@ -1119,6 +1119,7 @@ mod tests {
             fov_y_deg: 40.0,
             near: 0.1,
             far: 100.0,
+            projection: Default::default(),
         };
         let rig = StyleLights {
             directional: vec![StyleLight { direction: [2.0, 0.0, 0.0], ..StyleLight::default() }],

@@ -65,8 +65,15 @@ fn a_concave_groove_is_a_concave_crease() {
         let eye = Vec3::new(0.0, 0.0, 3.0);
         let target = Vec3::new(0.0, 0.0, 0.4);
         let d = (eye - target).length();
-        let camera =
-            Camera { eye, target, up: Vec3::Y, fov_y_deg: 40.0, near: d * 0.05, far: d * 10.0 };
+        let camera = Camera {
+            eye,
+            target,
+            up: Vec3::Y,
+            fov_y_deg: 40.0,
+            near: d * 0.05,
+            far: d * 10.0,
+            projection: Default::default(),
+        };
         renderer.render(&camera).unwrap();
         let (convex, concave) = (covered(&renderer, 1), covered(&renderer, 2));
         eprintln!("{opening_deg}°: convex {convex} px, concave {concave} px");
@@ -171,6 +178,7 @@ fn two_materials_on_one_plane_meet_at_a_material_line() {
         fov_y_deg: 40.0,
         near: 0.1,
         far: 10.0,
+        projection: Default::default(),
     };
     let mut renderer = common::renderer(&ctx, &scene(1), w, h, style.clone());
     renderer.render(&camera).unwrap();

@@ -79,7 +79,15 @@ fn scene_of(meshes: Vec<(&str, IndexedMesh, usize)>, materials: usize) -> Scene 
 
 fn looking_at(eye: Vec3, target: Vec3) -> Camera {
     let d = (eye - target).length();
-    Camera { eye, target, up: Vec3::Y, fov_y_deg: 40.0, near: d * 0.05, far: d * 10.0 }
+    Camera {
+        eye,
+        target,
+        up: Vec3::Y,
+        fov_y_deg: 40.0,
+        near: d * 0.05,
+        far: d * 10.0,
+        projection: Default::default(),
+    }
 }
 
 #[test]

@@ -35,7 +35,15 @@ fn cube() -> gongbi::Scene {
 /// face, so that both materials have creases in view (and a material boundary between them).
 fn camera() -> Camera {
     let eye = Vec3::new(2.0, 1.5, -2.6);
-    Camera { eye, target: Vec3::ZERO, up: Vec3::Y, fov_y_deg: 38.0, near: 0.3, far: 30.0 }
+    Camera {
+        eye,
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 38.0,
+        near: 0.3,
+        far: 30.0,
+        projection: Default::default(),
+    }
 }
 
 /// A style from a style file's text.

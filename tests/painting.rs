@@ -9,7 +9,15 @@ use gongbi::{shapes, Camera, Style, View};
 
 fn camera() -> Camera {
     let eye = Vec3::new(0.0, 0.0, 4.0);
-    Camera { eye, target: Vec3::ZERO, up: Vec3::Y, fov_y_deg: 40.0, near: 0.4, far: 40.0 }
+    Camera {
+        eye,
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 40.0,
+        near: 0.4,
+        far: 40.0,
+        projection: Default::default(),
+    }
 }
 
 /// Two camera-facing quads of the same colour, side by side in two materials (a boundary line

@@ -93,12 +93,12 @@ fn compare_edges(
     let gbuffer = renderer.read_gbuffer().expect("gbuffer");
     let shaded = renderer.read_shaded().expect("shaded");
     let inputs = renderer.shading_inputs(camera);
-    let tan_half_fov = renderer.edge_params(camera).tan_half_fov;
-    let widths = reference::edge_widths(&inputs, &gbuffer, tan_half_fov);
+    let lens = renderer.edge_params(camera).lens;
+    let widths = reference::edge_widths(&inputs, &gbuffer, lens);
     let mut levels = [0usize; 16];
     let (mut geometry, mut near_threshold, mut on_edge) = (0, 0, 0);
     for (i, pixel) in image.pixels().enumerate() {
-        let Some(texel) = ShadingTexel::of(&gbuffer, i, tan_half_fov) else {
+        let Some(texel) = ShadingTexel::of(&gbuffer, i, lens) else {
             assert_eq!(shaded[i][3], -1.0, "pixel {i}: background must have level -1");
             continue;
         };

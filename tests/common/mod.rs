@@ -58,6 +58,7 @@ pub fn front_camera(distance: f32, fov_y_deg: f32) -> Camera {
         fov_y_deg,
         near: distance * 0.1,
         far: distance * 10.0,
+        projection: Default::default(),
     }
 }
 

@@ -85,6 +85,10 @@ struct MeasuredFrame {
     /// different styles compare.
     #[arg(long)]
     camera: Option<PathBuf>,
+    /// The projection: perspective, or ortho (parallel: the eye where the perspective
+    /// camera's is, the view as tall as the perspective view at its target).
+    #[arg(long, default_value = "perspective", value_name = "perspective|ortho")]
+    projection: String,
 }
 
 impl MeasuredFrame {
@@ -95,6 +99,7 @@ impl MeasuredFrame {
         let centred = gongbi::camera::Framing::default();
         let framed = (&scene, cameras.as_slice());
         let camera = camera(self.camera.as_deref(), framed, self.width, self.height, &centred)?;
+        let camera = projected(camera, &self.projection)?;
         let ctx = context()?;
         let renderer = renderer(&ctx, &scene, self.width, self.height, style)?;
         Ok((scene, camera, ctx, renderer))
@@ -190,6 +195,11 @@ struct RenderArgs {
     /// the up axis, a full turn at the same distance and elevation, frame 0 the usual view.
     #[arg(long, value_name = "N")]
     turntable: Option<usize>,
+    /// The projection: perspective, or ortho (parallel, as Chinese painting's scrolls are
+    /// drawn: the eye where the perspective camera's is, the view as tall as the perspective
+    /// view at its target). A camera file's own orthographic projection is kept either way.
+    #[arg(long, default_value = "perspective", value_name = "perspective|ortho")]
+    projection: String,
 }
 
 /// Prints the `log` crate's warnings and errors on stderr, one line each.
@@ -284,6 +294,16 @@ pub(crate) fn camera(
             Camera::framing_scene_in(scene, aspect, framing)
                 .ok_or_else(|| "the scene has no vertices".into())
         }
+    }
+}
+
+/// `camera` with `--projection`'s projection: `ortho` makes it orthographic
+/// ([`Camera::orthographic`]), `perspective` keeps it as it is.
+pub(crate) fn projected(camera: Camera, projection: &str) -> Result<Camera, String> {
+    match projection {
+        "perspective" => Ok(camera),
+        "ortho" | "orthographic" => Ok(camera.orthographic()),
+        other => Err(format!("--projection {other} (allowed: perspective, ortho)")),
     }
 }
 
@@ -470,6 +490,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     let (scene, cameras) = load_scene(args.model.as_deref())?;
     let framed = (&scene, cameras.as_slice());
     let camera = camera(args.camera.as_deref(), framed, args.width, args.height, &style.framing)?;
+    let camera = projected(camera, &args.projection)?;
     let ctx = context()?;
     let validation = ctx.validation();
     if let Some(paths) = frames {

@@ -97,6 +97,7 @@ mod tests {
             fov_y_deg: 40.0,
             near: 0.1,
             far: 10.0,
+            projection: Default::default(),
         };
         for i in 0..8 {
             let frame = orbit(&camera, camera.target, i, 8);
