@@ -89,8 +89,9 @@ void main() {
     if (coverage <= 0.0 && !centre) {
         discard;
     }
-    // 1 / view depth is linear on screen.
-    float depth = 1.0 / mix(in_line.x, in_line.y, t);
+    // 1 / view depth is linear on screen; in parallel the depth itself.
+    float depth = frame.orthographic > 0.5 ? mix(in_line.x, in_line.y, t)
+                                           : 1.0 / mix(in_line.x, in_line.y, t);
     ivec2 sample_pixel = clamp(ivec2(floor(nearest)), ivec2(0), ivec2(frame.extent) - 1);
     if (!visible(sample_pixel, depth)) {
         discard;

@@ -11,7 +11,7 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 1, binding = 1, std430) readonly buffer Lines { uint lines[]; };
 
 layout(location = 0) flat out vec4 out_segment;  // the projected ends, pixels
-layout(location = 1) flat out vec3 out_line;     // x, y: 1 / view depth at the ends, z: width px
+layout(location = 1) flat out vec3 out_line;     // x, y: 1 / view depth at the ends (the depth in parallel), z: width px
 layout(location = 2) flat out uint out_kind;     // 0 silhouette, 1 convex, 2 concave, 3 material
 layout(location = 3) flat out vec3 out_a;        // the two seen triangles (a, b, c0), (a, b, c1),
 layout(location = 4) flat out vec3 out_b;        // view space
@@ -72,7 +72,10 @@ void main() {
     vec2 pixel = end + across * (corner.y * reach);
     gl_Position = vec4(pixel / frame.extent * 2.0 - 1.0, 0.5, 1.0);
     out_segment = vec4(sa, sb);
-    out_line = vec3(1.0 / pa.w, 1.0 / pb.w, width);
+    // In parallel, clip w is 1 and the view depth itself is linear on screen.
+    out_line = frame.orthographic > 0.5
+        ? vec3(-(frame.view * vec4(r.a.xyz, 1.0)).z, -(frame.view * vec4(r.b.xyz, 1.0)).z, width)
+        : vec3(1.0 / pa.w, 1.0 / pb.w, width);
     out_kind = kind;
     out_a = (frame.view * vec4(r.a.xyz, 1.0)).xyz;
     out_b = (frame.view * vec4(r.b.xyz, 1.0)).xyz;

@@ -37,7 +37,8 @@ pub struct Camera {
     pub fov_y_deg: f32,
     /// Near plane distance (> 0).
     pub near: f32,
-    /// Far plane distance (> near).
+    /// Far plane distance (> near). A perspective camera's may be `f32::INFINITY` (or
+    /// `f32::MAX`, what a camera file writes for it): no far plane.
     pub far: f32,
     /// Perspective or orthographic.
     pub projection: Projection,
@@ -197,7 +198,8 @@ impl Camera {
                 format!("{} (allowed: 0 < fov < 180)", self.fov_y_deg),
             ));
         }
-        if !(self.near > 0.0 && self.far > self.near && self.far.is_finite()) {
+        let infinite_ok = !self.is_orthographic() || self.far.is_finite();
+        if !(self.near > 0.0 && self.far > self.near && infinite_ok) {
             return Err(Error::invalid(
                 "camera.near/far",
                 format!("near {} far {} (need 0 < near < far)", self.near, self.far),
@@ -225,6 +227,14 @@ impl Camera {
     /// View → Vulkan clip space (y down, depth 0..1) for an image of `aspect` = width / height.
     pub fn proj(&self, aspect: f32) -> Mat4 {
         match self.projection {
+            // No far plane: near · far would overflow.
+            Projection::Perspective if self.far >= f32::MAX => {
+                glam::camera::rh::proj::vulkan::perspective_infinite(
+                    self.fov_y_deg.to_radians(),
+                    aspect,
+                    self.near,
+                )
+            }
             Projection::Perspective => glam::camera::rh::proj::vulkan::perspective(
                 self.fov_y_deg.to_radians(),
                 aspect,
@@ -280,7 +290,7 @@ impl Camera {
     /// be any common perspective or orthographic projection: Vulkan's clip space (y down,
     /// depth 0..1) or OpenGL's y up (read as the same camera: gongbi's image is the right way
     /// up), standard or reversed depth (1 at the near plane), a finite or infinite far plane
-    /// (an infinite one becomes `f32::MAX`'s reach: the renderer fits its depth to the scene).
+    /// (an infinite one is `far = f32::INFINITY`).
     /// The depth convention is read, not kept: gongbi draws with its own.
     ///
     /// Errors ([`Error::Invalid`], one line): a non-finite matrix; a view that is not rigid
@@ -289,7 +299,7 @@ impl Camera {
     /// asymmetric frustum) or oblique, or whose aspect ratio is not the image's.
     pub fn from_matrices(view: Mat4, proj: Mat4, aspect: f32) -> Result<Camera> {
         let invalid = |reason: String| Error::invalid("camera matrices", reason);
-        if !view.is_finite() || !proj.is_finite() || !(aspect > 0.0 && aspect.is_finite()) {
+        if !(view.is_finite() && proj.is_finite() && aspect > 0.0 && aspect.is_finite()) {
             return Err(invalid("a NaN or infinite value (or aspect ratio)".into()));
         }
         let v = view.as_dmat4();
@@ -348,6 +358,9 @@ impl Camera {
             // depth(t) = −A t + B: 0 at B / A, 1 at (B − 1) / A.
             (b / a, (b - 1.0) / a)
         };
+        // A plane at ±∞ (B / 0: an infinite far plane) is the plane at infinity.
+        let at_infinity = |t: f64| if t.is_infinite() { f64::INFINITY } else { t };
+        let (t0, t1) = (at_infinity(t0), at_infinity(t1));
         let (near, far) = (t0.min(t1), t0.max(t1));
         let in_front = if perspective { near > 0.0 } else { near.is_finite() };
         if !(in_front && far > near) || near.is_nan() {
@@ -364,9 +377,9 @@ impl Camera {
         let back = if perspective { 0.0 } else { (1e-3 - near).max(0.0) };
         let eye = inverse.transform_point3(DVec3::ZERO) - forward * back;
         let (near, far) = (near + back, far + back);
-        let far = if far.is_finite() { far as f32 } else { f32::MAX };
+        let far = if far < f64::from(f32::MAX) { far as f32 } else { f32::INFINITY };
         // The target: a point ahead on the axis (only turntables and framing offsets use it).
-        let reach = if far < f32::MAX { 0.5 * (near + f64::from(far)) } else { near * 100.0 };
+        let reach = if far.is_finite() { 0.5 * (near + f64::from(far)) } else { near * 100.0 };
         let (projection, fov_y_deg) = if perspective {
             (Projection::Perspective, (2.0 * (1.0 / sy.abs()).atan()).to_degrees() as f32)
         } else {
@@ -396,7 +409,8 @@ impl Camera {
             up: self.up.to_array(),
             fov_y_deg: self.fov_y_deg,
             near: self.near,
-            far: self.far,
+            // JSON has no infinity: f32::MAX is read back as no far plane.
+            far: self.far.min(f32::MAX),
             view: self.view().to_cols_array(),
             proj: self.proj(aspect).to_cols_array(),
             projection: self.is_orthographic().then(|| "ortho".to_owned()),

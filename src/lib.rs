@@ -97,6 +97,12 @@
 //! # Ok(()) }
 //! ```
 //!
+//! The camera is perspective or orthographic ([`camera::Projection`]: parallel views, as
+//! scrolls and album leaves are drawn); a host hands over its own view and projection matrices
+//! with [`Camera::from_matrices`] (Vulkan or y-up clip space, standard or reversed depth, a
+//! finite or infinite far plane). A mesh may be drawn at several places from one upload
+//! ([`scene::Mesh::instances`]).
+//!
 //! Between frames the scene may change without rebuilding pipelines: meshes come and go
 //! ([`Renderer::add_mesh`], [`Renderer::remove_mesh`]), materials, lights and the style change,
 //! the camera is given to each frame; see [`renderer`] for frames in flight and when what a

@@ -256,7 +256,7 @@ fn the_gallery_renders_every_picture() {
     for (name, size) in
         [("default-gongbi", (32, 24)), ("default-paper", (32, 24)), ("views", (96, 72))]
             .into_iter()
-            .chain([("default-side-light", (32, 24))])
+            .chain([("default-side-light", (32, 24)), ("default-ortho", (32, 24))])
     {
         let image = image::open(dir.join(format!("{name}.png"))).unwrap();
         assert_eq!((image.width(), image.height()), size, "{name}");
@@ -268,6 +268,8 @@ fn the_gallery_renders_every_picture() {
     assert_ne!(gongbi_look, paper_look);
     let side_lit = image::open(dir.join("default-side-light.png")).unwrap().to_rgba8();
     assert_ne!(side_lit, gongbi_look, "the rig changed nothing");
+    let ortho = image::open(dir.join("default-ortho.png")).unwrap().to_rgba8();
+    assert_ne!(ortho, gongbi_look, "the parallel view is the perspective one");
     // 9 views, 3 × 3; the sheet's first tile is the final view, the gongbi preset's picture.
     assert_eq!(gongbi::View::ALL.len(), 9, "a new view: the sheet's size above changes");
     let sheet = image::open(dir.join("views.png")).unwrap().to_rgba8();
@@ -440,5 +442,29 @@ fn a_gltf_model_renders_from_its_own_camera() {
     let output =
         gongbi(&[&["render", broken.to_str().unwrap(), "-o", png_arg], &size[..]].concat());
     assert_one_line_error(&output, "broken.glb");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn render_projection_ortho_writes_a_parallel_camera() {
+    let dir = scratch("ortho");
+    let (png, camera) = (dir.join("ortho.png"), dir.join("ortho.json"));
+    let size = ["--width", "96", "--height", "64"];
+    let args = ["render", "-o", png.to_str().unwrap(), "--projection", "ortho", "--camera-out"];
+    let output = gongbi(&[&args[..], &[camera.to_str().unwrap()], &size].concat());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&camera).unwrap()).unwrap();
+    assert_eq!(json["projection"], "ortho", "{json}");
+    assert!(json["ortho_height"].as_f64().unwrap() > 0.0, "{json}");
+    // The camera file read back paints the same frame.
+    let again = dir.join("again.png");
+    let args = ["render", "-o", again.to_str().unwrap(), "--camera", camera.to_str().unwrap()];
+    let output = gongbi(&[&args[..], &size].concat());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let (a, b) = (image::open(&png).unwrap().to_rgba8(), image::open(&again).unwrap().to_rgba8());
+    assert_eq!(a, b);
+    let output = gongbi(&["render", "-o", png.to_str().unwrap(), "--projection", "fisheye"]);
+    assert_one_line_error(&output, "--projection fisheye");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -494,3 +494,27 @@ fn each_count_of_lights_and_levels_matches_the_reference() {
     compare(&mut renderer, &camera, 1e-4);
     common::assert_silent(&ctx.validation());
 }
+
+#[test]
+fn orthographic_views_match_the_reference_with_point_and_directional_lights() {
+    use gongbi::scene::PointLight;
+    let ctx = common::context();
+    let (mut scene, camera) = lit_sphere();
+    let camera = camera.orthographic();
+    assert!(camera.is_orthographic());
+    let mut renderer = common::renderer(&ctx, &scene, 160, 120, shading_only(Style::gongbi()));
+    let levels = compare(&mut renderer, &camera, 1e-4);
+    assert!(levels[..5].iter().all(|&n| n > 20), "levels {levels:?}");
+    // A point light near the sphere: the surface points the shading pass rebuilds from the
+    // depth are the parallel view's.
+    let side = Vec3::new(1.0, 0.6, 0.8).normalize();
+    let intensity = 0.92 * std::f32::consts::PI;
+    scene.lights.point =
+        vec![PointLight { position: (side * 1.5).into(), intensity, color: [1.0; 3] }];
+    scene.lights.directional.clear();
+    renderer.set_lights(&scene.lights).unwrap();
+    compare(&mut renderer, &camera, 1e-4);
+    let mut renderer = common::renderer(&ctx, &scene, 160, 120, shading_only(Style::paper()));
+    compare(&mut renderer, &camera, 1e-4);
+    common::assert_silent(&ctx.validation());
+}

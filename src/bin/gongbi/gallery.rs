@@ -35,6 +35,7 @@ const LOTUS_MATERIALS: &str = include_str!("../../../assets/styles/lotus-materia
 /// `default-side-light.png`, the gongbi preset lit by `assets/styles/side-light.toml`'s rig;
 /// `default-materials.png`, the per-material styles of `assets/styles/lotus-materials.toml`;
 /// `default-transparent.png`, the gongbi preset on a transparent ground;
+/// `default-ortho.png`, the gongbi preset in parallel projection;
 /// `views.png`, a contact sheet of every view in [`View::ALL`]'s order, row by row, as square
 /// as the count allows (3 × 3 for 9 views), without labels, spare cells the ground colour;
 /// `lines-screen.png` and `lines-object.png`, the lines view of each line method at 1080 p,
@@ -74,6 +75,10 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
         renderer.set_style(transparent).map_err(|e| e.to_string())?;
         let image = renderer.render(&camera).map_err(|e| e.to_string())?;
         save(&image, &args.dir.join("default-transparent.png"))?;
+        // Parallel projection, as scrolls and album leaves are drawn.
+        renderer.set_style(Style::gongbi()).map_err(|e| e.to_string())?;
+        let image = renderer.render(&camera.orthographic()).map_err(|e| e.to_string())?;
+        save(&image, &args.dir.join("default-ortho.png"))?;
 
         renderer.set_style(Style::gongbi()).map_err(|e| e.to_string())?;
         let (columns, rows) = sheet_grid(View::ALL.len() as u32);
