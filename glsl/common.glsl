@@ -20,11 +20,9 @@ vec3 linear_to_srgb(vec3 c) {
 // perspective camera the ray from the eye (a surface point at linear depth d is d times it),
 // for an orthographic one (0, 0, -1). src/reference.rs (Lens::ray) is the CPU twin.
 vec3 view_ray(ivec2 pixel) {
-    if (frame.orthographic > 0.5) {
-        return vec3(0.0, 0.0, -1.0);
-    }
     vec2 ndc = (vec2(pixel) + 0.5) / frame.extent * 2.0 - 1.0;
-    return vec3(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y, -1.0);
+    vec2 across = vec2(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y);
+    return frame.orthographic > 0.5 ? vec3(0.0, 0.0, -1.0) : vec3(across, -1.0);
 }
 
 // The view-space point at linear depth `depth` on the ray through the centre of `pixel`: the
@@ -32,11 +30,8 @@ vec3 view_ray(ivec2 pixel) {
 // half extents in tan_half_fov) moved `depth` along -z. src/reference.rs (Lens::position).
 vec3 view_position(ivec2 pixel, float depth) {
     vec2 ndc = (vec2(pixel) + 0.5) / frame.extent * 2.0 - 1.0;
-    vec3 across = vec3(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y, -1.0);
-    if (frame.orthographic > 0.5) {
-        return vec3(across.xy, -depth);
-    }
-    return across * depth;
+    vec2 across = vec2(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y);
+    return vec3(frame.orthographic > 0.5 ? across : across * depth, -depth);
 }
 
 // Octahedral normal encoding (Meyer et al. 2010): a unit vector to a point of [-1, 1]^2, and

@@ -12,6 +12,9 @@
 
 layout(local_size_x = EDGE_GROUP_SIZE, local_size_y = EDGE_GROUP_SIZE) in;
 layout(constant_id = 0) const uint MODE = EDGES_FLAGS;
+// The camera is orthographic: known when the pipeline is built, so that a perspective frame's
+// flags cost what they did before parallel views.
+const bool PARALLEL = MODE == EDGES_FLAGS_PARALLEL;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D gbuffer_lines;
@@ -48,9 +51,12 @@ Texel fetch(ivec2 pixel) {
     uint lines = imageLoad(gbuffer_lines, pixel).x;
     t.depth = depth;
     t.geometry = depth > 0.0;
-    // The view ray through the pixel centre, scaled to z = -1, and the surface point on it.
-    vec3 ray = view_ray(pixel);
-    t.position = view_position(pixel, depth);
+    // The view ray through the pixel centre, scaled to z = -1, and the surface point on it
+    // (view_ray and view_position of common.glsl, sharing their arithmetic).
+    vec2 ndc = (vec2(pixel) + 0.5) / frame.extent * 2.0 - 1.0;
+    vec2 across = vec2(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y);
+    vec3 ray = PARALLEL ? vec3(0.0, 0.0, -1.0) : vec3(across, -1.0);
+    t.position = vec3(PARALLEL ? across : across * depth, -depth);
     // Only the sign of n·v is used: the G-buffer pass keeps it (from the mesh's own normal,
     // not the smoothed one that shading uses).
     t.n_dot_v = faces_away(lines) ? -1.0 : 1.0;
@@ -85,9 +91,8 @@ uint pair_edges(Texel p, Texel q, bool q_after_p) {
     // in parallel): twice that is allowed on top of tau_z.
     float grazing = min(p.grazing, q.grazing);
     float near = min(p.depth, q.depth);
-    float limit = frame.orthographic > 0.5
-        ? frame.edge_params.z * near + 2.0 * frame.edge_params.w * grazing
-        : (frame.edge_params.z + 2.0 * frame.edge_params.w * grazing) * near;
+    float limit = PARALLEL ? frame.edge_params.z * near + 2.0 * frame.edge_params.w * grazing
+                           : (frame.edge_params.z + 2.0 * frame.edge_params.w * grazing) * near;
     bool jump = abs(p.depth - q.depth) > limit;
     if (jump) {
         bits |= EDGE_SILHOUETTE;

@@ -18,7 +18,9 @@ use crate::error::Result;
 use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::{gbuffer::GBuffer, FrameBuffers};
 use crate::pipeline::ComputeKernel;
-use crate::shaders::shared::{EDGES_FLAGS, EDGES_TILES, EDGE_GROUP_SIZE, EDGE_TILES_HEADER};
+use crate::shaders::shared::{
+    EDGES_FLAGS, EDGES_FLAGS_PARALLEL, EDGES_TILES, EDGE_GROUP_SIZE, EDGE_TILES_HEADER,
+};
 use crate::shaders::spirv;
 use crate::sync::{self, Access};
 use gpu_allocator::MemoryLocation;
@@ -74,7 +76,7 @@ impl EdgePass {
             "the edge flags",
         )?;
         let images = create_images(ctx, gbuffer.lines.desc.extent)?;
-        let constants = [EDGES_TILES, EDGES_FLAGS];
+        let constants = [EDGES_TILES, EDGES_FLAGS, EDGES_FLAGS_PARALLEL];
         match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 0, spirv::EDGES_COMP, &constants) {
             Ok(kernel) => {
                 let pass = EdgePass { kernel, images };
@@ -128,11 +130,17 @@ impl EdgePass {
         self.write_set(ctx.device(), gbuffer, buffers);
     }
 
-    /// Records the pass, or with `needed` false only moves `edges` to `GENERAL` (no data: with
-    /// object-space lines nothing reads the flags). The G-buffer must be
+    /// Records the pass (`parallel`: for an orthographic camera), or with `needed` false only
+    /// moves `edges` to `GENERAL` (no data: with object-space lines nothing reads the flags). The G-buffer must be
     /// in `GENERAL`, its writes made visible to compute reads (the G-buffer pass does that);
     /// leaves `edges` in `GENERAL` for fragment reads.
-    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, needed: bool) {
+    pub fn record(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        needed: bool,
+        parallel: bool,
+    ) {
         let EdgeImages { edges, tiles } = &self.images;
         let extent = edges.desc.extent;
         // Unneeded, the flags are still bound: the distance field's sets bind them (its first
@@ -169,7 +177,8 @@ impl EdgePass {
         sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, all);
         self.kernel.dispatch(device, cmd, (0, 0), &[], tile_grid(extent), EDGE_GROUP_SIZE);
         sync::memory_barrier(device, cmd, Access::COMPUTE_WRITE, list_reads);
-        self.kernel.dispatch_indirect(device, cmd, (1, 0), (tiles.raw, 0));
+        let flags = if parallel { 2 } else { 1 };
+        self.kernel.dispatch_indirect(device, cmd, (flags, 0), (tiles.raw, 0));
         // The list is read again by the line masks' dispatches (the flags' binds it writable).
         sync::memory_barrier(device, cmd, Access::COMPUTE_WRITE, list_reads);
         sync::image_barrier(
