@@ -468,3 +468,46 @@ fn render_projection_ortho_writes_a_parallel_camera() {
     assert_one_line_error(&output, "--projection fisheye");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_turntable_split_into_parts_writes_the_whole_runs_files() {
+    let dir = scratch("turntable-parts");
+    let (whole, parts) = (dir.join("whole"), dir.join("parts"));
+    std::fs::create_dir_all(&whole).unwrap();
+    std::fs::create_dir_all(&parts).unwrap();
+    let size = ["--width", "48", "--height", "32", "--turntable", "5"];
+    let run = |out: &std::path::Path, extra: &[&str]| {
+        let args = ["render", "-o", &format!("{}/", out.display())];
+        gongbi(&[&args[..], &size, extra].concat())
+    };
+    assert!(run(&whole, &[]).status.success());
+    for (start, end) in [("0", "1"), ("2", "2"), ("3", "4")] {
+        let output = run(&parts, &["--start", start, "--end", end]);
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    }
+    for i in 0..5 {
+        let name = format!("frame-{i:03}.png");
+        let (a, b) =
+            (std::fs::read(whole.join(&name)).unwrap(), std::fs::read(parts.join(&name)).unwrap());
+        assert!(a == b, "{name}: the part's file differs from the whole run's");
+    }
+    // Only the frames asked for are written.
+    let only = dir.join("only");
+    let output = run(&only, &["--start", "3"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("wrote 2 frames"));
+    assert!(!only.join("frame-002.png").exists() && only.join("frame-004.png").exists());
+    assert_one_line_error(
+        &run(&parts, &["--start", "3", "--end", "2"]),
+        "--start 3 is after --end 2",
+    );
+    assert_one_line_error(
+        &run(&parts, &["--end", "5"]),
+        "--end 5: the turntable's frames are 0 to 4",
+    );
+    let lone = dir.join("x.png");
+    let args = ["render", "-o", lone.to_str().unwrap(), "--start", "1"];
+    let output = gongbi(&args);
+    assert!(!output.status.success(), "--start without --turntable");
+    std::fs::remove_dir_all(&dir).ok();
+}

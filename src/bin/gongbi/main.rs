@@ -195,6 +195,13 @@ struct RenderArgs {
     /// the up axis, a full turn at the same distance and elevation, frame 0 the usual view.
     #[arg(long, value_name = "N")]
     turntable: Option<usize>,
+    /// With --turntable: render only frames S..=E of the N-frame turn (from 0), with the
+    /// whole run's names and pixels, so that machines or a job runner can split a turntable.
+    #[arg(long, value_name = "S", requires = "turntable")]
+    start: Option<usize>,
+    /// With --turntable: the last frame to render (default N - 1). See --start.
+    #[arg(long, value_name = "E", requires = "turntable")]
+    end: Option<usize>,
     /// The projection: perspective, or ortho (parallel, as Chinese painting's scrolls are
     /// drawn: the eye where the perspective camera's is, the view as tall as the perspective
     /// view at its target). A camera file's own orthographic projection is kept either way.
@@ -482,10 +489,19 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     // The format is known before anything is opened, from the (first) file's extension.
     let frames = match args.turntable {
         Some(0) => return Err("--turntable 0: at least 1 frame".into()),
-        Some(n) => Some(turntable::frame_paths(&args.output, n)?),
+        Some(n) => {
+            let (start, end) = (args.start.unwrap_or(0), args.end.unwrap_or(n - 1));
+            if end >= n {
+                return Err(format!("--end {end}: the turntable's frames are 0 to {}", n - 1));
+            }
+            if start > end {
+                return Err(format!("--start {start} is after --end {end}"));
+            }
+            Some((turntable::frame_paths(&args.output, n)?, start..=end))
+        }
         None => None,
     };
-    let first = frames.as_ref().and_then(|f| f.first()).unwrap_or(&args.output);
+    let first = frames.as_ref().and_then(|(f, _)| f.first()).unwrap_or(&args.output);
     let format = output::format_of(first, transparent)?;
     let (scene, cameras) = load_scene(args.model.as_deref())?;
     let framed = (&scene, cameras.as_slice());
@@ -493,7 +509,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     let camera = projected(camera, &args.projection)?;
     let ctx = context()?;
     let validation = ctx.validation();
-    if let Some(paths) = frames {
+    if let Some((paths, part)) = frames {
         {
             let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
             renderer.set_view(view).map_err(|e| e.to_string())?;
@@ -503,14 +519,14 @@ fn render(args: &RenderArgs) -> Result<(), String> {
                 Some(_) => camera.target,
                 None => scene.bounds().map_or(camera.target, |b| b.center()),
             };
-            turntable::render(&mut renderer, &camera, pivot, &paths, format)?;
+            turntable::render(&mut renderer, (&camera, pivot), (&paths, part.clone()), format)?;
         }
         write_camera(args, &camera)?;
         check_validation(&validation)?;
         let folder = paths[0].parent().filter(|p| !p.as_os_str().is_empty());
         eprintln!(
             "gongbi: wrote {} frames in {} ({}×{}, {:.1} s)",
-            paths.len(),
+            part.count(),
             folder.map_or(".".into(), |p| p.display().to_string()),
             args.width,
             args.height,

@@ -40,26 +40,26 @@ pub fn turn(camera: &Camera, pivot: Vec3, radians: f32) -> Camera {
     }
 }
 
-/// Renders one frame per path in `format`, the camera orbiting about `pivot`, with a progress
-/// bar on a terminal.
+/// Renders the frames `part` of the turn whose frames are `paths` (frame i to `paths[i]`) in
+/// `format`, the camera orbiting about `pivot`, with a progress bar on a terminal. A frame's
+/// camera depends only on its number and the count, so a part's files are the whole run's.
 pub fn render(
     renderer: &mut Renderer,
-    camera: &Camera,
-    pivot: Vec3,
-    paths: &[PathBuf],
+    (camera, pivot): (&Camera, Vec3),
+    (paths, part): (&[PathBuf], std::ops::RangeInclusive<usize>),
     format: crate::output::Format,
 ) -> Result<(), String> {
     let target = match std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         true => ProgressDrawTarget::stderr(),
         false => ProgressDrawTarget::hidden(),
     };
-    let progress = ProgressBar::with_draw_target(Some(paths.len() as u64), target);
+    let progress = ProgressBar::with_draw_target(Some(part.clone().count() as u64), target);
     if let Ok(style) =
         ProgressStyle::with_template("gongbi: turntable [{bar:30}] {pos}/{len} frames, eta {eta}")
     {
         progress.set_style(style.progress_chars("=> "));
     }
-    for (i, path) in paths.iter().enumerate() {
+    for (i, path) in paths.iter().enumerate().filter(|(i, _)| part.contains(i)) {
         let frame = orbit(camera, pivot, i, paths.len());
         let image = renderer.render(&frame).map_err(|e| e.to_string())?;
         crate::output::write_image(path, &image, format)?;
