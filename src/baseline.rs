@@ -104,6 +104,7 @@ impl Parts {
                 depth: Some(pipeline::DepthStencil::depth(vk::Format::D32_SFLOAT)),
                 write_color: true,
                 blend_max: false,
+                blend_over: false,
                 layout: self.layout,
                 dynamic_front_face: false,
             },

@@ -83,6 +83,9 @@ pub struct GraphicsDesc<'a> {
     pub blend_max: bool,
     /// The layout.
     pub layout: vk::PipelineLayout,
+    /// Blend the colour attachments' contents under the output by its alpha (`SRC_ALPHA`,
+    /// `ONE_MINUS_SRC_ALPHA`; alpha `ONE`, `ONE_MINUS_SRC_ALPHA`): straight alpha over.
+    pub blend_over: bool,
     /// The front face is dynamic state (`vkCmdSetFrontFace`, core in Vulkan 1.3), set before
     /// each draw; otherwise counter-clockwise.
     pub dynamic_front_face: bool,
@@ -199,13 +202,25 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
                 } else {
                     vk::ColorComponentFlags::empty()
                 })
-                .blend_enable(desc.blend_max)
-                .color_blend_op(vk::BlendOp::MAX)
-                .alpha_blend_op(vk::BlendOp::MAX)
-                .src_color_blend_factor(vk::BlendFactor::ONE)
-                .dst_color_blend_factor(vk::BlendFactor::ONE)
+                .blend_enable(desc.blend_max || desc.blend_over)
+                .color_blend_op(if desc.blend_max { vk::BlendOp::MAX } else { vk::BlendOp::ADD })
+                .alpha_blend_op(if desc.blend_max { vk::BlendOp::MAX } else { vk::BlendOp::ADD })
+                .src_color_blend_factor(if desc.blend_max {
+                    vk::BlendFactor::ONE
+                } else {
+                    vk::BlendFactor::SRC_ALPHA
+                })
+                .dst_color_blend_factor(if desc.blend_max {
+                    vk::BlendFactor::ONE
+                } else {
+                    vk::BlendFactor::ONE_MINUS_SRC_ALPHA
+                })
                 .src_alpha_blend_factor(vk::BlendFactor::ONE)
-                .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+                .dst_alpha_blend_factor(if desc.blend_max {
+                    vk::BlendFactor::ONE
+                } else {
+                    vk::BlendFactor::ONE_MINUS_SRC_ALPHA
+                })
         })
         .collect();
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);

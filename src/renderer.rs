@@ -1352,6 +1352,13 @@ impl Renderer {
         painted_ground: Option<GroundCopy>,
     ) -> Result<FrameId> {
         camera.validate()?;
+        let host = self.style.background == crate::style::Background::Host;
+        if host && target.layout_before == vk::ImageLayout::UNDEFINED {
+            return Err(Error::invalid(
+                "target",
+                "the host ground keeps the target's pixels: its layout_before cannot be UNDEFINED",
+            ));
+        }
         if target.extent != self.extent {
             return Err(Error::invalid(
                 "target",
@@ -1476,7 +1483,7 @@ impl Renderer {
             target.image,
             range,
             Access::ANY,
-            Access::COLOR_ATTACHMENT_WRITE,
+            Access::COLOR_ATTACHMENT,
             target.layout_before,
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
@@ -1507,7 +1514,41 @@ impl Renderer {
 
     /// Renders one frame offscreen and returns it as 8-bit sRGB RGBA. Needs a renderer created
     /// with `target_format = R8G8B8A8_SRGB`. Keeps its target between calls of the same size.
+    /// With [`crate::style::Background::Host`] the frame is painted over transparent black.
     pub fn render(&mut self, camera: &Camera) -> Result<image::RgbaImage> {
+        self.render_onto(camera, None)
+    }
+
+    /// [`Renderer::render`] over `under` (8-bit sRGB RGBA of the renderer's size), as a host's
+    /// own image: with [`crate::style::Background::Host`] its pixels show where neither model
+    /// nor ink is and under the ink's anti-aliased edges; the other grounds cover it.
+    ///
+    /// Errors: [`Error::Invalid`] when `under` is not the renderer's size; those of `render`.
+    pub fn render_over(
+        &mut self,
+        camera: &Camera,
+        under: &image::RgbaImage,
+    ) -> Result<image::RgbaImage> {
+        let vk::Extent2D { width, height } = self.extent;
+        if under.dimensions() != (width, height) {
+            return Err(Error::invalid(
+                "render_over",
+                format!(
+                    "a {}x{} image under a {width}x{height} renderer",
+                    under.width(),
+                    under.height()
+                ),
+            ));
+        }
+        self.render_onto(camera, Some(under))
+    }
+
+    /// [`Renderer::render`] onto `under`, or for a host ground onto transparent black.
+    fn render_onto(
+        &mut self,
+        camera: &Camera,
+        under: Option<&image::RgbaImage>,
+    ) -> Result<image::RgbaImage> {
         let format = self.composite.as_ref().map(|c| c.target_format);
         if format != Some(vk::Format::R8G8B8A8_SRGB) {
             return Err(Error::invalid("renderer", "render() needs target_format R8G8B8A8_SRGB"));
@@ -1518,6 +1559,13 @@ impl Renderer {
             if let Some(composite) = &self.composite {
                 composite.forget_ground();
             }
+        }
+        let host = self.style.background == crate::style::Background::Host;
+        if let (Some(under), Some(offscreen)) = (under, self.offscreen.as_mut()) {
+            let mapped = offscreen.readback.mapped_mut();
+            let mapped =
+                mapped.ok_or_else(|| Error::unsupported("host-visible readback memory"))?;
+            mapped.copy_from_slice(under.as_raw());
         }
         let Some(offscreen) = &self.offscreen else {
             return Err(Error::invalid("renderer", "no offscreen target"));
@@ -1538,7 +1586,11 @@ impl Renderer {
             view,
             extent: self.extent,
             format: vk::Format::R8G8B8A8_SRGB,
-            layout_before: vk::ImageLayout::UNDEFINED,
+            layout_before: if under.is_some() || host {
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL
+            } else {
+                vk::ImageLayout::UNDEFINED
+            },
             layout_after: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         };
         // SAFETY: our own command buffer, fence and images; the fence wait below makes the
@@ -1551,6 +1603,37 @@ impl Renderer {
             let begin = vk::CommandBufferBeginInfo::default()
                 .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
             device.begin_command_buffer(cmd, &begin).vk("vkBeginCommandBuffer")?;
+            let whole = vk::ImageSubresourceLayers::default()
+                .aspect_mask(vk::ImageAspectFlags::COLOR)
+                .layer_count(1);
+            if target.layout_before == vk::ImageLayout::TRANSFER_DST_OPTIMAL {
+                // The image the frame paints over: `under`, or transparent black.
+                let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
+                sync::image_barrier(
+                    device,
+                    cmd,
+                    image,
+                    range,
+                    Access::TRANSFER_READ,
+                    Access::TRANSFER_WRITE,
+                    vk::ImageLayout::UNDEFINED,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                );
+                if under.is_some() {
+                    // The host's writes to the buffer are visible to the submission.
+                    let region = vk::BufferImageCopy::default()
+                        .image_subresource(whole)
+                        .image_extent(vk::Extent3D { width, height, depth: 1 });
+                    let layout = vk::ImageLayout::TRANSFER_DST_OPTIMAL;
+                    device.cmd_copy_buffer_to_image(cmd, readback, image, layout, &[region]);
+                } else {
+                    let clear = vk::ClearColorValue { float32: [0.0; 4] };
+                    let layout = vk::ImageLayout::TRANSFER_DST_OPTIMAL;
+                    device.cmd_clear_color_image(cmd, image, layout, &clear, &[range]);
+                }
+                // Its reads finish before the frame's readback copy overwrites the buffer.
+                sync::memory_barrier(device, cmd, Access::TRANSFER_READ, Access::TRANSFER_WRITE);
+            }
             let recorded = self.record_into(cmd, &target, camera, Some(ground));
             if recorded.is_ok() {
                 let region = vk::BufferImageCopy::default()
@@ -2087,7 +2170,8 @@ fn create_offscreen(ctx: &Context, extent: vk::Extent2D) -> Result<Offscreen> {
     let readback = match ctx.create_buffer(
         "offscreen readback",
         size,
-        vk::BufferUsageFlags::TRANSFER_DST,
+        // Also the image a render paints over (Renderer::render_over).
+        vk::BufferUsageFlags::TRANSFER_DST | vk::BufferUsageFlags::TRANSFER_SRC,
         MemoryLocation::GpuToCpu,
     ) {
         Ok(b) => b,

@@ -397,7 +397,7 @@ impl Default for WaterLine {
 }
 
 /// What lies behind the model (SPEC §5, "transparent ground"). In style files `"silk"` or
-/// `"transparent"`; on the command line `--background`.
+/// `"transparent"` or `"host"`; on the command line `--background` (silk or transparent).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Background {
@@ -410,6 +410,14 @@ pub enum Background {
     /// premultiplied). The silk, the wash and the water line stay on the model, which is
     /// painted as on the silk ground.
     Transparent,
+    /// The host's own pixels ([`crate::Renderer::record`] into the host's image, or
+    /// [`crate::Renderer::render_over`]): kept where neither model nor ink is; the model is
+    /// painted over them as on a transparent ground, its ink's anti-aliased edges blended over
+    /// them by their coverage. No pass reads the host's image: the blend does, where gongbi
+    /// draws. The target's `layout_before` must keep its contents (not `UNDEFINED`).
+    /// [`crate::Renderer::render`] paints over transparent black (colours premultiplied by
+    /// the coverage). In style files `"host"`; not on the command line.
+    Host,
 }
 
 /// One line type's overrides for a material: each key replaces the style's where given.

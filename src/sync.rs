@@ -33,6 +33,14 @@ impl Access {
         stage: vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
         access: vk::AccessFlags2::COLOR_ATTACHMENT_WRITE,
     };
+    /// A colour attachment read (blending over it, loading it) and write.
+    pub const COLOR_ATTACHMENT: Access = Access {
+        stage: vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
+        access: vk::AccessFlags2::from_raw(
+            vk::AccessFlags2::COLOR_ATTACHMENT_READ.as_raw()
+                | vk::AccessFlags2::COLOR_ATTACHMENT_WRITE.as_raw(),
+        ),
+    };
     /// Depth test and write.
     pub const DEPTH_ATTACHMENT: Access = Access {
         stage: vk::PipelineStageFlags2::from_raw(

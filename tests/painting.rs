@@ -400,3 +400,74 @@ fn a_transparent_ground_keeps_the_model_and_its_inks_coverage() {
     assert!(fractional > 100, "{fractional} pixels of fractional alpha along the outline");
     common::assert_silent(&ctx.validation());
 }
+
+#[test]
+fn the_host_ground_keeps_the_hosts_pixels_and_blends_the_ink_over_them() {
+    use gongbi::reference::{linear_to_srgb8, srgb_to_linear};
+    let ctx = common::context();
+    let sphere = shapes::uv_sphere(Vec3::ZERO, 1.2, 48, 24);
+    let scene = common::one_mesh_scene(
+        shapes::mesh("sphere", &sphere, 0).unwrap(),
+        Material { diffuse: [0.6, 0.35, 0.3], ..Material::default() },
+        Lights::default(),
+    );
+    let (w, h) = (400, 400);
+    let mut base = Style::gongbi();
+    base.lines.silhouette.width = 4.0;
+    let transparent = Style { background: gongbi::style::Background::Transparent, ..base.clone() };
+    let host = Style { background: gongbi::style::Background::Host, ..base };
+    // The host's picture: stripes of two colours.
+    let under = image::RgbaImage::from_fn(w, h, |x, y| {
+        if (x / 7 + y / 11) % 2 == 0 {
+            image::Rgba([20, 90, 160, 255])
+        } else {
+            image::Rgba([230, 200, 40, 255])
+        }
+    });
+    let mut renderer = common::renderer(&ctx, &scene, w, h, transparent);
+    let alone = renderer.render(&camera()).unwrap();
+    renderer.set_style(host).unwrap();
+    let over = renderer.render_over(&camera(), &under).unwrap();
+    let (mut kept, mut blended) = (0, 0);
+    for ((a, o), u) in alone.pixels().zip(over.pixels()).zip(under.pixels()) {
+        let alpha = f32::from(a[3]) / 255.0;
+        match a[3] {
+            255 => assert_eq!(o, a, "the model is painted as on a transparent ground"),
+            0 => {
+                assert_eq!(o, u, "where gongbi draws nothing the host's pixel stays");
+                kept += 1;
+            }
+            _ => {
+                // The ink's straight-alpha edge over the host's pixel, blended in linear light.
+                let mix = |k: usize| {
+                    let (s, d) = (f32::from(a[k]) / 255.0, f32::from(u[k]) / 255.0);
+                    srgb_to_linear(s) * alpha + srgb_to_linear(d) * (1.0 - alpha)
+                };
+                let expected = linear_to_srgb8(Vec3::new(mix(0), mix(1), mix(2)));
+                let close = (0..3).all(|k| (o[k] as i32 - expected[k] as i32).abs() <= 2);
+                assert!(close && o[3] == 255, "{o:?} for ink {a:?} over {u:?} ({expected:?})");
+                blended += 1;
+            }
+        }
+    }
+    assert!(kept > 40_000 && blended > 100, "{kept} host pixels kept, {blended} blended");
+    // The composite in one pass over every pixel blends the same.
+    renderer.set_composite_classes(false).unwrap();
+    assert_eq!(renderer.render_over(&camera(), &under).unwrap(), over);
+    renderer.set_composite_classes(true).unwrap();
+    // Without an image of its own, render paints over transparent black: the colours
+    // premultiplied by the coverage.
+    let alone_host = renderer.render(&camera()).unwrap();
+    for (a, o) in alone.pixels().zip(alone_host.pixels()) {
+        assert_eq!(a[3], o[3]);
+        let alpha = f32::from(a[3]) / 255.0;
+        for k in 0..3 {
+            let expected =
+                linear_to_srgb8(Vec3::splat(srgb_to_linear(f32::from(a[k]) / 255.0) * alpha))[0];
+            assert!((o[k] as i32 - expected as i32).abs() <= 2, "{o:?} for {a:?}");
+        }
+    }
+    let wrong = image::RgbaImage::new(w + 1, h);
+    assert!(renderer.render_over(&camera(), &wrong).is_err());
+    common::assert_silent(&ctx.validation());
+}

@@ -145,12 +145,21 @@ pub struct Layers {
     pub water_line: bool,
     /// A transparent ground in place of the silk around the model.
     pub transparent: bool,
+    /// The host's pixels around the model ([`crate::style::Background::Host`]): a transparent
+    /// ground blended over the target's contents, which are loaded.
+    pub host: bool,
 }
 
 impl Default for Layers {
     /// Every layer, the weave for the silk, on the silk ground.
     fn default() -> Self {
-        Layers { silk: SilkLayer::Weave, wash: true, water_line: true, transparent: false }
+        Layers {
+            silk: SilkLayer::Weave,
+            wash: true,
+            water_line: true,
+            transparent: false,
+            host: false,
+        }
     }
 }
 
@@ -168,7 +177,8 @@ impl Layers {
             silk,
             wash,
             water_line: style.water_line.enabled,
-            transparent: style.background == crate::style::Background::Transparent,
+            transparent: style.background != crate::style::Background::Silk,
+            host: style.background == crate::style::Background::Host,
         }
     }
 }
@@ -461,6 +471,7 @@ impl CompositePass {
                     }),
                     write_color: false,
                     blend_max: false,
+                    blend_over: false,
                     layout: pass.layout,
                     dynamic_front_face: false,
                 },
@@ -545,6 +556,7 @@ impl CompositePass {
                 }),
                 write_color: true,
                 blend_max: false,
+                blend_over: variant.layers.host,
                 layout: self.layout,
                 dynamic_front_face: false,
             },
@@ -599,10 +611,15 @@ impl CompositePass {
     ) {
         let paper = [frame.paper[0], frame.paper[1], frame.paper[2]];
         let set = self.set.as_ref().map(|s| s.set).unwrap_or_default();
+        let host = variant.layers.host && variant.view == View::Final;
         if !variant.classified() {
-            let target = (target_view, extent, None);
             let pipeline = self.pipeline_of(variant);
-            pipeline::draw_fullscreen(device, cmd, target, None, pipeline, (self.layout, set));
+            if host {
+                draw_over(device, cmd, (target_view, extent), pipeline, (self.layout, set));
+            } else {
+                let target = (target_view, extent, None);
+                pipeline::draw_fullscreen(device, cmd, target, None, pipeline, (self.layout, set));
+            }
             return;
         }
         let layout = vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
@@ -616,15 +633,15 @@ impl CompositePass {
             vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
             layout,
         );
-        let flat = self.flat_ground(variant, paper);
+        let flat = self.flat_ground(variant, paper).filter(|_| !host);
         let copied = match ground {
-            Some((ground, target)) if flat.is_none() => {
+            Some((ground, target)) if flat.is_none() && !host => {
                 self.copy_ground(device, cmd, (ground, target, extent), variant, frame, set);
                 true
             }
             _ => false,
         };
-        let load = match (flat, copied) {
+        let load = match (flat, copied || host) {
             (Some(_), _) => vk::AttachmentLoadOp::CLEAR,
             (None, true) => vk::AttachmentLoadOp::LOAD,
             (None, false) => vk::AttachmentLoadOp::DONT_CARE,
@@ -656,7 +673,8 @@ impl CompositePass {
             device.cmd_bind_pipeline(cmd, point, self.mark);
             device.cmd_draw_indirect(cmd, runs, 0, 1, 16);
             for class in Class::DRAWN {
-                if class == Class::Ground && (flat.is_some() || copied) {
+                // The host's pixels are the ground: nothing to draw on them.
+                if class == Class::Ground && (flat.is_some() || copied || host) {
                     continue;
                 }
                 device.cmd_bind_pipeline(cmd, point, self.pipeline_of(variant.class(class)));
@@ -795,5 +813,36 @@ impl CompositePass {
         if let Some(set) = &self.set {
             set.destroy(device);
         }
+    }
+}
+
+/// Records one full-screen triangle blended over the loaded contents of `view` (the host's
+/// image, in `COLOR_ATTACHMENT_OPTIMAL`).
+fn draw_over(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
+    (view, extent): (vk::ImageView, vk::Extent2D),
+    pipeline: vk::Pipeline,
+    (layout, set): (vk::PipelineLayout, vk::DescriptorSet),
+) {
+    let attachment = vk::RenderingAttachmentInfo::default()
+        .image_view(view)
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::LOAD)
+        .store_op(vk::AttachmentStoreOp::STORE);
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+        .layer_count(1)
+        .color_attachments(std::slice::from_ref(&attachment));
+    let point = vk::PipelineBindPoint::GRAPHICS;
+    // SAFETY: a command buffer in the recording state; every handle is the caller's and lives
+    // until the frame completes.
+    unsafe {
+        device.cmd_begin_rendering(cmd, &rendering);
+        pipeline::set_viewport(device, cmd, extent);
+        device.cmd_bind_descriptor_sets(cmd, point, layout, 0, &[set], &[]);
+        device.cmd_bind_pipeline(cmd, point, pipeline);
+        device.cmd_draw(cmd, 3, 1, 0, 0);
+        device.cmd_end_rendering(cmd);
     }
 }

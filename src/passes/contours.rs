@@ -476,6 +476,7 @@ fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<v
             depth: None,
             write_color: true,
             blend_max: true,
+            blend_over: false,
             layout,
             dynamic_front_face: false,
         },

@@ -545,6 +545,7 @@ fn create_pipeline(
             }),
             write_color: true,
             blend_max: false,
+            blend_over: false,
             layout,
             dynamic_front_face: features.instanced,
         },

@@ -485,7 +485,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
             other => return Err(format!("--background {other:?} (silk or transparent)")),
         };
     }
-    let transparent = style.background == gongbi::style::Background::Transparent;
+    let transparent = style.background != gongbi::style::Background::Silk;
     // The format is known before anything is opened, from the (first) file's extension.
     let frames = match args.turntable {
         Some(0) => return Err("--turntable 0: at least 1 frame".into()),
