@@ -806,8 +806,8 @@ pub struct Style {
     pub ambient_overrides: Vec<(String, f32)>,
     /// The ink outlines.
     pub lines: Lines,
-    /// What lies behind the model: `"silk"` (the style's ground, default) or
-    /// `"transparent"`.
+    /// What lies behind the model: `"silk"` (the style's ground, default), `"transparent"`
+    /// or `"host"` (the host's own pixels).
     #[serde(default)]
     pub background: Background,
     /// Where a camera that frames the model puts it in the picture: `gongbi render`'s and
