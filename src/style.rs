@@ -396,8 +396,9 @@ impl Default for WaterLine {
     }
 }
 
-/// What lies behind the model (SPEC §5, "transparent ground"). In style files `"silk"` or
-/// `"transparent"` or `"host"`; on the command line `--background` (silk or transparent).
+/// What lies behind the model (SPEC §5, "transparent ground"; SPEC §6, the host's image). In
+/// style files `"silk"`, `"transparent"` or `"host"`; on the command line `--background` (silk
+/// or transparent).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Background {
