@@ -301,20 +301,14 @@ pub fn contour_edges_for(
     viewer: Viewer,
     thresholds: &EdgeThresholds,
 ) -> Vec<ContourEdge> {
-    let mut angles = Vec::new();
     let mut lines = Vec::new();
-    let welded = Welded::new(scene);
-    let mut far = Vec::new();
-    welded.edges(|i, j, corners, _| {
-        let at = |v: u32| welded.positions[v as usize];
-        let (a, b) = (at(i), at(j));
-        far.clear();
-        far.extend(corners.iter().map(|&v| at(v)));
-        let far = &far[..];
-        if let Some((kind, seen)) = classify(a, b, far, viewer.toward(a), thresholds, &mut angles) {
-            let faces = seen.map(|f| far[f].as_vec3());
-            lines.push(ContourEdge { a: a.as_vec3(), b: b.as_vec3(), faces, kind });
-        }
+    each_line(scene, viewer, thresholds, |a, b, faces, line| {
+        let kind = match line {
+            Line::Silhouette => EdgeKind::Silhouette,
+            Line::Crease { .. } => EdgeKind::Crease,
+            Line::Seen => return,
+        };
+        lines.push(ContourEdge { a, b, faces, kind });
     });
     lines
 }
@@ -329,9 +323,9 @@ fn classify(
     toward: DVec3,
     thresholds: &EdgeThresholds,
     faces: &mut Vec<(f64, usize)>,
-) -> Option<(EdgeKind, [usize; 2])> {
+) -> Option<(Line, [usize; 2])> {
     if far.len() == 1 {
-        return Some((EdgeKind::Silhouette, [0, 0]));
+        return Some((Line::Silhouette, [0, 0]));
     }
     let d = (b - a).normalize_or_zero();
     if d == DVec3::ZERO || far.is_empty() {
@@ -364,13 +358,60 @@ fn classify(
     let sees_start = into < PI;
     let sees_end = wedge - into < PI;
     if sees_start != sees_end {
-        return Some((EdgeKind::Silhouette, seen));
+        return Some((Line::Silhouette, seen));
     }
     let concave = wedge < PI;
     let between_faces = if concave { wedge } else { TAU - wedge }.to_degrees();
     let threshold =
         if concave { thresholds.concave_crease_deg } else { thresholds.convex_crease_deg };
-    (between_faces < f64::from(threshold)).then_some((EdgeKind::Crease, seen))
+    if between_faces < f64::from(threshold) {
+        Some((Line::Crease { concave }, seen))
+    } else {
+        Some((Line::Seen, seen))
+    }
+}
+
+/// What [`classify`] finds an edge to be.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Line {
+    /// A silhouette or an open boundary.
+    Silhouette,
+    /// A crease below the threshold, concave (a valley) or convex (a ridge).
+    Crease {
+        /// A valley.
+        concave: bool,
+    },
+    /// Both faces seen, no crease: a line only where their materials differ.
+    Seen,
+}
+
+/// Every mesh edge of `scene` that is a line for `viewer` (visible or not), with the line it
+/// is and its two seen faces' far corners (world coordinates): what [`contour_edges_for`]
+/// gives, and where the two seen faces' materials differ, [`Line::Seen`] edges (material
+/// boundaries).
+pub(crate) fn each_line(
+    scene: &Scene,
+    viewer: Viewer,
+    thresholds: &EdgeThresholds,
+    mut each: impl FnMut(Vec3, Vec3, [Vec3; 2], Line),
+) {
+    let mut angles = Vec::new();
+    let welded = Welded::new(scene);
+    let mut far = Vec::new();
+    welded.edges(|i, j, corners, materials| {
+        let at = |v: u32| welded.positions[v as usize];
+        let (a, b) = (at(i), at(j));
+        far.clear();
+        far.extend(corners.iter().map(|&v| at(v)));
+        let far = &far[..];
+        if let Some((line, seen)) = classify(a, b, far, viewer.toward(a), thresholds, &mut angles) {
+            if line == Line::Seen && materials[seen[0]] == materials[seen[1]] {
+                return;
+            }
+            let faces = seen.map(|f| far[f].as_vec3());
+            each(a.as_vec3(), b.as_vec3(), faces, line);
+        }
+    });
 }
 
 /// The scene's visible object-space lines for `camera` at `width` × `height`, judged against
@@ -407,13 +448,7 @@ pub fn object_space_lines(
     }
     let view = camera.view().as_dmat4();
     let proj = camera.proj(width as f32 / height as f32).as_dmat4();
-    let raster = Raster {
-        width: width as usize,
-        height: height as usize,
-        depth,
-        unproject: proj.inverse(),
-        orthographic: camera.is_orthographic(),
-    };
+    let raster = Raster::new(camera, width, height, depth);
     for edge in contour_edges_for(scene, Viewer::of(camera), thresholds) {
         let mask = match edge.kind {
             EdgeKind::Silhouette => &mut lines.silhouette,
@@ -428,7 +463,7 @@ pub fn object_space_lines(
 }
 
 /// The image an edge is drawn into, and the GPU depth it is judged against.
-struct Raster<'a> {
+pub(crate) struct Raster<'a> {
     width: usize,
     height: usize,
     depth: &'a [f32],
@@ -438,10 +473,40 @@ struct Raster<'a> {
     orthographic: bool,
 }
 
-impl Raster<'_> {
+impl<'a> Raster<'a> {
+    /// The raster of `camera`'s frame of `width` × `height` whose depth is `depth`.
+    pub(crate) fn new(camera: &Camera, width: u32, height: u32, depth: &'a [f32]) -> Self {
+        let proj = camera.proj(width as f32 / height as f32).as_dmat4();
+        Raster {
+            width: width as usize,
+            height: height as usize,
+            depth,
+            unproject: proj.inverse(),
+            orthographic: camera.is_orthographic(),
+        }
+    }
+
     /// Sets the pixels of `mask` that visible samples of the clip-space segment `c0`–`c1` fall
     /// in; `faces` are the edge's two seen triangles in view space.
     fn draw_visible(&self, c0: DVec4, c1: DVec4, faces: &[[DVec3; 3]; 2], mask: &mut [bool]) {
+        let width = self.width;
+        self.sample(c0, c1, faces, |x, y, _, visible| {
+            if visible {
+                mask[y * width + x] = true;
+            }
+        });
+    }
+
+    /// Calls `each(x, y, screen point, visible)` for the samples, in order along it, of the
+    /// clip-space segment `c0`–`c1` clipped to the image (widened by a pixel) that fall in the
+    /// image; `faces` are the edge's two seen triangles in view space.
+    pub(crate) fn sample(
+        &self,
+        c0: DVec4,
+        c1: DVec4,
+        faces: &[[DVec3; 3]; 2],
+        mut each: impl FnMut(usize, usize, DVec2, bool),
+    ) {
         let (w, h) = (self.width as f64, self.height as f64);
         // One pixel of margin: a line just outside the image is outside every mask pixel anyway.
         let Some((c0, c1)) = clip_segment(c0, c1, 1.0 + 2.0 / w, 1.0 + 2.0 / h) else {
@@ -477,9 +542,7 @@ impl Raster<'_> {
                 continue;
             }
             let (x, y) = (x as usize, y as usize);
-            if self.visible(x, y, depth, faces) {
-                mask[y * self.width + x] = true;
-            }
+            each(x, y, p, self.visible(x, y, depth, faces));
         }
     }
 

@@ -167,6 +167,7 @@ pub mod surface;
 #[cfg(feature = "window")]
 pub mod swapchain;
 pub mod sync;
+pub mod vector;
 
 pub use camera::Camera;
 pub use context::{Context, ContextDesc, HostVulkan};

@@ -511,3 +511,26 @@ fn a_turntable_split_into_parts_writes_the_whole_runs_files() {
     assert!(!output.status.success(), "--start without --turntable");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn render_svg_writes_the_frames_lines_and_a_turntable_one_per_frame() {
+    let dir = scratch("svg");
+    let (png, svg) = (dir.join("vase.png"), dir.join("vase.svg"));
+    let size = ["--width", "160", "--height", "90"];
+    let args = ["render", "-o", png.to_str().unwrap(), "--svg", svg.to_str().unwrap()];
+    let output = gongbi(&[&args[..], &size].concat());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<?xml") && text.contains("viewBox=\"0 0 160 90\""), "{text}");
+    assert!(text.contains("<g id=\"silhouette\"") && text.matches("<path").count() > 3, "{text}");
+    let folder = dir.join("turn/");
+    let args = ["render", "-o", folder.to_str().unwrap(), "--turntable", "3", "--start", "1"];
+    let output =
+        gongbi(&[&args[..], &["--svg", dir.join("turn.svg").to_str().unwrap()], &size].concat());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(!dir.join("turn-000.svg").exists(), "frame 0 is not in the part");
+    for i in 1..3 {
+        assert!(dir.join(format!("turn-{i:03}.svg")).exists(), "frame {i}'s SVG");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

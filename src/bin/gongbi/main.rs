@@ -195,6 +195,10 @@ struct RenderArgs {
     /// the up axis, a full turn at the same distance and elevation, frame 0 the usual view.
     #[arg(long, value_name = "N")]
     turntable: Option<usize>,
+    /// Also write the frame's visible lines as SVG (the mesh's own edges, chained and
+    /// simplified, in the PNG's pixels; with --turntable one per frame, named as the images).
+    #[arg(long, value_name = "FILE.svg")]
+    svg: Option<PathBuf>,
     /// With --turntable: render only frames S..=E of the N-frame turn (from 0), with the
     /// whole run's names and pixels, so that machines or a job runner can split a turntable.
     #[arg(long, value_name = "S", requires = "turntable")]
@@ -497,11 +501,15 @@ fn render(args: &RenderArgs) -> Result<(), String> {
             if start > end {
                 return Err(format!("--start {start} is after --end {end}"));
             }
-            Some((turntable::frame_paths(&args.output, n)?, start..=end))
+            let svgs = match &args.svg {
+                Some(svg) => Some(turntable::frame_paths(svg, n)?),
+                None => None,
+            };
+            Some((turntable::frame_paths(&args.output, n)?, start..=end, svgs))
         }
         None => None,
     };
-    let first = frames.as_ref().and_then(|(f, _)| f.first()).unwrap_or(&args.output);
+    let first = frames.as_ref().and_then(|(f, _, _)| f.first()).unwrap_or(&args.output);
     let format = output::format_of(first, transparent)?;
     let (scene, cameras) = load_scene(args.model.as_deref())?;
     let framed = (&scene, cameras.as_slice());
@@ -509,7 +517,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     let camera = projected(camera, &args.projection)?;
     let ctx = context()?;
     let validation = ctx.validation();
-    if let Some((paths, part)) = frames {
+    if let Some((paths, part, svgs)) = frames {
         {
             let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
             renderer.set_view(view).map_err(|e| e.to_string())?;
@@ -519,7 +527,9 @@ fn render(args: &RenderArgs) -> Result<(), String> {
                 Some(_) => camera.target,
                 None => scene.bounds().map_or(camera.target, |b| b.center()),
             };
-            turntable::render(&mut renderer, (&camera, pivot), (&paths, part.clone()), format)?;
+            let svg = svgs.as_deref().map(|s| (s, &scene));
+            let frames = (&paths[..], part.clone(), svg);
+            turntable::render(&mut renderer, (&camera, pivot), frames, format)?;
         }
         write_camera(args, &camera)?;
         check_validation(&validation)?;
@@ -537,7 +547,11 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     let image = {
         let mut renderer = renderer(&ctx, &scene, args.width, args.height, style)?;
         renderer.set_view(view).map_err(|e| e.to_string())?;
-        renderer.render(&camera).map_err(|e| e.to_string())?
+        let image = renderer.render(&camera).map_err(|e| e.to_string())?;
+        if let Some(svg) = &args.svg {
+            write_svg(&renderer, &scene, &camera, svg)?;
+        }
+        image
     };
     drop(ctx);
     output::write_image(&args.output, &image, format)?;
@@ -551,6 +565,21 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         started.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// `--svg`: the visible lines of the frame `renderer` just rendered of `scene` from `camera`,
+/// against its own depth buffer.
+pub(crate) fn write_svg(
+    renderer: &Renderer,
+    scene: &Scene,
+    camera: &Camera,
+    path: &Path,
+) -> Result<(), String> {
+    let g = renderer.read_gbuffer().map_err(|e| e.to_string())?;
+    let depth: Vec<f32> = g.surface.iter().map(|s| s[0]).collect();
+    let style = renderer.style();
+    let lines = gongbi::vector::VectorLines::of(scene, camera, (g.width, g.height), &depth, style);
+    output::write_text(path, &lines.to_svg(style), "SVG")
 }
 
 /// `--camera-out`: the camera as JSON.

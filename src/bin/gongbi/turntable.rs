@@ -40,13 +40,18 @@ pub fn turn(camera: &Camera, pivot: Vec3, radians: f32) -> Camera {
     }
 }
 
-/// Renders the frames `part` of the turn whose frames are `paths` (frame i to `paths[i]`) in
-/// `format`, the camera orbiting about `pivot`, with a progress bar on a terminal. A frame's
+/// A turntable's frames: the image paths, the part rendered, and with `--svg` the SVG paths
+/// and the scene whose lines they hold.
+pub type Frames<'a> =
+    (&'a [PathBuf], std::ops::RangeInclusive<usize>, Option<(&'a [PathBuf], &'a gongbi::Scene)>);
+
+/// Renders the frames `part` of the turn whose frames are `paths` (frame i to `paths[i]`, and
+/// its lines to `svg`'s i-th path) in `format`, the camera orbiting about `pivot`, with a progress bar on a terminal. A frame's
 /// camera depends only on its number and the count, so a part's files are the whole run's.
 pub fn render(
     renderer: &mut Renderer,
     (camera, pivot): (&Camera, Vec3),
-    (paths, part): (&[PathBuf], std::ops::RangeInclusive<usize>),
+    (paths, part, svg): Frames,
     format: crate::output::Format,
 ) -> Result<(), String> {
     let target = match std::io::IsTerminal::is_terminal(&std::io::stderr()) {
@@ -63,6 +68,9 @@ pub fn render(
         let frame = orbit(camera, pivot, i, paths.len());
         let image = renderer.render(&frame).map_err(|e| e.to_string())?;
         crate::output::write_image(path, &image, format)?;
+        if let Some((svgs, scene)) = svg {
+            crate::write_svg(renderer, scene, &frame, &svgs[i])?;
+        }
         progress.inc(1);
     }
     progress.finish_and_clear();

@@ -1,0 +1,307 @@
+//! Vector ink (SPEC §5): the frame's visible lines as SVG, for print, pen plotters and
+//! illustration tools.
+//!
+//! The lines are the mesh's own edges that the paper's tests pick, whatever the style's
+//! `lines.method`: silhouettes and open boundaries, convex and concave creases below the
+//! style's angles, and material boundaries (both faces seen, their materials differ), classified
+//! as [`crate::ground_truth`] classifies them. Each edge is sampled every half pixel on screen
+//! and each sample tested against the frame's own depth buffer with the object-space method's
+//! visibility test; a run of visible samples is a segment. Segments of one line type that
+//! meet end to end are chained into polylines, and each polyline is simplified within 0.25 px
+//! (Douglas–Peucker). Coordinates are the PNG's pixels (`viewBox = 0 0 W H`, y down).
+//!
+//! In the SVG, each line type is a `<g>` whose `id` names it (`silhouette`, `crease-convex`,
+//! `crease-concave`, `material`), stroked with the style's ink and width for that type (the
+//! widths scaled to the frame's height and capped as the raster lines are), round caps and
+//! joins. Not yet:
+//! a per-material style's line overrides (the style's own lines are used for every material),
+//! tapered strokes (`lines.taper`).
+
+use std::collections::HashMap;
+use std::fmt::Write as _;
+
+use glam::{DVec2, DVec3};
+
+use crate::camera::Camera;
+use crate::ground_truth::{each_line, EdgeThresholds, Line, Raster, Viewer};
+use crate::scene::Scene;
+use crate::style::{LineType as LineStyle, Style, MAX_LINE_WIDTH_PX};
+
+/// The distance within which a polyline is simplified, in pixels.
+pub const SIMPLIFY_PX: f64 = 0.25;
+
+/// A line type of the vector ink.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum LineType {
+    /// Silhouettes and open boundaries.
+    Silhouette,
+    /// Convex creases (ridges).
+    ConvexCrease,
+    /// Concave creases (valleys).
+    ConcaveCrease,
+    /// Material boundaries.
+    Material,
+}
+
+impl LineType {
+    /// Every type, in the SVG's order.
+    pub const ALL: [LineType; 4] =
+        [LineType::Silhouette, LineType::ConvexCrease, LineType::ConcaveCrease, LineType::Material];
+
+    /// The `id` of the type's `<g>`.
+    pub fn id(self) -> &'static str {
+        match self {
+            LineType::Silhouette => "silhouette",
+            LineType::ConvexCrease => "crease-convex",
+            LineType::ConcaveCrease => "crease-concave",
+            LineType::Material => "material",
+        }
+    }
+
+    fn of(line: Line) -> Option<LineType> {
+        match line {
+            Line::Silhouette => Some(LineType::Silhouette),
+            Line::Crease { concave: false } => Some(LineType::ConvexCrease),
+            Line::Crease { concave: true } => Some(LineType::ConcaveCrease),
+            Line::Seen => Some(LineType::Material),
+        }
+    }
+
+    /// The style's line for the type.
+    fn style(self, style: &Style) -> LineStyle {
+        match self {
+            LineType::Silhouette => style.lines.silhouette,
+            LineType::ConvexCrease | LineType::ConcaveCrease => style.lines.crease,
+            LineType::Material => style.lines.material,
+        }
+    }
+}
+
+/// The visible lines of one frame, as polylines in pixels.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct VectorLines {
+    /// The frame's width in pixels.
+    pub width: u32,
+    /// The frame's height in pixels.
+    pub height: u32,
+    /// The polylines of each line type, in [`LineType::ALL`]'s order (types without a line
+    /// left out).
+    pub groups: Vec<(LineType, Vec<Vec<[f32; 2]>>)>,
+    /// How many mesh edges had a visible part (before chaining): with the paths, how much the
+    /// chaining joined.
+    pub visible_edges: usize,
+}
+
+impl VectorLines {
+    /// The visible lines of `scene` seen by `camera` at `width` × `height`, against `depth`,
+    /// the frame's linear view depth per pixel (`y · width + x`, 0 = background:
+    /// [`crate::renderer::GBufferReadback::surface`]'s x), for the line types `style` draws.
+    pub fn of(
+        scene: &Scene,
+        camera: &Camera,
+        (width, height): (u32, u32),
+        depth: &[f32],
+        style: &Style,
+    ) -> VectorLines {
+        let thresholds = EdgeThresholds::from(&style.lines);
+        let view = camera.view().as_dmat4();
+        let proj = camera.proj(width as f32 / height.max(1) as f32).as_dmat4();
+        let raster = Raster::new(camera, width, height, depth);
+        let mut segments: HashMap<LineType, Vec<[DVec2; 2]>> = HashMap::new();
+        let mut visible_edges = 0;
+        if depth.len() == width as usize * height as usize && !depth.is_empty() {
+            each_line(scene, Viewer::of(camera), &thresholds, |a, b, faces, line| {
+                let Some(kind) = LineType::of(line).filter(|k| k.style(style).enabled) else {
+                    return;
+                };
+                let [a, b] = [a, b].map(|p| view.transform_point3(p.as_dvec3()));
+                let faces = faces.map(|c| [a, b, view.transform_point3(c.as_dvec3())]);
+                let out = segments.entry(kind).or_default();
+                let before = out.len();
+                visible_runs(&raster, proj * a.extend(1.0), proj * b.extend(1.0), &faces, out);
+                visible_edges += usize::from(out.len() > before);
+            });
+        }
+        let groups = LineType::ALL
+            .iter()
+            .filter_map(|kind| {
+                let polylines: Vec<Vec<[f32; 2]>> = chain(segments.remove(kind)?)
+                    .into_iter()
+                    .map(|line| simplify(&line, SIMPLIFY_PX))
+                    .map(|line| line.iter().map(|p| [p.x as f32, p.y as f32]).collect())
+                    .collect();
+                (!polylines.is_empty()).then_some((*kind, polylines))
+            })
+            .collect();
+        VectorLines { width, height, groups, visible_edges }
+    }
+
+    /// The number of polylines.
+    pub fn paths(&self) -> usize {
+        self.groups.iter().map(|(_, lines)| lines.len()).sum()
+    }
+
+    /// The lines as an SVG document: `viewBox = 0 0 W H`, a `<g>` per line type stroked with
+    /// `style`'s ink and width for it (scaled to the height as the raster lines are), round
+    /// caps and joins, a `<path>` per polyline.
+    pub fn to_svg(&self, style: &Style) -> String {
+        let (w, h) = (self.width, self.height);
+        let mut svg = String::new();
+        let _ = writeln!(svg, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+        let _ = writeln!(
+            svg,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#
+        );
+        let scale = h as f32 / 1080.0;
+        for (kind, lines) in &self.groups {
+            let line = kind.style(style);
+            let [r, g, b] = line.ink.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
+            let _ = writeln!(
+                svg,
+                "  <g id=\"{}\" fill=\"none\" stroke=\"#{r:02x}{g:02x}{b:02x}\" stroke-width=\"{:.3}\" \
+                 stroke-linecap=\"round\" stroke-linejoin=\"round\">",
+                kind.id(),
+                (line.width * scale).clamp(0.0, MAX_LINE_WIDTH_PX)
+            );
+            for points in lines {
+                let mut d = String::new();
+                for (i, [x, y]) in points.iter().enumerate() {
+                    let _ = write!(d, "{}{x:.2} {y:.2}", if i == 0 { "M" } else { " L" });
+                }
+                let _ = writeln!(svg, "    <path d=\"{d}\"/>");
+            }
+            let _ = writeln!(svg, "  </g>");
+        }
+        svg.push_str("</svg>\n");
+        svg
+    }
+}
+
+/// Appends to `out` the runs of visible samples of the clip-space segment `c0`–`c1` (each from
+/// its first visible sample to its last, in pixels).
+fn visible_runs(
+    raster: &Raster,
+    c0: glam::DVec4,
+    c1: glam::DVec4,
+    faces: &[[DVec3; 3]; 2],
+    out: &mut Vec<[DVec2; 2]>,
+) {
+    let mut run: Option<[DVec2; 2]> = None;
+    raster.sample(c0, c1, faces, |_, _, p, visible| match (visible, run.as_mut()) {
+        (true, Some(r)) => r[1] = p,
+        (true, None) => run = Some([p, p]),
+        (false, Some(_)) => out.extend(run.take()),
+        (false, None) => {}
+    });
+    out.extend(run);
+}
+
+/// The segments joined end to end into polylines (ends within 1/64 px of each other meet),
+/// each open chain from an end where other than two segments meet, then the closed loops.
+fn chain(segments: Vec<[DVec2; 2]>) -> Vec<Vec<DVec2>> {
+    let key = |p: DVec2| ((p.x * 64.0).round() as i64, (p.y * 64.0).round() as i64);
+    let mut at: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    for (i, s) in segments.iter().enumerate() {
+        for p in s {
+            at.entry(key(*p)).or_default().push(i);
+        }
+    }
+    let mut used = vec![false; segments.len()];
+    let mut lines = Vec::new();
+    let walk = |start: usize, from: DVec2, used: &mut Vec<bool>| {
+        let mut line = vec![from];
+        let (mut i, mut end) = (start, from);
+        loop {
+            used[i] = true;
+            let s = segments[i];
+            let next = if key(s[0]) == key(end) { s[1] } else { s[0] };
+            line.push(next);
+            end = next;
+            let ends = &at[&key(end)];
+            // Carry on only through a vertex where exactly two segments meet.
+            match (ends.len(), ends.iter().find(|&&j| !used[j])) {
+                (2, Some(&j)) => i = j,
+                _ => break,
+            }
+        }
+        line
+    };
+    // Open chains first, from their ends; a segment of zero length is a point: drawn as one.
+    for i in 0..segments.len() {
+        for p in segments[i] {
+            if !used[i] && at[&key(p)].len() != 2 {
+                lines.push(walk(i, p, &mut used));
+            }
+        }
+    }
+    for i in 0..segments.len() {
+        if !used[i] {
+            lines.push(walk(i, segments[i][0], &mut used));
+        }
+    }
+    lines
+}
+
+/// `points` simplified within `tolerance` (Douglas–Peucker): the ends kept, and every point
+/// farther than `tolerance` from the line between the kept points around it.
+fn simplify(points: &[DVec2], tolerance: f64) -> Vec<DVec2> {
+    if points.len() < 3 {
+        return points.to_vec();
+    }
+    let mut keep = vec![false; points.len()];
+    keep[0] = true;
+    keep[points.len() - 1] = true;
+    let mut stack = vec![(0, points.len() - 1)];
+    while let Some((first, last)) = stack.pop() {
+        let (a, b) = (points[first], points[last]);
+        let distance = |p: DVec2| {
+            let ab = b - a;
+            let t = if ab.length_squared() > 0.0 {
+                ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (a + ab * t).distance(p)
+        };
+        let (far, d) = (first + 1..last)
+            .map(|i| (i, distance(points[i])))
+            .fold((first, 0.0), |m, x| if x.1 > m.1 { x } else { m });
+        if d > tolerance {
+            keep[far] = true;
+            stack.push((first, far));
+            stack.push((far, last));
+        }
+    }
+    points.iter().zip(keep).filter(|(_, k)| *k).map(|(p, _)| *p).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segments_chain_end_to_end_and_simplify() {
+        let p = |x: f64, y: f64| DVec2::new(x, y);
+        // A square's four sides, out of order and turned: one closed polyline; and a lone
+        // segment beside it.
+        let square = vec![
+            [p(0.0, 0.0), p(10.0, 0.0)],
+            [p(10.0, 10.0), p(10.0, 0.0)],
+            [p(0.0, 10.0), p(0.0, 0.0)],
+            [p(10.0, 10.0), p(0.0, 10.0)],
+            [p(20.0, 0.0), p(25.0, 0.0)],
+        ];
+        let lines = chain(square);
+        assert_eq!(lines.len(), 2, "{lines:?}");
+        let closed = lines.iter().find(|l| l.len() == 5).expect("the closed square");
+        assert_eq!(closed.first(), closed.last());
+        // Collinear points go; a corner stays.
+        let line: Vec<DVec2> =
+            (0..=10).map(|i| p(i as f64, 0.0)).chain((1..=5).map(|i| p(10.0, i as f64))).collect();
+        assert_eq!(simplify(&line, 0.25), vec![p(0.0, 0.0), p(10.0, 0.0), p(10.0, 5.0)]);
+        // A bump of 0.2 px is within the tolerance, one of 0.3 px is not.
+        let bump = |h: f64| vec![p(0.0, 0.0), p(5.0, h), p(10.0, 0.0)];
+        assert_eq!(simplify(&bump(0.2), 0.25).len(), 2);
+        assert_eq!(simplify(&bump(0.3), 0.25).len(), 3);
+    }
+}
