@@ -7,6 +7,14 @@
 //! ```text
 //! cargo run --release --example plot_scaling -- docs/bench-scaling.jsonl docs/bench-scaling.png
 //! ```
+//!
+//! With `--load`, draws `docs/bench-load.png` from `docs/bench-load.jsonl` (what
+//! `scripts/bench-load.sh` writes): the load rate (MB of file a second) against the file's
+//! size, OBJ beside binary glTF; a flat line is a load time linear in the size.
+//!
+//! ```text
+//! cargo run --release --example plot_scaling -- --load docs/bench-load.jsonl docs/bench-load.png
+//! ```
 
 use image::{Rgb, RgbImage};
 
@@ -206,8 +214,69 @@ fn draw(canvas: &mut Canvas, panel: &Panel) {
     }
 }
 
+/// `--load`: the load rate against the file size, one series per format.
+fn plot_load(input: &str, output: &str) -> Result<(), String> {
+    let text = std::fs::read_to_string(input).map_err(|e| format!("{input}: {e}"))?;
+    let mut points: Vec<(String, f64, f64, String)> = Vec::new();
+    for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        let json: serde_json::Value = serde_json::from_str(line).map_err(|e| e.to_string())?;
+        let format = json["format"].as_str().unwrap_or("?").to_string();
+        let bytes = json["bytes"].as_f64().ok_or("no bytes")?;
+        let load_ms = json["bench"]["load_ms"].as_f64().ok_or("no load_ms")?;
+        let device = json["bench"]["device"].as_str().unwrap_or("?").to_string();
+        points.push((format, bytes, load_ms, device));
+    }
+    if points.is_empty() {
+        return Err(format!("{input}: no runs"));
+    }
+    let mb = |b: f64| b / 1e6;
+    let series = |format: &str| -> Vec<(f64, f64)> {
+        let mut p: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.0 == format)
+            .map(|p| (mb(p.1).log10(), mb(p.1) / (p.2 / 1e3)))
+            .collect();
+        p.sort_by(|a, b| a.0.total_cmp(&b.0));
+        p
+    };
+    let (lo, hi) = points.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+        (lo.min(mb(p.1).log10()), hi.max(mb(p.1).log10()))
+    });
+    let ticks = (lo.floor() as i32..=hi.ceil() as i32)
+        .map(|e| (f64::from(e), format!("{}MB", 10f64.powi(e))))
+        .filter(|(x, _)| *x >= lo - 0.5 && *x <= hi + 0.5)
+        .collect();
+    let mut canvas = Canvas { image: RgbImage::from_pixel(760, 620, WHITE) };
+    let panel = Panel {
+        origin: (110, 90),
+        size: (580, 400),
+        title: "load rate against file size",
+        x_label: "file size (log scale)",
+        x_ticks: ticks,
+        x_range: (lo - 0.3, hi + 0.3),
+        series: vec![
+            ("OBJ, MB/s", GONGBI, series("obj")),
+            ("binary glTF, MB/s", FORWARD, series("glb")),
+        ],
+    };
+    draw(&mut canvas, &panel);
+    // The panel's axis says ms: this one is MB/s.
+    canvas.rect(90, 66, 140, 82, WHITE);
+    canvas.text(110, 70, "MB/s", 2, 0.5, INK);
+    canvas.text(380, 590, &format!("parse and preprocess; {}", points[0].3), 2, 0.5, INK);
+    canvas.image.save(output).map_err(|e| format!("{output}: {e}"))?;
+    println!("{output}: {} runs", points.len());
+    Ok(())
+}
+
 fn main() -> Result<(), String> {
-    let mut args = std::env::args().skip(1);
+    let mut args = std::env::args().skip(1).peekable();
+    if args.peek().map(String::as_str) == Some("--load") {
+        args.next();
+        let input = args.next().unwrap_or_else(|| "docs/bench-load.jsonl".into());
+        let output = args.next().unwrap_or_else(|| "docs/bench-load.png".into());
+        return plot_load(&input, &output);
+    }
     let input = args.next().unwrap_or_else(|| "docs/bench-scaling.jsonl".into());
     let output = args.next().unwrap_or_else(|| "docs/bench-scaling.png".into());
     let text = std::fs::read_to_string(&input).map_err(|e| format!("{input}: {e}"))?;
