@@ -200,6 +200,12 @@ pub struct Lines {
     /// τ_z: neighbours whose linear depths differ by more than τ_z times the nearer one are a
     /// silhouette (scaled up at grazing angles). Range (0, 1], default 0.02.
     pub depth_threshold: f32,
+    /// Tapered strokes (工笔's 兰叶描, the way a brush lifts): over this length, in pixels at a
+    /// 1080-pixel-high output, a line thins to nothing towards its free ends. Range [0, 200],
+    /// default 0 (off). Only the vector ink ([`crate::vector`]) tapers yet; the raster lines
+    /// do not.
+    #[serde(default)]
+    pub taper: f32,
 }
 
 impl Default for Lines {
@@ -215,6 +221,7 @@ impl Default for Lines {
             convex_crease_deg: 134.43,
             concave_crease_deg: 75.0,
             depth_threshold: 0.02,
+            taper: 0.0,
         }
     }
 }
@@ -255,6 +262,12 @@ impl Lines {
             return Err(Error::invalid(
                 "lines.depth_threshold",
                 format!("{} (allowed: 0 < τ ≤ 1)", self.depth_threshold),
+            ));
+        }
+        if !(0.0..=200.0).contains(&self.taper) {
+            return Err(Error::invalid(
+                "lines.taper",
+                format!("{} (allowed: 0 to 200 px at 1080 p)", self.taper),
             ));
         }
         Ok(())

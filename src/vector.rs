@@ -13,9 +13,10 @@
 //! In the SVG, each line type is a `<g>` whose `id` names it (`silhouette`, `crease-convex`,
 //! `crease-concave`, `material`), stroked with the style's ink and width for that type (the
 //! widths scaled to the frame's height and capped as the raster lines are), round caps and
-//! joins. Not yet:
-//! a per-material style's line overrides (the style's own lines are used for every material),
-//! tapered strokes (`lines.taper`).
+//! joins. With `lines.taper` an open polyline is a filled outline instead, thinning linearly
+//! to nothing over the taper's length towards both its ends (工笔's 兰叶描; closed ones keep
+//! their width). Not yet: a per-material style's line overrides (the style's own lines are used
+//! for every material), and the taper in the raster lines.
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -153,9 +154,11 @@ impl VectorLines {
             r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#
         );
         let scale = h as f32 / 1080.0;
+        let taper = f64::from(style.lines.taper * scale);
         for (kind, lines) in &self.groups {
             let line = kind.style(style);
             let [r, g, b] = line.ink.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
+            let width = f64::from((line.width * scale).clamp(0.0, MAX_LINE_WIDTH_PX));
             let _ = writeln!(
                 svg,
                 "  <g id=\"{}\" fill=\"none\" stroke=\"#{r:02x}{g:02x}{b:02x}\" stroke-width=\"{:.3}\" \
@@ -164,17 +167,78 @@ impl VectorLines {
                 (line.width * scale).clamp(0.0, MAX_LINE_WIDTH_PX)
             );
             for points in lines {
+                let points: Vec<DVec2> =
+                    points.iter().map(|&[x, y]| DVec2::new(x.into(), y.into())).collect();
+                let closed = points.len() > 2 && points.first() == points.last();
+                let (outline, attributes) = if taper > 0.0 && !closed {
+                    let fill = format!(" fill=\"#{r:02x}{g:02x}{b:02x}\" stroke=\"none\"");
+                    (tapered_outline(&points, width, taper), fill)
+                } else {
+                    (points, String::new())
+                };
                 let mut d = String::new();
-                for (i, [x, y]) in points.iter().enumerate() {
-                    let _ = write!(d, "{}{x:.2} {y:.2}", if i == 0 { "M" } else { " L" });
+                for (i, p) in outline.iter().enumerate() {
+                    let _ = write!(d, "{}{:.2} {:.2}", if i == 0 { "M" } else { " L" }, p.x, p.y);
                 }
-                let _ = writeln!(svg, "    <path d=\"{d}\"/>");
+                if !attributes.is_empty() {
+                    d.push_str(" Z");
+                }
+                let _ = writeln!(svg, "    <path d=\"{d}\"{attributes}/>");
             }
             let _ = writeln!(svg, "  </g>");
         }
         svg.push_str("</svg>\n");
         svg
     }
+}
+
+/// The outline of the open polyline `points` stroked `width` wide and thinning linearly to
+/// nothing over `taper` towards both ends: the left side forward, then the right side back
+/// (a closed polygon, the last point not repeated). Breakpoints are added where the taper ends
+/// (and at the middle of a line shorter than two tapers), so the profile is exact.
+fn tapered_outline(points: &[DVec2], width: f64, taper: f64) -> Vec<DVec2> {
+    // Arc length at each point; the points without repeats.
+    let mut line: Vec<DVec2> = Vec::with_capacity(points.len() + 3);
+    for &p in points {
+        if !matches!(line.last(), Some(q) if q.distance(p) <= 1e-9) {
+            line.push(p);
+        }
+    }
+    if line.len() < 2 {
+        return line;
+    }
+    let mut s = vec![0.0];
+    for pair in line.windows(2) {
+        s.push(s.last().copied().unwrap_or(0.0) + pair[0].distance(pair[1]));
+    }
+    let length = s[s.len() - 1];
+    // Breakpoints of the profile, inserted where they fall inside a segment.
+    let mut breaks = vec![taper, length - taper, 0.5 * length];
+    breaks.retain(|&b| b > 0.0 && b < length);
+    for b in breaks {
+        if let Some(i) = s.windows(2).position(|w| w[0] < b && b < w[1]) {
+            let t = (b - s[i]) / (s[i + 1] - s[i]);
+            line.insert(i + 1, line[i].lerp(line[i + 1], t));
+            s.insert(i + 1, b);
+        }
+    }
+    let half = |s: f64| 0.5 * width * (s / taper).min((length - s) / taper).clamp(0.0, 1.0);
+    let direction = |i: usize, j: usize| (line[j] - line[i]).normalize_or_zero();
+    let n = line.len();
+    let mut left = Vec::with_capacity(n);
+    let mut right = Vec::with_capacity(n);
+    for i in 0..n {
+        let before = if i > 0 { direction(i - 1, i) } else { direction(0, 1) };
+        let after = if i + 1 < n { direction(i, i + 1) } else { before };
+        let tangent = (before + after).normalize_or(after);
+        // The miter: the offset grows as the corner closes, capped at 3 half-widths.
+        let miter = 1.0 / tangent.dot(after).max(1.0 / 3.0);
+        let normal = tangent.perp() * half(s[i]) * miter;
+        left.push(line[i] + normal);
+        right.push(line[i] - normal);
+    }
+    left.extend(right.into_iter().rev());
+    left
 }
 
 /// Appends to `out` the runs of visible samples of the clip-space segment `c0`–`c1` (each from
@@ -278,6 +342,29 @@ fn simplify(points: &[DVec2], tolerance: f64) -> Vec<DVec2> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_tapered_outline_thins_to_nothing_at_its_ends() {
+        let line = [DVec2::new(0.0, 10.0), DVec2::new(100.0, 10.0)];
+        let outline = tapered_outline(&line, 4.0, 20.0);
+        // Left side forward at x = 0, 20, 50, 80, 100, then the right side back.
+        assert_eq!(outline.len(), 10, "{outline:?}");
+        let at = |x: f64| {
+            let ys: Vec<f64> =
+                outline.iter().filter(|p| (p.x - x).abs() < 1e-9).map(|p| p.y).collect();
+            ys.iter().copied().fold(f64::MIN, f64::max)
+                - ys.iter().copied().fold(f64::MAX, f64::min)
+        };
+        assert!(at(0.0).abs() < 1e-9 && at(100.0).abs() < 1e-9, "pointed ends");
+        assert!(
+            (at(20.0) - 4.0).abs() < 1e-9 && (at(50.0) - 4.0).abs() < 1e-9,
+            "full width inside"
+        );
+        // Shorter than two tapers: thickest in the middle, thinner than the width.
+        let short = tapered_outline(&[DVec2::ZERO, DVec2::new(10.0, 0.0)], 4.0, 20.0);
+        let widest = short.iter().map(|p| p.y.abs()).fold(0.0, f64::max);
+        assert!((widest - 0.5).abs() < 1e-9, "{short:?}");
+    }
 
     #[test]
     fn segments_chain_end_to_end_and_simplify() {

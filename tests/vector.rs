@@ -160,3 +160,24 @@ fn a_cube_gives_its_visible_edges_as_a_few_polylines_and_no_hidden_one() {
     assert!(svg.contains("<g id=\"silhouette\"") && svg.contains("<g id=\"crease-convex\""));
     assert!(svg.contains("stroke-linecap=\"round\"") && svg.contains("viewBox=\"0 0 320 240\""));
 }
+
+#[test]
+fn tapered_strokes_thin_towards_their_free_ends() {
+    let (scene, _) = gongbi::default_scene::load().unwrap();
+    let camera = Camera::framing_scene(&scene, 960.0 / 540.0).unwrap();
+    let plain = Style::gongbi();
+    let mut tapered = plain.clone();
+    tapered.lines.taper = 40.0;
+    let (lines, _) = lines_of(&scene, &camera, (960, 540), &plain);
+    let svg = lines.to_svg(&tapered);
+    assert!(svg.contains("stroke=\"none\"") && svg.contains(" Z\""), "filled outlines");
+    resvg::usvg::Tree::from_str(&svg, &resvg::usvg::Options::default(), &Default::default())
+        .unwrap();
+    let inked = |style: &Style| {
+        let all = [LineType::Silhouette, LineType::ConvexCrease, LineType::ConcaveCrease];
+        rasterise(&lines, style, &all).iter().filter(|&&p| p).count()
+    };
+    let (full, thin) = (inked(&plain), inked(&tapered));
+    // The open lines lose ink towards their ends; the closed outlines keep theirs.
+    assert!(thin < full && thin * 10 > full * 6, "{thin} inked pixels tapered, {full} not");
+}
