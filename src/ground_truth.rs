@@ -302,7 +302,7 @@ pub fn contour_edges_for(
     thresholds: &EdgeThresholds,
 ) -> Vec<ContourEdge> {
     let mut lines = Vec::new();
-    each_line(scene, viewer, thresholds, |a, b, faces, line| {
+    each_line(scene, viewer, thresholds, |a, b, faces, line, _| {
         let kind = match line {
             Line::Silhouette => EdgeKind::Silhouette,
             Line::Crease { .. } => EdgeKind::Crease,
@@ -386,14 +386,14 @@ pub(crate) enum Line {
 }
 
 /// Every mesh edge of `scene` that is a line for `viewer` (visible or not), with the line it
-/// is and its two seen faces' far corners (world coordinates): what [`contour_edges_for`]
+/// is, its two seen faces' far corners (world coordinates) and materials: what [`contour_edges_for`]
 /// gives, and where the two seen faces' materials differ, [`Line::Seen`] edges (material
 /// boundaries).
 pub(crate) fn each_line(
     scene: &Scene,
     viewer: Viewer,
     thresholds: &EdgeThresholds,
-    mut each: impl FnMut(Vec3, Vec3, [Vec3; 2], Line),
+    mut each: impl FnMut(Vec3, Vec3, [Vec3; 2], Line, [usize; 2]),
 ) {
     let mut angles = Vec::new();
     let welded = Welded::new(scene);
@@ -409,7 +409,7 @@ pub(crate) fn each_line(
                 return;
             }
             let faces = seen.map(|f| far[f].as_vec3());
-            each(a.as_vec3(), b.as_vec3(), faces, line);
+            each(a.as_vec3(), b.as_vec3(), faces, line, seen.map(|f| materials[f]));
         }
     });
 }

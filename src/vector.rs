@@ -13,10 +13,11 @@
 //! In the SVG, each line type is a `<g>` whose `id` names it (`silhouette`, `crease-convex`,
 //! `crease-concave`, `material`), stroked with the style's ink and width for that type (the
 //! widths scaled to the frame's height and capped as the raster lines are), round caps and
-//! joins. With `lines.taper` an open polyline is a filled outline instead, thinning linearly
+//! joins. A line takes its material's line style (`[materials."NAME"].lines`, the first seen
+//! face's material): a material whose style differs is a `<g>` of its own inside its type's,
+//! with a `class` naming the material. With `lines.taper` an open polyline is a filled outline instead, thinning linearly
 //! to nothing over the taper's length towards both its ends (工笔's 兰叶描; closed ones keep
-//! their width). Not yet: a per-material style's line overrides (the style's own lines are used
-//! for every material), and the taper in the raster lines.
+//! their width). Not yet: the taper in the raster lines.
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -76,6 +77,16 @@ impl LineType {
             LineType::Material => style.lines.material,
         }
     }
+
+    /// The line for the type of material `name` in `style` (its overrides applied).
+    fn style_of(self, style: &Style, name: &str) -> LineStyle {
+        let lines = style.resolve(name).lines;
+        match self {
+            LineType::Silhouette => lines[0],
+            LineType::ConvexCrease | LineType::ConcaveCrease => lines[1],
+            LineType::Material => lines[2],
+        }
+    }
 }
 
 /// The visible lines of one frame, as polylines in pixels.
@@ -86,8 +97,10 @@ pub struct VectorLines {
     /// The frame's height in pixels.
     pub height: u32,
     /// The polylines of each line type, in [`LineType::ALL`]'s order (types without a line
-    /// left out).
-    pub groups: Vec<(LineType, Vec<Vec<[f32; 2]>>)>,
+    /// left out), each with its material (an index into `materials`).
+    pub groups: Vec<(LineType, Vec<(usize, Vec<[f32; 2]>)>)>,
+    /// The scene's material names, whose styles the lines take.
+    pub materials: Vec<String>,
     /// How many mesh edges had a visible part (before chaining): with the paths, how much the
     /// chaining joined.
     pub visible_edges: usize,
@@ -108,33 +121,40 @@ impl VectorLines {
         let view = camera.view().as_dmat4();
         let proj = camera.proj(width as f32 / height.max(1) as f32).as_dmat4();
         let raster = Raster::new(camera, width, height, depth);
-        let mut segments: HashMap<LineType, Vec<[DVec2; 2]>> = HashMap::new();
+        let mut segments: HashMap<(LineType, usize), Vec<[DVec2; 2]>> = HashMap::new();
         let mut visible_edges = 0;
+        let materials: Vec<String> = scene.materials.iter().map(|m| m.name.clone()).collect();
+        let name = |m: usize| materials.get(m).map_or("", String::as_str);
         if depth.len() == width as usize * height as usize && !depth.is_empty() {
-            each_line(scene, Viewer::of(camera), &thresholds, |a, b, faces, line| {
-                let Some(kind) = LineType::of(line).filter(|k| k.style(style).enabled) else {
+            each_line(scene, Viewer::of(camera), &thresholds, |a, b, faces, line, seen| {
+                let material = seen[0];
+                let Some(kind) = LineType::of(line) else { return };
+                if !kind.style_of(style, name(material)).enabled {
                     return;
-                };
+                }
                 let [a, b] = [a, b].map(|p| view.transform_point3(p.as_dvec3()));
                 let faces = faces.map(|c| [a, b, view.transform_point3(c.as_dvec3())]);
-                let out = segments.entry(kind).or_default();
+                let out = segments.entry((kind, material)).or_default();
                 let before = out.len();
                 visible_runs(&raster, proj * a.extend(1.0), proj * b.extend(1.0), &faces, out);
                 visible_edges += usize::from(out.len() > before);
             });
         }
-        let groups = LineType::ALL
-            .iter()
-            .filter_map(|kind| {
-                let polylines: Vec<Vec<[f32; 2]>> = chain(segments.remove(kind)?)
-                    .into_iter()
-                    .map(|line| simplify(&line, SIMPLIFY_PX))
-                    .map(|line| line.iter().map(|p| [p.x as f32, p.y as f32]).collect())
-                    .collect();
-                (!polylines.is_empty()).then_some((*kind, polylines))
-            })
-            .collect();
-        VectorLines { width, height, groups, visible_edges }
+        let mut keys: Vec<(LineType, usize)> = segments.keys().copied().collect();
+        keys.sort();
+        let mut groups: Vec<(LineType, Vec<(usize, Vec<[f32; 2]>)>)> = Vec::new();
+        for key in keys {
+            let Some(found) = segments.remove(&key) else { continue };
+            let polylines = chain(found)
+                .into_iter()
+                .map(|line| simplify(&line, SIMPLIFY_PX))
+                .map(|line| (key.1, line.iter().map(|p| [p.x as f32, p.y as f32]).collect()));
+            match groups.last_mut() {
+                Some((kind, lines)) if *kind == key.0 => lines.extend(polylines),
+                _ => groups.push((key.0, polylines.collect())),
+            }
+        }
+        VectorLines { width, height, groups, materials, visible_edges }
     }
 
     /// The number of polylines.
@@ -155,18 +175,49 @@ impl VectorLines {
         );
         let scale = h as f32 / 1080.0;
         let taper = f64::from(style.lines.taper * scale);
+        let hex = |line: &LineStyle| {
+            let [r, g, b] = line.ink.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
+            format!("#{r:02x}{g:02x}{b:02x}")
+        };
+        let stroke = |line: &LineStyle| (line.width * scale).clamp(0.0, MAX_LINE_WIDTH_PX);
         for (kind, lines) in &self.groups {
             let line = kind.style(style);
-            let [r, g, b] = line.ink.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
-            let width = f64::from((line.width * scale).clamp(0.0, MAX_LINE_WIDTH_PX));
             let _ = writeln!(
                 svg,
-                "  <g id=\"{}\" fill=\"none\" stroke=\"#{r:02x}{g:02x}{b:02x}\" stroke-width=\"{:.3}\" \
+                "  <g id=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{:.3}\" \
                  stroke-linecap=\"round\" stroke-linejoin=\"round\">",
                 kind.id(),
-                (line.width * scale).clamp(0.0, MAX_LINE_WIDTH_PX)
+                hex(&line),
+                stroke(&line)
             );
-            for points in lines {
+            // Lines of a material whose style differs from the type's: a group of their own.
+            let mut open: Option<usize> = None;
+            for (material, points) in lines {
+                let name = self.materials.get(*material).map_or("", String::as_str);
+                let own = kind.style_of(style, name);
+                let differs = own != line;
+                if open != Some(*material).filter(|_| differs) {
+                    if open.is_some() {
+                        let _ = writeln!(svg, "    </g>");
+                    }
+                    open = None;
+                    if differs {
+                        let _ = writeln!(
+                            svg,
+                            "    <g class=\"{}\" stroke=\"{}\" stroke-width=\"{:.3}\">",
+                            xml_escape(name),
+                            hex(&own),
+                            stroke(&own)
+                        );
+                        open = Some(*material);
+                    }
+                }
+                let (line, r, g, b) = {
+                    let ink = if differs { own.ink } else { line.ink };
+                    let [r, g, b] = ink.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
+                    (if differs { own } else { line }, r, g, b)
+                };
+                let width = f64::from(stroke(&line));
                 let points: Vec<DVec2> =
                     points.iter().map(|&[x, y]| DVec2::new(x.into(), y.into())).collect();
                 let closed = points.len() > 2 && points.first() == points.last();
@@ -185,11 +236,23 @@ impl VectorLines {
                 }
                 let _ = writeln!(svg, "    <path d=\"{d}\"{attributes}/>");
             }
+            if open.is_some() {
+                let _ = writeln!(svg, "    </g>");
+            }
             let _ = writeln!(svg, "  </g>");
         }
         svg.push_str("</svg>\n");
         svg
     }
+}
+
+/// `text` with XML's five special characters escaped.
+fn xml_escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+        .replace('\'', "&apos;")
 }
 
 /// The outline of the open polyline `points` stroked `width` wide and thinning linearly to

@@ -141,14 +141,14 @@ fn a_cube_gives_its_visible_edges_as_a_few_polylines_and_no_hidden_one() {
     };
     let hidden = screen(Vec3::splat(-0.5));
     let near = screen(Vec3::splat(0.5));
-    for points in silhouette.iter().chain(creases) {
+    for (_, points) in silhouette.iter().chain(creases) {
         for &[x, y] in points {
             let p = glam::Vec2::new(x, y);
             assert!(p.distance(hidden) > 8.0, "a line through the hidden corner at {p}");
         }
     }
     // The three creases meet at the near corner.
-    let ends = creases.iter().flat_map(|l| [l[0], l[l.len() - 1]]);
+    let ends = creases.iter().flat_map(|(_, l)| [l[0], l[l.len() - 1]]);
     let at_near = ends.filter(|&[x, y]| glam::Vec2::new(x, y).distance(near) < 1.0).count();
     assert_eq!(at_near, 3, "{creases:?}");
     // The SVG parses, with a group named for each type drawn.
@@ -180,4 +180,35 @@ fn tapered_strokes_thin_towards_their_free_ends() {
     let (full, thin) = (inked(&plain), inked(&tapered));
     // The open lines lose ink towards their ends; the closed outlines keep theirs.
     assert!(thin < full && thin * 10 > full * 6, "{thin} inked pixels tapered, {full} not");
+}
+
+#[test]
+fn a_materials_line_style_is_its_own_group() {
+    let (scene, _) = gongbi::default_scene::load().unwrap();
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/styles/lotus-materials.toml");
+    let style = Style::from_toml(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
+    let camera = Camera::framing_scene(&scene, 960.0 / 540.0).unwrap();
+    let (lines, _) = lines_of(&scene, &camera, (960, 540), &style);
+    let svg = lines.to_svg(&style);
+    // Every material whose resolved silhouette differs from the style's gets a group.
+    let differing: Vec<&String> = lines
+        .materials
+        .iter()
+        .filter(|name| style.resolve(name).lines[0] != style.lines.silhouette)
+        .collect();
+    assert!(!differing.is_empty(), "the example style overrides no silhouette");
+    for name in differing {
+        let line = style.resolve(name).lines[0];
+        let width = line.width * 540.0 / 1080.0;
+        let group = format!("<g class=\"{name}\"");
+        if line.enabled {
+            assert!(svg.contains(&group), "no group for {name}");
+            assert!(svg.contains(&format!("stroke-width=\"{width:.3}\"")), "{name}'s width");
+        } else {
+            assert!(!svg.contains(&group), "{name}'s lines are off");
+        }
+    }
+    resvg::usvg::Tree::from_str(&svg, &resvg::usvg::Options::default(), &Default::default())
+        .unwrap();
 }
