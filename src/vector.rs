@@ -89,6 +89,10 @@ impl LineType {
     }
 }
 
+/// One polyline of the vector ink: its material (an index into [`VectorLines::materials`])
+/// and its points, in pixels.
+pub type Polyline = (usize, Vec<[f32; 2]>);
+
 /// The visible lines of one frame, as polylines in pixels.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct VectorLines {
@@ -98,7 +102,7 @@ pub struct VectorLines {
     pub height: u32,
     /// The polylines of each line type, in [`LineType::ALL`]'s order (types without a line
     /// left out), each with its material (an index into `materials`).
-    pub groups: Vec<(LineType, Vec<(usize, Vec<[f32; 2]>)>)>,
+    pub groups: Vec<(LineType, Vec<Polyline>)>,
     /// The scene's material names, whose styles the lines take.
     pub materials: Vec<String>,
     /// How many mesh edges had a visible part (before chaining): with the paths, how much the
@@ -142,7 +146,7 @@ impl VectorLines {
         }
         let mut keys: Vec<(LineType, usize)> = segments.keys().copied().collect();
         keys.sort();
-        let mut groups: Vec<(LineType, Vec<(usize, Vec<[f32; 2]>)>)> = Vec::new();
+        let mut groups: Vec<(LineType, Vec<Polyline>)> = Vec::new();
         for key in keys {
             let Some(found) = segments.remove(&key) else { continue };
             let polylines = chain(found)
