@@ -12,7 +12,9 @@
 //!   uploads the mesh once and draws it once per node (a mesh drawn once where it is has no
 //!   instance). A node whose matrix is singular is skipped with a warning.
 //! - **Primitives**: every triangle primitive; strips and fans become triangles; points and
-//!   lines are skipped, said once. Index types u8, u16 and u32, or none; sparse accessors.
+//!   lines are skipped, said once. Index types u8, u16 and u32, or none; sparse accessors;
+//!   KHR_mesh_quantization's integer positions, normals and texture coordinates (normalised or
+//!   not, as gltfpack writes them; a file may require the extension).
 //!   `NORMAL` where given, else generated at [`DEFAULT_SMOOTH_ANGLE_DEG`] as the OBJ path does
 //!   (glTF asks for flat normals; the angle rule is flat across every sharp edge and smooth
 //!   across a scan's fine facets, which a painting needs). Zero, NaN or infinite normals are
@@ -35,7 +37,8 @@
 //! cameras are skipped with a warning (gongbi's cameras are perspective).
 //!
 //! **Refused**, each an [`Error::Asset`] naming the file, in one line, never a panic: glTF 1.0;
-//! an extension in `extensionsRequired` (Draco, meshopt, quantisation, …, named); JSON that is
+//! an extension in `extensionsRequired` other than [`IMPLEMENTED_EXTENSIONS`] (Draco, meshopt,
+//! texture transforms, …, named); JSON that is
 //! not glTF 2.0 (wrong types, out-of-range references, the `gltf` crate's validation); a
 //! missing or short buffer; an accessor or buffer view out of its buffer's range, or of a type
 //! its attribute cannot have; an index past the vertices; a node cycle; NaN or infinite
@@ -168,7 +171,10 @@ fn parse(
     let not_gltf = |e| format!("not valid glTF 2.0: {e}");
     let ::gltf::Gltf { document, blob } =
         ::gltf::Gltf::from_slice_without_validation(bytes).map_err(not_gltf)?;
-    let root = document.into_json();
+    let mut root = document.into_json();
+    // Extensions gongbi reads itself, which the `gltf` crate's validation does not know.
+    root.extensions_required.retain(|e| !IMPLEMENTED_EXTENSIONS.contains(&e.as_str()));
+    root.extensions_used.retain(|e| !IMPLEMENTED_EXTENSIONS.contains(&e.as_str()));
     // gltf-json's validation indexes the accessors by POSITION before it checks the index.
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, primitive) in mesh.primitives.iter().enumerate() {
@@ -231,6 +237,9 @@ fn parse(
     }
     Ok((document, blob))
 }
+
+/// The extensions gongbi implements: a file may require them.
+pub const IMPLEMENTED_EXTENSIONS: &[&str] = &["KHR_mesh_quantization"];
 
 /// Where the files a glTF names are read from, and within which limits.
 struct Files<'a> {
@@ -518,24 +527,44 @@ impl<'a> Loader<'a> {
 
         let buffers = self.buffers;
         let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| d.as_slice()));
-        self.check(&positions, &[Dimensions::Vec3], &[DataType::F32], "POSITION")?;
-        let positions: Vec<Vec3> =
-            reader.read_positions().ok_or("POSITION has no data")?.map(Vec3::from).collect();
+        // Floats, or (KHR_mesh_quantization) integers, normalised or not.
+        let integers = [DataType::I8, DataType::U8, DataType::I16, DataType::U16];
+        let any = [DataType::F32, DataType::I8, DataType::U8, DataType::I16, DataType::U16];
+        self.check(&positions, &[Dimensions::Vec3], &any, "POSITION")?;
+        let positions: Vec<Vec3> = if positions.data_type() == DataType::F32 {
+            reader.read_positions().ok_or("POSITION has no data")?.map(Vec3::from).collect()
+        } else {
+            self.read_integers::<3>(&positions)?.into_iter().map(Vec3::from).collect()
+        };
         let vertices = positions.len();
         let normals: Vec<Vec3> = match primitive.get(&Semantic::Normals) {
             Some(a) => {
-                self.check(&a, &[Dimensions::Vec3], &[DataType::F32], "NORMAL")?;
-                reader.read_normals().ok_or("NORMAL has no data")?.map(Vec3::from).collect()
+                let types = [DataType::F32, DataType::I8, DataType::I16];
+                self.check(&a, &[Dimensions::Vec3], &types, "NORMAL")?;
+                match a.data_type() {
+                    DataType::F32 => {
+                        reader.read_normals().ok_or("NORMAL has no data")?.map(Vec3::from).collect()
+                    }
+                    _ => self.read_integers::<3>(&a)?.into_iter().map(Vec3::from).collect(),
+                }
             }
             None => Vec::new(),
         };
         let uvs: Vec<Vec2> = match primitive.get(&Semantic::TexCoords(uv_set)) {
             Some(a) => {
-                let types = [DataType::F32, DataType::U8, DataType::U16];
-                self.check(&a, &[Dimensions::Vec2], &types, "TEXCOORD")?;
-                let read = reader.read_tex_coords(uv_set).ok_or("TEXCOORD has no data")?;
+                self.check(&a, &[Dimensions::Vec2], &any, "TEXCOORD")?;
+                // The crate reads floats and normalised u8 and u16; the rest is quantised.
+                let uvs: Vec<[f32; 2]> = if a.data_type() == DataType::F32
+                    || (a.normalized() && matches!(a.data_type(), DataType::U8 | DataType::U16))
+                {
+                    let read = reader.read_tex_coords(uv_set).ok_or("TEXCOORD has no data")?;
+                    read.into_f32().collect()
+                } else {
+                    debug_assert!(integers.contains(&a.data_type()));
+                    self.read_integers::<2>(&a)?
+                };
                 // glTF's (0, 0) is the image's top left; IndexedMesh takes OBJ's bottom left.
-                read.into_f32().map(|[u, v]| Vec2::new(u, 1.0 - v)).collect()
+                uvs.into_iter().map(|[u, v]| Vec2::new(u, 1.0 - v)).collect()
             }
             None => Vec::new(),
         };
@@ -596,6 +625,54 @@ impl<'a> Loader<'a> {
             self.report.warn(format!("{label}: {n} normal(s) zero or NaN; generated instead"));
         }
         Ok((!built.indices.is_empty()).then_some(built))
+    }
+
+    /// The elements of an integer accessor (KHR_mesh_quantization), already checked to lie
+    /// within its buffer: normalised ones as glTF maps them to [0, 1] or [−1, 1], the others
+    /// as their values.
+    fn read_integers<const N: usize>(
+        &self,
+        accessor: &Accessor,
+    ) -> std::result::Result<Vec<[f32; N]>, Refusal> {
+        let what = format!("accessor {}", accessor.index());
+        if accessor.sparse().is_some() {
+            return Err(format!("{what}: a sparse integer accessor is not supported"));
+        }
+        let view = accessor.view().ok_or_else(|| format!("{what} has no buffer view"))?;
+        let buffer = &self.buffers[view.buffer().index()];
+        let component = accessor.data_type().size();
+        let stride = view.stride().unwrap_or(accessor.size());
+        let start = view.offset() + accessor.offset();
+        let (kind, normalized) = (accessor.data_type(), accessor.normalized());
+        let value = |at: usize| -> f32 {
+            let b = &buffer[at..at + component];
+            match (kind, normalized) {
+                (DataType::I8, true) => (f32::from(b[0] as i8) / 127.0).max(-1.0),
+                (DataType::I8, false) => f32::from(b[0] as i8),
+                (DataType::U8, true) => f32::from(b[0]) / 255.0,
+                (DataType::U8, false) => f32::from(b[0]),
+                (DataType::I16, n) => {
+                    let v = f32::from(i16::from_le_bytes([b[0], b[1]]));
+                    if n {
+                        (v / 32767.0).max(-1.0)
+                    } else {
+                        v
+                    }
+                }
+                (DataType::U16, n) => {
+                    let v = f32::from(u16::from_le_bytes([b[0], b[1]]));
+                    if n {
+                        v / 65535.0
+                    } else {
+                        v
+                    }
+                }
+                _ => f32::NAN,
+            }
+        };
+        Ok((0..accessor.count())
+            .map(|i| std::array::from_fn(|c| value(start + i * stride + c * component)))
+            .collect())
     }
 
     /// Checks that `accessor` has one of the `dimensions` and `types`, and lies within its

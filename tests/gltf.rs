@@ -10,7 +10,7 @@ use common::gltf::{png, Writer};
 use glam::Vec3;
 use gongbi::gltf::load_gltf_from_memory;
 use gongbi::obj::LoadReport;
-use gongbi::{LoadLimits, Scene, Style};
+use gongbi::{Camera, LoadLimits, Scene, Style};
 use serde_json::json;
 
 /// Loads `bytes` as the glTF `name`, with `files` beside it.
@@ -608,4 +608,93 @@ fn load_model_picks_the_format_and_reads_only_regular_files() {
         assert!(message.contains("not a regular file"), "{message}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn quantised_attributes_load_with_khr_mesh_quantization() {
+    // The cube with i16 positions (±1, scaled by its node to ±0.5), i8 normalised normals and
+    // u8 texture coordinates, as gltfpack writes them.
+    let (corners, triangles) = cube();
+    let mut w = Writer::new();
+    let positions: Vec<u8> = corners
+        .iter()
+        .flat_map(|c| c.map(|x| (x * 2.0) as i16))
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    let view = w.view(&positions);
+    let position = w.push(
+        "accessors",
+        json!({ "bufferView": view, "componentType": 5122, "count": 8,
+        "type": "VEC3", "min": [-1, -1, -1], "max": [1, 1, 1] }),
+    );
+    let normals: Vec<u8> =
+        corners.iter().flat_map(|c| c.map(|x| (x.signum() * 73.0) as i8 as u8)).collect();
+    let view = w.view(&normals);
+    let normal = w.push(
+        "accessors",
+        json!({ "bufferView": view, "componentType": 5120,
+        "normalized": true, "count": 8, "type": "VEC3" }),
+    );
+    let uvs: Vec<u8> =
+        corners.iter().flat_map(|c| [u8::from(c[0] > 0.0), u8::from(c[1] > 0.0)]).collect();
+    let view = w.view(&uvs);
+    let uv = w.push(
+        "accessors",
+        json!({ "bufferView": view, "componentType": 5121, "count": 8, "type": "VEC2" }),
+    );
+    let indices = w.indices(&triangles, 5123);
+    let mesh = w.push(
+        "meshes",
+        json!({ "primitives": [{ "attributes":
+        { "POSITION": position, "NORMAL": normal, "TEXCOORD_0": uv }, "indices": indices }] }),
+    );
+    let node = w.push("nodes", json!({ "mesh": mesh, "scale": [0.5, 0.5, 0.5] }));
+    w.scene(&[node]);
+    w.json["extensionsRequired"] = json!(["KHR_mesh_quantization"]);
+    w.json["extensionsUsed"] = json!(["KHR_mesh_quantization"]);
+    let (scene, report) = load("quantised.glb", &w.glb(), &[]).expect("the quantised cube loads");
+    assert!(report.warnings.is_empty(), "{:?}", report.warnings);
+    let bounds = scene.bounds().unwrap();
+    assert_eq!((bounds.min, bounds.max), (Vec3::splat(-0.5), Vec3::splat(0.5)));
+    assert_eq!(scene.triangle_count(), 12);
+    let flat = scene.flattened();
+    for v in &flat.meshes[0].vertices {
+        assert!((Vec3::from(v.normal).length() - 1.0).abs() < 1e-5);
+        assert!(v.uv.iter().all(|&c| c == 0.0 || c == 1.0), "{:?}", v.uv);
+    }
+    // The same cube in floats (the dequantised values) paints the same frame, within the
+    // instance's f32 transform.
+    let float = {
+        let mut w = Writer::new();
+        let p: Vec<f32> = corners.iter().flatten().copied().collect();
+        let n: Vec<f32> =
+            corners.iter().flat_map(|c| c.map(|x| x.signum() * 73.0 / 127.0)).collect();
+        let t: Vec<f32> = corners
+            .iter()
+            .flat_map(|c| [f32::from(u8::from(c[0] > 0.0)), f32::from(u8::from(c[1] > 0.0))])
+            .collect();
+        let (p, n, t) = (w.floats(&p, "VEC3"), w.floats(&n, "VEC3"), w.floats(&t, "VEC2"));
+        let indices = w.indices(&triangles, 5123);
+        let mesh = w.push(
+            "meshes",
+            json!({ "primitives": [{ "attributes":
+            { "POSITION": p, "NORMAL": n, "TEXCOORD_0": t }, "indices": indices }] }),
+        );
+        let node = w.push("nodes", json!({ "mesh": mesh }));
+        w.scene(&[node]);
+        load("float.glb", &w.glb(), &[]).unwrap().0
+    };
+    let ctx = common::context();
+    let camera = Camera::framing_scene(&float, 1.0).unwrap();
+    let mut renderer = common::renderer(&ctx, &float, 96, 96, Style::paper());
+    let a = renderer.render(&camera).unwrap();
+    renderer.set_scene(&scene).unwrap();
+    let b = renderer.render(&camera).unwrap();
+    let far = a
+        .pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 24))
+        .count();
+    assert!(far < 20, "{far} pixels differ");
+    common::assert_silent(&ctx.validation());
 }

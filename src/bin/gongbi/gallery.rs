@@ -10,7 +10,8 @@ pub struct GalleryArgs {
     /// The folder to write into (created if missing).
     #[arg(default_value = "docs/gallery")]
     dir: PathBuf,
-    /// Also render this OBJ in the gongbi preset, as model-NAME.png. May be repeated.
+    /// Also render this model (OBJ or glTF) in the gongbi preset, as model-NAME.png. May be
+    /// repeated.
     #[arg(long)]
     model: Vec<PathBuf>,
     /// Turn the camera that frames each model by this many degrees about the up axis (as a
