@@ -461,15 +461,22 @@ impl<'a> Loader<'a> {
     /// scene on its first use.
     fn place_mesh(&mut self, m: usize, placement: &Placement) -> std::result::Result<(), Refusal> {
         let world = placement.world;
-        let det = world.determinant();
-        if det == 0.0 || !det.is_finite() {
-            let message = format!(
-                "{}: node {} scales its mesh to nothing; it is not drawn",
-                self.file(),
-                placement.node
-            );
-            self.report.warn(message);
-            return Ok(());
+        // The renderer's instances are f32: judged as they will be drawn.
+        let instance = world.as_mat4();
+        match crate::scene::instance_problem(&instance) {
+            None => {}
+            Some("singular") => {
+                let message = format!(
+                    "{}: node {} scales its mesh to nothing; it is not drawn",
+                    self.file(),
+                    placement.node
+                );
+                self.report.warn(message);
+                return Ok(());
+            }
+            Some(problem) => {
+                return Err(format!("node {}'s world matrix is {problem}", placement.node));
+            }
         }
         let count = self.document.meshes().nth(m).map_or(0, |mesh| mesh.primitives().len());
         for p in 0..count {
@@ -493,7 +500,7 @@ impl<'a> Loader<'a> {
                     placement.node
                 ));
             }
-            mesh.instances.push(world.as_mat4());
+            mesh.instances.push(instance);
         }
         Ok(())
     }

@@ -280,12 +280,10 @@ pub fn validate_mesh(mesh: &Mesh, what: &str, materials: usize) -> Result<()> {
         return Err(Error::invalid(what, "a vertex has a NaN or infinite value"));
     }
     for (i, t) in mesh.instances.iter().enumerate() {
-        let affine = t.row(3) == glam::Vec4::W;
-        let det = t.as_dmat4().determinant();
-        if !t.is_finite() || !affine || det == 0.0 || !det.is_finite() {
+        if let Some(problem) = crate::scene::instance_problem(t) {
             return Err(Error::invalid(
                 what,
-                format!("instance {i} is not a finite, affine, invertible matrix"),
+                format!("instance {i} is {problem} (it must be a finite, affine, invertible matrix)"),
             ));
         }
     }

@@ -106,6 +106,21 @@ impl Mesh {
     }
 }
 
+/// Why `instance` cannot place a mesh ([`Mesh::instances`]), or `None` when it can: it must be
+/// finite, affine (its last row 0 0 0 1) and invertible.
+pub fn instance_problem(instance: &Mat4) -> Option<&'static str> {
+    let det = instance.as_dmat4().determinant();
+    if !instance.is_finite() {
+        Some("not finite")
+    } else if instance.row(3) != glam::Vec4::W {
+        Some("not affine (its last row is not 0 0 0 1)")
+    } else if det == 0.0 || !det.is_finite() {
+        Some("singular")
+    } else {
+        None
+    }
+}
+
 /// The matrix that takes a mesh's normals to the world's under `world` (its inverse transpose
 /// up to a positive factor), and whether `world` mirrors. It is the cofactor matrix (det · M⁻ᵀ),
 /// whose columns are products of two of M's (no inverse to overflow at tiny or huge scales),
