@@ -283,7 +283,9 @@ pub fn validate_mesh(mesh: &Mesh, what: &str, materials: usize) -> Result<()> {
         if let Some(problem) = crate::scene::instance_problem(t) {
             return Err(Error::invalid(
                 what,
-                format!("instance {i} is {problem} (it must be a finite, affine, invertible matrix)"),
+                format!(
+                    "instance {i} is {problem} (it must be a finite, affine, invertible matrix)"
+                ),
             ));
         }
     }

@@ -191,9 +191,9 @@ fn the_gltf_seed_corpus_loads_and_holds_the_property() {
 #[cfg(feature = "gltf")]
 #[test]
 fn mutations_of_the_gltf_corpus_hold_the_property() {
-    // GONGBI_FUZZ_ROUNDS (default 400) runs more mutations of each seed, for a longer search.
+    // GONGBI_FUZZ_ROUNDS (default 20,000) sets the mutations of each seed, for a longer search.
     let rounds =
-        std::env::var("GONGBI_FUZZ_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(400);
+        std::env::var("GONGBI_FUZZ_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(20_000);
     let mut rng = Rng(0x2545_f491_4f6c_dd1d);
     let mut checked = 0;
     for (name, data) in corpus("load_gltf") {
