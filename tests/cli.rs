@@ -268,6 +268,8 @@ fn the_gallery_renders_every_picture() {
     assert_ne!(gongbi_look, paper_look);
     let side_lit = image::open(dir.join("default-side-light.png")).unwrap().to_rgba8();
     assert_ne!(side_lit, gongbi_look, "the rig changed nothing");
+    let svg = std::fs::read_to_string(dir.join("default-ink.svg")).unwrap();
+    assert!(svg.contains("viewBox=\"0 0 32 24\""), "{svg}");
     let ortho = image::open(dir.join("default-ortho.png")).unwrap().to_rgba8();
     assert_ne!(ortho, gongbi_look, "the parallel view is the perspective one");
     // 9 views, 3 × 3; the sheet's first tile is the final view, the gongbi preset's picture.

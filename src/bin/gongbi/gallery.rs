@@ -37,6 +37,7 @@ const LOTUS_MATERIALS: &str = include_str!("../../../assets/styles/lotus-materia
 /// `default-materials.png`, the per-material styles of `assets/styles/lotus-materials.toml`;
 /// `default-transparent.png`, the gongbi preset on a transparent ground;
 /// `default-ortho.png`, the gongbi preset in parallel projection;
+/// `default-ink.svg`, the vector ink of the gongbi preset's frame, tapered (`lines.taper` 24);
 /// `views.png`, a contact sheet of every view in [`View::ALL`]'s order, row by row, as square
 /// as the count allows (3 × 3 for 9 views), without labels, spare cells the ground colour;
 /// `lines-screen.png` and `lines-object.png`, the lines view of each line method at 1080 p,
@@ -80,6 +81,16 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
         renderer.set_style(Style::gongbi()).map_err(|e| e.to_string())?;
         let image = renderer.render(&camera.orthographic()).map_err(|e| e.to_string())?;
         save(&image, &args.dir.join("default-ortho.png"))?;
+        // The vector ink of the gongbi preset's frame, its strokes tapered as a brush lifts.
+        renderer.render(&camera).map_err(|e| e.to_string())?;
+        let ink = Style {
+            lines: gongbi::style::Lines { taper: 24.0, ..Style::gongbi().lines },
+            ..Style::gongbi()
+        };
+        let g = renderer.read_gbuffer().map_err(|e| e.to_string())?;
+        let depth: Vec<f32> = g.surface.iter().map(|s| s[0]).collect();
+        let lines = gongbi::vector::VectorLines::of(&scene, &camera, (w, h), &depth, &ink);
+        crate::output::write_text(&args.dir.join("default-ink.svg"), &lines.to_svg(&ink), "SVG")?;
 
         renderer.set_style(Style::gongbi()).map_err(|e| e.to_string())?;
         let (columns, rows) = sheet_grid(View::ALL.len() as u32);
