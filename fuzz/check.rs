@@ -21,7 +21,8 @@ pub const TEXTURE_MARK: &[u8] = b"\n#--tex--\n";
 #[cfg(feature = "gltf")]
 pub const BIN_MARK: &[u8] = b"\n#--bin--\n";
 
-fn split<'a>(data: &'a [u8], mark: &[u8]) -> (&'a [u8], &'a [u8]) {
+/// `data` before and after the first `mark` (all of it and nothing without one).
+pub fn split<'a>(data: &'a [u8], mark: &[u8]) -> (&'a [u8], &'a [u8]) {
     match data.windows(mark.len()).position(|w| w == mark) {
         Some(at) => (&data[..at], &data[at + mark.len()..]),
         None => (data, &[]),

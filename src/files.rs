@@ -89,6 +89,48 @@ pub fn read_regular(path: &Path, limit: u64, raise: &str) -> Result<Vec<u8>, Rea
     Ok(bytes)
 }
 
+/// How to raise [`LoadLimits::max_model_bytes`], as the loaders' messages say.
+pub const MODEL_LIMIT: &str = "--max-file-size, or LoadLimits::max_model_bytes";
+/// How to raise [`LoadLimits::max_image_bytes`].
+pub const IMAGE_LIMIT: &str = "LoadLimits::max_image_bytes";
+
+/// How a loader reads a file a model refers to: its path, its byte limit and how to raise it;
+/// its bytes, or why not. [`read_regular`] for files on disk, [`in_memory`] for a caller's.
+pub(crate) type ReadFile<'a> = dyn Fn(&Path, u64, &str) -> Result<Vec<u8>, ReadError> + 'a;
+
+/// A [`ReadFile`] over a caller's files: a path (`/` separators) asked of `files`, `None` read
+/// as a missing file, the byte limit applied to what it gives.
+pub(crate) fn in_memory(
+    files: impl Fn(&str) -> Option<Vec<u8>>,
+) -> impl Fn(&Path, u64, &str) -> Result<Vec<u8>, ReadError> {
+    move |p: &Path, limit: u64, raise: &str| {
+        let key = p.to_string_lossy().replace('\\', "/");
+        let bytes = files(&key).ok_or_else(|| ReadError::Unreadable("not found".to_owned()))?;
+        match bytes.len() as u64 {
+            size if size > limit => Err(ReadError::Refused(over_limit(size, limit, raise))),
+            _ => Ok(bytes),
+        }
+    }
+}
+
+/// Checks a model handed over in memory, of `size` bytes, against `limits`: the one-line error
+/// a file of that size would be.
+pub(crate) fn check_model_size(
+    name: &str,
+    size: usize,
+    limits: &LoadLimits,
+) -> crate::error::Result<()> {
+    let (size, limit) = (size as u64, limits.max_model_bytes);
+    if size > limit {
+        let reason = over_limit(size, limit, MODEL_LIMIT);
+        return Err(crate::Error::asset(
+            Path::new(name),
+            format!("cannot read the file: {reason}"),
+        ));
+    }
+    Ok(())
+}
+
 /// The message of a file of `size` bytes over a `limit` that `raise` raises.
 pub fn over_limit(size: u64, limit: u64, raise: &str) -> String {
     format!("{size} bytes or more, over the limit of {limit} bytes (raise it with {raise})")

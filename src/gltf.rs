@@ -58,19 +58,12 @@ use glam::{DMat4, DVec3, Vec2, Vec3};
 
 use crate::camera::{corners, Camera};
 use crate::error::{Error, Result};
-use crate::files::{over_limit, read_regular, LoadLimits, ReadError};
+use crate::files::{over_limit, read_regular, LoadLimits, ReadFile, IMAGE_LIMIT, MODEL_LIMIT};
 use crate::geometry::{build_mesh, Corner, IndexedMesh, DEFAULT_SMOOTH_ANGLE_DEG};
 use crate::obj::{decode_texture, LoadReport};
 use crate::scene::{
     Bounds, Filter, Lights, Material, Mesh, Scene, Texture, MAX_COORDINATE, MIN_EXTENT,
 };
-
-/// How to raise each limit, as the messages say.
-const MODEL_LIMIT: &str = "--max-file-size, or LoadLimits::max_model_bytes";
-const IMAGE_LIMIT: &str = "LoadLimits::max_image_bytes";
-
-/// Reads a file the glTF refers to within a byte limit (and how to raise it).
-type ReadFile<'a> = dyn Fn(&Path, u64, &str) -> std::result::Result<Vec<u8>, ReadError> + 'a;
 
 /// Loads a `.gltf` or `.glb` file, its buffers and its images (URIs relative to the file), as
 /// the module docs say, within the default [`LoadLimits`].
@@ -101,25 +94,9 @@ pub fn load_gltf_from_memory(
     files: impl Fn(&str) -> Option<Vec<u8>>,
     limits: &LoadLimits,
 ) -> Result<(Scene, LoadReport)> {
-    let size = bytes.len() as u64;
-    if size > limits.max_model_bytes {
-        let reason = over_limit(size, limits.max_model_bytes, MODEL_LIMIT);
-        return Err(Error::asset(Path::new(name), format!("cannot read the file: {reason}")));
-    }
-    let read = |p: &Path, limit: u64, raise: &str| {
-        let key = p.to_string_lossy().replace('\\', "/");
-        let bytes = files(&key).ok_or_else(|| ReadError::Unreadable("not found".to_owned()))?;
-        match bytes.len() as u64 {
-            size if size > limit => Err(ReadError::Refused(over_limit(size, limit, raise))),
-            _ => Ok(bytes),
-        }
-    };
+    crate::files::check_model_size(name, bytes.len(), limits)?;
+    let read = crate::files::in_memory(files);
     load(Path::new(name), bytes, &read, limits)
-}
-
-/// Whether `bytes` start as a binary glTF (`glTF` magic).
-pub(crate) fn is_glb(bytes: &[u8]) -> bool {
-    bytes.starts_with(b"glTF")
 }
 
 fn load(
@@ -320,9 +297,9 @@ struct Loader<'a> {
     materials: HashMap<Option<usize>, (usize, u32)>,
     /// Scene texture of each (glTF image, occlusion strength bits or `None` for colour).
     textures: HashMap<(usize, Option<u32>), Option<usize>>,
-    /// The scene mesh of each (mesh, primitive), built on its first use (`None`: it draws
-    /// nothing); each node that uses it adds an instance.
-    built: HashMap<(usize, usize), Option<usize>>,
+    /// The scene mesh of each (mesh, primitive), built on its first use, and its bounds in its
+    /// own coordinates (`None`: it draws nothing); each node that uses it adds an instance.
+    built: HashMap<(usize, usize), Option<(usize, Bounds)>>,
     skipped_primitives: usize,
 }
 
@@ -481,20 +458,21 @@ impl<'a> Loader<'a> {
         let count = self.document.meshes().nth(m).map_or(0, |mesh| mesh.primitives().len());
         for p in 0..count {
             if !self.built.contains_key(&(m, p)) {
-                let built = self.build_primitive(m, p)?.map(|mesh| {
+                let built = self.build_primitive(m, p)?.and_then(|mesh| {
+                    let positions = mesh.vertices.iter().map(|v| Vec3::from(v.position));
+                    let bounds = Bounds::of_points(positions)?;
                     self.scene.meshes.push(mesh);
-                    self.scene.meshes.len() - 1
+                    Some((self.scene.meshes.len() - 1, bounds))
                 });
                 self.built.insert((m, p), built);
             }
-            let Some(index) = self.built[&(m, p)] else { continue };
-            let mesh = &mut self.scene.meshes[index];
-            let local = Bounds::of_points(mesh.vertices.iter().map(|v| Vec3::from(v.position)));
-            let far = local.into_iter().flat_map(|b| corners(&b).collect::<Vec<_>>()).find(|&c| {
+            let Some((index, local)) = self.built[&(m, p)] else { continue };
+            let far = corners(&local).any(|c| {
                 let placed = world.transform_point3(c.as_dvec3());
                 !placed.abs().max_element().le(&f64::from(MAX_COORDINATE))
             });
-            if far.is_some() {
+            let mesh = &mut self.scene.meshes[index];
+            if far {
                 return Err(format!(
                     "node {} places mesh {m} beyond ±{MAX_COORDINATE:e} (gongbi's range)",
                     placement.node
@@ -936,7 +914,7 @@ struct Placement {
 /// Refuses glTF 1.0 (and any version but 2) before the 2.0 parser reads it: a binary file by
 /// its header's version, a JSON one by its `asset.version`.
 fn check_version(bytes: &[u8]) -> std::result::Result<(), Refusal> {
-    if is_glb(bytes) {
+    if crate::model::is_glb(bytes) {
         return match bytes.get(4..8).map(|v| u32::from_le_bytes([v[0], v[1], v[2], v[3]])) {
             Some(2) => Ok(()),
             Some(1) => Err("glTF 1.0 (binary) is not supported (gongbi reads glTF 2.0)".into()),

@@ -32,13 +32,18 @@ impl Format {
         let glb = std::fs::metadata(path).is_ok_and(|m| m.is_file())
             && std::fs::File::open(path)
                 .and_then(|mut f| std::io::Read::read_exact(&mut f, &mut magic))
-                .is_ok_and(|()| &magic == b"glTF");
+                .is_ok_and(|()| is_glb(&magic));
         if glb {
             Format::Gltf
         } else {
             Format::Obj
         }
     }
+}
+
+/// Whether `bytes` start as a binary glTF (its `glTF` magic).
+pub(crate) fn is_glb(bytes: &[u8]) -> bool {
+    bytes.starts_with(b"glTF")
 }
 
 /// Loads the model at `path` within `limits`, in the format [`Format::of`] says.

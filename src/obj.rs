@@ -47,7 +47,7 @@ use std::path::{Component, Path, PathBuf};
 use glam::{Vec2, Vec3};
 
 use crate::error::{Error, Result};
-use crate::files::{read_regular, LoadLimits, ReadError};
+use crate::files::{read_regular, LoadLimits, ReadError, ReadFile, IMAGE_LIMIT, MODEL_LIMIT};
 use crate::geometry::{
     build_mesh, triangulate_polygon, Corner, IndexedMesh, DEFAULT_SMOOTH_ANGLE_DEG,
 };
@@ -91,10 +91,6 @@ pub fn load_obj_with_limits(path: &Path, limits: &LoadLimits) -> Result<(Scene, 
     load(path, &bytes, &read, limits)
 }
 
-/// How to raise each limit, as the messages say.
-const MODEL_LIMIT: &str = "--max-file-size, or LoadLimits::max_model_bytes";
-const IMAGE_LIMIT: &str = "LoadLimits::max_image_bytes";
-
 /// Loads an OBJ file held in memory (the crate's built-in scene is embedded this way).
 ///
 /// `name` is used in messages and as the OBJ's path: files it refers to (`mtllib`, then
@@ -118,27 +114,10 @@ pub fn load_obj_from_memory_with_limits(
     files: impl Fn(&str) -> Option<Vec<u8>>,
     limits: &LoadLimits,
 ) -> Result<(Scene, LoadReport)> {
-    let size = obj.len() as u64;
-    if size > limits.max_model_bytes {
-        let reason = crate::files::over_limit(size, limits.max_model_bytes, MODEL_LIMIT);
-        return Err(Error::asset(Path::new(name), format!("cannot read the file: {reason}")));
-    }
-    let read = |p: &Path, limit: u64, raise: &str| {
-        let key = p.to_string_lossy().replace('\\', "/");
-        let bytes = files(&key).ok_or_else(|| ReadError::Unreadable("not found".to_owned()))?;
-        match bytes.len() as u64 {
-            size if size > limit => {
-                Err(ReadError::Refused(crate::files::over_limit(size, limit, raise)))
-            }
-            _ => Ok(bytes),
-        }
-    };
+    crate::files::check_model_size(name, obj.len(), limits)?;
+    let read = crate::files::in_memory(files);
     load(Path::new(name), obj, &read, limits)
 }
-
-/// Reads a file the OBJ refers to within a byte limit (and how to raise it): its bytes, or why
-/// not.
-type ReadFile<'a> = dyn Fn(&Path, u64, &str) -> std::result::Result<Vec<u8>, ReadError> + 'a;
 
 /// What the MTL callback learns while `tobj` runs (the callback is a `Fn`, hence the cell).
 #[derive(Default)]

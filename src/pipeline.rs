@@ -264,23 +264,39 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
 /// in (`DEPTH_STENCIL_READ_ONLY_OPTIMAL`: read only, its contents kept without a store).
 pub type DepthView = (vk::ImageView, vk::ImageLayout);
 
+/// What a colour attachment holds when a draw into it begins.
+#[derive(Clone, Copy)]
+pub enum Contents {
+    /// Its old contents, discarded: the draw writes every pixel.
+    Discard,
+    /// This colour.
+    Clear(vk::ClearColorValue),
+    /// Its old contents, loaded: the draw blends over them or leaves pixels alone.
+    Keep,
+}
+
 /// Records one full-screen triangle (`glsl/fullscreen.vert`) into `view` (a colour attachment
-/// of `extent` in `COLOR_ATTACHMENT_OPTIMAL`, cleared to `clear` first, else its old contents
-/// discarded) with `pipeline` and its one descriptor set, tested against `depth` where given
-/// (loaded, as both the depth and the stencil attachment).
+/// of `extent` in `COLOR_ATTACHMENT_OPTIMAL`, holding `contents` first) with `pipeline` and
+/// its one descriptor set, tested against `depth` where given (loaded, as both the depth and
+/// the stencil attachment).
 pub fn draw_fullscreen(
     device: &ash::Device,
     cmd: vk::CommandBuffer,
-    (view, extent, clear): (vk::ImageView, vk::Extent2D, Option<vk::ClearColorValue>),
+    (view, extent, contents): (vk::ImageView, vk::Extent2D, Contents),
     depth: Option<DepthView>,
     pipeline: vk::Pipeline,
     (layout, set): (vk::PipelineLayout, vk::DescriptorSet),
 ) {
+    let (load, clear) = match contents {
+        Contents::Discard => (vk::AttachmentLoadOp::DONT_CARE, Default::default()),
+        Contents::Clear(color) => (vk::AttachmentLoadOp::CLEAR, color),
+        Contents::Keep => (vk::AttachmentLoadOp::LOAD, Default::default()),
+    };
     let attachment = vk::RenderingAttachmentInfo::default()
         .image_view(view)
         .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-        .load_op(clear.map_or(vk::AttachmentLoadOp::DONT_CARE, |_| vk::AttachmentLoadOp::CLEAR))
-        .clear_value(vk::ClearValue { color: clear.unwrap_or_default() })
+        .load_op(load)
+        .clear_value(vk::ClearValue { color: clear })
         .store_op(vk::AttachmentStoreOp::STORE);
     let depth_attachment = depth.map(|(view, layout)| {
         let read_only = layout == vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL;

@@ -342,7 +342,7 @@ impl SilkImage {
                 let cannot =
                     |e: String| Error::asset(path, format!("cannot read the silk image: {e}"));
                 let limit = crate::files::LoadLimits::default().max_image_bytes;
-                let raise = "LoadLimits::max_image_bytes";
+                let raise = crate::files::IMAGE_LIMIT;
                 let bytes =
                     crate::files::read_regular(path, limit, raise).map_err(|e| cannot(e.into()))?;
                 let image =

@@ -83,7 +83,7 @@ impl Style {
     /// Reads and checks the style file at `path` (see [`Style::from_toml`]).
     pub fn load(path: &Path) -> Result<Style> {
         let limit = crate::files::LoadLimits::default().max_image_bytes;
-        let text = crate::files::read_regular_text(path, limit, "LoadLimits::max_image_bytes")
+        let text = crate::files::read_regular_text(path, limit, crate::files::IMAGE_LIMIT)
             .map_err(|e| Error::asset(path, format!("cannot read style file: {e}")))?;
         Style::from_toml(&text, path)
     }

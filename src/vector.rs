@@ -216,17 +216,13 @@ impl VectorLines {
                         open = Some(*material);
                     }
                 }
-                let (line, r, g, b) = {
-                    let ink = if differs { own.ink } else { line.ink };
-                    let [r, g, b] = ink.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
-                    (if differs { own } else { line }, r, g, b)
-                };
+                let line = if differs { own } else { line };
                 let width = f64::from(stroke(&line));
                 let points: Vec<DVec2> =
                     points.iter().map(|&[x, y]| DVec2::new(x.into(), y.into())).collect();
                 let closed = points.len() > 2 && points.first() == points.last();
                 let (outline, attributes) = if taper > 0.0 && !closed {
-                    let fill = format!(" fill=\"#{r:02x}{g:02x}{b:02x}\" stroke=\"none\"");
+                    let fill = format!(" fill=\"{}\" stroke=\"none\"", hex(&line));
                     (tapered_outline(&points, width, taper), fill)
                 } else {
                     (points, String::new())

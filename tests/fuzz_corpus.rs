@@ -148,15 +148,15 @@ fn the_seed_corpus_holds_the_property() {
     }
 }
 
-#[test]
-fn mutations_of_the_corpus_hold_the_property() {
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+/// Checks `check` on `rounds` deterministic mutations (random generator seeded with `seed`,
+/// inserting `tokens`) of each seed of `target`'s corpus.
+fn mutations_hold(target: &str, tokens: &[&[u8]], rounds: usize, seed: u64, check: fn(&[u8])) {
+    let mut rng = Rng(seed);
     let mut checked = 0;
-    for (name, data) in corpus("load_obj") {
-        for round in 0..300 {
-            let mutated = mutate(&data, &mut rng, TOKENS);
-            let run = std::panic::catch_unwind(|| check::check(&mutated));
-            if run.is_err() {
+    for (name, data) in corpus(target) {
+        for round in 0..rounds {
+            let mutated = mutate(&data, &mut rng, tokens);
+            if std::panic::catch_unwind(|| check(&mutated)).is_err() {
                 panic!(
                     "{name}, mutation {round} breaks the property; its bytes:\n{:?}",
                     String::from_utf8_lossy(&mutated)
@@ -168,6 +168,11 @@ fn mutations_of_the_corpus_hold_the_property() {
     eprintln!("{checked} mutated inputs checked");
 }
 
+#[test]
+fn mutations_of_the_corpus_hold_the_property() {
+    mutations_hold("load_obj", TOKENS, 300, 0x9e37_79b9_7f4a_7c15, check::check);
+}
+
 #[cfg(feature = "gltf")]
 #[test]
 fn the_gltf_seed_corpus_loads_and_holds_the_property() {
@@ -175,13 +180,9 @@ fn the_gltf_seed_corpus_loads_and_holds_the_property() {
     assert!(corpus.len() >= 7, "the seed corpus has {} files", corpus.len());
     for (name, data) in &corpus {
         eprintln!("{name}");
-        let (gltf, bin) =
-            match data.windows(check::BIN_MARK.len()).position(|w| w == check::BIN_MARK) {
-                Some(at) => (&data[..at], data[at + check::BIN_MARK.len()..].to_vec()),
-                None => (&data[..], Vec::new()),
-            };
+        let (gltf, bin) = check::split(data, check::BIN_MARK);
         // Every seed is a file that loads: the mutations start from the loader's whole path.
-        let files = |n: &str| (n == "m.bin").then(|| bin.clone());
+        let files = |n: &str| (n == "m.bin").then(|| bin.to_vec());
         gongbi::gltf::load_gltf_from_memory(name, gltf, files, &Default::default())
             .unwrap_or_else(|e| panic!("the seed {name} does not load: {e}"));
         check::check_gltf(data);
@@ -194,20 +195,5 @@ fn mutations_of_the_gltf_corpus_hold_the_property() {
     // GONGBI_FUZZ_ROUNDS (default 20,000) sets the mutations of each seed, for a longer search.
     let rounds =
         std::env::var("GONGBI_FUZZ_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(20_000);
-    let mut rng = Rng(0x2545_f491_4f6c_dd1d);
-    let mut checked = 0;
-    for (name, data) in corpus("load_gltf") {
-        for round in 0..rounds {
-            let mutated = mutate(&data, &mut rng, GLTF_TOKENS);
-            let run = std::panic::catch_unwind(|| check::check_gltf(&mutated));
-            if run.is_err() {
-                panic!(
-                    "{name}, mutation {round} breaks the property; its bytes:\n{:?}",
-                    String::from_utf8_lossy(&mutated)
-                );
-            }
-            checked += 1;
-        }
-    }
-    eprintln!("{checked} mutated inputs checked");
+    mutations_hold("load_gltf", GLTF_TOKENS, rounds, 0x2545_f491_4f6c_dd1d, check::check_gltf);
 }

@@ -346,18 +346,23 @@ fn a_silk_image_replaces_the_weave_and_a_missing_one_is_named() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// The sphere the ground tests paint.
+fn ground_sphere() -> Scene {
+    let sphere = shapes::uv_sphere(Vec3::ZERO, 1.2, 48, 24);
+    common::one_mesh_scene(
+        shapes::mesh("sphere", &sphere, 0).unwrap(),
+        Material { diffuse: [0.6, 0.35, 0.3], ..Material::default() },
+        Lights::default(),
+    )
+}
+
 /// `background = "transparent"`: alpha 0 where neither model nor ink is, 255 on the model,
 /// the silhouette ink's coverage (straight alpha, the ink's colour) on the ground beside the
 /// outline; the model itself painted exactly as on the silk (its silk, wash and water line).
 #[test]
 fn a_transparent_ground_keeps_the_model_and_its_inks_coverage() {
     let ctx = common::context();
-    let sphere = shapes::uv_sphere(Vec3::ZERO, 1.2, 48, 24);
-    let scene = common::one_mesh_scene(
-        shapes::mesh("sphere", &sphere, 0).unwrap(),
-        Material { diffuse: [0.6, 0.35, 0.3], ..Material::default() },
-        Lights::default(),
-    );
+    let scene = ground_sphere();
     let (w, h) = (400, 400);
     let mut silk = Style::gongbi();
     // 4 px at 1080 p is 1.5 px here: the outline's ink covers a quarter of the ground pixels
@@ -405,12 +410,7 @@ fn a_transparent_ground_keeps_the_model_and_its_inks_coverage() {
 fn the_host_ground_keeps_the_hosts_pixels_and_blends_the_ink_over_them() {
     use gongbi::reference::{linear_to_srgb8, srgb_to_linear};
     let ctx = common::context();
-    let sphere = shapes::uv_sphere(Vec3::ZERO, 1.2, 48, 24);
-    let scene = common::one_mesh_scene(
-        shapes::mesh("sphere", &sphere, 0).unwrap(),
-        Material { diffuse: [0.6, 0.35, 0.3], ..Material::default() },
-        Lights::default(),
-    );
+    let scene = ground_sphere();
     let (w, h) = (400, 400);
     let mut base = Style::gongbi();
     base.lines.silhouette.width = 4.0;

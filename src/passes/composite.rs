@@ -614,12 +614,11 @@ impl CompositePass {
         let host = variant.layers.host && variant.view == View::Final;
         if !variant.classified() {
             let pipeline = self.pipeline_of(variant);
-            if host {
-                draw_over(device, cmd, (target_view, extent), pipeline, (self.layout, set));
-            } else {
-                let target = (target_view, extent, None);
-                pipeline::draw_fullscreen(device, cmd, target, None, pipeline, (self.layout, set));
-            }
+            // A host ground blends over the host's pixels.
+            let contents =
+                if host { pipeline::Contents::Keep } else { pipeline::Contents::Discard };
+            let target = (target_view, extent, contents);
+            pipeline::draw_fullscreen(device, cmd, target, None, pipeline, (self.layout, set));
             return;
         }
         let layout = vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
@@ -710,7 +709,7 @@ impl CompositePass {
                 vk::ImageLayout::UNDEFINED,
                 vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             );
-            let painted = (ground.view, extent, None);
+            let painted = (ground.view, extent, pipeline::Contents::Discard);
             pipeline::draw_fullscreen(device, cmd, painted, None, silk, (self.layout, set));
             sync::image_barrier(
                 device,
@@ -813,36 +812,5 @@ impl CompositePass {
         if let Some(set) = &self.set {
             set.destroy(device);
         }
-    }
-}
-
-/// Records one full-screen triangle blended over the loaded contents of `view` (the host's
-/// image, in `COLOR_ATTACHMENT_OPTIMAL`).
-fn draw_over(
-    device: &ash::Device,
-    cmd: vk::CommandBuffer,
-    (view, extent): (vk::ImageView, vk::Extent2D),
-    pipeline: vk::Pipeline,
-    (layout, set): (vk::PipelineLayout, vk::DescriptorSet),
-) {
-    let attachment = vk::RenderingAttachmentInfo::default()
-        .image_view(view)
-        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::LOAD)
-        .store_op(vk::AttachmentStoreOp::STORE);
-    let rendering = vk::RenderingInfo::default()
-        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
-        .layer_count(1)
-        .color_attachments(std::slice::from_ref(&attachment));
-    let point = vk::PipelineBindPoint::GRAPHICS;
-    // SAFETY: a command buffer in the recording state; every handle is the caller's and lives
-    // until the frame completes.
-    unsafe {
-        device.cmd_begin_rendering(cmd, &rendering);
-        pipeline::set_viewport(device, cmd, extent);
-        device.cmd_bind_descriptor_sets(cmd, point, layout, 0, &[set], &[]);
-        device.cmd_bind_pipeline(cmd, point, pipeline);
-        device.cmd_draw(cmd, 3, 1, 0, 0);
-        device.cmd_end_rendering(cmd);
     }
 }

@@ -176,7 +176,7 @@ impl ShadingPass {
         pipeline::draw_fullscreen(
             device,
             cmd,
-            (self.shaded.view, extent, Some(background)),
+            (self.shaded.view, extent, pipeline::Contents::Clear(background)),
             Some((stencil, vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL)),
             pipeline,
             (self.layout, set),

@@ -296,7 +296,7 @@ pub(crate) fn camera(
     match file {
         Some(path) => {
             let limit = limits().max_image_bytes;
-            let text = gongbi::files::read_regular_text(path, limit, "LoadLimits::max_image_bytes")
+            let text = gongbi::files::read_regular_text(path, limit, gongbi::files::IMAGE_LIMIT)
                 .map_err(|e| format!("{}: cannot read camera file: {e}", path.display()))?;
             Camera::from_json(&text, path).map_err(|e| e.to_string())
         }
