@@ -32,6 +32,9 @@ layout(constant_id = 9) const int WATER_RADIUS = 3;
 // CLASS_GROUND only the model's or the ground's with no line within the ink's and the water
 // line's reach, where the ink and the exact distance are known to be none.
 layout(constant_id = 10) const uint CLASS = CLASS_ALL;
+// The frame has the host's depth (src/passes/host_depth.rs): where a pixel shows the host's
+// surface (a negative view depth), the ink of a line that lies behind that surface is hidden.
+layout(constant_id = 11) const bool HOST_DEPTH = false;
 
 // The stencil test that picks the class runs before the shader: a CPU driver skips the
 // shader for a block of pixels that all fail it.
@@ -90,8 +93,10 @@ struct Ink {
 
 // Each line type's coverage of this pixel from the distance d to the nearest pixel carrying
 // the line (coverage from distance, not a hard mask), with the width and colour of that
-// pixel's material.
-Ink ink_at(ivec2 pixel) {
+// pixel's material. `host`: the depth of the host's surface on this pixel (HOST_DEPTH; 0:
+// none), in front of which no line's ink shows unless the line lies within the depth test's
+// tolerance of it.
+Ink ink_at(ivec2 pixel, float host) {
     Ink ink;
     if (OBJECT_LINES) {
         // Drawn with the style's widths already (0 when off).
@@ -109,7 +114,12 @@ Ink ink_at(ivec2 pixel) {
     float concave_distance = 1e9;
     for (int dy = -INK_RADIUS; dy <= INK_RADIUS; ++dy) {
         for (int dx = -INK_RADIUS; dx <= INK_RADIUS; ++dx) {
-            uint bits = imageLoad(edges, clamp(pixel + ivec2(dx, dy), ivec2(0), last)).r;
+            ivec2 q = clamp(pixel + ivec2(dx, dy), ivec2(0), last);
+            uint bits = imageLoad(edges, q).r;
+            if (HOST_DEPTH && host > 0.0 && bits != 0u) {
+                float line_depth = imageLoad(gbuffer_view_depth, q).x;
+                bits = host > line_depth * (1.0 + frame.edge_params.z) ? bits : 0u;
+            }
             float d2 = float(dx * dx + dy * dy);
             uint m = bits >> EDGE_MATERIAL_SHIFT;
             bvec3 closer = bvec3((bits & EDGE_SILHOUETTE) != 0u && d2 < nearest.x,
@@ -248,7 +258,7 @@ void main() {
     if (VIEW == VIEW_FINAL || VIEW == VIEW_LINES) {
         Ink ink;
         if (CLASS == CLASS_ALL) {
-            ink = ink_at(pixel);
+            ink = ink_at(pixel, HOST_DEPTH ? max(-view_depth, 0.0) : 0.0);
         } else {
             // No line within reach: what ink_at gives a pixel whose window is empty.
             ink.coverage = vec3(0.0);

@@ -57,6 +57,13 @@ bool visible(ivec2 sample_pixel, float depth) {
                 continue;
             }
             float d = imageLoad(gbuffer_view_depth, q).x;
+            if (d < 0.0) {
+                // The host's surface (src/passes/host_depth.rs) at -d: it hides a line behind it.
+                if (-d >= depth * (1.0 - DEPTH_TOLERANCE)) {
+                    return true;
+                }
+                continue;
+            }
             if (!(d > 0.0) || isinf(d)) {
                 return true;
             }
@@ -94,6 +101,11 @@ void main() {
                                            : 1.0 / mix(in_line.x, in_line.y, t);
     ivec2 sample_pixel = clamp(ivec2(floor(nearest)), ivec2(0), ivec2(frame.extent) - 1);
     if (!visible(sample_pixel, depth)) {
+        discard;
+    }
+    // The ink's width over a pixel of the host's surface in front of the line is hidden.
+    float own = imageLoad(gbuffer_view_depth, ivec2(p)).x;
+    if (own < 0.0 && -own < depth * (1.0 - DEPTH_TOLERANCE)) {
         discard;
     }
     vec4 c = vec4(0.0);

@@ -37,7 +37,7 @@ layout(set = 0, binding = 4, std430) buffer Tiles {
 
 struct Texel {
     bool geometry;
-    float depth;     // linear view depth
+    float depth;     // linear view depth; negative: the host's surface at -depth, no model
     vec3 position;   // view space
     float n_dot_v;   // the sign of the mesh's own normal · view vector: ±1
     vec3 facet;      // unit facet normal
@@ -76,6 +76,18 @@ uint pair_edges(Texel p, Texel q, bool q_after_p) {
         return 0u;
     }
     if (!q.geometry) {
+        // A host surface at q (glsl/host_depth_in.frag) that is not clearly behind p (within
+        // the depth test's limit) hides the model there: the cut is the host's edge, not the
+        // model's, and draws no silhouette unless the style asks (lines.host_cuts).
+        if (q.depth < 0.0 && frame.host_cuts < 0.5) {
+            float host = -q.depth;
+            float near = min(p.depth, host);
+            float limit = PARALLEL ? frame.edge_params.z * near + 2.0 * frame.edge_params.w * p.grazing
+                                   : (frame.edge_params.z + 2.0 * frame.edge_params.w * p.grazing) * near;
+            if (host - p.depth <= limit) {
+                return 0u;
+            }
+        }
         return EDGE_SILHOUETTE;
     }
     bool nearer = p.depth < q.depth || (p.depth == q.depth && q_after_p);

@@ -204,7 +204,7 @@ struct FrameUniforms {
     float curvature_strength;
     float smoothed;        // 1: shade from the shading field's smoothed stream; 0: from the vertices' own
     float orthographic;    // 1: parallel rays along -z from the eye's plane; 0: perspective
-    float _pad2;
+    float host_cuts;       // 1: a host surface cutting in front of the model draws a silhouette (lines.host_cuts)
 };
 
 // Per material, in a uniform buffer bound with the material's textures.

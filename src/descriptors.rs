@@ -61,6 +61,8 @@ pub enum Resource {
     StorageImage(vk::ImageView),
     /// A sampled image in `SHADER_READ_ONLY_OPTIMAL` layout with its sampler.
     SampledImage(vk::ImageView, vk::Sampler),
+    /// A sampled depth view in `DEPTH_STENCIL_READ_ONLY_OPTIMAL` layout with its sampler.
+    SampledDepth(vk::ImageView, vk::Sampler),
 }
 
 /// Points the bindings of `set` at `resources` (binding number, resource).
@@ -87,6 +89,11 @@ pub fn write(device: &ash::Device, set: vk::DescriptorSet, resources: &[(u32, Re
                 image_view: *view,
                 image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             }],
+            Resource::SampledDepth(view, sampler) => [vk::DescriptorImageInfo {
+                sampler: *sampler,
+                image_view: *view,
+                image_layout: vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
+            }],
             Resource::UniformBuffer(_) | Resource::StorageBuffer(_) => {
                 [vk::DescriptorImageInfo::default()]
             }
@@ -107,7 +114,7 @@ pub fn write(device: &ash::Device, set: vk::DescriptorSet, resources: &[(u32, Re
                 Resource::StorageImage(_) => {
                     write.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i])
                 }
-                Resource::SampledImage(..) => write
+                Resource::SampledImage(..) | Resource::SampledDepth(..) => write
                     .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
                     .image_info(&images[i]),
             }

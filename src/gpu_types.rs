@@ -60,8 +60,9 @@ pub struct FrameUniforms {
     pub smoothed: f32,
     /// 1: the camera is orthographic (parallel rays along −z); 0: perspective.
     pub orthographic: f32,
-    /// Padding.
-    pub _pad: f32,
+    /// 1: where a host surface cuts in front of the model a silhouette is drawn along the cut
+    /// (`lines.host_cuts`); 0: none.
+    pub host_cuts: f32,
 }
 
 /// `MaterialStyle` of `glsl/shared.h`: how one material is painted (std430).

@@ -85,6 +85,7 @@
 //!     format: vk::Format::B8G8R8A8_SRGB,
 //!     layout_before: vk::ImageLayout::UNDEFINED,
 //!     layout_after: vk::ImageLayout::PRESENT_SRC_KHR,
+//!     depth: None, // or the host's depth buffer: gongbi's objects are tested against it
 //! };
 //! // Each frame, once the host's fence says frame k − 2 is done, with `host.cmd` recording:
 //! // SAFETY: a recording primary command buffer of the device, a live colour-attachment image,
@@ -102,6 +103,14 @@
 //! with [`Camera::from_matrices`] (Vulkan or y-up clip space, standard or reversed depth, a
 //! finite or infinite far plane). A mesh may be drawn at several places from one upload
 //! ([`scene::Mesh::instances`]).
+//!
+//! Drawn among a host's own geometry, gongbi's objects test against the host's depth buffer
+//! ([`Target::depth`], a [`HostDepth`]: `D32_SFLOAT`, `D24_UNORM_S8_UINT`,
+//! `D32_SFLOAT_S8_UINT` and the other depth formats the device can sample, standard or
+//! reversed depth), so that the host's geometry hides them, colour and ink alike, with no
+//! silhouette along the host's cut unless `lines.host_cuts`; gongbi writes its own depth back
+//! when asked ([`HostDepth::write`]). With `background = "host"` the host's pixels show where
+//! neither model nor ink is. [`passes::host_depth`] says what the image must be.
 //!
 //! Between frames the scene may change without rebuilding pipelines: meshes come and go
 //! ([`Renderer::add_mesh`], [`Renderer::remove_mesh`]), materials, lights and the style change,
@@ -174,7 +183,9 @@ pub use context::{Context, ContextDesc, HostVulkan};
 pub use error::{Error, Result};
 pub use files::LoadLimits;
 pub use model::load_model;
-pub use renderer::{FrameId, MeshId, Renderer, RendererDesc, Target, View};
+pub use renderer::{
+    FrameId, HostDepth, HostDepthValues, MeshId, Renderer, RendererDesc, Target, View,
+};
 pub use scene::Scene;
 pub use style::Style;
 

@@ -91,22 +91,35 @@ pub struct GraphicsDesc<'a> {
     pub dynamic_front_face: bool,
 }
 
-/// A pipeline's depth/stencil attachment: its format, whether depth is tested (and written),
-/// and the stencil test.
+/// A pipeline's depth/stencil attachment: its format, its depth test, and the stencil test.
 #[derive(Clone, Copy, Debug)]
 pub struct DepthStencil {
-    /// The attachment's format; a format with a stencil aspect is also the stencil attachment.
+    /// The attachment's format; a format with a stencil aspect is also the stencil attachment
+    /// unless `depth_only`.
     pub format: vk::Format,
-    /// Depth test (`LESS`) and write.
-    pub depth_test: bool,
+    /// The depth test.
+    pub depth_test: DepthTest,
     /// The stencil test, the same for both faces; `None`: off.
     pub stencil: Option<StencilTest>,
+    /// Only the depth aspect is attached, whatever the format (a host's depth view).
+    pub depth_only: bool,
+}
+
+/// A pipeline's depth test.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DepthTest {
+    /// No test, no write.
+    Off,
+    /// `LESS`, and write.
+    Less,
+    /// Always write (the fragment's own depth, `gl_FragDepth`).
+    Always,
 }
 
 impl DepthStencil {
     /// Depth test and write, no stencil.
     pub const fn depth(format: vk::Format) -> DepthStencil {
-        DepthStencil { format, depth_test: true, stencil: None }
+        DepthStencil { format, depth_test: DepthTest::Less, stencil: None, depth_only: false }
     }
 }
 
@@ -174,7 +187,7 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
         .line_width(1.0);
     let multisample = vk::PipelineMultisampleStateCreateInfo::default()
         .rasterization_samples(vk::SampleCountFlags::TYPE_1);
-    let depth_test = desc.depth.is_some_and(|d| d.depth_test);
+    let depth_test = desc.depth.map_or(DepthTest::Off, |d| d.depth_test);
     let stencil = desc.depth.and_then(|d| d.stencil);
     let stencil_op = stencil.map_or(vk::StencilOpState::default(), |s| vk::StencilOpState {
         fail_op: vk::StencilOp::KEEP,
@@ -186,9 +199,13 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
         reference: s.reference,
     });
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
-        .depth_test_enable(depth_test)
-        .depth_write_enable(depth_test)
-        .depth_compare_op(vk::CompareOp::LESS)
+        .depth_test_enable(depth_test != DepthTest::Off)
+        .depth_write_enable(depth_test != DepthTest::Off)
+        .depth_compare_op(if depth_test == DepthTest::Always {
+            vk::CompareOp::ALWAYS
+        } else {
+            vk::CompareOp::LESS
+        })
         .stencil_test_enable(stencil.is_some())
         .front(stencil_op)
         .back(stencil_op);
@@ -233,7 +250,11 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
         .color_attachment_formats(desc.color_formats)
         .depth_attachment_format(desc.depth.map_or(vk::Format::UNDEFINED, |d| d.format))
         .stencil_attachment_format(
-            desc.depth.map(|d| d.format).filter(|&f| has_stencil(f)).unwrap_or_default(),
+            desc.depth
+                .filter(|d| !d.depth_only)
+                .map(|d| d.format)
+                .filter(|&f| has_stencil(f))
+                .unwrap_or_default(),
         );
     let info = vk::GraphicsPipelineCreateInfo::default()
         .stages(&stages)

@@ -405,6 +405,8 @@ pub struct EdgeParams {
     /// The angle one pixel subtends vertically, radians (`2 tan(fov_y / 2) / height`); for an
     /// orthographic camera the pixel's height in world units (`view height / height`).
     pub pixel_angle: f32,
+    /// `lines.host_cuts`: a host surface cutting in front of the model draws a silhouette.
+    pub host_cuts: bool,
 }
 
 impl EdgeParams {
@@ -425,6 +427,7 @@ impl EdgeParams {
             concave_limit: limit(lines.concave_crease_deg),
             depth_threshold: lines.depth_threshold,
             pixel_angle: 2.0 * lens.half[1] / extent.height.max(1) as f32,
+            host_cuts: lines.host_cuts,
         }
     }
 }
@@ -477,6 +480,20 @@ fn pair_edges(p: &EdgeTexel, q: &EdgeTexel, q_after_p: bool, params: &EdgeParams
         return 0;
     }
     if !q.geometry {
+        // A host surface at q (a negative depth) not clearly behind p hides the model there:
+        // the cut draws no silhouette unless the style asks.
+        if q.depth < 0.0 && !params.host_cuts {
+            let host = -q.depth;
+            let near = p.depth.min(host);
+            let limit = if params.lens.orthographic {
+                params.depth_threshold * near + 2.0 * params.pixel_angle * p.grazing
+            } else {
+                (params.depth_threshold + 2.0 * params.pixel_angle * p.grazing) * near
+            };
+            if host - p.depth <= limit {
+                return 0;
+            }
+        }
         return EDGE_SILHOUETTE;
     }
     let nearer = p.depth < q.depth || (p.depth == q.depth && q_after_p);

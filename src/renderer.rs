@@ -52,6 +52,8 @@ use crate::passes::distance::{self, DistanceImages, DistancePass, Seeds};
 use crate::passes::edges::{self, EdgePass};
 use crate::passes::gbuffer::{self, GBuffer, GBufferPass};
 use crate::passes::ground::{self, GroundPass};
+pub use crate::passes::host_depth::HostDepth;
+use crate::passes::host_depth::{HostDepthMap, HostDepthPass};
 use crate::passes::shading::{self, ShadingPass};
 use crate::passes::FrameBuffers;
 use crate::reference::{f16_to_f32, srgb_to_linear, EdgeParams, ShadingInputs};
@@ -75,6 +77,21 @@ pub struct Target {
     pub layout_before: vk::ImageLayout,
     /// The layout the frame leaves it in.
     pub layout_after: vk::ImageLayout,
+    /// The host's depth buffer, which the frame's objects are tested against (`None`: only
+    /// their own); see [`crate::passes::host_depth`].
+    pub depth: Option<HostDepth>,
+}
+
+/// A host's depth buffer as values, for [`Renderer::render_with_depth`].
+#[derive(Clone, Copy, Debug)]
+pub struct HostDepthValues<'a> {
+    /// One depth a pixel, rows top to bottom, in the convention of `view_proj` (1 or 0 where
+    /// the host drew nothing: its far end).
+    pub values: &'a [f32],
+    /// The host's world → clip matrix ([`HostDepth::view_proj`]).
+    pub view_proj: Mat4,
+    /// Write gongbi's depth back ([`HostDepth::write`]).
+    pub write: bool,
 }
 
 /// How to create a [`Renderer`].
@@ -401,6 +418,9 @@ struct Offscreen {
     /// composite (see [`GroundCopy`]).
     ground: Image,
     readback: Buffer,
+    /// The host depth of [`Renderer::render_with_depth`] (`D32_SFLOAT`) and its upload and
+    /// readback buffer, made by its first call.
+    depth: Option<(Image, Buffer)>,
     pool: vk::CommandPool,
     cmd: vk::CommandBuffer,
     fence: vk::Fence,
@@ -438,6 +458,8 @@ pub struct Renderer {
     /// What the scene no longer uses, with the frame count when it was retired.
     retired: Vec<(u64, Retired)>,
     offscreen: Option<Offscreen>,
+    /// The host depth's pipelines and sets, made by the first frame with a host depth.
+    host_depth: Option<HostDepthPass>,
 }
 
 /// The composite pipeline a frame of `view` with `style` at `extent` needs, `per_material`
@@ -606,6 +628,7 @@ impl Renderer {
             next_mesh: 0,
             retired: Vec::new(),
             offscreen: None,
+            host_depth: None,
         };
         // On failure, Drop destroys whatever was made.
         let uniforms = ctx.create_buffer(
@@ -1243,6 +1266,7 @@ impl Renderer {
         let lens = camera.lens(aspect);
         u.tan_half_fov = lens.half;
         u.orthographic = f32::from(lens.orthographic);
+        u.host_cuts = f32::from(self.style.lines.host_cuts);
         for (j, light) in
             inputs.lights.iter().take(shared::MAX_DIRECTIONAL_LIGHTS as usize).enumerate()
         {
@@ -1306,6 +1330,34 @@ impl Renderer {
     /// texture factor by it (the style's overrides applied, clamped to [0, 1]), by material id.
     pub fn ambient_factors(&self) -> Vec<f32> {
         self.material_table().iter().map(|m| m.factors[0]).collect()
+    }
+
+    /// Checks the host's depth of a frame seen by `camera` and makes what drawing it needs
+    /// (once: the host depth's pipelines and sets, a write-back pipeline per format, the
+    /// composite that reads it); returns its depth map.
+    fn prepare_host_depth(&mut self, host: &HostDepth, camera: &Camera) -> Result<HostDepthMap> {
+        let aspect = self.extent.width as f32 / self.extent.height as f32;
+        let map = HostDepthMap::new(host.view_proj, camera, aspect)?;
+        if self.host_depth.is_none() {
+            let depth_format = self
+                .gbuffer
+                .as_ref()
+                .map(|g| g.images.depth.desc.format)
+                .ok_or_else(|| Error::invalid("renderer", "not fully created"))?;
+            self.host_depth =
+                Some(HostDepthPass::new(&self.ctx, self.frames_in_flight, depth_format)?);
+        }
+        if let Some(pass) = self.host_depth.as_mut() {
+            pass.prepare(&self.ctx, host)?;
+        }
+        let per_material = materials_differ(&self.style, self.materials());
+        let variant = self
+            .composite_variant(self.view, &self.style.clone(), self.extent, per_material)
+            .host_depth(true);
+        if let Some(composite) = self.composite.as_mut() {
+            composite.prepare(self.ctx.device(), variant)?;
+        }
+        Ok(map)
     }
 
     /// Records a whole frame into `cmd`, drawing into `target`, and returns its number;
@@ -1378,6 +1430,10 @@ impl Renderer {
                 format!("format {:?} differs from the renderer's {target_format:?}", target.format),
             ));
         }
+        let host_map = match &target.depth {
+            Some(host) => Some(self.prepare_host_depth(host, camera)?),
+            None => None,
+        };
         let frame_id = FrameId(self.next_frame);
         // Frames up to this one − N are done (the caller's contract): what they alone read
         // can go, and this frame's query slot is free.
@@ -1447,7 +1503,25 @@ impl Renderer {
         // Only when the size or the silk changed: not part of a frame's timings.
         ground.record(device, cmd, &frame);
         timestamp(0);
-        gbuffer.record(device, cmd, self.scene.as_ref().map(|s| &s.gpu));
+        // The host's depth is drawn in first, and written back after, inside the G-buffer's
+        // time.
+        let host = match (&target.depth, &self.host_depth, host_map) {
+            (Some(host), Some(pass), Some(map)) => {
+                let slot = (frame_id.0 % u64::from(self.frames_in_flight)) as usize;
+                let view_depth = gbuffer.images.view_depth.view;
+                Some((host, pass, pass.begin(device, cmd, host, slot, view_depth, map)))
+            }
+            _ => None,
+        };
+        gbuffer.record(
+            device,
+            cmd,
+            self.scene.as_ref().map(|s| &s.gpu),
+            host.as_ref().map(|h| &h.2),
+        );
+        if let Some((host, pass, import)) = &host {
+            pass.finish(device, cmd, host, import, self.extent);
+        }
         timestamp(1);
         // The slots up to the last lit one are summed: a light of zero intensity (and a slot
         // past the frame's) adds nothing.
@@ -1487,7 +1561,9 @@ impl Renderer {
             target.layout_before,
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
-        let variant = self.composite_variant(self.view, &self.style, self.extent, per_material);
+        let variant = self
+            .composite_variant(self.view, &self.style, self.extent, per_material)
+            .host_depth(target.depth.is_some());
         // The composite's classes are part of its time.
         if variant.classified() {
             classes.record(device, cmd, edges, variant.reach());
@@ -1516,7 +1592,7 @@ impl Renderer {
     /// with `target_format = R8G8B8A8_SRGB`. Keeps its target between calls of the same size.
     /// With [`crate::style::Background::Host`] the frame is painted over transparent black.
     pub fn render(&mut self, camera: &Camera) -> Result<image::RgbaImage> {
-        self.render_onto(camera, None)
+        self.render_onto(camera, None, None).map(|(image, _)| image)
     }
 
     /// [`Renderer::render`] over `under` (8-bit sRGB RGBA of the renderer's size), as a host's
@@ -1540,15 +1616,52 @@ impl Renderer {
                 ),
             ));
         }
-        self.render_onto(camera, Some(under))
+        self.render_onto(camera, Some(under), None).map(|(image, _)| image)
     }
 
-    /// [`Renderer::render`] onto `under`, or for a host ground onto transparent black.
+    /// [`Renderer::render_over`] (or [`Renderer::render`] where `under` is `None`) in a host's
+    /// frame with its depth buffer: `depth` is tested against as a host's [`HostDepth`] would
+    /// be (its image is `D32_SFLOAT`). Returns the frame and the depth buffer after it: the
+    /// host's, with gongbi's own written back where its objects show if `depth.write`.
+    ///
+    /// Errors: [`Error::Invalid`] when `under` or `depth.values` is not the renderer's size,
+    /// or for what [`Renderer::record`] refuses of a host depth; those of `render`.
+    pub fn render_with_depth(
+        &mut self,
+        camera: &Camera,
+        under: Option<&image::RgbaImage>,
+        depth: &HostDepthValues<'_>,
+    ) -> Result<(image::RgbaImage, Vec<f32>)> {
+        let vk::Extent2D { width, height } = self.extent;
+        if depth.values.len() != width as usize * height as usize {
+            return Err(Error::invalid(
+                "render_with_depth",
+                format!("{} depth values for a {width}x{height} renderer", depth.values.len()),
+            ));
+        }
+        if let Some(under) = under {
+            if under.dimensions() != (width, height) {
+                return Err(Error::invalid(
+                    "render_with_depth",
+                    format!(
+                        "a {}x{} image under a {width}x{height} renderer",
+                        under.width(),
+                        under.height()
+                    ),
+                ));
+            }
+        }
+        self.render_onto(camera, under, Some(depth))
+    }
+
+    /// [`Renderer::render`] onto `under`, or for a host ground onto transparent black, with the
+    /// host's `depth` if given; returns the frame and the depth after it (empty without).
     fn render_onto(
         &mut self,
         camera: &Camera,
         under: Option<&image::RgbaImage>,
-    ) -> Result<image::RgbaImage> {
+        depth: Option<&HostDepthValues<'_>>,
+    ) -> Result<(image::RgbaImage, Vec<f32>)> {
         let format = self.composite.as_ref().map(|c| c.target_format);
         if format != Some(vk::Format::R8G8B8A8_SRGB) {
             return Err(Error::invalid("renderer", "render() needs target_format R8G8B8A8_SRGB"));
@@ -1560,7 +1673,20 @@ impl Renderer {
                 composite.forget_ground();
             }
         }
+        if let (Some(_), Some(offscreen)) = (depth, self.offscreen.as_mut()) {
+            if offscreen.depth.is_none() {
+                offscreen.depth = Some(create_offscreen_depth(&self.ctx, self.extent)?);
+            }
+        }
         let host = self.style.background == crate::style::Background::Host;
+        if let (Some(values), Some((_, buffer))) =
+            (depth, self.offscreen.as_mut().and_then(|o| o.depth.as_mut()))
+        {
+            let mapped = buffer.mapped_mut();
+            let mapped =
+                mapped.ok_or_else(|| Error::unsupported("host-visible readback memory"))?;
+            mapped.copy_from_slice(slice_bytes(values.values));
+        }
         if let (Some(under), Some(offscreen)) = (under, self.offscreen.as_mut()) {
             let mapped = offscreen.readback.mapped_mut();
             let mapped =
@@ -1578,6 +1704,18 @@ impl Renderer {
             offscreen.fence,
         );
         let ground = GroundCopy { image: offscreen.ground.raw, view: offscreen.ground.view };
+        let host_depth = depth.zip(offscreen.depth.as_ref()).map(|(values, (image, buffer))| {
+            let host = HostDepth {
+                image: image.raw,
+                view: image.view,
+                format: vk::Format::D32_SFLOAT,
+                layout_before: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                layout_after: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                view_proj: values.view_proj,
+                write: values.write,
+            };
+            (host, buffer.raw)
+        });
         let ctx = self.ctx.clone();
         let device = ctx.device();
         let vk::Extent2D { width, height } = self.extent;
@@ -1592,6 +1730,7 @@ impl Renderer {
                 vk::ImageLayout::UNDEFINED
             },
             layout_after: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            depth: host_depth.map(|(host, _)| host),
         };
         // SAFETY: our own command buffer, fence and images; the fence wait below makes the
         // command buffer idle before it is reset next time, and makes every frame recorded
@@ -1634,7 +1773,35 @@ impl Renderer {
                 // Its reads finish before the frame's readback copy overwrites the buffer.
                 sync::memory_barrier(device, cmd, Access::TRANSFER_READ, Access::TRANSFER_WRITE);
             }
+            let depth_layers = vk::ImageSubresourceLayers::default()
+                .aspect_mask(vk::ImageAspectFlags::DEPTH)
+                .layer_count(1);
+            let depth_region = vk::BufferImageCopy::default()
+                .image_subresource(depth_layers)
+                .image_extent(vk::Extent3D { width, height, depth: 1 });
+            if let Some((host, buffer)) = host_depth {
+                // The host's depth: the values the host's writes to the buffer made visible.
+                let range = crate::memory::full_range(vk::ImageAspectFlags::DEPTH);
+                sync::image_barrier(
+                    device,
+                    cmd,
+                    host.image,
+                    range,
+                    Access::TRANSFER_READ,
+                    Access::TRANSFER_WRITE,
+                    vk::ImageLayout::UNDEFINED,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                );
+                let layout = vk::ImageLayout::TRANSFER_DST_OPTIMAL;
+                device.cmd_copy_buffer_to_image(cmd, buffer, host.image, layout, &[depth_region]);
+                // Its reads finish before the readback copy overwrites the buffer.
+                sync::memory_barrier(device, cmd, Access::TRANSFER_READ, Access::TRANSFER_WRITE);
+            }
             let recorded = self.record_into(cmd, &target, camera, Some(ground));
+            if let (true, Some((host, buffer))) = (recorded.is_ok(), host_depth) {
+                let layout = vk::ImageLayout::TRANSFER_SRC_OPTIMAL;
+                device.cmd_copy_image_to_buffer(cmd, host.image, layout, buffer, &[depth_region]);
+            }
             if recorded.is_ok() {
                 let region = vk::BufferImageCopy::default()
                     .image_subresource(
@@ -1666,8 +1833,20 @@ impl Renderer {
             .and_then(|o| o.readback.mapped())
             .map(|m| m.to_vec())
             .unwrap_or_default();
-        image::RgbaImage::from_raw(width, height, bytes)
-            .ok_or_else(|| Error::unsupported("host-visible readback memory"))
+        let depth_after = match (depth, self.offscreen.as_ref().and_then(|o| o.depth.as_ref())) {
+            (Some(_), Some((_, buffer))) => buffer
+                .mapped()
+                .map(|m| {
+                    m.chunks_exact(4)
+                        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                        .collect()
+                })
+                .unwrap_or_default(),
+            _ => Vec::new(),
+        };
+        let image = image::RgbaImage::from_raw(width, height, bytes)
+            .ok_or_else(|| Error::unsupported("host-visible readback memory"))?;
+        Ok((image, depth_after))
     }
 
     /// GPU time per pass of the last recorded frame, waiting for its timestamps (so the frame
@@ -1944,6 +2123,9 @@ impl Drop for Renderer {
         if let Some(offscreen) = self.offscreen.take() {
             destroy_offscreen(&ctx, offscreen);
         }
+        if let Some(pass) = self.host_depth.take() {
+            pass.destroy(&ctx);
+        }
         if let Some(scene) = self.scene.take() {
             scene.gpu.destroy(&ctx);
             if let Some(records) = scene.contours {
@@ -2205,7 +2387,9 @@ fn create_offscreen(ctx: &Context, extent: vk::Extent2D) -> Result<Offscreen> {
             }
         });
         match made {
-            Ok((pool, cmd, fence)) => Ok(Offscreen { target, ground, readback, pool, cmd, fence }),
+            Ok((pool, cmd, fence)) => {
+                Ok(Offscreen { target, ground, readback, depth: None, pool, cmd, fence })
+            }
             Err(result) => {
                 ctx.destroy_buffer(readback);
                 ctx.destroy_image(target);
@@ -2223,6 +2407,36 @@ fn destroy_offscreen(ctx: &Context, offscreen: Offscreen) {
         ctx.device().destroy_command_pool(offscreen.pool, None);
     }
     ctx.destroy_buffer(offscreen.readback);
+    if let Some((image, buffer)) = offscreen.depth {
+        ctx.destroy_image(image);
+        ctx.destroy_buffer(buffer);
+    }
     ctx.destroy_image(offscreen.target);
     ctx.destroy_image(offscreen.ground);
+}
+
+/// The host depth of [`Renderer::render_with_depth`] (`D32_SFLOAT`, sampled, an attachment, a
+/// copy's source and destination) and its upload and readback buffer.
+fn create_offscreen_depth(ctx: &Context, extent: vk::Extent2D) -> Result<(Image, Buffer)> {
+    let format = vk::Format::D32_SFLOAT;
+    let usage = vk::ImageUsageFlags::SAMPLED
+        | vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+        | vk::ImageUsageFlags::TRANSFER_SRC
+        | vk::ImageUsageFlags::TRANSFER_DST;
+    let features = vk::FormatFeatureFlags::SAMPLED_IMAGE
+        | vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT
+        | vk::FormatFeatureFlags::TRANSFER_SRC
+        | vk::FormatFeatureFlags::TRANSFER_DST;
+    ctx.require_format(format, features, "the offscreen host depth")?;
+    let desc = ImageDesc::new_2d(format, extent).usage(usage).aspect(vk::ImageAspectFlags::DEPTH);
+    let image = ctx.create_image("offscreen host depth", desc)?;
+    let size = extent.width as u64 * extent.height as u64 * 4;
+    let usage = vk::BufferUsageFlags::TRANSFER_DST | vk::BufferUsageFlags::TRANSFER_SRC;
+    match ctx.create_buffer("offscreen host depth", size, usage, MemoryLocation::GpuToCpu) {
+        Ok(buffer) => Ok((image, buffer)),
+        Err(e) => {
+            ctx.destroy_image(image);
+            Err(e)
+        }
+    }
 }

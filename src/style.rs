@@ -206,6 +206,11 @@ pub struct Lines {
     /// do not.
     #[serde(default)]
     pub taper: f32,
+    /// Where a surface of the host's depth buffer ([`crate::renderer::HostDepth`]) cuts in
+    /// front of the model, draw a silhouette along the cut. Default false: the host's surface
+    /// hides the model there, and the cut is the host's edge, not the model's.
+    #[serde(default)]
+    pub host_cuts: bool,
 }
 
 impl Default for Lines {
@@ -222,6 +227,7 @@ impl Default for Lines {
             concave_crease_deg: 75.0,
             depth_threshold: 0.02,
             taper: 0.0,
+            host_cuts: false,
         }
     }
 }

@@ -82,6 +82,7 @@ impl Frame {
             format: self.format,
             layout_before: vk::ImageLayout::UNDEFINED,
             layout_after,
+            depth: None,
         }
     }
 }

@@ -77,6 +77,11 @@ impl Access {
         stage: vk::PipelineStageFlags2::FRAGMENT_SHADER,
         access: vk::AccessFlags2::SHADER_STORAGE_READ,
     };
+    /// A sampled read in a fragment shader.
+    pub const FRAGMENT_SAMPLED_READ: Access = Access {
+        stage: vk::PipelineStageFlags2::FRAGMENT_SHADER,
+        access: vk::AccessFlags2::SHADER_SAMPLED_READ,
+    };
     /// A sampled read in any shader (textures).
     pub const ANY_SHADER_READ: Access = Access {
         stage: vk::PipelineStageFlags2::ALL_COMMANDS,

@@ -227,6 +227,9 @@ pub struct Variant {
     class: Class,
     /// Drawn in classes where it can be.
     classes: bool,
+    /// The frame has the host's depth ([`crate::renderer::HostDepth`]): the screen-space ink
+    /// is hidden on the pixels where the host's surface lies in front of its line.
+    host_depth: bool,
 }
 
 impl Variant {
@@ -246,6 +249,7 @@ impl Variant {
             water_radius: 1,
             class: Class::All,
             classes: true,
+            host_depth: false,
         }
     }
 
@@ -278,6 +282,13 @@ impl Variant {
             (self.view == View::Final && self.layers.water_line) || self.view == View::Distance;
         let water_radius = if used { radius.clamp(1, shared::MAX_WATER_RADIUS) } else { 1 };
         Variant { water_radius, ..self }
+    }
+
+    /// The same, for a frame with the host's depth (`host_depth`): only the screen-space ink
+    /// of the final and lines views reads it.
+    pub fn host_depth(self, host_depth: bool) -> Variant {
+        let inked = matches!(self.view, View::Final | View::Lines) && !self.object_lines;
+        Variant { host_depth: host_depth && inked, ..self }
     }
 
     /// The same, reading each pixel's material's entry of the material table (the materials
@@ -462,7 +473,8 @@ impl CompositePass {
                     color_formats: &[target_format],
                     depth: Some(pipeline::DepthStencil {
                         format: pass.depth_format,
-                        depth_test: false,
+                        depth_test: pipeline::DepthTest::Off,
+                        depth_only: false,
                         stencil: Some(pipeline::StencilTest {
                             compare_mask: 0,
                             write_mask: shared::STENCIL_NEAR,
@@ -526,6 +538,7 @@ impl CompositePass {
             vk::Bool32::from(variant.per_material),
             variant.water_radius,
             variant.class.shader_value(),
+            vk::Bool32::from(variant.host_depth),
         ];
         let entries: Vec<_> = (0..constants.len() as u32)
             .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
@@ -546,7 +559,8 @@ impl CompositePass {
                         crate::passes::classes::stencil_of(variant.class);
                     pipeline::DepthStencil {
                         format: self.depth_format,
-                        depth_test: false,
+                        depth_test: pipeline::DepthTest::Off,
+                        depth_only: false,
                         stencil: Some(pipeline::StencilTest {
                             compare_mask,
                             write_mask: 0,

@@ -212,9 +212,17 @@ impl GBufferPass {
         destroy_images(ctx, std::mem::replace(&mut self.images, images));
     }
 
-    /// Records the pass: transitions the images to attachments, draws every mesh, and leaves
-    /// the colour images in `GENERAL` for the compute and fragment reads that follow.
-    pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, scene: Option<&GpuScene>) {
+    /// Records the pass: transitions the images to attachments, draws the host's depth in
+    /// first where the frame has one (`import`: [`crate::passes::host_depth`]), draws every
+    /// mesh, and leaves the colour images in `GENERAL` for the compute and fragment reads that
+    /// follow.
+    pub fn record(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        scene: Option<&GpuScene>,
+        import: Option<&crate::passes::host_depth::Import>,
+    ) {
         let extent = self.images.shading.desc.extent;
         // The previous frame's readers (shading, composite, readback copies) must finish before
         // the images are overwritten; their old contents are discarded.
@@ -277,6 +285,10 @@ impl GBufferPass {
         // and lives until the frame completes (owners wait for the device before destroying).
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
+            if let Some(import) = import {
+                pipeline::set_viewport(device, cmd, extent);
+                import.record(device, cmd);
+            }
             if let Some(scene) = scene {
                 pipeline::set_viewport(device, cmd, extent);
                 device.cmd_bind_descriptor_sets(
@@ -536,7 +548,8 @@ fn create_pipeline(
             color_formats: &COLOR_FORMATS,
             depth: Some(pipeline::DepthStencil {
                 format: depth_format,
-                depth_test: true,
+                depth_test: pipeline::DepthTest::Less,
+                depth_only: false,
                 stencil: Some(pipeline::StencilTest {
                     compare_mask: 0,
                     write_mask: STENCIL_GEOMETRY,

@@ -16,6 +16,7 @@ pub mod distance;
 pub mod edges;
 pub mod gbuffer;
 pub mod ground;
+pub mod host_depth;
 pub mod shading;
 
 /// The buffers every frame's passes read besides their images: the frame uniforms

@@ -232,7 +232,8 @@ fn create_pipeline(
             color_formats: &[SHADED_FORMAT],
             depth: Some(pipeline::DepthStencil {
                 format: depth_format,
-                depth_test: false,
+                depth_test: pipeline::DepthTest::Off,
+                depth_only: false,
                 stencil: Some(pipeline::StencilTest {
                     compare_mask: STENCIL_GEOMETRY,
                     write_mask: 0,
