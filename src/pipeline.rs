@@ -78,6 +78,7 @@ pub struct GraphicsDesc<'a> {
     pub depth: Option<DepthStencil>,
     /// Write the colour attachments (false: the pipeline writes only depth or stencil).
     pub write_color: bool,
+
     /// Blend the colour attachments with `MAX` (each channel keeps the larger value) instead
     /// of writing them.
     pub blend_max: bool,

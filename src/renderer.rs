@@ -10,7 +10,9 @@
 //!
 //! - per frame: the timestamp queries (a pool of N × 7, frame k in slot k mod N), read without
 //!   waiting by [`Renderer::timings_of`]; the frame uniforms, which travel inside the frame's
-//!   command buffer (`vkCmdUpdateBuffer`), and the materials' push constants;
+//!   command buffer (`vkCmdUpdateBuffer`), and the materials' push constants; the descriptor
+//!   set that points at the host's depth buffer ([`Target::depth`]), rewritten each frame, so
+//!   that a host may hand a different depth image each frame;
 //! - shared: the G-buffer, shading and edge images and their descriptor sets. Each frame's first
 //!   barriers wait for the previous frame's reads of them, so the GPU runs the passes of
 //!   successive frames one after another — on one queue it would anyway — while the CPU records
@@ -1369,13 +1371,23 @@ impl Renderer {
     /// slot is reset from the host here (`vkResetQueryPool`), so a read of this frame never
     /// sees an older frame's times. The commands leave `target` in `target.layout_after`, its
     /// writes made available to any later command (`ALL_COMMANDS`, memory read and write), so
-    /// the host may record its own work on the image right after.
+    /// the host may record its own work on the image right after; the host's depth the same
+    /// way, in its `layout_after`.
+    ///
+    /// The first frame with a host depth builds the pipelines it needs (once, and once per new
+    /// depth format with write-back). Errors besides the target's: a host depth of an unknown
+    /// format, with `layout_before` `UNDEFINED`, that the device cannot sample (or write back
+    /// into), or whose `view_proj` is not the camera's view ([`Error::Invalid`] or
+    /// [`Error::Unsupported`], one line).
     ///
     /// # Safety
     /// - `cmd` is a primary command buffer of this renderer's device, in the recording state,
     ///   outside a render pass, for a queue of [`Context::queue_family`];
     /// - `target.image`/`target.view` are a live 2D colour image and view of this device with
     ///   `COLOR_ATTACHMENT` usage, in `target.layout_before` when the commands execute;
+    /// - `target.depth`, if any, is a live depth image and depth-aspect view of this device of
+    ///   the renderer's size, as [`crate::passes::host_depth`] describes, in its
+    ///   `layout_before` when the commands execute;
     /// - the frame recorded [`Renderer::frames_in_flight`] frames before this one (if any)
     ///   has finished executing on the device;
     /// - the command buffer is submitted (or reset) before [`Renderer::resize`] is called or
@@ -1509,7 +1521,17 @@ impl Renderer {
             (Some(host), Some(pass), Some(map)) => {
                 let slot = (frame_id.0 % u64::from(self.frames_in_flight)) as usize;
                 let view_depth = gbuffer.images.view_depth.view;
-                Some((host, pass, pass.begin(device, cmd, host, slot, view_depth, map)))
+                let clip_from_world =
+                    Mat4::from_cols_array_2d(&frame.proj) * Mat4::from_cols_array_2d(&frame.view);
+                let area = match self.scene.as_ref() {
+                    Some(s) => crate::passes::host_depth::area(
+                        clip_from_world,
+                        crate::camera::corners(&s.bounds),
+                        self.extent,
+                    ),
+                    None => vk::Rect2D::default(),
+                };
+                Some((host, pass, pass.begin(device, cmd, host, slot, view_depth, (map, area))))
             }
             _ => None,
         };

@@ -106,8 +106,12 @@ fn the_hosts_surface_hides_the_models_colour_and_ink() {
                     "{method:?}: pixel ({x}, {}) behind the wall",
                     i as u32 / W
                 );
-                assert!(g.surface[i][0] < 0.0, "{method:?}: the G-buffer marks the host's surface");
-                hidden += usize::from(sphere > 0.0);
+                if sphere > 0.0 {
+                    // (Within the scene's screen rectangle the G-buffer knows the host's
+                    // surface; beyond it no pass looks.)
+                    assert!(g.surface[i][0] < 0.0, "{method:?}: the G-buffer marks the host's");
+                    hidden += 1;
+                }
             } else if x < W / 2 && sphere > 0.0 && sphere < wall_depth * 0.99 {
                 // The cap in front of the wall is the model's.
                 assert_eq!(g.surface[i][0], sphere, "{method:?}: the cap's depth");

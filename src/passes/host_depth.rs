@@ -11,7 +11,9 @@
 //! `lines.host_cuts`); the composite hides the screen-space ink, and the contour pass the
 //! object-space ink, on the pixels where the host's surface lies in front of the line. The
 //! write-back ([`HostDepth::write`]) is one more full-screen draw, into the host's depth, after
-//! the G-buffer pass, timed with it.
+//! the G-buffer pass, timed with it. Both draw only the scene's screen rectangle and a margin
+//! ([`area`]): no pass reads the host's depth farther from the model, and on a CPU driver a
+//! full-screen draw that writes its own depth costs as much as the G-buffer's rasterisation.
 //!
 //! What the host's image must be:
 //! - a 2D depth image of the renderer's size, of any depth format the device can sample
@@ -139,8 +141,10 @@ impl HostDepthMap {
     pub fn view_depth_of(&self, d: f32) -> Option<f32> {
         let [a, b, c, dd] = self.host;
         let z = (b - d * dd) / (d * c - a);
-        let empty =
-            (d - self.host_far[0]) * self.host_far[1] >= 0.0 || z >= 0.0 || z.is_nan() || z.is_infinite();
+        let empty = (d - self.host_far[0]) * self.host_far[1] >= 0.0
+            || z >= 0.0
+            || z.is_nan()
+            || z.is_infinite();
         (!empty).then_some(-z)
     }
 }
@@ -180,6 +184,9 @@ pub struct Import {
     pub set: vk::DescriptorSet,
     /// The push constants.
     pub map: HostDepthMap,
+    /// The pixels read in and written back: the scene's screen rectangle and a margin (no pass
+    /// reads the host's depth farther from the model).
+    pub area: vk::Rect2D,
 }
 
 impl Import {
@@ -204,8 +211,46 @@ impl Import {
                 0,
                 bytes_of(&self.map),
             );
+            device.cmd_set_scissor(cmd, 0, &[self.area]);
             device.cmd_draw(cmd, 3, 1, 0, 0);
         }
+    }
+}
+
+/// How far beyond the scene's projected bounds the passes read the host's depth, in pixels:
+/// the ink's window and half the widest line, the contour pass's 3 × 3 test, with room.
+pub const AREA_MARGIN: i32 = crate::shaders::shared::MAX_INK_RADIUS as i32 + 6;
+
+/// The pixels of an `extent` frame within [`AREA_MARGIN`] of the projection (by `clip_from_world`)
+/// of `corners` (a box's, world space): the whole frame where a corner lies behind the eye's
+/// plane.
+pub fn area(
+    clip_from_world: Mat4,
+    corners: impl IntoIterator<Item = glam::Vec3>,
+    extent: vk::Extent2D,
+) -> vk::Rect2D {
+    let whole = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+    let (mut low, mut high) = (glam::Vec2::splat(f32::MAX), glam::Vec2::splat(f32::MIN));
+    for corner in corners {
+        let clip = clip_from_world * corner.extend(1.0);
+        if !clip.is_finite() || clip.w <= 0.0 {
+            return whole;
+        }
+        let ndc = glam::Vec2::new(clip.x, clip.y) / clip.w;
+        low = low.min(ndc);
+        high = high.max(ndc);
+    }
+    let size = glam::Vec2::new(extent.width as f32, extent.height as f32);
+    let to_pixel = |ndc: glam::Vec2| (ndc * 0.5 + 0.5) * size;
+    let (first, last) = (to_pixel(low), to_pixel(high));
+    let clamp = |v: f32, max: u32| (v as i64).clamp(0, i64::from(max)) as i32;
+    let x0 = clamp(first.x.floor() - AREA_MARGIN as f32, extent.width);
+    let y0 = clamp(first.y.floor() - AREA_MARGIN as f32, extent.height);
+    let x1 = clamp(last.x.ceil() + AREA_MARGIN as f32, extent.width);
+    let y1 = clamp(last.y.ceil() + AREA_MARGIN as f32, extent.height);
+    vk::Rect2D {
+        offset: vk::Offset2D { x: x0, y: y0 },
+        extent: vk::Extent2D { width: (x1 - x0).max(0) as u32, height: (y1 - y0).max(0) as u32 },
     }
 }
 
@@ -331,7 +376,7 @@ impl HostDepthPass {
         host: &HostDepth,
         slot: usize,
         view_depth: vk::ImageView,
-        map: HostDepthMap,
+        (map, area): (HostDepthMap, vk::Rect2D),
     ) -> Import {
         let set = self.sets[slot % self.sets.len()];
         // The slot's previous frame has finished (the caller's contract), so its set is free;
@@ -354,7 +399,7 @@ impl HostDepthPass {
             host.layout_before,
             vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
         );
-        Import { pipeline: self.import, layout: self.layout, set, map }
+        Import { pipeline: self.import, layout: self.layout, set, map, area }
     }
 
     /// After the G-buffer pass: writes gongbi's depth back where [`HostDepth::write`] asks
@@ -418,6 +463,7 @@ impl HostDepthPass {
                 0,
                 bytes_of(&import.map),
             );
+            device.cmd_set_scissor(cmd, 0, &[import.area]);
             device.cmd_draw(cmd, 3, 1, 0, 0);
             device.cmd_end_rendering(cmd);
         }
@@ -516,6 +562,31 @@ mod tests {
         }
         let map = HostDepthMap::new(reversed, &camera, aspect).unwrap();
         assert_eq!(map.host_far[1], -1.0);
+    }
+
+    #[test]
+    fn the_area_is_the_boxs_screen_rectangle_and_a_margin() {
+        let camera = camera();
+        let extent = vk::Extent2D { width: 300, height: 200 };
+        let clip = camera.proj(1.5) * camera.view();
+        let corners = |half: f32| {
+            (0..8).map(move |i| {
+                let pick = |bit: i32| if i & bit == 0 { -half } else { half };
+                glam::Vec3::new(pick(1), pick(2), pick(4))
+            })
+        };
+        let rect = area(clip, corners(0.5), extent);
+        // A box 1 wide at distance 4.5 to 5.5: at most ~0.62 of the 200-pixel height.
+        assert!(rect.offset.x > 50 && rect.offset.y > 20, "{rect:?}");
+        assert!(rect.extent.width < 200 && rect.extent.height < 150, "{rect:?}");
+        let centre = (
+            rect.offset.x + rect.extent.width as i32 / 2,
+            rect.offset.y + rect.extent.height as i32 / 2,
+        );
+        assert!((centre.0 - 150).abs() <= 1 && (centre.1 - 100).abs() <= 1, "{rect:?}");
+        // A box around the eye: the whole frame.
+        let whole = area(clip, corners(6.0), extent);
+        assert_eq!((whole.offset.x, whole.offset.y, whole.extent), (0, 0, extent));
     }
 
     #[test]

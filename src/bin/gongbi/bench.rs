@@ -72,15 +72,25 @@ pub fn baseline(
     result.map(|()| stat(times))
 }
 
-/// Renders `frames` frames after a warm-up and collects their timestamps.
-pub fn run(renderer: &mut Renderer, camera: &Camera, frames: usize) -> Result<Report, String> {
+/// Renders `frames` frames after a warm-up and collects their timestamps; with `host_depth`,
+/// each frame in a host's frame with that depth buffer ([`Renderer::render_with_depth`]).
+pub fn run(
+    renderer: &mut Renderer,
+    camera: &Camera,
+    frames: usize,
+    host_depth: Option<&gongbi::HostDepthValues<'_>>,
+) -> Result<Report, String> {
     let frames = frames.max(1);
     let mut timings: Vec<PassTimings> = Vec::with_capacity(frames);
     let mut cpu = Vec::with_capacity(frames);
     let show_progress = std::io::IsTerminal::is_terminal(&std::io::stderr());
     for i in 0..WARM_UP_FRAMES + frames {
         let start = std::time::Instant::now();
-        renderer.render(camera).map_err(|e| e.to_string())?;
+        match host_depth {
+            Some(depth) => renderer.render_with_depth(camera, None, depth).map(|_| ()),
+            None => renderer.render(camera).map(|_| ()),
+        }
+        .map_err(|e| e.to_string())?;
         let elapsed = start.elapsed().as_secs_f64() * 1e3;
         let timing = renderer.timings().map_err(|e| e.to_string())?;
         let timing = timing.ok_or("the device's queue has no timestamps")?;

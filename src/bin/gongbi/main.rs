@@ -153,6 +153,11 @@ struct BenchArgs {
     /// picture): to measure what the classes save.
     #[arg(long)]
     no_classes: bool,
+    /// Render each frame in a host's frame with a depth buffer of its own (`D32_SFLOAT`, empty:
+    /// the far end everywhere, gongbi's depth written back): to measure what the host's depth
+    /// costs (the same picture).
+    #[arg(long)]
+    host_depth: bool,
 }
 
 #[derive(clap::Args)]
@@ -374,7 +379,15 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
     if args.no_classes {
         renderer.set_composite_classes(false).map_err(|e| e.to_string())?;
     }
-    let report = bench::run(&mut renderer, &camera, args.frames)?;
+    let aspect = args.width as f32 / args.height as f32;
+    let empty = vec![1.0f32; args.width as usize * args.height as usize];
+    let host_depth = gongbi::HostDepthValues {
+        values: &empty,
+        view_proj: camera.proj(aspect) * camera.view(),
+        write: true,
+    };
+    let host_depth = args.host_depth.then_some(&host_depth);
+    let report = bench::run(&mut renderer, &camera, args.frames, host_depth)?;
     let extent = vk::Extent2D { width: args.width, height: args.height };
     let baseline = bench::baseline(&ctx, &scene, extent, &camera, args.frames)?;
     let device = &ctx.info().name;
@@ -416,6 +429,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
             report.passes.iter().map(|(name, _)| *name).filter(|name| skipped(name)).collect();
         let json = serde_json::json!({
             "device": device,
+            "host_depth": args.host_depth,
             "width": args.width,
             "height": args.height,
             "triangles": triangles,
