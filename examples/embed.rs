@@ -657,6 +657,9 @@ pub struct DepthFrame {
     pub before: image::RgbaImage,
     /// The host's depth before gongbi.
     pub depth_before: Vec<f32>,
+    /// The depth after gongbi, before the host's plate: gongbi's written back where its
+    /// objects show.
+    pub depth_gongbi: Vec<f32>,
     /// The picture at the end.
     pub after: image::RgbaImage,
     /// The depth at the end.
@@ -693,7 +696,7 @@ pub fn host_boxes(scene: &Scene, camera: &Camera) -> HostResult<(glam::Mat4, gla
     let centre = bounds.center();
     let radius = bounds.diagonal() * 0.5;
     let cube =
-        Mat4::from_translation(centre + Vec3::new(radius * 0.2, radius * 0.12, radius * 0.1))
+        Mat4::from_translation(centre + Vec3::new(radius * 0.16, radius * 0.12, -radius * 0.05))
             * Mat4::from_quat(Quat::from_rotation_y(0.6) * Quat::from_rotation_x(0.3))
             * Mat4::from_scale(Vec3::splat(radius * 0.2));
     // The plate: a band across the view, behind the scene.
@@ -849,8 +852,8 @@ impl Drop for BoxPipeline {
 }
 
 /// One slot of the host-depth loop: a colour and a depth image of the host's, a readback
-/// buffer for four pictures (colour and depth, before gongbi and at the end), a command buffer
-/// and a fence.
+/// buffer for five pictures (colour and depth before gongbi, the depth after it, colour and
+/// depth at the end), a command buffer and a fence.
 struct DepthSlot {
     images: [(vk::Image, vk::DeviceMemory); 2],
     views: [vk::ImageView; 2],
@@ -955,7 +958,7 @@ impl DepthFrames {
         )?;
         // SAFETY: as above.
         unsafe {
-            let size = width as u64 * height as u64 * 4 * 4;
+            let size = width as u64 * height as u64 * 4 * 5;
             let info = vk::BufferCreateInfo::default()
                 .size(size)
                 .usage(vk::BufferUsageFlags::TRANSFER_DST);
@@ -1033,7 +1036,7 @@ impl DepthFrames {
                     vk::ImageSubresourceLayers::default().aspect_mask(aspect).layer_count(1),
                 )
                 .image_extent(vk::Extent3D { width, height, depth: 1 });
-            // SAFETY: recording `slot.cmd`; the host's buffer holds four pictures.
+            // SAFETY: recording `slot.cmd`; the host's buffer holds five pictures.
             unsafe {
                 device.cmd_copy_image_to_buffer(slot.cmd, image, layout, slot.readback, &[region])
             };
@@ -1129,6 +1132,10 @@ impl DepthFrames {
                 let _ = device.end_command_buffer(slot.cmd);
                 return Err(format!("gongbi: {e}"));
             }
+            // The depth after gongbi.
+            barriers(&[barrier(depth, depth_range, depth_attachment, src)]);
+            copy_out(4 * picture, depth, vk::ImageAspectFlags::DEPTH, src);
+            barriers(&[barrier(depth, depth_range, src, depth_attachment)]);
             // The host's second pass: its plate behind the scene, tested against the depth
             // gongbi wrote back.
             let (color_info, depth_info) = rendering(vk::AttachmentLoadOp::LOAD);
@@ -1165,7 +1172,7 @@ impl DepthFrames {
         Ok(())
     }
 
-    /// Waits for every slot, then reads slot `k mod FRAMES_IN_FLIGHT`'s four pictures.
+    /// Waits for every slot, then reads slot `k mod FRAMES_IN_FLIGHT`'s five pictures.
     fn read(&self, k: usize, view_proj: glam::Mat4) -> HostResult<DepthFrame> {
         let fences: Vec<_> = self.slots.iter().map(|s| s.fence).collect();
         // SAFETY: the host's fences.
@@ -1174,15 +1181,15 @@ impl DepthFrames {
         let slot = &self.slots[k % FRAMES_IN_FLIGHT];
         let vk::Extent2D { width, height } = self.extent;
         let picture = width as usize * height as usize * 4;
-        // SAFETY: host-visible, coherent memory of four pictures; the frame's fence has
+        // SAFETY: host-visible, coherent memory of five pictures; the frame's fence has
         // signalled and its barrier made the copies visible to the host.
         let bytes = unsafe {
-            let size = 4 * picture as u64;
+            let size = 5 * picture as u64;
             let mapped = self
                 .device
                 .map_memory(slot.readback_memory, 0, size, vk::MemoryMapFlags::empty())
                 .map_err(vk_err("vkMapMemory"))?;
-            let bytes = std::slice::from_raw_parts(mapped as *const u8, 4 * picture).to_vec();
+            let bytes = std::slice::from_raw_parts(mapped as *const u8, 5 * picture).to_vec();
             self.device.unmap_memory(slot.readback_memory);
             bytes
         };
@@ -1209,7 +1216,8 @@ impl DepthFrames {
             before: image(&bytes[..picture])?,
             depth_before: depths(&bytes[picture..2 * picture]),
             after: image(&bytes[2 * picture..3 * picture])?,
-            depth_after: depths(&bytes[3 * picture..]),
+            depth_gongbi: depths(&bytes[4 * picture..]),
+            depth_after: depths(&bytes[3 * picture..4 * picture]),
             view_proj,
         })
     }

@@ -3,7 +3,8 @@
 # sheet of every debug view, the real models in ../shared/models (fandisk, spot) when that
 # folder is there (GONGBI_MODELS names another), and two glTF files the project writes with
 # examples/write_gltf.rs: spot with its texture, and the built-in scene four times under a
-# node hierarchy. Every picture is 640x360, the contact sheet 3x3 of them.
+# node hierarchy; and the embed example's host frame with its own depth buffer. Every picture is
+# 640x360, the contact sheet 3x3 of them.
 #
 #   scripts/gallery.sh            # from the repository root, after scripts/setup.sh
 set -euo pipefail
@@ -32,6 +33,10 @@ if [ -f "$spot_dir/spot_triangulated.obj" ]; then
 fi
 "$write_gltf" assets/default_scene.obj "$gltf_dir/vases-2x2.glb" --grid 2
 models+=(--model "$gltf_dir/vases-2x2.glb")
+
+# The embed example's host frame: its box through the scene, gongbi tested against its depth.
+cargo run --release --quiet --example embed -- --width 640 --height 360 \
+  --host-depth docs/gallery/embed-host-depth.png
 
 # --turn 225: both models face away from the camera that frames them; 5/8 of a turn shows
 # fandisk's creases and spot's face.

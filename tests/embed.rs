@@ -8,6 +8,13 @@
 //! target has the composite encode it in the shader, and the two roundings may differ by one
 //! step.
 //!
+//! The host-depth frames (`run_with_depth`: the host's box through the scene into its own
+//! colour and depth, gongbi tested against them, the host's plate after) are checked on their
+//! own terms: every pixel of the box with none of the model's nearer pixels within 2 px is the
+//! box as the host drew it, byte for byte; the plate never covers a pixel whose depth gongbi
+//! wrote; reversed depth and the other formats differ from the standard frame on at most
+//! 0.5 % of the pixels (rounding at the cut).
+//!
 //! Validation: the host's own messenger (the Khronos layer with synchronization validation)
 //! counts warnings and errors from instance creation to instance destruction; gongbi is torn
 //! down first, so the layer's report of objects left alive at the host's `vkDestroyDevice`
@@ -225,4 +232,120 @@ fn the_hosts_messenger_hears_of_a_leaked_renderer() {
     drop(ctx);
     drop(host);
     assert!(!messages.all().is_empty(), "the leak went unreported");
+}
+
+/// The host-depth frames' size.
+const DEPTH_EXTENT: vk::Extent2D = vk::Extent2D { width: 320, height: 200 };
+
+/// Runs the example's host-depth loop (3 frames: the slots are reused) under the host's
+/// messenger, which must stay silent.
+fn depth_frame(options: embed::DepthOptions) -> embed::DepthFrame {
+    let host = embed::Host::new(true, None).expect("the host's Vulkan");
+    let messages = host.messages.clone();
+    let frame = embed::run_with_depth(&host, DEPTH_EXTENT, 3, &Style::default(), options)
+        .expect("the host's frames");
+    drop(host);
+    assert_host_silent(&messages);
+    frame
+}
+
+/// The linear depths of a frame's host depth values (`None`: nothing there).
+fn linear(frame: &embed::DepthFrame, values: &[f32]) -> Vec<Option<f32>> {
+    let (_, camera) = embed::scene_and_camera(DEPTH_EXTENT).unwrap();
+    let aspect = DEPTH_EXTENT.width as f32 / DEPTH_EXTENT.height as f32;
+    let map = gongbi::passes::host_depth::HostDepthMap::new(frame.view_proj, &camera, aspect)
+        .expect("the host's matrix is the camera's");
+    values.iter().map(|&d| map.view_depth_of(d)).collect()
+}
+
+/// Whether a pixel shows the host's plate (magenta, whatever the face's shade).
+fn plate(pixel: &image::Rgba<u8>) -> bool {
+    pixel[0] > 100 && pixel[1] < 40 && pixel[2] > 90
+}
+
+/// SPEC §6 (issue 20, part 4): the host's box hides what of the model lies behind it, colour
+/// and ink; where the model lies in front of the box it shows; gongbi's written-back depth
+/// hides the host's later plate behind the model.
+fn check_host_depth_frame(frame: &embed::DepthFrame) {
+    let (w, h) = (DEPTH_EXTENT.width as i64, DEPTH_EXTENT.height as i64);
+    let ground = *frame.before.get_pixel(0, 0);
+    let before = linear(frame, &frame.depth_before);
+    let after = linear(frame, &frame.depth_gongbi);
+    // gongbi's own pixels: where its depth was written back (nearer than the host's).
+    let written: Vec<bool> = frame
+        .depth_before
+        .iter()
+        .zip(&frame.depth_gongbi)
+        .map(|(b, a)| a.to_bits() != b.to_bits())
+        .collect();
+    let (mut hidden, mut through, mut model) = (0, 0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y * w + x) as usize;
+            let on_box = *frame.before.get_pixel(x as u32, y as u32) != ground;
+            if written[i] {
+                model += 1;
+                through += usize::from(on_box);
+                let pixel = frame.after.get_pixel(x as u32, y as u32);
+                assert!(!plate(pixel), "({x}, {y}): the plate over the model");
+                continue;
+            }
+            if !on_box {
+                continue;
+            }
+            // A pixel of the box with none of the model's nearer pixels within the ink's
+            // reach shows the box as the host drew it: no colour, no ink of gongbi's.
+            let box_depth = before[i].expect("the box's depth");
+            let near_model = (-2..=2).any(|dy| {
+                (-2..=2).any(|dx| {
+                    let (qx, qy) = (x + dx, y + dy);
+                    let q = (qy * w + qx) as usize;
+                    (0..w).contains(&qx)
+                        && (0..h).contains(&qy)
+                        && written[q]
+                        && after[q].is_some_and(|d| d < box_depth * 0.98)
+                })
+            });
+            if !near_model {
+                assert_eq!(
+                    frame.after.get_pixel(x as u32, y as u32),
+                    frame.before.get_pixel(x as u32, y as u32),
+                    "({x}, {y}): the box hides the model behind it"
+                );
+                hidden += 1;
+            }
+        }
+    }
+    let plates = frame.after.pixels().filter(|p| plate(p)).count();
+    assert!(hidden > 1500, "{hidden} pixels of the box shown as the host drew them");
+    assert!(through > 100, "{through} pixels of the model in front of the box");
+    assert!(model > 4000 && plates > 2000, "{model} pixels of the model, {plates} of the plate");
+}
+
+#[test]
+fn a_hosts_box_cuts_through_the_model_and_its_plate_hides_behind() {
+    let options =
+        embed::DepthOptions { format: vk::Format::D32_SFLOAT, reversed: false, write: true };
+    let standard = depth_frame(options);
+    check_host_depth_frame(&standard);
+    // Without the write-back the plate covers the model where it lies behind it.
+    let over = depth_frame(embed::DepthOptions { write: false, ..options });
+    let count = |f: &embed::DepthFrame| f.after.pixels().filter(|p| plate(p)).count();
+    assert!(
+        count(&over) > count(&standard) + 150,
+        "the plate: {} pixels without the write-back, {} with",
+        count(&over),
+        count(&standard)
+    );
+    // Reversed depth, and the other two formats, paint the same frame.
+    for (format, reversed) in
+        [(vk::Format::D24_UNORM_S8_UINT, true), (vk::Format::D32_SFLOAT_S8_UINT, false)]
+    {
+        let frame = depth_frame(embed::DepthOptions { format, reversed, write: true });
+        check_host_depth_frame(&frame);
+        let differ = frame.after.pixels().zip(standard.after.pixels()).filter(|(a, b)| a != b);
+        let differ = differ.count();
+        let limit = (DEPTH_EXTENT.width * DEPTH_EXTENT.height / 200) as usize;
+        assert!(differ <= limit, "{format:?} reversed {reversed}: {differ} pixels differ");
+    }
 }
