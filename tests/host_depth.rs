@@ -75,8 +75,14 @@ fn wall_depth(camera: &Camera) -> f32 {
 #[test]
 fn the_hosts_surface_hides_the_models_colour_and_ink() {
     let ctx = common::context();
-    let camera = camera();
-    for method in [LineMethod::Screen, LineMethod::Object] {
+    // Perspective and parallel, both line methods.
+    let cases = [
+        (camera(), LineMethod::Screen),
+        (camera(), LineMethod::Object),
+        (camera().orthographic(), LineMethod::Screen),
+        (camera().orthographic(), LineMethod::Object),
+    ];
+    for (camera, method) in cases {
         let mut style = host_style(Style::gongbi());
         style.lines.method = method;
         // 4 px at 1080 p is 1.5 px here: the ink reaches the pixels beside its line.
