@@ -141,42 +141,31 @@
 
 #![warn(missing_docs)]
 
-pub mod bands;
-pub mod baseline;
-pub mod camera;
-pub mod context;
-pub mod contours;
-pub mod default_scene;
-pub mod descriptors;
+pub mod check;
+pub mod color;
 pub mod error;
-pub mod files;
-pub mod geometry;
-#[cfg(feature = "gltf")]
-pub mod gltf;
-pub mod gpu_scene;
-pub mod gpu_types;
-pub mod ground_truth;
-#[cfg(feature = "test-hooks")]
-pub mod hooks;
-pub mod memory;
-pub mod model;
-pub mod obj;
+pub mod frame;
+pub mod gpu;
 pub mod passes;
-pub mod pipeline;
-pub mod reference;
-pub mod renderer;
 pub mod scene;
-pub mod shaders;
-pub mod shapes;
-pub mod smoothing;
 pub mod style;
-pub mod style_file;
-#[cfg(feature = "window")]
-pub mod surface;
-#[cfg(feature = "window")]
-pub mod swapchain;
-pub mod sync;
 pub mod vector;
+pub mod vk;
+
+// The modules' paths before the layers (and the paths the docs and the tests use): the same
+// modules, re-exported.
+pub use check::{bands, baseline, ground_truth, reference};
+pub use frame::{inputs, renderer};
+pub use gpu::{contours, scene as gpu_scene, types as gpu_types};
+#[cfg(feature = "gltf")]
+pub use scene::gltf;
+pub use scene::{camera, default_scene, files, geometry, model, obj, shapes, smoothing};
+pub use style::file as style_file;
+#[cfg(feature = "test-hooks")]
+pub use vk::hooks;
+pub use vk::{context, descriptors, memory, pipeline, shaders, sync};
+#[cfg(feature = "window")]
+pub use vk::{surface, swapchain};
 
 pub use camera::Camera;
 pub use context::{Context, ContextDesc, HostVulkan};

@@ -4,7 +4,7 @@
 //! The lines are the mesh's own edges that the paper's tests pick, whatever the style's
 //! `lines.method`: silhouettes and open boundaries, convex and concave creases below the
 //! style's angles, and material boundaries (both faces seen, their materials differ), classified
-//! as [`crate::ground_truth`] classifies them. Each edge is sampled every half pixel on screen
+//! as [`crate::check::ground_truth`] classifies them. Each edge is sampled every half pixel on screen
 //! and each sample tested against the frame's own depth buffer with the object-space method's
 //! visibility test; a run of visible samples is a segment. Segments of one line type that
 //! meet end to end are chained into polylines, and each polyline is simplified within 0.25 px
@@ -24,8 +24,8 @@ use std::fmt::Write as _;
 
 use glam::{DVec2, DVec3};
 
-use crate::camera::Camera;
-use crate::ground_truth::{each_line, EdgeThresholds, Line, Raster, Viewer};
+use crate::check::ground_truth::{each_line, EdgeThresholds, Line, Raster, Viewer};
+use crate::scene::camera::Camera;
 use crate::scene::Scene;
 use crate::style::{LineType as LineStyle, Style, MAX_LINE_WIDTH_PX};
 
@@ -113,7 +113,7 @@ pub struct VectorLines {
 impl VectorLines {
     /// The visible lines of `scene` seen by `camera` at `width` × `height`, against `depth`,
     /// the frame's linear view depth per pixel (`y · width + x`, 0 = background:
-    /// [`crate::renderer::GBufferReadback::surface`]'s x), for the line types `style` draws.
+    /// [`crate::frame::renderer::GBufferReadback::surface`]'s x), for the line types `style` draws.
     pub fn of(
         scene: &Scene,
         camera: &Camera,

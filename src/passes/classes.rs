@@ -25,19 +25,19 @@
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use crate::context::Context;
-use crate::descriptors::{self, Resource};
 use crate::error::Result;
-use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::distance::mask_extent;
 use crate::passes::edges::{EdgePass, MASK_DISPATCH};
-use crate::pipeline::ComputeKernel;
-use crate::shaders::shared::{
+use crate::vk::context::Context;
+use crate::vk::descriptors::{self, Resource};
+use crate::vk::memory::{Buffer, Image, ImageDesc};
+use crate::vk::pipeline::ComputeKernel;
+use crate::vk::shaders::shared::{
     CLASSES_GROUP_SIZE, CLASSES_MASK, CLASSES_ROWS_PER_GROUP, CLASSES_RUNS, STENCIL_GEOMETRY,
     STENCIL_NEAR,
 };
-use crate::shaders::spirv;
-use crate::sync::{self, Access};
+use crate::vk::shaders::spirv;
+use crate::vk::sync::{self, Access};
 
 /// The mask's format.
 pub const MASK_FORMAT: vk::Format = vk::Format::R32_UINT;
@@ -189,7 +189,7 @@ impl ClassesPass {
             ],
         );
         // Only the listed tiles' texels are written: the rest are 0.
-        crate::memory::clear_to_zero(device, cmd, mask);
+        crate::vk::memory::clear_to_zero(device, cmd, mask);
         sync::image_barriers(
             device,
             cmd,
@@ -200,7 +200,7 @@ impl ClassesPass {
         let draw = [6u32, 0, 0, 0];
         // SAFETY: a command buffer in the recording state; the buffer is ours, 16 bytes in.
         unsafe {
-            device.cmd_update_buffer(cmd, runs.raw, 0, crate::gpu_types::slice_bytes(&draw));
+            device.cmd_update_buffer(cmd, runs.raw, 0, crate::gpu::types::slice_bytes(&draw));
         }
         // (The mask's dispatch binds the runs too.)
         sync::memory_barrier(

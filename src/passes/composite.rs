@@ -5,18 +5,18 @@
 
 use ash::vk;
 
-use crate::context::Context;
-use crate::descriptors::{self, Resource};
 use crate::error::Result;
-use crate::gpu_types::FrameUniforms;
-use crate::memory::{Image, ImageDesc};
+use crate::gpu::types::FrameUniforms;
 use crate::passes::{
     classes::ClassesPass, contours::ContourPass, distance::DistancePass, edges::EdgePass,
     gbuffer::GBuffer, ground::GroundPass, shading::ShadingPass,
 };
-use crate::pipeline;
-use crate::shaders::{shared, spirv};
-use crate::sync::{self, Access};
+use crate::vk::context::Context;
+use crate::vk::descriptors::{self, Resource};
+use crate::vk::memory::{Image, ImageDesc};
+use crate::vk::pipeline;
+use crate::vk::shaders::{shared, spirv};
+use crate::vk::sync::{self, Access};
 use std::cell::Cell;
 
 /// What the composite shows: the painting or one channel of a pass (SPEC §2 "debug views").
@@ -227,7 +227,7 @@ pub struct Variant {
     class: Class,
     /// Drawn in classes where it can be.
     classes: bool,
-    /// The frame has the host's depth ([`crate::renderer::HostDepth`]): the screen-space ink
+    /// The frame has the host's depth ([`crate::frame::renderer::HostDepth`]): the screen-space ink
     /// is hidden on the pixels where the host's surface lies in front of its line.
     host_depth: bool,
 }
@@ -543,7 +543,7 @@ impl CompositePass {
         let entries: Vec<_> = (0..constants.len() as u32)
             .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
             .collect();
-        let data = crate::gpu_types::slice_bytes(&constants);
+        let data = crate::gpu::types::slice_bytes(&constants);
         let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
         let pipeline = pipeline::graphics_pipeline(
             device,
@@ -709,7 +709,7 @@ impl CompositePass {
         frame: &FrameUniforms,
         set: vk::DescriptorSet,
     ) {
-        let range = crate::memory::full_range(vk::ImageAspectFlags::COLOR);
+        let range = crate::vk::memory::full_range(vk::ImageAspectFlags::COLOR);
         let key = GroundKey::of(variant, frame, self.silk_view.get());
         if self.ground_made.get() != Some((ground.image, key)) {
             let silk = self.pipeline_of(variant.class(Class::Silk));

@@ -1,6 +1,6 @@
 //! The contour pass (`lines.method = "object"` only): SPEC §5's object-space contours, in two
 //! stages. A compute stage (`glsl/contour_cull.comp`) classifies every edge record of the scene
-//! ([`crate::contours`]) against the eye — silhouette, convex or concave crease, or nothing —
+//! ([`crate::gpu::contours`]) against the eye — silhouette, convex or concave crease, or nothing —
 //! and appends the lines to a buffer, counting them into an indirect draw; the draw stage makes
 //! each line a quad (`glsl/contour.vert`, its width around the projected segment) and writes the
 //! pixel's coverage by the line where it is visible against the G-buffer's depth
@@ -19,17 +19,17 @@
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use crate::context::Context;
-use crate::contours::EdgeSet;
-use crate::descriptors::{self, Resource};
 use crate::error::{Error, Result};
-use crate::gpu_types::{bytes_of, slice_bytes};
-use crate::memory::{Buffer, Image, ImageDesc};
+use crate::gpu::contours::EdgeSet;
+use crate::gpu::types::{bytes_of, slice_bytes};
 use crate::passes::gbuffer::GBuffer;
-use crate::pipeline;
-use crate::shaders::shared::{CONTOUR_GROUPS_PER_ROW, CONTOUR_GROUP_SIZE, CONTOUR_INDEX_MASK};
-use crate::shaders::spirv;
-use crate::sync::{self, Access};
+use crate::vk::context::Context;
+use crate::vk::descriptors::{self, Resource};
+use crate::vk::memory::{Buffer, Image, ImageDesc};
+use crate::vk::pipeline;
+use crate::vk::shaders::shared::{CONTOUR_GROUPS_PER_ROW, CONTOUR_GROUP_SIZE, CONTOUR_INDEX_MASK};
+use crate::vk::shaders::spirv;
+use crate::vk::sync::{self, Access};
 
 /// The format of the contour coverage.
 pub const CONTOURS_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;

@@ -15,23 +15,23 @@
 //!   within 1.5√2 px of the pixel), a fraction of a pixel on average (`tests/painting.rs`
 //!   bounds both), which the falloff does not show.
 //!
-//! [`crate::reference::line_distances`] is the composite's distance from the two. Runs only
+//! [`crate::check::reference::line_distances`] is the composite's distance from the two. Runs only
 //! when the style needs it; [`steps`] says how many floods a reach takes.
 
 use ash::vk;
 
-use crate::context::Context;
-use crate::descriptors::{self, Resource};
 use crate::error::Result;
-use crate::memory::{Image, ImageDesc};
 use crate::passes::edges::{EdgePass, MASK_DISPATCH};
-use crate::pipeline::ComputeKernel;
-use crate::shaders::shared::{
+use crate::vk::context::Context;
+use crate::vk::descriptors::{self, Resource};
+use crate::vk::memory::{Image, ImageDesc};
+use crate::vk::pipeline::ComputeKernel;
+use crate::vk::shaders::shared::{
     DISTANCE_FLOOD, DISTANCE_GROUP_SIZE, DISTANCE_MASK, DISTANCE_SEED, DISTANCE_SOURCE_SHIFT,
     LINE_MASK_HEIGHT, LINE_MASK_WIDTH, SEED_BLOCK, SEED_CENTRES, SEED_FLAGS,
 };
-use crate::shaders::spirv;
-use crate::sync::{self, Access};
+use crate::vk::shaders::spirv;
+use crate::vk::sync::{self, Access};
 
 /// The format of the seed images and of the line mask.
 pub const SEEDS_FORMAT: vk::Format = vk::Format::R32_UINT;
@@ -239,7 +239,7 @@ impl DistancePass {
         }
         sync::image_barriers(device, cmd, &barriers);
         if from == Seeds::Flags {
-            crate::memory::clear_to_zero(device, cmd, mask);
+            crate::vk::memory::clear_to_zero(device, cmd, mask);
             sync::image_barriers(
                 device,
                 cmd,

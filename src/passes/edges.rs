@@ -3,7 +3,7 @@
 //! `EDGE_*` bits of `glsl/shared.h`, and the pixel's material id). A pair's line goes on its
 //! nearer pixel; the composite turns the bits into anti-aliased ink of that pixel's
 //! material's width and colour (none for a line type the material has off, though the wash
-//! still deepens towards it). [`crate::reference::edge_flags`] is its CPU reference.
+//! still deepens towards it). [`crate::check::reference::edge_flags`] is its CPU reference.
 //!
 //! Only the model's pixels carry lines, and a CPU driver pays for every invocation it runs: the
 //! pass lists the 8 × 8 tiles the model covers (one invocation a tile), clears the flags, and
@@ -12,17 +12,17 @@
 
 use ash::vk;
 
-use crate::context::Context;
-use crate::descriptors::{self, Resource};
 use crate::error::Result;
-use crate::memory::{Buffer, Image, ImageDesc};
 use crate::passes::{gbuffer::GBuffer, FrameBuffers};
-use crate::pipeline::ComputeKernel;
-use crate::shaders::shared::{
+use crate::vk::context::Context;
+use crate::vk::descriptors::{self, Resource};
+use crate::vk::memory::{Buffer, Image, ImageDesc};
+use crate::vk::pipeline::ComputeKernel;
+use crate::vk::shaders::shared::{
     EDGES_FLAGS, EDGES_FLAGS_PARALLEL, EDGES_TILES, EDGE_GROUP_SIZE, EDGE_TILES_HEADER,
 };
-use crate::shaders::spirv;
-use crate::sync::{self, Access};
+use crate::vk::shaders::spirv;
+use crate::vk::sync::{self, Access};
 use gpu_allocator::MemoryLocation;
 
 /// The format of the edge flags.
@@ -170,9 +170,9 @@ impl EdgePass {
         let command = [0u32, 1, 1, 0, 0, 1, 1, 0];
         // SAFETY: a command buffer in the recording state; the buffer is ours.
         unsafe {
-            device.cmd_update_buffer(cmd, tiles.raw, 0, crate::gpu_types::slice_bytes(&command));
+            device.cmd_update_buffer(cmd, tiles.raw, 0, crate::gpu::types::slice_bytes(&command));
         }
-        crate::memory::clear_to_zero(device, cmd, edges);
+        crate::vk::memory::clear_to_zero(device, cmd, edges);
         let all = Access::COMPUTE_READ.and(Access::COMPUTE_WRITE);
         sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, all);
         self.kernel.dispatch(device, cmd, (0, 0), &[], tile_grid(extent), EDGE_GROUP_SIZE);

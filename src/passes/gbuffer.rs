@@ -6,7 +6,7 @@
 //! two to four times over. The formats are ones lavapipe (and every desktop driver) can both
 //! render to and read as a storage image with a declared format (lavapipe has no
 //! `shaderStorageImageReadWithoutFormat`); `glsl/common.glsl` packs and unpacks them and
-//! [`crate::renderer::Renderer::read_gbuffer`] decodes them the same way.
+//! [`crate::frame::renderer::Renderer::read_gbuffer`] decodes them the same way.
 //!
 //! | image | format | contents |
 //! |---|---|---|
@@ -18,17 +18,18 @@
 
 use ash::vk;
 
-use crate::context::Context;
-use crate::descriptors::{self, Resource};
 use crate::error::{Error, Result};
-use crate::gpu_scene::GpuScene;
-use crate::gpu_types::bytes_of;
-use crate::memory::{Image, ImageDesc};
-use crate::pipeline;
+use crate::gpu::scene::GpuScene;
+pub use crate::gpu::scene::{DrawFeatures, MATERIAL_BINDINGS};
+use crate::gpu::types::bytes_of;
 use crate::scene::Vertex;
-use crate::shaders::shared::STENCIL_GEOMETRY;
-use crate::shaders::spirv;
-use crate::sync::{self, Access};
+use crate::vk::context::Context;
+use crate::vk::descriptors::{self, Resource};
+use crate::vk::memory::{Image, ImageDesc};
+use crate::vk::pipeline;
+use crate::vk::shaders::shared::STENCIL_GEOMETRY;
+use crate::vk::shaders::spirv;
+use crate::vk::sync::{self, Access};
 
 /// The colour targets, in attachment order.
 pub const COLOR_FORMATS: [vk::Format; 4] = [
@@ -88,33 +89,6 @@ impl GBuffer {
     }
 }
 
-/// What a draw makes the G-buffer pass read besides positions and normals: its material's
-/// textures (and so the texture coordinates), its vertex colours, its instances. A pipeline
-/// that reads less is a CPU driver's saving (every interpolated input and texture read costs
-/// each fragment); one that reads more textures or colours draws the same. Instanced draws
-/// have pipelines of their own (another vertex shader, a third vertex binding, a dynamic front
-/// face for mirroring instances).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct DrawFeatures {
-    /// The material has a diffuse or an ambient texture.
-    pub textured: bool,
-    /// Some vertex colour is not white.
-    pub coloured: bool,
-    /// The mesh is drawn at its instances ([`crate::scene::Mesh::instances`]).
-    pub instanced: bool,
-}
-
-impl DrawFeatures {
-    /// Everything a mesh drawn once reads: draws any mesh without instances.
-    pub const ALL: DrawFeatures = DrawFeatures { textured: true, coloured: true, instanced: false };
-
-    fn covers(self, other: DrawFeatures) -> bool {
-        (self.textured || !other.textured)
-            && (self.coloured || !other.coloured)
-            && self.instanced == other.instanced
-    }
-}
-
 /// The G-buffer pass: pipelines, layouts, its frame descriptor set and its images.
 pub struct GBufferPass {
     frame_set: Option<descriptors::OwnedSet>,
@@ -136,12 +110,6 @@ const FRAME_BINDINGS: [descriptors::Binding; 1] = [(
         vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::FRAGMENT.as_raw(),
     ),
 )];
-
-/// The bindings of a material's set.
-pub const MATERIAL_BINDINGS: [descriptors::Binding; 2] = [
-    (0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
-    (1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
-];
 
 impl GBufferPass {
     /// Creates the pass for outputs of `extent`, reading frame uniforms from `frame_uniforms`.
@@ -175,7 +143,7 @@ impl GBufferPass {
             let frame_layout = frame_set.layout;
             let push = vk::PushConstantRange::default()
                 .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT)
-                .size(std::mem::size_of::<crate::gpu_types::MaterialUniforms>() as u32);
+                .size(std::mem::size_of::<crate::gpu::types::MaterialUniforms>() as u32);
             pass.layout =
                 pipeline::pipeline_layout(device, &[frame_layout, pass.material_layout], &[push])?;
             pass.prepare(device, DrawFeatures::ALL)?;
@@ -212,16 +180,16 @@ impl GBufferPass {
         destroy_images(ctx, std::mem::replace(&mut self.images, images));
     }
 
-    /// Records the pass: transitions the images to attachments, draws the host's depth in
-    /// first where the frame has one (`import`: [`crate::passes::host_depth`]), draws every
-    /// mesh, and leaves the colour images in `GENERAL` for the compute and fragment reads that
-    /// follow.
+    /// Records the pass: transitions the images to attachments, records `first` (the host's
+    /// depth drawn in, [`crate::passes::host_depth::Import`], where the frame has one), draws
+    /// every mesh, and leaves the colour images in `GENERAL` for the compute and fragment reads
+    /// that follow.
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
         scene: Option<&GpuScene>,
-        import: Option<&crate::passes::host_depth::Import>,
+        first: Option<&dyn Fn()>,
     ) {
         let extent = self.images.shading.desc.extent;
         // The previous frame's readers (shading, composite, readback copies) must finish before
@@ -285,9 +253,9 @@ impl GBufferPass {
         // and lives until the frame completes (owners wait for the device before destroying).
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
-            if let Some(import) = import {
+            if let Some(first) = first {
                 pipeline::set_viewport(device, cmd, extent);
-                import.record(device, cmd);
+                first();
             }
             if let Some(scene) = scene {
                 pipeline::set_viewport(device, cmd, extent);
@@ -439,7 +407,7 @@ fn dequantize(q: u32, bits: u32) -> f32 {
 
 /// A `shading` texel: the unit shading normal and `k_v`.
 pub fn decode_shading(texel: u32) -> ([f32; 3], f32) {
-    use crate::shaders::shared::{GBUFFER_KV_SHIFT, GBUFFER_NORMAL_BITS};
+    use crate::vk::shaders::shared::{GBUFFER_KV_SHIFT, GBUFFER_NORMAL_BITS};
     let (bits, mask) = (GBUFFER_NORMAL_BITS, (1u32 << GBUFFER_NORMAL_BITS) - 1);
     let e = [dequantize(texel & mask, bits), dequantize((texel >> bits) & mask, bits)];
     (oct_decode(e), (texel >> GBUFFER_KV_SHIFT) as f32 / 255.0)
@@ -448,7 +416,7 @@ pub fn decode_shading(texel: u32) -> ([f32; 3], f32) {
 /// A `lines` texel: the unit facet normal, the material id and whether the mesh's own normal
 /// faces away from the eye.
 pub fn decode_lines(texel: u32) -> ([f32; 3], u32, bool) {
-    use crate::shaders::shared::{
+    use crate::vk::shaders::shared::{
         GBUFFER_FACET_BITS, GBUFFER_FACING_AWAY, GBUFFER_MATERIAL_MASK, GBUFFER_MATERIAL_SHIFT,
     };
     let (bits, mask) = (GBUFFER_FACET_BITS, (1u32 << GBUFFER_FACET_BITS) - 1);
@@ -485,7 +453,7 @@ pub fn vertex_input(
 
 /// The G-buffer's vertex input: [`vertex_input`]'s binding 0, and binding 1, the shading field
 /// (`[f32; 4]` per vertex: the smoothed shading normal and curvature, location 5); `instanced`:
-/// binding 2, per instance, an [`crate::gpu_types::InstanceData`] (the model matrix's rows at
+/// binding 2, per instance, an [`crate::gpu::types::InstanceData`] (the model matrix's rows at
 /// locations 6–8, the normal matrix's at 9–11).
 fn gbuffer_vertex_input(
     instanced: bool,
@@ -506,7 +474,7 @@ fn gbuffer_vertex_input(
         bindings.push(
             vk::VertexInputBindingDescription::default()
                 .binding(2)
-                .stride(std::mem::size_of::<crate::gpu_types::InstanceData>() as u32)
+                .stride(std::mem::size_of::<crate::gpu::types::InstanceData>() as u32)
                 .input_rate(vk::VertexInputRate::INSTANCE),
         );
         attributes.extend((0..6).map(|row| {
@@ -531,7 +499,7 @@ fn create_pipeline(
     let entries: Vec<_> = (0..constants.len() as u32)
         .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
         .collect();
-    let data = crate::gpu_types::slice_bytes(&constants);
+    let data = crate::gpu::types::slice_bytes(&constants);
     let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
     pipeline::graphics_pipeline(
         device,

@@ -8,14 +8,14 @@ use std::cell::Cell;
 
 use ash::vk;
 
-use crate::context::Context;
-use crate::descriptors::{self, Resource};
 use crate::error::Result;
-use crate::gpu_types::FrameUniforms;
-use crate::memory::{Image, ImageDesc};
-use crate::pipeline::ComputeKernel;
-use crate::shaders::{shared::GROUND_GROUP_SIZE, spirv};
-use crate::sync::{self, Access};
+use crate::gpu::types::FrameUniforms;
+use crate::vk::context::Context;
+use crate::vk::descriptors::{self, Resource};
+use crate::vk::memory::{Image, ImageDesc};
+use crate::vk::pipeline::ComputeKernel;
+use crate::vk::shaders::{shared::GROUND_GROUP_SIZE, spirv};
+use crate::vk::sync::{self, Access};
 
 /// The format of the ground.
 pub const GROUND_FORMAT: vk::Format = vk::Format::R32_UINT;

@@ -1,4 +1,4 @@
-//! The host's depth buffer ([`HostDepth`], on a [`crate::renderer::Target`]): what gongbi's
+//! The host's depth buffer ([`HostDepth`], on a [`crate::frame::renderer::Target`]): what gongbi's
 //! objects are depth-tested against, so that the host's geometry hides them, colour and ink
 //! alike; and, when the host asks, what gongbi writes its own depth back into.
 //!
@@ -32,37 +32,16 @@
 use ash::vk;
 use glam::{DMat4, DVec4, Mat4};
 
-use crate::camera::Camera;
-use crate::context::Context;
-use crate::descriptors::{self, Resource};
 use crate::error::{Error, Result, VkContext};
-use crate::gpu_types::bytes_of;
+use crate::gpu::types::bytes_of;
 use crate::passes::gbuffer::COLOR_FORMATS;
-use crate::pipeline;
-use crate::shaders::spirv;
-use crate::sync::{self, Access};
-
-/// The host's depth buffer, which a frame's objects are tested against (see the [module
-/// docs](self) for what it must be).
-#[derive(Clone, Copy, Debug)]
-pub struct HostDepth {
-    /// The image.
-    pub image: vk::Image,
-    /// A 2D view of its depth aspect alone.
-    pub view: vk::ImageView,
-    /// Its format: a depth format the device can sample.
-    pub format: vk::Format,
-    /// Its layout when the frame begins: not `UNDEFINED`, its contents are read.
-    pub layout_before: vk::ImageLayout,
-    /// The layout the frame leaves it in.
-    pub layout_after: vk::ImageLayout,
-    /// The host's world → clip matrix (projection × view) its depth was drawn with: the
-    /// depth convention is read from it.
-    pub view_proj: Mat4,
-    /// Write gongbi's own depth into it where gongbi's objects show (in the host's
-    /// convention), so that the host's later draws are hidden behind them.
-    pub write: bool,
-}
+use crate::scene::camera::Camera;
+use crate::vk::context::Context;
+use crate::vk::descriptors::{self, Resource};
+use crate::vk::pipeline;
+use crate::vk::shaders::spirv;
+use crate::vk::sync::{self, Access};
+pub use crate::vk::target::HostDepth;
 
 /// The push constants of `glsl/host_depth.glsl`: the depth and w rows of the host's and of
 /// gongbi's projections over gongbi's view space.
@@ -156,7 +135,7 @@ fn range_of(format: vk::Format) -> vk::ImageSubresourceRange {
     } else {
         vk::ImageAspectFlags::DEPTH
     };
-    crate::memory::full_range(aspect)
+    crate::vk::memory::full_range(aspect)
 }
 
 /// The depth formats a host may hand over.
@@ -219,7 +198,7 @@ impl Import {
 
 /// How far beyond the scene's projected bounds the passes read the host's depth, in pixels:
 /// the ink's window and half the widest line, the contour pass's 3 × 3 test, with room.
-pub const AREA_MARGIN: i32 = crate::shaders::shared::MAX_INK_RADIUS as i32 + 6;
+pub const AREA_MARGIN: i32 = crate::vk::shaders::shared::MAX_INK_RADIUS as i32 + 6;
 
 /// The pixels of an `extent` frame within [`AREA_MARGIN`] of the projection (by `clip_from_world`)
 /// of `corners` (a box's, world space): the whole frame where a corner lies behind the eye's
@@ -536,7 +515,7 @@ mod tests {
             fov_y_deg: 40.0,
             near: 0.5,
             far: 50.0,
-            projection: crate::camera::Projection::Perspective,
+            projection: crate::scene::camera::Projection::Perspective,
         }
     }
 

@@ -14,19 +14,19 @@
 
 use ash::vk;
 
-use crate::context::Context;
-use crate::descriptors::{self, Resource};
 use crate::error::Result;
-use crate::memory::{Image, ImageDesc};
 use crate::passes::{gbuffer::GBuffer, FrameBuffers};
-use crate::pipeline;
-use crate::shaders::shared::{
+use crate::style::StepInput;
+use crate::vk::context::Context;
+use crate::vk::descriptors::{self, Resource};
+use crate::vk::memory::{Image, ImageDesc};
+use crate::vk::pipeline;
+use crate::vk::shaders::shared::{
     MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_STEP_LEVELS, STENCIL_GEOMETRY, STEP_INPUT_LIT,
     STEP_INPUT_REFLECTANCE,
 };
-use crate::shaders::spirv;
-use crate::style::StepInput;
-use crate::sync::{self, Access};
+use crate::vk::shaders::spirv;
+use crate::vk::sync::{self, Access};
 
 /// The numbers of point-light slots a variant sums, increasing: a frame takes the first that
 /// holds its point lights (0 and 1 are the common cases, and 2 to 4 lights share the last).
@@ -219,7 +219,7 @@ fn create_pipeline(
     let entries: Vec<_> = (0..constants.len() as u32)
         .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
         .collect();
-    let data = crate::gpu_types::slice_bytes(constants);
+    let data = crate::gpu::types::slice_bytes(constants);
     let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
     pipeline::graphics_pipeline(
         device,

@@ -1,0 +1,361 @@
+//! The style and the view: the pipelines a style or a view needs (built in the call that changes it, never in a frame), the silk image, the composite's descriptor set.
+
+use super::*;
+
+/// The style's silk image on the GPU (or one white texel when it names none).
+pub(super) struct SilkImage {
+    pub(super) path: Option<std::path::PathBuf>,
+    pub(super) image: Image,
+    pub(super) sampler: vk::Sampler,
+    pub(super) size: (u32, u32),
+    /// The mean colour, linear.
+    pub(super) mean: [f32; 3],
+}
+
+impl SilkImage {
+    pub(super) fn load(ctx: &Context, path: Option<&std::path::Path>) -> Result<Self> {
+        let (rgba, size) = match path {
+            Some(path) => {
+                let cannot =
+                    |e: String| Error::asset(path, format!("cannot read the silk image: {e}"));
+                let limit = crate::scene::files::LoadLimits::default().max_image_bytes;
+                let raise = crate::scene::files::IMAGE_LIMIT;
+                let bytes = crate::scene::files::read_regular(path, limit, raise)
+                    .map_err(|e| cannot(e.into()))?;
+                let image =
+                    image::load_from_memory(&bytes).map_err(|e| cannot(e.to_string()))?.to_rgba8();
+                let size = image.dimensions();
+                (image.into_raw(), size)
+            }
+            None => (vec![255; 4], (1, 1)),
+        };
+        let texels = (size.0 as usize * size.1 as usize).max(1);
+        let mut mean = [0f64; 3];
+        for texel in rgba.chunks_exact(4) {
+            for c in 0..3 {
+                mean[c] += srgb_to_linear(texel[c] as f32 / 255.0) as f64 / texels as f64;
+            }
+        }
+        let desc = ImageDesc::new_2d(
+            vk::Format::R8G8B8A8_SRGB,
+            vk::Extent2D { width: size.0, height: size.1 },
+        );
+        let image = ctx.upload_image("silk image", desc, &rgba)?;
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::LINEAR)
+            .min_filter(vk::Filter::LINEAR)
+            .address_mode_u(vk::SamplerAddressMode::REPEAT)
+            .address_mode_v(vk::SamplerAddressMode::REPEAT)
+            .address_mode_w(vk::SamplerAddressMode::REPEAT)
+            .max_lod(0.0);
+        // SAFETY: a valid create info.
+        match unsafe { ctx.device().create_sampler(&info, None) } {
+            Ok(sampler) => Ok(SilkImage {
+                path: path.map(|p| p.to_path_buf()),
+                image,
+                sampler,
+                size,
+                mean: mean.map(|m| m as f32),
+            }),
+            Err(result) => {
+                ctx.destroy_image(image);
+                Err(Error::Vulkan { call: "vkCreateSampler", result })
+            }
+        }
+    }
+
+    pub(super) fn destroy(self, ctx: &Context) {
+        // SAFETY: ours; the GPU is done with it (callers wait first).
+        unsafe { ctx.device().destroy_sampler(self.sampler, None) };
+        ctx.destroy_image(self.image);
+    }
+}
+
+/// The composite pipeline a frame of `view` with `style` at `extent` needs, `per_material`
+/// when the materials differ ([`materials_differ`]).
+pub(super) fn composite_variant(
+    view: View,
+    style: &Style,
+    extent: vk::Extent2D,
+    per_material: bool,
+) -> Variant {
+    let radius = ink_radius([style.widest_line(extent.height), 0.0, 0.0]);
+    let object_lines = style.lines.method == LineMethod::Object;
+    Variant::new(view, radius, Layers::of(style), object_lines)
+        .per_material(per_material)
+        .water_radius(water_radius(style, extent.height))
+}
+
+impl Renderer {
+    /// The composite variant of the renderer's next frames with `style` at `extent`.
+    pub(super) fn composite_variant(
+        &self,
+        view: View,
+        style: &Style,
+        extent: vk::Extent2D,
+        per_material: bool,
+    ) -> Variant {
+        composite_variant(view, style, extent, per_material).classes(self.composite_classes)
+    }
+
+    /// Whether the composite draws in classes (the default: see [`crate::passes::classes`]),
+    /// or every pixel with one pipeline that computes everything. The picture is the same bit
+    /// for bit (`tests/classes.rs`); off is for checking that, and for measuring what the
+    /// classes save (`gongbi bench --no-classes`). The first frame after a change builds the
+    /// pipelines it needs.
+    pub fn set_composite_classes(&mut self, classes: bool) -> Result<()> {
+        let previous = std::mem::replace(&mut self.composite_classes, classes);
+        if let Err(e) = self.prepare_composite(self.view, &self.style.clone(), self.extent) {
+            self.composite_classes = previous;
+            return Err(e);
+        }
+        Ok(())
+    }
+}
+
+/// The entries of the material table for `materials` as `style` paints them on an output
+/// `height` pixels high: each material's style (the style with its overrides) and `m.k_a`.
+pub(super) fn material_table_of(
+    style: &Style,
+    materials: &[Material],
+    height: u32,
+) -> Vec<MaterialStyle> {
+    materials
+        .iter()
+        .take(MAX_MATERIALS)
+        .map(|material| {
+            let mut entry = material_style(&style.resolve(&material.name), height);
+            entry.factors[0] = style.ambient_factor(material).clamp(0.0, 1.0);
+            entry
+        })
+        .collect()
+}
+
+/// Whether `materials` are painted differently by `style` (their entries of the material
+/// table differ, compared at 1080 p): the passes then read each pixel's entry, a gather per
+/// vec4 on a CPU driver, instead of the frame's one entry.
+pub(super) fn materials_differ(style: &Style, materials: &[Material]) -> bool {
+    let table = material_table_of(style, materials, 1080);
+    table.first().is_some_and(|first| table.iter().any(|e| e != first))
+}
+
+/// The most levels of the step function of `style` and of any of `materials`' overrides.
+pub(super) fn step_levels(style: &Style, materials: &[Material]) -> usize {
+    let levels = materials.iter().map(|m| style.resolve(&m.name).steps.levels.len());
+    levels.fold(style.steps.levels.len(), usize::max)
+}
+
+impl Renderer {
+    /// The shading variant a frame of `style` lit by `scene_lights` (the scene's, unless the
+    /// style has its own rig) with `materials` needs.
+    pub(super) fn shading_variant(
+        style: &Style,
+        scene_lights: Option<&Lights>,
+        materials: &[Material],
+    ) -> shading::Variant {
+        // The point and directional intensities, in slot order.
+        let (points, directional): (Vec<f32>, Vec<f32>) = match (&style.lights, scene_lights) {
+            (Some(rig), _) => (
+                rig.point.iter().map(|l| l.intensity).collect(),
+                rig.directional.iter().map(|l| l.intensity).collect(),
+            ),
+            (None, Some(lights)) => (
+                lights.point.iter().map(|l| l.intensity).collect(),
+                lights.directional.iter().map(|l| l.intensity).collect(),
+            ),
+            (None, None) => (Vec::new(), Vec::new()),
+        };
+        // The slots up to the last lit one (as the frame uniforms fill them).
+        let used = |intensities: Vec<f32>, max: u32| {
+            let lit = &intensities[..intensities.len().min(max as usize)];
+            lit.iter().rposition(|&i| i > 0.0).map_or(0, |j| j + 1)
+        };
+        shading::Variant {
+            step_input: style.step_input,
+            points: used(points, shared::MAX_POINT_LIGHTS),
+            directional: used(directional, shared::MAX_DIRECTIONAL_LIGHTS),
+            levels: step_levels(style, materials),
+            per_material: materials_differ(style, materials),
+        }
+    }
+
+    /// Builds the shading pipeline a frame of `style` lit by `scene_lights` with `materials`
+    /// needs, if it is new.
+    pub(super) fn prepare_shading(
+        &mut self,
+        style: &Style,
+        scene_lights: Option<&Lights>,
+        materials: &[Material],
+    ) -> Result<()> {
+        let variant = Self::shading_variant(style, scene_lights, materials);
+        match &mut self.shading {
+            Some(shading) => shading.prepare(self.ctx.device(), variant),
+            None => Ok(()),
+        }
+    }
+
+    /// Changes the style for the next frame. Only a pipeline not built before is built (once):
+    /// a composite for line widths that need a wider ink window than any used before or for
+    /// other layers, a shading pass for another step input or more point lights.
+    ///
+    /// A new silk image is loaded here (an unreadable one is an error naming it, and the style
+    /// in use is kept), and then the device is waited for while the composite is pointed at it.
+    pub fn set_style(&mut self, style: Style) -> Result<()> {
+        style.validate()?;
+        self.prepare_composite(self.view, &style, self.extent)?;
+        let lights = self.scene.as_ref().map(|s| s.lights.clone());
+        let materials = self.materials().to_vec();
+        self.prepare_shading(&style, lights.as_ref(), &materials)?;
+        // A change to the object-space method makes the scene's contour records first.
+        let method_changed = style.lines.method != self.style.lines.method;
+        let records = match (&self.scene, method_changed, style.lines.method) {
+            (Some(scene), true, LineMethod::Object) => edge_records(&self.ctx, &scene.geometry)?,
+            _ => None,
+        };
+        // A smoothing the shading fields do not hold makes them anew (a style without
+        // smoothing does not read them).
+        let smoothing = style.shading.smoothing;
+        let shading = match &self.scene {
+            Some(scene) if smoothing > 0.0 && smoothing != scene.gpu.smoothing => {
+                match smoothed_fields(&self.ctx, scene, style.shading.smoothing) {
+                    Ok(shading) => Some(shading),
+                    Err(e) => {
+                        if let Some(records) = records {
+                            records.destroy(&self.ctx);
+                        }
+                        return Err(e);
+                    }
+                }
+            }
+            _ => None,
+        };
+        let current = self.silk.as_ref().and_then(|s| s.path.clone());
+        if style.silk.image != current {
+            let silk =
+                SilkImage::load(&self.ctx, style.silk.image.as_deref()).and_then(|silk| match self
+                    .wait_idle()
+                {
+                    Ok(()) => Ok(silk),
+                    Err(e) => {
+                        silk.destroy(&self.ctx);
+                        Err(e)
+                    }
+                });
+            let silk = match silk {
+                Ok(silk) => silk,
+                Err(e) => {
+                    if let Some(records) = records {
+                        records.destroy(&self.ctx);
+                    }
+                    if let Some(shading) = shading {
+                        shading.destroy(&self.ctx);
+                    }
+                    return Err(e);
+                }
+            };
+            if let Some(old) = self.silk.replace(silk) {
+                old.destroy(&self.ctx);
+            }
+            self.write_composite_set();
+        }
+        if let Some(scene) = &mut self.scene {
+            warn_unknown_materials(&style, &scene.materials);
+            if let Some(shading) = shading {
+                let old = scene.gpu.use_shading(shading);
+                self.retire(Retired::Buffers(old));
+            }
+        }
+        if method_changed {
+            let old = self
+                .scene
+                .as_mut()
+                .and_then(|scene| std::mem::replace(&mut scene.contours, records));
+            if let Some(old) = old {
+                self.retire(Retired::Contours(old));
+            }
+        }
+        self.style = style;
+        Ok(())
+    }
+
+    /// Points the composite at the passes' current images and the silk image.
+    pub(super) fn write_composite_set(&self) {
+        let buffers = self.frame_buffers();
+        if let (
+            Some(g),
+            Some(s),
+            Some(e),
+            Some(d),
+            Some(k),
+            Some(c),
+            Some(silk),
+            Some(ground),
+            Some(classes),
+        ) = (
+            &self.gbuffer,
+            &self.shading,
+            &self.edges,
+            &self.distance,
+            &self.contours,
+            &self.composite,
+            &self.silk,
+            &self.ground,
+            &self.classes,
+        ) {
+            let inputs = CompositeInputs {
+                gbuffer: &g.images,
+                shading: s,
+                edges: e,
+                distance: d,
+                contours: k,
+                silk: (silk.image.view, silk.sampler),
+                ground,
+                classes,
+                buffers,
+            };
+            c.write_set(self.ctx.device(), &inputs);
+        }
+    }
+
+    /// The frame uniforms and the material table.
+    pub(super) fn frame_buffers(&self) -> FrameBuffers {
+        FrameBuffers {
+            frame_uniforms: self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default(),
+            materials: self.materials.as_ref().map(|b| b.raw).unwrap_or_default(),
+        }
+    }
+
+    /// Chooses what the next frames show. The first use of a debug view builds its pipeline.
+    pub fn set_view(&mut self, view: View) -> Result<()> {
+        self.prepare_composite(view, &self.style.clone(), self.extent)?;
+        self.view = view;
+        Ok(())
+    }
+
+    /// Builds the composite pipeline a frame with these settings needs, if it is new.
+    pub(super) fn prepare_composite(
+        &mut self,
+        view: View,
+        style: &Style,
+        extent: vk::Extent2D,
+    ) -> Result<()> {
+        let materials = self.materials().to_vec();
+        self.prepare_composite_for(view, style, extent, &materials)
+    }
+
+    /// [`Renderer::prepare_composite`] for a scene of `materials`.
+    pub(super) fn prepare_composite_for(
+        &mut self,
+        view: View,
+        style: &Style,
+        extent: vk::Extent2D,
+        materials: &[Material],
+    ) -> Result<()> {
+        let per_material = materials_differ(style, materials);
+        let variant = self.composite_variant(view, style, extent, per_material);
+        match &mut self.composite {
+            Some(composite) => composite.prepare(self.ctx.device(), variant),
+            None => Ok(()),
+        }
+    }
+}

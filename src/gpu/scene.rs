@@ -1,0 +1,784 @@
+//! A [`Scene`] on the GPU: one vertex, one shading-field and one index buffer for all meshes of
+//! the scene, the textures, and a descriptor set and push-constant block per material; and the meshes added
+//! since ([`GpuScene::add_mesh`]), each with buffers of its own.
+//!
+//! The shading field (a second vertex stream: the shading normal and curvature the G-buffer
+//! shades with, smoothed by the style's `shading.smoothing`, see [`crate::scene::smoothing`]) is apart
+//! from the vertices, so a new smoothing replaces it alone ([`GpuScene::upload_shading`]).
+//!
+//! Meshes come and go between frames without touching a pipeline or a descriptor set: a mesh is
+//! a [`Draw`] in a list the G-buffer pass walks. Removing one hands back the buffers it owned
+//! (if any), for the renderer to destroy once no pending frame can read them.
+
+use ash::vk;
+
+use crate::error::{Error, Result};
+use crate::gpu::types::{slice_bytes, InstanceData, MaterialUniforms};
+use crate::scene::{Bounds, Filter, Lights, Mesh, Scene, Vertex, MAX_COORDINATE, MIN_EXTENT};
+use crate::style::Style;
+use crate::vk::context::Context;
+use crate::vk::descriptors::{self, Resource};
+use crate::vk::memory::{Buffer, Image, ImageDesc};
+
+/// A mesh of the renderer's scene: one of [`crate::Scene::meshes`] given to
+/// [`crate::Renderer::set_scene`] or one added by [`crate::Renderer::add_mesh`]. Never reused
+/// within one renderer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct MeshId(pub(crate) u64);
+
+/// One indexed draw of one mesh.
+pub struct Draw {
+    /// The mesh drawn.
+    pub mesh: MeshId,
+    /// The buffer holding its vertices.
+    pub vertex_buffer: vk::Buffer,
+    /// The buffer holding its vertices' shading field (`[f32; 4]` each: normal, curvature), at
+    /// the same indices as the vertices.
+    pub shading_buffer: vk::Buffer,
+    /// The buffer holding its indices.
+    pub index_buffer: vk::Buffer,
+    /// The bounds of its vertices.
+    pub bounds: Bounds,
+    /// The first index in the shared index buffer.
+    pub first_index: u32,
+    /// How many indices.
+    pub index_count: u32,
+    /// Added to each index: where the mesh's vertices start.
+    pub vertex_offset: i32,
+    /// Index into [`GpuScene::materials`].
+    pub material: usize,
+    /// Whether any of its vertices has a colour other than white (else the G-buffer draws it
+    /// with a pipeline that does not read the colour).
+    pub coloured: bool,
+    /// Its instances ([`Mesh::instances`]); `None` for a mesh drawn once as it is.
+    pub instances: Option<Instances>,
+}
+
+/// The instances of one [`Draw`]: a range of an instance buffer ([`InstanceData`] each),
+/// those that do not mirror first.
+#[derive(Clone, Copy, Debug)]
+pub struct Instances {
+    /// The buffer.
+    pub buffer: vk::Buffer,
+    /// The first instance in it.
+    pub first: u32,
+    /// How many instances do not mirror (drawn first, counter-clockwise fronts).
+    pub direct: u32,
+    /// How many mirror (drawn after them, clockwise fronts).
+    pub mirrored: u32,
+}
+
+/// The instance data of `mesh` (none without instances), those that do not mirror first, and
+/// how many do not.
+fn instance_data(mesh: &Mesh) -> (Vec<InstanceData>, u32) {
+    let (mut direct, mut mirrored): (Vec<_>, Vec<_>) =
+        mesh.instances.iter().map(|&t| InstanceData::of(t)).partition(|(_, m)| !m);
+    let count = direct.len() as u32;
+    direct.append(&mut mirrored);
+    (direct.into_iter().map(|(d, _)| d).collect(), count)
+}
+
+/// The bounds of `mesh` at every placement.
+fn mesh_bounds(mesh: &Mesh) -> Option<Bounds> {
+    Bounds::of_points(mesh.placed_positions())
+}
+
+/// Whether any vertex of `mesh` has a colour other than white.
+fn coloured(mesh: &crate::scene::Mesh) -> bool {
+    mesh.vertices.iter().any(|v| v.color != crate::scene::WHITE)
+}
+
+/// A material's GPU state.
+pub struct GpuMaterial {
+    /// Its descriptor set (diffuse, ambient textures).
+    pub set: vk::DescriptorSet,
+    /// Its push constants.
+    pub uniforms: MaterialUniforms,
+}
+
+/// The uploaded scene.
+pub struct GpuScene {
+    /// Every mesh's vertices.
+    pub vertices: Buffer,
+    /// Every mesh's shading field, at the vertices' indices.
+    pub shading: Buffer,
+    /// The smoothing ([`crate::style::Shading::smoothing`]) the shading fields hold. A style
+    /// of smoothing 0 does not read them (the G-buffer then shades from the vertices' own
+    /// normals), so switching between it and this one uploads nothing.
+    pub smoothing: f32,
+    /// Every mesh's indices.
+    pub indices: Buffer,
+    /// Every instanced mesh's instances (none when no mesh has instances).
+    pub instances: Option<Buffer>,
+    /// The draws, one per non-empty mesh.
+    pub draws: Vec<Draw>,
+    /// The materials.
+    pub materials: Vec<GpuMaterial>,
+    /// The buffers of meshes added after creation, by mesh.
+    added: Vec<(MeshId, MeshBuffers)>,
+    textures: Vec<Image>,
+    white: Image,
+    samplers: [vk::Sampler; 2],
+    pool: vk::DescriptorPool,
+}
+
+/// The buffers of one added mesh.
+pub struct MeshBuffers {
+    /// Its vertices.
+    pub vertices: Buffer,
+    /// Its vertices' shading field.
+    pub shading: Buffer,
+    /// Its indices.
+    pub indices: Buffer,
+    /// Its instances, if it has any.
+    pub instances: Option<Buffer>,
+}
+
+impl MeshBuffers {
+    /// Destroys the buffers. The GPU must be done with them.
+    pub fn destroy(self, ctx: &Context) {
+        ctx.destroy_buffer(self.vertices);
+        ctx.destroy_buffer(self.shading);
+        ctx.destroy_buffer(self.indices);
+        if let Some(instances) = self.instances {
+            ctx.destroy_buffer(instances);
+        }
+    }
+}
+
+/// A shading field uploaded by [`GpuScene::upload_shading`], not yet drawn with.
+pub struct NewShading {
+    shared: Buffer,
+    added: Vec<(MeshId, Buffer)>,
+    smoothing: f32,
+}
+
+impl NewShading {
+    /// Destroys the buffers (when they will not be used after all).
+    pub fn destroy(self, ctx: &Context) {
+        ctx.destroy_buffer(self.shared);
+        self.added.into_iter().for_each(|(_, b)| ctx.destroy_buffer(b));
+    }
+}
+
+/// The usage of a shading-field buffer.
+const SHADING_USAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::VERTEX_BUFFER;
+
+/// The most materials a scene may have: the G-buffer stores the id in a half float.
+pub const MAX_MATERIALS: usize = 2048;
+
+/// Checks the light counts (at most [`crate::MAX_DIRECTIONAL_LIGHTS`] directional and
+/// [`crate::MAX_POINT_LIGHTS`] point lights) and that every value is finite and every intensity
+/// non-negative.
+pub fn validate_lights(lights: &Lights) -> Result<()> {
+    let max = crate::MAX_DIRECTIONAL_LIGHTS;
+    if lights.directional.len() > max {
+        return Err(Error::invalid(
+            "lights",
+            format!("{} directional lights (at most {max})", lights.directional.len()),
+        ));
+    }
+    if lights.point.len() > crate::MAX_POINT_LIGHTS {
+        return Err(Error::invalid(
+            "lights",
+            format!("{} point lights (at most {})", lights.point.len(), crate::MAX_POINT_LIGHTS),
+        ));
+    }
+    let ambient = &lights.ambient;
+    let bad = |i: f32, c: &[f32; 3]| {
+        !(i.is_finite() && i >= 0.0 && c.iter().all(|v| v.is_finite() && *v >= 0.0))
+    };
+    if bad(ambient.intensity, &ambient.color) {
+        return Err(Error::invalid(
+            "lights.ambient",
+            "intensity and colour must be finite and ≥ 0",
+        ));
+    }
+    for (j, light) in lights.directional.iter().enumerate() {
+        let direction = glam::Vec3::from(light.direction);
+        if bad(light.intensity, &light.color) || !direction.is_finite() || direction.length() < 1e-6
+        {
+            return Err(Error::invalid(
+                format!("lights.directional[{j}]"),
+                "intensity and colour must be finite and ≥ 0, direction finite and non-zero",
+            ));
+        }
+    }
+    for (j, light) in lights.point.iter().enumerate() {
+        if bad(light.intensity, &light.color) || !glam::Vec3::from(light.position).is_finite() {
+            return Err(Error::invalid(
+                format!("lights.point[{j}]"),
+                "intensity and colour must be finite and ≥ 0, position finite",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Checks a scene for what would make the GPU read out of bounds or draw garbage.
+pub fn validate(scene: &Scene) -> Result<()> {
+    validate_lights(&scene.lights)?;
+    if scene.materials.len() > MAX_MATERIALS {
+        return Err(Error::invalid(
+            "scene.materials",
+            format!("{} materials (at most {MAX_MATERIALS})", scene.materials.len()),
+        ));
+    }
+    for (i, mesh) in scene.meshes.iter().enumerate() {
+        validate_mesh(mesh, &format!("mesh {i} ({})", mesh.name), scene.materials.len())?;
+    }
+    let drawn = scene.meshes.iter().filter(|m| !m.indices.is_empty());
+    let extent = Bounds::of_points(drawn.flat_map(Mesh::placed_positions)).map(|b| b.diagonal());
+    if let Some(extent) = extent.filter(|&e| e < MIN_EXTENT) {
+        return Err(Error::invalid(
+            "scene",
+            format!("{extent:e} across (gongbi draws scenes from {MIN_EXTENT:e} across)"),
+        ));
+    }
+    for (i, material) in scene.materials.iter().enumerate() {
+        for texture in [material.diffuse_texture, material.ambient_texture].into_iter().flatten() {
+            if texture >= scene.textures.len() {
+                return Err(Error::invalid(
+                    format!("material {i} ({})", material.name),
+                    format!("texture {texture} does not exist"),
+                ));
+            }
+        }
+    }
+    for texture in &scene.textures {
+        let expected = texture.width as usize * texture.height as usize * 4;
+        if texture.width == 0 || texture.height == 0 || texture.rgba8.len() != expected {
+            return Err(Error::invalid(
+                format!("texture {}", texture.name),
+                format!("{}x{} with {} bytes", texture.width, texture.height, texture.rgba8.len()),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Checks one mesh (named `what` in errors) against a scene of `materials` materials: whole
+/// triangles, indices in range, an existing material, finite vertices.
+pub fn validate_mesh(mesh: &Mesh, what: &str, materials: usize) -> Result<()> {
+    if mesh.indices.len() % 3 != 0 {
+        return Err(Error::invalid(what, "index count is not a multiple of 3"));
+    }
+    if let Some(&bad) = mesh.indices.iter().find(|&&ix| ix as usize >= mesh.vertices.len()) {
+        return Err(Error::invalid(
+            what,
+            format!("index {bad} out of range ({} vertices)", mesh.vertices.len()),
+        ));
+    }
+    if mesh.material >= materials {
+        return Err(Error::invalid(what, format!("material {} does not exist", mesh.material)));
+    }
+    let finite = mesh.vertices.iter().all(|v| {
+        v.position.iter().chain(&v.normal).chain(&v.uv).all(|c| c.is_finite())
+            && v.curvature.is_finite()
+    });
+    if !finite {
+        return Err(Error::invalid(what, "a vertex has a NaN or infinite value"));
+    }
+    for (i, t) in mesh.instances.iter().enumerate() {
+        if let Some(problem) = crate::scene::instance_problem(t) {
+            return Err(Error::invalid(
+                what,
+                format!(
+                    "instance {i} is {problem} (it must be a finite, affine, invertible matrix)"
+                ),
+            ));
+        }
+    }
+    let beyond = |p: glam::Vec3| p.abs().max_element() > MAX_COORDINATE || !p.is_finite();
+    if let Some(p) = mesh.placed_positions().find(|&p| beyond(p)) {
+        return Err(Error::invalid(
+            what,
+            format!("a vertex at {:?} lies beyond ±{MAX_COORDINATE:e}", p.to_array()),
+        ));
+    }
+    Ok(())
+}
+
+impl GpuScene {
+    /// What the G-buffer pass must read to draw `draw`: its material's textures, its vertex
+    /// colours.
+    pub fn features(&self, draw: &Draw) -> DrawFeatures {
+        let uniforms = self.materials.get(draw.material).map(|m| m.uniforms);
+        let textured =
+            uniforms.is_some_and(|u| u.has_diffuse_texture != 0 || u.has_ambient_texture != 0);
+        DrawFeatures { textured, coloured: draw.coloured, instanced: draw.instances.is_some() }
+    }
+
+    /// Uploads `scene`; `material_layout` is the G-buffer pass's material set layout. The
+    /// meshes with triangles get the ids `first_id`, `first_id + 1`, … in scene order (empty
+    /// meshes get none).
+    pub fn new(
+        ctx: &Context,
+        scene: &Scene,
+        style: &Style,
+        material_layout: vk::DescriptorSetLayout,
+        first_id: MeshId,
+    ) -> Result<Self> {
+        validate(scene)?;
+        let mut vertices = Vec::new();
+        let mut drawn = Vec::new();
+        let mut indices = Vec::new();
+        let mut instances = Vec::new();
+        let mut draws = Vec::new();
+        for mesh in scene.meshes.iter().filter(|m| !m.indices.is_empty()) {
+            let Some(bounds) = mesh_bounds(mesh) else { continue };
+            let (data, direct) = instance_data(mesh);
+            let placed = (!data.is_empty()).then(|| Instances {
+                // Filled in once the buffer exists.
+                buffer: vk::Buffer::null(),
+                first: instances.len() as u32,
+                direct,
+                mirrored: data.len() as u32 - direct,
+            });
+            instances.extend(data);
+            draws.push(Draw {
+                mesh: MeshId(first_id.0 + draws.len() as u64),
+                // Filled in once the shared buffers exist.
+                vertex_buffer: vk::Buffer::null(),
+                shading_buffer: vk::Buffer::null(),
+                index_buffer: vk::Buffer::null(),
+                bounds,
+                first_index: indices.len() as u32,
+                index_count: mesh.indices.len() as u32,
+                vertex_offset: vertices.len() as i32,
+                material: mesh.material,
+                coloured: coloured(mesh),
+                instances: placed,
+            });
+            vertices.extend_from_slice(&mesh.vertices);
+            drawn.push(mesh);
+            indices.extend_from_slice(&mesh.indices);
+        }
+        if draws.is_empty() {
+            return Err(Error::invalid("scene", "no triangles to draw"));
+        }
+        let max_dimension = ctx.info().max_image_dimension_2d;
+        for texture in &scene.textures {
+            if texture.width > max_dimension || texture.height > max_dimension {
+                return Err(Error::unsupported(format!(
+                    "a {}x{} texture ({}; the device allows {max_dimension})",
+                    texture.width, texture.height, texture.name
+                )));
+            }
+        }
+
+        // Built step by step; on any failure `partial` destroys what exists. The shading field
+        // is smoothed on other threads meanwhile, and uploaded last.
+        let mut partial = Partial::default();
+        let smoothing = style.shading.smoothing;
+        let result = std::thread::scope(|scope| {
+            let fields = scope.spawn(|| crate::scene::smoothing::smooth_meshes(&drawn, smoothing));
+            let parts = (&vertices[..], &indices[..], &instances[..]);
+            let uploaded = upload_parts(ctx, scene, material_layout, parts, &mut partial);
+            let fields = match fields.join() {
+                Ok(fields) => fields,
+                Err(panic) => std::panic::resume_unwind(panic),
+            };
+            let shading: Vec<[f32; 4]> = fields.into_iter().flatten().collect();
+            let materials = uploaded?;
+            partial.shading =
+                Some(ctx.upload_buffer("shading field", slice_bytes(&shading), SHADING_USAGE)?);
+            Ok(materials)
+        });
+        let buffers = (partial.vertices.take(), partial.shading.take(), partial.indices.take());
+        match (result, buffers, partial.white.take()) {
+            (Ok(materials), (Some(vertices), Some(shading), Some(indices)), Some(white)) => {
+                let instances = partial.instances.take();
+                let instance_buffer = instances.as_ref().map_or(vk::Buffer::null(), |b| b.raw);
+                Ok(GpuScene {
+                    draws: draws
+                        .into_iter()
+                        .map(|d| Draw {
+                            vertex_buffer: vertices.raw,
+                            shading_buffer: shading.raw,
+                            index_buffer: indices.raw,
+                            instances: d
+                                .instances
+                                .map(|i| Instances { buffer: instance_buffer, ..i }),
+                            ..d
+                        })
+                        .collect(),
+                    vertices,
+                    shading,
+                    smoothing: style.shading.smoothing,
+                    indices,
+                    instances,
+                    materials,
+                    added: Vec::new(),
+                    textures: std::mem::take(&mut partial.textures),
+                    white,
+                    samplers: [partial.samplers[0], partial.samplers[1]],
+                    pool: partial.pool,
+                })
+            }
+            (result, (vertices, shading, indices), white) => {
+                partial.vertices = vertices;
+                partial.shading = shading;
+                partial.indices = indices;
+                partial.white = white;
+                partial.destroy(ctx);
+                Err(result.err().unwrap_or_else(|| Error::invalid("scene", "upload incomplete")))
+            }
+        }
+    }
+
+    /// Sets material `index`'s colour (push constants; no upload; its ambient factor is the
+    /// material table's, made each frame). Its textures stay the ones it was uploaded with:
+    /// the caller checks they did not change.
+    pub fn set_material(&mut self, index: usize, material: &crate::scene::Material) -> Result<()> {
+        let gpu = self
+            .materials
+            .get_mut(index)
+            .ok_or_else(|| Error::invalid("material", format!("{index} does not exist")))?;
+        let [r, g, b] = material.diffuse;
+        if ![r, g, b, material.ambient_factor].iter().all(|v| v.is_finite()) {
+            return Err(Error::invalid(
+                format!("material {index} ({})", material.name),
+                "diffuse colour and ambient factor must be finite",
+            ));
+        }
+        gpu.uniforms.diffuse = [r, g, b, 1.0];
+        Ok(())
+    }
+
+    /// Uploads `mesh` (already validated, with triangles) into buffers of its own, its
+    /// shading field smoothed as the scene's ([`GpuScene::smoothing`]), and draws it from the
+    /// next frame on, as mesh `id`.
+    pub fn add_mesh(&mut self, ctx: &Context, mesh: &Mesh, id: MeshId) -> Result<()> {
+        let bounds = mesh_bounds(mesh)
+            .filter(|_| !mesh.indices.is_empty())
+            .ok_or_else(|| Error::invalid(format!("mesh {}", mesh.name), "no triangles"))?;
+        let name = |what: &str| format!("mesh {} {what}", mesh.name);
+        let field = crate::scene::smoothing::smooth_shading(mesh, self.smoothing);
+        let vertices = ctx.upload_buffer(
+            &name("vertices"),
+            slice_bytes(&mesh.vertices),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+        )?;
+        let shading =
+            match ctx.upload_buffer(&name("shading field"), slice_bytes(&field), SHADING_USAGE) {
+                Ok(shading) => shading,
+                Err(e) => {
+                    ctx.destroy_buffer(vertices);
+                    return Err(e);
+                }
+            };
+        let indices = match ctx.upload_buffer(
+            &name("indices"),
+            slice_bytes(&mesh.indices),
+            vk::BufferUsageFlags::INDEX_BUFFER,
+        ) {
+            Ok(indices) => indices,
+            Err(e) => {
+                ctx.destroy_buffer(vertices);
+                ctx.destroy_buffer(shading);
+                return Err(e);
+            }
+        };
+        let (data, direct) = instance_data(mesh);
+        let instances = match data.is_empty() {
+            true => None,
+            false => match ctx.upload_buffer(
+                &name("instances"),
+                slice_bytes(&data),
+                vk::BufferUsageFlags::VERTEX_BUFFER,
+            ) {
+                Ok(instances) => Some(instances),
+                Err(e) => {
+                    MeshBuffers { vertices, shading, indices, instances: None }.destroy(ctx);
+                    return Err(e);
+                }
+            },
+        };
+        self.draws.push(Draw {
+            mesh: id,
+            vertex_buffer: vertices.raw,
+            shading_buffer: shading.raw,
+            index_buffer: indices.raw,
+            bounds,
+            first_index: 0,
+            index_count: mesh.indices.len() as u32,
+            vertex_offset: 0,
+            material: mesh.material,
+            coloured: coloured(mesh),
+            instances: instances.as_ref().map(|b| Instances {
+                buffer: b.raw,
+                first: 0,
+                direct,
+                mirrored: data.len() as u32 - direct,
+            }),
+        });
+        self.added.push((id, MeshBuffers { vertices, shading, indices, instances }));
+        Ok(())
+    }
+
+    /// Uploads a new shading field for the meshes in `fields` (each mesh's field, one value per
+    /// vertex, smoothed by `smoothing`), for [`GpuScene::use_shading`]. The scene's shared buffer is
+    /// made anew whole: a mesh of it that `fields` leaves out (a removed one) gets zeros.
+    pub fn upload_shading(
+        &self,
+        ctx: &Context,
+        fields: &[(MeshId, &[[f32; 4]])],
+        smoothing: f32,
+    ) -> Result<NewShading> {
+        let field_of = |id: MeshId| fields.iter().find(|(m, _)| *m == id).map(|(_, f)| *f);
+        let shared_len = self.shading.size as usize / std::mem::size_of::<[f32; 4]>();
+        let mut shared = vec![[0.0f32; 4]; shared_len];
+        for draw in self.draws.iter().filter(|d| d.shading_buffer == self.shading.raw) {
+            if let Some(field) = field_of(draw.mesh) {
+                let start = (draw.vertex_offset as usize).min(shared_len);
+                let end = (start + field.len()).min(shared_len);
+                shared[start..end].copy_from_slice(&field[..end - start]);
+            }
+        }
+        let shared = ctx.upload_buffer("shading field", slice_bytes(&shared), SHADING_USAGE)?;
+        let mut made = NewShading { shared, added: Vec::new(), smoothing };
+        for (id, _) in &self.added {
+            let Some(field) = field_of(*id) else { continue };
+            match ctx.upload_buffer("mesh shading field", slice_bytes(field), SHADING_USAGE) {
+                Ok(buffer) => made.added.push((*id, buffer)),
+                Err(e) => {
+                    made.destroy(ctx);
+                    return Err(e);
+                }
+            }
+        }
+        Ok(made)
+    }
+
+    /// Draws with the shading field of [`GpuScene::upload_shading`] from the next frame on, and
+    /// returns the buffers it replaces, for the caller to destroy once no pending frame reads
+    /// them.
+    pub fn use_shading(&mut self, new: NewShading) -> Vec<Buffer> {
+        self.smoothing = new.smoothing;
+        let previous = std::mem::replace(&mut self.shading, new.shared);
+        for draw in self.draws.iter_mut().filter(|d| d.shading_buffer == previous.raw) {
+            draw.shading_buffer = self.shading.raw;
+        }
+        let mut old = vec![previous];
+        for (id, buffer) in new.added {
+            let Some((_, buffers)) = self.added.iter_mut().find(|(m, _)| *m == id) else {
+                old.push(buffer);
+                continue;
+            };
+            let previous = std::mem::replace(&mut buffers.shading, buffer);
+            for draw in self.draws.iter_mut().filter(|d| d.mesh == id) {
+                draw.shading_buffer = buffers.shading.raw;
+            }
+            old.push(previous);
+        }
+        old
+    }
+
+    /// Stops drawing mesh `id`. Returns `None` for an unknown mesh, else the buffers the mesh
+    /// owned (`Some(None)` for a mesh of the scene's shared buffers, which stay until the scene
+    /// goes), for the caller to destroy once no pending frame reads them.
+    pub fn remove_mesh(&mut self, id: MeshId) -> Option<Option<MeshBuffers>> {
+        let at = self.draws.iter().position(|d| d.mesh == id)?;
+        self.draws.remove(at);
+        let owned = self.added.iter().position(|(m, _)| *m == id);
+        Some(owned.map(|at| self.added.remove(at).1))
+    }
+
+    /// Destroys the scene's GPU objects. The GPU must be done with them.
+    pub fn destroy(self, ctx: &Context) {
+        for (_, buffers) in self.added {
+            buffers.destroy(ctx);
+        }
+        Partial {
+            vertices: Some(self.vertices),
+            shading: Some(self.shading),
+            indices: Some(self.indices),
+            instances: self.instances,
+            textures: self.textures,
+            white: Some(self.white),
+            samplers: self.samplers.to_vec(),
+            pool: self.pool,
+        }
+        .destroy(ctx);
+    }
+}
+
+#[derive(Default)]
+struct Partial {
+    vertices: Option<Buffer>,
+    shading: Option<Buffer>,
+    indices: Option<Buffer>,
+    instances: Option<Buffer>,
+    textures: Vec<Image>,
+    white: Option<Image>,
+    samplers: Vec<vk::Sampler>,
+    pool: vk::DescriptorPool,
+}
+
+impl Partial {
+    fn destroy(self, ctx: &Context) {
+        // SAFETY: created on this device; the GPU is done with them (callers' contract).
+        unsafe {
+            ctx.device().destroy_descriptor_pool(self.pool, None);
+            for sampler in self.samplers {
+                ctx.device().destroy_sampler(sampler, None);
+            }
+        }
+        self.textures.into_iter().chain(self.white).for_each(|t| ctx.destroy_image(t));
+        let buffers = self.vertices.into_iter().chain(self.shading).chain(self.indices);
+        buffers.chain(self.instances).for_each(|b| ctx.destroy_buffer(b));
+    }
+}
+
+/// The scene's vertices, indices, instances, textures, samplers and material sets, into `partial` (which
+/// destroys them if a later step fails); the materials' GPU state.
+fn upload_parts(
+    ctx: &Context,
+    scene: &Scene,
+    material_layout: vk::DescriptorSetLayout,
+    (vertices, indices, instances): (&[Vertex], &[u32], &[InstanceData]),
+    partial: &mut Partial,
+) -> Result<Vec<GpuMaterial>> {
+    let vertex_usage = vk::BufferUsageFlags::VERTEX_BUFFER;
+    partial.vertices = Some(ctx.upload_buffer("vertices", slice_bytes(vertices), vertex_usage)?);
+    if !instances.is_empty() {
+        let data = slice_bytes(instances);
+        partial.instances = Some(ctx.upload_buffer("instances", data, vertex_usage)?);
+    }
+    let index_usage = vk::BufferUsageFlags::INDEX_BUFFER;
+    partial.indices = Some(ctx.upload_buffer("indices", slice_bytes(indices), index_usage)?);
+    partial.white =
+        Some(upload_texture(ctx, "white", vk::Format::R8G8B8A8_UNORM, 1, 1, &[255; 4])?);
+    // The same texel data may serve as sRGB colour (map_Kd) and as linear data (map_Ka):
+    // each use gets an image of the right format.
+    let mut uses: Vec<(usize, vk::Format)> = Vec::new();
+    for m in &scene.materials {
+        if let Some(t) = m.diffuse_texture {
+            uses.push((t, vk::Format::R8G8B8A8_SRGB));
+        }
+        if let Some(t) = m.ambient_texture {
+            uses.push((t, vk::Format::R8G8B8A8_UNORM));
+        }
+    }
+    uses.sort_by_key(|&(t, f)| (t, f.as_raw()));
+    uses.dedup();
+    for &(t, format) in &uses {
+        let texture = &scene.textures[t];
+        let image = upload_texture(
+            ctx,
+            &texture.name,
+            format,
+            texture.width,
+            texture.height,
+            &texture.rgba8,
+        )?;
+        partial.textures.push(image);
+    }
+    for filter in [vk::Filter::LINEAR, vk::Filter::NEAREST] {
+        partial.samplers.push(create_sampler(ctx.device(), filter)?);
+    }
+    let count = scene.materials.len().max(1) as u32;
+    partial.pool = descriptors::pool(ctx.device(), &MATERIAL_BINDINGS, count)?;
+    let sets =
+        descriptors::allocate(ctx.device(), partial.pool, material_layout, scene.materials.len())?;
+    let white = partial.white.as_ref().map(|w| w.view).unwrap_or_default();
+    let mut materials = Vec::new();
+    for (index, (material, set)) in scene.materials.iter().zip(sets).enumerate() {
+        let binding = |texture: Option<usize>, format: vk::Format| match texture {
+            Some(t) => {
+                let slot = uses.iter().position(|&u| u == (t, format)).unwrap_or(0);
+                let sampler = match scene.textures[t].filter {
+                    Filter::Linear => partial.samplers[0],
+                    Filter::Nearest => partial.samplers[1],
+                };
+                Resource::SampledImage(partial.textures[slot].view, sampler)
+            }
+            None => Resource::SampledImage(white, partial.samplers[1]),
+        };
+        descriptors::write(
+            ctx.device(),
+            set,
+            &[
+                (0, binding(material.diffuse_texture, vk::Format::R8G8B8A8_SRGB)),
+                (1, binding(material.ambient_texture, vk::Format::R8G8B8A8_UNORM)),
+            ],
+        );
+        let [r, g, b] = material.diffuse;
+        materials.push(GpuMaterial {
+            set,
+            uniforms: MaterialUniforms {
+                diffuse: [r, g, b, 1.0],
+                _pad: 0.0,
+                has_diffuse_texture: material.diffuse_texture.is_some() as u32,
+                has_ambient_texture: material.ambient_texture.is_some() as u32,
+                index: index as u32,
+            },
+        });
+    }
+    Ok(materials)
+}
+
+fn upload_texture(
+    ctx: &Context,
+    name: &str,
+    format: vk::Format,
+    width: u32,
+    height: u32,
+    rgba8: &[u8],
+) -> Result<Image> {
+    ctx.require_format(
+        format,
+        vk::FormatFeatureFlags::SAMPLED_IMAGE | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR,
+        "textures",
+    )?;
+    ctx.upload_image(name, ImageDesc::new_2d(format, vk::Extent2D { width, height }), rgba8)
+}
+
+fn create_sampler(device: &ash::Device, filter: vk::Filter) -> Result<vk::Sampler> {
+    let info = vk::SamplerCreateInfo::default()
+        .mag_filter(filter)
+        .min_filter(filter)
+        .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
+        .address_mode_u(vk::SamplerAddressMode::REPEAT)
+        .address_mode_v(vk::SamplerAddressMode::REPEAT)
+        .address_mode_w(vk::SamplerAddressMode::REPEAT)
+        .max_lod(0.0);
+    // SAFETY: a valid create info.
+    unsafe { device.create_sampler(&info, None) }
+        .map_err(|result| Error::Vulkan { call: "vkCreateSampler", result })
+}
+/// What a draw makes the G-buffer pass read besides positions and normals: its material's
+/// textures (and so the texture coordinates), its vertex colours, its instances. A pipeline
+/// that reads less is a CPU driver's saving (every interpolated input and texture read costs
+/// each fragment); one that reads more textures or colours draws the same. Instanced draws
+/// have pipelines of their own (another vertex shader, a third vertex binding, a dynamic front
+/// face for mirroring instances).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DrawFeatures {
+    /// The material has a diffuse or an ambient texture.
+    pub textured: bool,
+    /// Some vertex colour is not white.
+    pub coloured: bool,
+    /// The mesh is drawn at its instances ([`crate::scene::Mesh::instances`]).
+    pub instanced: bool,
+}
+
+impl DrawFeatures {
+    /// Everything a mesh drawn once reads: draws any mesh without instances.
+    pub const ALL: DrawFeatures = DrawFeatures { textured: true, coloured: true, instanced: false };
+
+    /// Whether a pipeline for these features draws a mesh of `other`'s: it reads at least as
+    /// much, and is instanced alike.
+    pub fn covers(self, other: DrawFeatures) -> bool {
+        (self.textured || !other.textured)
+            && (self.coloured || !other.coloured)
+            && self.instanced == other.instanced
+    }
+}
+
+/// The bindings of a material's set.
+pub const MATERIAL_BINDINGS: [descriptors::Binding; 2] = [
+    (0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
+    (1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
+];
