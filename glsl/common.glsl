@@ -18,7 +18,7 @@ vec3 linear_to_srgb(vec3 c) {
 
 // The view-space direction of the ray through the centre of `pixel`, scaled to z = -1: for a
 // perspective camera the ray from the eye (a surface point at linear depth d is d times it),
-// for an orthographic one (0, 0, -1). src/reference.rs (Lens::ray) is the CPU twin.
+// for an orthographic one (0, 0, -1). src/check/reference.rs (Lens::ray) is the CPU twin.
 vec3 view_ray(ivec2 pixel) {
     vec2 ndc = (vec2(pixel) + 0.5) / frame.extent * 2.0 - 1.0;
     vec2 across = vec2(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y);
@@ -27,7 +27,7 @@ vec3 view_ray(ivec2 pixel) {
 
 // The view-space point at linear depth `depth` on the ray through the centre of `pixel`: the
 // ray times the depth in perspective; in parallel, the pixel's place on the eye's plane (the
-// half extents in tan_half_fov) moved `depth` along -z. src/reference.rs (Lens::position).
+// half extents in tan_half_fov) moved `depth` along -z. src/check/reference.rs (Lens::position).
 vec3 view_position(ivec2 pixel, float depth) {
     vec2 ndc = (vec2(pixel) + 0.5) / frame.extent * 2.0 - 1.0;
     vec2 across = vec2(ndc.x * frame.tan_half_fov.x, -ndc.y * frame.tan_half_fov.y);

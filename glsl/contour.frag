@@ -3,7 +3,7 @@
 // The contour pass's fragment stage: coverage of the pixel by the line (its box overlap with the
 // line's cross-section at the distance to the segment, round at the ends), kept where the line
 // is visible against the G-buffer's depth. Visibility is judged at the segment's point nearest
-// the pixel, as src/ground_truth.rs judges its samples: visible when one pixel of the 3 × 3
+// the pixel, as src/check/ground_truth.rs judges its samples: visible when one pixel of the 3 × 3
 // around it is background or has nothing in front of the line (against the edge's own two
 // triangles where the pixel's ray meets one of them nearer than the line, exactly; elsewhere
 // against the line's depth).

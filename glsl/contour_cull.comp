@@ -1,7 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// The contour pass's cull stage: every edge record (src/contours.rs) is classified against the
-// eye (SPEC §5, the paper's edge test on mesh edges, as src/ground_truth.rs classifies; an edge
+// The contour pass's cull stage: every edge record (src/gpu/contours.rs) is classified against the
+// eye (SPEC §5, the paper's edge test on mesh edges, as src/check/ground_truth.rs classifies; an edge
 // between two seen faces of different materials that is no crease is a material boundary); the
 // lines — of a type that is on, not wholly behind the near or beyond the far plane — are
 // appended to `lines` and counted into the indirect draw's instance count.

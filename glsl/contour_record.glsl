@@ -1,4 +1,4 @@
-// The contour pass's edge records (src/contours.rs: ContourRecord, EdgeSet), read by its cull
+// The contour pass's edge records (src/gpu/contours.rs: ContourRecord, EdgeSet), read by its cull
 // and draw stages: four indices into the welded positions each.
 
 struct Record {
@@ -10,7 +10,7 @@ struct Record {
 layout(set = 1, binding = 0, std430) readonly buffer Records { uvec4 records[]; };
 layout(set = 1, binding = 3, std430) readonly buffer Positions { vec4 positions[]; };
 
-// Record i with its positions (src/contours.rs: ContourRecord).
+// Record i with its positions (src/gpu/contours.rs: ContourRecord).
 Record load_record(uint i) {
     uvec4 r = records[i];
     Record record;

@@ -1,7 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // The edge-detection pass: SPEC section 4. Per pixel, the line types it carries, from its
-// 4-neighbours in the G-buffer. src/reference.rs (edge_flags) is the CPU reference. Only a
+// 4-neighbours in the G-buffer. src/check/reference.rs (edge_flags) is the CPU reference. Only a
 // pixel of the model carries lines, so the pass runs in two dispatches (MODE):
 //
 // EDGES_TILES: one invocation per tile of EDGE_GROUP_SIZE x EDGE_GROUP_SIZE pixels: the tiles

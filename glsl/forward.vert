@@ -1,5 +1,5 @@
 #version 460
-// The benchmark's baseline: a plain Lambert forward pass (src/baseline.rs).
+// The benchmark's baseline: a plain Lambert forward pass (src/check/baseline.rs).
 
 layout(push_constant) uniform Push {
     mat4 view_proj;

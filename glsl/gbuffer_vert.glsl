@@ -11,12 +11,12 @@ layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
 layout(location = 3) in float in_curvature;
 layout(location = 4) in vec4 in_color;       // sRGB-encoded, multiplies c_d
-// The shading field (src/smoothing.rs): the shading normal and curvature smoothed by the
+// The shading field (src/scene/smoothing.rs): the shading normal and curvature smoothed by the
 // style's shading.smoothing; read when frame.smoothed is 1, the vertex's own normal and
 // curvature otherwise. The silhouette test reads the vertex's own normal either way.
 layout(location = 5) in vec4 in_shading;
 #ifdef INSTANCED
-// The instance (InstanceData of src/gpu_types.rs): the rows of the affine matrix world <- mesh,
+// The instance (InstanceData of src/gpu/types.rs): the rows of the affine matrix world <- mesh,
 // then those of the matrix that takes the mesh's normals to the world's.
 layout(location = 6) in vec4 in_model_x;
 layout(location = 7) in vec4 in_model_y;

@@ -3,7 +3,7 @@
 // The stepped-shading pass: SPEC section 3, the paper's formula 15, per G-buffer pixel, as a
 // full-screen fragment pass (lavapipe shades fragments in 4x4 blocks through the rasteriser's
 // vectorised store, and fragments have screen-space derivatives: the band edges are
-// anti-aliased from the step input's). src/reference.rs is the CPU reference of the same
+// anti-aliased from the step input's). src/check/reference.rs is the CPU reference of the same
 // arithmetic.
 #include "shared.h"
 
@@ -85,7 +85,7 @@ uint band(Steps s, float x) {
     return uint(index);
 }
 
-// StepFunction::soft_level in src/style.rs: the band's level, ramping to a neighbour's within
+// StepFunction::soft_level in src/style/mod.rs: the band's level, ramping to a neighbour's within
 // width / 2 of the threshold between them.
 float soft_level(Steps s, float x, uint index, float width) {
     float own = level(s, index);

@@ -1,4 +1,4 @@
-// Constants and struct layouts shared by the GLSL and the Rust (src/gpu_types.rs mirrors every
+// Constants and struct layouts shared by the GLSL and the Rust (src/gpu/types.rs mirrors every
 // struct here with #[repr(C)], and a test checks that the sizes agree).
 
 #ifndef GONGBI_SHARED_H
@@ -131,7 +131,7 @@
 #define LINE_COLOR_MATERIAL 0x27AE60u
 
 
-// Object-space contours (src/contours.rs): what a record's edge is (its a.w), and the channels
+// Object-space contours (src/gpu/contours.rs): what a record's edge is (its a.w), and the channels
 // of the contour coverage image (rgba8): silhouette, convex crease, concave crease, material.
 #define CONTOUR_TWO_FACES 0u
 #define CONTOUR_WEDGE 1u

@@ -1,0 +1,162 @@
+//! The ink outlines (SPEC §4): the three line types, how they are found, their thresholds.
+
+use super::*;
+
+/// One kind of ink line: whether it is drawn, how wide, in which ink.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LineType {
+    /// Drawn or not. Default true for every type.
+    pub enabled: bool,
+    /// Width in pixels at a 1080-pixel-high output; scales with the output height. Range
+    /// (0, 4] at 1080 p; the scaled width is capped at [`MAX_LINE_WIDTH_PX`]. Default (and
+    /// `paper`) 1.6 for silhouettes, 1.1 for creases and material boundaries; the `gongbi`
+    /// preset 2.6 and 1.6, an iron-wire weight that reads as ink.
+    pub width: f32,
+    /// The ink, sRGB in [0, 1] (`"#RRGGBB"` in style files). Default (and `paper`)
+    /// `#291F1A`, a warm brown-black; the `gongbi` preset `#14100E`, near-black.
+    #[serde(with = "crate::style::file::hex_color")]
+    pub ink: [f32; 3],
+}
+
+/// How silhouettes and creases are found (SPEC §4 and §5). In style files `"screen"` or
+/// `"object"`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LineMethod {
+    /// The edge-detection pass: the tests of SPEC §4 between neighbouring G-buffer pixels.
+    #[default]
+    Screen,
+    /// The paper's edge test on the mesh's own edges every frame (the contour pass), drawn as
+    /// anti-aliased quads of uniform width: exact, sub-pixel lines; a material boundary is an
+    /// edge between two seen faces of different materials. Costs 20 bytes of GPU memory per
+    /// edge (about 1.5 edges per triangle) and 16 per welded vertex, built on the host from the renderer's copy of the
+    /// positions and indices when the scene, its meshes or this method change. The wash and
+    /// the water line measure their distance to these lines' centres, and the edge-detection
+    /// pass does not run.
+    Object,
+}
+
+/// The widest a line may be on the output, in pixels, after scaling with the output height.
+pub const MAX_LINE_WIDTH_PX: f32 = crate::vk::shaders::shared::MAX_INK_RADIUS as f32 * 2.0 + 1.0;
+
+/// The ink outlines (SPEC §4): three line types and the thresholds that find them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Lines {
+    /// Silhouettes: n·v changes sign, geometry meets background, or depth jumps.
+    pub silhouette: LineType,
+    /// Creases: the angle between two faces (Blender's convention, 180° = flat) is below the
+    /// threshold for its kind.
+    pub crease: LineType,
+    /// Material boundaries.
+    pub material: LineType,
+    /// How silhouettes and creases are found: `Screen` (default) or `Object`.
+    pub method: LineMethod,
+    /// Convex pairs of faces meeting at less than this are creases, degrees in (0, 180).
+    /// Default (and `paper`) 134.43° (Blender Freestyle's); the `gongbi` preset 120°, so
+    /// that a scan's small sharp ridges draw no specks.
+    pub convex_crease_deg: f32,
+    /// Concave pairs (valleys) meeting at less than this are creases, degrees in (0, 180).
+    /// Default 75° (the paper's valley rule).
+    pub concave_crease_deg: f32,
+    /// τ_z: neighbours whose linear depths differ by more than τ_z times the nearer one are a
+    /// silhouette (scaled up at grazing angles). Range (0, 1], default 0.02.
+    pub depth_threshold: f32,
+    /// Tapered strokes (工笔's 兰叶描, the way a brush lifts): over this length, in pixels at a
+    /// 1080-pixel-high output, a line thins to nothing towards its free ends. Range [0, 200],
+    /// default 0 (off). Only the vector ink ([`crate::vector`]) tapers yet; the raster lines
+    /// do not.
+    #[serde(default)]
+    pub taper: f32,
+    /// Where a surface of the host's depth buffer ([`crate::frame::renderer::HostDepth`]) cuts in
+    /// front of the model, draw a silhouette along the cut. Default false: the host's surface
+    /// hides the model there, and the cut is the host's edge, not the model's.
+    #[serde(default)]
+    pub host_cuts: bool,
+}
+
+impl Default for Lines {
+    /// Dark brown-black ink (a little warm, like pine-soot ink on silk), silhouettes a little
+    /// heavier than creases.
+    fn default() -> Self {
+        let ink = srgb_hex(0x291F1A);
+        Lines {
+            silhouette: LineType { enabled: true, width: 1.6, ink },
+            crease: LineType { enabled: true, width: 1.1, ink },
+            material: LineType { enabled: true, width: 1.1, ink },
+            method: LineMethod::Screen,
+            convex_crease_deg: 134.43,
+            concave_crease_deg: 75.0,
+            depth_threshold: 0.02,
+            taper: 0.0,
+            host_cuts: false,
+        }
+    }
+}
+
+impl Lines {
+    /// Checks every value against its range.
+    pub fn validate(&self) -> Result<()> {
+        for (name, line) in [
+            ("silhouette", &self.silhouette),
+            ("crease", &self.crease),
+            ("material", &self.material),
+        ] {
+            if !(line.width > 0.0 && line.width <= 4.0) {
+                return Err(Error::invalid(
+                    format!("lines.{name}.width"),
+                    format!("{} (allowed: 0 < width ≤ 4 px at 1080 p)", line.width),
+                ));
+            }
+            if line.ink.iter().any(|c| !(0.0..=1.0).contains(c)) {
+                return Err(Error::invalid(
+                    format!("lines.{name}.ink"),
+                    format!("{:?} (each channel 0 to 1)", line.ink),
+                ));
+            }
+        }
+        for (name, deg) in [
+            ("convex_crease_deg", self.convex_crease_deg),
+            ("concave_crease_deg", self.concave_crease_deg),
+        ] {
+            if !(deg > 0.0 && deg < 180.0) {
+                return Err(Error::invalid(
+                    format!("lines.{name}"),
+                    format!("{deg} (allowed: 0 < deg < 180)"),
+                ));
+            }
+        }
+        if !(self.depth_threshold > 0.0 && self.depth_threshold <= 1.0) {
+            return Err(Error::invalid(
+                "lines.depth_threshold",
+                format!("{} (allowed: 0 < τ ≤ 1)", self.depth_threshold),
+            ));
+        }
+        if !(0.0..=200.0).contains(&self.taper) {
+            return Err(Error::invalid(
+                "lines.taper",
+                format!("{} (allowed: 0 to 200 px at 1080 p)", self.taper),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The widest enabled line on an output `height` pixels high.
+    pub fn widest(&self, height: u32) -> f32 {
+        let widths = self.scaled_widths(height);
+        [self.silhouette, self.crease, self.material]
+            .iter()
+            .zip(widths)
+            .filter(|(l, _)| l.enabled)
+            .fold(0.0, |w, (_, lw)| f32::max(w, lw))
+    }
+
+    /// Each line type's width in pixels on an output `height` pixels high, capped at
+    /// [`MAX_LINE_WIDTH_PX`].
+    pub fn scaled_widths(&self, height: u32) -> [f32; 3] {
+        let scale = height as f32 / 1080.0;
+        [self.silhouette, self.crease, self.material]
+            .map(|l| (l.width * scale).min(MAX_LINE_WIDTH_PX))
+    }
+}
