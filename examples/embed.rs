@@ -283,6 +283,48 @@ impl Host {
         unsafe { Context::from_raw(handles) }
     }
 
+    /// A host-visible, coherent buffer of `size` bytes that copies write into.
+    fn readback_buffer(&self, size: u64) -> HostResult<(vk::Buffer, vk::DeviceMemory)> {
+        let device = &self.device;
+        // SAFETY: plain object creation on the host's device; the caller destroys both.
+        unsafe {
+            let info = vk::BufferCreateInfo::default()
+                .size(size)
+                .usage(vk::BufferUsageFlags::TRANSFER_DST);
+            let buffer = device.create_buffer(&info, None).map_err(vk_err("vkCreateBuffer"))?;
+            let requirements = device.get_buffer_memory_requirements(buffer);
+            let alloc = vk::MemoryAllocateInfo::default()
+                .allocation_size(requirements.size)
+                .memory_type_index(self.memory_type(
+                    requirements.memory_type_bits,
+                    vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT,
+                )?);
+            let memory =
+                device.allocate_memory(&alloc, None).map_err(vk_err("vkAllocateMemory"))?;
+            device.bind_buffer_memory(buffer, memory, 0).map_err(vk_err("vkBindBufferMemory"))?;
+            Ok((buffer, memory))
+        }
+    }
+
+    /// A frame slot's primary command buffer from `pool` and its fence, signalled (the first
+    /// wait returns at once).
+    fn commands(&self, pool: vk::CommandPool) -> HostResult<(vk::CommandBuffer, vk::Fence)> {
+        let device = &self.device;
+        // SAFETY: plain object creation on the host's device; the pool and the caller own them.
+        unsafe {
+            let allocate = vk::CommandBufferAllocateInfo::default()
+                .command_pool(pool)
+                .level(vk::CommandBufferLevel::PRIMARY)
+                .command_buffer_count(1);
+            let cmd = device
+                .allocate_command_buffers(&allocate)
+                .map_err(vk_err("vkAllocateCommandBuffers"))?[0];
+            let info = vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
+            let fence = device.create_fence(&info, None).map_err(vk_err("vkCreateFence"))?;
+            Ok((cmd, fence))
+        }
+    }
+
     fn memory_type(&self, bits: u32, flags: vk::MemoryPropertyFlags) -> HostResult<u32> {
         // SAFETY: a query of the host's physical device.
         let properties =
@@ -396,32 +438,8 @@ impl Frames {
             let view =
                 device.create_image_view(&view_info, None).map_err(vk_err("vkCreateImageView"))?;
             let size = width as u64 * height as u64 * 4;
-            let buffer_info = vk::BufferCreateInfo::default()
-                .size(size)
-                .usage(vk::BufferUsageFlags::TRANSFER_DST);
-            let readback =
-                device.create_buffer(&buffer_info, None).map_err(vk_err("vkCreateBuffer"))?;
-            let requirements = device.get_buffer_memory_requirements(readback);
-            let alloc = vk::MemoryAllocateInfo::default()
-                .allocation_size(requirements.size)
-                .memory_type_index(host.memory_type(
-                    requirements.memory_type_bits,
-                    vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT,
-                )?);
-            let readback_memory =
-                device.allocate_memory(&alloc, None).map_err(vk_err("vkAllocateMemory"))?;
-            device
-                .bind_buffer_memory(readback, readback_memory, 0)
-                .map_err(vk_err("vkBindBufferMemory"))?;
-            let allocate = vk::CommandBufferAllocateInfo::default()
-                .command_pool(self.pool)
-                .level(vk::CommandBufferLevel::PRIMARY)
-                .command_buffer_count(1);
-            let cmd = device
-                .allocate_command_buffers(&allocate)
-                .map_err(vk_err("vkAllocateCommandBuffers"))?[0];
-            let fence_info = vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
-            let fence = device.create_fence(&fence_info, None).map_err(vk_err("vkCreateFence"))?;
+            let (readback, readback_memory) = host.readback_buffer(size)?;
+            let (cmd, fence) = host.commands(self.pool)?;
             Ok(Slot {
                 image,
                 image_memory,
@@ -956,43 +974,17 @@ impl DepthFrames {
                 | vk::ImageUsageFlags::TRANSFER_SRC,
             vk::ImageAspectFlags::DEPTH,
         )?;
-        // SAFETY: as above.
-        unsafe {
-            let size = width as u64 * height as u64 * 4 * 5;
-            let info = vk::BufferCreateInfo::default()
-                .size(size)
-                .usage(vk::BufferUsageFlags::TRANSFER_DST);
-            let readback = device.create_buffer(&info, None).map_err(vk_err("vkCreateBuffer"))?;
-            let requirements = device.get_buffer_memory_requirements(readback);
-            let alloc = vk::MemoryAllocateInfo::default()
-                .allocation_size(requirements.size)
-                .memory_type_index(host.memory_type(
-                    requirements.memory_type_bits,
-                    vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT,
-                )?);
-            let readback_memory =
-                device.allocate_memory(&alloc, None).map_err(vk_err("vkAllocateMemory"))?;
-            device
-                .bind_buffer_memory(readback, readback_memory, 0)
-                .map_err(vk_err("vkBindBufferMemory"))?;
-            let allocate = vk::CommandBufferAllocateInfo::default()
-                .command_pool(self.pool)
-                .level(vk::CommandBufferLevel::PRIMARY)
-                .command_buffer_count(1);
-            let cmd = device
-                .allocate_command_buffers(&allocate)
-                .map_err(vk_err("vkAllocateCommandBuffers"))?[0];
-            let info = vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
-            let fence = device.create_fence(&info, None).map_err(vk_err("vkCreateFence"))?;
-            Ok(DepthSlot {
-                images: [color.0, depth.0],
-                views: [color.1, depth.1],
-                readback,
-                readback_memory,
-                cmd,
-                fence,
-            })
-        }
+        let (readback, readback_memory) =
+            host.readback_buffer(width as u64 * height as u64 * 4 * 5)?;
+        let (cmd, fence) = host.commands(self.pool)?;
+        Ok(DepthSlot {
+            images: [color.0, depth.0],
+            views: [color.1, depth.1],
+            readback,
+            readback_memory,
+            cmd,
+            fence,
+        })
     }
 
     /// Records and submits one frame in slot `k mod FRAMES_IN_FLIGHT`.

@@ -7,6 +7,14 @@
 //! ([`passes::shading`], the paper's formula 15) → the composite ([`passes::composite`]) into
 //! the caller's image. [`reference`](mod@reference) is the CPU reference of the same formulas.
 //!
+//! The crate is in layers, each importing only those below it (`docs/ARCHITECTURE.md` in the
+//! repository draws the frame and the layers): [`vk`] (the Vulkan layer: context, memory, pipelines, barriers,
+//! the host's targets), [`mod@scene`] (the CPU scene, camera, geometry and loaders), [`mod@style`],
+//! [`gpu`] (the scene on the device), [`passes`] (one module per pass), [`frame`] (the
+//! [`Renderer`]) and [`check`] (the CPU reference, the ground truth, the baseline). The modules'
+//! earlier paths (`gongbi::renderer`, `gongbi::camera`, `gongbi::reference`, …) are
+//! re-exported at the root.
+//!
 //! ## Two ways in
 //!
 //! **The crate owns the device.** [`Context::new`] loads Vulkan, creates an instance (with

@@ -171,10 +171,16 @@ pub struct Import {
 impl Import {
     /// Records the draw, inside the G-buffer's rendering, before the meshes.
     pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer) {
-        // SAFETY: inside the G-buffer pass's rendering, whose attachments the pipeline was
-        // made for; the set's resources live until the frame completes.
+        self.draw(device, cmd, self.pipeline);
+    }
+
+    /// Draws `pipeline` (the reading-in, or a write-back of the same layout) over the area,
+    /// with the frame slot's set and the map.
+    fn draw(&self, device: &ash::Device, cmd: vk::CommandBuffer, pipeline: vk::Pipeline) {
+        // SAFETY: inside a rendering whose attachments the pipeline was made for; the set's
+        // resources live until the frame completes.
         unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
             device.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::GRAPHICS,
@@ -425,25 +431,8 @@ impl HostDepthPass {
         // image and view are live until the frame completes (the caller's contract).
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, *pipeline);
             pipeline::set_viewport(device, cmd, extent);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout,
-                0,
-                &[import.set],
-                &[],
-            );
-            device.cmd_push_constants(
-                cmd,
-                self.layout,
-                vk::ShaderStageFlags::FRAGMENT,
-                0,
-                bytes_of(&import.map),
-            );
-            device.cmd_set_scissor(cmd, 0, &[import.area]);
-            device.cmd_draw(cmd, 3, 1, 0, 0);
+            import.draw(device, cmd, *pipeline);
             device.cmd_end_rendering(cmd);
         }
         let (before, after) = (Access::DEPTH_ATTACHMENT, Access::ANY);
