@@ -465,17 +465,7 @@ impl Frames {
         // frame (FRAMES_IN_FLIGHT frames ago) finished before its command buffer is reset and
         // before gongbi records the next frame, as `Renderer::record` requires.
         unsafe {
-            device
-                .wait_for_fences(&[slot.fence], true, u64::MAX)
-                .map_err(vk_err("vkWaitForFences"))?;
-            device
-                .reset_command_buffer(slot.cmd, vk::CommandBufferResetFlags::empty())
-                .map_err(vk_err("vkResetCommandBuffer"))?;
-            let begin = vk::CommandBufferBeginInfo::default()
-                .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-            device
-                .begin_command_buffer(slot.cmd, &begin)
-                .map_err(vk_err("vkBeginCommandBuffer"))?;
+            begin_slot(device, slot.cmd, slot.fence)?;
             let target = gongbi::Target {
                 image: slot.image,
                 view: slot.view,
@@ -510,21 +500,7 @@ impl Frames {
                 slot.readback,
                 &[region],
             );
-            let to_host = vk::MemoryBarrier2::default()
-                .src_stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
-                .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-                .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-                .dst_access_mask(vk::AccessFlags2::HOST_READ);
-            let dependency =
-                vk::DependencyInfo::default().memory_barriers(std::slice::from_ref(&to_host));
-            device.cmd_pipeline_barrier2(slot.cmd, &dependency);
-            device.end_command_buffer(slot.cmd).map_err(vk_err("vkEndCommandBuffer"))?;
-            device.reset_fences(&[slot.fence]).map_err(vk_err("vkResetFences"))?;
-            let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(slot.cmd)];
-            let submit = vk::SubmitInfo2::default().command_buffer_infos(&buffers);
-            device
-                .queue_submit2(self.queue, &[submit], slot.fence)
-                .map_err(vk_err("vkQueueSubmit2"))?;
+            submit_slot(device, self.queue, slot.cmd, slot.fence)?;
             slot.frame = Some(frame);
             Ok(frame)
         }
@@ -579,6 +555,57 @@ impl Drop for Frames {
             }
             self.device.destroy_command_pool(self.pool, None);
         }
+    }
+}
+
+/// Waits for a frame slot's previous frame (its fence), then resets and begins its command
+/// buffer for one submission.
+///
+/// # Safety
+/// `cmd` and `fence` are the slot's, of `device`; `cmd` is not recording.
+unsafe fn begin_slot(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
+    fence: vk::Fence,
+) -> HostResult<()> {
+    // SAFETY: the caller's contract; the wait makes the command buffer idle before its reset.
+    unsafe {
+        device.wait_for_fences(&[fence], true, u64::MAX).map_err(vk_err("vkWaitForFences"))?;
+        device
+            .reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty())
+            .map_err(vk_err("vkResetCommandBuffer"))?;
+        let begin = vk::CommandBufferBeginInfo::default()
+            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        device.begin_command_buffer(cmd, &begin).map_err(vk_err("vkBeginCommandBuffer"))
+    }
+}
+
+/// Makes a frame slot's copies visible to the host, ends its command buffer and submits it,
+/// signalling its fence.
+///
+/// # Safety
+/// `cmd` is recording, begun by [`begin_slot`]; `queue` is the host's, not in use elsewhere.
+unsafe fn submit_slot(
+    device: &ash::Device,
+    queue: vk::Queue,
+    cmd: vk::CommandBuffer,
+    fence: vk::Fence,
+) -> HostResult<()> {
+    // SAFETY: the caller's contract.
+    unsafe {
+        let to_host = vk::MemoryBarrier2::default()
+            .src_stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
+            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+            .dst_access_mask(vk::AccessFlags2::HOST_READ);
+        let dependency =
+            vk::DependencyInfo::default().memory_barriers(std::slice::from_ref(&to_host));
+        device.cmd_pipeline_barrier2(cmd, &dependency);
+        device.end_command_buffer(cmd).map_err(vk_err("vkEndCommandBuffer"))?;
+        device.reset_fences(&[fence]).map_err(vk_err("vkResetFences"))?;
+        let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
+        let submit = vk::SubmitInfo2::default().command_buffer_infos(&buffers);
+        device.queue_submit2(queue, &[submit], fence).map_err(vk_err("vkQueueSubmit2"))
     }
 }
 
@@ -1039,17 +1066,7 @@ impl DepthFrames {
         // frame finished before its command buffer is reset and before gongbi records the
         // next frame, as `Renderer::record` requires.
         unsafe {
-            device
-                .wait_for_fences(&[slot.fence], true, u64::MAX)
-                .map_err(vk_err("vkWaitForFences"))?;
-            device
-                .reset_command_buffer(slot.cmd, vk::CommandBufferResetFlags::empty())
-                .map_err(vk_err("vkResetCommandBuffer"))?;
-            let begin = vk::CommandBufferBeginInfo::default()
-                .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-            device
-                .begin_command_buffer(slot.cmd, &begin)
-                .map_err(vk_err("vkBeginCommandBuffer"))?;
+            begin_slot(device, slot.cmd, slot.fence)?;
             let barriers = |list: &[vk::ImageMemoryBarrier2<'_>]| {
                 let dependency = vk::DependencyInfo::default().image_memory_barriers(list);
                 device.cmd_pipeline_barrier2(slot.cmd, &dependency);
@@ -1145,21 +1162,7 @@ impl DepthFrames {
             ]);
             copy_out(2 * picture, color, vk::ImageAspectFlags::COLOR, src);
             copy_out(3 * picture, depth, vk::ImageAspectFlags::DEPTH, src);
-            let to_host = vk::MemoryBarrier2::default()
-                .src_stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
-                .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-                .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-                .dst_access_mask(vk::AccessFlags2::HOST_READ);
-            let dependency =
-                vk::DependencyInfo::default().memory_barriers(std::slice::from_ref(&to_host));
-            device.cmd_pipeline_barrier2(slot.cmd, &dependency);
-            device.end_command_buffer(slot.cmd).map_err(vk_err("vkEndCommandBuffer"))?;
-            device.reset_fences(&[slot.fence]).map_err(vk_err("vkResetFences"))?;
-            let buffers = [vk::CommandBufferSubmitInfo::default().command_buffer(slot.cmd)];
-            let submit = vk::SubmitInfo2::default().command_buffer_infos(&buffers);
-            device
-                .queue_submit2(self.queue, &[submit], slot.fence)
-                .map_err(vk_err("vkQueueSubmit2"))?;
+            submit_slot(device, self.queue, slot.cmd, slot.fence)?;
         }
         Ok(())
     }
