@@ -6,7 +6,11 @@
 //! instance's `apiVersion` and the physical device), the features [`REQUIRED_DEVICE_FEATURES`]
 //! (set them with [`enable_required_features`]), no instance or device extension
 //! ([`REQUIRED_INSTANCE_EXTENSIONS`], [`REQUIRED_DEVICE_EXTENSIONS`] are empty; presenting to a
-//! window is the host's business), and a queue family with graphics and compute.
+//! window is the host's business), and a queue family with graphics and compute. A host that
+//! hands over its depth buffer ([`crate::vk::target::HostDepth`]) needs no feature more: only
+//! its format's `SAMPLED_IMAGE` support (and `DEPTH_STENCIL_ATTACHMENT` for the write-back),
+//! which Vulkan guarantees for `D16_UNORM` and gongbi checks for the host's format (one line
+//! naming it when missing); [`crate::passes::host_depth`] gives the formats and conventions.
 
 mod device;
 
