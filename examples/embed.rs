@@ -1099,26 +1099,41 @@ impl DepthFrames {
                     });
                 (color, depth)
             };
-            let (color_info, depth_info) = rendering(vk::AttachmentLoadOp::CLEAR);
-            let info = vk::RenderingInfo::default()
-                .render_area(vk::Rect2D { extent, ..Default::default() })
-                .layer_count(1)
-                .color_attachments(std::slice::from_ref(&color_info))
-                .depth_attachment(&depth_info);
-            device.cmd_begin_rendering(slot.cmd, &info);
-            self.pipeline.draw(slot.cmd, extent, view_proj * boxes.0, HOST_BOX);
-            device.cmd_end_rendering(slot.cmd);
+            // One host pass: a box (the unit cube under `world`) in `colour`.
+            let host_pass = |load, world: glam::Mat4, colour| {
+                let (color_info, depth_info) = rendering(load);
+                let info = vk::RenderingInfo::default()
+                    .render_area(vk::Rect2D { extent, ..Default::default() })
+                    .layer_count(1)
+                    .color_attachments(std::slice::from_ref(&color_info))
+                    .depth_attachment(&depth_info);
+                device.cmd_begin_rendering(slot.cmd, &info);
+                self.pipeline.draw(slot.cmd, extent, view_proj * world, colour);
+                device.cmd_end_rendering(slot.cmd);
+            };
+            // Copies of the colour (at picture `color_at`, if any) and the depth (at picture
+            // `depth_at`) into the readback buffer, the images back to attachments after.
+            let snapshot = |color_at: Option<u64>, depth_at: u64| {
+                let mut images = vec![(depth, depth_range, depth_attachment)];
+                if color_at.is_some() {
+                    images.push((color, color_range, attachment));
+                }
+                let to = |from: Option<vk::ImageLayout>, to: Option<vk::ImageLayout>| -> Vec<_> {
+                    images
+                        .iter()
+                        .map(|&(i, r, l)| barrier(i, r, from.unwrap_or(l), to.unwrap_or(l)))
+                        .collect()
+                };
+                barriers(&to(None, Some(src)));
+                if let Some(at) = color_at {
+                    copy_out(at * picture, color, vk::ImageAspectFlags::COLOR, src);
+                }
+                copy_out(depth_at * picture, depth, vk::ImageAspectFlags::DEPTH, src);
+                barriers(&to(Some(src), None));
+            };
+            host_pass(vk::AttachmentLoadOp::CLEAR, boxes.0, HOST_BOX);
             // What the host had before gongbi.
-            barriers(&[
-                barrier(color, color_range, attachment, src),
-                barrier(depth, depth_range, depth_attachment, src),
-            ]);
-            copy_out(0, color, vk::ImageAspectFlags::COLOR, src);
-            copy_out(picture, depth, vk::ImageAspectFlags::DEPTH, src);
-            barriers(&[
-                barrier(color, color_range, src, attachment),
-                barrier(depth, depth_range, src, depth_attachment),
-            ]);
+            snapshot(Some(0), 1);
             // gongbi, into the host's colour over its pixels, tested against its depth.
             let target = gongbi::Target {
                 image: color,
@@ -1142,26 +1157,11 @@ impl DepthFrames {
                 return Err(format!("gongbi: {e}"));
             }
             // The depth after gongbi.
-            barriers(&[barrier(depth, depth_range, depth_attachment, src)]);
-            copy_out(4 * picture, depth, vk::ImageAspectFlags::DEPTH, src);
-            barriers(&[barrier(depth, depth_range, src, depth_attachment)]);
+            snapshot(None, 4);
             // The host's second pass: its plate behind the scene, tested against the depth
-            // gongbi wrote back.
-            let (color_info, depth_info) = rendering(vk::AttachmentLoadOp::LOAD);
-            let info = vk::RenderingInfo::default()
-                .render_area(vk::Rect2D { extent, ..Default::default() })
-                .layer_count(1)
-                .color_attachments(std::slice::from_ref(&color_info))
-                .depth_attachment(&depth_info);
-            device.cmd_begin_rendering(slot.cmd, &info);
-            self.pipeline.draw(slot.cmd, extent, view_proj * boxes.1, HOST_PLATE);
-            device.cmd_end_rendering(slot.cmd);
-            barriers(&[
-                barrier(color, color_range, attachment, src),
-                barrier(depth, depth_range, depth_attachment, src),
-            ]);
-            copy_out(2 * picture, color, vk::ImageAspectFlags::COLOR, src);
-            copy_out(3 * picture, depth, vk::ImageAspectFlags::DEPTH, src);
+            // gongbi wrote back; then the end of the frame.
+            host_pass(vk::AttachmentLoadOp::LOAD, boxes.1, HOST_PLATE);
+            snapshot(Some(2), 3);
             submit_slot(device, self.queue, slot.cmd, slot.fence)?;
         }
         Ok(())

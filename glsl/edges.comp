@@ -69,6 +69,15 @@ Texel fetch(ivec2 pixel) {
     return t;
 }
 
+// How far apart in depth two neighbours on one surface may be: tau_z of the nearer depth, and
+// twice a pixel's footprint (depth * pixel angle in perspective, the pixel's size,
+// edge_params.w, in parallel) times the tangent of the grazing angle, which a plane seen at
+// that angle steps by per pixel.
+float jump_limit(float near, float grazing) {
+    return PARALLEL ? frame.edge_params.z * near + 2.0 * frame.edge_params.w * grazing
+                    : (frame.edge_params.z + 2.0 * frame.edge_params.w * grazing) * near;
+}
+
 // The lines the pair (p, q) makes on p: none unless p is geometry and the nearer of the two
 // (ties go to p when q comes after it, right or below).
 uint pair_edges(Texel p, Texel q, bool q_after_p) {
@@ -81,10 +90,7 @@ uint pair_edges(Texel p, Texel q, bool q_after_p) {
         // model's, and draws no silhouette unless the style asks (lines.host_cuts).
         if (q.depth < 0.0 && frame.host_cuts < 0.5) {
             float host = -q.depth;
-            float near = min(p.depth, host);
-            float limit = PARALLEL ? frame.edge_params.z * near + 2.0 * frame.edge_params.w * p.grazing
-                                   : (frame.edge_params.z + 2.0 * frame.edge_params.w * p.grazing) * near;
-            if (host - p.depth <= limit) {
+            if (host - p.depth <= jump_limit(min(p.depth, host), p.grazing)) {
                 return 0u;
             }
         }
@@ -98,14 +104,7 @@ uint pair_edges(Texel p, Texel q, bool q_after_p) {
     if (p.n_dot_v * q.n_dot_v < 0.0) {
         bits |= EDGE_SILHOUETTE;
     }
-    // A plane seen at a grazing angle steps in depth by about its pixel footprint * tan(angle)
-    // per pixel (footprint: depth * pixel angle in perspective, the pixel's size, edge_params.w,
-    // in parallel): twice that is allowed on top of tau_z.
-    float grazing = min(p.grazing, q.grazing);
-    float near = min(p.depth, q.depth);
-    float limit = PARALLEL ? frame.edge_params.z * near + 2.0 * frame.edge_params.w * grazing
-                           : (frame.edge_params.z + 2.0 * frame.edge_params.w * grazing) * near;
-    bool jump = abs(p.depth - q.depth) > limit;
+    bool jump = abs(p.depth - q.depth) > jump_limit(min(p.depth, q.depth), min(p.grazing, q.grazing));
     if (jump) {
         bits |= EDGE_SILHOUETTE;
     } else {

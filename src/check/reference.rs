@@ -243,6 +243,17 @@ fn edge_texel(
     }
 }
 
+/// How far apart in depth two neighbours on one surface may be (`jump_limit` of
+/// `glsl/edges.comp`): τ_z of the nearer depth, and twice a pixel's footprint (depth · pixel
+/// angle in perspective, the pixel's size in parallel) times the grazing angle's tangent.
+fn jump_limit(near: f32, grazing: f32, params: &EdgeParams) -> f32 {
+    if params.lens.orthographic {
+        params.depth_threshold * near + 2.0 * params.pixel_angle * grazing
+    } else {
+        (params.depth_threshold + 2.0 * params.pixel_angle * grazing) * near
+    }
+}
+
 fn pair_edges(p: &EdgeTexel, q: &EdgeTexel, q_after_p: bool, params: &EdgeParams) -> u32 {
     use crate::vk::shaders::shared::{EDGE_CONCAVE, EDGE_CREASE, EDGE_MATERIAL, EDGE_SILHOUETTE};
     if !p.geometry {
@@ -253,13 +264,7 @@ fn pair_edges(p: &EdgeTexel, q: &EdgeTexel, q_after_p: bool, params: &EdgeParams
         // the cut draws no silhouette unless the style asks.
         if q.depth < 0.0 && !params.host_cuts {
             let host = -q.depth;
-            let near = p.depth.min(host);
-            let limit = if params.lens.orthographic {
-                params.depth_threshold * near + 2.0 * params.pixel_angle * p.grazing
-            } else {
-                (params.depth_threshold + 2.0 * params.pixel_angle * p.grazing) * near
-            };
-            if host - p.depth <= limit {
+            if host - p.depth <= jump_limit(p.depth.min(host), p.grazing, params) {
                 return 0;
             }
         }
@@ -273,14 +278,7 @@ fn pair_edges(p: &EdgeTexel, q: &EdgeTexel, q_after_p: bool, params: &EdgeParams
     if p.n_dot_v * q.n_dot_v < 0.0 {
         bits |= EDGE_SILHOUETTE;
     }
-    let grazing = p.grazing.min(q.grazing);
-    let near = p.depth.min(q.depth);
-    // A pixel's footprint is depth · pixel angle in perspective, the pixel's size in parallel.
-    let limit = if params.lens.orthographic {
-        params.depth_threshold * near + 2.0 * params.pixel_angle * grazing
-    } else {
-        (params.depth_threshold + 2.0 * params.pixel_angle * grazing) * near
-    };
+    let limit = jump_limit(p.depth.min(q.depth), p.grazing.min(q.grazing), params);
     if (p.depth - q.depth).abs() > limit {
         bits |= EDGE_SILHOUETTE;
     } else if p.facet != Vec3::ZERO && q.facet != Vec3::ZERO {

@@ -287,9 +287,14 @@ impl Renderer {
             let begin = vk::CommandBufferBeginInfo::default()
                 .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
             device.begin_command_buffer(cmd, &begin).vk("vkBeginCommandBuffer")?;
-            let whole = vk::ImageSubresourceLayers::default()
-                .aspect_mask(vk::ImageAspectFlags::COLOR)
-                .layer_count(1);
+            // A whole image's copy to or from a tightly packed buffer.
+            let whole = |aspect| {
+                let layers =
+                    vk::ImageSubresourceLayers::default().aspect_mask(aspect).layer_count(1);
+                vk::BufferImageCopy::default()
+                    .image_subresource(layers)
+                    .image_extent(vk::Extent3D { width, height, depth: 1 })
+            };
             if target.layout_before == vk::ImageLayout::TRANSFER_DST_OPTIMAL {
                 // The image the frame paints over: `under`, or transparent black.
                 let range = crate::vk::memory::full_range(vk::ImageAspectFlags::COLOR);
@@ -305,9 +310,7 @@ impl Renderer {
                 );
                 if under.is_some() {
                     // The host's writes to the buffer are visible to the submission.
-                    let region = vk::BufferImageCopy::default()
-                        .image_subresource(whole)
-                        .image_extent(vk::Extent3D { width, height, depth: 1 });
+                    let region = whole(vk::ImageAspectFlags::COLOR);
                     let layout = vk::ImageLayout::TRANSFER_DST_OPTIMAL;
                     device.cmd_copy_buffer_to_image(cmd, readback, image, layout, &[region]);
                 } else {
@@ -318,12 +321,7 @@ impl Renderer {
                 // Its reads finish before the frame's readback copy overwrites the buffer.
                 sync::memory_barrier(device, cmd, Access::TRANSFER_READ, Access::TRANSFER_WRITE);
             }
-            let depth_layers = vk::ImageSubresourceLayers::default()
-                .aspect_mask(vk::ImageAspectFlags::DEPTH)
-                .layer_count(1);
-            let depth_region = vk::BufferImageCopy::default()
-                .image_subresource(depth_layers)
-                .image_extent(vk::Extent3D { width, height, depth: 1 });
+            let depth_region = whole(vk::ImageAspectFlags::DEPTH);
             if let Some((host, buffer)) = host_depth {
                 // The host's depth: the values the host's writes to the buffer made visible.
                 let range = crate::vk::memory::full_range(vk::ImageAspectFlags::DEPTH);
@@ -343,25 +341,19 @@ impl Renderer {
                 sync::memory_barrier(device, cmd, Access::TRANSFER_READ, Access::TRANSFER_WRITE);
             }
             let recorded = self.record_into(cmd, &target, camera, Some(ground));
-            if let (true, Some((host, buffer))) = (recorded.is_ok(), host_depth) {
-                let layout = vk::ImageLayout::TRANSFER_SRC_OPTIMAL;
-                device.cmd_copy_image_to_buffer(cmd, host.image, layout, buffer, &[depth_region]);
-            }
             if recorded.is_ok() {
-                let region = vk::BufferImageCopy::default()
-                    .image_subresource(
-                        vk::ImageSubresourceLayers::default()
-                            .aspect_mask(vk::ImageAspectFlags::COLOR)
-                            .layer_count(1),
-                    )
-                    .image_extent(vk::Extent3D { width, height, depth: 1 });
-                device.cmd_copy_image_to_buffer(
-                    cmd,
-                    image,
-                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    readback,
-                    &[region],
-                );
+                let layout = vk::ImageLayout::TRANSFER_SRC_OPTIMAL;
+                if let Some((host, buffer)) = host_depth {
+                    device.cmd_copy_image_to_buffer(
+                        cmd,
+                        host.image,
+                        layout,
+                        buffer,
+                        &[depth_region],
+                    );
+                }
+                let region = whole(vk::ImageAspectFlags::COLOR);
+                device.cmd_copy_image_to_buffer(cmd, image, layout, readback, &[region]);
                 sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, Access::HOST_READ);
             }
             device.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
@@ -381,11 +373,7 @@ impl Renderer {
         let depth_after = match (depth, self.offscreen.as_ref().and_then(|o| o.depth.as_ref())) {
             (Some(_), Some((_, buffer))) => buffer
                 .mapped()
-                .map(|m| {
-                    m.chunks_exact(4)
-                        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                        .collect()
-                })
+                .map(|m| super::readback::decode_u32(m).into_iter().map(f32::from_bits).collect())
                 .unwrap_or_default(),
             _ => Vec::new(),
         };

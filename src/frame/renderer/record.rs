@@ -27,7 +27,7 @@ impl Renderer {
         }
         let per_material = materials_differ(&self.style, self.materials());
         let variant = self
-            .composite_variant(self.view, &self.style.clone(), self.extent, per_material)
+            .composite_variant(self.view, &self.style, self.extent, per_material)
             .host_depth(true);
         if let Some(composite) = self.composite.as_mut() {
             composite.prepare(self.ctx.device(), variant)?;
