@@ -26,12 +26,12 @@ layout(location = 10) in vec4 in_normal_y;
 layout(location = 11) in vec4 in_normal_z;
 #endif
 
-layout(location = 0) out vec3 out_position;  // view space
-layout(location = 1) out vec3 out_normal;    // view space, not normalised
-layout(location = 2) out vec2 out_uv;
-layout(location = 3) out float out_curvature_weight;
-layout(location = 4) out vec3 out_color;     // linear
-layout(location = 5) out vec3 out_own_normal; // view space, not normalised: the silhouette's
+// Packed into as few slots as they fit: a CPU driver's draw stage pays per slot and triangle.
+layout(location = 0) out vec4 out_position_kv;  // view-space position, k_v
+layout(location = 1) out vec3 out_normal;       // view space, not normalised
+layout(location = 2) out vec3 out_own_normal;   // view space, not normalised: the silhouette's
+layout(location = 3) out vec2 out_uv;
+layout(location = 4) out vec3 out_color;        // linear
 
 void main() {
     vec4 field = frame.smoothed > 0.5 ? in_shading : vec4(in_normal, in_curvature);
@@ -48,14 +48,13 @@ void main() {
     vec3 own_normal = in_normal;
 #endif
     vec4 position = frame.view * vec4(world, 1.0);
-    out_position = position.xyz;
+    // k_v in [1 - strength, 1]: only concave curvature (negative H) darkens.
+    float concavity = clamp(-field.w / CURVATURE_SATURATION, 0.0, 1.0);
+    out_position_kv = vec4(position.xyz, 1.0 - frame.curvature_strength * concavity);
     // The view matrix is rigid, so its upper 3x3 maps normals too.
     out_normal = mat3(frame.view) * normal;
     out_own_normal = mat3(frame.view) * own_normal;
     out_uv = in_uv;
     out_color = srgb_to_linear(in_color.rgb);
-    // k_v in [1 - strength, 1]: only concave curvature (negative H) darkens.
-    float concavity = clamp(-field.w / CURVATURE_SATURATION, 0.0, 1.0);
-    out_curvature_weight = 1.0 - frame.curvature_strength * concavity;
     gl_Position = frame.proj * position;
 }

@@ -495,12 +495,15 @@ fn create_pipeline(
     depth_format: vk::Format,
 ) -> Result<vk::Pipeline> {
     let (bindings, attributes) = gbuffer_vertex_input(features.instanced);
-    let constants = [features.textured, features.coloured].map(vk::Bool32::from);
-    let entries: Vec<_> = (0..constants.len() as u32)
-        .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
-        .collect();
-    let data = crate::gpu::types::slice_bytes(&constants);
-    let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
+    // A variant of the shader for what the draws read, not specialisation constants: with the
+    // texture and colour reads dead behind a constant, lavapipe's G-buffer pass took 1.6 times as
+    // long on the bunny (docs/PERF.md's tried table).
+    let fragment = match (features.textured, features.coloured) {
+        (false, false) => spirv::GBUFFER_FRAG,
+        (true, false) => spirv::GBUFFER_TEXTURED_FRAG,
+        (false, true) => spirv::GBUFFER_COLOURED_FRAG,
+        (true, true) => spirv::GBUFFER_TEXTURED_COLOURED_FRAG,
+    };
     pipeline::graphics_pipeline(
         device,
         &pipeline::GraphicsDesc {
@@ -509,8 +512,8 @@ fn create_pipeline(
             } else {
                 spirv::GBUFFER_VERT
             },
-            fragment: spirv::GBUFFER_FRAG,
-            fragment_specialization: Some(&specialization),
+            fragment,
+            fragment_specialization: None,
             vertex_bindings: &bindings,
             vertex_attributes: &attributes,
             color_formats: &COLOR_FORMATS,

@@ -1,0 +1,5 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#define COLOURED 1
+#include "shared.h"
+#include "gbuffer_frag.glsl"
