@@ -107,6 +107,7 @@ impl Parts {
                 blend_over: false,
                 layout: self.layout,
                 dynamic_front_face: false,
+                dynamic_cull_mode: false,
             },
         )?;
         // SAFETY: plain object creation on a valid device; `destroy` frees what exists.

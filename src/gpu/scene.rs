@@ -14,6 +14,9 @@ use ash::vk;
 
 use crate::error::{Error, Result};
 use crate::gpu::types::{slice_bytes, InstanceData, MaterialUniforms};
+use glam::{DMat4, Vec3};
+
+use crate::scene::closure::{Closure, Eye};
 use crate::scene::{Bounds, Filter, Lights, Mesh, Scene, Vertex, MAX_COORDINATE, MIN_EXTENT};
 use crate::style::Style;
 use crate::vk::context::Context;
@@ -52,6 +55,58 @@ pub struct Draw {
     pub coloured: bool,
     /// Its instances ([`Mesh::instances`]); `None` for a mesh drawn once as it is.
     pub instances: Option<Instances>,
+    /// What decides, per view, whether its back faces are hidden ([`Backs::hidden`]); `None`
+    /// when its surface does not close around a volume (they are always drawn).
+    pub backs: Option<Backs>,
+}
+
+/// A mesh's [`Closure`] and its placements: what decides, per view, whether its back faces can
+/// be left undrawn ([`crate::scene::closure`]).
+#[derive(Clone, Debug)]
+pub struct Backs {
+    /// The caps of the mesh's holes, in its own coordinates.
+    closure: Closure,
+    /// Each instance's world → mesh map; empty for a mesh drawn once as it is.
+    to_mesh: Vec<DMat4>,
+}
+
+/// The most cap tests ([`Closure::hides_backs`]) a draw's decision may take a frame: beyond it
+/// (a holed mesh at thousands of instances) its back faces are drawn.
+const MAX_CAP_TESTS: usize = 1 << 16;
+
+impl Backs {
+    /// The closure of `mesh`'s triangles, at its placements; `None` when it has none.
+    pub fn of(mesh: &Mesh) -> Option<Backs> {
+        let positions: Vec<Vec3> = mesh.vertices.iter().map(|v| Vec3::from(v.position)).collect();
+        let closure = crate::scene::closure::closure(&positions, &mesh.indices)?;
+        let to_mesh = mesh.instances.iter().map(|m| m.as_dmat4().inverse()).collect();
+        Some(Backs { closure, to_mesh })
+    }
+
+    /// Whether `camera` sees none of the back faces of the mesh that lies within `bounds` (at
+    /// every placement): it lies wholly beyond the near plane, and at no placement does a cap
+    /// face the eye.
+    pub fn hidden(&self, bounds: &Bounds, camera: &crate::scene::camera::Camera) -> bool {
+        let eye = camera.eye.as_dvec3();
+        let forward = (camera.target.as_dvec3() - eye).normalize();
+        // A margin over the near plane for the clipper's rounding.
+        let near = f64::from(camera.near) * 1.001;
+        if !crate::scene::camera::corners(bounds).all(|c| forward.dot(c.as_dvec3() - eye) > near) {
+            return false;
+        }
+        let view = match camera.is_orthographic() {
+            true => Eye::Direction(forward),
+            false => Eye::Point(eye),
+        };
+        if self.closure.caps.is_empty() {
+            return true;
+        }
+        if self.to_mesh.is_empty() {
+            return self.closure.hides_backs(view);
+        }
+        self.to_mesh.len() * self.closure.caps.len() <= MAX_CAP_TESTS
+            && self.to_mesh.iter().all(|m| self.closure.hides_backs(view.local(m)))
+    }
 }
 
 /// The instances of one [`Draw`]: a range of an instance buffer ([`InstanceData`] each),
@@ -300,6 +355,13 @@ pub fn validate_mesh(mesh: &Mesh, what: &str, materials: usize) -> Result<()> {
 }
 
 impl GpuScene {
+    /// For each draw, whether `camera` sees none of its back faces ([`Backs::hidden`]), so the
+    /// G-buffer may cull them.
+    pub fn hidden_backs(&self, camera: &crate::scene::camera::Camera) -> Vec<bool> {
+        let hidden = |d: &Draw| d.backs.as_ref().is_some_and(|b| b.hidden(&d.bounds, camera));
+        self.draws.iter().map(hidden).collect()
+    }
+
     /// What the G-buffer pass must read to draw `draw`: its material's textures, its vertex
     /// colours.
     pub fn features(&self, draw: &Draw) -> DrawFeatures {
@@ -349,6 +411,8 @@ impl GpuScene {
                 material: mesh.material,
                 coloured: coloured(mesh),
                 instances: placed,
+                // Found with the shading field, below.
+                backs: None,
             });
             vertices.extend_from_slice(&mesh.vertices);
             drawn.push(mesh);
@@ -373,6 +437,7 @@ impl GpuScene {
         let smoothing = style.shading.smoothing;
         let result = std::thread::scope(|scope| {
             let fields = scope.spawn(|| crate::scene::smoothing::smooth_meshes(&drawn, smoothing));
+            let backs = scope.spawn(|| drawn.iter().map(|m| Backs::of(m)).collect::<Vec<_>>());
             let parts = (&vertices[..], &indices[..], &instances[..]);
             let uploaded = upload_parts(ctx, scene, material_layout, parts, &mut partial);
             let fields = match fields.join() {
@@ -380,26 +445,36 @@ impl GpuScene {
                 Err(panic) => std::panic::resume_unwind(panic),
             };
             let shading: Vec<[f32; 4]> = fields.into_iter().flatten().collect();
+            let backs = match backs.join() {
+                Ok(backs) => backs,
+                Err(panic) => std::panic::resume_unwind(panic),
+            };
             let materials = uploaded?;
             partial.shading =
                 Some(ctx.upload_buffer("shading field", slice_bytes(&shading), SHADING_USAGE)?);
-            Ok(materials)
+            Ok((materials, backs))
         });
         let buffers = (partial.vertices.take(), partial.shading.take(), partial.indices.take());
         match (result, buffers, partial.white.take()) {
-            (Ok(materials), (Some(vertices), Some(shading), Some(indices)), Some(white)) => {
+            (
+                Ok((materials, backs)),
+                (Some(vertices), Some(shading), Some(indices)),
+                Some(white),
+            ) => {
                 let instances = partial.instances.take();
                 let instance_buffer = instances.as_ref().map_or(vk::Buffer::null(), |b| b.raw);
                 Ok(GpuScene {
                     draws: draws
                         .into_iter()
-                        .map(|d| Draw {
+                        .zip(backs)
+                        .map(|(d, backs)| Draw {
                             vertex_buffer: vertices.raw,
                             shading_buffer: shading.raw,
                             index_buffer: indices.raw,
                             instances: d
                                 .instances
                                 .map(|i| Instances { buffer: instance_buffer, ..i }),
+                            backs,
                             ..d
                         })
                         .collect(),
@@ -512,6 +587,7 @@ impl GpuScene {
                 direct,
                 mirrored: data.len() as u32 - direct,
             }),
+            backs: Backs::of(mesh),
         });
         self.added.push((id, MeshBuffers { vertices, shading, indices, instances }));
         Ok(())

@@ -486,6 +486,7 @@ impl CompositePass {
                     blend_over: false,
                     layout: pass.layout,
                     dynamic_front_face: false,
+                    dynamic_cull_mode: false,
                 },
             )?;
             pass.prepare(device, variant)?;
@@ -573,6 +574,7 @@ impl CompositePass {
                 blend_over: variant.layers.host,
                 layout: self.layout,
                 dynamic_front_face: false,
+                dynamic_cull_mode: false,
             },
         )?;
         self.pipelines.push((variant, pipeline));

@@ -479,6 +479,7 @@ fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<v
             blend_over: false,
             layout,
             dynamic_front_face: false,
+            dynamic_cull_mode: false,
         },
     )
 }

@@ -182,13 +182,15 @@ impl GBufferPass {
 
     /// Records the pass: transitions the images to attachments, records `first` (the host's
     /// depth drawn in, [`crate::passes::host_depth::Import`], where the frame has one), draws
-    /// every mesh, and leaves the colour images in `GENERAL` for the compute and fragment reads
-    /// that follow.
+    /// every mesh, culling the back faces of the draws `hidden_backs` marks (one flag per draw
+    /// of `scene`, [`GpuScene::hidden_backs`]; a missing flag culls nothing), and leaves the
+    /// colour images in `GENERAL` for the compute and fragment reads that follow.
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
         scene: Option<&GpuScene>,
+        hidden_backs: &[bool],
         first: Option<&dyn Fn()>,
     ) {
         let extent = self.images.shading.desc.extent;
@@ -272,7 +274,7 @@ impl GBufferPass {
                 let mut bound = [vk::Buffer::null(); 3];
                 let mut bound_instances = vk::Buffer::null();
                 let mut bound_pipeline = vk::Pipeline::null();
-                for draw in &scene.draws {
+                for (k, draw) in scene.draws.iter().enumerate() {
                     let pipeline = self.pipeline_for(scene.features(draw));
                     if pipeline != bound_pipeline {
                         bound_pipeline = pipeline;
@@ -295,6 +297,13 @@ impl GBufferPass {
                         let index_type = vk::IndexType::UINT32;
                         device.cmd_bind_index_buffer(cmd, draw.index_buffer, 0, index_type);
                     }
+                    // Back faces where the view cannot see them: a CPU driver sets up and
+                    // rasterises every triangle it is given, hidden or not.
+                    let cull = match hidden_backs.get(k) {
+                        Some(true) => vk::CullModeFlags::BACK,
+                        _ => vk::CullModeFlags::NONE,
+                    };
+                    device.cmd_set_cull_mode(cmd, cull);
                     let material = &scene.materials[draw.material];
                     device.cmd_bind_descriptor_sets(
                         cmd,
@@ -532,6 +541,7 @@ fn create_pipeline(
             blend_over: false,
             layout,
             dynamic_front_face: features.instanced,
+            dynamic_cull_mode: true,
         },
     )
 }

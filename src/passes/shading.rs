@@ -245,6 +245,7 @@ fn create_pipeline(
             blend_over: false,
             layout,
             dynamic_front_face: false,
+            dynamic_cull_mode: false,
         },
     )
 }

@@ -4,6 +4,7 @@
 //! any "up" (the camera says which way is up).
 
 pub mod camera;
+pub mod closure;
 pub mod default_scene;
 pub mod files;
 pub mod geometry;

@@ -90,6 +90,9 @@ pub struct GraphicsDesc<'a> {
     /// The front face is dynamic state (`vkCmdSetFrontFace`, core in Vulkan 1.3), set before
     /// each draw; otherwise counter-clockwise.
     pub dynamic_front_face: bool,
+    /// The cull mode is dynamic state (`vkCmdSetCullMode`, core in Vulkan 1.3), set before each
+    /// draw; otherwise nothing is culled.
+    pub dynamic_cull_mode: bool,
 }
 
 /// A pipeline's depth/stencil attachment: its format, its depth test, and the stencil test.
@@ -149,7 +152,8 @@ pub fn has_stencil(format: vk::Format) -> bool {
 }
 
 /// Creates a graphics pipeline for dynamic rendering: triangle lists, no culling (open
-/// meshes show their backs), counter-clockwise front faces, dynamic viewport and scissor.
+/// meshes show their backs) unless the cull mode is dynamic, counter-clockwise front faces
+/// unless the front face is dynamic, dynamic viewport and scissor.
 pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Result<vk::Pipeline> {
     let vertex = shader_module(device, desc.vertex)?;
     let fragment = match shader_module(device, desc.fragment) {
@@ -242,11 +246,14 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
         })
         .collect();
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
-    let dynamic_states =
-        [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR, vk::DynamicState::FRONT_FACE];
-    let dynamic_count = if desc.dynamic_front_face { 3 } else { 2 };
-    let dynamic = vk::PipelineDynamicStateCreateInfo::default()
-        .dynamic_states(&dynamic_states[..dynamic_count]);
+    let mut dynamic_states = vec![vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+    if desc.dynamic_front_face {
+        dynamic_states.push(vk::DynamicState::FRONT_FACE);
+    }
+    if desc.dynamic_cull_mode {
+        dynamic_states.push(vk::DynamicState::CULL_MODE);
+    }
+    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
     let mut rendering = vk::PipelineRenderingCreateInfo::default()
         .color_attachment_formats(desc.color_formats)
         .depth_attachment_format(desc.depth.map_or(vk::Format::UNDEFINED, |d| d.format))

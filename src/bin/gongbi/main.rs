@@ -153,6 +153,10 @@ struct BenchArgs {
     /// picture): to measure what the classes save.
     #[arg(long)]
     no_classes: bool,
+    /// Draw every back face, also where the view cannot see it (the same picture): to measure
+    /// what culling the hidden ones saves.
+    #[arg(long)]
+    no_culling: bool,
     /// Render each frame in a host's frame with a depth buffer of its own (`D32_SFLOAT`, empty:
     /// the far end everywhere, gongbi's depth written back): to measure what the host's depth
     /// costs (the same picture).
@@ -379,6 +383,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
     if args.no_classes {
         renderer.set_composite_classes(false).map_err(|e| e.to_string())?;
     }
+    renderer.set_cull_hidden_backs(!args.no_culling);
     let aspect = args.width as f32 / args.height as f32;
     let empty = vec![1.0f32; args.width as usize * args.height as usize];
     let host_depth = gongbi::HostDepthValues {

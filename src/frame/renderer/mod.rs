@@ -207,6 +207,8 @@ pub struct Renderer {
     view: View,
     /// The composite draws in classes (see [`crate::passes::classes`]).
     composite_classes: bool,
+    /// Whether the G-buffer culls the back faces a view cannot see ([`Renderer::set_cull_hidden_backs`]).
+    cull_hidden_backs: bool,
     frame_uniforms: Option<Buffer>,
     /// The material table: one `MaterialStyle` per material id, updated in each frame's
     /// commands.
@@ -252,6 +254,7 @@ impl Renderer {
             style: desc.style.clone(),
             view: View::Final,
             composite_classes: true,
+            cull_hidden_backs: true,
             frame_uniforms: None,
             materials: None,
             gbuffer: None,

@@ -111,6 +111,15 @@ impl Renderer {
         }
         Ok(())
     }
+
+    /// Whether the G-buffer culls the back faces of a mesh where the view cannot see them (the
+    /// default): where the mesh's surface closes around a volume, capped at its holes, it lies
+    /// wholly beyond the near plane, and none of its holes faces the eye
+    /// ([`crate::scene::closure`]). The picture is the same (`tests/hidden_backs.rs`); off is
+    /// for checking that, and for measuring what it saves (`gongbi bench --no-culling`).
+    pub fn set_cull_hidden_backs(&mut self, cull: bool) {
+        self.cull_hidden_backs = cull;
+    }
 }
 
 /// The entries of the material table for `materials` as `style` paints them on an output

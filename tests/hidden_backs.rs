@@ -1,0 +1,132 @@
+//! Culling the back faces a view cannot see (`Renderer::set_cull_hidden_backs`,
+//! `gongbi::scene::closure`) changes no pixel: closed meshes, a box without its lid seen from
+//! below, instances (one of them mirroring), drawn with and without the culling, give the same
+//! G-buffer and the same frame. Seen into the box, or with the near plane through a mesh, the
+//! back faces are drawn.
+
+mod common;
+
+use glam::{Mat4, Vec3};
+use gongbi::geometry::IndexedMesh;
+use gongbi::gpu_scene::Backs;
+use gongbi::renderer::GBufferReadback;
+use gongbi::scene::{Bounds, Mesh, Scene};
+use gongbi::{Camera, Style};
+
+const W: u32 = 256;
+const H: u32 = 192;
+
+/// The frame and G-buffer of `camera`'s view of `scene`, with the culling on and off.
+fn both_ways(scene: &Scene, camera: &Camera) -> [(image::RgbaImage, GBufferReadback); 2] {
+    let ctx = common::context();
+    let mut renderer = common::renderer(&ctx, scene, W, H, Style::gongbi());
+    let mut frame = |cull: bool| {
+        renderer.set_cull_hidden_backs(cull);
+        let image = renderer.render(camera).unwrap();
+        (image, renderer.read_gbuffer().unwrap())
+    };
+    let frames = [frame(true), frame(false)];
+    common::assert_silent(&ctx.validation());
+    frames
+}
+
+/// How many pixels differ between the two frames, and between their G-buffers (any value).
+fn differing([(a, ga), (b, gb)]: &[(image::RgbaImage, GBufferReadback); 2]) -> (usize, usize) {
+    let frame = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+    let gbuffer = (0..ga.surface.len())
+        .filter(|&i| {
+            ga.surface[i] != gb.surface[i]
+                || ga.normal[i] != gb.normal[i]
+                || ga.facet[i] != gb.facet[i]
+                || ga.facing[i] != gb.facing[i]
+                || ga.albedo[i] != gb.albedo[i]
+        })
+        .count();
+    (frame, gbuffer)
+}
+
+/// Whether the view of `camera` hides the back faces of each of `scene`'s meshes.
+fn hidden(scene: &Scene, camera: &Camera) -> Vec<bool> {
+    scene
+        .meshes
+        .iter()
+        .map(|m| {
+            let bounds = Bounds::of_points(m.placed_positions()).unwrap();
+            Backs::of(m).is_some_and(|b| b.hidden(&bounds, camera))
+        })
+        .collect()
+}
+
+/// The unit cube without its top (+z) face, counter-clockwise seen from outside.
+fn lidless_box() -> Mesh {
+    let corners: Vec<Vec3> = (0..8)
+        .map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32))
+        .map(|p| p - Vec3::splat(0.5))
+        .collect();
+    let quads: [[u32; 4]; 5] =
+        [[0, 2, 3, 1], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let triangles: Vec<[u32; 3]> =
+        quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
+    gongbi::shapes::mesh("box", &IndexedMesh::from_triangles(corners, &triangles), 0).unwrap()
+}
+
+fn camera_at(eye: Vec3, up: Vec3) -> Camera {
+    Camera { eye, up, near: 0.1, far: 100.0, ..common::front_camera(4.0, 35.0) }
+}
+
+#[test]
+fn closed_meshes_cull_their_backs_and_draw_the_same_frame() {
+    let scene = common::sphere_and_cube(1.0, 48);
+    let camera = camera_at(Vec3::new(1.2, 0.8, 2.6), Vec3::Y);
+    assert_eq!(hidden(&scene, &camera), [true, true], "both meshes are closed");
+    let frames = both_ways(&scene, &camera);
+    assert_eq!(differing(&frames), (0, 0));
+    let covered = frames[0].1.surface.iter().filter(|s| s[0] > 0.0).count();
+    assert!(covered > 5000, "only {covered} pixels of the meshes");
+}
+
+#[test]
+fn the_built_in_scene_culls_every_mesh_and_differs_only_at_ties() {
+    let (scene, _) = gongbi::default_scene::load().unwrap();
+    let camera = Camera::framing_scene(&scene, W as f32 / H as f32).unwrap();
+    assert!(hidden(&scene, &camera).iter().all(|&h| h), "all six meshes are closed");
+    let frames = both_ways(&scene, &camera);
+    // Where a back face touches a front one within rounding (the vase's foot ring turns on
+    // itself), either may win the depth test: 2 of 2 million G-buffer pixels at 1080p.
+    let (frame, gbuffer) = differing(&frames);
+    assert!(gbuffer <= 2, "{gbuffer} G-buffer pixels differ");
+    assert!(frame <= (W * H / 1000) as usize, "{frame} pixels differ");
+}
+
+#[test]
+fn a_box_without_its_lid_keeps_its_backs_where_the_opening_shows() {
+    let scene = common::one_mesh_scene(lidless_box(), Default::default(), Default::default());
+    // From above, looking into the box: its inside (back faces) shows.
+    let above = camera_at(Vec3::new(0.6, 0.9, 3.0), Vec3::Y);
+    assert_eq!(hidden(&scene, &above), [false]);
+    let frames = both_ways(&scene, &above);
+    assert_eq!(differing(&frames), (0, 0));
+    // The inside of the floor, the only face turned towards the eye (view space +z).
+    let inside = frames[0].1.normal.iter().filter(|n| n[2] > 0.8).count();
+    assert!(inside > 1000, "only {inside} pixels of the box's floor seen from inside");
+    // From below, the opening faces away: nothing but the outside shows.
+    let below = camera_at(Vec3::new(0.6, 0.9, -3.0), Vec3::Y);
+    assert_eq!(hidden(&scene, &below), [true]);
+    assert_eq!(differing(&both_ways(&scene, &below)), (0, 0));
+    // The near plane through the box: the cut shows its inside.
+    let cut = Camera { near: 2.8, ..below };
+    assert_eq!(hidden(&scene, &cut), [false]);
+}
+
+#[test]
+fn instances_cull_alike_mirrored_or_not() {
+    let mut scene = common::sphere_and_cube(1.0, 32);
+    scene.meshes[1].instances = vec![
+        Mat4::IDENTITY,
+        Mat4::from_translation(Vec3::new(0.0, 0.9, -0.6)),
+        Mat4::from_translation(Vec3::new(0.2, -0.85, 0.1)) * Mat4::from_scale(Vec3::splat(-0.5)),
+    ];
+    let camera = camera_at(Vec3::new(1.0, 1.5, 3.2), Vec3::Y);
+    assert_eq!(hidden(&scene, &camera), [true, true]);
+    assert_eq!(differing(&both_ways(&scene, &camera)), (0, 0));
+}
