@@ -1,7 +1,7 @@
 //! Culling the back faces a view cannot see (`Renderer::set_cull_hidden_backs`,
-//! `gongbi::scene::closure`) changes no pixel: closed meshes, a box without its lid seen from
-//! below, instances (one of them mirroring), drawn with and without the culling, give the same
-//! G-buffer and the same frame. Seen into the box, or with the near plane through a mesh, the
+//! `gongbi::scene::closure`) changes no pixel but at ties: closed meshes, a box without its lid
+//! seen from below, instances (one of them mirroring), drawn with and without the culling, give
+//! the same G-buffer and the same frame. Seen into the box, or with the near plane through a mesh, the
 //! back faces are drawn.
 
 mod common;
@@ -15,6 +15,15 @@ use gongbi::{Camera, Style};
 
 const W: u32 = 256;
 const H: u32 = 192;
+
+/// G-buffer pixels that may differ: where a back face meets a front one at a silhouette edge,
+/// their depths at a pixel beside it differ by rounding, and either may win the depth test (2
+/// of 2 million G-buffer pixels of the built-in scene at 1080p). A wrong cull differs on
+/// thousands.
+const TIES: usize = 2;
+
+/// Frame pixels that may differ: a tie's pixel can move a line, which the ink widens (0.1 %).
+const MAX_FRAME_DIFFERENCE: usize = (W * H / 1000) as usize;
 
 /// The frame and G-buffer of `camera`'s view of `scene`, with the culling on and off.
 fn both_ways(scene: &Scene, camera: &Camera) -> [(image::RgbaImage, GBufferReadback); 2] {
@@ -80,7 +89,8 @@ fn closed_meshes_cull_their_backs_and_draw_the_same_frame() {
     let camera = camera_at(Vec3::new(1.2, 0.8, 2.6), Vec3::Y);
     assert_eq!(hidden(&scene, &camera), [true, true], "both meshes are closed");
     let frames = both_ways(&scene, &camera);
-    assert_eq!(differing(&frames), (0, 0));
+    let (frame, gbuffer) = differing(&frames);
+    assert!(gbuffer <= TIES && frame <= MAX_FRAME_DIFFERENCE, "{gbuffer} and {frame} differ");
     let covered = frames[0].1.surface.iter().filter(|s| s[0] > 0.0).count();
     assert!(covered > 5000, "only {covered} pixels of the meshes");
 }
@@ -91,11 +101,9 @@ fn the_built_in_scene_culls_every_mesh_and_differs_only_at_ties() {
     let camera = Camera::framing_scene(&scene, W as f32 / H as f32).unwrap();
     assert!(hidden(&scene, &camera).iter().all(|&h| h), "all six meshes are closed");
     let frames = both_ways(&scene, &camera);
-    // Where a back face touches a front one within rounding (the vase's foot ring turns on
-    // itself), either may win the depth test: 2 of 2 million G-buffer pixels at 1080p.
     let (frame, gbuffer) = differing(&frames);
-    assert!(gbuffer <= 2, "{gbuffer} G-buffer pixels differ");
-    assert!(frame <= (W * H / 1000) as usize, "{frame} pixels differ");
+    assert!(gbuffer <= TIES, "{gbuffer} G-buffer pixels differ");
+    assert!(frame <= MAX_FRAME_DIFFERENCE, "{frame} pixels differ");
 }
 
 #[test]
@@ -128,5 +136,6 @@ fn instances_cull_alike_mirrored_or_not() {
     ];
     let camera = camera_at(Vec3::new(1.0, 1.5, 3.2), Vec3::Y);
     assert_eq!(hidden(&scene, &camera), [true, true]);
-    assert_eq!(differing(&both_ways(&scene, &camera)), (0, 0));
+    let (frame, gbuffer) = differing(&both_ways(&scene, &camera));
+    assert!(gbuffer <= TIES && frame <= MAX_FRAME_DIFFERENCE, "{gbuffer} and {frame} differ");
 }

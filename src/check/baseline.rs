@@ -180,7 +180,8 @@ impl ForwardBaseline {
                 color,
             ));
             vertices.extend_from_slice(&mesh.vertices);
-            indices.extend_from_slice(&mesh.indices);
+            // The G-buffer's order: the two passes draw the same triangles the same way.
+            indices.extend(crate::gpu::scene::draw_order(mesh));
         }
         if draws.is_empty() {
             return Err(Error::invalid("scene", "no triangles to draw"));

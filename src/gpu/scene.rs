@@ -138,6 +138,12 @@ fn mesh_bounds(mesh: &Mesh) -> Option<Bounds> {
     Bounds::of_points(mesh.placed_positions())
 }
 
+/// `mesh`'s indices in the order they are drawn ([`crate::scene::geometry::locality_order`]).
+pub fn draw_order(mesh: &Mesh) -> Vec<u32> {
+    let positions: Vec<Vec3> = mesh.vertices.iter().map(|v| Vec3::from(v.position)).collect();
+    crate::scene::geometry::locality_order(&positions, &mesh.indices)
+}
+
 /// Whether any vertex of `mesh` has a colour other than white.
 fn coloured(mesh: &crate::scene::Mesh) -> bool {
     mesh.vertices.iter().any(|v| v.color != crate::scene::WHITE)
@@ -416,7 +422,7 @@ impl GpuScene {
             });
             vertices.extend_from_slice(&mesh.vertices);
             drawn.push(mesh);
-            indices.extend_from_slice(&mesh.indices);
+            indices.extend(draw_order(mesh));
         }
         if draws.is_empty() {
             return Err(Error::invalid("scene", "no triangles to draw"));
@@ -545,7 +551,7 @@ impl GpuScene {
             };
         let indices = match ctx.upload_buffer(
             &name("indices"),
-            slice_bytes(&mesh.indices),
+            slice_bytes(&draw_order(mesh)),
             vk::BufferUsageFlags::INDEX_BUFFER,
         ) {
             Ok(indices) => indices,
