@@ -102,11 +102,29 @@ pub(crate) type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
 
 /// The triangles of `indices` (over `positions`) in an order that keeps neighbours together:
 /// along a Morton curve through their centroids, 10 bits an axis over the mesh's bounds (ties in
-/// the order given). A CPU driver shades a vertex again whenever it has left its small vertex
-/// cache (lavapipe's: 256 entries, direct-mapped by index): a scanned mesh in its file's order
-/// shades each triangle's worth of 1.8 vertices, in this order 0.65 (the Stanford bunny).
-/// Indices out of range keep their place at the end.
+/// the order given), unless the order given is already better. A CPU driver shades a vertex
+/// again whenever it has left its small vertex cache (lavapipe's: 256 entries, direct-mapped by
+/// index): a scanned mesh in its file's order shades 1.8 vertices a triangle, in Morton order
+/// 0.65 (the Stanford bunny); a lathed one in its strips' order 0.50, in Morton order 0.68 (the
+/// built-in vase), so the order with fewer shadings in that cache is kept
+/// ([`vertex_shadings`]). Indices out of range keep their place at the end.
 pub fn locality_order(positions: &[Vec3], indices: &[u32]) -> Vec<u32> {
+    let morton = morton_order(positions, indices);
+    match vertex_shadings(&morton) < vertex_shadings(indices) {
+        true => morton,
+        false => indices.to_vec(),
+    }
+}
+
+/// How many times a vertex stage shades a vertex drawing `indices` with a 256-entry vertex cache
+/// direct-mapped by index (lavapipe's `draw` module).
+pub fn vertex_shadings(indices: &[u32]) -> usize {
+    let mut cache = [u32::MAX; 256];
+    indices.iter().filter(|&&i| std::mem::replace(&mut cache[i as usize % 256], i) != i).count()
+}
+
+/// The triangles of `indices` along a Morton curve through their centroids.
+fn morton_order(positions: &[Vec3], indices: &[u32]) -> Vec<u32> {
     let centroid = |t: &[u32]| -> Option<Vec3> {
         let p = |k: usize| positions.get(t[k] as usize).copied();
         Some((p(0)? + p(1)? + p(2)?) / 3.0)
@@ -813,19 +831,12 @@ mod tests {
         after.sort_unstable();
         assert_eq!(before, after, "the same triangles, corners in the same order");
         // Fewer vertex shadings with a 256-entry direct-mapped cache (lavapipe's).
-        let misses = |indices: &[u32]| {
-            let mut cache = [u32::MAX; 256];
-            indices
-                .iter()
-                .filter(|&&i| std::mem::replace(&mut cache[i as usize % 256], i) != i)
-                .count()
-        };
-        assert!(
-            misses(ordered) * 2 < misses(&shuffled),
-            "{} vs {}",
-            misses(ordered),
-            misses(&shuffled)
-        );
+        let (after, before) = (vertex_shadings(ordered), vertex_shadings(&shuffled));
+        assert!(after * 2 < before, "{after} vs {before}");
+        // The grid in its rows' order shades fewer than along the curve: it stays as it is.
+        let rows: Vec<u32> = triangles.iter().flatten().copied().collect();
+        assert!(vertex_shadings(&rows) <= vertex_shadings(&morton_order(&positions, &rows)));
+        assert_eq!(locality_order(&positions, &rows), rows);
         assert_eq!(locality_order(&positions, &[0, 1, 2, 3]), [0, 1, 2, 3]);
     }
 
