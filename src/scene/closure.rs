@@ -179,8 +179,9 @@ pub fn closure(positions: &[Vec3], indices: &[u32]) -> Option<Closure> {
 }
 
 /// The most triangle pairs [`caps_embedded`] tests before it gives up (a mesh with many holes
-/// spread over many triangles): the closure is then refused, and the back faces drawn.
-const MAX_PAIR_TESTS: usize = 50_000_000;
+/// spread over many triangles; about half a second): the closure is then refused, and the back
+/// faces drawn.
+const MAX_PAIR_TESTS: usize = 5_000_000;
 
 /// Whether no cap crosses the mesh or another cap, so that the capped surface does not pass
 /// through itself (where the mesh does not): each cap is shrunk a little towards its centre,
@@ -197,7 +198,7 @@ fn caps_embedded(caps: &[[DVec3; 3]], mesh: impl Iterator<Item = [DVec3; 3]>) ->
             t.map(|p| p + (centre - p) * 1e-3)
         })
         .collect();
-    // A uniform grid over the caps' bounds, about two cells per cap along each axis in all.
+    // A uniform grid over the caps' bounds, twice the cube root of their count cells an axis.
     let (mut low, mut high) = (DVec3::splat(f64::MAX), DVec3::splat(f64::MIN));
     for p in caps.iter().flatten() {
         (low, high) = (low.min(*p), high.max(*p));
