@@ -94,13 +94,13 @@ impl Backs {
         if !crate::scene::camera::corners(bounds).all(|c| forward.dot(c.as_dvec3() - eye) > near) {
             return false;
         }
+        if self.closure.caps.is_empty() {
+            return true;
+        }
         let view = match camera.is_orthographic() {
             true => Eye::Direction(forward),
             false => Eye::Point(eye),
         };
-        if self.closure.caps.is_empty() {
-            return true;
-        }
         if self.to_mesh.is_empty() {
             return self.closure.hides_backs(view);
         }

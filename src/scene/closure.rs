@@ -26,7 +26,7 @@
 
 use glam::{DMat4, DVec3, Vec3};
 
-use crate::scene::geometry::FxMap;
+use crate::scene::geometry::{weld_into, FxMap};
 
 /// The caps that close a mesh's holes, when its surface closes around a volume with its fronts
 /// outwards ([`closure`]).
@@ -76,19 +76,9 @@ impl Closure {
 /// capped volume is not positive. Positions are welded where they are equal; a triangle with
 /// two corners at one position is left out (it covers no pixel).
 pub fn closure(positions: &[Vec3], indices: &[u32]) -> Option<Closure> {
-    // Weld equal positions (`+ 0.0` turns -0.0 into 0.0, so the two weld).
-    let mut id_of: FxMap<[u32; 3], u32> = FxMap::default();
     let mut points: Vec<DVec3> = Vec::new();
-    let welded: Vec<u32> = positions
-        .iter()
-        .map(|p| {
-            let key = p.to_array().map(|c| (c + 0.0).to_bits());
-            *id_of.entry(key).or_insert_with(|| {
-                points.push(p.as_dvec3());
-                (points.len() - 1) as u32
-            })
-        })
-        .collect();
+    let welded =
+        weld_into(&mut FxMap::default(), &mut points, positions.iter().map(|p| p.to_array()));
     let triangles: Vec<[u32; 3]> = indices
         .chunks_exact(3)
         .filter_map(|t| {

@@ -710,6 +710,25 @@ fn mean_curvature(
     h.into_iter().map(|x| if x.is_finite() { x.clamp(-limit, limit) as f32 } else { 0.0 }).collect()
 }
 
+/// Welds `positions` where they are exactly equal: each position's index into `points`, which
+/// gets the positions not in `id_of` yet (`id_of` maps a position's bits to its index, so that
+/// several meshes weld into one set of points). `+ 0.0` turns -0.0 into 0.0, so the two weld.
+pub(crate) fn weld_into(
+    id_of: &mut FxMap<[u32; 3], u32>,
+    points: &mut Vec<DVec3>,
+    positions: impl Iterator<Item = [f32; 3]>,
+) -> Vec<u32> {
+    positions
+        .map(|position| {
+            let key = position.map(|c| (c + 0.0).to_bits());
+            *id_of.entry(key).or_insert_with(|| {
+                points.push(Vec3::from(position).as_dvec3());
+                (points.len() - 1) as u32
+            })
+        })
+        .collect()
+}
+
 /// The scene's triangles over positions welded across all its meshes (the ground truth's steps 1–2, [`crate::check::ground_truth`]; the object-space contours' edges).
 pub(crate) struct Welded {
     /// The distinct positions.
@@ -733,21 +752,12 @@ impl Welded {
     where
         P: Iterator<Item = [f32; 3]>,
     {
-        let mut id_of: HashMap<[u32; 3], u32> = HashMap::new();
+        let mut id_of = FxMap::default();
         let mut positions = Vec::new();
         let mut faces = Vec::new();
         let mut materials = Vec::new();
         for (mesh_positions, indices, material) in meshes {
-            let welded: Vec<u32> = mesh_positions
-                .map(|position| {
-                    // `+ 0.0` turns -0.0 into 0.0, so the two weld.
-                    let key = position.map(|c| (c + 0.0).to_bits());
-                    *id_of.entry(key).or_insert_with(|| {
-                        positions.push(Vec3::from(position).as_dvec3());
-                        (positions.len() - 1) as u32
-                    })
-                })
-                .collect();
+            let welded = weld_into(&mut id_of, &mut positions, mesh_positions);
             for t in indices.chunks_exact(3) {
                 let corner = |k: usize| welded.get(t[k] as usize).copied();
                 let (Some(i0), Some(i1), Some(i2)) = (corner(0), corner(1), corner(2)) else {
