@@ -1,14 +1,15 @@
 //! Culling the back faces a view cannot see (`Renderer::set_cull_hidden_backs`,
 //! `gongbi::scene::closure`) changes no pixel but at ties: closed meshes, a box without its lid
-//! seen from below, instances (one of them mirroring), drawn with and without the culling, give
-//! the same G-buffer and the same frame. Seen into the box, or with the near plane through a mesh, the
-//! back faces are drawn.
+//! seen from below, instances (one of them mirroring), the Stanford bunny (whose caps are
+//! tested on the GPU), a cup with a jagged rim seen through its notches, drawn with and
+//! without the culling, give the same G-buffer and the same frame. Seen into the box, or with
+//! the near plane through a mesh, the back faces are drawn.
 
 mod common;
 
 use glam::{Mat4, Vec3};
 use gongbi::geometry::IndexedMesh;
-use gongbi::gpu_scene::Backs;
+use gongbi::gpu_scene::{BackFaces, Backs};
 use gongbi::renderer::GBufferReadback;
 use gongbi::scene::{Bounds, Mesh, Scene};
 use gongbi::{Camera, Style};
@@ -54,16 +55,22 @@ fn differing([(a, ga), (b, gb)]: &[(image::RgbaImage, GBufferReadback); 2]) -> (
     (frame, gbuffer)
 }
 
-/// Whether the view of `camera` hides the back faces of each of `scene`'s meshes.
-fn hidden(scene: &Scene, camera: &Camera) -> Vec<bool> {
+/// What the view of `camera` needs of the back faces of each of `scene`'s meshes.
+fn faces(scene: &Scene, camera: &Camera) -> Vec<BackFaces> {
     scene
         .meshes
         .iter()
         .map(|m| {
             let bounds = Bounds::of_points(m.placed_positions()).unwrap();
-            Backs::of(m).is_some_and(|b| b.hidden(&bounds, camera))
+            let backs = Backs::of(m, &mut m.indices.clone());
+            backs.map_or(BackFaces::Drawn, |b| b.faces(&bounds, camera))
         })
         .collect()
+}
+
+/// Whether the view of `camera` hides the back faces of each of `scene`'s meshes.
+fn hidden(scene: &Scene, camera: &Camera) -> Vec<bool> {
+    faces(scene, camera).iter().map(|&f| f == BackFaces::Hidden).collect()
 }
 
 /// The unit cube without its top (+z) face, counter-clockwise seen from outside.
@@ -138,4 +145,100 @@ fn instances_cull_alike_mirrored_or_not() {
     assert_eq!(hidden(&scene, &camera), [true, true]);
     let (frame, gbuffer) = differing(&both_ways(&scene, &camera));
     assert!(gbuffer <= TIES && frame <= MAX_FRAME_DIFFERENCE, "{gbuffer} and {frame} differ");
+}
+
+/// A cup: a closed bottom and walls up to a crown-shaped rim (radius 1, axis y, the rim's
+/// points alternately 0.5 and 0.9 high), its mouth open.
+fn crown_cup() -> Mesh {
+    const N: u32 = 16;
+    let ring = |k: u32, y: f32| {
+        let angle = k as f32 / N as f32 * std::f32::consts::TAU;
+        Vec3::new(angle.cos(), y, angle.sin())
+    };
+    let mut positions = vec![Vec3::new(0.0, -0.5, 0.0)];
+    positions.extend((0..N).map(|k| ring(k, -0.5)));
+    positions.extend((0..N).map(|k| ring(k, if k % 2 == 0 { 0.5 } else { 0.9 })));
+    let (bottom, top) = (|k: u32| 1 + k % N, |k: u32| 1 + N + k % N);
+    let mut triangles = Vec::new();
+    for k in 0..N {
+        triangles.push([0, bottom(k), bottom(k + 1)]);
+        triangles.push([bottom(k), top(k), bottom(k + 1)]);
+        triangles.push([bottom(k + 1), top(k), top(k + 1)]);
+    }
+    gongbi::shapes::mesh("cup", &IndexedMesh::from_triangles(positions, &triangles), 0).unwrap()
+}
+
+/// Pixels farther than `depth`.
+fn beyond(frame: &(image::RgbaImage, GBufferReadback), depth: f32) -> usize {
+    frame.1.surface.iter().filter(|s| s[0] > depth).count()
+}
+
+#[test]
+fn a_cup_seen_through_the_notches_of_its_rim_tests_its_cap_and_draws_its_inside() {
+    let scene = common::one_mesh_scene(crown_cup(), Default::default(), Default::default());
+    // Just below the rim's mean height: the notches' cap triangles face the eye, and the
+    // inside of the far wall shows through them.
+    let side = camera_at(Vec3::new(0.0, 0.62, 4.0), Vec3::Y);
+    assert_eq!(faces(&scene, &side), [BackFaces::Tested]);
+    let frames = both_ways(&scene, &side);
+    let (frame, gbuffer) = differing(&frames);
+    assert!(gbuffer <= TIES && frame <= MAX_FRAME_DIFFERENCE, "{gbuffer} and {frame} differ");
+    // Beyond the axis (4 from the eye) only the far wall's inside can show: its outside faces
+    // away.
+    let inside = beyond(&frames[0], 4.0);
+    assert!(inside > 100, "only {inside} pixels of the cup's inside");
+    // From below, the walls hide the cap: the test draws no back face, and nothing differs.
+    let below = camera_at(Vec3::new(0.0, -2.0, 4.0), Vec3::Y);
+    assert_eq!(faces(&scene, &below), [BackFaces::Tested]);
+    let frames = both_ways(&scene, &below);
+    let (frame, gbuffer) = differing(&frames);
+    assert!(gbuffer <= TIES && frame <= MAX_FRAME_DIFFERENCE, "{gbuffer} and {frame} differ");
+}
+
+#[test]
+fn the_stanford_bunny_tests_its_caps_and_draws_the_same_frame_from_every_side() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/models/bunny/stanford-bunny.obj");
+    if !path.exists() {
+        eprintln!("skipped: {} is absent", path.display());
+        return;
+    }
+    let (scene, _) = gongbi::obj::load_obj(&path).expect("the bunny loads");
+    let framing = Camera::framing_scene(&scene, W as f32 / H as f32).unwrap();
+    assert_eq!(faces(&scene, &framing), [BackFaces::Tested], "it has holes");
+    let centre = framing.target;
+    let distance = (framing.eye - centre).length();
+    let sides = [Vec3::Z, Vec3::X, -Vec3::X, -Vec3::Z, Vec3::new(0.3, 1.0, 0.2), -Vec3::Y];
+    for side in sides {
+        let up = if side.y.abs() > 0.9 { Vec3::Z } else { Vec3::Y };
+        let eye = centre + side.normalize() * distance;
+        let camera = Camera { eye, up, ..framing };
+        assert_eq!(faces(&scene, &camera), [BackFaces::Tested]);
+        let (frame, gbuffer) = differing(&both_ways(&scene, &camera));
+        assert!(gbuffer <= TIES, "{gbuffer} G-buffer pixels differ, seen along {side}");
+        assert!(frame <= MAX_FRAME_DIFFERENCE, "{frame} pixels differ, seen along {side}");
+    }
+}
+
+#[test]
+fn more_holed_meshes_than_a_frame_tests_keep_their_backs() {
+    // 72 lidless boxes seen from above, into their openings: more than a frame tests
+    // (MAX_TESTED_DRAWS); those past them draw their back faces untested.
+    const { assert!(gongbi::passes::gbuffer::MAX_TESTED_DRAWS < 72) };
+    let mut scene = common::one_mesh_scene(lidless_box(), Default::default(), Default::default());
+    let one = scene.meshes.pop().unwrap();
+    for k in 0..72 {
+        let mut mesh = one.clone();
+        let offset = Vec3::new((k % 9) as f32 * 1.5 - 6.0, (k / 9) as f32 * 1.5 - 5.25, 0.0);
+        mesh.vertices
+            .iter_mut()
+            .for_each(|v| v.position = (Vec3::from(v.position) + offset).into());
+        scene.meshes.push(mesh);
+    }
+    let above = camera_at(Vec3::new(0.3, 0.4, 16.0), Vec3::Y);
+    assert!(faces(&scene, &above).iter().all(|&f| f == BackFaces::Tested));
+    let frames = both_ways(&scene, &above);
+    assert_eq!(differing(&frames), (0, 0));
+    let inside = frames[0].1.normal.iter().filter(|n| n[2] > 0.8).count();
+    assert!(inside > 5000, "only {inside} pixels of the boxes' floors seen from inside");
 }

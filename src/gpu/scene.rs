@@ -55,19 +55,26 @@ pub struct Draw {
     pub coloured: bool,
     /// Its instances ([`Mesh::instances`]); `None` for a mesh drawn once as it is.
     pub instances: Option<Instances>,
-    /// What decides, per view, whether its back faces are hidden ([`Backs::hidden`]); `None`
+    /// What decides, per view, whether its back faces are hidden ([`Backs::faces`]); `None`
     /// when its surface does not close around a volume (they are always drawn).
     pub backs: Option<Backs>,
+    /// Its caps' vertices, for a test of them ([`BackFaces::Tested`]); `None` for a mesh
+    /// without holes or with instances.
+    pub caps: Option<Caps>,
 }
 
 /// A mesh's [`Closure`] and its placements: what decides, per view, whether its back faces can
 /// be left undrawn ([`crate::scene::closure`]).
 #[derive(Clone, Debug)]
 pub struct Backs {
-    /// The caps of the mesh's holes, in its own coordinates.
+    /// The caps of the mesh's holes, in its own coordinates ([`Closure::open`] empty: those
+    /// triangles are the draw's last `open`).
     closure: Closure,
     /// Each instance's world → mesh map; empty for a mesh drawn once as it is.
     to_mesh: Vec<DMat4>,
+    /// How many triangles at the end of the draw's index range the closed surface leaves out
+    /// ([`Closure::open`]): both their sides are drawn in every view.
+    pub open: u32,
 }
 
 /// The most cap tests ([`Closure::hides_backs`]) a draw's decision may take a frame: beyond it
@@ -75,38 +82,94 @@ pub struct Backs {
 const MAX_CAP_TESTS: usize = 1 << 16;
 
 impl Backs {
-    /// The closure of `mesh`'s triangles, at its placements; `None` when it has none.
-    pub fn of(mesh: &Mesh) -> Option<Backs> {
+    /// The closure of `mesh`'s triangles in the order `order` (its index list, reordered)
+    /// draws them, at its placements; `None` when it has none. The triangles the closed surface
+    /// leaves out are moved to the end of `order`, keeping their order and the others'.
+    pub fn of(mesh: &Mesh, order: &mut Vec<u32>) -> Option<Backs> {
         let positions: Vec<Vec3> = mesh.vertices.iter().map(|v| Vec3::from(v.position)).collect();
-        let closure = crate::scene::closure::closure(&positions, &mesh.indices)?;
+        let mut closure = crate::scene::closure::closure(&positions, order)?;
+        let open = std::mem::take(&mut closure.open);
+        if !open.is_empty() {
+            let mut is_open = vec![false; order.len() / 3];
+            for &k in &open {
+                is_open[k as usize] = true;
+            }
+            let (mut closed, mut left) = (Vec::with_capacity(order.len()), Vec::new());
+            for (k, t) in order.chunks_exact(3).enumerate() {
+                if is_open[k] { &mut left } else { &mut closed }.extend_from_slice(t);
+            }
+            closed.extend(left);
+            *order = closed;
+        }
         let to_mesh = mesh.instances.iter().map(|m| m.as_dmat4().inverse()).collect();
-        Some(Backs { closure, to_mesh })
+        Some(Backs { closure, to_mesh, open: open.len() as u32 })
     }
 
-    /// Whether `camera` sees none of the back faces of the mesh that lies within `bounds` (at
-    /// every placement): it lies wholly beyond the near plane, and at no placement does a cap
-    /// face the eye.
-    pub fn hidden(&self, bounds: &Bounds, camera: &crate::scene::camera::Camera) -> bool {
+    /// What `camera` needs of the back faces of the mesh that lies within `bounds`: all when
+    /// the near plane may cut it (a ray could start inside); none ([`BackFaces::Hidden`]) when
+    /// it lies wholly beyond the near plane and at no placement does a cap face the eye; else,
+    /// for a mesh drawn once (no instances), a test of its caps ([`BackFaces::Tested`]), and
+    /// all for one with instances.
+    pub fn faces(&self, bounds: &Bounds, camera: &crate::scene::camera::Camera) -> BackFaces {
         let eye = camera.eye.as_dvec3();
         let forward = (camera.target.as_dvec3() - eye).normalize();
         // A margin over the near plane for the clipper's rounding.
         let near = f64::from(camera.near) * 1.001;
         if !crate::scene::camera::corners(bounds).all(|c| forward.dot(c.as_dvec3() - eye) > near) {
-            return false;
+            return BackFaces::Drawn;
         }
         if self.closure.caps.is_empty() {
-            return true;
+            return BackFaces::Hidden;
         }
         let view = match camera.is_orthographic() {
             true => Eye::Direction(forward),
             false => Eye::Point(eye),
         };
         if self.to_mesh.is_empty() {
-            return self.closure.hides_backs(view);
+            return match self.closure.hides_backs(view) {
+                true => BackFaces::Hidden,
+                false => BackFaces::Tested,
+            };
         }
-        self.to_mesh.len() * self.closure.caps.len() <= MAX_CAP_TESTS
-            && self.to_mesh.iter().all(|m| self.closure.hides_backs(view.local(m)))
+        let hidden = self.to_mesh.len() * self.closure.caps.len() <= MAX_CAP_TESTS
+            && self.to_mesh.iter().all(|m| self.closure.hides_backs(view.local(m)));
+        match hidden {
+            true => BackFaces::Hidden,
+            false => BackFaces::Drawn,
+        }
     }
+
+    /// The caps' triangles, three corners each, for the G-buffer's test of them.
+    pub fn cap_vertices(&self) -> impl Iterator<Item = [f32; 3]> + '_ {
+        self.closure.caps.iter().flatten().map(|p| p.as_vec3().to_array())
+    }
+}
+
+/// What a view needs of a draw's back faces ([`Backs::faces`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BackFaces {
+    /// All of them (a surface that does not close, a view into a hole or through the near
+    /// plane).
+    Drawn,
+    /// None: culled.
+    Hidden,
+    /// Culled, then drawn only if a front-facing cap of the mesh's holes shows in front of the
+    /// fronts drawn ([`crate::passes::gbuffer`]): where none shows, every ray meets a front
+    /// face of the mesh first. Where one shows (a view into a hole), the mesh's triangles are
+    /// drawn twice over, fronts then backs: on the bunny at 1080p, about 5 ms more than
+    /// drawing both sides at once.
+    Tested,
+}
+
+/// Where a draw's caps lie in a vertex buffer (their corners' positions, three a triangle).
+#[derive(Clone, Copy, Debug)]
+pub struct Caps {
+    /// The buffer.
+    pub buffer: vk::Buffer,
+    /// The first vertex.
+    pub first: u32,
+    /// How many vertices.
+    pub count: u32,
 }
 
 /// The instances of one [`Draw`]: a range of an instance buffer ([`InstanceData`] each),
@@ -171,6 +234,9 @@ pub struct GpuScene {
     pub indices: Buffer,
     /// Every instanced mesh's instances (none when no mesh has instances).
     pub instances: Option<Buffer>,
+    /// The caps of the holes of the meshes drawn once ([`Caps`]; none when no such mesh has a
+    /// hole).
+    pub caps: Option<Buffer>,
     /// The draws, one per non-empty mesh.
     pub draws: Vec<Draw>,
     /// The materials.
@@ -193,6 +259,8 @@ pub struct MeshBuffers {
     pub indices: Buffer,
     /// Its instances, if it has any.
     pub instances: Option<Buffer>,
+    /// Its holes' caps ([`Caps`]), if it has any and no instances.
+    pub caps: Option<Buffer>,
 }
 
 impl MeshBuffers {
@@ -201,10 +269,28 @@ impl MeshBuffers {
         ctx.destroy_buffer(self.vertices);
         ctx.destroy_buffer(self.shading);
         ctx.destroy_buffer(self.indices);
-        if let Some(instances) = self.instances {
-            ctx.destroy_buffer(instances);
-        }
+        self.instances.into_iter().chain(self.caps).for_each(|b| ctx.destroy_buffer(b));
     }
+}
+
+/// The caps' vertices of the draws (their [`Backs`], and whether each is drawn once), one
+/// after the other, and each draw's range of them (`None`: no caps, or instances). Its buffer
+/// is filled in once it exists.
+fn cap_vertices<'a>(
+    draws: impl Iterator<Item = (&'a Option<Backs>, bool)>,
+) -> (Vec<[f32; 3]>, Vec<Option<Caps>>) {
+    let mut vertices = Vec::new();
+    let ranges = draws
+        .map(|(backs, once)| {
+            let backs = backs.as_ref().filter(|_| once)?;
+            let first = vertices.len() as u32;
+            vertices.extend(backs.cap_vertices());
+            let count = vertices.len() as u32 - first;
+            let buffer = vk::Buffer::null();
+            (count > 0).then_some(Caps { buffer, first, count })
+        })
+        .collect();
+    (vertices, ranges)
 }
 
 /// A shading field uploaded by [`GpuScene::upload_shading`], not yet drawn with.
@@ -361,11 +447,17 @@ pub fn validate_mesh(mesh: &Mesh, what: &str, materials: usize) -> Result<()> {
 }
 
 impl GpuScene {
-    /// For each draw, whether `camera` sees none of its back faces ([`Backs::hidden`]), so the
+    /// For each draw, what `camera` needs of its back faces ([`Backs::faces`]), so the
     /// G-buffer may cull them.
-    pub fn hidden_backs(&self, camera: &crate::scene::camera::Camera) -> Vec<bool> {
-        let hidden = |d: &Draw| d.backs.as_ref().is_some_and(|b| b.hidden(&d.bounds, camera));
-        self.draws.iter().map(hidden).collect()
+    pub fn back_faces(&self, camera: &crate::scene::camera::Camera) -> Vec<BackFaces> {
+        let faces = |d: &Draw| match (&d.backs, d.caps) {
+            (Some(backs), caps) => match backs.faces(&d.bounds, camera) {
+                BackFaces::Tested if caps.is_none() => BackFaces::Drawn,
+                faces => faces,
+            },
+            (None, _) => BackFaces::Drawn,
+        };
+        self.draws.iter().map(faces).collect()
     }
 
     /// What the G-buffer pass must read to draw `draw`: its material's textures, its vertex
@@ -390,7 +482,7 @@ impl GpuScene {
         validate(scene)?;
         let mut vertices = Vec::new();
         let mut drawn = Vec::new();
-        let mut indices = Vec::new();
+        let mut index_count = 0;
         let mut instances = Vec::new();
         let mut draws = Vec::new();
         for mesh in scene.meshes.iter().filter(|m| !m.indices.is_empty()) {
@@ -411,7 +503,7 @@ impl GpuScene {
                 shading_buffer: vk::Buffer::null(),
                 index_buffer: vk::Buffer::null(),
                 bounds,
-                first_index: indices.len() as u32,
+                first_index: index_count,
                 index_count: mesh.indices.len() as u32,
                 vertex_offset: vertices.len() as i32,
                 material: mesh.material,
@@ -419,10 +511,11 @@ impl GpuScene {
                 instances: placed,
                 // Found with the shading field, below.
                 backs: None,
+                caps: None,
             });
+            index_count += mesh.indices.len() as u32;
             vertices.extend_from_slice(&mesh.vertices);
             drawn.push(mesh);
-            indices.extend(draw_order(mesh));
         }
         if draws.is_empty() {
             return Err(Error::invalid("scene", "no triangles to draw"));
@@ -438,42 +531,63 @@ impl GpuScene {
         }
 
         // Built step by step; on any failure `partial` destroys what exists. The shading field
-        // is smoothed on other threads meanwhile, and uploaded last.
+        // is smoothed and the triangles ordered (their draw order, then the closure's) on
+        // other threads meanwhile; both are uploaded last.
         let mut partial = Partial::default();
         let smoothing = style.shading.smoothing;
         let result = std::thread::scope(|scope| {
             let fields = scope.spawn(|| crate::scene::smoothing::smooth_meshes(&drawn, smoothing));
-            let backs = scope.spawn(|| drawn.iter().map(|m| Backs::of(m)).collect::<Vec<_>>());
-            let parts = (&vertices[..], &indices[..], &instances[..]);
+            let ordered = scope.spawn(|| {
+                let mut indices = Vec::with_capacity(index_count as usize);
+                let mut backs = Vec::with_capacity(drawn.len());
+                for mesh in &drawn {
+                    let mut order = draw_order(mesh);
+                    backs.push(Backs::of(mesh, &mut order));
+                    indices.extend(order);
+                }
+                (indices, backs)
+            });
+            let parts = (&vertices[..], &instances[..]);
             let uploaded = upload_parts(ctx, scene, material_layout, parts, &mut partial);
             let fields = match fields.join() {
                 Ok(fields) => fields,
                 Err(panic) => std::panic::resume_unwind(panic),
             };
             let shading: Vec<[f32; 4]> = fields.into_iter().flatten().collect();
-            let backs = match backs.join() {
-                Ok(backs) => backs,
+            let (indices, backs) = match ordered.join() {
+                Ok(ordered) => ordered,
                 Err(panic) => std::panic::resume_unwind(panic),
             };
             let materials = uploaded?;
             partial.shading =
                 Some(ctx.upload_buffer("shading field", slice_bytes(&shading), SHADING_USAGE)?);
-            Ok((materials, backs))
+            let index_usage = vk::BufferUsageFlags::INDEX_BUFFER;
+            partial.indices =
+                Some(ctx.upload_buffer("indices", slice_bytes(&indices), index_usage)?);
+            let once = draws.iter().map(|d| d.instances.is_none());
+            let (vertices, caps) = cap_vertices(backs.iter().zip(once));
+            if !vertices.is_empty() {
+                let usage = vk::BufferUsageFlags::VERTEX_BUFFER;
+                partial.caps = Some(ctx.upload_buffer("caps", slice_bytes(&vertices), usage)?);
+            }
+            Ok((materials, backs, caps))
         });
         let buffers = (partial.vertices.take(), partial.shading.take(), partial.indices.take());
         match (result, buffers, partial.white.take()) {
             (
-                Ok((materials, backs)),
+                Ok((materials, backs, caps)),
                 (Some(vertices), Some(shading), Some(indices)),
                 Some(white),
             ) => {
                 let instances = partial.instances.take();
                 let instance_buffer = instances.as_ref().map_or(vk::Buffer::null(), |b| b.raw);
+                let cap_buffer = partial.caps.take();
+                let cap_raw = cap_buffer.as_ref().map_or(vk::Buffer::null(), |b| b.raw);
                 Ok(GpuScene {
                     draws: draws
                         .into_iter()
-                        .zip(backs)
-                        .map(|(d, backs)| Draw {
+                        .zip(backs.into_iter().zip(caps))
+                        .map(|(d, (backs, caps))| Draw {
                             vertex_buffer: vertices.raw,
                             shading_buffer: shading.raw,
                             index_buffer: indices.raw,
@@ -481,11 +595,13 @@ impl GpuScene {
                                 .instances
                                 .map(|i| Instances { buffer: instance_buffer, ..i }),
                             backs,
+                            caps: caps.map(|c| Caps { buffer: cap_raw, ..c }),
                             ..d
                         })
                         .collect(),
                     vertices,
                     shading,
+                    caps: cap_buffer,
                     smoothing: style.shading.smoothing,
                     indices,
                     instances,
@@ -536,6 +652,8 @@ impl GpuScene {
             .ok_or_else(|| Error::invalid(format!("mesh {}", mesh.name), "no triangles"))?;
         let name = |what: &str| format!("mesh {} {what}", mesh.name);
         let field = crate::scene::smoothing::smooth_shading(mesh, self.smoothing);
+        let mut order = draw_order(mesh);
+        let backs = Backs::of(mesh, &mut order);
         let vertices = ctx.upload_buffer(
             &name("vertices"),
             slice_bytes(&mesh.vertices),
@@ -551,7 +669,7 @@ impl GpuScene {
             };
         let indices = match ctx.upload_buffer(
             &name("indices"),
-            slice_bytes(&draw_order(mesh)),
+            slice_bytes(&order),
             vk::BufferUsageFlags::INDEX_BUFFER,
         ) {
             Ok(indices) => indices,
@@ -571,7 +689,8 @@ impl GpuScene {
             ) {
                 Ok(instances) => Some(instances),
                 Err(e) => {
-                    MeshBuffers { vertices, shading, indices, instances: None }.destroy(ctx);
+                    let caps = None;
+                    MeshBuffers { vertices, shading, indices, instances: None, caps }.destroy(ctx);
                     return Err(e);
                 }
             },
@@ -593,9 +712,28 @@ impl GpuScene {
                 direct,
                 mirrored: data.len() as u32 - direct,
             }),
-            backs: Backs::of(mesh),
+            backs,
+            caps: None,
         });
-        self.added.push((id, MeshBuffers { vertices, shading, indices, instances }));
+        let mut buffers = MeshBuffers { vertices, shading, indices, instances, caps: None };
+        let draw = self.draws.len() - 1;
+        let once = data.is_empty();
+        let (corners, caps) = cap_vertices(std::iter::once((&self.draws[draw].backs, once)));
+        if !corners.is_empty() {
+            let usage = vk::BufferUsageFlags::VERTEX_BUFFER;
+            match ctx.upload_buffer(&name("caps"), slice_bytes(&corners), usage) {
+                Ok(b) => {
+                    self.draws[draw].caps = caps[0].map(|c| Caps { buffer: b.raw, ..c });
+                    buffers.caps = Some(b);
+                }
+                Err(e) => {
+                    self.draws.pop();
+                    buffers.destroy(ctx);
+                    return Err(e);
+                }
+            }
+        }
+        self.added.push((id, buffers));
         Ok(())
     }
 
@@ -677,6 +815,7 @@ impl GpuScene {
             shading: Some(self.shading),
             indices: Some(self.indices),
             instances: self.instances,
+            caps: self.caps,
             textures: self.textures,
             white: Some(self.white),
             samplers: self.samplers.to_vec(),
@@ -692,6 +831,7 @@ struct Partial {
     shading: Option<Buffer>,
     indices: Option<Buffer>,
     instances: Option<Buffer>,
+    caps: Option<Buffer>,
     textures: Vec<Image>,
     white: Option<Image>,
     samplers: Vec<vk::Sampler>,
@@ -709,17 +849,17 @@ impl Partial {
         }
         self.textures.into_iter().chain(self.white).for_each(|t| ctx.destroy_image(t));
         let buffers = self.vertices.into_iter().chain(self.shading).chain(self.indices);
-        buffers.chain(self.instances).for_each(|b| ctx.destroy_buffer(b));
+        buffers.chain(self.instances).chain(self.caps).for_each(|b| ctx.destroy_buffer(b));
     }
 }
 
-/// The scene's vertices, indices, instances, textures, samplers and material sets, into `partial` (which
+/// The scene's vertices, instances, textures, samplers and material sets, into `partial` (which
 /// destroys them if a later step fails); the materials' GPU state.
 fn upload_parts(
     ctx: &Context,
     scene: &Scene,
     material_layout: vk::DescriptorSetLayout,
-    (vertices, indices, instances): (&[Vertex], &[u32], &[InstanceData]),
+    (vertices, instances): (&[Vertex], &[InstanceData]),
     partial: &mut Partial,
 ) -> Result<Vec<GpuMaterial>> {
     let vertex_usage = vk::BufferUsageFlags::VERTEX_BUFFER;
@@ -728,8 +868,6 @@ fn upload_parts(
         let data = slice_bytes(instances);
         partial.instances = Some(ctx.upload_buffer("instances", data, vertex_usage)?);
     }
-    let index_usage = vk::BufferUsageFlags::INDEX_BUFFER;
-    partial.indices = Some(ctx.upload_buffer("indices", slice_bytes(indices), index_usage)?);
     partial.white =
         Some(upload_texture(ctx, "white", vk::Format::R8G8B8A8_UNORM, 1, 1, &[255; 4])?);
     // The same texel data may serve as sRGB colour (map_Kd) and as linear data (map_Ka):

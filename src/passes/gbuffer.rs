@@ -15,21 +15,27 @@
 //! | `view_depth` | `R32_SFLOAT` | linear view depth (0: background) |
 //! | `paint` | `R8G8B8A8_UNORM` | rgb: `√c_d` (a gamma of 2: 8 bits where the eye needs them, and cheap both ways); a: `t(uv)`, the luminance of the material's `map_Ka` (1 without one): `k_a = clamp(m.k_a · t)` is made in the shading pass from the material table's `m.k_a` in full f32, so `k_s(k_a)` matches the CPU reference for every 8-bit texel |
 //! | `depth` | `D24_UNORM_S8_UINT` (or `D32_SFLOAT_S8_UINT`) | the depth test; stencil `STENCIL_GEOMETRY` where a mesh covers the pixel (the later full-screen passes' stencil tests) |
+//!
+//! Back faces: a closed mesh's are culled where the view cannot see them
+//! ([`crate::scene::closure`]); a holed mesh drawn once has its caps tested first (an occlusion
+//! query against its fronts), and its back faces are drawn, in a second rendering over the
+//! first, only where a cap showed ([`GBufferPass::record`]).
 
 use ash::vk;
 
-use crate::error::{Error, Result};
-use crate::gpu::scene::GpuScene;
+use crate::error::{Error, Result, VkContext};
+use crate::gpu::scene::{BackFaces, Draw, GpuScene};
 pub use crate::gpu::scene::{DrawFeatures, MATERIAL_BINDINGS};
-use crate::gpu::types::bytes_of;
+use crate::gpu::types::{bytes_of, slice_bytes};
 use crate::scene::Vertex;
 use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
-use crate::vk::memory::{Image, ImageDesc};
-use crate::vk::pipeline;
+use crate::vk::memory::{Buffer, Image, ImageDesc};
+use crate::vk::pipeline::{self, ComputeKernel};
 use crate::vk::shaders::shared::STENCIL_GEOMETRY;
 use crate::vk::shaders::spirv;
 use crate::vk::sync::{self, Access};
+use gpu_allocator::MemoryLocation;
 
 /// The colour targets, in attachment order.
 pub const COLOR_FORMATS: [vk::Format; 4] = [
@@ -99,9 +105,39 @@ pub struct GBufferPass {
     pipelines: Vec<(DrawFeatures, vk::Pipeline)>,
     /// The depth buffer's format ([`depth_format`]).
     depth_format: vk::Format,
+    /// The test of holed meshes' caps ([`BackFaces::Tested`]).
+    caps: CapTest,
     /// The images written, sized to the output.
     pub images: GBuffer,
 }
+
+/// The test of holed meshes' caps ([`GBufferPass::record`]).
+#[derive(Default)]
+struct CapTest {
+    /// Draws the caps' front faces against the depth, writing nothing.
+    pipeline: vk::Pipeline,
+    /// A query a tested draw, counting its caps' samples in front.
+    queries: vk::QueryPool,
+    /// [`MAX_TESTED_DRAWS`] indirect draws of the tested draws' back faces, then (at
+    /// [`COUNTS_OFFSET`]) their counts: the queries' results.
+    draws: Option<Buffer>,
+    /// Gives each indirect draw one instance where its count is not zero, none where it is
+    /// (`glsl/cap_test.comp`).
+    kernel: Option<ComputeKernel>,
+}
+
+/// The cap test kernel's set: the indirect draws and counts.
+const CAP_TEST_BINDINGS: [descriptors::Binding; 1] =
+    [(0, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE)];
+
+/// The most draws a frame whose caps the G-buffer pass tests; the others draw their back faces.
+pub const MAX_TESTED_DRAWS: usize = 64;
+
+/// The bytes of an indirect indexed draw.
+const INDIRECT_STRIDE: u32 = std::mem::size_of::<vk::DrawIndexedIndirectCommand>() as u32;
+
+/// Where the indirect draws' counts start in [`CapTest::draws`].
+const COUNTS_OFFSET: u64 = MAX_TESTED_DRAWS as u64 * INDIRECT_STRIDE as u64;
 
 const FRAME_BINDINGS: [descriptors::Binding; 1] = [(
     0,
@@ -128,6 +164,7 @@ impl GBufferPass {
             layout: vk::PipelineLayout::null(),
             pipelines: Vec::new(),
             depth_format,
+            caps: CapTest::default(),
             images: create_images(ctx, extent)?,
         };
         // Every handle above is destroyed by `destroy` if a later step fails.
@@ -147,6 +184,29 @@ impl GBufferPass {
             pass.layout =
                 pipeline::pipeline_layout(device, &[frame_layout, pass.material_layout], &[push])?;
             pass.prepare(device, DrawFeatures::ALL)?;
+            pass.caps.pipeline = create_caps_pipeline(device, pass.layout, depth_format)?;
+            let info = vk::QueryPoolCreateInfo::default()
+                .query_type(vk::QueryType::OCCLUSION)
+                .query_count(MAX_TESTED_DRAWS as u32);
+            // SAFETY: a valid create info; destroyed by `destroy`.
+            pass.caps.queries =
+                unsafe { device.create_query_pool(&info, None) }.vk("vkCreateQueryPool")?;
+            let usage = vk::BufferUsageFlags::INDIRECT_BUFFER
+                | vk::BufferUsageFlags::STORAGE_BUFFER
+                | vk::BufferUsageFlags::TRANSFER_DST;
+            let size = COUNTS_OFFSET + 4 * MAX_TESTED_DRAWS as u64;
+            let draws = ctx.create_buffer("cap test", size, usage, MemoryLocation::GpuOnly)?;
+            let buffer = draws.raw;
+            pass.caps.draws = Some(draws);
+            let kernel = pass.caps.kernel.insert(ComputeKernel::new(
+                device,
+                &CAP_TEST_BINDINGS,
+                1,
+                8,
+                spirv::CAP_TEST_COMP,
+                &[0],
+            )?);
+            descriptors::write(device, kernel.sets[0], &[(0, Resource::StorageBuffer(buffer))]);
             Ok(())
         })();
         match built {
@@ -174,6 +234,50 @@ impl GBufferPass {
             .map_or(vk::Pipeline::null(), |(_, p)| *p)
     }
 
+    /// Binds the frame's set (set 0 of the pass's layout).
+    ///
+    /// # Safety
+    /// `cmd` is recording, inside the pass's rendering.
+    unsafe fn bind_frame(&self, device: &ash::Device, cmd: vk::CommandBuffer) {
+        let set = self.frame_set.as_ref().map(|s| s.set).unwrap_or_default();
+        let point = vk::PipelineBindPoint::GRAPHICS;
+        device.cmd_bind_descriptor_sets(cmd, point, self.layout, 0, &[set], &[]);
+    }
+
+    /// Binds what `draw` of `scene` draws with: its pipeline, its buffers (only what changed
+    /// since `bound`: the scene's meshes share buffers, added meshes have their own), its
+    /// material's set and push constants.
+    ///
+    /// # Safety
+    /// `cmd` is recording, inside the pass's rendering, with the frame's set bound.
+    unsafe fn bind(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        scene: &GpuScene,
+        draw: &Draw,
+        bound: &mut Bound,
+    ) {
+        let point = vk::PipelineBindPoint::GRAPHICS;
+        let pipeline = self.pipeline_for(scene.features(draw));
+        if pipeline != bound.pipeline {
+            bound.pipeline = pipeline;
+            device.cmd_bind_pipeline(cmd, point, pipeline);
+        }
+        let instances = draw.instances.map_or(vk::Buffer::null(), |i| i.buffer);
+        let buffers = [draw.vertex_buffer, draw.shading_buffer, instances, draw.index_buffer];
+        if bound.buffers != buffers {
+            bound.buffers = buffers;
+            let count = if draw.instances.is_some() { 3 } else { 2 };
+            device.cmd_bind_vertex_buffers(cmd, 0, &buffers[..count], &[0, 0, 0][..count]);
+            device.cmd_bind_index_buffer(cmd, draw.index_buffer, 0, vk::IndexType::UINT32);
+        }
+        let material = &scene.materials[draw.material];
+        device.cmd_bind_descriptor_sets(cmd, point, self.layout, 1, &[material.set], &[]);
+        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        device.cmd_push_constants(cmd, self.layout, stages, 0, bytes_of(&material.uniforms));
+    }
+
     /// Replaces the images with `images` (from [`create_images`], for a new output size) and
     /// destroys the old ones. The GPU must be done with them.
     pub fn replace_images(&mut self, ctx: &Context, images: GBuffer) {
@@ -182,15 +286,25 @@ impl GBufferPass {
 
     /// Records the pass: transitions the images to attachments, records `first` (the host's
     /// depth drawn in, [`crate::passes::host_depth::Import`], where the frame has one), draws
-    /// every mesh, culling the back faces of the draws `hidden_backs` marks (one flag per draw
-    /// of `scene`, [`GpuScene::hidden_backs`]; a missing flag culls nothing), and leaves the
-    /// colour images in `GENERAL` for the compute and fragment reads that follow.
+    /// every mesh with the back faces `faces` says it needs (one per draw of `scene`,
+    /// [`GpuScene::back_faces`]; a missing one draws them all), and leaves the colour images in
+    /// `GENERAL` for the compute and fragment reads that follow.
+    ///
+    /// A draw whose caps are tested ([`BackFaces::Tested`]) is drawn with its fronts; then its
+    /// caps' front faces are drawn against their depth, writing nothing, in an occlusion query.
+    /// A second rendering over the first draws its back faces by an indirect draw of one
+    /// instance where that query counted a sample, of none where it counted none: then no ray
+    /// enters the mesh through a hole before it meets a front face, so the back faces are
+    /// hidden (the argument of [`crate::scene::closure`]). A kernel turns the counts into
+    /// instance counts (`vkCmdDrawIndexedIndirectCount` would need no kernel, but lavapipe
+    /// 22.3 keeps its count buffer for later indirect draws of the command buffer). At most
+    /// [`MAX_TESTED_DRAWS`] draws a frame are tested.
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
         scene: Option<&GpuScene>,
-        hidden_backs: &[bool],
+        faces: &[BackFaces],
         first: Option<&dyn Fn()>,
     ) {
         let extent = self.images.shading.desc.extent;
@@ -251,6 +365,46 @@ impl GBufferPass {
             .color_attachments(&color_attachments)
             .depth_attachment(&depth_attachment)
             .stencil_attachment(&depth_attachment);
+        // The draws whose caps are tested, each with its slot of indirect draws, and those
+        // commands with no indices yet: a cap's fragment in front of the fronts sets the count.
+        let can_test = self.caps.draws.is_some() && self.caps.kernel.is_some();
+        let tested: Vec<(usize, u32)> = scene
+            .filter(|_| can_test)
+            .map(|scene| {
+                let tested =
+                    scene.draws.iter().enumerate().filter(|(k, d)| {
+                        faces.get(*k) == Some(&BackFaces::Tested) && d.caps.is_some()
+                    });
+                tested.take(MAX_TESTED_DRAWS).zip(0..).map(|((k, _), slot)| (k, slot)).collect()
+            })
+            .unwrap_or_default();
+        let draws_buffer = self.caps.draws.as_ref().map(|b| b.raw);
+        if let (Some(scene), Some(buffer), false) = (scene, draws_buffer, tested.is_empty()) {
+            let commands: Vec<vk::DrawIndexedIndirectCommand> = tested
+                .iter()
+                .map(|&(k, _)| {
+                    let draw = &scene.draws[k];
+                    vk::DrawIndexedIndirectCommand {
+                        index_count: draw.index_count
+                            - draw.backs.as_ref().map_or(0, |b| 3 * b.open),
+                        // Set by the kernel from the query.
+                        instance_count: 0,
+                        first_index: draw.first_index,
+                        vertex_offset: draw.vertex_offset,
+                        first_instance: 0,
+                    }
+                })
+                .collect();
+            // The previous frame's indirect draws read the commands and the counts.
+            sync::memory_barrier(device, cmd, Access::INDIRECT_READ, Access::TRANSFER_WRITE);
+            // SAFETY: a command buffer in the recording state, outside a render pass; the
+            // buffer holds MAX_TESTED_DRAWS commands, the pool as many queries.
+            unsafe {
+                device.cmd_update_buffer(cmd, buffer, 0, slice_bytes(&commands));
+                device.cmd_reset_query_pool(cmd, self.caps.queries, 0, tested.len() as u32);
+            }
+        }
+
         // SAFETY: a command buffer in the recording state; every handle belongs to this device
         // and lives until the frame completes (owners wait for the device before destroying).
         unsafe {
@@ -261,95 +415,122 @@ impl GBufferPass {
             }
             if let Some(scene) = scene {
                 pipeline::set_viewport(device, cmd, extent);
-                device.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::GRAPHICS,
-                    self.layout,
-                    0,
-                    &[self.frame_set.as_ref().map(|s| s.set).unwrap_or_default()],
-                    &[],
-                );
-                // The scene's meshes share one pair of buffers, added meshes have their own:
-                // bind only on a change.
-                let mut bound = [vk::Buffer::null(); 3];
-                let mut bound_instances = vk::Buffer::null();
-                let mut bound_pipeline = vk::Pipeline::null();
+                self.bind_frame(device, cmd);
+                let mut bound = Bound::default();
                 for (k, draw) in scene.draws.iter().enumerate() {
-                    let pipeline = self.pipeline_for(scene.features(draw));
-                    if pipeline != bound_pipeline {
-                        bound_pipeline = pipeline;
-                        let point = vk::PipelineBindPoint::GRAPHICS;
-                        device.cmd_bind_pipeline(cmd, point, pipeline);
-                    }
-                    let instances = draw.instances.map_or(vk::Buffer::null(), |i| i.buffer);
-                    let buffers = [draw.vertex_buffer, draw.shading_buffer, draw.index_buffer];
-                    if bound != buffers || bound_instances != instances {
-                        bound = buffers;
-                        bound_instances = instances;
-                        let vertex_buffers = [draw.vertex_buffer, draw.shading_buffer, instances];
-                        let count = if draw.instances.is_some() { 3 } else { 2 };
-                        device.cmd_bind_vertex_buffers(
-                            cmd,
-                            0,
-                            &vertex_buffers[..count],
-                            &[0, 0, 0][..count],
-                        );
-                        let index_type = vk::IndexType::UINT32;
-                        device.cmd_bind_index_buffer(cmd, draw.index_buffer, 0, index_type);
-                    }
-                    // Back faces where the view cannot see them: a CPU driver sets up and
-                    // rasterises every triangle it is given, hidden or not.
-                    let cull = match hidden_backs.get(k) {
-                        Some(true) => vk::CullModeFlags::BACK,
-                        _ => vk::CullModeFlags::NONE,
+                    self.bind(device, cmd, scene, draw, &mut bound);
+                    // Back faces where the view cannot see them (a CPU driver sets up and
+                    // rasterises every triangle it is given, hidden or not), but both sides of
+                    // the triangles the closure leaves out, which are the range's last.
+                    let open = draw.backs.as_ref().map_or(0, |b| 3 * b.open);
+                    let closed = draw.index_count - open;
+                    // A draw past the tested ones keeps its back faces.
+                    let culled = match faces.get(k) {
+                        Some(BackFaces::Hidden) => true,
+                        Some(BackFaces::Tested) => tested.binary_search_by_key(&k, |t| t.0).is_ok(),
+                        _ => false,
                     };
-                    device.cmd_set_cull_mode(cmd, cull);
-                    let material = &scene.materials[draw.material];
-                    device.cmd_bind_descriptor_sets(
-                        cmd,
-                        vk::PipelineBindPoint::GRAPHICS,
-                        self.layout,
-                        1,
-                        &[material.set],
-                        &[],
-                    );
-                    device.cmd_push_constants(
-                        cmd,
-                        self.layout,
-                        vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-                        0,
-                        bytes_of(&material.uniforms),
-                    );
-                    let draw_indexed = |instances: u32, first_instance: u32| {
-                        device.cmd_draw_indexed(
-                            cmd,
-                            draw.index_count,
-                            instances,
-                            draw.first_index,
-                            draw.vertex_offset,
-                            first_instance,
-                        )
-                    };
-                    match draw.instances {
-                        None => draw_indexed(1, 0),
-                        Some(i) => {
-                            // A mirroring instance turns the winding over on screen: its fronts
-                            // are clockwise (gl_FrontFacing lights the back of an open surface).
-                            let sides = [
-                                (vk::FrontFace::COUNTER_CLOCKWISE, i.direct, i.first),
-                                (vk::FrontFace::CLOCKWISE, i.mirrored, i.first + i.direct),
-                            ];
-                            for (front, count, first) in sides {
-                                if count > 0 {
-                                    device.cmd_set_front_face(cmd, front);
-                                    draw_indexed(count, first);
-                                }
-                            }
-                        }
+                    if culled {
+                        draw_range(device, cmd, draw, vk::CullModeFlags::BACK, 0, closed);
+                        draw_range(device, cmd, draw, vk::CullModeFlags::NONE, closed, open);
+                    } else {
+                        let all = draw.index_count;
+                        draw_range(device, cmd, draw, vk::CullModeFlags::NONE, 0, all);
+                    }
+                }
+                // The caps of the tested draws, against the fronts' depth, each counted by its
+                // occlusion query.
+                if !tested.is_empty() {
+                    let point = vk::PipelineBindPoint::GRAPHICS;
+                    device.cmd_bind_pipeline(cmd, point, self.caps.pipeline);
+                    device.cmd_set_cull_mode(cmd, vk::CullModeFlags::BACK);
+                    for &(k, slot) in &tested {
+                        let Some(caps) = scene.draws[k].caps else { continue };
+                        let flags = vk::QueryControlFlags::empty();
+                        device.cmd_begin_query(cmd, self.caps.queries, slot, flags);
+                        device.cmd_bind_vertex_buffers(cmd, 0, &[caps.buffer], &[0]);
+                        device.cmd_draw(cmd, caps.count, 1, caps.first, 0);
+                        device.cmd_end_query(cmd, self.caps.queries, slot);
                     }
                 }
             }
             device.cmd_end_rendering(cmd);
+        }
+
+        // The back faces of the tested draws, drawn where a cap showed (an indirect draw of
+        // no indices elsewhere), in a second rendering over the first's results.
+        if let (Some(scene), Some(buffer), false) = (scene, draws_buffer, tested.is_empty()) {
+            let mut barriers: Vec<_> = self
+                .images
+                .colors()
+                .iter()
+                .map(|image| {
+                    sync::image_barrier_info(
+                        image.raw,
+                        image.range(),
+                        Access::COLOR_ATTACHMENT_WRITE,
+                        Access::COLOR_ATTACHMENT,
+                        vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+                        vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+                    )
+                })
+                .collect();
+            barriers.push(sync::image_barrier_info(
+                self.images.depth.raw,
+                self.images.depth.range(),
+                Access::DEPTH_ATTACHMENT,
+                Access::DEPTH_ATTACHMENT,
+                vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+                vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+            ));
+            sync::image_barriers(device, cmd, &barriers);
+            // Each query's count of cap samples in front, for the kernel.
+            // SAFETY: outside a render pass; the queries were reset and ended above.
+            unsafe {
+                device.cmd_copy_query_pool_results(
+                    cmd,
+                    self.caps.queries,
+                    0,
+                    tested.len() as u32,
+                    buffer,
+                    COUNTS_OFFSET,
+                    4,
+                    vk::QueryResultFlags::WAIT,
+                );
+            }
+            let kernel_access = Access::COMPUTE_READ.and(Access::COMPUTE_WRITE);
+            sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, kernel_access);
+            if let Some(kernel) = &self.caps.kernel {
+                let push = [tested.len() as u32, (COUNTS_OFFSET / 4) as u32];
+                let extent = vk::Extent2D { width: tested.len() as u32, height: 1 };
+                kernel.dispatch(device, cmd, (0, 0), slice_bytes(&push), extent, 64);
+            }
+            sync::memory_barrier(device, cmd, Access::COMPUTE_WRITE, Access::INDIRECT_READ);
+            let load = vk::AttachmentLoadOp::LOAD;
+            let color_attachments: Vec<_> =
+                color_attachments.iter().map(|a| a.load_op(load)).collect();
+            let depth_attachment = depth_attachment.load_op(load);
+            let rendering = vk::RenderingInfo::default()
+                .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+                .layer_count(1)
+                .color_attachments(&color_attachments)
+                .depth_attachment(&depth_attachment)
+                .stencil_attachment(&depth_attachment);
+            // SAFETY: as above; the buffer holds a command per tested draw.
+            unsafe {
+                device.cmd_begin_rendering(cmd, &rendering);
+                pipeline::set_viewport(device, cmd, extent);
+                self.bind_frame(device, cmd);
+                let mut bound = Bound::default();
+                for &(k, slot) in &tested {
+                    let draw = &scene.draws[k];
+                    self.bind(device, cmd, scene, draw, &mut bound);
+                    device.cmd_set_cull_mode(cmd, vk::CullModeFlags::FRONT);
+                    let offset = u64::from(slot) * INDIRECT_STRIDE as u64;
+                    device.cmd_draw_indexed_indirect(cmd, buffer, offset, 1, INDIRECT_STRIDE);
+                }
+                device.cmd_end_rendering(cmd);
+            }
         }
 
         let barriers: Vec<_> = self
@@ -390,6 +571,14 @@ impl GBufferPass {
             }
             device.destroy_pipeline_layout(self.layout, None);
             device.destroy_descriptor_set_layout(self.material_layout, None);
+            device.destroy_pipeline(self.caps.pipeline, None);
+            device.destroy_query_pool(self.caps.queries, None);
+        }
+        if let Some(buffer) = self.caps.draws {
+            ctx.destroy_buffer(buffer);
+        }
+        if let Some(kernel) = &self.caps.kernel {
+            kernel.destroy(device);
         }
         if let Some(set) = &self.frame_set {
             set.destroy(device);
@@ -541,6 +730,97 @@ fn create_pipeline(
             blend_over: false,
             layout,
             dynamic_front_face: features.instanced,
+            dynamic_cull_mode: true,
+        },
+    )
+}
+
+/// What [`GBufferPass::bind`] bound last.
+#[derive(Default)]
+struct Bound {
+    pipeline: vk::Pipeline,
+    /// Vertices, shading field, instances, indices.
+    buffers: [vk::Buffer; 4],
+}
+
+/// Draws `count` indices of `draw` from its `offset`th (nothing for none), culling `cull`, at
+/// each of its instances or once.
+///
+/// # Safety
+/// `cmd` is recording, inside the pass's rendering, with `draw` bound ([`GBufferPass::bind`]).
+unsafe fn draw_range(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
+    draw: &Draw,
+    cull: vk::CullModeFlags,
+    offset: u32,
+    count: u32,
+) {
+    if count == 0 {
+        return;
+    }
+    device.cmd_set_cull_mode(cmd, cull);
+    let first_index = draw.first_index + offset;
+    let draw_indexed = |instances: u32, first_instance: u32| {
+        let vertex_offset = draw.vertex_offset;
+        device.cmd_draw_indexed(cmd, count, instances, first_index, vertex_offset, first_instance)
+    };
+    match draw.instances {
+        None => draw_indexed(1, 0),
+        Some(i) => {
+            // A mirroring instance turns the winding over on screen: its fronts are clockwise
+            // (gl_FrontFacing lights the back of an open surface).
+            let sides = [
+                (vk::FrontFace::COUNTER_CLOCKWISE, i.direct, i.first),
+                (vk::FrontFace::CLOCKWISE, i.mirrored, i.first + i.direct),
+            ];
+            for (front, count, first) in sides {
+                if count > 0 {
+                    device.cmd_set_front_face(cmd, front);
+                    draw_indexed(count, first);
+                }
+            }
+        }
+    }
+}
+
+/// The pipeline of the cap test: the caps' triangles (positions only) with the G-buffer's
+/// frame set (its `layout`), their front faces (the cull mode is dynamic) tested against the
+/// depth and written nowhere.
+fn create_caps_pipeline(
+    device: &ash::Device,
+    layout: vk::PipelineLayout,
+    depth_format: vk::Format,
+) -> Result<vk::Pipeline> {
+    let bindings = [vk::VertexInputBindingDescription::default()
+        .binding(0)
+        .stride(12)
+        .input_rate(vk::VertexInputRate::VERTEX)];
+    let attributes = [vk::VertexInputAttributeDescription::default()
+        .location(0)
+        .binding(0)
+        .format(vk::Format::R32G32B32_SFLOAT)
+        .offset(0)];
+    pipeline::graphics_pipeline(
+        device,
+        &pipeline::GraphicsDesc {
+            vertex: spirv::CAPS_VERT,
+            fragment: spirv::STENCIL_FRAG,
+            fragment_specialization: None,
+            vertex_bindings: &bindings,
+            vertex_attributes: &attributes,
+            color_formats: &COLOR_FORMATS,
+            depth: Some(pipeline::DepthStencil {
+                format: depth_format,
+                depth_test: pipeline::DepthTest::LessNoWrite,
+                depth_only: false,
+                stencil: None,
+            }),
+            write_color: false,
+            blend_max: false,
+            blend_over: false,
+            layout,
+            dynamic_front_face: false,
             dynamic_cull_mode: true,
         },
     )

@@ -116,6 +116,8 @@ pub enum DepthTest {
     Off,
     /// `LESS`, and write.
     Less,
+    /// `LESS`, no write: what lies in front of the depth drawn so far.
+    LessNoWrite,
     /// Always write (the fragment's own depth, `gl_FragDepth`).
     Always,
 }
@@ -205,7 +207,7 @@ pub fn graphics_pipeline(device: &ash::Device, desc: &GraphicsDesc<'_>) -> Resul
     });
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
         .depth_test_enable(depth_test != DepthTest::Off)
-        .depth_write_enable(depth_test != DepthTest::Off)
+        .depth_write_enable(matches!(depth_test, DepthTest::Less | DepthTest::Always))
         .depth_compare_op(if depth_test == DepthTest::Always {
             vk::CompareOp::ALWAYS
         } else {

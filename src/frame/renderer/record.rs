@@ -211,11 +211,11 @@ impl Renderer {
         let import = host.as_ref().map(|(_, _, import)| move || import.record(device, cmd));
         let first = import.as_ref().map(|f| f as &dyn Fn());
         let gpu_scene = self.scene.as_ref().map(|s| &s.gpu);
-        let hidden_backs = match (gpu_scene, self.cull_hidden_backs) {
-            (Some(scene), true) => scene.hidden_backs(camera),
+        let back_faces = match (gpu_scene, self.cull_hidden_backs) {
+            (Some(scene), true) => scene.back_faces(camera),
             _ => Vec::new(),
         };
-        gbuffer.record(device, cmd, gpu_scene, &hidden_backs, first);
+        gbuffer.record(device, cmd, gpu_scene, &back_faces, first);
         if let Some((host, pass, import)) = &host {
             pass.finish(device, cmd, host, import, self.extent);
         }
