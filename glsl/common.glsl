@@ -114,4 +114,27 @@ vec3 paint_diffuse(vec4 texel) {
     return texel.rgb * texel.rgb;
 }
 
+// The shaded texel (SHADED_* in shared.h): L_o with a gamma of 2 over [0, SHADED_RANGE], 9 bits
+// a channel (within 0.7/255 of the exact colour once sRGB-encoded, at every level), and the
+// step level; 0 is background.
+uint pack_shaded(vec3 radiance, uint level) {
+    const float top = float((1 << SHADED_CHANNEL_BITS) - 1);
+    uvec3 q = uvec3(sqrt(clamp(radiance / SHADED_RANGE, 0.0, 1.0)) * top + 0.5);
+    return q.r | (q.g << SHADED_CHANNEL_BITS) | (q.b << (2 * SHADED_CHANNEL_BITS))
+        | ((level + 1u) << SHADED_LEVEL_SHIFT);
+}
+
+vec3 shaded_radiance(uint texel) {
+    const uint mask = (1u << SHADED_CHANNEL_BITS) - 1u;
+    const float top = float(mask);
+    vec3 q = vec3(texel & mask, (texel >> SHADED_CHANNEL_BITS) & mask,
+                  (texel >> (2 * SHADED_CHANNEL_BITS)) & mask) / top;
+    return q * q * SHADED_RANGE;
+}
+
+// The step level, -1 for background.
+int shaded_level(uint texel) {
+    return int(texel >> SHADED_LEVEL_SHIFT) - 1;
+}
+
 #endif

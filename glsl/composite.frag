@@ -44,7 +44,7 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D gbuffer_shading;
 layout(set = 0, binding = 2, r32ui) uniform readonly uimage2D gbuffer_lines;
 layout(set = 0, binding = 3, r32f) uniform readonly image2D gbuffer_view_depth;
-layout(set = 0, binding = 4, rgba16f) uniform readonly image2D shaded;
+layout(set = 0, binding = 4, r32ui) uniform readonly uimage2D shaded;  // pack_shaded
 layout(set = 0, binding = 5, r32ui) uniform readonly uimage2D edges;
 // Per 4 x 4 block of pixels, the line pixel nearest its centre, x | y << 16 (NO_SEED: none
 // within reach); see glsl/distance.comp.
@@ -285,7 +285,7 @@ void main() {
             }
             vec3 color = silk;
             if (geometry) {
-                vec3 pigment = imageLoad(shaded, pixel).rgb * weave;
+                vec3 pigment = shaded_radiance(imageLoad(shaded, pixel).r) * weave;
                 uint m = material_id(imageLoad(gbuffer_lines, pixel).x);
                 color = WASH || WATER_LINE
                     ? wash_and_water_line(pigment, silk,
@@ -349,7 +349,7 @@ void main() {
         out_color = data_output(vec3(curvature_weight(imageLoad(gbuffer_shading, pixel).x)));
         break;
     case VIEW_STEPS: {
-        uint index = uint(max(imageLoad(shaded, pixel).a, 0.0));
+        uint index = uint(max(shaded_level(imageLoad(shaded, pixel).r), 0));
         out_color = data_output(unpack_srgb(STEP_COLORS[min(index, 15u)]));
         break;
     }

@@ -14,9 +14,9 @@ layout(set = 0, binding = 3, rgba8) uniform readonly image2D gbuffer_paint;
 layout(set = 0, binding = 4, r32ui) uniform readonly uimage2D gbuffer_lines;
 layout(set = 0, binding = 5, std430) readonly buffer Materials { MaterialStyle materials[]; };
 
-// rgb: L_o, linear; a: the step level index (the hard band, for the steps view), or -1 for
-// background.
-layout(location = 0) out vec4 out_shaded;
+// L_o and the step level index (the hard band, for the steps view), packed (pack_shaded of
+// common.glsl: a 32-bit texel costs a CPU driver half the store of a 64-bit one).
+layout(location = 0) out uint out_shaded;
 
 // The stencil test runs before the shader: a CPU driver skips the shader for a block of pixels
 // that all fail it (the background).
@@ -181,5 +181,5 @@ void main() {
     steps.levels = material.levels;
     uint index = band(steps, x);
     vec3 radiance = soft_level(steps, x, index, width) * c_d * light;
-    out_shaded = background ? vec4(0.0, 0.0, 0.0, -1.0) : vec4(radiance, float(index));
+    out_shaded = background ? 0u : pack_shaded(radiance, index);
 }

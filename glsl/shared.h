@@ -16,6 +16,13 @@
 #define GBUFFER_MATERIAL_SHIFT 20
 #define GBUFFER_MATERIAL_MASK 2047u
 #define GBUFFER_FACING_AWAY 2147483648u
+
+// The shaded texel (r32ui; src/passes/shading.rs): each channel of L_o as
+// sqrt(L / SHADED_RANGE) in SHADED_CHANNEL_BITS bits (r from bit 0, then g, then b), and the
+// step level + 1 from bit SHADED_LEVEL_SHIFT (0: background).
+#define SHADED_RANGE 4.0
+#define SHADED_CHANNEL_BITS 9
+#define SHADED_LEVEL_SHIFT 27
 // Every slot is evaluated for every pixel (a constant loop unrolls; a dynamic one costs more
 // on SIMD CPU drivers), so the cap is small: key, fill and rim light, plus one.
 #define MAX_DIRECTIONAL_LIGHTS 4

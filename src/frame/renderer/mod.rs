@@ -52,7 +52,7 @@ use ash::vk;
 use glam::Mat4;
 use gpu_allocator::MemoryLocation;
 
-use crate::color::{f16_to_f32, srgb_to_linear};
+use crate::color::srgb_to_linear;
 use crate::error::{Error, Result, VkContext};
 use crate::frame::inputs::{EdgeParams, ShadingInputs};
 pub use crate::gpu::scene::MeshId;

@@ -2,14 +2,6 @@
 
 use super::*;
 
-/// Read-back `R16G16B16A16_SFLOAT` texels as f32.
-pub(super) fn decode_rgba16f(bytes: &[u8]) -> Vec<[f32; 4]> {
-    bytes
-        .chunks_exact(8)
-        .map(|t| std::array::from_fn(|i| f16_to_f32(u16::from_le_bytes([t[2 * i], t[2 * i + 1]]))))
-        .collect()
-}
-
 /// Read-back `R32_UINT` texels.
 pub(super) fn decode_u32(bytes: &[u8]) -> Vec<u32> {
     bytes.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect()
@@ -173,11 +165,11 @@ impl Renderer {
         };
         let bytes = self.ctx.read_image(
             &shading.shaded,
-            8,
+            4,
             Access::FRAGMENT_READ,
             vk::ImageLayout::GENERAL,
         )?;
-        Ok(decode_rgba16f(&bytes))
+        Ok(decode_u32(&bytes).into_iter().map(crate::passes::shading::unpack_shaded).collect())
     }
 
     /// Reads back one of the distance field's `R32_UINT` images (`which`) as it is.
