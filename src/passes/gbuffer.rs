@@ -365,8 +365,9 @@ impl GBufferPass {
             .color_attachments(&color_attachments)
             .depth_attachment(&depth_attachment)
             .stencil_attachment(&depth_attachment);
-        // The draws whose caps are tested, each with its slot of indirect draws, and those
-        // commands with no indices yet: a cap's fragment in front of the fronts sets the count.
+        // The draws whose caps are tested, each with its slot: its query and the indirect draw
+        // of its back faces, of no instance until the kernel gives it one (where the query
+        // counted a cap sample in front of the fronts).
         let can_test = self.caps.draws.is_some() && self.caps.kernel.is_some();
         let tested: Vec<(usize, u32)> = scene
             .filter(|_| can_test)
@@ -395,8 +396,12 @@ impl GBufferPass {
                     }
                 })
                 .collect();
-            // The previous frame's indirect draws read the commands and the counts.
-            sync::memory_barrier(device, cmd, Access::INDIRECT_READ, Access::TRANSFER_WRITE);
+            // The previous frame's copy, kernel and indirect draws used the buffer.
+            let earlier = Access::INDIRECT_READ
+                .and(Access::COMPUTE_READ)
+                .and(Access::COMPUTE_WRITE)
+                .and(Access::TRANSFER_WRITE);
+            sync::memory_barrier(device, cmd, earlier, Access::TRANSFER_WRITE);
             // SAFETY: a command buffer in the recording state, outside a render pass; the
             // buffer holds MAX_TESTED_DRAWS commands, the pool as many queries.
             unsafe {
