@@ -611,7 +611,8 @@ impl CompositePass {
     /// pipelines of `variant` (prepared with [`CompositePass::prepare`]; an unprepared one falls
     /// back to the first prepared). A classified variant draws `runs` (the classes pass's, ready
     /// for the draw) into the stencil of `depth` (the G-buffer's, read-only after the shading
-    /// pass's test), then each class where the stencil says; where the ground is one colour
+    /// pass's test), then each class where the stencil says (the model's class only within
+    /// `area`, the projection of its bounds, where given); where the ground is one colour
     /// (`paper`, linear, for the paper colour: see [`CompositePass::flat_ground`]), the
     /// target is cleared to it instead of drawing the ground's class.
     #[allow(clippy::too_many_arguments)]
@@ -621,7 +622,7 @@ impl CompositePass {
         cmd: vk::CommandBuffer,
         (target_view, extent): (vk::ImageView, vk::Extent2D),
         variant: Variant,
-        (depth, runs): (&Image, vk::Buffer),
+        (depth, runs, area): (&Image, vk::Buffer, Option<vk::Rect2D>),
         frame: &FrameUniforms,
         ground: Option<(GroundCopy, vk::Image)>,
     ) {
@@ -633,7 +634,7 @@ impl CompositePass {
             // A host ground blends over the host's pixels.
             let contents =
                 if host { pipeline::Contents::Keep } else { pipeline::Contents::Discard };
-            let target = (target_view, extent, contents);
+            let target = (target_view, extent, contents, None);
             pipeline::draw_fullscreen(device, cmd, target, None, pipeline, (self.layout, set));
             return;
         }
@@ -693,6 +694,12 @@ impl CompositePass {
                     continue;
                 }
                 device.cmd_bind_pipeline(cmd, point, self.pipeline_of(variant.class(class)));
+                // The model's pixels lie within `area`: a CPU driver bins and stencil-tests no
+                // tile outside it. (Near pixels may lie beyond it, by the ink's reach and a
+                // block.)
+                let whole = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+                let scissor = if class == Class::Geometry { area.unwrap_or(whole) } else { whole };
+                device.cmd_set_scissor(cmd, 0, &[scissor]);
                 device.cmd_draw(cmd, 3, 1, 0, 0);
             }
             device.cmd_end_rendering(cmd);
@@ -725,7 +732,7 @@ impl CompositePass {
                 vk::ImageLayout::UNDEFINED,
                 vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             );
-            let painted = (ground.view, extent, pipeline::Contents::Discard);
+            let painted = (ground.view, extent, pipeline::Contents::Discard, None);
             pipeline::draw_fullscreen(device, cmd, painted, None, silk, (self.layout, set));
             sync::image_barrier(
                 device,

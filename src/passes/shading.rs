@@ -163,6 +163,7 @@ impl ShadingPass {
         cmd: vk::CommandBuffer,
         variant: Variant,
         stencil: vk::ImageView,
+        area: Option<vk::Rect2D>,
     ) {
         let extent = self.shaded.desc.extent;
         sync::image_barrier(
@@ -191,7 +192,7 @@ impl ShadingPass {
         pipeline::draw_fullscreen(
             device,
             cmd,
-            (self.shaded.view, extent, pipeline::Contents::Clear(background)),
+            (self.shaded.view, extent, pipeline::Contents::Clear(background), area),
             Some((stencil, vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL)),
             pipeline,
             (self.layout, set),

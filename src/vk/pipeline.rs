@@ -307,13 +307,13 @@ pub enum Contents {
 }
 
 /// Records one full-screen triangle (`glsl/fullscreen.vert`) into `view` (a colour attachment
-/// of `extent` in `COLOR_ATTACHMENT_OPTIMAL`, holding `contents` first) with `pipeline` and
-/// its one descriptor set, tested against `depth` where given (loaded, as both the depth and
-/// the stencil attachment).
+/// of `extent` in `COLOR_ATTACHMENT_OPTIMAL`, holding `contents` first, all of it), drawn only
+/// within `scissor` where given, with `pipeline` and its one descriptor set, tested against
+/// `depth` where given (loaded, as both the depth and the stencil attachment).
 pub fn draw_fullscreen(
     device: &ash::Device,
     cmd: vk::CommandBuffer,
-    (view, extent, contents): (vk::ImageView, vk::Extent2D, Contents),
+    (view, extent, contents, scissor): (vk::ImageView, vk::Extent2D, Contents, Option<vk::Rect2D>),
     depth: Option<DepthView>,
     pipeline: vk::Pipeline,
     (layout, set): (vk::PipelineLayout, vk::DescriptorSet),
@@ -353,6 +353,9 @@ pub fn draw_fullscreen(
         device.cmd_begin_rendering(cmd, &rendering);
         device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
         set_viewport(device, cmd, extent);
+        if let Some(scissor) = scissor {
+            device.cmd_set_scissor(cmd, 0, &[scissor]);
+        }
         device.cmd_bind_descriptor_sets(
             cmd,
             vk::PipelineBindPoint::GRAPHICS,

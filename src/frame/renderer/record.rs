@@ -232,7 +232,15 @@ impl Renderer {
             levels: step_levels(&self.style, self.materials()),
             per_material,
         };
-        shading.record(device, cmd, variant, gbuffer.images.depth.view);
+        // The model's pixels lie within its bounds' projection: a CPU driver bins and
+        // stencil-tests no tile outside it.
+        let model_area = self.scene.as_ref().map(|s| {
+            let clip_from_world =
+                Mat4::from_cols_array_2d(&frame.proj) * Mat4::from_cols_array_2d(&frame.view);
+            let corners = crate::scene::camera::corners(&s.bounds);
+            crate::passes::host_depth::area(clip_from_world, corners, self.extent)
+        });
+        shading.record(device, cmd, variant, gbuffer.images.depth.view, model_area);
         timestamp(2);
         let run = self.passes_run();
         edges.record(device, cmd, run.edges, camera.is_orthographic());
@@ -269,7 +277,15 @@ impl Renderer {
         let runs = classes.runs();
         let target_view = (target.view, target.extent);
         let painted = painted_ground.map(|g| (g, target.image));
-        composite.record(device, cmd, target_view, variant, (depth, runs), &frame, painted);
+        composite.record(
+            device,
+            cmd,
+            target_view,
+            variant,
+            (depth, runs, model_area),
+            &frame,
+            painted,
+        );
         sync::image_barrier(
             device,
             cmd,
