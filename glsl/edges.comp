@@ -4,8 +4,9 @@
 // 4-neighbours in the G-buffer. src/check/reference.rs (edge_flags) is the CPU reference. Only a
 // pixel of the model carries lines, so the pass runs in two dispatches (MODE):
 //
-// EDGES_TILES: one invocation per tile of EDGE_GROUP_SIZE x EDGE_GROUP_SIZE pixels: the tiles
-//   with a pixel of the model, appended to `tiles` and counted in its indirect dispatch.
+// EDGES_TILES: one invocation per tile of EDGE_GROUP_SIZE x EDGE_GROUP_SIZE pixels of the
+//   area the model's pixels lie in: the tiles with a pixel of the model, appended to `tiles`
+//   and counted in its indirect dispatch.
 // EDGES_FLAGS: one workgroup per listed tile (the dispatch is indirect): the flags. The other
 //   pixels keep the zero the pass clears the image to.
 #include "shared.h"
@@ -32,6 +33,9 @@ layout(set = 0, binding = 4, std430) buffer Tiles {
     uint mask_pad;
     uint tiles[];
 };
+
+// EDGES_TILES: the first tile of those the dispatch looks at (the model lies within them).
+layout(push_constant) uniform Push { uvec2 first_tile; };
 
 #include "common.glsl"
 
@@ -148,7 +152,7 @@ void list_tile(ivec2 tile) {
 
 void main() {
     if (MODE == EDGES_TILES) {
-        list_tile(ivec2(gl_GlobalInvocationID.xy));
+        list_tile(ivec2(gl_GlobalInvocationID.xy + first_tile));
         return;
     }
     uint tile = tiles[gl_WorkGroupID.x];

@@ -77,7 +77,7 @@ impl EdgePass {
         )?;
         let images = create_images(ctx, gbuffer.lines.desc.extent)?;
         let constants = [EDGES_TILES, EDGES_FLAGS, EDGES_FLAGS_PARALLEL];
-        match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 0, spirv::EDGES_COMP, &constants) {
+        match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 8, spirv::EDGES_COMP, &constants) {
             Ok(kernel) => {
                 let pass = EdgePass { kernel, images };
                 pass.write_set(ctx.device(), gbuffer, buffers);
@@ -131,15 +131,17 @@ impl EdgePass {
     }
 
     /// Records the pass (`parallel`: for an orthographic camera), or with `needed` false only
-    /// moves `edges` to `GENERAL` (no data: with object-space lines nothing reads the flags). The G-buffer must be
-    /// in `GENERAL`, its writes made visible to compute reads (the G-buffer pass does that);
-    /// leaves `edges` in `GENERAL` for fragment reads.
+    /// moves `edges` to `GENERAL` (no data: with object-space lines nothing reads the flags).
+    /// Only the tiles that meet `area` (the model's pixels lie within it; `None`: anywhere)
+    /// are looked at. The G-buffer must be in `GENERAL`, its writes made visible to compute
+    /// reads (the G-buffer pass does that); leaves `edges` in `GENERAL` for fragment reads.
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
         needed: bool,
         parallel: bool,
+        area: Option<vk::Rect2D>,
     ) {
         let EdgeImages { edges, tiles } = &self.images;
         let extent = edges.desc.extent;
@@ -175,7 +177,18 @@ impl EdgePass {
         crate::vk::memory::clear_to_zero(device, cmd, edges);
         let all = Access::COMPUTE_READ.and(Access::COMPUTE_WRITE);
         sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, all);
-        self.kernel.dispatch(device, cmd, (0, 0), &[], tile_grid(extent), EDGE_GROUP_SIZE);
+        // The tiles that meet the area: from its first, as many as it spans.
+        let whole = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+        let area = area.unwrap_or(whole);
+        let first =
+            [area.offset.x as u32 / EDGE_GROUP_SIZE, area.offset.y as u32 / EDGE_GROUP_SIZE];
+        let end = |start: i32, size: u32| (start as u32 + size).div_ceil(EDGE_GROUP_SIZE);
+        let tiles_across = vk::Extent2D {
+            width: end(area.offset.x, area.extent.width) - first[0],
+            height: end(area.offset.y, area.extent.height) - first[1],
+        };
+        let push = crate::gpu::types::slice_bytes(&first);
+        self.kernel.dispatch(device, cmd, (0, 0), push, tiles_across, EDGE_GROUP_SIZE);
         sync::memory_barrier(device, cmd, Access::COMPUTE_WRITE, list_reads);
         let flags = if parallel { 2 } else { 1 };
         self.kernel.dispatch_indirect(device, cmd, (flags, 0), (tiles.raw, 0));
