@@ -113,10 +113,12 @@ impl Renderer {
     }
 
     /// Whether the G-buffer culls the back faces of a mesh where the view cannot see them (the
-    /// default): where the mesh's surface closes around a volume, capped at its holes, it lies
-    /// wholly beyond the near plane, and none of its holes faces the eye
-    /// ([`crate::scene::closure`]). The picture is the same (`tests/hidden_backs.rs`); off is
-    /// for checking that, and for measuring what it saves (`gongbi bench --no-culling`).
+    /// default): where the mesh's surface closes around a volume, capped at its holes, and it
+    /// lies wholly beyond the near plane, when no cap faces the eye, or (a mesh drawn once)
+    /// when none of its caps shows in front of its fronts, which the G-buffer pass tests on the
+    /// GPU ([`crate::scene::closure`], [`crate::passes::gbuffer`]). The picture is the same
+    /// (`tests/hidden_backs.rs`); off is for checking that, and for measuring what it saves
+    /// (`gongbi bench --no-culling`).
     pub fn set_cull_hidden_backs(&mut self, cull: bool) {
         self.cull_hidden_backs = cull;
     }
