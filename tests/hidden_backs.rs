@@ -242,3 +242,29 @@ fn more_holed_meshes_than_a_frame_tests_keep_their_backs() {
     let inside = frames[0].1.normal.iter().filter(|n| n[2] > 0.8).count();
     assert!(inside > 5000, "only {inside} pixels of the boxes' floors seen from inside");
 }
+
+#[test]
+fn a_holed_mesh_added_between_frames_tests_its_caps_too() {
+    // The crown cup added behind a scene of closed meshes: its caps are uploaded with it.
+    let scene = common::sphere_and_cube(1.0, 16);
+    let ctx = common::context();
+    let mut renderer = common::renderer(&ctx, &scene, W, H, Style::gongbi());
+    let mut cup = crown_cup();
+    let place = |p: Vec3| p * 2.0 + Vec3::new(0.0, 0.0, -6.0);
+    cup.vertices.iter_mut().for_each(|v| v.position = place(Vec3::from(v.position)).into());
+    renderer.add_mesh(&cup).unwrap();
+    let side = camera_at(Vec3::new(0.0, 1.24, 8.0), Vec3::Y);
+    let mut frame = |cull: bool| {
+        renderer.set_cull_hidden_backs(cull);
+        let image = renderer.render(&side).unwrap();
+        (image, renderer.read_gbuffer().unwrap())
+    };
+    let frames = [frame(true), frame(false)];
+    common::assert_silent(&ctx.validation());
+    let (frame, gbuffer) = differing(&frames);
+    assert!(gbuffer <= TIES && frame <= MAX_FRAME_DIFFERENCE, "{gbuffer} and {frame} differ");
+    // The cup's inside, through its notches: beyond its axis (14 from the eye; the sphere and
+    // the cube lie within 10).
+    let inside = beyond(&frames[0], 14.0);
+    assert!(inside > 100, "only {inside} pixels of the cup's inside");
+}
