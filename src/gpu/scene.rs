@@ -63,6 +63,14 @@ pub struct Draw {
     pub caps: Option<Caps>,
 }
 
+impl Draw {
+    /// How many indices at the end of its range are the triangles its closure leaves out
+    /// ([`Backs::open`]): drawn with both sides in every view.
+    pub fn open_indices(&self) -> u32 {
+        self.backs.as_ref().map_or(0, |b| 3 * b.open)
+    }
+}
+
 /// A mesh's [`Closure`] and its placements: what decides, per view, whether its back faces can
 /// be left undrawn ([`crate::scene::closure`]).
 #[derive(Clone, Debug)]

@@ -234,6 +234,33 @@ impl GBufferPass {
             .map_or(vk::Pipeline::null(), |(_, p)| *p)
     }
 
+    /// One barrier on every target: the colour images from access and layout to access and
+    /// layout (`colors`), the depth buffer from layout to layout, its tests and writes before
+    /// and after.
+    fn barrier_targets(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        (src, dst, old, new): (Access, Access, vk::ImageLayout, vk::ImageLayout),
+        (old_depth, new_depth): (vk::ImageLayout, vk::ImageLayout),
+    ) {
+        let colors = self
+            .images
+            .colors()
+            .map(|image| sync::image_barrier_info(image.raw, image.range(), src, dst, old, new));
+        let depth = &self.images.depth;
+        let depth = sync::image_barrier_info(
+            depth.raw,
+            depth.range(),
+            Access::DEPTH_ATTACHMENT,
+            Access::DEPTH_ATTACHMENT,
+            old_depth,
+            new_depth,
+        );
+        let [a, b, c, d] = colors;
+        sync::image_barriers(device, cmd, &[a, b, c, d, depth]);
+    }
+
     /// Binds the frame's set (set 0 of the pass's layout).
     ///
     /// # Safety
@@ -312,30 +339,14 @@ impl GBufferPass {
         // the images are overwritten; their old contents are discarded.
         let earlier_reads =
             Access::COMPUTE_READ.and(Access::FRAGMENT_READ).and(Access::TRANSFER_READ);
-        let mut barriers: Vec<_> = self
-            .images
-            .colors()
-            .iter()
-            .map(|image| {
-                sync::image_barrier_info(
-                    image.raw,
-                    image.range(),
-                    earlier_reads,
-                    Access::COLOR_ATTACHMENT_WRITE,
-                    vk::ImageLayout::UNDEFINED,
-                    vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-                )
-            })
-            .collect();
-        barriers.push(sync::image_barrier_info(
-            self.images.depth.raw,
-            self.images.depth.range(),
-            Access::DEPTH_ATTACHMENT,
-            Access::DEPTH_ATTACHMENT,
-            vk::ImageLayout::UNDEFINED,
+        let color = Access::COLOR_ATTACHMENT_WRITE;
+        let undefined = vk::ImageLayout::UNDEFINED;
+        let (attachment, depth) = (
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-        ));
-        sync::image_barriers(device, cmd, &barriers);
+        );
+        let colors = (earlier_reads, color, undefined, attachment);
+        self.barrier_targets(device, cmd, colors, (undefined, depth));
 
         let color_attachments: Vec<_> = self
             .images
@@ -386,8 +397,7 @@ impl GBufferPass {
                 .map(|&(k, _)| {
                     let draw = &scene.draws[k];
                     vk::DrawIndexedIndirectCommand {
-                        index_count: draw.index_count
-                            - draw.backs.as_ref().map_or(0, |b| 3 * b.open),
+                        index_count: draw.index_count - draw.open_indices(),
                         // Set by the kernel from the query.
                         instance_count: 0,
                         first_index: draw.first_index,
@@ -427,7 +437,7 @@ impl GBufferPass {
                     // Back faces where the view cannot see them (a CPU driver sets up and
                     // rasterises every triangle it is given, hidden or not), but both sides of
                     // the triangles the closure leaves out, which are the range's last.
-                    let open = draw.backs.as_ref().map_or(0, |b| 3 * b.open);
+                    let open = draw.open_indices();
                     let closed = draw.index_count - open;
                     // A draw past the tested ones keeps its back faces.
                     let culled = match faces.get(k) {
@@ -465,30 +475,9 @@ impl GBufferPass {
         // The back faces of the tested draws, drawn where a cap showed (an indirect draw of
         // no indices elsewhere), in a second rendering over the first's results.
         if let (Some(scene), Some(buffer), false) = (scene, draws_buffer, tested.is_empty()) {
-            let mut barriers: Vec<_> = self
-                .images
-                .colors()
-                .iter()
-                .map(|image| {
-                    sync::image_barrier_info(
-                        image.raw,
-                        image.range(),
-                        Access::COLOR_ATTACHMENT_WRITE,
-                        Access::COLOR_ATTACHMENT,
-                        vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-                        vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-                    )
-                })
-                .collect();
-            barriers.push(sync::image_barrier_info(
-                self.images.depth.raw,
-                self.images.depth.range(),
-                Access::DEPTH_ATTACHMENT,
-                Access::DEPTH_ATTACHMENT,
-                vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-                vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-            ));
-            sync::image_barriers(device, cmd, &barriers);
+            // The second rendering loads what the first stored.
+            let loads = (color, Access::COLOR_ATTACHMENT, attachment, attachment);
+            self.barrier_targets(device, cmd, loads, (depth, depth));
             // Each query's count of cap samples in front, for the kernel.
             // SAFETY: outside a render pass; the queries were reset and ended above.
             unsafe {
@@ -538,32 +527,12 @@ impl GBufferPass {
             }
         }
 
-        let barriers: Vec<_> = self
-            .images
-            .colors()
-            .iter()
-            .map(|image| {
-                sync::image_barrier_info(
-                    image.raw,
-                    image.range(),
-                    Access::COLOR_ATTACHMENT_WRITE,
-                    Access::COMPUTE_READ.and(Access::FRAGMENT_READ),
-                    vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-                    vk::ImageLayout::GENERAL,
-                )
-            })
-            .collect();
-        let mut barriers = barriers;
-        // The stencil is read by the full-screen passes' tests.
-        barriers.push(sync::image_barrier_info(
-            self.images.depth.raw,
-            self.images.depth.range(),
-            Access::DEPTH_ATTACHMENT,
-            Access::DEPTH_ATTACHMENT,
-            vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-            vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
-        ));
-        sync::image_barriers(device, cmd, &barriers);
+        // The colour images are read by the passes that follow, the stencil by the full-screen
+        // passes' tests.
+        let reads = Access::COMPUTE_READ.and(Access::FRAGMENT_READ);
+        let to_general = (color, reads, attachment, vk::ImageLayout::GENERAL);
+        let read_only = vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL;
+        self.barrier_targets(device, cmd, to_general, (depth, read_only));
     }
 
     /// Destroys everything the pass created. The GPU must be done with it.
