@@ -5,6 +5,7 @@
 
 pub mod camera;
 pub mod closure;
+pub mod curvature;
 pub mod default_scene;
 pub mod files;
 pub mod geometry;
