@@ -20,6 +20,8 @@ layout(set = 0, binding = 0, r32ui) uniform readonly uimage2D edges;
 layout(set = 0, binding = 1, r32ui) uniform uimage2D mask;
 // A VkDrawIndirectCommand (6 vertices, `instances` runs), then the runs: x0 | x1 << 16 (mask
 // texels, x1 past the last), and the row.
+// The interior lines' coverage (glsl/interior.frag), read by CLASSES_MASK_INTERIOR.
+layout(set = 0, binding = 4, rgba8) uniform readonly image2D interior;
 layout(set = 0, binding = 2, std430) buffer Runs {
     uint vertices;
     uint instances;
@@ -44,7 +46,7 @@ uint column(int x, int row, ivec2 size, uint above, uint below) {
 }
 
 void main() {
-    if (MODE == CLASSES_MASK) {
+    if (MODE == CLASSES_MASK || MODE == CLASSES_MASK_INTERIOR) {
         ivec2 texel = listed_mask_texel();
         ivec2 size = imageSize(mask);
         if (texel.x < 0 || any(greaterThanEqual(texel, size))) {
@@ -57,6 +59,9 @@ void main() {
                 ivec2 q = texel * ivec2(LINE_MASK_WIDTH, LINE_MASK_HEIGHT) + ivec2(rx, ry);
                 bool inside = all(lessThan(q, extent));
                 bool line = inside && (imageLoad(edges, min(q, extent - 1)).r & EDGE_LINES) != 0u;
+                if (MODE == CLASSES_MASK_INTERIOR && inside && !line) {
+                    line = any(greaterThan(imageLoad(interior, min(q, extent - 1)).rgb, vec3(0.0)));
+                }
                 bits |= line ? 1u << uint(ry * LINE_MASK_WIDTH + rx) : 0u;
             }
         }

@@ -35,6 +35,8 @@ layout(constant_id = 10) const uint CLASS = CLASS_ALL;
 // The frame has the host's depth (src/passes/host_depth.rs): where a pixel shows the host's
 // surface (a negative view depth), the ink of a line that lies behind that surface is hidden.
 layout(constant_id = 11) const bool HOST_DEPTH = false;
+// The style draws interior lines (src/passes/interior.rs): their coverage is inked too.
+layout(constant_id = 12) const bool INTERIOR_LINES = false;
 
 // The stencil test that picks the class runs before the shader: a CPU driver skips the
 // shader for a block of pixels that all fail it.
@@ -61,6 +63,8 @@ layout(set = 0, binding = 10, rgba8) uniform readonly image2D gbuffer_paint;
 layout(set = 0, binding = 11, r32ui) uniform readonly uimage2D line_mask;
 // The silk ground, made once for the size and the style (glsl/ground.comp).
 layout(set = 0, binding = 12, r32ui) uniform readonly uimage2D ground;
+// The interior lines' coverage: suggestive contour, ridge, valley (glsl/interior.frag).
+layout(set = 0, binding = 14, rgba8) uniform readonly image2D interior;
 
 #include "common.glsl"
 
@@ -85,6 +89,7 @@ vec3 unpack_srgb(uint rgb) {
 // and colour, and whether the nearest crease is concave.
 struct Ink {
     vec3 coverage;
+    vec3 interior;  // suggestive contour, ridge, valley (their inks are the style's)
     vec3 silhouette;
     vec3 crease;
     vec3 material;
@@ -98,6 +103,7 @@ struct Ink {
 // tolerance of it.
 Ink ink_at(ivec2 pixel, float host) {
     Ink ink;
+    ink.interior = INTERIOR_LINES ? imageLoad(interior, pixel).rgb : vec3(0.0);
     if (OBJECT_LINES) {
         // Drawn with the style's widths already (0 when off).
         vec4 lines = imageLoad(contours, pixel);
@@ -234,11 +240,18 @@ vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, uint m, float wander)
     return pigment;
 }
 
-// Ink over a colour: material boundaries first, creases over them, silhouettes on top.
-vec3 ink_over(vec3 color, vec3 coverage, vec3 silhouette, vec3 crease, vec3 material) {
-    color = mix(color, material, coverage.z);
-    color = mix(color, crease, coverage.y);
-    return mix(color, silhouette, coverage.x);
+// Ink over a colour: material boundaries first, the interior lines (valleys, ridges,
+// suggestive contours) over them, creases over those, silhouettes on top; `inks` are the
+// interior lines' colours.
+vec3 ink_over(vec3 color, Ink ink, vec3 silhouette, vec3 crease, vec3 material, vec3 inks[3]) {
+    color = mix(color, material, ink.coverage.z);
+    if (INTERIOR_LINES) {
+        color = mix(color, inks[2], ink.interior.z);
+        color = mix(color, inks[1], ink.interior.y);
+        color = mix(color, inks[0], ink.interior.x);
+    }
+    color = mix(color, crease, ink.coverage.y);
+    return mix(color, silhouette, ink.coverage.x);
 }
 
 // Colour in linear RGB: what the output should show, encoded as the target needs, opaque.
@@ -262,12 +275,15 @@ void main() {
         } else {
             // No line within reach: what ink_at gives a pixel whose window is empty.
             ink.coverage = vec3(0.0);
+            ink.interior = vec3(0.0);
             ink.silhouette = vec3(0.0);
             ink.crease = vec3(0.0);
             ink.material = vec3(0.0);
             ink.concave = false;
         }
         vec3 coverage = ink.coverage;
+        vec3 interior_inks[3] = vec3[](frame.interior_ink[0].rgb, frame.interior_ink[1].rgb,
+                                       frame.interior_ink[2].rgb);
         if (VIEW == VIEW_FINAL) {
             // The pigment is glazed over the silk: the weave shows through it.
             vec3 weave = vec3(1.0);
@@ -297,19 +313,24 @@ void main() {
                 // Only the ink is on the ground: its colour, at its coverage (straight alpha;
                 // the lines over each other as over the ground, unpremultiplied).
                 float alpha = max(max(coverage.x, coverage.y), coverage.z);
-                vec3 ink_color = ink_over(vec3(0.0), coverage, ink.silhouette, ink.crease, ink.material);
+                alpha = max(alpha, max(ink.interior.x, max(ink.interior.y, ink.interior.z)));
+                vec3 ink_color = ink_over(vec3(0.0), ink, ink.silhouette, ink.crease, ink.material,
+                                          interior_inks);
                 ink_color = alpha > 0.0 ? ink_color / alpha : vec3(0.0);
                 out_color = vec4(color_output(ink_color).rgb, alpha);
                 return;
             }
-            color = ink_over(color, coverage, ink.silhouette, ink.crease, ink.material);
+            color = ink_over(color, ink, ink.silhouette, ink.crease, ink.material, interior_inks);
             out_color = color_output(color);
         } else {
             uint crease = ink.concave ? LINE_COLOR_CONCAVE : LINE_COLOR_CONVEX;
-            vec3 color = ink_over(frame.paper.rgb, coverage,
+            vec3 view_inks[3] = vec3[](srgb_to_linear(unpack_srgb(LINE_COLOR_SUGGESTIVE)),
+                srgb_to_linear(unpack_srgb(LINE_COLOR_RIDGE)),
+                srgb_to_linear(unpack_srgb(LINE_COLOR_VALLEY)));
+            vec3 color = ink_over(frame.paper.rgb, ink,
                 srgb_to_linear(unpack_srgb(LINE_COLOR_SILHOUETTE)),
                 srgb_to_linear(unpack_srgb(crease)),
-                srgb_to_linear(unpack_srgb(LINE_COLOR_MATERIAL)));
+                srgb_to_linear(unpack_srgb(LINE_COLOR_MATERIAL)), view_inks);
             out_color = color_output(color);
         }
         return;

@@ -41,7 +41,9 @@ bool wash_line(ivec2 q) {
     }
     uint bits = imageLoad(source, q).r;
     bool valley = (bits & (EDGE_CREASE | EDGE_CONCAVE)) == (EDGE_CREASE | EDGE_CONCAVE);
-    return (bits & EDGE_WASH_LINES) != 0u || valley;
+    // With interior lines, their centres too (src/passes/interior.rs).
+    bool interior = SOURCE == SEED_BOTH && imageLoad(centres, q).r > 0.5;
+    return (bits & EDGE_WASH_LINES) != 0u || valley || interior;
 }
 
 ivec2 unpack_seed(uint seed) {
@@ -51,12 +53,13 @@ ivec2 unpack_seed(uint seed) {
 void main() {
     ivec2 texel = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = imageSize(target);
-    if (any(greaterThanEqual(texel, size)) && !(MODE == DISTANCE_MASK && SOURCE == SEED_FLAGS)) {
+    bool listed = SOURCE == SEED_FLAGS || SOURCE == SEED_BOTH;
+    if (any(greaterThanEqual(texel, size)) && !(MODE == DISTANCE_MASK && listed)) {
         return;
     }
     ivec2 extent = ivec2(frame.extent);
     if (MODE == DISTANCE_MASK) {
-        if (SOURCE == SEED_FLAGS) {
+        if (listed) {
             // Of the tiles the edge pass listed: the others' flags are 0, and the pass clears
             // the mask first.
             texel = listed_mask_texel();

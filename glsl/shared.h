@@ -100,6 +100,7 @@
 #define DISTANCE_SOURCE_SHIFT 4u
 #define SEED_FLAGS 0u
 #define SEED_CENTRES 1u
+#define SEED_BOTH 2u
 // The line mask's texel: a block of pixels this wide and high (32 bits).
 #define LINE_MASK_WIDTH 8
 #define LINE_MASK_HEIGHT 4
@@ -123,6 +124,8 @@
 // glsl/classes.comp's kinds of dispatch: the mask of every inked pixel, then its runs.
 #define CLASSES_MASK 0u
 #define CLASSES_RUNS 1u
+// CLASSES_MASK that also counts the interior lines' coverage (src/passes/interior.rs) as ink.
+#define CLASSES_MASK_INTERIOR 2u
 #define CLASSES_GROUP_SIZE 8
 // A runs dispatch's workgroup scans this many rows of the mask, one an invocation.
 #define CLASSES_ROWS_PER_GROUP 64
@@ -136,6 +139,32 @@
 #define LINE_COLOR_CONVEX 0xC0392Bu
 #define LINE_COLOR_CONCAVE 0xE67E22u
 #define LINE_COLOR_MATERIAL 0x27AE60u
+// ... and the interior lines: suggestive contour, ridge, valley.
+#define LINE_COLOR_SUGGESTIVE 0x7D3C98u
+#define LINE_COLOR_RIDGE 0x00838Fu
+#define LINE_COLOR_VALLEY 0xC2185Bu
+
+// Interior lines (src/passes/interior.rs): the kinds of segment, a segment's record, and the
+// per-frame kernel's workgroup.
+#define INTERIOR_SUGGESTIVE 0u
+#define INTERIOR_RIDGE 1u
+#define INTERIOR_VALLEY 2u
+#define INTERIOR_GROUP_SIZE 64
+// An interior line's ink fades in from its threshold to (1 + INTERIOR_FADE) times it: long
+// enough a ramp that a line does not pop in as the view turns, short enough that a line
+// wavering about its threshold is not drawn as faint dashes.
+#define INTERIOR_FADE 0.5
+
+// The speck filter (glsl/specks.comp, src/passes/specks.rs): its kinds of dispatch, where the
+// lines come from (bits), the line types it tells apart (silhouette, crease or convex crease,
+// concave crease, material boundary, suggestive contour, ridge, valley), its workgroup's side.
+#define SPECKS_MASK 0u
+#define SPECKS_PRUNE 1u
+#define SPECKS_FROM_FLAGS 1u
+#define SPECKS_FROM_CONTOURS 2u
+#define SPECKS_FROM_INTERIOR 4u
+#define SPECKS_TYPES 7u
+#define SPECKS_GROUP_SIZE 8
 
 
 // Object-space contours (src/gpu/contours.rs): what a record's edge is (its a.w), and the channels
@@ -212,6 +241,8 @@ struct FrameUniforms {
     float smoothed;        // 1: shade from the shading field's smoothed stream; 0: from the vertices' own
     float orthographic;    // 1: parallel rays along -z from the eye's plane; 0: perspective
     float host_cuts;       // 1: a host surface cutting in front of the model draws a silhouette (lines.host_cuts)
+    vec4 interior_ink[3];  // suggestive contour, ridge, valley: rgb ink (linear), a: width in px (0: off)
+    vec4 interior_params;  // x, y, z: the three types' thresholds (their ink fades in up to twice that)
 };
 
 // Per material, in a uniform buffer bound with the material's textures.

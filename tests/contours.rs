@@ -9,9 +9,13 @@ use gongbi::ground_truth::line_quality;
 use gongbi::style::LineMethod;
 use gongbi::{Camera, Renderer, Scene, Style};
 
+/// The gongbi preset with object-space lines, without the speck filter: these tests score the
+/// lines against the ground truth, which has every stroke however short (tests/interior.rs
+/// tests the filter).
 fn object_style() -> Style {
     let mut style = Style::gongbi();
     style.lines.method = LineMethod::Object;
+    style.lines.min_length = 0.0;
     style
 }
 

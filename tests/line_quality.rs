@@ -19,6 +19,8 @@ fn quality(scene: &Scene) -> LineQuality {
     // of crease, all of them near the threshold (there it scores 0.850 / 0.937).
     let mut style = Style::gongbi();
     style.lines.convex_crease_deg = gongbi::style::Lines::default().convex_crease_deg;
+    // Without the speck filter: the truth has every stroke, however short.
+    style.lines.min_length = 0.0;
     let mut renderer = common::renderer(&ctx, scene, w, h, style);
     let quality = line_quality(&mut renderer, scene, &camera, 1.5).expect("line quality");
     eprintln!("{quality:?}");

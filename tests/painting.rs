@@ -168,6 +168,9 @@ fn bare() -> Style {
     for line in [&mut style.lines.silhouette, &mut style.lines.crease, &mut style.lines.material] {
         line.enabled = false;
     }
+    for line in [&mut style.lines.suggestive, &mut style.lines.ridge, &mut style.lines.valley] {
+        line.enabled = false;
+    }
     style
 }
 

@@ -15,6 +15,9 @@ fn shading_only(mut style: Style) -> Style {
     for line in [&mut style.lines.silhouette, &mut style.lines.crease, &mut style.lines.material] {
         line.enabled = false;
     }
+    for line in [&mut style.lines.suggestive, &mut style.lines.ridge, &mut style.lines.valley] {
+        line.enabled = false;
+    }
     style.silk.enabled = false;
     style.wash.enabled = false;
     style.water_line.enabled = false;

@@ -554,12 +554,13 @@ impl Viewer {
         if let Some(gpu) = self.stats.gpu {
             title += &format!(
                 " · GPU: g-buffer {:.2}, shading {:.2}, edges {:.2}, distance {:.2}, contours \
-                 {:.2}, composite {:.2} ms",
+                 {:.2}, interior {:.2}, composite {:.2} ms",
                 gpu.gbuffer_ms,
                 gpu.shading_ms,
                 gpu.edges_ms,
                 gpu.distance_ms,
                 gpu.contours_ms,
+                gpu.interior_ms,
                 gpu.composite_ms
             );
         }

@@ -325,7 +325,70 @@ pub fn edge_flags(g: &crate::frame::renderer::GBufferReadback, params: &EdgePara
             flags[(y * w + x) as usize] = if bits != 0 { bits | material } else { 0 };
         }
     }
+    drop_specks(&mut flags, w, h, params.min_length_px);
     flags
+}
+
+/// The speck filter of `src/passes/specks.rs` on edge flags (`lines.min_length`, `length`
+/// pixels on the output; under 2 nothing): per 8 × 4 block and per line type it carries
+/// (silhouette, crease, material boundary), the count of that type's flagged pixels within
+/// `length − 1` pixels of the block in x and in y; under `length`, the type's bits are taken
+/// off the block's pixels (a crease's concave bit with it; a pixel left with no line is 0).
+pub fn drop_specks(flags: &mut [u32], width: u32, height: u32, length: u32) {
+    use crate::vk::shaders::shared::{
+        EDGE_CREASE, EDGE_MATERIAL, EDGE_SILHOUETTE, LINE_MASK_HEIGHT, LINE_MASK_WIDTH,
+    };
+    let length = length.min(crate::passes::specks::MAX_LENGTH_PX);
+    if length < 2 {
+        return;
+    }
+    let (bw, bh) = (LINE_MASK_WIDTH, LINE_MASK_HEIGHT);
+    let (blocks_x, blocks_y) = (width.div_ceil(bw), height.div_ceil(bh));
+    let types = [EDGE_SILHOUETTE, EDGE_CREASE, EDGE_MATERIAL];
+    let at = |x: i64, y: i64| -> u32 {
+        let inside = x >= 0 && y >= 0 && x < width as i64 && y < height as i64;
+        if inside {
+            flags[(y as u32 * width + x as u32) as usize]
+        } else {
+            0
+        }
+    };
+    let radius = length as i64 - 1;
+    let mut off = vec![0u32; (blocks_x * blocks_y) as usize];
+    for by in 0..blocks_y as i64 {
+        for bx in 0..blocks_x as i64 {
+            let (x0, y0) = (bx * bw as i64, by * bh as i64);
+            for bit in types {
+                let carried =
+                    (y0..y0 + bh as i64).any(|y| (x0..x0 + bw as i64).any(|x| at(x, y) & bit != 0));
+                if !carried {
+                    continue;
+                }
+                let mut count = 0u32;
+                for y in y0 - radius..y0 + bh as i64 + radius {
+                    for x in x0 - radius..x0 + bw as i64 + radius {
+                        count += (at(x, y) & bit != 0) as u32;
+                    }
+                }
+                if count < length {
+                    off[(by as u32 * blocks_x + bx as u32) as usize] |= bit;
+                }
+            }
+        }
+    }
+    for y in 0..height {
+        for x in 0..width {
+            let mut bits = off[((y / bh) * blocks_x + x / bw) as usize];
+            if bits & EDGE_CREASE != 0 {
+                bits |= crate::vk::shaders::shared::EDGE_CONCAVE;
+            }
+            let flag = &mut flags[(y * width + x) as usize];
+            if *flag & bits != 0 {
+                let kept = *flag & !bits;
+                *flag = if kept & crate::vk::shaders::shared::EDGE_LINES != 0 { kept } else { 0 };
+            }
+        }
+    }
 }
 
 /// Whether a pixel of edge flags `bits` seeds the distance field, that is whether the wash and

@@ -139,6 +139,8 @@ pub struct EdgeParams {
     pub pixel_angle: f32,
     /// `lines.host_cuts`: a host surface cutting in front of the model draws a silhouette.
     pub host_cuts: bool,
+    /// `lines.min_length` in pixels on this output: the speck filter's length (under 2: off).
+    pub min_length_px: u32,
 }
 
 impl EdgeParams {
@@ -160,6 +162,7 @@ impl EdgeParams {
             depth_threshold: lines.depth_threshold,
             pixel_angle: 2.0 * lens.half[1] / extent.height.max(1) as f32,
             host_cuts: lines.host_cuts,
+            min_length_px: lines.min_length_px(extent.height),
         }
     }
 }

@@ -4,5 +4,6 @@
 //! object-space edge records the contour pass classifies ([`contours`]).
 
 pub mod contours;
+pub mod interior;
 pub mod scene;
 pub mod types;

@@ -64,6 +64,10 @@ pub struct FrameUniforms {
     /// 1: where a host surface cuts in front of the model a silhouette is drawn along the cut
     /// (`lines.host_cuts`); 0: none.
     pub host_cuts: f32,
+    /// Suggestive contour, ridge, valley: rgb ink (linear), a: width in pixels (0: off).
+    pub interior_ink: [[f32; 4]; 3],
+    /// x, y, z: the interior line types' thresholds.
+    pub interior_params: [f32; 4],
 }
 
 /// `MaterialStyle` of `glsl/shared.h`: how one material is painted (std430).
@@ -137,10 +141,10 @@ mod tests {
     #[test]
     fn layouts_match_std140_sizes_in_shared_h() {
         // std140: 2 mat4 + vec4 + 2 × 4 vec4 (directional) + 2 × 4 vec4 (point) + 12 vec4
-        // + 2 vec2 + 4 float.
+        // + 2 vec2 + 4 float + 4 vec4 (interior lines).
         assert_eq!(
             std::mem::size_of::<FrameUniforms>(),
-            128 + 16 + 128 + 128 + 192 + 208 + 16 + 16
+            128 + 16 + 128 + 128 + 192 + 208 + 16 + 16 + 64
         );
         // std430: 4 + 4 vec4 (steps) + 3 vec4 (ink) + 2 vec4.
         assert_eq!(std::mem::size_of::<MaterialStyle>(), 64 + 64 + 48 + 32);

@@ -33,8 +33,8 @@ use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::{Buffer, Image, ImageDesc};
 use crate::vk::pipeline::ComputeKernel;
 use crate::vk::shaders::shared::{
-    CLASSES_GROUP_SIZE, CLASSES_MASK, CLASSES_ROWS_PER_GROUP, CLASSES_RUNS, STENCIL_GEOMETRY,
-    STENCIL_NEAR,
+    CLASSES_GROUP_SIZE, CLASSES_MASK, CLASSES_MASK_INTERIOR, CLASSES_ROWS_PER_GROUP, CLASSES_RUNS,
+    STENCIL_GEOMETRY, STENCIL_NEAR,
 };
 use crate::vk::shaders::spirv;
 use crate::vk::sync::{self, Access};
@@ -45,8 +45,9 @@ pub const MASK_FORMAT: vk::Format = vk::Format::R32_UINT;
 /// The bytes before the runs: a `VkDrawIndirectCommand`.
 const HEADER_BYTES: u64 = 16;
 
-const BINDINGS: [descriptors::Binding; 4] = [
+const BINDINGS: [descriptors::Binding; 5] = [
     (0, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+    (4, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (2, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (3, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
@@ -117,15 +118,16 @@ pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<ClassImages>
 }
 
 impl ClassesPass {
-    /// Creates the pass reading the edge pass's flags and tiles.
-    pub fn new(ctx: &Context, edges: &EdgePass) -> Result<Self> {
+    /// Creates the pass reading the edge pass's flags and tiles and the interior lines'
+    /// coverage `interior`.
+    pub fn new(ctx: &Context, edges: &EdgePass, interior: &Image) -> Result<Self> {
         ctx.require_format(MASK_FORMAT, vk::FormatFeatureFlags::STORAGE_IMAGE, "the ink mask")?;
         let images = create_images(ctx, edges.edges().desc.extent)?;
-        let constants = [CLASSES_MASK, CLASSES_RUNS];
+        let constants = [CLASSES_MASK, CLASSES_RUNS, CLASSES_MASK_INTERIOR];
         match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 4, spirv::CLASSES_COMP, &constants) {
             Ok(kernel) => {
                 let pass = ClassesPass { kernel, images };
-                pass.write_set(ctx.device(), edges);
+                pass.write_set(ctx.device(), edges, interior);
                 Ok(pass)
             }
             Err(e) => {
@@ -135,7 +137,7 @@ impl ClassesPass {
         }
     }
 
-    fn write_set(&self, device: &ash::Device, edges: &EdgePass) {
+    fn write_set(&self, device: &ash::Device, edges: &EdgePass, interior: &Image) {
         descriptors::write(
             device,
             self.kernel.sets[0],
@@ -144,6 +146,7 @@ impl ClassesPass {
                 (1, Resource::StorageImage(self.images.mask.view)),
                 (2, Resource::StorageBuffer(self.images.runs.raw)),
                 (3, Resource::StorageBuffer(edges.tiles())),
+                (4, Resource::StorageImage(interior.view)),
             ],
         );
     }
@@ -154,23 +157,31 @@ impl ClassesPass {
     }
 
     /// Replaces the images with `images` (from [`create_images`], of the new edge flags'
-    /// size), destroys the old ones and reads `edges` from now on. The GPU must be done with
-    /// the old ones.
-    pub fn replace_images(&mut self, ctx: &Context, images: ClassImages, edges: &EdgePass) {
+    /// size), destroys the old ones and reads `edges` and `interior` from now on. The GPU
+    /// must be done with the old ones.
+    pub fn replace_images(
+        &mut self,
+        ctx: &Context,
+        images: ClassImages,
+        edges: &EdgePass,
+        interior: &Image,
+    ) {
         std::mem::replace(&mut self.images, images).destroy(ctx);
-        self.write_set(ctx.device(), edges);
+        self.write_set(ctx.device(), edges, interior);
     }
 
     /// Records the mask (of the tiles the edge pass listed) and the runs of blocks with a line
     /// at most `reach` pixels away (1 to `LINE_MASK_HEIGHT`), from the flags of `edges` (whose
-    /// pass ran this frame). Leaves the runs ready for the composite's indirect draw and
-    /// vertex reads.
+    /// pass ran this frame) and, with `interior`, the interior lines' coverage (whose pass
+    /// drew this frame). Leaves the runs ready for the composite's indirect draw and vertex
+    /// reads.
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
         edges: &EdgePass,
         reach: u32,
+        interior: bool,
     ) {
         let ClassImages { mask, runs } = &self.images;
         let (tiles, edges) = (edges.tiles(), edges.edges());
@@ -211,7 +222,8 @@ impl ClassesPass {
         );
         let group = CLASSES_GROUP_SIZE;
         let listed = (tiles, MASK_DISPATCH);
-        self.kernel.dispatch_indirect(device, cmd, (0, 0), listed);
+        let mask_pipeline = if interior { 2 } else { 0 };
+        self.kernel.dispatch_indirect(device, cmd, (mask_pipeline, 0), listed);
         sync::image_barriers(
             device,
             cmd,

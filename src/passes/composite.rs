@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::gpu::types::FrameUniforms;
 use crate::passes::{
     classes::ClassesPass, contours::ContourPass, distance::DistancePass, edges::EdgePass,
-    gbuffer::GBuffer, ground::GroundPass, shading::ShadingPass,
+    gbuffer::GBuffer, ground::GroundPass, interior::InteriorPass, shading::ShadingPass,
 };
 use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
@@ -230,6 +230,8 @@ pub struct Variant {
     /// The frame has the host's depth ([`crate::frame::renderer::HostDepth`]): the screen-space ink
     /// is hidden on the pixels where the host's surface lies in front of its line.
     host_depth: bool,
+    /// The style draws interior lines: the final and lines views ink their coverage.
+    interior: bool,
 }
 
 impl Variant {
@@ -250,7 +252,15 @@ impl Variant {
             class: Class::All,
             classes: true,
             host_depth: false,
+            interior: false,
         }
+    }
+
+    /// The same, inking the interior lines' coverage (`interior`: the style draws some) in
+    /// the views that ink.
+    pub fn interior(self, interior: bool) -> Variant {
+        let inked = matches!(self.view, View::Final | View::Lines);
+        Variant { interior: interior && inked, ..self }
     }
 
     /// Whether the composite draws this variant in classes: the ink from the edge flags
@@ -321,7 +331,7 @@ pub fn water_radius(style: &crate::style::Style, height: u32) -> u32 {
     ((outer + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_WATER_RADIUS)
 }
 
-const BINDINGS: [descriptors::Binding; 14] = [
+const BINDINGS: [descriptors::Binding; 15] = [
     (
         0,
         vk::DescriptorType::UNIFORM_BUFFER,
@@ -342,6 +352,7 @@ const BINDINGS: [descriptors::Binding; 14] = [
     (11, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (12, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (13, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::VERTEX),
+    (14, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
 ];
 
 /// An image of the target's format and size that the composite paints the ground into (the
@@ -407,6 +418,8 @@ pub struct CompositeInputs<'a> {
     pub distance: &'a DistancePass,
     /// The object-space contours' coverage.
     pub contours: &'a ContourPass,
+    /// The interior lines' coverage.
+    pub interior: &'a InteriorPass,
     /// The silk image (or a white texel) and its sampler.
     pub silk: (vk::ImageView, vk::Sampler),
     /// The silk ground.
@@ -540,6 +553,7 @@ impl CompositePass {
             variant.water_radius,
             variant.class.shader_value(),
             vk::Bool32::from(variant.host_depth),
+            vk::Bool32::from(variant.interior),
         ];
         let entries: Vec<_> = (0..constants.len() as u32)
             .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
@@ -602,6 +616,7 @@ impl CompositePass {
                 (11, Resource::StorageImage(inputs.distance.mask().view)),
                 (12, Resource::StorageImage(inputs.ground.ground.view)),
                 (13, Resource::StorageBuffer(inputs.classes.runs())),
+                (14, Resource::StorageImage(inputs.interior.coverage.view)),
             ],
         );
         self.silk_view.set(inputs.silk.0);

@@ -28,7 +28,7 @@ use crate::vk::memory::{Image, ImageDesc};
 use crate::vk::pipeline::ComputeKernel;
 use crate::vk::shaders::shared::{
     DISTANCE_FLOOD, DISTANCE_GROUP_SIZE, DISTANCE_MASK, DISTANCE_SEED, DISTANCE_SOURCE_SHIFT,
-    LINE_MASK_HEIGHT, LINE_MASK_WIDTH, SEED_BLOCK, SEED_CENTRES, SEED_FLAGS,
+    LINE_MASK_HEIGHT, LINE_MASK_WIDTH, SEED_BLOCK, SEED_BOTH, SEED_CENTRES, SEED_FLAGS,
 };
 use crate::vk::shaders::spirv;
 use crate::vk::sync::{self, Access};
@@ -54,14 +54,18 @@ pub enum Seeds {
     Flags,
     /// The contour pass's centre-line mask (object-space lines).
     Centres,
+    /// Both: the edge pass's flags and the centre lines the interior-line pass drew over the
+    /// model (screen-space lines with interior lines).
+    Both,
 }
 
 /// The kernel's pipelines, by specialization: the mask from each source, the seeds, a flood.
-const SPECIALIZATIONS: [u32; 4] = [
+const SPECIALIZATIONS: [u32; 5] = [
     DISTANCE_MASK | SEED_FLAGS << DISTANCE_SOURCE_SHIFT,
     DISTANCE_MASK | SEED_CENTRES << DISTANCE_SOURCE_SHIFT,
     DISTANCE_SEED,
     DISTANCE_FLOOD,
+    DISTANCE_MASK | SEED_BOTH << DISTANCE_SOURCE_SHIFT,
 ];
 const SEED: usize = 2;
 const FLOOD: usize = 3;
@@ -229,16 +233,17 @@ impl DistancePass {
         let earlier_reads =
             Access::FRAGMENT_READ.and(Access::TRANSFER_READ).and(Access::COMPUTE_READ);
         // From the flags, the listed tiles' texels are written, the others cleared first.
-        let mask_first = match from {
-            Seeds::Flags => Access::TRANSFER_WRITE,
-            Seeds::Centres => Access::COMPUTE_WRITE,
+        let flags = from != Seeds::Centres;
+        let mask_first = match flags {
+            true => Access::TRANSFER_WRITE,
+            false => Access::COMPUTE_WRITE,
         };
         let mut barriers = vec![image_barrier(mask, earlier_reads, mask_first)];
-        if from == Seeds::Flags {
+        if flags {
             barriers.push(image_barrier(edges, Access::COMPUTE_WRITE, Access::COMPUTE_READ));
         }
         sync::image_barriers(device, cmd, &barriers);
-        if from == Seeds::Flags {
+        if flags {
             crate::vk::memory::clear_to_zero(device, cmd, mask);
             sync::image_barriers(
                 device,
@@ -249,11 +254,12 @@ impl DistancePass {
         let mask_pipeline = match from {
             Seeds::Flags => 0,
             Seeds::Centres => 1,
+            Seeds::Both => 4,
         };
         let group = DISTANCE_GROUP_SIZE;
         let quarter = seeds_extent(extent);
         match from {
-            Seeds::Flags => {
+            Seeds::Flags | Seeds::Both => {
                 let listed = (edge_pass.tiles(), MASK_DISPATCH);
                 self.kernel.dispatch_indirect(device, cmd, (mask_pipeline, MASK_SET), listed);
             }

@@ -17,7 +17,9 @@ pub mod edges;
 pub mod gbuffer;
 pub mod ground;
 pub mod host_depth;
+pub mod interior;
 pub mod shading;
+pub mod specks;
 
 /// The buffers every frame's passes read besides their images: the frame uniforms
 /// (`FrameUniforms` of `glsl/shared.h`) and the material table (one `MaterialStyle` per

@@ -19,6 +19,36 @@ pub struct LineType {
     pub ink: [f32; 3],
 }
 
+/// One kind of interior line (SPEC §5, "Interior lines"): the lines a painter draws inside the
+/// form, found on the surface smoothed at the model's scale ([`crate::scene::curvature`]).
+/// Drawn by the interior-line pass ([`crate::passes::interior`]) whatever `lines.method`, with
+/// the style's ink and width (a material's own line style does not reach them yet).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InteriorLine {
+    /// Drawn or not. Default (and `paper`) false; the `gongbi` preset true.
+    pub enabled: bool,
+    /// Width in pixels at a 1080-pixel-high output, as [`LineType::width`]: (0, 4].
+    pub width: f32,
+    /// The ink, sRGB in [0, 1] (`"#RRGGBB"` in style files).
+    #[serde(with = "crate::style::file::hex_color")]
+    pub ink: [f32; 3],
+    /// The strength below which the line is not drawn; its ink fades in from here to twice
+    /// this (DeCarlo et al. 2004's fade against flicker). Scale-free, range (0, 1000]. For
+    /// ridges and valleys the principal curvature across the line times the mesh's
+    /// bounding-box diagonal (a sphere of diameter d inside a box of diagonal D: 2D/d); for
+    /// suggestive contours the derivative of the radial curvature along the view, over n·v,
+    /// times the diagonal squared ([`crate::scene::curvature::radial`]).
+    pub threshold: f32,
+}
+
+impl InteriorLine {
+    /// Off, with `ink`, `width` and `threshold` for when it is turned on.
+    pub const fn off(width: f32, ink: [f32; 3], threshold: f32) -> Self {
+        InteriorLine { enabled: false, width, ink, threshold }
+    }
+}
+
 /// How silhouettes and creases are found (SPEC §4 and §5). In style files `"screen"` or
 /// `"object"`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -51,6 +81,18 @@ pub struct Lines {
     pub crease: LineType,
     /// Material boundaries.
     pub material: LineType,
+    /// Suggestive contours (DeCarlo et al. 2003): where the surface would turn away from the
+    /// eye if the view moved a little; view-dependent, found every frame. Default off.
+    #[serde(default = "Lines::default_suggestive")]
+    pub suggestive: InteriorLine,
+    /// Ridges (Ohtake et al. 2004): crests where the surface bends most across the line,
+    /// convex; view-independent, found when the scene is uploaded. Default off.
+    #[serde(default = "Lines::default_ridge")]
+    pub ridge: InteriorLine,
+    /// Valleys: the ridges of the surface turned inside out, folds; found with the ridges.
+    /// Default off.
+    #[serde(default = "Lines::default_valley")]
+    pub valley: InteriorLine,
     /// How silhouettes and creases are found: `Screen` (default) or `Object`.
     pub method: LineMethod,
     /// Convex pairs of faces meeting at less than this are creases, degrees in (0, 180).
@@ -74,6 +116,12 @@ pub struct Lines {
     /// hides the model there, and the cut is the host's edge, not the model's.
     #[serde(default)]
     pub host_cuts: bool,
+    /// No specks: a visible stroke shorter than this, in pixels at a 1080-pixel-high output
+    /// (scaled with the output height), is not drawn, whatever its type and the line method
+    /// ([`crate::passes::specks`]). Range [0, 96]; 0 and 1 are off. Default (and `paper`) 0;
+    /// the `gongbi` preset 24.
+    #[serde(default)]
+    pub min_length: f32,
 }
 
 impl Default for Lines {
@@ -85,19 +133,71 @@ impl Default for Lines {
             silhouette: LineType { enabled: true, width: 1.6, ink },
             crease: LineType { enabled: true, width: 1.1, ink },
             material: LineType { enabled: true, width: 1.1, ink },
+            suggestive: Lines::default_suggestive(),
+            ridge: Lines::default_ridge(),
+            valley: Lines::default_valley(),
             method: LineMethod::Screen,
             convex_crease_deg: 134.43,
             concave_crease_deg: 75.0,
             depth_threshold: 0.02,
             taper: 0.0,
             host_cuts: false,
+            min_length: 0.0,
         }
     }
 }
 
 impl Lines {
+    /// The default (and `paper`) suggestive contours: off.
+    pub fn default_suggestive() -> InteriorLine {
+        InteriorLine::off(1.1, srgb_hex(0x291F1A), 8.0)
+    }
+
+    /// The default (and `paper`) ridges: off.
+    pub fn default_ridge() -> InteriorLine {
+        InteriorLine::off(1.1, srgb_hex(0x291F1A), 12.0)
+    }
+
+    /// The default (and `paper`) valleys: off.
+    pub fn default_valley() -> InteriorLine {
+        InteriorLine::off(1.1, srgb_hex(0x291F1A), 12.0)
+    }
+
+    /// The interior line types in the order the shaders take them: suggestive contours,
+    /// ridges, valleys.
+    pub fn interior(&self) -> [InteriorLine; 3] {
+        [self.suggestive, self.ridge, self.valley]
+    }
+
+    /// Whether any interior line type is drawn.
+    pub fn any_interior(&self) -> bool {
+        self.interior().iter().any(|l| l.enabled)
+    }
+
     /// Checks every value against its range.
     pub fn validate(&self) -> Result<()> {
+        for (name, line) in
+            [("suggestive", &self.suggestive), ("ridge", &self.ridge), ("valley", &self.valley)]
+        {
+            if !(line.width > 0.0 && line.width <= 4.0) {
+                return Err(Error::invalid(
+                    format!("lines.{name}.width"),
+                    format!("{} (allowed: 0 < width ≤ 4 px at 1080 p)", line.width),
+                ));
+            }
+            if line.ink.iter().any(|c| !(0.0..=1.0).contains(c)) {
+                return Err(Error::invalid(
+                    format!("lines.{name}.ink"),
+                    format!("{:?} (each channel 0 to 1)", line.ink),
+                ));
+            }
+            if !(line.threshold > 0.0 && line.threshold <= 1000.0) {
+                return Err(Error::invalid(
+                    format!("lines.{name}.threshold"),
+                    format!("{} (allowed: 0 < threshold ≤ 1000)", line.threshold),
+                ));
+            }
+        }
         for (name, line) in [
             ("silhouette", &self.silhouette),
             ("crease", &self.crease),
@@ -133,6 +233,12 @@ impl Lines {
                 format!("{} (allowed: 0 < τ ≤ 1)", self.depth_threshold),
             ));
         }
+        if !(0.0..=96.0).contains(&self.min_length) {
+            return Err(Error::invalid(
+                "lines.min_length",
+                format!("{} (allowed: 0 to 96 px at 1080 p)", self.min_length),
+            ));
+        }
         if !(0.0..=200.0).contains(&self.taper) {
             return Err(Error::invalid(
                 "lines.taper",
@@ -140,6 +246,12 @@ impl Lines {
             ));
         }
         Ok(())
+    }
+
+    /// The minimum stroke length in pixels on an output `height` pixels high (rounded; under
+    /// 2: no filter).
+    pub fn min_length_px(&self, height: u32) -> u32 {
+        (self.min_length * height as f32 / 1080.0).round() as u32
     }
 
     /// The widest enabled line on an output `height` pixels high.

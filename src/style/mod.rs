@@ -124,7 +124,15 @@ impl Style {
                 silhouette: LineType { enabled: true, width: 2.6, ink },
                 crease: LineType { enabled: true, width: 1.6, ink },
                 material: LineType { enabled: true, width: 1.6, ink },
+                // The form's interior drawing (白描), finer than the outline as a painter's
+                // inner lines are; thresholds chosen on the bunny, spot and the vase so that
+                // only the form's strong folds and turns draw (assets/styles/gongbi.toml).
+                suggestive: InteriorLine { enabled: true, width: 1.5, ink, threshold: 8.0 },
+                ridge: InteriorLine { enabled: true, width: 1.3, ink, threshold: 20.0 },
+                valley: InteriorLine { enabled: true, width: 1.5, ink, threshold: 16.0 },
                 convex_crease_deg: 120.0,
+                // A painter draws strokes, not ticks: the bunny's ear ticks are under 20 px.
+                min_length: 24.0,
                 ..paper
             },
             background: Background::Silk,

@@ -112,6 +112,8 @@ pub fn run(
             ("shading", of(|t| t.shading_ms)),
             ("edges", of(|t| t.edges_ms)),
             ("contours", of(|t| t.contours_ms)),
+            ("interior", of(|t| t.interior_ms)),
+            ("specks", of(|t| t.specks_ms)),
             ("distance", of(|t| t.distance_ms)),
             ("composite", of(|t| t.composite_ms)),
         ],

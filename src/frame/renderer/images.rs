@@ -49,6 +49,7 @@ pub fn sized_bytes(extent: vk::Extent2D) -> u64 {
         ground::GROUND_FORMAT,
         contours::CONTOURS_FORMAT,
         contours::CENTRES_FORMAT,
+        interior::INTERIOR_FORMAT,
         vk::Format::R8G8B8A8_SRGB,
     ]);
     // The readback buffer of `render`: 4 bytes a pixel.
@@ -72,6 +73,8 @@ pub(super) struct SizedImages {
     pub(super) ground: Image,
     pub(super) distance: DistanceImages,
     pub(super) contours: contours::ContourImages,
+    pub(super) interior: Image,
+    pub(super) specks: Image,
     pub(super) classes: ClassImages,
 }
 
@@ -84,6 +87,8 @@ pub(super) struct PartialImages {
     pub(super) ground: Option<Image>,
     pub(super) distance: Option<DistanceImages>,
     pub(super) contours: Option<contours::ContourImages>,
+    pub(super) interior: Option<Image>,
+    pub(super) specks: Option<Image>,
     pub(super) classes: Option<ClassImages>,
 }
 
@@ -92,7 +97,7 @@ impl PartialImages {
         if let Some(gbuffer) = self.gbuffer {
             gbuffer::destroy_images(ctx, gbuffer);
         }
-        for image in [self.shaded, self.ground].into_iter().flatten() {
+        for image in [self.shaded, self.ground, self.interior, self.specks].into_iter().flatten() {
             ctx.destroy_image(image);
         }
         if let Some(edges) = self.edges {
@@ -120,6 +125,8 @@ impl SizedImages {
             made.ground = Some(ground::create_image(ctx, extent)?);
             made.distance = Some(distance::create_images(ctx, extent)?);
             made.contours = Some(contours::create_images(ctx, extent)?);
+            made.interior = Some(interior::create_image(ctx, extent)?);
+            made.specks = Some(specks::create_masks(ctx, extent)?);
             made.classes = Some(classes::create_images(ctx, extent)?);
             Ok(())
         })();
@@ -133,9 +140,21 @@ impl SizedImages {
                     ground: Some(ground),
                     distance: Some(distance),
                     contours: Some(contours),
+                    interior: Some(interior),
+                    specks: Some(specks),
                     classes: Some(classes),
                 },
-            ) => Ok(SizedImages { gbuffer, shaded, edges, ground, distance, contours, classes }),
+            ) => Ok(SizedImages {
+                gbuffer,
+                shaded,
+                edges,
+                ground,
+                distance,
+                contours,
+                interior,
+                specks,
+                classes,
+            }),
             (result, made) => {
                 made.destroy(ctx);
                 Err(result.err().unwrap_or_else(|| Error::invalid("images", "not all made")))
@@ -144,7 +163,17 @@ impl SizedImages {
     }
 
     pub(super) fn destroy(self, ctx: &Context) {
-        let SizedImages { gbuffer, shaded, edges, ground, distance, contours, classes } = self;
+        let SizedImages {
+            gbuffer,
+            shaded,
+            edges,
+            ground,
+            distance,
+            contours,
+            interior,
+            specks,
+            classes,
+        } = self;
         PartialImages {
             gbuffer: Some(gbuffer),
             shaded: Some(shaded),
@@ -152,6 +181,8 @@ impl SizedImages {
             ground: Some(ground),
             distance: Some(distance),
             contours: Some(contours),
+            interior: Some(interior),
+            specks: Some(specks),
             classes: Some(classes),
         }
         .destroy(ctx);
@@ -173,12 +204,13 @@ impl Renderer {
         let uniforms = buffers.frame_uniforms;
         // Every new image first, so that a failure changes nothing.
         let images = SizedImages::create(ctx, extent)?;
-        if let (Some(g), Some(s), Some(e), Some(d), Some(k), Some(ground), Some(classes)) = (
+        if let (Some(g), Some(s), Some(e), Some(d), Some(k), Some(i), Some(ground), Some(classes)) = (
             &mut self.gbuffer,
             &mut self.shading,
             &mut self.edges,
             &mut self.distance,
             &mut self.contours,
+            &mut self.interior,
             &mut self.ground,
             &mut self.classes,
         ) {
@@ -187,7 +219,19 @@ impl Renderer {
             e.replace_images(ctx, images.edges, &g.images, buffers);
             k.replace_images(ctx, images.contours, &g.images, uniforms);
             d.replace_images(ctx, images.distance, e, &k.centres, uniforms);
-            classes.replace_images(ctx, images.classes, e);
+            i.replace_image(ctx, images.interior, &g.images, uniforms);
+            if let Some(specks) = &mut self.specks {
+                let lines = specks::Lines {
+                    edges: e.edges(),
+                    contours: &k.contours,
+                    interior: &i.coverage,
+                    centres: &k.centres,
+                };
+                specks.replace_images(ctx, images.specks, lines);
+            } else {
+                ctx.destroy_image(images.specks);
+            }
+            classes.replace_images(ctx, images.classes, e, &i.coverage);
             ground.replace_image(ctx, images.ground, uniforms);
             self.write_composite_set();
         } else {

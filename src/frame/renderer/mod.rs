@@ -55,6 +55,7 @@ use gpu_allocator::MemoryLocation;
 use crate::color::srgb_to_linear;
 use crate::error::{Error, Result, VkContext};
 use crate::frame::inputs::{EdgeParams, ShadingInputs};
+use crate::gpu::interior::{InteriorSet, MeshInterior};
 pub use crate::gpu::scene::MeshId;
 use crate::gpu::scene::{GpuScene, MeshBuffers, MAX_MATERIALS};
 use crate::gpu::types::{bytes_of, slice_bytes, FrameUniforms, MaterialStyle};
@@ -69,7 +70,9 @@ use crate::passes::edges::{self, EdgePass};
 use crate::passes::gbuffer::{self, GBuffer, GBufferPass};
 use crate::passes::ground::{self, GroundPass};
 use crate::passes::host_depth::{HostDepthMap, HostDepthPass};
+use crate::passes::interior::{self, InteriorPass, InteriorRecords};
 use crate::passes::shading::{self, ShadingPass};
+use crate::passes::specks::{self, SpeckPass};
 use crate::passes::FrameBuffers;
 use crate::scene::camera::Camera;
 use crate::scene::{Bounds, Lights, Material, Mesh, Scene};
@@ -146,6 +149,8 @@ pub struct PassesRun {
     pub edges: bool,
     /// The contour pass: with the object-space line method.
     pub contours: bool,
+    /// The interior-line pass: when the style draws any interior line type.
+    pub interior: bool,
     /// The distance field: when the wash or the water line is on.
     pub distance: bool,
 }
@@ -163,6 +168,11 @@ pub struct PassTimings {
     pub distance_ms: f64,
     /// The object-space contours (0 with the screen-space line method).
     pub contours_ms: f64,
+    /// The interior lines: suggestive contours, ridges and valleys (near 0 when the style
+    /// draws none).
+    pub interior_ms: f64,
+    /// The speck filter (`lines.min_length`; near 0 when off).
+    pub specks_ms: f64,
     /// The composite.
     pub composite_ms: f64,
     /// The whole frame, from the first pass's start to the composite's end.
@@ -196,8 +206,8 @@ pub struct GBufferReadback {
     pub material_ambient_factors: Vec<f32>,
 }
 
-/// Timestamps per frame: before the G-buffer pass, after each of the six passes.
-const TIMESTAMPS: u32 = 7;
+/// Timestamps per frame: before the G-buffer pass, after each of the eight passes.
+const TIMESTAMPS: u32 = 9;
 
 /// Renders scenes in the gongbi style: G-buffer → stepped shading → edge detection → composite.
 pub struct Renderer {
@@ -220,6 +230,8 @@ pub struct Renderer {
     distance: Option<DistancePass>,
     classes: Option<ClassesPass>,
     contours: Option<ContourPass>,
+    interior: Option<InteriorPass>,
+    specks: Option<SpeckPass>,
     silk: Option<SilkImage>,
     composite: Option<CompositePass>,
     scene: Option<SceneState>,
@@ -264,6 +276,8 @@ impl Renderer {
             distance: None,
             classes: None,
             contours: None,
+            interior: None,
+            specks: None,
             silk: None,
             composite: None,
             scene: None,
@@ -305,7 +319,16 @@ impl Renderer {
             &contours.centres,
             uniforms_raw,
         )?);
-        let classes = renderer.classes.insert(ClassesPass::new(&ctx, edges)?);
+        let interior =
+            renderer.interior.insert(InteriorPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
+        let lines = specks::Lines {
+            edges: edges.edges(),
+            contours: &contours.contours,
+            interior: &interior.coverage,
+            centres: &contours.centres,
+        };
+        renderer.specks = Some(SpeckPass::new(&ctx, desc.extent, lines)?);
+        let classes = renderer.classes.insert(ClassesPass::new(&ctx, edges, &interior.coverage)?);
         let silk = renderer.silk.insert(SilkImage::load(&ctx, desc.style.silk.image.as_deref())?);
         let ground = renderer.ground.insert(GroundPass::new(&ctx, desc.extent, uniforms_raw)?);
         let inputs = CompositeInputs {
@@ -314,6 +337,7 @@ impl Renderer {
             edges,
             distance,
             contours,
+            interior,
             silk: (silk.image.view, silk.sampler),
             ground,
             classes,
@@ -383,6 +407,9 @@ impl Drop for Renderer {
             if let Some(records) = scene.contours {
                 records.destroy(&ctx);
             }
+            if let Some(records) = scene.interior {
+                records.destroy(&ctx);
+            }
         }
         if let Some(pass) = self.composite.take() {
             pass.destroy(&ctx);
@@ -394,6 +421,12 @@ impl Drop for Renderer {
             pass.destroy(&ctx);
         }
         if let Some(pass) = self.contours.take() {
+            pass.destroy(&ctx);
+        }
+        if let Some(pass) = self.interior.take() {
+            pass.destroy(&ctx);
+        }
+        if let Some(pass) = self.specks.take() {
             pass.destroy(&ctx);
         }
         if let Some(silk) = self.silk.take() {

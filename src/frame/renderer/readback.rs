@@ -88,9 +88,11 @@ impl Renderer {
             shading_ms: ms(1, 2),
             edges_ms: ms(2, 3),
             contours_ms: ms(3, 4),
-            distance_ms: ms(4, 5),
-            composite_ms: ms(5, 6),
-            frame_ms: ms(0, 6),
+            interior_ms: ms(4, 5),
+            specks_ms: ms(5, 6),
+            distance_ms: ms(6, 7),
+            composite_ms: ms(7, 8),
+            frame_ms: ms(0, 8),
         }
     }
 
@@ -226,6 +228,7 @@ impl Renderer {
         PassesRun {
             edges: screen,
             contours: !screen,
+            interior: self.style.lines.any_interior(),
             distance: !distance::steps(self.style.distance_reach(self.extent.height)).is_empty(),
         }
     }
@@ -263,6 +266,26 @@ impl Renderer {
         }
         let bytes = self.ctx.read_image(
             &pass.contours,
+            4,
+            Access::FRAGMENT_READ,
+            vk::ImageLayout::GENERAL,
+        )?;
+        Ok(bytes.chunks_exact(4).map(|t| [t[0], t[1], t[2], t[3]]).collect())
+    }
+
+    /// Reads back the interior-line pass's coverage of the last completed frame, one
+    /// `[u8; 4]` per pixel: suggestive contour, ridge, valley coverage (255 = full, the fade
+    /// with strength applied), 0. Zero everywhere when the style draws no interior line.
+    pub fn read_interior(&self) -> Result<Vec<[u8; 4]>> {
+        let Some(pass) = &self.interior else {
+            return Err(Error::invalid("renderer", "not fully created"));
+        };
+        if !self.passes_run().interior {
+            let e = self.extent;
+            return Ok(vec![[0; 4]; e.width as usize * e.height as usize]);
+        }
+        let bytes = self.ctx.read_image(
+            &pass.coverage,
             4,
             Access::FRAGMENT_READ,
             vk::ImageLayout::GENERAL,

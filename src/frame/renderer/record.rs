@@ -1,4 +1,4 @@
-//! A frame's recording, top to bottom: the uniforms' update, the G-buffer (with the host's depth drawn in first and written back after), stepped shading, edges, contours, the distance field, the composite's classes and the composite, each between its timestamps.
+//! A frame's recording, top to bottom: the uniforms' update, the G-buffer (with the host's depth drawn in first and written back after), stepped shading, edges, contours, the interior lines, the distance field, the composite's classes and the composite, each between its timestamps.
 
 use super::*;
 
@@ -131,6 +131,8 @@ impl Renderer {
             Some(edges),
             Some(distance),
             Some(contours),
+            Some(interior_pass),
+            Some(specks),
             Some(ground),
             Some(composite),
             Some(classes),
@@ -142,6 +144,8 @@ impl Renderer {
             &self.edges,
             &self.distance,
             &self.contours,
+            &self.interior,
+            &self.specks,
             &self.ground,
             &self.composite,
             &self.classes,
@@ -252,9 +256,47 @@ impl Renderer {
         };
         contours.record(device, cmd, lines);
         timestamp(4);
+        let interior_records = self.scene.as_ref().and_then(|s| s.interior.as_ref());
+        let suggestive = self.style.lines.suggestive.enabled;
+        let draw = |over| interior::Lines::Draw { records: interior_records, over, suggestive };
+        let (interior_lines, seeds) = match (run.interior, seeds) {
+            (false, seeds) => (interior::Lines::Off, seeds),
+            (true, Seeds::Flags) => (draw(false), Seeds::Both),
+            (true, seeds) => (draw(true), seeds),
+        };
+        interior_pass.record(device, cmd, interior_lines, &contours.centres);
+        timestamp(5);
+        if let Some(area) = model_area {
+            let lines = specks::Lines {
+                edges: edges.edges(),
+                contours: &contours.contours,
+                interior: &interior_pass.coverage,
+                centres: &contours.centres,
+            };
+            let lines_style = &self.style.lines;
+            let [silhouette, crease, material] = lines_style.scaled_widths(self.extent.height);
+            let scale = self.extent.height as f32 / 1080.0;
+            let interior = lines_style.interior().map(|l| l.width * scale);
+            let sources = specks::Sources {
+                object_lines: run.contours,
+                interior: run.interior,
+                widths: [
+                    silhouette,
+                    crease,
+                    crease,
+                    material,
+                    interior[0],
+                    interior[1],
+                    interior[2],
+                ],
+            };
+            let length = self.style.lines.min_length_px(self.extent.height);
+            specks.record(device, cmd, lines, sources, area, length);
+        }
+        timestamp(6);
         let steps = distance::steps(self.style.distance_reach(self.extent.height));
         distance.record(device, cmd, edges, seeds, &steps);
-        timestamp(5);
+        timestamp(7);
         let range = crate::vk::memory::full_range(vk::ImageAspectFlags::COLOR);
         sync::image_barrier(
             device,
@@ -271,7 +313,7 @@ impl Renderer {
             .host_depth(target.depth.is_some());
         // The composite's classes are part of its time.
         if variant.classified() {
-            classes.record(device, cmd, edges, variant.reach());
+            classes.record(device, cmd, edges, variant.reach(), run.interior);
         }
         let depth = &gbuffer.images.depth;
         let runs = classes.runs();
@@ -296,7 +338,7 @@ impl Renderer {
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             target.layout_after,
         );
-        timestamp(6);
+        timestamp(8);
         self.next_frame += 1;
         Ok(frame_id)
     }

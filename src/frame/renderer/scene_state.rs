@@ -13,6 +13,8 @@ pub(super) struct SceneState {
     pub(super) geometry: Vec<(MeshId, Geometry)>,
     /// The edge records of the meshes drawn, while the style's line method is `Object`.
     pub(super) contours: Option<EdgeRecords>,
+    /// The interior lines' data of the meshes drawn, while the style draws any.
+    pub(super) interior: Option<InteriorRecords>,
 }
 
 /// A mesh's positions, own shading field (normal and curvature), triangle indices and
@@ -73,6 +75,31 @@ pub(super) fn edge_records(
     EdgeRecords::new(ctx, &edges)
 }
 
+/// The interior-line data of `geometry` for `style` on the GPU: none when the style draws no
+/// interior line (or there is nothing to draw). Each mesh's curvature is estimated on its
+/// shading field smoothed as `style` shades ([`crate::scene::smoothing`]; the field is
+/// smoothed again here, as the G-buffer's upload did), meshes in parallel.
+pub(super) fn interior_records(
+    ctx: &Context,
+    geometry: &[(MeshId, Geometry)],
+    style: &Style,
+) -> Result<Option<InteriorRecords>> {
+    if !style.lines.any_interior() {
+        return Ok(None);
+    }
+    let smoothing = style.shading.smoothing;
+    let meshes = crate::scene::smoothing::parallel_map(geometry, |(_, g)| {
+        let field =
+            crate::scene::smoothing::smooth_field(&g.positions, &g.field, &g.indices, smoothing);
+        let normals: Vec<[f32; 3]> = field.iter().map(|f| [f[0], f[1], f[2]]).collect();
+        MeshInterior::new(&g.positions, &normals, &g.indices)
+    });
+    let placed =
+        meshes.iter().zip(geometry).map(|(m, (_, g))| (m, &g.indices[..], &g.instances[..]));
+    let set = InteriorSet::of(placed);
+    InteriorRecords::new(ctx, &set, smoothing)
+}
+
 /// Warns (the `log` crate) of each `[materials."NAME"]` table of `style` that names none of
 /// `materials`: a typo, or a style meant for another model.
 pub(super) fn warn_unknown_materials(style: &Style, materials: &[Material]) {
@@ -129,6 +156,7 @@ pub(super) enum Retired {
     Scene(Box<GpuScene>),
     Mesh(Box<MeshBuffers>),
     Contours(EdgeRecords),
+    Interior(InteriorRecords),
     Buffers(Vec<crate::vk::memory::Buffer>),
 }
 
@@ -139,6 +167,7 @@ impl Retired {
             Retired::Mesh(buffers) => buffers.destroy(ctx),
             Retired::Buffers(buffers) => buffers.into_iter().for_each(|b| ctx.destroy_buffer(b)),
             Retired::Contours(records) => records.destroy(ctx),
+            Retired::Interior(records) => records.destroy(ctx),
         }
     }
 }
@@ -185,6 +214,16 @@ impl Renderer {
             },
             LineMethod::Screen => None,
         };
+        let interior = match interior_records(&self.ctx, &geometry, &self.style) {
+            Ok(records) => records,
+            Err(e) => {
+                if let Some(records) = contours {
+                    records.destroy(&self.ctx);
+                }
+                gpu.destroy(&self.ctx);
+                return Err(e);
+            }
+        };
         self.next_mesh += gpu.draws.len() as u64;
         if let Some(old) = self.scene.take() {
             self.retire_scene(old);
@@ -198,6 +237,7 @@ impl Renderer {
             triangles: scene.triangle_count(),
             geometry,
             contours,
+            interior,
         });
         Ok(())
     }
@@ -227,7 +267,8 @@ impl Renderer {
         scene.refresh();
         let features = scene.gpu.draws.last().map(|d| scene.gpu.features(d));
         let prepared = self.prepare_gbuffer(features.as_slice());
-        if let Err(e) = prepared.and_then(|()| self.refresh_contours()) {
+        let refreshed = prepared.and_then(|()| self.refresh_contours());
+        if let Err(e) = refreshed.and_then(|()| self.refresh_interior()) {
             // Back to the scene as it was: the mesh's buffers go once no frame reads them.
             self.remove_mesh(id)?;
             return Err(e);
@@ -266,7 +307,9 @@ impl Renderer {
         }
         // The mesh is gone whatever happens here; without new records the old ones would
         // still draw its lines, so they go too.
-        self.refresh_contours()
+        let contours = self.refresh_contours();
+        let interior = self.refresh_interior();
+        contours.and(interior)
     }
 
     /// Rebuilds the contour records from the scene's meshes when the line method is `Object`
@@ -288,11 +331,30 @@ impl Renderer {
         Ok(())
     }
 
+    /// Rebuilds the interior lines' data from the scene's meshes when the style draws any
+    /// (and drops it otherwise), retiring the old data. On failure there is none: the frames
+    /// draw no interior lines until the next successful call.
+    pub(super) fn refresh_interior(&mut self) -> Result<()> {
+        let Some(scene) = self.scene.as_mut() else { return Ok(()) };
+        let old = scene.interior.take();
+        let new = interior_records(&self.ctx, &scene.geometry, &self.style);
+        if let Some(old) = old {
+            self.retire(Retired::Interior(old));
+        }
+        if let Some(scene) = self.scene.as_mut() {
+            scene.interior = new?;
+        }
+        Ok(())
+    }
+
     /// Retires everything a replaced scene owns on the GPU.
     pub(super) fn retire_scene(&mut self, old: SceneState) {
         self.retire(Retired::Scene(Box::new(old.gpu)));
         if let Some(records) = old.contours {
             self.retire(Retired::Contours(records));
+        }
+        if let Some(records) = old.interior {
+            self.retire(Retired::Interior(records));
         }
     }
 

@@ -82,6 +82,7 @@ pub(super) fn composite_variant(
     let radius = ink_radius([style.widest_line(extent.height), 0.0, 0.0]);
     let object_lines = style.lines.method == LineMethod::Object;
     Variant::new(view, radius, Layers::of(style), object_lines)
+        .interior(style.lines.any_interior())
         .per_material(per_material)
         .water_radius(water_radius(style, extent.height))
 }
@@ -285,7 +286,18 @@ impl Renderer {
                 self.retire(Retired::Contours(old));
             }
         }
+        // The interior lines' data is the curvature on the shading field smoothed as the style
+        // shades; kept while a style draws none, so that switching back makes nothing.
+        let smoothing = style.shading.smoothing;
+        let stale = self.scene.as_ref().is_some_and(|scene| match &scene.interior {
+            Some(records) => records.smoothing != smoothing,
+            None => !scene.geometry.is_empty(),
+        });
+        let rebuild = style.lines.any_interior() && stale;
         self.style = style;
+        if rebuild {
+            self.refresh_interior()?;
+        }
         Ok(())
     }
 
@@ -298,6 +310,7 @@ impl Renderer {
             Some(e),
             Some(d),
             Some(k),
+            Some(i),
             Some(c),
             Some(silk),
             Some(ground),
@@ -308,6 +321,7 @@ impl Renderer {
             &self.edges,
             &self.distance,
             &self.contours,
+            &self.interior,
             &self.composite,
             &self.silk,
             &self.ground,
@@ -319,6 +333,7 @@ impl Renderer {
                 edges: e,
                 distance: d,
                 contours: k,
+                interior: i,
                 silk: (silk.image.view, silk.sampler),
                 ground,
                 classes,

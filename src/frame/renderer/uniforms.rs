@@ -129,12 +129,18 @@ impl Renderer {
         u.mean_light = inputs.mean_light_color().extend(1.0).to_array();
         let lines = &self.style.lines;
         u.ink = inks(&[lines.silhouette, lines.crease, lines.material], self.extent.height);
+        let scale = self.extent.height as f32 / 1080.0;
+        for (k, line) in lines.interior().iter().enumerate() {
+            let ink = line.ink.map(srgb_to_linear);
+            let width = (line.width * scale).min(crate::style::MAX_LINE_WIDTH_PX);
+            u.interior_ink[k] = [ink[0], ink[1], ink[2], if line.enabled { width } else { 0.0 }];
+            u.interior_params[k] = line.threshold;
+        }
         let edges = self.edge_params(camera);
         u.edge_params =
             [edges.convex_limit, edges.concave_limit, edges.depth_threshold, edges.pixel_angle];
         let paper = self.style.paper_color.map(srgb_to_linear);
         u.paper = [paper[0], paper[1], paper[2], 1.0];
-        let scale = self.extent.height as f32 / 1080.0;
         let water = &self.style.water_line;
         u.water_line = [
             if water.enabled { water.width * scale } else { 0.0 },

@@ -1,0 +1,182 @@
+//! Interior lines (SPEC §5, "Interior lines"): the scene's data for the interior-line pass
+//! ([`crate::passes::interior`]), built on the host when the scene, its meshes or the style's
+//! interior lines change, never per frame.
+//!
+//! Each drawn mesh's curvature is estimated once on its own vertices with the shading field's
+//! smoothed normals ([`crate::scene::curvature`]: the lines follow the form at the model's
+//! scale, not a scan's bumps, while their positions stay on the real surface), then placed at
+//! every instance: positions by the instance's matrix, normals by its normal matrix, the
+//! principal direction by its linear part, made perpendicular to the normal again. The
+//! curvatures are scale-free (times the mesh's own bounding-box diagonal), so a uniform scale
+//! leaves them as they are; a mirror turns the second principal direction (`n × e1`) over, so
+//! the derivative's odd components in it change sign. A non-uniform scale is taken as the
+//! scale-free curvature of the unscaled mesh (an approximation, documented).
+//!
+//! The ridges and valleys, view-independent, are found here per mesh and placed with it; the
+//! suggestive contours are found on the GPU every frame from the placed vertices.
+
+use glam::{DMat4, DVec3, Mat4};
+
+use crate::scene::curvature::{self, Crest, VertexCurvature};
+use crate::vk::shaders::shared::{INTERIOR_RIDGE, INTERIOR_VALLEY};
+
+/// One segment as the interior-line pass draws it (`InteriorSegment` of
+/// `glsl/interior_records.glsl`), 48 bytes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SegmentRecord {
+    /// xyz: one end, world coordinates; w: the line's strength there.
+    pub a: [f32; 4],
+    /// xyz: the other end; w: the strength there.
+    pub b: [f32; 4],
+    /// x: the triangle the segment crosses (an index into [`InteriorSet::triangles`]); y: its
+    /// kind (`INTERIOR_SUGGESTIVE`, `INTERIOR_RIDGE`, `INTERIOR_VALLEY`); z, w: 0.
+    pub info: [u32; 4],
+}
+
+/// One mesh's interior-line data in its own coordinates: the curvature of its vertices and
+/// all its ridges and valleys, whatever their strength (the frame's thresholds choose which
+/// draw, so a style change needs no new data).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MeshInterior {
+    /// Per vertex, the curvature on the smoothed normals.
+    pub curvature: Vec<VertexCurvature>,
+    /// The ridges and valleys, with the kind of each.
+    pub crests: Vec<(curvature::Segment, u32)>,
+}
+
+impl MeshInterior {
+    /// The curvature of a mesh's `positions` with `normals` (the shading field's, smoothed as
+    /// the style shades), and its ridges and valleys.
+    pub fn new(positions: &[[f32; 3]], normals: &[[f32; 3]], indices: &[u32]) -> MeshInterior {
+        let curvature = curvature::curvatures(positions, normals, indices);
+        let mut crests = Vec::new();
+        for (crest, kind) in [(Crest::Ridge, INTERIOR_RIDGE), (Crest::Valley, INTERIOR_VALLEY)] {
+            let found = curvature::crest_segments(positions, &curvature, indices, crest, 0.0);
+            crests.extend(found.into_iter().map(|s| (s, kind)));
+        }
+        MeshInterior { curvature, crests }
+    }
+}
+
+/// The whole scene's interior-line data, placed in the world, as the pass uploads it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct InteriorSet {
+    /// Every placed vertex.
+    pub vertices: Vec<VertexCurvature>,
+    /// Every placed triangle: three indices into `vertices`, and 0.
+    pub triangles: Vec<[u32; 4]>,
+    /// The ridges and valleys, placed.
+    pub crests: Vec<SegmentRecord>,
+}
+
+impl InteriorSet {
+    /// The set of meshes given as (their interior data, triangle indices, instances: none for
+    /// a mesh drawn once where it is).
+    pub fn of<'a>(meshes: impl Iterator<Item = (&'a MeshInterior, &'a [u32], &'a [Mat4])>) -> Self {
+        let mut set = InteriorSet::default();
+        for (mesh, indices, instances) in meshes {
+            let identity = [Mat4::IDENTITY];
+            let placements = if instances.is_empty() { &identity[..] } else { instances };
+            for &t in placements {
+                set.place(mesh, indices, t.as_dmat4());
+            }
+        }
+        set
+    }
+
+    fn place(&mut self, mesh: &MeshInterior, indices: &[u32], world: DMat4) {
+        let base = self.vertices.len() as u32;
+        let first_triangle = self.triangles.len() as u32;
+        let (normal_matrix, mirrored) = crate::scene::normal_matrix(world);
+        let linear = glam::DMat3::from_mat4(world);
+        let n = mesh.curvature.len() as u32;
+        self.vertices.extend(mesh.curvature.iter().map(|v| {
+            let xyz = |c: [f32; 4]| DVec3::new(c[0].into(), c[1].into(), c[2].into());
+            let p = xyz(v.position_kmax);
+            let normal = (normal_matrix * xyz(v.normal_kmin)).normalize_or_zero();
+            let e1 = linear * xyz(v.dir_max);
+            let e1 = (e1 - normal * e1.dot(normal)).normalize_or(normal.any_orthonormal_vector());
+            let position = world.transform_point3(p).as_vec3();
+            let mut dcurv = v.dcurv;
+            if mirrored {
+                dcurv[1] = -dcurv[1];
+                dcurv[3] = -dcurv[3];
+            }
+            let normal = normal.as_vec3();
+            let e1 = e1.as_vec3();
+            VertexCurvature {
+                position_kmax: [position.x, position.y, position.z, v.position_kmax[3]],
+                normal_kmin: [normal.x, normal.y, normal.z, v.normal_kmin[3]],
+                dir_max: [e1.x, e1.y, e1.z, 0.0],
+                dcurv,
+            }
+        }));
+        // Triangles as the curvature module reads them (out-of-range ones skipped there): the
+        // same here, so the crests' triangle indices count the same triangles.
+        let mut kept = Vec::with_capacity(indices.len() / 3);
+        for (k, tri) in indices.chunks_exact(3).enumerate() {
+            if tri.iter().all(|&i| i < n) {
+                let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| i + base);
+                kept.push(k as u32);
+                self.triangles.push(if mirrored { [a, c, b, 0] } else { [a, b, c, 0] });
+            }
+        }
+        let triangle_of = |k: u32| match kept.binary_search(&k) {
+            Ok(i) => first_triangle + i as u32,
+            Err(_) => first_triangle,
+        };
+        self.crests.extend(mesh.crests.iter().map(|(s, kind)| {
+            let end = |p: [f32; 3], strength: f32| {
+                let q = world.transform_point3(glam::Vec3::from(p).as_dvec3()).as_vec3();
+                [q.x, q.y, q.z, strength]
+            };
+            SegmentRecord {
+                a: end(s.a, s.strength[0]),
+                b: end(s.b, s.strength[1]),
+                info: [triangle_of(s.triangle), *kind, 0, 0],
+            }
+        }));
+    }
+
+    /// Whether there is nothing to draw or test.
+    pub fn is_empty(&self) -> bool {
+        self.triangles.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_segment_record_is_48_bytes() {
+        assert_eq!(std::mem::size_of::<SegmentRecord>(), 48);
+    }
+
+    #[test]
+    fn instances_place_vertices_and_mirror_the_odd_derivatives() {
+        let v = VertexCurvature {
+            position_kmax: [1.0, 0.0, 0.0, 2.0],
+            normal_kmin: [1.0, 0.0, 0.0, 1.0],
+            dir_max: [0.0, 1.0, 0.0, 0.0],
+            dcurv: [1.0, 2.0, 3.0, 4.0],
+        };
+        let mesh = MeshInterior { curvature: vec![v; 3], crests: Vec::new() };
+        let indices = [0u32, 1, 2];
+        let instances = [
+            Mat4::from_translation(glam::Vec3::new(0.0, 0.0, 5.0))
+                * Mat4::from_scale(glam::Vec3::splat(2.0)),
+            Mat4::from_scale(glam::Vec3::new(-1.0, 1.0, 1.0)),
+        ];
+        let set = InteriorSet::of(std::iter::once((&mesh, &indices[..], &instances[..])));
+        assert_eq!(set.vertices.len(), 6);
+        assert_eq!(set.triangles, vec![[0, 1, 2, 0], [3, 5, 4, 0]]);
+        let scaled = set.vertices[0];
+        assert_eq!(scaled.position_kmax, [2.0, 0.0, 5.0, 2.0]);
+        assert_eq!(scaled.dcurv, [1.0, 2.0, 3.0, 4.0]);
+        let mirrored = set.vertices[3];
+        assert_eq!(mirrored.normal_kmin, [-1.0, 0.0, 0.0, 1.0]);
+        assert_eq!(mirrored.dcurv, [1.0, -2.0, 3.0, -4.0]);
+    }
+}

@@ -1,0 +1,475 @@
+//! The interior-line pass (SPEC §5, "Interior lines"): the lines a painter draws inside the
+//! form — suggestive contours, ridges and valleys — whatever `lines.method`, after the contour
+//! pass. The ridges and valleys are found at upload ([`crate::gpu::interior`]) and written at
+//! the start of the segments buffer; every frame a compute stage (`glsl/interior_cull.comp`)
+//! finds the suggestive contours of every triangle against the eye and appends them, counting
+//! them into an indirect draw, and the draw stage (`glsl/interior.vert`, `glsl/interior.frag`)
+//! makes each segment a quad of its type's width, visible against the G-buffer's depth (as the
+//! contour pass's lines are: `glsl/line_fragment.glsl`), faded in with its strength.
+//!
+//! It writes its own coverage image (`R8G8B8A8_UNORM`: suggestive contour, ridge, valley; `MAX`
+//! blend), which the composite inks and the composite's classes count as lines, and adds the
+//! centres of its suggestive contours and valleys to the contour pass's centre-line mask (the
+//! distance field's seeds: the wash and the water line follow them; ridges carry ink only).
+//! With the object-space method it draws over the contour pass's centres; with the screen-space
+//! method it clears them first, and the distance field reads both the edge flags and them.
+//!
+//! Without interior lines (the `paper` preset) the pass only moves its image to `GENERAL`.
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use crate::error::{Error, Result};
+use crate::gpu::interior::{InteriorSet, SegmentRecord};
+use crate::gpu::types::{bytes_of, slice_bytes};
+use crate::passes::gbuffer::GBuffer;
+use crate::vk::context::Context;
+use crate::vk::descriptors::{self, Resource};
+use crate::vk::memory::{Buffer, Image, ImageDesc};
+use crate::vk::pipeline;
+use crate::vk::shaders::shared::{CONTOUR_GROUPS_PER_ROW, INTERIOR_GROUP_SIZE};
+use crate::vk::shaders::spirv;
+use crate::vk::sync::{self, Access};
+
+/// The format of the interior lines' coverage.
+pub const INTERIOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+
+const STAGES: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
+    vk::ShaderStageFlags::VERTEX.as_raw()
+        | vk::ShaderStageFlags::FRAGMENT.as_raw()
+        | vk::ShaderStageFlags::COMPUTE.as_raw(),
+);
+
+const CULL_AND_DRAW: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
+    vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
+);
+
+/// Set 0: the frame uniforms and the G-buffer's view depth.
+const BINDINGS: [descriptors::Binding; 2] = [
+    (0, vk::DescriptorType::UNIFORM_BUFFER, STAGES),
+    (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+];
+
+/// Set 1, one per [`InteriorRecords`]: the vertices, the triangles, the segments, the draw.
+const RECORD_BINDINGS: [descriptors::Binding; 4] = [
+    (0, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
+    (1, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
+    (2, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
+    (3, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+];
+
+/// The binding (and index in [`InteriorRecords::buffers`]) of the indirect draw.
+const DRAW: usize = 3;
+
+/// A scene's interior-line data on the GPU: the placed vertices and triangles, the segments
+/// buffer (the ridges and valleys, then room for a suggestive contour a triangle), the indirect
+/// draw and their set. Made when the scene or the style's interior lines change, never per
+/// frame.
+pub struct InteriorRecords {
+    /// By binding: the vertices, the triangles, the segments, the draw.
+    buffers: Vec<Buffer>,
+    set: descriptors::OwnedSet,
+    triangles: u32,
+    crests: u32,
+    /// The shading smoothing the curvature was found on.
+    pub smoothing: f32,
+}
+
+impl InteriorRecords {
+    /// Uploads `set` (its curvature found on the shading field smoothed by `smoothing`) and
+    /// makes the buffers to draw it; `None` without triangles.
+    ///
+    /// Errors: more segments than a `u32` counts, or out of memory.
+    pub fn new(
+        ctx: &Context,
+        set: &InteriorSet,
+        smoothing: f32,
+    ) -> Result<Option<InteriorRecords>> {
+        if set.is_empty() {
+            return Ok(None);
+        }
+        let too_many = || {
+            Error::invalid(
+                "scene",
+                format!("{} triangles for the interior lines", set.triangles.len()),
+            )
+        };
+        let triangles = u32::try_from(set.triangles.len()).map_err(|_| too_many())?;
+        let crests = u32::try_from(set.crests.len()).map_err(|_| too_many())?;
+        // Room for a suggestive contour a triangle.
+        let room = triangles;
+        crests.checked_add(room).ok_or_else(too_many)?;
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let indirect =
+            storage | vk::BufferUsageFlags::INDIRECT_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
+        let mut segments = set.crests.clone();
+        segments.resize(set.crests.len() + room as usize, SegmentRecord::default());
+        let mut buffers = Vec::new();
+        let made = (|| {
+            buffers.push(ctx.upload_buffer(
+                "interior vertices",
+                slice_bytes(&set.vertices),
+                storage,
+            )?);
+            buffers.push(ctx.upload_buffer(
+                "interior triangles",
+                slice_bytes(&set.triangles),
+                storage,
+            )?);
+            buffers.push(ctx.upload_buffer(
+                "interior segments",
+                slice_bytes(&segments),
+                storage,
+            )?);
+            buffers.push(ctx.create_buffer(
+                "interior draw",
+                16,
+                indirect,
+                MemoryLocation::GpuOnly,
+            )?);
+            descriptors::OwnedSet::new(ctx.device(), &RECORD_BINDINGS)
+        })();
+        let descriptor_set = match made {
+            Ok(set) => set,
+            Err(e) => {
+                for buffer in buffers {
+                    ctx.destroy_buffer(buffer);
+                }
+                return Err(e);
+            }
+        };
+        let resources: Vec<_> = buffers
+            .iter()
+            .enumerate()
+            .map(|(binding, b)| (binding as u32, Resource::StorageBuffer(b.raw)))
+            .collect();
+        descriptors::write(ctx.device(), descriptor_set.set, &resources);
+        Ok(Some(InteriorRecords { buffers, set: descriptor_set, triangles, crests, smoothing }))
+    }
+
+    /// The indirect draw.
+    fn draw(&self) -> vk::Buffer {
+        self.buffers[DRAW].raw
+    }
+
+    /// Destroys the buffers and the set. The GPU must be done with them.
+    pub fn destroy(self, ctx: &Context) {
+        self.set.destroy(ctx.device());
+        for buffer in self.buffers {
+            ctx.destroy_buffer(buffer);
+        }
+    }
+}
+
+/// What a frame's interior-line pass does.
+#[derive(Clone, Copy)]
+pub enum Lines<'a> {
+    /// Nothing: the style draws no interior lines.
+    Off,
+    /// Clear the coverage and draw these records' lines (none: an empty coverage); `over` the
+    /// contour pass's centre lines when it drew them (the object-space method), else clearing
+    /// them first.
+    Draw {
+        /// The scene's records.
+        records: Option<&'a InteriorRecords>,
+        /// The contour pass drew its centre lines this frame.
+        over: bool,
+        /// Look for suggestive contours (the style draws them).
+        suggestive: bool,
+    },
+}
+
+/// The interior-line pass.
+pub struct InteriorPass {
+    set: Option<descriptors::OwnedSet>,
+    record_layout: vk::DescriptorSetLayout,
+    layout: vk::PipelineLayout,
+    cull: vk::Pipeline,
+    pipeline: vk::Pipeline,
+    /// The per-pixel coverage by each interior line type, sized to the output.
+    pub coverage: Image,
+}
+
+impl InteriorPass {
+    /// Creates the pass reading `gbuffer`'s depth and the frame uniforms.
+    pub fn new(ctx: &Context, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) -> Result<Self> {
+        ctx.require_format(
+            INTERIOR_FORMAT,
+            vk::FormatFeatureFlags::STORAGE_IMAGE
+                | vk::FormatFeatureFlags::COLOR_ATTACHMENT
+                | vk::FormatFeatureFlags::COLOR_ATTACHMENT_BLEND
+                | vk::FormatFeatureFlags::TRANSFER_SRC,
+            "the interior lines' coverage",
+        )?;
+        let device = ctx.device();
+        let coverage = create_image(ctx, gbuffer.view_depth.desc.extent)?;
+        let mut pass = InteriorPass {
+            set: None,
+            record_layout: vk::DescriptorSetLayout::null(),
+            layout: vk::PipelineLayout::null(),
+            cull: vk::Pipeline::null(),
+            pipeline: vk::Pipeline::null(),
+            coverage,
+        };
+        let built = (|| {
+            let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
+            let set_layout = set.layout;
+            pass.record_layout = descriptors::set_layout(device, &RECORD_BINDINGS)?;
+            let push =
+                vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).size(4);
+            pass.layout =
+                pipeline::pipeline_layout(device, &[set_layout, pass.record_layout], &[push])?;
+            pass.cull =
+                pipeline::compute_pipeline(device, spirv::INTERIOR_CULL_COMP, pass.layout, 0)?;
+            pass.pipeline = create_pipeline(device, pass.layout)?;
+            pass.write_set(device, gbuffer, frame_uniforms);
+            Ok(())
+        })();
+        match built {
+            Ok(()) => Ok(pass),
+            Err(e) => {
+                pass.destroy(ctx);
+                Err(e)
+            }
+        }
+    }
+
+    fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) {
+        let Some(set) = &self.set else { return };
+        descriptors::write(
+            device,
+            set.set,
+            &[
+                (0, Resource::UniformBuffer(frame_uniforms)),
+                (1, Resource::StorageImage(gbuffer.view_depth.view)),
+            ],
+        );
+    }
+
+    /// Replaces the coverage with `coverage` (from [`create_image`], of the new G-buffer's
+    /// size), destroys the old one and reads `gbuffer` from now on. The GPU must be done with
+    /// the old image.
+    pub fn replace_image(
+        &mut self,
+        ctx: &Context,
+        coverage: Image,
+        gbuffer: &GBuffer,
+        frame_uniforms: vk::Buffer,
+    ) {
+        ctx.destroy_image(std::mem::replace(&mut self.coverage, coverage));
+        self.write_set(ctx.device(), gbuffer, frame_uniforms);
+    }
+
+    /// Records the pass. [`Lines::Off`] only moves the coverage to `GENERAL` (no data: nothing
+    /// reads it); [`Lines::Draw`] clears it and, with records, finds and draws the lines,
+    /// adding their centres to `centres` (the contour pass's centre-line mask, which the contour
+    /// pass left in `GENERAL` for compute reads). The frame uniforms' update and the G-buffer's
+    /// writes must be visible to shader reads. Leaves the coverage in `GENERAL` for fragment
+    /// and compute reads (the composite and its classes), and the centres for compute reads.
+    pub fn record(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        lines: Lines<'_>,
+        centres: &Image,
+    ) {
+        let extent = self.coverage.desc.extent;
+        let coverage_readers =
+            Access::FRAGMENT_READ.and(Access::COMPUTE_READ).and(Access::TRANSFER_READ);
+        let centre_readers = Access::COMPUTE_READ.and(Access::TRANSFER_READ);
+        let info = |image: &Image, before: Access, after: Access, from, to| {
+            sync::image_barrier_info(image.raw, image.range(), before, after, from, to)
+        };
+        let (records, over, suggestive) = match lines {
+            Lines::Off => {
+                let general = vk::ImageLayout::GENERAL;
+                let undefined = vk::ImageLayout::UNDEFINED;
+                let barrier =
+                    info(&self.coverage, coverage_readers, coverage_readers, undefined, general);
+                sync::image_barriers(device, cmd, &[barrier]);
+                return;
+            }
+            Lines::Draw { records, over, suggestive } => (records, over, suggestive),
+        };
+        let sets =
+            records.map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.set.set]);
+        if let (Some(records), Some(sets)) = (records, &sets) {
+            self.cull(device, cmd, records, sets, suggestive);
+        }
+        let write = Access::COLOR_ATTACHMENT_WRITE;
+        let attachment = vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL;
+        let general = vk::ImageLayout::GENERAL;
+        let (centres_from, centres_load) = match over {
+            true => (general, vk::AttachmentLoadOp::LOAD),
+            false => (vk::ImageLayout::UNDEFINED, vk::AttachmentLoadOp::CLEAR),
+        };
+        let centres_write = if over { Access::COLOR_ATTACHMENT } else { write };
+        sync::image_barriers(
+            device,
+            cmd,
+            &[
+                info(
+                    &self.coverage,
+                    coverage_readers,
+                    write,
+                    vk::ImageLayout::UNDEFINED,
+                    attachment,
+                ),
+                info(centres, centre_readers, centres_write, centres_from, attachment),
+            ],
+        );
+        let attachment_info = |image: &Image, load: vk::AttachmentLoadOp| {
+            vk::RenderingAttachmentInfo::default()
+                .image_view(image.view)
+                .image_layout(attachment)
+                .load_op(load)
+                .store_op(vk::AttachmentStoreOp::STORE)
+                .clear_value(vk::ClearValue::default())
+        };
+        let attachments = [
+            attachment_info(&self.coverage, vk::AttachmentLoadOp::CLEAR),
+            attachment_info(centres, centres_load),
+        ];
+        let rendering = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .layer_count(1)
+            .color_attachments(&attachments);
+        // SAFETY: a command buffer in the recording state; the handles are this pass's and the
+        // records', which outlive the frame.
+        unsafe {
+            device.cmd_begin_rendering(cmd, &rendering);
+            if let (Some(records), Some(sets)) = (records, sets) {
+                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
+                pipeline::set_viewport(device, cmd, extent);
+                device.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    self.layout,
+                    0,
+                    &sets,
+                    &[],
+                );
+                device.cmd_draw_indirect(cmd, records.draw(), 0, 1, 0);
+            }
+            device.cmd_end_rendering(cmd);
+        }
+        sync::image_barriers(
+            device,
+            cmd,
+            &[
+                info(&self.coverage, write, coverage_readers, attachment, general),
+                info(centres, centres_write, centre_readers, attachment, general),
+            ],
+        );
+    }
+
+    /// Records the per-frame stage: resets the indirect draw to the ridges and valleys and
+    /// appends the frame's suggestive contours.
+    fn cull(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        records: &InteriorRecords,
+        sets: &[vk::DescriptorSet; 2],
+        suggestive: bool,
+    ) {
+        // The previous frame's cull, draw and vertex reads are done before this frame's reset
+        // and cull overwrite the draw and the segments.
+        let readers = Access {
+            stage: vk::PipelineStageFlags2::DRAW_INDIRECT
+                | vk::PipelineStageFlags2::VERTEX_SHADER
+                | vk::PipelineStageFlags2::COMPUTE_SHADER,
+            access: vk::AccessFlags2::INDIRECT_COMMAND_READ
+                | vk::AccessFlags2::SHADER_STORAGE_READ
+                | vk::AccessFlags2::SHADER_STORAGE_WRITE,
+        };
+        let cull = Access {
+            stage: vk::PipelineStageFlags2::COMPUTE_SHADER,
+            access: vk::AccessFlags2::SHADER_STORAGE_READ | vk::AccessFlags2::SHADER_STORAGE_WRITE,
+        };
+        let groups = records.triangles.div_ceil(INTERIOR_GROUP_SIZE);
+        let (x, y) = (groups.min(CONTOUR_GROUPS_PER_ROW), groups.div_ceil(CONTOUR_GROUPS_PER_ROW));
+        let draw = vk::DrawIndirectCommand {
+            vertex_count: 6,
+            instance_count: records.crests,
+            first_vertex: 0,
+            first_instance: 0,
+        };
+        // SAFETY: a command buffer in the recording state; the handles are this pass's and the
+        // records', which outlive the frame (the renderer retires them, never destroys them
+        // under a pending frame).
+        unsafe {
+            sync::memory_barrier(device, cmd, readers, Access::TRANSFER_WRITE);
+            device.cmd_update_buffer(cmd, records.draw(), 0, bytes_of(&draw));
+            if !suggestive {
+                sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, readers);
+                return;
+            }
+            sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, cull);
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                self.layout,
+                0,
+                sets,
+                &[],
+            );
+            let push = records.triangles;
+            device.cmd_push_constants(
+                cmd,
+                self.layout,
+                vk::ShaderStageFlags::COMPUTE,
+                0,
+                bytes_of(&push),
+            );
+            device.cmd_dispatch(cmd, x, y, 1);
+            sync::memory_barrier(device, cmd, cull, readers);
+        }
+    }
+
+    /// Destroys everything the pass created. The GPU must be done with it.
+    pub fn destroy(self, ctx: &Context) {
+        let device = ctx.device();
+        // SAFETY: created by this pass; null handles are ignored.
+        unsafe {
+            device.destroy_pipeline(self.cull, None);
+            device.destroy_pipeline(self.pipeline, None);
+            device.destroy_pipeline_layout(self.layout, None);
+            device.destroy_descriptor_set_layout(self.record_layout, None);
+        }
+        if let Some(set) = &self.set {
+            set.destroy(device);
+        }
+        ctx.destroy_image(self.coverage);
+    }
+}
+
+/// Creates the coverage image for outputs of `extent`.
+pub fn create_image(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
+    let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
+        | vk::ImageUsageFlags::STORAGE
+        | vk::ImageUsageFlags::TRANSFER_SRC;
+    ctx.create_image("interior lines", ImageDesc::new_2d(INTERIOR_FORMAT, extent).usage(usage))
+}
+
+fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<vk::Pipeline> {
+    pipeline::graphics_pipeline(
+        device,
+        &pipeline::GraphicsDesc {
+            vertex: spirv::INTERIOR_VERT,
+            fragment: spirv::INTERIOR_FRAG,
+            fragment_specialization: None,
+            vertex_bindings: &[],
+            vertex_attributes: &[],
+            color_formats: &[INTERIOR_FORMAT, crate::passes::contours::CENTRES_FORMAT],
+            depth: None,
+            write_color: true,
+            blend_max: true,
+            blend_over: false,
+            layout,
+            dynamic_front_face: false,
+            dynamic_cull_mode: false,
+        },
+    )
+}

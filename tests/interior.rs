@@ -1,0 +1,385 @@
+//! Interior lines and the speck filter (SPEC §5, "Interior lines"): the GPU's suggestive
+//! contours against the CPU's (`gongbi::scene::curvature`, the formulas the kernel mirrors) on
+//! the GPU's own depth, the ridges of a crest ring where the CPU finds them, a noisy mesh drawing
+//! the interior lines of its smooth twin, strokes under `lines.min_length` not drawn, and the
+//! paper preset drawing none.
+
+mod common;
+
+use glam::{Vec3, Vec4Swizzles};
+use gongbi::geometry::IndexedMesh;
+use gongbi::scene::curvature::{self, Crest, Eye, Segment};
+use gongbi::scene::{Lights, Material, Mesh};
+use gongbi::style::LineMethod;
+use gongbi::{shapes, Camera, Renderer, Style};
+
+const W: u32 = 320;
+const H: u32 = 320;
+
+/// A unit sphere (poles on ±y) with a smooth bump around +y, `r = 1 + 0.4 exp(−θ²/0.3²)`,
+/// and `noise` times the seeded small bumps of tests/washes.rs (a scan's noise), its normals
+/// made by the loader.
+fn bumped_sphere(noise: f32) -> Mesh {
+    let smooth = shapes::uv_sphere(Vec3::ZERO, 1.0, 160, 80);
+    let mut state = 0x2545_f491_u64;
+    let mut next = || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 33) as f32) / (1u64 << 31) as f32
+    };
+    let bumps: Vec<(Vec3, f32)> = (0..400)
+        .map(|_| {
+            let z = next() * 2.0 - 1.0;
+            let phi = next() * std::f32::consts::TAU;
+            let r = (1.0 - z * z).sqrt();
+            (Vec3::new(r * phi.cos(), r * phi.sin(), z), next() * 2.0 - 1.0)
+        })
+        .collect();
+    let positions: Vec<Vec3> = smooth
+        .positions
+        .iter()
+        .map(|&p| {
+            let d = p.normalize();
+            let theta = d.y.clamp(-1.0, 1.0).acos();
+            let bump = 0.4 * (-(theta * theta) / (0.3 * 0.3)).exp();
+            let small: f32 =
+                bumps.iter().map(|&(c, sign)| sign * (-(1.0 - d.dot(c)) / 0.0012).exp()).sum();
+            d * (1.0 + bump + noise * small)
+        })
+        .collect();
+    let triangles: Vec<[u32; 3]> = smooth.triangles.iter().map(|t| t.map(|c| c.position)).collect();
+    shapes::mesh("bumped sphere", &IndexedMesh::from_triangles(positions, &triangles), 0).unwrap()
+}
+
+/// A disc of radius 2 in the xz plane (a polar grid) lifted into a ring-shaped crest,
+/// `y = 0.25 exp(−(ρ − 1)² / 0.3²)`.
+fn crest_ring() -> Mesh {
+    let (rings, around) = (90u32, 240u32);
+    let mut positions = vec![Vec3::new(0.0, 0.25 * (-1.0f32 / 0.09).exp(), 0.0)];
+    for i in 1..=rings {
+        let rho = 2.0 * i as f32 / rings as f32;
+        let y = 0.25 * (-(rho - 1.0) * (rho - 1.0) / 0.09).exp();
+        for j in 0..around {
+            let a = j as f32 / around as f32 * std::f32::consts::TAU;
+            positions.push(Vec3::new(rho * a.cos(), y, -rho * a.sin()));
+        }
+    }
+    let at = |i: u32, j: u32| if i == 0 { 0 } else { 1 + (i - 1) * around + j % around };
+    let mut triangles = Vec::new();
+    for j in 0..around {
+        triangles.push([at(0, 0), at(1, j), at(1, j + 1)]);
+    }
+    for i in 1..rings {
+        for j in 0..around {
+            triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+            triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+        }
+    }
+    shapes::mesh("crest ring", &IndexedMesh::from_triangles(positions, &triangles), 0).unwrap()
+}
+
+/// The gongbi preset with only the interior line types in `on` drawn (0 suggestive, 1 ridge,
+/// 2 valley), no speck filter.
+fn interior_only(on: &[usize]) -> Style {
+    let mut style = Style::gongbi();
+    style.lines.silhouette.enabled = false;
+    style.lines.crease.enabled = false;
+    style.lines.material.enabled = false;
+    style.lines.min_length = 0.0;
+    for (k, line) in [&mut style.lines.suggestive, &mut style.lines.ridge, &mut style.lines.valley]
+        .into_iter()
+        .enumerate()
+    {
+        line.enabled = on.contains(&k);
+    }
+    style
+}
+
+/// The renderer's curvature of `mesh` for `style`: on its shading field smoothed as the style
+/// shades (what the renderer uploads).
+fn cpu_curvature(mesh: &Mesh, style: &Style) -> (Vec<curvature::VertexCurvature>, Vec<u32>) {
+    let field = gongbi::smoothing::smooth_shading(mesh, style.shading.smoothing);
+    let positions: Vec<[f32; 3]> = mesh.vertices.iter().map(|v| v.position).collect();
+    let normals: Vec<[f32; 3]> = field.iter().map(|f| [f[0], f[1], f[2]]).collect();
+    (curvature::curvatures(&positions, &normals, &mesh.indices), mesh.indices.clone())
+}
+
+/// Renders `mesh` from `camera` with `style` and reads back the interior coverage and the
+/// G-buffer's linear depth.
+fn render(mesh: &Mesh, style: Style, camera: &Camera) -> (Vec<[u8; 4]>, Vec<f32>) {
+    let ctx = common::context();
+    let scene = common::one_mesh_scene(mesh.clone(), Material::default(), Lights::default());
+    let mut renderer: Renderer = common::renderer(&ctx, &scene, W, H, style);
+    renderer.render(camera).unwrap();
+    let coverage = renderer.read_interior().unwrap();
+    let depth = renderer.read_gbuffer().unwrap().surface.iter().map(|s| s[0]).collect();
+    drop(renderer);
+    common::assert_silent(&ctx.validation());
+    (coverage, depth)
+}
+
+/// A point of the world on the frame: its pixel (x, y, with y down) and its view depth.
+fn project(camera: &Camera, p: Vec3) -> Option<(f32, f32, f32)> {
+    let view = camera.view().transform_point3(p);
+    let clip = camera.proj(W as f32 / H as f32) * view.extend(1.0);
+    if clip.w <= 0.0 {
+        return None;
+    }
+    let ndc = clip.xy() / clip.w;
+    Some(((ndc.x * 0.5 + 0.5) * W as f32, (ndc.y * 0.5 + 0.5) * H as f32, -view.z))
+}
+
+/// Points every half pixel or so along each segment, with the segment's smaller strength.
+fn samples(segments: &[Segment], camera: &Camera) -> Vec<(f32, f32, f32, f32)> {
+    let mut out = Vec::new();
+    for s in segments {
+        let (a, b) = (Vec3::from(s.a), Vec3::from(s.b));
+        let (Some(pa), Some(pb)) = (project(camera, a), project(camera, b)) else { continue };
+        let n = ((pa.0 - pb.0).hypot(pa.1 - pb.1) * 2.0).ceil().max(1.0) as usize;
+        for k in 0..=n {
+            if let Some((x, y, z)) = project(camera, a.lerp(b, k as f32 / n as f32)) {
+                out.push((x, y, z, s.strength[0].min(s.strength[1])));
+            }
+        }
+    }
+    out
+}
+
+/// Precision and recall of the GPU's coverage in `channel` against the CPU's segments: the
+/// share of covered pixels within `reach` px of a CPU sample, and the share of the visible
+/// samples at full ink (strength at least twice `threshold`) with a covered pixel within 1 px.
+fn agreement(
+    coverage: &[[u8; 4]],
+    depth: &[f32],
+    channel: usize,
+    cpu: &[(f32, f32, f32, f32)],
+    threshold: f32,
+    reach: f32,
+) -> (f64, f64, usize, usize) {
+    let covered = |x: i32, y: i32| {
+        (0..W as i32).contains(&x)
+            && (0..H as i32).contains(&y)
+            && coverage[(y as u32 * W + x as u32) as usize][channel] > 0
+    };
+    let mut near = vec![false; (W * H) as usize];
+    let r = reach.ceil() as i32;
+    for &(x, y, _, _) in cpu {
+        for dy in -r..=r {
+            for dx in -r..=r {
+                let (px, py) = (x.floor() as i32 + dx, y.floor() as i32 + dy);
+                let centre = (px as f32 + 0.5 - x).hypot(py as f32 + 0.5 - y);
+                if centre <= reach && (0..W as i32).contains(&px) && (0..H as i32).contains(&py) {
+                    near[(py as u32 * W + px as u32) as usize] = true;
+                }
+            }
+        }
+    }
+    let gpu: Vec<usize> = (0..(W * H) as usize).filter(|&i| coverage[i][channel] > 0).collect();
+    let precise = gpu.iter().filter(|&&i| near[i]).count();
+    let mut strong = 0;
+    let mut found = 0;
+    for &(x, y, z, strength) in cpu {
+        let (px, py) = (x.floor() as i32, y.floor() as i32);
+        if strength < 2.0 * threshold
+            || !(0..W as i32).contains(&px)
+            || !(0..H as i32).contains(&py)
+        {
+            continue;
+        }
+        let d = depth[(py as u32 * W + px as u32) as usize];
+        if !(d > 0.0 && (d - z).abs() <= 0.01 * z) {
+            continue; // hidden, or off the model
+        }
+        strong += 1;
+        found += (-1..=1).any(|dy| (-1..=1).any(|dx| covered(px + dx, py + dy))) as usize;
+    }
+    let precision = precise as f64 / gpu.len().max(1) as f64;
+    let recall = found as f64 / strong.max(1) as f64;
+    (precision, recall, gpu.len(), strong)
+}
+
+fn side_camera() -> Camera {
+    Camera { eye: Vec3::new(3.4, 0.9, 1.6), ..common::front_camera(3.8, 40.0) }
+}
+
+#[test]
+fn suggestive_contours_are_where_the_cpu_finds_them() {
+    // The bump's flank, seen from the side, has suggestive contours (where it turns from the
+    // eye); the GPU's lie on the CPU's and the CPU's strong ones are all drawn where seen.
+    let mesh = bumped_sphere(0.0);
+    let style = interior_only(&[0]);
+    let camera = side_camera();
+    let threshold = style.lines.suggestive.threshold;
+    let (curv, indices) = cpu_curvature(&mesh, &style);
+    let cpu =
+        curvature::suggestive_segments(&curv, &indices, Eye::Point(camera.eye.into()), threshold);
+    let (coverage, depth) = render(&mesh, style, &camera);
+    let cpu = samples(&cpu, &camera);
+    let (precision, recall, gpu, strong) = agreement(&coverage, &depth, 0, &cpu, threshold, 2.0);
+    eprintln!("suggestive: {gpu} px, {strong} strong samples: precision {precision:.3}, recall {recall:.3}");
+    assert!(gpu > 60 && strong > 100, "too little to compare: {gpu} px, {strong} samples");
+    assert!(precision >= 0.98, "precision {precision:.3}");
+    assert!(recall >= 0.95, "recall {recall:.3}");
+    // No other type is drawn.
+    assert!(coverage.iter().all(|c| c[1] == 0 && c[2] == 0));
+}
+
+#[test]
+fn a_crest_ring_has_its_ridge_on_the_ring() {
+    // The ring's crest is a ridge at ρ = 1 (by symmetry k_max is largest there): the GPU draws
+    // the CPU's ridge segments, and those lie on the ring.
+    let mesh = crest_ring();
+    let mut style = interior_only(&[1]);
+    // The ring's crest at the preset's smoothing is k·D ≈ 18: a threshold it passes at twice.
+    style.lines.ridge.threshold = 6.0;
+    let camera = Camera { eye: Vec3::new(0.0, 3.2, 2.6), ..common::front_camera(4.0, 45.0) };
+    let threshold = style.lines.ridge.threshold;
+    let (curv, indices) = cpu_curvature(&mesh, &style);
+    let positions: Vec<[f32; 3]> = mesh.vertices.iter().map(|v| v.position).collect();
+    let ridges = curvature::crest_segments(&positions, &curv, &indices, Crest::Ridge, threshold);
+    assert!(!ridges.is_empty());
+    for s in &ridges {
+        for p in [s.a, s.b] {
+            let rho = (p[0] * p[0] + p[2] * p[2]).sqrt();
+            assert!((rho - 1.0).abs() < 0.05, "a ridge at ρ = {rho}");
+        }
+    }
+    let (coverage, depth) = render(&mesh, style, &camera);
+    let cpu = samples(&ridges, &camera);
+    let (precision, recall, gpu, strong) = agreement(&coverage, &depth, 1, &cpu, threshold, 2.0);
+    eprintln!(
+        "ridge: {gpu} px, {strong} strong samples: precision {precision:.3}, recall {recall:.3}"
+    );
+    assert!(gpu > 100 && strong > 100, "too little to compare: {gpu} px, {strong} samples");
+    assert!(precision >= 0.98, "precision {precision:.3}");
+    assert!(recall >= 0.95, "recall {recall:.3}");
+}
+
+/// Of the pixels covered in `a`'s interior lines, the share with one covered in `b` within
+/// `reach` px.
+fn covered_near(a: &[[u8; 4]], b: &[[u8; 4]], reach: i32) -> (f64, usize) {
+    let on = |c: &[u8; 4]| c[0] > 0 || c[1] > 0 || c[2] > 0;
+    let mut total = 0;
+    let mut near = 0;
+    for y in 0..H as i32 {
+        for x in 0..W as i32 {
+            if !on(&a[(y as u32 * W + x as u32) as usize]) {
+                continue;
+            }
+            total += 1;
+            near += (-reach..=reach).any(|dy| {
+                (-reach..=reach).any(|dx| {
+                    let (qx, qy) = (x + dx, y + dy);
+                    (0..W as i32).contains(&qx)
+                        && (0..H as i32).contains(&qy)
+                        && on(&b[(qy as u32 * W + qx as u32) as usize])
+                })
+            }) as usize;
+        }
+    }
+    (near as f64 / total.max(1) as f64, total)
+}
+
+#[test]
+fn a_noisy_sphere_draws_the_interior_lines_of_its_smooth_twin() {
+    // The scan's noise (tests/washes.rs's bumps) on the bumped sphere: found on the smoothed
+    // field, its interior lines are the smooth twin's (at least 80 % of each within 3 px of
+    // the other's); found on the mesh's own normals they are many more, all over the surface.
+    let camera = side_camera();
+    let style = interior_only(&[0, 1, 2]);
+    let (smooth, _) = render(&bumped_sphere(0.0), style.clone(), &camera);
+    let (noisy, _) = render(&bumped_sphere(0.02), style.clone(), &camera);
+    let raw_style = Style { shading: gongbi::style::Shading { smoothing: 0.0 }, ..style };
+    let (raw, _) = render(&bumped_sphere(0.02), raw_style, &camera);
+    let (noisy_near, noisy_px) = covered_near(&noisy, &smooth, 3);
+    let (smooth_near, smooth_px) = covered_near(&smooth, &noisy, 3);
+    let (_, raw_px) = covered_near(&raw, &smooth, 3);
+    eprintln!(
+        "smooth {smooth_px} px, noisy {noisy_px} px ({noisy_near:.3} near the smooth's, \
+         {smooth_near:.3} of the smooth's near them), unsmoothed {raw_px} px"
+    );
+    assert!(smooth_px > 50, "the smooth twin draws {smooth_px} px");
+    assert!(noisy_near >= 0.8, "{noisy_near:.3} of the noisy lines near the smooth's");
+    assert!(smooth_near >= 0.8, "{smooth_near:.3} of the smooth lines near the noisy's");
+    assert!(raw_px >= 2 * smooth_px, "unsmoothed {raw_px} px against {smooth_px}");
+}
+
+/// A big sphere and, beside it, a tiny one: its outline a few pixels around, a speck.
+fn sphere_and_speck() -> gongbi::Scene {
+    let big = shapes::uv_sphere(Vec3::new(-0.3, 0.0, 0.0), 0.8, 64, 32);
+    let speck = shapes::uv_sphere(Vec3::new(0.85, 0.6, 0.0), 0.02, 12, 6);
+    gongbi::Scene {
+        meshes: vec![
+            shapes::mesh("big", &big, 0).unwrap(),
+            shapes::mesh("speck", &speck, 0).unwrap(),
+        ],
+        materials: vec![Material::default()],
+        textures: Vec::new(),
+        lights: Lights::default(),
+    }
+}
+
+#[test]
+fn strokes_under_the_minimum_length_are_not_drawn() {
+    // The tiny sphere's outline is a loop about 16 px around at 320 px (a speck); the big
+    // sphere's is hundreds. With min_length 64 px at 1080 p (19 px here: the loop has fewer
+    // pixels than that) the speck's ink goes and the big outline stays, in both line methods.
+    let ctx = common::context();
+    let scene = sphere_and_speck();
+    let camera = common::front_camera(3.0, 45.0);
+    let speck_centre = project(&camera, Vec3::new(0.85, 0.6, 0.0)).unwrap();
+    let in_speck = |i: usize| {
+        let (x, y) = ((i as u32 % W) as f32 + 0.5, (i as u32 / W) as f32 + 0.5);
+        (x - speck_centre.0).hypot(y - speck_centre.1) < 6.0
+    };
+    for method in [LineMethod::Screen, LineMethod::Object] {
+        let ink = |min_length: f32| {
+            let mut style = Style::gongbi();
+            style.lines.method = method;
+            style.lines.min_length = min_length;
+            let mut renderer = common::renderer(&ctx, &scene, W, H, style);
+            renderer.render(&camera).unwrap();
+            let lines: Vec<bool> = match method {
+                LineMethod::Screen => {
+                    renderer.read_edges().unwrap().iter().map(|f| f & 7 != 0).collect()
+                }
+                LineMethod::Object => renderer
+                    .read_contours()
+                    .unwrap()
+                    .iter()
+                    .map(|c| c.iter().any(|&v| v > 0))
+                    .collect(),
+            };
+            let speck = (0..lines.len()).filter(|&i| lines[i] && in_speck(i)).count();
+            let rest = (0..lines.len()).filter(|&i| lines[i] && !in_speck(i)).count();
+            (speck, rest)
+        };
+        let (speck_kept, rest_kept) = ink(0.0);
+        let (speck_cut, rest_cut) = ink(64.0);
+        eprintln!(
+            "{method:?}: without the filter {speck_kept} speck px, {rest_kept} others; with it \
+             {speck_cut} and {rest_cut}"
+        );
+        assert!(speck_kept > 0, "{method:?}: the speck has no ink to take off");
+        assert_eq!(speck_cut, 0, "{method:?}: the speck's ink stays");
+        assert!(rest_cut * 100 >= rest_kept * 98, "{method:?}: {rest_cut} of {rest_kept} kept");
+    }
+    common::assert_silent(&ctx.validation());
+}
+
+#[test]
+fn the_paper_preset_draws_no_interior_line_and_runs_neither_pass() {
+    let ctx = common::context();
+    let scene = common::one_mesh_scene(bumped_sphere(0.0), Material::default(), Lights::default());
+    let mut renderer = common::renderer(&ctx, &scene, W, H, Style::paper());
+    renderer.render(&side_camera()).unwrap();
+    assert!(!renderer.passes_run().interior);
+    assert!(renderer.read_interior().unwrap().iter().all(|c| *c == [0; 4]));
+    // Switched on in a style, the same renderer draws them.
+    let mut style = Style::paper();
+    style.lines.suggestive.enabled = true;
+    renderer.set_style(style).unwrap();
+    renderer.render(&side_camera()).unwrap();
+    assert!(renderer.read_interior().unwrap().iter().any(|c| c[0] > 0));
+    drop(renderer);
+    common::assert_silent(&ctx.validation());
+}
