@@ -17,7 +17,7 @@
 
 use glam::{DMat4, DVec3, Mat4};
 
-use crate::scene::curvature::{self, Crest, VertexCurvature};
+use crate::scene::curvature::{self, Crest, Segment, VertexCurvature};
 use crate::vk::shaders::shared::{INTERIOR_RIDGE, INTERIOR_VALLEY};
 
 /// One segment as the interior-line pass draws it (`InteriorSegment` of
@@ -47,15 +47,87 @@ pub struct MeshInterior {
 
 impl MeshInterior {
     /// The curvature of a mesh's `positions` with `normals` (the shading field's, smoothed as
-    /// the style shades), and its ridges and valleys.
+    /// the style shades), and its ridges and valleys, each segment with the strength of its
+    /// whole line ([`chain_strengths`]).
     pub fn new(positions: &[[f32; 3]], normals: &[[f32; 3]], indices: &[u32]) -> MeshInterior {
         let curvature = curvature::curvatures(positions, normals, indices);
         let mut crests = Vec::new();
         for (crest, kind) in [(Crest::Ridge, INTERIOR_RIDGE), (Crest::Valley, INTERIOR_VALLEY)] {
-            let found = curvature::crest_segments(positions, &curvature, indices, crest, 0.0);
+            let mut found = curvature::crest_segments(positions, &curvature, indices, crest, 0.0);
+            chain_strengths(positions, indices, &mut found);
             crests.extend(found.into_iter().map(|s| (s, kind)));
         }
         MeshInterior { curvature, crests }
+    }
+}
+
+/// Gives each segment of a ridge or valley the strength of the line it belongs to: the segments
+/// that meet on a triangle edge (the same welded edge, whatever render vertices it has) are
+/// one line, whose strength is its strongest segment's. A crest whose curvature wavers about
+/// the threshold along its length is then drawn whole, or not at all, instead of as dashes
+/// (hysteresis, as an edge detector links its edges), and its ink is even along it.
+pub fn chain_strengths(positions: &[[f32; 3]], indices: &[u32], segments: &mut [Segment]) {
+    // Welded positions: a uv seam's two vertices are one.
+    let mut welded: crate::scene::geometry::FxMap<[u32; 3], u32> = Default::default();
+    let ids: Vec<u32> = positions
+        .iter()
+        .map(|p| {
+            let key = p.map(|c| (c + 0.0).to_bits());
+            let next = welded.len() as u32;
+            *welded.entry(key).or_insert(next)
+        })
+        .collect();
+    // The edge of its triangle an end lies on (the nearest), as a welded pair.
+    let edge_of = |triangle: u32, p: [f32; 3]| -> Option<(u32, u32)> {
+        let t = indices.get(triangle as usize * 3..triangle as usize * 3 + 3)?;
+        let corner = |k: usize| -> Option<glam::Vec3> {
+            positions.get(t[k] as usize).map(|&c| glam::Vec3::from(c))
+        };
+        let p = glam::Vec3::from(p);
+        let mut best = (f32::INFINITY, None);
+        for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+            let (a, b) = (corner(i)?, corner(j)?);
+            let ab = b - a;
+            let s = ((p - a).dot(ab) / ab.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
+            let d = (a + ab * s - p).length_squared();
+            let (u, v) = (ids[t[i] as usize], ids[t[j] as usize]);
+            if d < best.0 {
+                best = (d, Some((u.min(v), u.max(v))));
+            }
+        }
+        // An end inside the triangle (rtsc's centroid) lies on no edge.
+        let size = (corner(1)? - corner(0)?).length_squared();
+        if best.0 > 1e-6 * size {
+            return None;
+        }
+        best.1
+    };
+    let mut parent: Vec<usize> = (0..segments.len()).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let mut first_on: crate::scene::geometry::FxMap<(u32, u32), usize> = Default::default();
+    for (k, s) in segments.iter().enumerate() {
+        for end in [s.a, s.b] {
+            if let Some(edge) = edge_of(s.triangle, end) {
+                let other = *first_on.entry(edge).or_insert(k);
+                let (a, b) = (root(&mut parent, k), root(&mut parent, other));
+                parent[a] = b;
+            }
+        }
+    }
+    let mut strongest = vec![f32::MIN; segments.len()];
+    for (k, s) in segments.iter().enumerate() {
+        let r = root(&mut parent, k);
+        strongest[r] = strongest[r].max(s.strength[0].max(s.strength[1]));
+    }
+    for (k, s) in segments.iter_mut().enumerate() {
+        let r = root(&mut parent, k);
+        s.strength = [strongest[r]; 2];
     }
 }
 
@@ -148,6 +220,34 @@ impl InteriorSet {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn segments_meeting_on_an_edge_take_their_line_s_strength() {
+        // A quad (two triangles sharing the edge 0–2, its vertices split in two as at a uv
+        // seam) and a triangle apart; a segment on each quad triangle meets on the shared edge.
+        let positions = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0], // 0 again
+            [1.0, 1.0, 0.0], // 2 again
+            [5.0, 0.0, 0.0],
+            [6.0, 0.0, 0.0],
+            [5.0, 1.0, 0.0],
+        ];
+        let indices = [0, 1, 2, 4, 5, 3, 6, 7, 8];
+        let mid = |a: [f32; 3], b: [f32; 3]| [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.0];
+        let p = positions;
+        let segment = |a, b, strength, triangle| Segment { a, b, strength, triangle };
+        let mut segments = [
+            segment(mid(p[0], p[1]), mid(p[2], p[0]), [1.0, 2.0], 0),
+            segment(mid(p[0], p[2]), mid(p[2], p[3]), [5.0, 3.0], 1),
+            segment(mid(p[6], p[7]), mid(p[7], p[8]), [7.0, 7.0], 2),
+        ];
+        chain_strengths(&positions, &indices, &mut segments);
+        assert_eq!(segments.map(|s| s.strength), [[5.0; 2], [5.0; 2], [7.0; 2]]);
+    }
 
     #[test]
     fn a_segment_record_is_48_bytes() {

@@ -129,7 +129,7 @@ impl Style {
                 // only the form's strong folds and turns draw (assets/styles/gongbi.toml).
                 suggestive: InteriorLine { enabled: true, width: 1.5, ink, threshold: 8.0 },
                 ridge: InteriorLine { enabled: true, width: 1.3, ink, threshold: 20.0 },
-                valley: InteriorLine { enabled: true, width: 1.5, ink, threshold: 16.0 },
+                valley: InteriorLine { enabled: true, width: 1.5, ink, threshold: 20.0 },
                 convex_crease_deg: 120.0,
                 // A painter draws strokes, not ticks: the bunny's ear ticks are under 20 px.
                 min_length: 24.0,
