@@ -1,14 +1,21 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// The interior-line pass's per-frame stage: the suggestive contours of every triangle (SPEC §5,
-// "Interior lines"; DeCarlo et al. 2003, 2004), as src/scene/curvature.rs's
-// suggestive_segments finds them: where the radial curvature κ_r crosses zero on a triangle
-// seen from the front, with its derivative along the view (over n·v) above the threshold at
-// one end at least, appended after the upload's ridges and valleys and counted into the
-// indirect draw.
+// The interior-line pass's per-frame stage, in two kinds of dispatch (the specialization
+// constant MODE): INTERIOR_RADIAL, one invocation per vertex, writes the vertex's view-dependent
+// values (curvature::radial) once; INTERIOR_SEGMENTS, one invocation per triangle and per ridge
+// or valley segment of the upload, appends what the frame draws to the segments and counts it
+// into the indirect draw:
+// - the suggestive contours of every triangle (SPEC §5, "Interior lines"; DeCarlo et al. 2003,
+//   2004), as src/scene/curvature.rs's suggestive_segments finds them: where the radial
+//   curvature κ_r crosses zero on a triangle seen from the front, with its derivative along
+//   the view (over n·v) above the threshold at one end at least;
+// - the ridges and valleys of a type the style draws, at least as strong as its threshold at
+//   one end, on a triangle that faces the eye (a line on a back face is hidden; most of a
+//   scan's weak crests never reach the draw).
 #include "shared.h"
 
 layout(local_size_x = INTERIOR_GROUP_SIZE) in;
+layout(constant_id = 0) const uint MODE = INTERIOR_SEGMENTS;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 
@@ -21,7 +28,33 @@ layout(set = 1, binding = 3, std430) buffer Draw {
     uint first_instance;
 } draw;
 
-layout(push_constant) uniform Push { uint triangle_count; };
+// The upload's ridges and valleys.
+layout(set = 1, binding = 4, std430) readonly buffer Crests { InteriorSegment crests[]; };
+// Per vertex, radial()'s (n·v, κ_r sin²θ, the test's numerator, its denominator).
+layout(set = 1, binding = 5, std430) buffer View { vec4 view[]; };
+
+layout(push_constant) uniform Push {
+    uint triangle_count;
+    uint crest_count;
+    uint suggestive;  // 1: look for suggestive contours
+    uint vertex_count;
+};
+
+// Whether triangle t faces the eye (counter-clockwise seen from the front).
+bool faces_eye(uvec4 t, vec3 eye) {
+    vec3 a = vertices[t.x].position_kmax.xyz;
+    vec3 b = vertices[t.y].position_kmax.xyz;
+    vec3 c = vertices[t.z].position_kmax.xyz;
+    vec3 to_eye = frame.orthographic > 0.5 ? eye : eye - a;
+    return dot(cross(b - a, c - a), to_eye) > 0.0;
+}
+
+// Whether the segment a–b lies wholly before the near or beyond the far plane.
+bool clipped(vec3 a, vec3 b) {
+    vec4 pa = frame.proj * (frame.view * vec4(a, 1.0));
+    vec4 pb = frame.proj * (frame.view * vec4(b, 1.0));
+    return (pa.z < 0.0 && pb.z < 0.0) || (pa.z > pa.w && pb.z > pb.w);
+}
 
 // curvature::radial: (n·v, κ_r sin²θ, the test's numerator, its denominator) of a vertex for
 // an eye at `eye` (in parallel the direction to it).
@@ -54,20 +87,37 @@ vec4 radial(InteriorVertex vertex, vec3 eye) {
 void main() {
     uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
     uint index = group * INTERIOR_GROUP_SIZE + gl_LocalInvocationID.x;
-    if (index >= triangle_count) {
+    vec3 eye = frame.orthographic > 0.5 ? transpose(mat3(frame.view)) * vec3(0.0, 0.0, 1.0)
+                                        : -(transpose(mat3(frame.view)) * frame.view[3].xyz);
+    if (MODE == INTERIOR_RADIAL) {
+        if (index < vertex_count) {
+            view[index] = radial(vertices[index], eye);
+        }
+        return;
+    }
+    if (index < crest_count) {
+        InteriorSegment s = crests[index];
+        uint kind = min(s.info.y, INTERIOR_VALLEY);
+        bool drawn = frame.interior_ink[kind].a > 0.0
+            && max(s.a.w, s.b.w) >= frame.interior_params[kind]
+            && faces_eye(triangles[s.info.x], eye) && !clipped(s.a.xyz, s.b.xyz);
+        if (drawn) {
+            segments[atomicAdd(draw.instance_count, 1u)] = s;
+        }
+    }
+    if (index >= triangle_count || suggestive == 0u) {
         return;
     }
     uvec4 t = triangles[index];
-    vec3 eye = frame.orthographic > 0.5 ? transpose(mat3(frame.view)) * vec3(0.0, 0.0, 1.0)
-                                        : -(transpose(mat3(frame.view)) * frame.view[3].xyz);
-    InteriorVertex corners[3] = InteriorVertex[](vertices[t.x], vertices[t.y], vertices[t.z]);
-    vec4 r[3];
-    for (int i = 0; i < 3; ++i) {
-        r[i] = radial(corners[i], eye);
-    }
-    if (min(r[0].x, min(r[1].x, r[2].x)) <= 0.0) {
+    vec4 r[3] = vec4[](view[t.x], view[t.y], view[t.z]);
+    // Most triangles: facing away, or κ_r of one sign on all three corners.
+    bool front = min(r[0].x, min(r[1].x, r[2].x)) > 0.0;
+    bool crossed = min(r[0].y, min(r[1].y, r[2].y)) < 0.0 && max(r[0].y, max(r[1].y, r[2].y)) > 0.0;
+    if (!front || !crossed) {
         return;
     }
+    vec3 p[3] = vec3[](vertices[t.x].position_kmax.xyz, vertices[t.y].position_kmax.xyz,
+                       vertices[t.z].position_kmax.xyz);
     vec3 ends[2];
     float strength[2];
     int crossings = 0;
@@ -76,7 +126,7 @@ void main() {
         if (r[i].y * r[j].y < 0.0) {
             float w = r[i].y / (r[i].y - r[j].y);
             if (crossings < 2) {
-                ends[crossings] = mix(corners[i].position_kmax.xyz, corners[j].position_kmax.xyz, w);
+                ends[crossings] = mix(p[i], p[j], w);
                 float num = mix(r[i].z, r[j].z, w);
                 float den = mix(r[i].w, r[j].w, w);
                 strength[crossings] = den > 0.0 ? num / den : 0.0;
@@ -84,12 +134,8 @@ void main() {
             crossings += 1;
         }
     }
-    if (crossings != 2 || max(strength[0], strength[1]) < frame.interior_params.x) {
-        return;
-    }
-    vec4 pa = frame.proj * (frame.view * vec4(ends[0], 1.0));
-    vec4 pb = frame.proj * (frame.view * vec4(ends[1], 1.0));
-    if ((pa.z < 0.0 && pb.z < 0.0) || (pa.z > pa.w && pb.z > pb.w)) {
+    if (crossings != 2 || max(strength[0], strength[1]) < frame.interior_params.x
+        || clipped(ends[0], ends[1])) {
         return;
     }
     uint slot = atomicAdd(draw.instance_count, 1u);

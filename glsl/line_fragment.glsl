@@ -65,6 +65,26 @@ bool visible(ivec2 sample_pixel, float depth, vec3 a, vec3 b, vec3 c0, vec3 c1) 
     return false;
 }
 
+// Whether a line inside the model's outline at view depth `depth` over `sample_pixel`, lying on
+// triangle (a, b, c) (view space), is seen: the surface the pixel shows is that triangle where
+// the pixel's ray meets it, within the surface tolerance, or lies beyond the line (or the
+// pixel is background: the line's end at the outline). One sample, not visible()'s nine: an
+// interior line is never a silhouette, so no neighbour's background makes it seen.
+bool visible_inside(ivec2 sample_pixel, float depth, vec3 a, vec3 b, vec3 c) {
+    float d = imageLoad(gbuffer_view_depth, sample_pixel).x;
+    if (d < 0.0) {
+        return -d >= depth * (1.0 - DEPTH_TOLERANCE);
+    }
+    if (!(d > 0.0) || isinf(d)) {
+        return true;
+    }
+    vec3 ray = view_ray(sample_pixel);
+    vec3 origin = frame.orthographic > 0.5 ? view_position(sample_pixel, 0.0) : vec3(0.0);
+    float hit = ray_hit(origin, ray, a, b, c);
+    return hit > 0.0 && hit < depth ? d >= hit * (1.0 - SURFACE_TOLERANCE)
+                                    : d >= depth * (1.0 - DEPTH_TOLERANCE);
+}
+
 // This pixel's coverage by the line from `segment`'s projected ends (pixels), with `depths` as
 // glsl/line_quad.glsl made them and `width` in pixels, on triangles (a, b, c0), (a, b, c1);
 // `t` where along the segment the pixel's nearest point is, `centre` whether the line's centre
@@ -91,7 +111,9 @@ bool line_fragment(vec4 segment, vec2 depths, float width, vec3 a, vec3 b, vec3 
     float depth = frame.orthographic > 0.5 ? mix(depths.x, depths.y, t)
                                            : 1.0 / mix(depths.x, depths.y, t);
     ivec2 sample_pixel = clamp(ivec2(floor(nearest)), ivec2(0), ivec2(frame.extent) - 1);
-    if (!visible(sample_pixel, depth, a, b, c0, c1)) {
+    bool seen = inside ? visible_inside(sample_pixel, depth, a, b, c0)
+                       : visible(sample_pixel, depth, a, b, c0, c1);
+    if (!seen) {
         return false;
     }
     // The ink's width over a pixel of the host's surface in front of the line is hidden.

@@ -1,6 +1,6 @@
 // A line's screen-space quad, shared by the draw stages of the object-space lines
 // (glsl/contour.vert, glsl/interior.vert): six vertices around the projected segment, half the
-// line's width plus a pixel of anti-aliasing margin each side and beyond each end.
+// line's width plus half a pixel of anti-aliasing margin each side and beyond each end.
 // Needs `frame` (FrameUniforms) declared before it.
 
 // Clips the clip-space segment p–q to 0 <= z <= w (Vulkan's near and far planes); false when
@@ -47,7 +47,9 @@ bool line_quad(vec3 a, vec3 b, float width, out vec4 segment, out vec2 depths) {
     float length_px = length(along);
     along = length_px > 1e-6 ? along / length_px : vec2(1.0, 0.0);
     vec2 across = vec2(-along.y, along.x);
-    float reach = 0.5 * width + 1.0;
+    // Every pixel centre the line covers (within half its width and half a pixel of it) or
+    // whose centre it crosses (within half a pixel's diagonal).
+    float reach = max(0.5 * width + 0.5, 0.7072) + 0.01;
     // Corners: (end, side) for the two triangles of the quad.
     const vec2 corners[6] = vec2[](vec2(0.0, -1.0), vec2(1.0, -1.0), vec2(1.0, 1.0),
                                    vec2(0.0, -1.0), vec2(1.0, 1.0), vec2(0.0, 1.0));

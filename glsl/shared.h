@@ -150,6 +150,9 @@
 #define INTERIOR_RIDGE 1u
 #define INTERIOR_VALLEY 2u
 #define INTERIOR_GROUP_SIZE 64
+// glsl/interior_cull.comp's kinds of dispatch: per vertex, then per triangle and crest.
+#define INTERIOR_RADIAL 0u
+#define INTERIOR_SEGMENTS 1u
 // An interior line's ink fades in from its threshold to (1 + INTERIOR_FADE) times it: long
 // enough a ramp that a line does not pop in as the view turns, short enough that a line
 // wavering about its threshold is not drawn as faint dashes.

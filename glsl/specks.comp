@@ -1,8 +1,9 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // The speck filter (src/passes/specks.rs; SPEC §5: strokes shorter than lines.min_length are
-// not drawn), over the 8 x 4 blocks of the model's projected bounds, in two kinds of dispatch
-// (the specialization constant MODE):
+// not drawn), over the 8 x 4 blocks of the tiles the edge pass listed (screen-space lines) or
+// of the model's projected bounds (object-space lines), in two kinds of dispatch (the
+// specialization constant MODE; the masks are cleared before):
 //
 // SPECKS_MASK: per block, one R32_UINT texel per line type, bit ry * 8 + rx set where pixel
 //   (8 bx + rx, 4 by + ry) carries that type: from the edge flags (silhouette, crease, material
@@ -27,7 +28,8 @@ layout(set = 0, binding = 2, rgba8) uniform image2D interior;
 // The centre lines (src/passes/contours.rs, src/passes/interior.rs): a pruned line's centre
 // goes too, so that the wash and the water line do not follow what is not drawn.
 layout(set = 0, binding = 4, r8) uniform image2D centres;
-// SPECKS_TYPES texels a block: type t of block (bx, by) at (t * width + bx, by).
+// SPECKS_TYPES + 1 texels a block: type t of block (bx, by) at (t * width + bx, by), then the
+// types the block carries, a bit each (one load tells an empty block, most of them).
 layout(set = 0, binding = 3, r32ui) uniform uimage2D masks;
 
 layout(push_constant) uniform Push {
@@ -36,9 +38,12 @@ layout(push_constant) uniform Push {
     int radius;    // px
     uint length;   // px
     uint sources;  // SPECKS_FROM_FLAGS, SPECKS_FROM_CONTOURS, | SPECKS_FROM_INTERIOR
-    uint pad;
+    uint listed;   // 1: over the edge pass's listed tiles, not the area
     vec4 footprints[2];  // each type's pixels a pixel of its length (see SPECKS_PRUNE)
 };
+
+#define EDGE_TILES_BINDING 5
+#include "edge_tiles.glsl"
 
 // The types (bit t) pixel q carries.
 uint types_at(ivec2 q) {
@@ -60,13 +65,12 @@ uint types_at(ivec2 q) {
     return types;
 }
 
-// The mask texel of type t at block b; 0 outside the area (its texels are stale).
+// The mask texel of type t at block b; 0 outside the image.
 uint mask_word(uint t, ivec2 b) {
-    ivec2 rel = b - first;
-    if (any(lessThan(rel, ivec2(0))) || any(greaterThanEqual(rel, blocks))) {
+    int width = imageSize(masks).x / int(SPECKS_TYPES + 1u);
+    if (any(lessThan(b, ivec2(0))) || b.x >= width || b.y >= imageSize(masks).y) {
         return 0u;
     }
-    int width = imageSize(masks).x / int(SPECKS_TYPES);
     return imageLoad(masks, ivec2(int(t) * width + b.x, b.y)).r;
 }
 
@@ -94,14 +98,26 @@ uint window_count(uint t, ivec2 b) {
 }
 
 void main() {
-    ivec2 rel = ivec2(gl_GlobalInvocationID.xy);
-    if (any(greaterThanEqual(rel, blocks))) {
+    ivec2 block;
+    if (listed != 0u) {
+        block = listed_mask_texel();
+        if (block.x < 0) {
+            return;
+        }
+    } else {
+        ivec2 rel = ivec2(gl_GlobalInvocationID.xy);
+        if (any(greaterThanEqual(rel, blocks))) {
+            return;
+        }
+        block = first + rel;
+    }
+    if (block.x * LINE_MASK_WIDTH >= imageSize(interior).x
+        || block.y * LINE_MASK_HEIGHT >= imageSize(interior).y) {
         return;
     }
-    ivec2 block = first + rel;
     ivec2 extent = imageSize(interior);
     ivec2 origin = block * ivec2(LINE_MASK_WIDTH, LINE_MASK_HEIGHT);
-    int width = imageSize(masks).x / int(SPECKS_TYPES);
+    int width = imageSize(masks).x / int(SPECKS_TYPES + 1u);
     if (MODE == SPECKS_MASK) {
         uint words[SPECKS_TYPES];
         for (uint t = 0u; t < SPECKS_TYPES; ++t) {
@@ -117,16 +133,23 @@ void main() {
                 }
             }
         }
+        uint present = 0u;
         for (uint t = 0u; t < SPECKS_TYPES; ++t) {
             imageStore(masks, ivec2(int(t) * width + block.x, block.y), uvec4(words[t]));
+            present |= words[t] != 0u ? 1u << t : 0u;
         }
+        imageStore(masks, ivec2(int(SPECKS_TYPES) * width + block.x, block.y), uvec4(present));
         return;
     }
     // SPECKS_PRUNE: the types this block carries that are specks here.
+    uint present = mask_word(SPECKS_TYPES, block);
+    if (present == 0u) {
+        return;
+    }
     uint specks = 0u;
     for (uint t = 0u; t < SPECKS_TYPES; ++t) {
         uint count = uint(ceil(float(length) * footprints[t / 4u][t % 4u]));
-        if (mask_word(t, block) != 0u && window_count(t, block) < count) {
+        if ((present & (1u << t)) != 0u && window_count(t, block) < count) {
             specks |= 1u << t;
         }
     }

@@ -27,7 +27,9 @@ use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::{Buffer, Image, ImageDesc};
 use crate::vk::pipeline;
-use crate::vk::shaders::shared::{CONTOUR_GROUPS_PER_ROW, INTERIOR_GROUP_SIZE};
+use crate::vk::shaders::shared::{
+    CONTOUR_GROUPS_PER_ROW, INTERIOR_GROUP_SIZE, INTERIOR_RADIAL, INTERIOR_SEGMENTS,
+};
 use crate::vk::shaders::spirv;
 use crate::vk::sync::{self, Access};
 
@@ -50,25 +52,30 @@ const BINDINGS: [descriptors::Binding; 2] = [
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
 ];
 
-/// Set 1, one per [`InteriorRecords`]: the vertices, the triangles, the segments, the draw.
-const RECORD_BINDINGS: [descriptors::Binding; 4] = [
+/// Set 1, one per [`InteriorRecords`]: the vertices, the triangles, the frame's segments, the
+/// draw, the upload's ridges and valleys.
+const RECORD_BINDINGS: [descriptors::Binding; 6] = [
     (0, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (1, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (2, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (3, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (4, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
 ];
 
 /// The binding (and index in [`InteriorRecords::buffers`]) of the indirect draw.
 const DRAW: usize = 3;
 
-/// A scene's interior-line data on the GPU: the placed vertices and triangles, the segments
-/// buffer (the ridges and valleys, then room for a suggestive contour a triangle), the indirect
-/// draw and their set. Made when the scene or the style's interior lines change, never per
-/// frame.
+/// A scene's interior-line data on the GPU: the placed vertices and triangles, the ridges and
+/// valleys, the segments buffer the frame fills (room for every ridge and valley and a
+/// suggestive contour a triangle), the indirect draw and their set. Made when the scene or the
+/// smoothing changes, never per frame.
 pub struct InteriorRecords {
-    /// By binding: the vertices, the triangles, the segments, the draw.
+    /// By binding: the vertices, the triangles, the segments, the draw, the ridges and
+    /// valleys, each vertex's view-dependent values.
     buffers: Vec<Buffer>,
     set: descriptors::OwnedSet,
+    vertices: u32,
     triangles: u32,
     crests: u32,
     /// The shading smoothing the curvature was found on.
@@ -102,8 +109,10 @@ impl InteriorRecords {
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let indirect =
             storage | vk::BufferUsageFlags::INDIRECT_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
-        let mut segments = set.crests.clone();
-        segments.resize(set.crests.len() + room as usize, SegmentRecord::default());
+        let segments = (set.crests.len() + room as usize) * std::mem::size_of::<SegmentRecord>();
+        // A buffer may not be empty.
+        let none = [SegmentRecord::default()];
+        let crest_records = if set.crests.is_empty() { &none[..] } else { &set.crests[..] };
         let mut buffers = Vec::new();
         let made = (|| {
             buffers.push(ctx.upload_buffer(
@@ -116,15 +125,27 @@ impl InteriorRecords {
                 slice_bytes(&set.triangles),
                 storage,
             )?);
-            buffers.push(ctx.upload_buffer(
+            buffers.push(ctx.create_buffer(
                 "interior segments",
-                slice_bytes(&segments),
+                segments as u64,
                 storage,
+                MemoryLocation::GpuOnly,
             )?);
             buffers.push(ctx.create_buffer(
                 "interior draw",
                 16,
                 indirect,
+                MemoryLocation::GpuOnly,
+            )?);
+            buffers.push(ctx.upload_buffer(
+                "interior crests",
+                slice_bytes(crest_records),
+                storage,
+            )?);
+            buffers.push(ctx.create_buffer(
+                "interior view",
+                set.vertices.len().max(1) as u64 * 16,
+                storage,
                 MemoryLocation::GpuOnly,
             )?);
             descriptors::OwnedSet::new(ctx.device(), &RECORD_BINDINGS)
@@ -144,7 +165,9 @@ impl InteriorRecords {
             .map(|(binding, b)| (binding as u32, Resource::StorageBuffer(b.raw)))
             .collect();
         descriptors::write(ctx.device(), descriptor_set.set, &resources);
-        Ok(Some(InteriorRecords { buffers, set: descriptor_set, triangles, crests, smoothing }))
+        let vertices = u32::try_from(set.vertices.len()).map_err(|_| too_many())?;
+        let set = descriptor_set;
+        Ok(Some(InteriorRecords { buffers, set, vertices, triangles, crests, smoothing }))
     }
 
     /// The indirect draw.
@@ -184,10 +207,14 @@ pub struct InteriorPass {
     set: Option<descriptors::OwnedSet>,
     record_layout: vk::DescriptorSetLayout,
     layout: vk::PipelineLayout,
-    cull: vk::Pipeline,
+    /// The per-vertex and the per-triangle kernel.
+    cull: [vk::Pipeline; 2],
     pipeline: vk::Pipeline,
     /// The per-pixel coverage by each interior line type, sized to the output.
     pub coverage: Image,
+    /// Where the last frame drew, which this one clears with its own area (None: the whole
+    /// image; a new image's contents are undefined). Outside it the images are 0.
+    drawn: std::cell::Cell<Option<vk::Rect2D>>,
 }
 
 impl InteriorPass {
@@ -207,20 +234,24 @@ impl InteriorPass {
             set: None,
             record_layout: vk::DescriptorSetLayout::null(),
             layout: vk::PipelineLayout::null(),
-            cull: vk::Pipeline::null(),
+            cull: [vk::Pipeline::null(); 2],
             pipeline: vk::Pipeline::null(),
             coverage,
+            drawn: std::cell::Cell::new(None),
         };
         let built = (|| {
             let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
             let set_layout = set.layout;
             pass.record_layout = descriptors::set_layout(device, &RECORD_BINDINGS)?;
-            let push =
-                vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).size(4);
+            let push = vk::PushConstantRange::default()
+                .stage_flags(vk::ShaderStageFlags::COMPUTE)
+                .size(16);
             pass.layout =
                 pipeline::pipeline_layout(device, &[set_layout, pass.record_layout], &[push])?;
-            pass.cull =
-                pipeline::compute_pipeline(device, spirv::INTERIOR_CULL_COMP, pass.layout, 0)?;
+            for (k, mode) in [INTERIOR_RADIAL, INTERIOR_SEGMENTS].into_iter().enumerate() {
+                let spirv = spirv::INTERIOR_CULL_COMP;
+                pass.cull[k] = pipeline::compute_pipeline(device, spirv, pass.layout, mode)?;
+            }
             pass.pipeline = create_pipeline(device, pass.layout)?;
             pass.write_set(device, gbuffer, frame_uniforms);
             Ok(())
@@ -257,21 +288,26 @@ impl InteriorPass {
         frame_uniforms: vk::Buffer,
     ) {
         ctx.destroy_image(std::mem::replace(&mut self.coverage, coverage));
+        self.drawn.set(None);
         self.write_set(ctx.device(), gbuffer, frame_uniforms);
     }
 
     /// Records the pass. [`Lines::Off`] only moves the coverage to `GENERAL` (no data: nothing
     /// reads it); [`Lines::Draw`] clears it and, with records, finds and draws the lines,
     /// adding their centres to `centres` (the contour pass's centre-line mask, which the contour
-    /// pass left in `GENERAL` for compute reads). The frame uniforms' update and the G-buffer's
-    /// writes must be visible to shader reads. Leaves the coverage in `GENERAL` for fragment
-    /// and compute reads (the composite and its classes), and the centres for compute reads.
+    /// pass left in `GENERAL` for compute reads). `area`: the model's projected bounds (none:
+    /// the whole output), which every line lies in: the pass clears and draws only there and
+    /// where the last frame drew, and the rest stays 0. The frame uniforms' update and the
+    /// G-buffer's writes must be visible to shader reads. Leaves the coverage in `GENERAL` for
+    /// fragment and compute reads (the composite and its classes), and the centres for compute
+    /// reads.
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
         lines: Lines<'_>,
         centres: &Image,
+        area: Option<vk::Rect2D>,
     ) {
         let extent = self.coverage.desc.extent;
         let coverage_readers =
@@ -282,6 +318,7 @@ impl InteriorPass {
         };
         let (records, over, suggestive) = match lines {
             Lines::Off => {
+                self.drawn.set(None);
                 let general = vk::ImageLayout::GENERAL;
                 let undefined = vk::ImageLayout::UNDEFINED;
                 let barrier =
@@ -299,22 +336,26 @@ impl InteriorPass {
         let write = Access::COLOR_ATTACHMENT_WRITE;
         let attachment = vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL;
         let general = vk::ImageLayout::GENERAL;
+        // This frame's area (a few pixels wider: a line's anti-aliased edge at the bounds)
+        // and the last frame's, cleared; the first frame, or after a resize or a frame
+        // without the pass, the whole image (its contents were undefined).
+        let whole = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+        let now = area.map_or(whole, |a| grow(a, 4, extent));
+        let render_area = self.drawn.get().map_or(whole, |last| union(last, now));
+        self.drawn.set(Some(now));
+        let keep = render_area != whole;
         let (centres_from, centres_load) = match over {
             true => (general, vk::AttachmentLoadOp::LOAD),
+            false if keep => (general, vk::AttachmentLoadOp::CLEAR),
             false => (vk::ImageLayout::UNDEFINED, vk::AttachmentLoadOp::CLEAR),
         };
+        let coverage_from = if keep { general } else { vk::ImageLayout::UNDEFINED };
         let centres_write = if over { Access::COLOR_ATTACHMENT } else { write };
         sync::image_barriers(
             device,
             cmd,
             &[
-                info(
-                    &self.coverage,
-                    coverage_readers,
-                    write,
-                    vk::ImageLayout::UNDEFINED,
-                    attachment,
-                ),
+                info(&self.coverage, coverage_readers, write, coverage_from, attachment),
                 info(centres, centre_readers, centres_write, centres_from, attachment),
             ],
         );
@@ -331,7 +372,7 @@ impl InteriorPass {
             attachment_info(centres, centres_load),
         ];
         let rendering = vk::RenderingInfo::default()
-            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .render_area(render_area)
             .layer_count(1)
             .color_attachments(&attachments);
         // SAFETY: a command buffer in the recording state; the handles are this pass's and the
@@ -341,6 +382,7 @@ impl InteriorPass {
             if let (Some(records), Some(sets)) = (records, sets) {
                 device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
                 pipeline::set_viewport(device, cmd, extent);
+                device.cmd_set_scissor(cmd, 0, &[render_area]);
                 device.cmd_bind_descriptor_sets(
                     cmd,
                     vk::PipelineBindPoint::GRAPHICS,
@@ -363,8 +405,8 @@ impl InteriorPass {
         );
     }
 
-    /// Records the per-frame stage: resets the indirect draw to the ridges and valleys and
-    /// appends the frame's suggestive contours.
+    /// Records the per-frame stage: resets the indirect draw and appends the frame's ridges,
+    /// valleys and (with `suggestive`) suggestive contours.
     fn cull(
         &self,
         device: &ash::Device,
@@ -387,26 +429,29 @@ impl InteriorPass {
             stage: vk::PipelineStageFlags2::COMPUTE_SHADER,
             access: vk::AccessFlags2::SHADER_STORAGE_READ | vk::AccessFlags2::SHADER_STORAGE_WRITE,
         };
-        let groups = records.triangles.div_ceil(INTERIOR_GROUP_SIZE);
-        let (x, y) = (groups.min(CONTOUR_GROUPS_PER_ROW), groups.div_ceil(CONTOUR_GROUPS_PER_ROW));
+        let grid = |invocations: u32| {
+            let groups = invocations.div_ceil(INTERIOR_GROUP_SIZE);
+            (groups.min(CONTOUR_GROUPS_PER_ROW), groups.div_ceil(CONTOUR_GROUPS_PER_ROW))
+        };
+        let segments = grid(records.crests.max(if suggestive { records.triangles } else { 0 }));
         let draw = vk::DrawIndirectCommand {
             vertex_count: 6,
-            instance_count: records.crests,
+            instance_count: 0,
             first_vertex: 0,
             first_instance: 0,
         };
+        let push = [records.triangles, records.crests, u32::from(suggestive), records.vertices];
         // SAFETY: a command buffer in the recording state; the handles are this pass's and the
         // records', which outlive the frame (the renderer retires them, never destroys them
         // under a pending frame).
         unsafe {
             sync::memory_barrier(device, cmd, readers, Access::TRANSFER_WRITE);
             device.cmd_update_buffer(cmd, records.draw(), 0, bytes_of(&draw));
-            if !suggestive {
+            if segments.0 == 0 {
                 sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, readers);
                 return;
             }
             sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, cull);
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull);
             device.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::COMPUTE,
@@ -415,7 +460,6 @@ impl InteriorPass {
                 sets,
                 &[],
             );
-            let push = records.triangles;
             device.cmd_push_constants(
                 cmd,
                 self.layout,
@@ -423,7 +467,15 @@ impl InteriorPass {
                 0,
                 bytes_of(&push),
             );
-            device.cmd_dispatch(cmd, x, y, 1);
+            // Each vertex's view-dependent values once, then each triangle's crossings.
+            if suggestive {
+                let (x, y) = grid(records.vertices);
+                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull[0]);
+                device.cmd_dispatch(cmd, x, y, 1);
+                sync::memory_barrier(device, cmd, cull, cull);
+            }
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull[1]);
+            device.cmd_dispatch(cmd, segments.0, segments.1, 1);
             sync::memory_barrier(device, cmd, cull, readers);
         }
     }
@@ -433,7 +485,9 @@ impl InteriorPass {
         let device = ctx.device();
         // SAFETY: created by this pass; null handles are ignored.
         unsafe {
-            device.destroy_pipeline(self.cull, None);
+            for pipeline in self.cull {
+                device.destroy_pipeline(pipeline, None);
+            }
             device.destroy_pipeline(self.pipeline, None);
             device.destroy_pipeline_layout(self.layout, None);
             device.destroy_descriptor_set_layout(self.record_layout, None);
@@ -442,6 +496,31 @@ impl InteriorPass {
             set.destroy(device);
         }
         ctx.destroy_image(self.coverage);
+    }
+}
+
+/// `area` grown by `by` pixels each side, within `extent`.
+fn grow(area: vk::Rect2D, by: i32, extent: vk::Extent2D) -> vk::Rect2D {
+    let x0 = (area.offset.x - by).max(0);
+    let y0 = (area.offset.y - by).max(0);
+    let x1 = (area.offset.x + area.extent.width as i32 + by).min(extent.width as i32);
+    let y1 = (area.offset.y + area.extent.height as i32 + by).min(extent.height as i32);
+    rect(x0, y0, x1, y1)
+}
+
+/// The smallest rectangle holding `a` and `b`.
+fn union(a: vk::Rect2D, b: vk::Rect2D) -> vk::Rect2D {
+    let end =
+        |r: vk::Rect2D| (r.offset.x + r.extent.width as i32, r.offset.y + r.extent.height as i32);
+    let (ax1, ay1) = end(a);
+    let (bx1, by1) = end(b);
+    rect(a.offset.x.min(b.offset.x), a.offset.y.min(b.offset.y), ax1.max(bx1), ay1.max(by1))
+}
+
+fn rect(x0: i32, y0: i32, x1: i32, y1: i32) -> vk::Rect2D {
+    vk::Rect2D {
+        offset: vk::Offset2D { x: x0, y: y0 },
+        extent: vk::Extent2D { width: (x1 - x0).max(0) as u32, height: (y1 - y0).max(0) as u32 },
     }
 }
 

@@ -27,6 +27,7 @@ use ash::vk;
 
 use crate::error::Result;
 use crate::passes::distance::mask_extent;
+use crate::passes::edges::MASK_DISPATCH;
 use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::{Image, ImageDesc};
@@ -45,12 +46,13 @@ pub const MASKS_FORMAT: vk::Format = vk::Format::R32_UINT;
 /// beyond it a block's window grows past what a frame should pay for.
 pub const MAX_LENGTH_PX: u32 = 96;
 
-const BINDINGS: [descriptors::Binding; 5] = [
+const BINDINGS: [descriptors::Binding; 6] = [
     (0, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (4, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+    (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
 ];
 
 /// The push constants of both dispatches (`glsl/specks.comp`'s `Push`).
@@ -62,7 +64,7 @@ struct Push {
     radius: i32,
     length: u32,
     sources: u32,
-    pad: u32,
+    listed: u32,
     footprints: [f32; 8],
 }
 
@@ -81,11 +83,14 @@ pub struct Sources {
     pub widths: [f32; 7],
 }
 
-/// The images the filter reads and writes (each the frame's, in `GENERAL`).
+/// The images the filter reads and writes (each the frame's, in `GENERAL`), and the edge pass's
+/// tile list.
 #[derive(Clone, Copy)]
 pub struct Lines<'a> {
     /// The edge flags.
     pub edges: &'a Image,
+    /// The edge pass's tiles ([`crate::passes::edges::EdgePass::tiles`]).
+    pub tiles: vk::Buffer,
     /// The contour pass's coverage.
     pub contours: &'a Image,
     /// The interior lines' coverage.
@@ -97,15 +102,16 @@ pub struct Lines<'a> {
 /// The pass.
 pub struct SpeckPass {
     kernel: ComputeKernel,
-    /// The masks: type t of block (bx, by) at (t × blocks across + bx, by).
+    /// The masks: type t of block (bx, by) at (t × blocks across + bx, by), then the types the
+    /// block carries.
     masks: Image,
 }
 
 /// The masks for outputs of `extent`, in `GENERAL`.
 pub fn create_masks(ctx: &Context, extent: vk::Extent2D) -> Result<Image> {
     let blocks = mask_extent(extent);
-    let size = vk::Extent2D { width: blocks.width * SPECKS_TYPES, height: blocks.height };
-    let usage = vk::ImageUsageFlags::STORAGE;
+    let size = vk::Extent2D { width: blocks.width * (SPECKS_TYPES + 1), height: blocks.height };
+    let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_DST;
     let masks =
         ctx.create_image("speck masks", ImageDesc::new_2d(MASKS_FORMAT, size).usage(usage))?;
     // In GENERAL from the start: each frame's first barrier keeps the layout.
@@ -160,6 +166,7 @@ impl SpeckPass {
                 (2, Resource::StorageImage(lines.interior.view)),
                 (3, Resource::StorageImage(self.masks.view)),
                 (4, Resource::StorageImage(lines.centres.view)),
+                (5, Resource::StorageBuffer(lines.tiles)),
             ],
         );
     }
@@ -209,7 +216,7 @@ impl SpeckPass {
             radius: length as i32 - 1,
             length,
             sources: flags | if sources.interior { SPECKS_FROM_INTERIOR } else { 0 },
-            pad: 0,
+            listed: u32::from(!sources.object_lines),
             footprints,
         };
         let push = crate::gpu::types::bytes_of(&push);
@@ -232,16 +239,30 @@ impl SpeckPass {
         // As the passes left them: the flags just written by the edge pass, the coverages
         // made visible to their readers.
         let found = [Access::COMPUTE_WRITE.and(readers), readers, readers, readers];
+        // The masks are cleared first: a dispatch writes only the blocks it covers.
         let mut first_barriers = line_images(found, [read_write; 4]);
-        first_barriers.push(barrier(&self.masks, Access::COMPUTE_READ, Access::COMPUTE_WRITE));
+        first_barriers.push(barrier(&self.masks, Access::COMPUTE_READ, Access::TRANSFER_WRITE));
         sync::image_barriers(device, cmd, &first_barriers);
+        crate::vk::memory::clear_to_zero(device, cmd, &self.masks);
+        let cleared = [barrier(&self.masks, Access::TRANSFER_WRITE, Access::COMPUTE_WRITE)];
+        sync::image_barriers(device, cmd, &cleared);
         let extent = vk::Extent2D { width: blocks[0] as u32, height: blocks[1] as u32 };
-        let group = SPECKS_GROUP_SIZE;
-        self.kernel.dispatch(device, cmd, (0, 0), push, extent, group);
+        let dispatch = |pipeline: usize| match sources.object_lines {
+            true => {
+                self.kernel.dispatch(device, cmd, (pipeline, 0), push, extent, SPECKS_GROUP_SIZE)
+            }
+            false => {
+                // The tiles the model covers, as the edge pass listed them (its dispatch's
+                // barrier made the list ready for indirect and compute reads).
+                let listed = (lines.tiles, MASK_DISPATCH);
+                self.kernel.dispatch_indirect_with(device, cmd, (pipeline, 0), push, listed);
+            }
+        };
+        dispatch(0);
         let mut middle = line_images([read_write; 4], [read_write; 4]);
         middle.push(barrier(&self.masks, Access::COMPUTE_WRITE, Access::COMPUTE_READ));
         sync::image_barriers(device, cmd, &middle);
-        self.kernel.dispatch(device, cmd, (1, 0), push, extent, group);
+        dispatch(1);
         sync::image_barriers(device, cmd, &line_images([read_write; 4], [readers; 4]));
     }
 

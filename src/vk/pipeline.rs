@@ -473,12 +473,31 @@ impl ComputeKernel {
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
+        pipeline_and_set: (usize, usize),
+        indirect: (vk::Buffer, u64),
+    ) {
+        self.dispatch_indirect_with(device, cmd, pipeline_and_set, &[], indirect);
+    }
+
+    /// [`ComputeKernel::dispatch_indirect`] with `push` as the push constants (empty: none).
+    pub fn dispatch_indirect_with(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
         (pipeline, set): (usize, usize),
+        push: &[u8],
         (buffer, offset): (vk::Buffer, u64),
     ) {
         self.bind(device, cmd, (pipeline, set));
-        // SAFETY: a command buffer in the recording state; the buffer is the caller's, live.
-        unsafe { device.cmd_dispatch_indirect(cmd, buffer, offset) };
+        // SAFETY: a command buffer in the recording state; the buffer is the caller's, live;
+        // the layout is this kernel's.
+        unsafe {
+            if !push.is_empty() {
+                let stage = vk::ShaderStageFlags::COMPUTE;
+                device.cmd_push_constants(cmd, self.layout, stage, 0, push);
+            }
+            device.cmd_dispatch_indirect(cmd, buffer, offset)
+        };
     }
 
     /// Binds pipeline `pipeline` and set `set` for the dispatch that follows.

@@ -223,6 +223,7 @@ impl Renderer {
             if let Some(specks) = &mut self.specks {
                 let lines = specks::Lines {
                     edges: e.edges(),
+                    tiles: e.tiles(),
                     contours: &k.contours,
                     interior: &i.coverage,
                     centres: &k.centres,

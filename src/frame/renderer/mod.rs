@@ -323,6 +323,7 @@ impl Renderer {
             renderer.interior.insert(InteriorPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
         let lines = specks::Lines {
             edges: edges.edges(),
+            tiles: edges.tiles(),
             contours: &contours.contours,
             interior: &interior.coverage,
             centres: &contours.centres,

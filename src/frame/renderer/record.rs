@@ -264,11 +264,12 @@ impl Renderer {
             (true, Seeds::Flags) => (draw(false), Seeds::Both),
             (true, seeds) => (draw(true), seeds),
         };
-        interior_pass.record(device, cmd, interior_lines, &contours.centres);
+        interior_pass.record(device, cmd, interior_lines, &contours.centres, model_area);
         timestamp(5);
         if let Some(area) = model_area {
             let lines = specks::Lines {
                 edges: edges.edges(),
+                tiles: edges.tiles(),
                 contours: &contours.contours,
                 interior: &interior_pass.coverage,
                 centres: &contours.centres,
