@@ -32,12 +32,16 @@ layout(set = 1, binding = 3, std430) buffer Draw {
 layout(set = 1, binding = 4, std430) readonly buffer Crests { InteriorSegment crests[]; };
 // Per vertex, radial()'s (n·v, κ_r sin²θ, the test's numerator, its denominator).
 layout(set = 1, binding = 5, std430) buffer View { vec4 view[]; };
+// The triangles a suggestive contour may cross (a corner where k_min < 0: src/gpu/interior.rs),
+// and their vertices.
+layout(set = 1, binding = 6, std430) readonly buffer Candidates { uint candidates[]; };
+layout(set = 1, binding = 7, std430) readonly buffer CandidateVertices { uint candidate_vertices[]; };
 
 layout(push_constant) uniform Push {
-    uint triangle_count;
+    uint triangle_count;  // of the candidates
     uint crest_count;
-    uint suggestive;  // 1: look for suggestive contours
-    uint vertex_count;
+    uint suggestive;      // 1: look for suggestive contours
+    uint vertex_count;    // of the candidates' vertices
 };
 
 // Whether triangle t faces the eye (counter-clockwise seen from the front).
@@ -91,7 +95,8 @@ void main() {
                                         : -(transpose(mat3(frame.view)) * frame.view[3].xyz);
     if (MODE == INTERIOR_RADIAL) {
         if (index < vertex_count) {
-            view[index] = radial(vertices[index], eye);
+            uint v = candidate_vertices[index];
+            view[v] = radial(vertices[v], eye);
         }
         return;
     }
@@ -108,7 +113,8 @@ void main() {
     if (index >= triangle_count || suggestive == 0u) {
         return;
     }
-    uvec4 t = triangles[index];
+    uint triangle = candidates[index];
+    uvec4 t = triangles[triangle];
     vec4 r[3] = vec4[](view[t.x], view[t.y], view[t.z]);
     // Most triangles: facing away, or κ_r of one sign on all three corners.
     bool front = min(r[0].x, min(r[1].x, r[2].x)) > 0.0;
@@ -141,5 +147,5 @@ void main() {
     uint slot = atomicAdd(draw.instance_count, 1u);
     segments[slot].a = vec4(ends[0], strength[0]);
     segments[slot].b = vec4(ends[1], strength[1]);
-    segments[slot].info = uvec4(index, INTERIOR_SUGGESTIVE, 0u, 0u);
+    segments[slot].info = uvec4(triangle, INTERIOR_SUGGESTIVE, 0u, 0u);
 }

@@ -140,6 +140,14 @@ pub struct InteriorSet {
     pub triangles: Vec<[u32; 4]>,
     /// The ridges and valleys, placed.
     pub crests: Vec<SegmentRecord>,
+    /// The triangles a suggestive contour may cross (indices into `triangles`): those with a
+    /// corner where the surface is not convex (`k_min < 0`). Where both principal curvatures
+    /// are positive the radial curvature is too, whatever the view, so no other triangle's
+    /// corners can differ in its sign: the frame tests these alone (a sphere none at all).
+    pub candidates: Vec<u32>,
+    /// The vertices of the candidates (indices into `vertices`, each once): those whose
+    /// view-dependent values the frame computes.
+    pub candidate_vertices: Vec<u32>,
 }
 
 impl InteriorSet {
@@ -154,6 +162,7 @@ impl InteriorSet {
                 set.place(mesh, indices, t.as_dmat4());
             }
         }
+        set.find_candidates();
         set
     }
 
@@ -214,6 +223,23 @@ impl InteriorSet {
     /// Whether there is nothing to draw or test.
     pub fn is_empty(&self) -> bool {
         self.triangles.is_empty()
+    }
+
+    /// Fills [`InteriorSet::candidates`] and [`InteriorSet::candidate_vertices`].
+    fn find_candidates(&mut self) {
+        let mut used = vec![false; self.vertices.len()];
+        self.candidates.clear();
+        for (k, t) in self.triangles.iter().enumerate() {
+            let corners = [t[0], t[1], t[2]].map(|i| i as usize);
+            if corners.iter().any(|&i| !(self.vertices[i].normal_kmin[3] >= 0.0)) {
+                self.candidates.push(k as u32);
+                for i in corners {
+                    used[i] = true;
+                }
+            }
+        }
+        self.candidate_vertices =
+            (0..self.vertices.len() as u32).filter(|&i| used[i as usize]).collect();
     }
 }
 

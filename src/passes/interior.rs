@@ -54,13 +54,15 @@ const BINDINGS: [descriptors::Binding; 2] = [
 
 /// Set 1, one per [`InteriorRecords`]: the vertices, the triangles, the frame's segments, the
 /// draw, the upload's ridges and valleys.
-const RECORD_BINDINGS: [descriptors::Binding; 6] = [
+const RECORD_BINDINGS: [descriptors::Binding; 8] = [
     (0, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (1, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (2, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (3, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (4, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (6, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (7, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
 ];
 
 /// The binding (and index in [`InteriorRecords::buffers`]) of the indirect draw.
@@ -72,9 +74,11 @@ const DRAW: usize = 3;
 /// smoothing changes, never per frame.
 pub struct InteriorRecords {
     /// By binding: the vertices, the triangles, the segments, the draw, the ridges and
-    /// valleys, each vertex's view-dependent values.
+    /// valleys, each vertex's view-dependent values, the candidate triangles and their
+    /// vertices.
     buffers: Vec<Buffer>,
     set: descriptors::OwnedSet,
+    /// The candidates' vertices and the candidate triangles (InteriorSet::candidates).
     vertices: u32,
     triangles: u32,
     crests: u32,
@@ -101,10 +105,10 @@ impl InteriorRecords {
                 format!("{} triangles for the interior lines", set.triangles.len()),
             )
         };
-        let triangles = u32::try_from(set.triangles.len()).map_err(|_| too_many())?;
+        u32::try_from(set.triangles.len()).map_err(|_| too_many())?;
         let crests = u32::try_from(set.crests.len()).map_err(|_| too_many())?;
-        // Room for a suggestive contour a triangle.
-        let room = triangles;
+        // Room for a suggestive contour a candidate triangle.
+        let room = u32::try_from(set.candidates.len()).map_err(|_| too_many())?;
         crests.checked_add(room).ok_or_else(too_many)?;
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let indirect =
@@ -148,6 +152,19 @@ impl InteriorRecords {
                 storage,
                 MemoryLocation::GpuOnly,
             )?);
+            let list = |l: &[u32]| if l.is_empty() { vec![0u32] } else { l.to_vec() };
+            let candidates = list(&set.candidates);
+            buffers.push(ctx.upload_buffer(
+                "interior candidates",
+                slice_bytes(&candidates),
+                storage,
+            )?);
+            let vertices = list(&set.candidate_vertices);
+            buffers.push(ctx.upload_buffer(
+                "interior candidate vertices",
+                slice_bytes(&vertices),
+                storage,
+            )?);
             descriptors::OwnedSet::new(ctx.device(), &RECORD_BINDINGS)
         })();
         let descriptor_set = match made {
@@ -165,7 +182,8 @@ impl InteriorRecords {
             .map(|(binding, b)| (binding as u32, Resource::StorageBuffer(b.raw)))
             .collect();
         descriptors::write(ctx.device(), descriptor_set.set, &resources);
-        let vertices = u32::try_from(set.vertices.len()).map_err(|_| too_many())?;
+        let vertices = u32::try_from(set.candidate_vertices.len()).map_err(|_| too_many())?;
+        let triangles = room;
         let set = descriptor_set;
         Ok(Some(InteriorRecords { buffers, set, vertices, triangles, crests, smoothing }))
     }
