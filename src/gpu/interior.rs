@@ -231,7 +231,9 @@ impl InteriorSet {
         self.candidates.clear();
         for (k, t) in self.triangles.iter().enumerate() {
             let corners = [t[0], t[1], t[2]].map(|i| i as usize);
-            if corners.iter().any(|&i| !(self.vertices[i].normal_kmin[3] >= 0.0)) {
+            // (A NaN curvature counts as not convex: the frame tests the triangle.)
+            let convex = |i: usize| self.vertices[i].normal_kmin[3] >= 0.0;
+            if !corners.iter().all(|&i| convex(i)) {
                 self.candidates.push(k as u32);
                 for i in corners {
                     used[i] = true;
