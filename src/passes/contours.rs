@@ -63,13 +63,110 @@ const CULL_AND_DRAW: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
     vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
 );
 
+/// Storage buffers, one a binding in binding order, and their descriptor set: what an
+/// object-space line pass (this one, [`crate::passes::interior`]) keeps of a scene.
+pub struct BufferSet {
+    /// By binding.
+    pub buffers: Vec<Buffer>,
+    /// Their set.
+    pub set: descriptors::OwnedSet,
+}
+
+impl BufferSet {
+    /// The buffers `make` pushes, in binding order, and a set of `bindings` pointing at them;
+    /// on a failure, the buffers made so far are destroyed.
+    pub fn new(
+        ctx: &Context,
+        bindings: &[descriptors::Binding],
+        make: impl FnOnce(&mut Vec<Buffer>) -> Result<()>,
+    ) -> Result<BufferSet> {
+        let mut buffers = Vec::new();
+        let made =
+            make(&mut buffers).and_then(|()| descriptors::OwnedSet::new(ctx.device(), bindings));
+        let set = match made {
+            Ok(set) => set,
+            Err(e) => {
+                for buffer in buffers {
+                    ctx.destroy_buffer(buffer);
+                }
+                return Err(e);
+            }
+        };
+        let resources: Vec<_> = buffers
+            .iter()
+            .enumerate()
+            .map(|(binding, b)| (binding as u32, Resource::StorageBuffer(b.raw)))
+            .collect();
+        descriptors::write(ctx.device(), set.set, &resources);
+        Ok(BufferSet { buffers, set })
+    }
+
+    /// Destroys the buffers and the set. The GPU must be done with them.
+    pub fn destroy(self, ctx: &Context) {
+        self.set.destroy(ctx.device());
+        for buffer in self.buffers {
+            ctx.destroy_buffer(buffer);
+        }
+    }
+}
+
+/// What reads a frame's segments and indirect draw: the draw (indirect, vertex shader) and the
+/// next frame's cull stage.
+pub const SEGMENT_READERS: Access = Access {
+    stage: vk::PipelineStageFlags2::from_raw(
+        vk::PipelineStageFlags2::DRAW_INDIRECT.as_raw()
+            | vk::PipelineStageFlags2::VERTEX_SHADER.as_raw()
+            | vk::PipelineStageFlags2::COMPUTE_SHADER.as_raw(),
+    ),
+    access: vk::AccessFlags2::from_raw(
+        vk::AccessFlags2::INDIRECT_COMMAND_READ.as_raw()
+            | vk::AccessFlags2::SHADER_STORAGE_READ.as_raw()
+            | vk::AccessFlags2::SHADER_STORAGE_WRITE.as_raw(),
+    ),
+};
+
+/// The cull stage's accesses.
+pub const CULL: Access = Access {
+    stage: vk::PipelineStageFlags2::COMPUTE_SHADER,
+    access: vk::AccessFlags2::from_raw(
+        vk::AccessFlags2::SHADER_STORAGE_READ.as_raw()
+            | vk::AccessFlags2::SHADER_STORAGE_WRITE.as_raw(),
+    ),
+};
+
+/// Records the reset of the indirect draw `draw` to `vertex_count` 6 and no instance, after the
+/// previous frame's cull, draw and vertex reads; ready for the cull stage's writes.
+pub fn reset_draw(device: &ash::Device, cmd: vk::CommandBuffer, draw: vk::Buffer) {
+    let command = vk::DrawIndirectCommand {
+        vertex_count: 6,
+        instance_count: 0,
+        first_vertex: 0,
+        first_instance: 0,
+    };
+    sync::memory_barrier(device, cmd, SEGMENT_READERS, Access::TRANSFER_WRITE);
+    // SAFETY: a command buffer in the recording state; the caller's live buffer of 16 bytes
+    // or more with TRANSFER_DST usage.
+    unsafe { device.cmd_update_buffer(cmd, draw, 0, bytes_of(&command)) };
+    sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, CULL);
+}
+
+/// A colour attachment of `image` in `COLOR_ATTACHMENT_OPTIMAL`, loaded by `load` (cleared to 0)
+/// and stored.
+pub fn attachment(image: &Image, load: vk::AttachmentLoadOp) -> vk::RenderingAttachmentInfo<'_> {
+    vk::RenderingAttachmentInfo::default()
+        .image_view(image.view)
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(load)
+        .store_op(vk::AttachmentStoreOp::STORE)
+        .clear_value(vk::ClearValue::default())
+}
+
 /// A scene's edge records on the GPU with what the pass needs to draw them: the welded
 /// positions, the lines buffer the cull stage fills, the indirect draw it counts into, and
 /// their descriptor set. Made when the scene or the line method changes, never per frame.
 pub struct EdgeRecords {
     /// By binding: the records, the lines, the draw, the positions.
-    buffers: Vec<Buffer>,
-    set: descriptors::OwnedSet,
+    buffers: BufferSet,
     count: u32,
 }
 
@@ -101,9 +198,7 @@ impl EdgeRecords {
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let indirect =
             storage | vk::BufferUsageFlags::INDIRECT_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
-        // Built one by one; on a failure, what exists goes.
-        let mut buffers = Vec::new();
-        let made = (|| {
+        let buffers = BufferSet::new(ctx, &RECORD_BINDINGS, |buffers| {
             buffers.push(ctx.upload_buffer(
                 "contour records",
                 slice_bytes(&edges.records),
@@ -127,37 +222,19 @@ impl EdgeRecords {
                 slice_bytes(&edges.positions),
                 storage,
             )?);
-            descriptors::OwnedSet::new(ctx.device(), &RECORD_BINDINGS)
-        })();
-        let set = match made {
-            Ok(set) => set,
-            Err(e) => {
-                for buffer in buffers {
-                    ctx.destroy_buffer(buffer);
-                }
-                return Err(e);
-            }
-        };
-        let resources: Vec<_> = buffers
-            .iter()
-            .enumerate()
-            .map(|(binding, b)| (binding as u32, Resource::StorageBuffer(b.raw)))
-            .collect();
-        descriptors::write(ctx.device(), set.set, &resources);
-        Ok(Some(EdgeRecords { buffers, set, count }))
+            Ok(())
+        })?;
+        Ok(Some(EdgeRecords { buffers, count }))
     }
 
     /// The indirect draw the cull stage counts into.
     fn draw(&self) -> vk::Buffer {
-        self.buffers[DRAW].raw
+        self.buffers.buffers[DRAW].raw
     }
 
     /// Destroys the buffers and the set. The GPU must be done with them.
     pub fn destroy(self, ctx: &Context) {
-        self.set.destroy(ctx.device());
-        for buffer in self.buffers {
-            ctx.destroy_buffer(buffer);
-        }
+        self.buffers.destroy(ctx);
     }
 }
 
@@ -301,8 +378,8 @@ impl ContourPass {
             }
             Lines::Draw(records) => records,
         };
-        let sets =
-            records.map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.set.set]);
+        let sets = records
+            .map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.buffers.set.set]);
         if let (Some(records), Some(sets)) = (records, &sets) {
             self.cull(device, cmd, records, sets);
         }
@@ -312,15 +389,8 @@ impl ContourPass {
             [write, write],
             [vk::ImageLayout::UNDEFINED, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL],
         );
-        let attachment = |image: &Image| {
-            vk::RenderingAttachmentInfo::default()
-                .image_view(image.view)
-                .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-                .load_op(vk::AttachmentLoadOp::CLEAR)
-                .store_op(vk::AttachmentStoreOp::STORE)
-                .clear_value(vk::ClearValue::default())
-        };
-        let attachments = [attachment(&self.contours), attachment(&self.centres)];
+        let clear = vk::AttachmentLoadOp::CLEAR;
+        let attachments = [attachment(&self.contours, clear), attachment(&self.centres, clear)];
         let rendering = vk::RenderingInfo::default()
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
             .layer_count(1)
@@ -359,35 +429,15 @@ impl ContourPass {
         records: &EdgeRecords,
         sets: &[vk::DescriptorSet; 2],
     ) {
-        // The previous frame's cull, draw and vertex reads are done before this frame's reset
-        // and cull overwrite the draw and the lines.
-        let readers = Access {
-            stage: vk::PipelineStageFlags2::DRAW_INDIRECT
-                | vk::PipelineStageFlags2::VERTEX_SHADER
-                | vk::PipelineStageFlags2::COMPUTE_SHADER,
-            access: vk::AccessFlags2::INDIRECT_COMMAND_READ
-                | vk::AccessFlags2::SHADER_STORAGE_READ
-                | vk::AccessFlags2::SHADER_STORAGE_WRITE,
-        };
-        let cull = Access {
-            stage: vk::PipelineStageFlags2::COMPUTE_SHADER,
-            access: vk::AccessFlags2::SHADER_STORAGE_READ | vk::AccessFlags2::SHADER_STORAGE_WRITE,
-        };
         let groups = records.count.div_ceil(CONTOUR_GROUP_SIZE);
         let (x, y) = (groups.min(CONTOUR_GROUPS_PER_ROW), groups.div_ceil(CONTOUR_GROUPS_PER_ROW));
-        let draw = vk::DrawIndirectCommand {
-            vertex_count: 6,
-            instance_count: 0,
-            first_vertex: 0,
-            first_instance: 0,
-        };
+        // The previous frame's cull, draw and vertex reads are done before this frame's reset
+        // and cull overwrite the draw and the lines.
+        reset_draw(device, cmd, records.draw());
         // SAFETY: a command buffer in the recording state; the handles are this pass's and the
         // records', which outlive the frame (the renderer retires them, never destroys them
         // under a pending frame).
         unsafe {
-            sync::memory_barrier(device, cmd, readers, Access::TRANSFER_WRITE);
-            device.cmd_update_buffer(cmd, records.draw(), 0, bytes_of(&draw));
-            sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, cull);
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull);
             device.cmd_bind_descriptor_sets(
                 cmd,
@@ -406,7 +456,7 @@ impl ContourPass {
                 bytes_of(&push),
             );
             device.cmd_dispatch(cmd, x, y, 1);
-            sync::memory_barrier(device, cmd, cull, readers);
+            sync::memory_barrier(device, cmd, CULL, SEGMENT_READERS);
         }
     }
 

@@ -22,10 +22,11 @@ use gpu_allocator::MemoryLocation;
 use crate::error::{Error, Result};
 use crate::gpu::interior::{InteriorSet, SegmentRecord};
 use crate::gpu::types::{bytes_of, slice_bytes};
+use crate::passes::contours::{self, reset_draw, BufferSet, CULL, SEGMENT_READERS};
 use crate::passes::gbuffer::GBuffer;
 use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
-use crate::vk::memory::{Buffer, Image, ImageDesc};
+use crate::vk::memory::{Image, ImageDesc};
 use crate::vk::pipeline;
 use crate::vk::shaders::shared::{
     CONTOUR_GROUPS_PER_ROW, INTERIOR_GROUP_SIZE, INTERIOR_RADIAL, INTERIOR_SEGMENTS,
@@ -76,8 +77,7 @@ pub struct InteriorRecords {
     /// By binding: the vertices, the triangles, the segments, the draw, the ridges and
     /// valleys, each vertex's view-dependent values, the candidate triangles and their
     /// vertices.
-    buffers: Vec<Buffer>,
-    set: descriptors::OwnedSet,
+    buffers: BufferSet,
     /// The candidates' vertices and the candidate triangles (InteriorSet::candidates).
     vertices: u32,
     triangles: u32,
@@ -117,8 +117,7 @@ impl InteriorRecords {
         // A buffer may not be empty.
         let none = [SegmentRecord::default()];
         let crest_records = if set.crests.is_empty() { &none[..] } else { &set.crests[..] };
-        let mut buffers = Vec::new();
-        let made = (|| {
+        let buffers = BufferSet::new(ctx, &RECORD_BINDINGS, |buffers| {
             buffers.push(ctx.upload_buffer(
                 "interior vertices",
                 slice_bytes(&set.vertices),
@@ -165,40 +164,21 @@ impl InteriorRecords {
                 slice_bytes(&vertices),
                 storage,
             )?);
-            descriptors::OwnedSet::new(ctx.device(), &RECORD_BINDINGS)
-        })();
-        let descriptor_set = match made {
-            Ok(set) => set,
-            Err(e) => {
-                for buffer in buffers {
-                    ctx.destroy_buffer(buffer);
-                }
-                return Err(e);
-            }
-        };
-        let resources: Vec<_> = buffers
-            .iter()
-            .enumerate()
-            .map(|(binding, b)| (binding as u32, Resource::StorageBuffer(b.raw)))
-            .collect();
-        descriptors::write(ctx.device(), descriptor_set.set, &resources);
+            Ok(())
+        })?;
         let vertices = u32::try_from(set.candidate_vertices.len()).map_err(|_| too_many())?;
         let triangles = room;
-        let set = descriptor_set;
-        Ok(Some(InteriorRecords { buffers, set, vertices, triangles, crests, smoothing }))
+        Ok(Some(InteriorRecords { buffers, vertices, triangles, crests, smoothing }))
     }
 
     /// The indirect draw.
     fn draw(&self) -> vk::Buffer {
-        self.buffers[DRAW].raw
+        self.buffers.buffers[DRAW].raw
     }
 
     /// Destroys the buffers and the set. The GPU must be done with them.
     pub fn destroy(self, ctx: &Context) {
-        self.set.destroy(ctx.device());
-        for buffer in self.buffers {
-            ctx.destroy_buffer(buffer);
-        }
+        self.buffers.destroy(ctx);
     }
 }
 
@@ -346,8 +326,8 @@ impl InteriorPass {
             }
             Lines::Draw { records, over, suggestive } => (records, over, suggestive),
         };
-        let sets =
-            records.map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.set.set]);
+        let sets = records
+            .map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.buffers.set.set]);
         if let (Some(records), Some(sets)) = (records, &sets) {
             self.cull(device, cmd, records, sets, suggestive);
         }
@@ -377,17 +357,9 @@ impl InteriorPass {
                 info(centres, centre_readers, centres_write, centres_from, attachment),
             ],
         );
-        let attachment_info = |image: &Image, load: vk::AttachmentLoadOp| {
-            vk::RenderingAttachmentInfo::default()
-                .image_view(image.view)
-                .image_layout(attachment)
-                .load_op(load)
-                .store_op(vk::AttachmentStoreOp::STORE)
-                .clear_value(vk::ClearValue::default())
-        };
         let attachments = [
-            attachment_info(&self.coverage, vk::AttachmentLoadOp::CLEAR),
-            attachment_info(centres, centres_load),
+            contours::attachment(&self.coverage, vk::AttachmentLoadOp::CLEAR),
+            contours::attachment(centres, centres_load),
         ];
         let rendering = vk::RenderingInfo::default()
             .render_area(render_area)
@@ -433,43 +405,23 @@ impl InteriorPass {
         sets: &[vk::DescriptorSet; 2],
         suggestive: bool,
     ) {
-        // The previous frame's cull, draw and vertex reads are done before this frame's reset
-        // and cull overwrite the draw and the segments.
-        let readers = Access {
-            stage: vk::PipelineStageFlags2::DRAW_INDIRECT
-                | vk::PipelineStageFlags2::VERTEX_SHADER
-                | vk::PipelineStageFlags2::COMPUTE_SHADER,
-            access: vk::AccessFlags2::INDIRECT_COMMAND_READ
-                | vk::AccessFlags2::SHADER_STORAGE_READ
-                | vk::AccessFlags2::SHADER_STORAGE_WRITE,
-        };
-        let cull = Access {
-            stage: vk::PipelineStageFlags2::COMPUTE_SHADER,
-            access: vk::AccessFlags2::SHADER_STORAGE_READ | vk::AccessFlags2::SHADER_STORAGE_WRITE,
-        };
         let grid = |invocations: u32| {
             let groups = invocations.div_ceil(INTERIOR_GROUP_SIZE);
             (groups.min(CONTOUR_GROUPS_PER_ROW), groups.div_ceil(CONTOUR_GROUPS_PER_ROW))
         };
         let segments = grid(records.crests.max(if suggestive { records.triangles } else { 0 }));
-        let draw = vk::DrawIndirectCommand {
-            vertex_count: 6,
-            instance_count: 0,
-            first_vertex: 0,
-            first_instance: 0,
-        };
         let push = [records.triangles, records.crests, u32::from(suggestive), records.vertices];
+        // The previous frame's cull, draw and vertex reads are done before this frame's reset
+        // and cull overwrite the draw and the segments.
+        reset_draw(device, cmd, records.draw());
+        if segments.0 == 0 {
+            sync::memory_barrier(device, cmd, CULL, SEGMENT_READERS);
+            return;
+        }
         // SAFETY: a command buffer in the recording state; the handles are this pass's and the
         // records', which outlive the frame (the renderer retires them, never destroys them
         // under a pending frame).
         unsafe {
-            sync::memory_barrier(device, cmd, readers, Access::TRANSFER_WRITE);
-            device.cmd_update_buffer(cmd, records.draw(), 0, bytes_of(&draw));
-            if segments.0 == 0 {
-                sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, readers);
-                return;
-            }
-            sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, cull);
             device.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::COMPUTE,
@@ -490,11 +442,11 @@ impl InteriorPass {
                 let (x, y) = grid(records.vertices);
                 device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull[0]);
                 device.cmd_dispatch(cmd, x, y, 1);
-                sync::memory_barrier(device, cmd, cull, cull);
+                sync::memory_barrier(device, cmd, CULL, CULL);
             }
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull[1]);
             device.cmd_dispatch(cmd, segments.0, segments.1, 1);
-            sync::memory_barrier(device, cmd, cull, readers);
+            sync::memory_barrier(device, cmd, CULL, SEGMENT_READERS);
         }
     }
 
@@ -559,7 +511,7 @@ fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<v
             fragment_specialization: None,
             vertex_bindings: &[],
             vertex_attributes: &[],
-            color_formats: &[INTERIOR_FORMAT, crate::passes::contours::CENTRES_FORMAT],
+            color_formats: &[INTERIOR_FORMAT, contours::CENTRES_FORMAT],
             depth: None,
             write_color: true,
             blend_max: true,
