@@ -18,6 +18,12 @@
 //! with a `class` naming the material. With `lines.taper` an open polyline is a filled outline instead, thinning linearly
 //! to nothing over the taper's length towards both its ends (工笔's 兰叶描; closed ones keep
 //! their width). Not yet: the taper in the raster lines.
+//!
+//! The interior lines the style draws (SPEC §5, "Interior lines": `suggestive`, `ridge`,
+//! `valley` groups) are found as the renderer finds them, from the same curvature, at least as
+//! strong as their thresholds, and drawn whole (the PNG fades a line in over 1.5 times its
+//! threshold). Not yet: `lines.min_length` in the SVG (a scan's silhouettes chain into short
+//! polylines, so dropping the short ones cut gaps into the outline).
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -43,12 +49,25 @@ pub enum LineType {
     ConcaveCrease,
     /// Material boundaries.
     Material,
+    /// Suggestive contours (interior lines).
+    Suggestive,
+    /// Ridges (interior lines).
+    Ridge,
+    /// Valleys (interior lines).
+    Valley,
 }
 
 impl LineType {
     /// Every type, in the SVG's order.
-    pub const ALL: [LineType; 4] =
-        [LineType::Silhouette, LineType::ConvexCrease, LineType::ConcaveCrease, LineType::Material];
+    pub const ALL: [LineType; 7] = [
+        LineType::Silhouette,
+        LineType::ConvexCrease,
+        LineType::ConcaveCrease,
+        LineType::Material,
+        LineType::Suggestive,
+        LineType::Ridge,
+        LineType::Valley,
+    ];
 
     /// The `id` of the type's `<g>`.
     pub fn id(self) -> &'static str {
@@ -57,6 +76,9 @@ impl LineType {
             LineType::ConvexCrease => "crease-convex",
             LineType::ConcaveCrease => "crease-concave",
             LineType::Material => "material",
+            LineType::Suggestive => "suggestive",
+            LineType::Ridge => "ridge",
+            LineType::Valley => "valley",
         }
     }
 
@@ -75,6 +97,11 @@ impl LineType {
             LineType::Silhouette => style.lines.silhouette,
             LineType::ConvexCrease | LineType::ConcaveCrease => style.lines.crease,
             LineType::Material => style.lines.material,
+            LineType::Suggestive | LineType::Ridge | LineType::Valley => {
+                let k = self as usize - LineType::Suggestive as usize;
+                let line = style.lines.interior()[k];
+                LineStyle { enabled: line.enabled, width: line.width, ink: line.ink }
+            }
         }
     }
 
@@ -85,6 +112,8 @@ impl LineType {
             LineType::Silhouette => lines[0],
             LineType::ConvexCrease | LineType::ConcaveCrease => lines[1],
             LineType::Material => lines[2],
+            // Interior lines take the style's, whatever the material.
+            LineType::Suggestive | LineType::Ridge | LineType::Valley => self.style(style),
         }
     }
 }
@@ -142,6 +171,18 @@ impl VectorLines {
                 let before = out.len();
                 visible_runs(&raster, proj * a.extend(1.0), proj * b.extend(1.0), &faces, out);
                 visible_edges += usize::from(out.len() > before);
+            });
+            interior_segments(scene, camera, style, |kind, material, a, b, triangle| {
+                let [a, b] = [a, b].map(|p| view.transform_point3(p.as_dvec3()));
+                let triangle = triangle.map(|c| view.transform_point3(c.as_dvec3()));
+                let out = segments.entry((kind, material)).or_default();
+                visible_runs(
+                    &raster,
+                    proj * a.extend(1.0),
+                    proj * b.extend(1.0),
+                    &[triangle; 2],
+                    out,
+                );
             });
         }
         let mut keys: Vec<(LineType, usize)> = segments.keys().copied().collect();
@@ -243,6 +284,67 @@ impl VectorLines {
         }
         svg.push_str("</svg>\n");
         svg
+    }
+}
+
+/// Each interior-line segment `style` draws of `scene` seen by `camera` (SPEC §5, "Interior
+/// lines"): as the renderer finds them ([`crate::gpu::interior::MeshInterior`] on the shading
+/// field smoothed as the style shades, [`crate::scene::curvature::suggestive_segments`] from
+/// the camera's eye), at least as strong as their type's threshold, with its type, material,
+/// ends and the triangle it crosses, world coordinates. (The PNG fades a line in between the
+/// threshold and 1.5 times it; the SVG draws it whole.)
+fn interior_segments(
+    scene: &Scene,
+    camera: &Camera,
+    style: &Style,
+    mut each: impl FnMut(LineType, usize, glam::Vec3, glam::Vec3, [glam::Vec3; 3]),
+) {
+    use crate::scene::curvature::{self, Eye};
+    let lines = style.lines.interior();
+    if !lines.iter().any(|l| l.enabled) {
+        return;
+    }
+    let eye = if camera.is_orthographic() {
+        Eye::Direction((camera.eye - camera.target).normalize_or_zero().into())
+    } else {
+        Eye::Point(camera.eye.into())
+    };
+    let flat = scene.flattened();
+    for mesh in &flat.meshes {
+        let field = crate::scene::smoothing::smooth_shading(mesh, style.shading.smoothing);
+        let positions: Vec<[f32; 3]> = mesh.vertices.iter().map(|v| v.position).collect();
+        let normals: Vec<[f32; 3]> = field.iter().map(|f| [f[0], f[1], f[2]]).collect();
+        let interior = crate::gpu::interior::MeshInterior::new(&positions, &normals, &mesh.indices);
+        let suggestive = match lines[0].enabled {
+            true => curvature::suggestive_segments(
+                &interior.curvature,
+                &mesh.indices,
+                eye,
+                lines[0].threshold,
+            ),
+            false => Vec::new(),
+        };
+        let crests = interior.crests.iter().map(|(s, kind)| {
+            let ridge = *kind == crate::vk::shaders::shared::INTERIOR_RIDGE;
+            (if ridge { LineType::Ridge } else { LineType::Valley }, *s)
+        });
+        let all = suggestive.into_iter().map(|s| (LineType::Suggestive, s)).chain(crests);
+        for (kind, s) in all {
+            let line = kind.style(style);
+            let threshold = lines[kind as usize - LineType::Suggestive as usize].threshold;
+            if !line.enabled || s.strength[0].max(s.strength[1]) < threshold {
+                continue;
+            }
+            let t = s.triangle as usize * 3;
+            let Some(tri) = mesh.indices.get(t..t + 3) else { continue };
+            let corner =
+                |i: u32| mesh.vertices.get(i as usize).map(|v| glam::Vec3::from(v.position));
+            let (Some(p0), Some(p1), Some(p2)) = (corner(tri[0]), corner(tri[1]), corner(tri[2]))
+            else {
+                continue;
+            };
+            each(kind, mesh.material, s.a.into(), s.b.into(), [p0, p1, p2]);
+        }
     }
 }
 

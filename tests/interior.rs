@@ -383,3 +383,39 @@ fn the_paper_preset_draws_no_interior_line_and_runs_neither_pass() {
     drop(renderer);
     common::assert_silent(&ctx.validation());
 }
+
+#[test]
+fn the_svg_draws_the_png_s_interior_lines() {
+    // The vector ink's suggestive contours (gongbi::vector, found on the CPU from the same
+    // curvature) lie on the frame's own: every point of their polylines within 2 px of a pixel
+    // the GPU's suggestive contours cover.
+    let mesh = bumped_sphere(0.0);
+    let style = interior_only(&[0]);
+    let camera = side_camera();
+    let scene = common::one_mesh_scene(mesh.clone(), Material::default(), Lights::default());
+    let (coverage, depth) = render(&mesh, style.clone(), &camera);
+    let lines = gongbi::vector::VectorLines::of(&scene, &camera, (W, H), &depth, &style);
+    let suggestive: Vec<[f32; 2]> = lines
+        .groups
+        .iter()
+        .filter(|(kind, _)| *kind == gongbi::vector::LineType::Suggestive)
+        .flat_map(|(_, polylines)| polylines.iter().flat_map(|(_, points)| points.clone()))
+        .collect();
+    assert!(lines.groups.iter().all(|(kind, _)| *kind == gongbi::vector::LineType::Suggestive));
+    assert!(suggestive.len() >= 10, "{} points", suggestive.len());
+    let covered = |x: i32, y: i32| {
+        (0..W as i32).contains(&x)
+            && (0..H as i32).contains(&y)
+            && coverage[(y as u32 * W + x as u32) as usize][0] > 0
+    };
+    let near_ink = suggestive
+        .iter()
+        .filter(|p| {
+            let (x, y) = (p[0].floor() as i32, p[1].floor() as i32);
+            (-2..=2).any(|dy| (-2..=2).any(|dx| covered(x + dx, y + dy)))
+        })
+        .count();
+    assert_eq!(near_ink, suggestive.len(), "SVG points off the PNG's lines");
+    let svg = lines.to_svg(&style);
+    assert!(svg.contains("<g id=\"suggestive\""), "{svg}");
+}
