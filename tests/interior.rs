@@ -85,6 +85,8 @@ fn interior_only(on: &[usize]) -> Style {
     style.lines.crease.enabled = false;
     style.lines.material.enabled = false;
     style.lines.min_length = 0.0;
+    // The bumped sphere's suggestive contours are 4 to 90 strong (the preset draws from 64).
+    style.lines.suggestive.threshold = 8.0;
     for (k, line) in [&mut style.lines.suggestive, &mut style.lines.ridge, &mut style.lines.valley]
         .into_iter()
         .enumerate()

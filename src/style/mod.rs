@@ -127,7 +127,7 @@ impl Style {
                 // The form's interior drawing (白描), finer than the outline as a painter's
                 // inner lines are; thresholds chosen on the bunny, spot and the vase so that
                 // only the form's strong folds and turns draw (assets/styles/gongbi.toml).
-                suggestive: InteriorLine { enabled: true, width: 1.5, ink, threshold: 8.0 },
+                suggestive: InteriorLine { enabled: true, width: 1.5, ink, threshold: 64.0 },
                 ridge: InteriorLine { enabled: true, width: 1.3, ink, threshold: 20.0 },
                 valley: InteriorLine { enabled: true, width: 1.5, ink, threshold: 20.0 },
                 convex_crease_deg: 120.0,
