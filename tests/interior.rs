@@ -21,19 +21,7 @@ const H: u32 = 320;
 /// made by the loader.
 fn bumped_sphere(noise: f32) -> Mesh {
     let smooth = shapes::uv_sphere(Vec3::ZERO, 1.0, 160, 80);
-    let mut state = 0x2545_f491_u64;
-    let mut next = || {
-        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((state >> 33) as f32) / (1u64 << 31) as f32
-    };
-    let bumps: Vec<(Vec3, f32)> = (0..400)
-        .map(|_| {
-            let z = next() * 2.0 - 1.0;
-            let phi = next() * std::f32::consts::TAU;
-            let r = (1.0 - z * z).sqrt();
-            (Vec3::new(r * phi.cos(), r * phi.sin(), z), next() * 2.0 - 1.0)
-        })
-        .collect();
+    let bumps = common::scan_bumps();
     let positions: Vec<Vec3> = smooth
         .positions
         .iter()
@@ -41,9 +29,7 @@ fn bumped_sphere(noise: f32) -> Mesh {
             let d = p.normalize();
             let theta = d.y.clamp(-1.0, 1.0).acos();
             let bump = 0.4 * (-(theta * theta) / (0.3 * 0.3)).exp();
-            let small: f32 =
-                bumps.iter().map(|&(c, sign)| sign * (-(1.0 - d.dot(c)) / 0.0012).exp()).sum();
-            d * (1.0 + bump + noise * small)
+            d * (1.0 + bump + noise * common::scan_noise(&bumps, d))
         })
         .collect();
     let triangles: Vec<[u32; 3]> = smooth.triangles.iter().map(|t| t.map(|c| c.position)).collect();

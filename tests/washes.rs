@@ -15,28 +15,13 @@ use gongbi::{bands, shapes, Style};
 /// bumps at seeded directions, each about 4° across: a scan's noise.
 fn sphere(amplitude: f32) -> gongbi::scene::Mesh {
     let smooth = shapes::uv_sphere(Vec3::ZERO, 1.0, 96, 48);
-    // A fixed linear congruential sequence: the same bumps every run.
-    let mut state = 0x2545_f491_u64;
-    let mut next = || {
-        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((state >> 33) as f32) / (1u64 << 31) as f32
-    };
-    let bumps: Vec<(Vec3, f32)> = (0..400)
-        .map(|_| {
-            let z = next() * 2.0 - 1.0;
-            let phi = next() * std::f32::consts::TAU;
-            let r = (1.0 - z * z).sqrt();
-            (Vec3::new(r * phi.cos(), r * phi.sin(), z), next() * 2.0 - 1.0)
-        })
-        .collect();
+    let bumps = common::scan_bumps();
     let positions: Vec<Vec3> = smooth
         .positions
         .iter()
         .map(|&p| {
             let d = p.normalize();
-            let bump: f32 =
-                bumps.iter().map(|&(c, sign)| sign * (-(1.0 - d.dot(c)) / 0.0012).exp()).sum();
-            d * (1.0 + amplitude * bump)
+            d * (1.0 + amplitude * common::scan_noise(&bumps, d))
         })
         .collect();
     let triangles: Vec<[u32; 3]> = smooth.triangles.iter().map(|t| t.map(|c| c.position)).collect();

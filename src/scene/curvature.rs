@@ -62,7 +62,6 @@
 
 use glam::{DVec3, Vec3};
 
-use crate::scene::geometry::FxMap;
 use crate::scene::Bounds;
 
 /// The sharpness guard of [`crest_segments`], `γ`: a zero crossing of `dk` on an edge of
@@ -124,36 +123,18 @@ pub fn curvatures(
     };
 
     // Nodes: render vertices of one position and one normal (−0 and +0 alike).
-    let mut node_of = Vec::with_capacity(positions.len());
-    let mut first: Vec<u32> = Vec::new(); // the first vertex of each node
-    let mut by_key: FxMap<[u32; 6], u32> = FxMap::default();
-    by_key.reserve(positions.len());
-    for (i, (p, n)) in positions.iter().zip(normals).enumerate() {
-        let mut key = [0u32; 6];
-        for k in 0..3 {
-            key[k] = (p[k] + 0.0).to_bits();
-            key[k + 3] = (n[k] + 0.0).to_bits();
-        }
-        let next = first.len() as u32;
-        let id = *by_key.entry(key).or_insert(next);
-        if id == next {
-            first.push(i as u32);
-        }
-        node_of.push(id);
-    }
-    drop(by_key);
+    // `first`: the first vertex of each node.
+    let (node_of, first) = crate::scene::geometry::position_normal_nodes(positions, |i| normals[i]);
 
     // The positions in units of the diagonal about the centre (so every curvature comes out
     // scale-free), the unit normals.
     let center = bounds.center().as_dvec3();
     let point: Vec<DVec3> = first
         .iter()
-        .map(|&v| (DVec3::from(positions[v as usize].map(f64::from)) - center) / diagonal)
+        .map(|&v| (DVec3::from(positions[v].map(f64::from)) - center) / diagonal)
         .collect();
-    let mut normal: Vec<Option<DVec3>> = first
-        .iter()
-        .map(|&v| DVec3::from(normals[v as usize].map(f64::from)).try_normalize())
-        .collect();
+    let mut normal: Vec<Option<DVec3>> =
+        first.iter().map(|&v| DVec3::from(normals[v].map(f64::from)).try_normalize()).collect();
 
     // The valid triangles over nodes, each with its corners' mixed areas.
     let mut faces: Vec<([u32; 3], [f64; 3])> = Vec::with_capacity(indices.len() / 3);
@@ -732,6 +713,8 @@ pub fn suggestive_segments(
 mod tests {
     use super::*;
     use std::f64::consts::{PI, TAU};
+
+    use crate::scene::geometry::FxMap;
 
     /// A mesh for the tests: positions, normals (the surface's own, unit) and triangles.
     #[derive(Clone, Debug, Default)]

@@ -100,6 +100,36 @@ impl Hasher for FxHasher {
 
 pub(crate) type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
 
+/// The nodes of a mesh's render vertices: vertices that share their position *and* their
+/// normal, bit for bit (−0 as +0), are one node, so a uv or colour seam does not part the
+/// surface while the two sides of a hard edge (one position, two normals) stay apart (the
+/// shading field's smoothing and the curvature work on these). Returns each vertex's node and
+/// each node's first vertex.
+pub fn position_normal_nodes(
+    positions: &[[f32; 3]],
+    normal: impl Fn(usize) -> [f32; 3],
+) -> (Vec<u32>, Vec<usize>) {
+    let mut node_of = Vec::with_capacity(positions.len());
+    let mut first: Vec<usize> = Vec::new();
+    let mut by_key: FxMap<[u32; 6], u32> = Default::default();
+    by_key.reserve(positions.len());
+    for (i, p) in positions.iter().enumerate() {
+        let n = normal(i);
+        let mut key = [0u32; 6];
+        for k in 0..3 {
+            key[k] = (p[k] + 0.0).to_bits();
+            key[k + 3] = (n[k] + 0.0).to_bits();
+        }
+        let next = first.len() as u32;
+        let id = *by_key.entry(key).or_insert(next);
+        if id == next {
+            first.push(i);
+        }
+        node_of.push(id);
+    }
+    (node_of, first)
+}
+
 /// The triangles of `indices` (over `positions`) in an order that keeps neighbours together:
 /// along a Morton curve through their centroids, 10 bits an axis over the mesh's bounds (ties in
 /// the order given), unless the order given is already better. A CPU driver shades a vertex

@@ -116,24 +116,11 @@ pub fn smooth_field(
     }
 
     // Nodes: render vertices of one position and one normal.
-    let mut node_of = Vec::with_capacity(positions.len());
-    let mut nodes: Vec<usize> = Vec::new(); // the first vertex of each node
-    let mut by_key: crate::scene::geometry::FxMap<[u32; 6], u32> = Default::default();
-    by_key.reserve(positions.len());
-    for (i, (p, f)) in positions.iter().zip(own).enumerate() {
-        let mut key = [0u32; 6];
-        for k in 0..3 {
-            key[k] = (p[k] + 0.0).to_bits();
-            key[k + 3] = (f[k] + 0.0).to_bits();
-        }
-        let next = nodes.len() as u32;
-        let id = *by_key.entry(key).or_insert(next);
-        if id == next {
-            nodes.push(i);
-        }
-        node_of.push(id);
-    }
-    drop(by_key);
+    // `nodes`: the first vertex of each node.
+    let (node_of, nodes) = crate::scene::geometry::position_normal_nodes(positions, |i| {
+        let f = own[i];
+        [f[0], f[1], f[2]]
+    });
     let n = nodes.len();
     // Positions in units of the diagonal, about the centre: the weights and masses are then
     // free of the model's scale, and t = smoothing² / 2.

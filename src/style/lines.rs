@@ -176,21 +176,9 @@ impl Lines {
 
     /// Checks every value against its range.
     pub fn validate(&self) -> Result<()> {
-        for (name, line) in
-            [("suggestive", &self.suggestive), ("ridge", &self.ridge), ("valley", &self.valley)]
-        {
-            if !(line.width > 0.0 && line.width <= 4.0) {
-                return Err(Error::invalid(
-                    format!("lines.{name}.width"),
-                    format!("{} (allowed: 0 < width ≤ 4 px at 1080 p)", line.width),
-                ));
-            }
-            if line.ink.iter().any(|c| !(0.0..=1.0).contains(c)) {
-                return Err(Error::invalid(
-                    format!("lines.{name}.ink"),
-                    format!("{:?} (each channel 0 to 1)", line.ink),
-                ));
-            }
+        let interior =
+            [("suggestive", &self.suggestive), ("ridge", &self.ridge), ("valley", &self.valley)];
+        for (name, line) in interior {
             if !(line.threshold > 0.0 && line.threshold <= 1000.0) {
                 return Err(Error::invalid(
                     format!("lines.{name}.threshold"),
@@ -198,21 +186,23 @@ impl Lines {
                 ));
             }
         }
-        for (name, line) in [
-            ("silhouette", &self.silhouette),
-            ("crease", &self.crease),
-            ("material", &self.material),
-        ] {
-            if !(line.width > 0.0 && line.width <= 4.0) {
+        let inked = [
+            ("silhouette", self.silhouette.width, self.silhouette.ink),
+            ("crease", self.crease.width, self.crease.ink),
+            ("material", self.material.width, self.material.ink),
+        ];
+        let interior = interior.map(|(name, line)| (name, line.width, line.ink));
+        for (name, width, ink) in inked.into_iter().chain(interior) {
+            if !(width > 0.0 && width <= 4.0) {
                 return Err(Error::invalid(
                     format!("lines.{name}.width"),
-                    format!("{} (allowed: 0 < width ≤ 4 px at 1080 p)", line.width),
+                    format!("{} (allowed: 0 < width ≤ 4 px at 1080 p)", width),
                 ));
             }
-            if line.ink.iter().any(|c| !(0.0..=1.0).contains(c)) {
+            if ink.iter().any(|c| !(0.0..=1.0).contains(c)) {
                 return Err(Error::invalid(
                     format!("lines.{name}.ink"),
-                    format!("{:?} (each channel 0 to 1)", line.ink),
+                    format!("{:?} (each channel 0 to 1)", ink),
                 ));
             }
         }

@@ -112,3 +112,27 @@ pub fn sphere_and_cube(scale: f32, segments: u32) -> Scene {
         lights: Lights::default(),
     }
 }
+
+/// 400 small bumps at seeded directions on the unit sphere, each with a sign: a scan's noise
+/// (a fixed linear congruential sequence: the same bumps every run). See [`scan_noise`].
+pub fn scan_bumps() -> Vec<(Vec3, f32)> {
+    let mut state = 0x2545_f491_u64;
+    let mut next = || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 33) as f32) / (1u64 << 31) as f32
+    };
+    (0..400)
+        .map(|_| {
+            let z = next() * 2.0 - 1.0;
+            let phi = next() * std::f32::consts::TAU;
+            let r = (1.0 - z * z).sqrt();
+            (Vec3::new(r * phi.cos(), r * phi.sin(), z), next() * 2.0 - 1.0)
+        })
+        .collect()
+}
+
+/// The sum of `bumps` at the unit direction `d`, each about 4° across: a radius displaced by
+/// a small multiple of it is a scanned sphere.
+pub fn scan_noise(bumps: &[(Vec3, f32)], d: Vec3) -> f32 {
+    bumps.iter().map(|&(c, sign)| sign * (-(1.0 - d.dot(c)) / 0.0012).exp()).sum()
+}
