@@ -11,7 +11,7 @@ layout(set = 0, binding = 1, r32f) uniform readonly image2D gbuffer_view_depth;
 #include "line_fragment.glsl"
 
 layout(location = 0) flat in vec4 in_segment;
-layout(location = 1) flat in vec3 in_line;
+layout(location = 1) flat in vec4 in_line;  // x, y: the depths (glsl/line_quad.glsl), z, w: the widths at the ends, px
 layout(location = 2) flat in uint in_kind;
 layout(location = 3) flat in vec3 in_a;
 layout(location = 4) flat in vec3 in_b;
@@ -27,7 +27,7 @@ void main() {
     float coverage;
     bool centre;
     float t;
-    if (!line_fragment(in_segment, in_line.xy, in_line.z, in_a, in_b, in_c0, in_c1, false,
+    if (!line_fragment(in_segment, in_line.xy, in_line.zw, in_a, in_b, in_c0, in_c1, false,
                        coverage, centre, t)) {
         discard;
     }

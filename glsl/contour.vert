@@ -9,9 +9,12 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 
 #include "contour_record.glsl"
 layout(set = 1, binding = 1, std430) readonly buffer Lines { uint lines[]; };
+#include "strokes.glsl"
+// Each line's place along its stroke (glsl/strokes.comp), the first STROKE_CAPACITY.
+layout(set = 1, binding = 5, std430) readonly buffer StrokeParams { StrokePlace stroke_params[]; };
 
 layout(location = 0) flat out vec4 out_segment;  // the projected ends, pixels
-layout(location = 1) flat out vec3 out_line;     // x, y: 1 / view depth at the ends (the depth in parallel), z: width px
+layout(location = 1) flat out vec4 out_line;     // x, y: 1 / view depth at the ends (the depth in parallel), z, w: the widths there, px
 layout(location = 2) flat out uint out_kind;     // 0 silhouette, 1 convex, 2 concave, 3 material
 layout(location = 3) flat out vec3 out_a;        // the two seen triangles (a, b, c0), (a, b, c1),
 layout(location = 4) flat out vec3 out_b;        // view space
@@ -27,15 +30,36 @@ void main() {
     bool swapped = (line & CONTOUR_SWAPPED) != 0u;
     vec3 c0 = swapped ? r.c1.xyz : r.c0.xyz;
     vec3 c1 = swapped ? r.c0.xyz : r.c1.xyz;
-    float width = frame.ink[kind == 0u ? 0u : (kind == 3u ? 2u : 1u)].a;
+    uint ink = kind == 0u ? 0u : (kind == 3u ? 2u : 1u);
+    float width = frame.ink[ink].a;
+    vec2 widths = vec2(width);
+    uint stroke_flags = uint(gl_InstanceIndex) < STROKE_CAPACITY
+        ? stroke_params[gl_InstanceIndex].flags.x
+        : STROKE_UNCHAINED;
+    if ((stroke_flags & STROKE_UNCHAINED) == 0u) {
+        // Along its stroke, in the style's profile; nothing of a stroke too short or hidden.
+        vec4 place = stroke_params[gl_InstanceIndex].place;
+        uint flags = stroke_flags;
+        vec2 profile = vec2(frame.profiles[ink], frame.strokes.x);
+        widths = width * vec2(stroke_width(place.x, place.z, flags, profile),
+                           stroke_width(place.y, place.z, flags, profile));
+        // No thinner than a pixel where the line is wider: a thinner point falls apart on the
+        // pixel grid into dots (its ink split between two pixels' rows).
+        widths = clamp(widths, vec2(min(width, 1.25)), vec2(MAX_INK_RADIUS * 2 + 1));
+        if ((flags & STROKE_DROPPED) != 0u) {
+            widths = vec2(0.0);
+        }
+    }
     vec4 segment;
     vec2 depths;
-    if (!line_quad(r.a.xyz, r.b.xyz, width, segment, depths)) {
+    if (max(widths.x, widths.y) <= 0.0
+        || !line_quad(r.a.xyz, r.b.xyz, max(widths.x, widths.y), segment, depths)) {
+        gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
         out_kind = 0u;
         return;
     }
     out_segment = segment;
-    out_line = vec3(depths, width);
+    out_line = vec4(depths, widths);
     out_kind = kind;
     out_a = (frame.view * vec4(r.a.xyz, 1.0)).xyz;
     out_b = (frame.view * vec4(r.b.xyz, 1.0)).xyz;

@@ -4,12 +4,20 @@
 // eye (SPEC §5, the paper's edge test on mesh edges, as src/check/ground_truth.rs classifies; an edge
 // between two seen faces of different materials that is no crease is a material boundary); the
 // lines — of a type that is on, not wholly behind the near or beyond the far plane — are
-// appended to `lines` and counted into the indirect draw's instance count.
+// appended to `lines` and counted into the indirect draw's instance count, each with its stroke
+// input at the same slot (glsl/strokes.glsl): its ends in pixels, keyed by their welded
+// vertices, and whether it is seen at its middle against the G-buffer's depth, for the stroke
+// stage that follows (glsl/strokes.comp).
 #include "shared.h"
 
 layout(local_size_x = CONTOUR_GROUP_SIZE) in;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
+layout(set = 0, binding = 1, r32f) uniform readonly image2D gbuffer_view_depth;
+
+#include "common.glsl"
+#include "line_visibility.glsl"
+#include "strokes.glsl"
 
 #include "contour_record.glsl"
 layout(set = 1, binding = 1, std430) writeonly buffer Lines { uint lines[]; };
@@ -19,6 +27,9 @@ layout(set = 1, binding = 2, std430) buffer Draw {
     uint first_vertex;
     uint first_instance;
 } draw;
+
+// Each kept line's stroke input (the first STROKE_CAPACITY of them).
+layout(set = 1, binding = 4, std430) writeonly buffer Strokes { StrokeInput strokes[]; };
 
 layout(push_constant) uniform Push { uint record_count; };
 
@@ -107,4 +118,28 @@ void main() {
     }
     uint slot = atomicAdd(draw.instance_count, 1u);
     lines[slot] = index | (swapped ? CONTOUR_SWAPPED : 0u) | (kind << CONTOUR_KIND_SHIFT);
+    if (slot >= STROKE_CAPACITY) {
+        return;
+    }
+    // Its stroke input: the ends keyed by their welded vertices (+ 1: 0 is no key).
+    bool seen = false;
+    vec2 sa = (pa.xy / pa.w * 0.5 + 0.5) * frame.extent;
+    vec2 sb = (pb.xy / pb.w * 0.5 + 0.5) * frame.extent;
+    if (pa.w > 0.0 && pb.w > 0.0) {
+        vec3 middle = 0.5 * (r.a.xyz + r.b.xyz);
+        vec4 pm = frame.proj * (frame.view * vec4(middle, 1.0));
+        ivec2 pixel = ivec2(floor((pm.xy / pm.w * 0.5 + 0.5) * frame.extent));
+        if (pm.w > 0.0 && all(greaterThanEqual(pixel, ivec2(0)))
+            && all(lessThan(pixel, ivec2(frame.extent)))) {
+            vec3 a = (frame.view * vec4(r.a.xyz, 1.0)).xyz;
+            vec3 b = (frame.view * vec4(r.b.xyz, 1.0)).xyz;
+            vec3 c0 = (frame.view * vec4(r.c0.xyz, 1.0)).xyz;
+            vec3 c1 = (frame.view * vec4(r.c1.xyz, 1.0)).xyz;
+            seen = visible(pixel, -(0.5 * (a + b)).z, a, b, c0, c1);
+        }
+    }
+    uvec4 raw = records[index];
+    uvec2 keys = uvec2((raw.x & CONTOUR_VERTEX_MASK) + 1u, (raw.y & CONTOUR_VERTEX_MASK) + 1u);
+    strokes[slot].ends = vec4(sa, sb);
+    strokes[slot].info = uvec4(keys, kind | (seen ? STROKE_VISIBLE : 0u), floatBitsToUint(1.0));
 }

@@ -14,12 +14,13 @@ layout(set = 0, binding = 1, r32f) uniform readonly image2D gbuffer_view_depth;
 #include "line_fragment.glsl"
 
 layout(location = 0) flat in vec4 in_segment;
-layout(location = 1) flat in vec3 in_line;
+layout(location = 1) flat in vec4 in_line;  // x, y: the depths (glsl/line_quad.glsl), z, w: the widths at the ends, px
 layout(location = 2) flat in uint in_kind;
 layout(location = 3) flat in vec3 in_a;
 layout(location = 4) flat in vec3 in_b;
 layout(location = 5) flat in vec3 in_c;
 layout(location = 6) flat in vec2 in_strength;
+layout(location = 7) flat in float in_load;
 
 // r: suggestive contours, g: ridges, b: valleys.
 layout(location = 0) out vec4 out_coverage;
@@ -31,13 +32,19 @@ void main() {
     float coverage;
     bool centre;
     float t;
-    if (!line_fragment(in_segment, in_line.xy, in_line.z, in_a, in_b, in_c, in_c, true,
+    if (!line_fragment(in_segment, in_line.xy, in_line.zw, in_a, in_b, in_c, in_c, true,
                        coverage, centre, t)) {
         discard;
     }
     float threshold = frame.interior_params[in_kind];
-    float fade = clamp((mix(in_strength.x, in_strength.y, t) / threshold - 1.0) / INTERIOR_FADE,
-                       0.0, 1.0);
+    // A stroke is drawn with one load of ink: full where its mean fade is half or more, and
+    // fading in as a whole below that (DeCarlo et al.'s fade, per stroke), so that a pale
+    // stretch does not break it into dashes nor its weak ends into dots (where it is weak it
+    // is thinner: glsl/interior.vert). A segment beyond the strokes' capacity fades alone.
+    float fade = in_load > 0.0
+        ? min(1.0, 2.0 * in_load)
+        : clamp((mix(in_strength.x, in_strength.y, t) / threshold - 1.0) / INTERIOR_FADE, 0.0,
+                1.0);
     if (fade <= 0.0) {
         discard;
     }

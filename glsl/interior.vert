@@ -9,14 +9,18 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 
 #define INTERIOR_SEGMENTS_ACCESS readonly
 #include "interior_records.glsl"
+#include "strokes.glsl"
+// Each segment's place along its stroke (glsl/strokes.comp), the first STROKE_CAPACITY.
+layout(set = 1, binding = 9, std430) readonly buffer StrokeParams { StrokePlace stroke_params[]; };
 
 layout(location = 0) flat out vec4 out_segment;  // the projected ends, pixels
-layout(location = 1) flat out vec3 out_line;     // x, y: 1 / view depth at the ends (the depth in parallel), z: width px
+layout(location = 1) flat out vec4 out_line;     // x, y: 1 / view depth at the ends (the depth in parallel), z, w: the widths there, px
 layout(location = 2) flat out uint out_kind;     // INTERIOR_*
 layout(location = 3) flat out vec3 out_a;        // the triangle the segment crosses, view space
 layout(location = 4) flat out vec3 out_b;
 layout(location = 5) flat out vec3 out_c;
 layout(location = 6) flat out vec2 out_strength; // the line's strength at the ends
+layout(location = 7) flat out float out_load;    // the stroke's mean ink (0: not a stroke)
 
 #include "line_quad.glsl"
 
@@ -24,15 +28,41 @@ void main() {
     InteriorSegment s = segments[gl_InstanceIndex];
     uint kind = min(s.info.y, INTERIOR_VALLEY);
     float width = frame.interior_ink[kind].a;
+    vec2 widths = vec2(width);
+    out_load = 0.0;
+    uint stroke_flags = uint(gl_InstanceIndex) < STROKE_CAPACITY
+        ? stroke_params[gl_InstanceIndex].flags.x
+        : STROKE_UNCHAINED;
+    if ((stroke_flags & STROKE_UNCHAINED) == 0u) {
+        // Along its stroke, in the style's profile; nothing of a stroke too short or hidden.
+        vec4 place = stroke_params[gl_InstanceIndex].place;
+        uint flags = stroke_flags;
+        out_load = place.w;
+        vec2 profile = vec2(frame.interior_profiles[kind], frame.strokes.x);
+        widths = width * vec2(stroke_width(place.x, place.z, flags, profile),
+                              stroke_width(place.y, place.z, flags, profile));
+        // Where the line is weak it is thinner, not paler (a stroke has one load of ink: the
+        // fragment stage's): down to half its width at its threshold.
+        float threshold = frame.interior_params[kind];
+        vec2 fade = clamp((vec2(s.a.w, s.b.w) / threshold - 1.0) / INTERIOR_FADE, 0.0, 1.0);
+        widths *= mix(vec2(0.5), vec2(1.0), fade);
+        // No thinner than a pixel where the line is wider: a thinner point falls apart on the
+        // pixel grid into dots (its ink split between two pixels' rows).
+        widths = clamp(widths, vec2(min(width, 1.25)), vec2(MAX_INK_RADIUS * 2 + 1));
+        if ((flags & STROKE_DROPPED) != 0u) {
+            widths = vec2(0.0);
+        }
+    }
     vec4 segment;
     vec2 depths;
     out_kind = kind;
-    if (width <= 0.0 || !line_quad(s.a.xyz, s.b.xyz, width, segment, depths)) {
+    if (width <= 0.0 || max(widths.x, widths.y) <= 0.0
+        || !line_quad(s.a.xyz, s.b.xyz, max(widths.x, widths.y), segment, depths)) {
         gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
         return;
     }
     out_segment = segment;
-    out_line = vec3(depths, width);
+    out_line = vec4(depths, widths);
     uvec4 t = triangles[s.info.x];
     out_a = (frame.view * vec4(vertices[t.x].position_kmax.xyz, 1.0)).xyz;
     out_b = (frame.view * vec4(vertices[t.y].position_kmax.xyz, 1.0)).xyz;

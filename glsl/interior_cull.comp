@@ -11,13 +11,22 @@
 //   the view (over n·v) above the threshold at one end at least;
 // - the ridges and valleys of a type the style draws, at least as strong as its threshold at
 //   one end, on a triangle that faces the eye (a line on a back face is hidden; most of a
-//   scan's weak crests never reach the draw).
+//   scan's weak crests never reach the draw);
+// and for each segment it appends, its stroke input (glsl/strokes.glsl) at the same slot: its
+// ends in pixels, the keys of the mesh edges they lie on, whether it is seen (at its middle,
+// against the G-buffer's depth) and how much of it is inked (its fade there), for the stroke
+// stage that follows (glsl/strokes.comp).
 #include "shared.h"
 
 layout(local_size_x = INTERIOR_GROUP_SIZE) in;
 layout(constant_id = 0) const uint MODE = INTERIOR_SEGMENTS;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
+layout(set = 0, binding = 1, r32f) uniform readonly image2D gbuffer_view_depth;
+
+#include "common.glsl"
+#include "line_visibility.glsl"
+#include "strokes.glsl"
 
 #define INTERIOR_SEGMENTS_ACCESS writeonly
 #include "interior_records.glsl"
@@ -36,6 +45,8 @@ layout(set = 1, binding = 5, std430) buffer View { vec4 view[]; };
 // and their vertices.
 layout(set = 1, binding = 6, std430) readonly buffer Candidates { uint candidates[]; };
 layout(set = 1, binding = 7, std430) readonly buffer CandidateVertices { uint candidate_vertices[]; };
+// Each appended segment's stroke input (the first STROKE_CAPACITY of them).
+layout(set = 1, binding = 8, std430) writeonly buffer Strokes { StrokeInput strokes[]; };
 
 layout(push_constant) uniform Push {
     uint triangle_count;  // of the candidates
@@ -88,6 +99,41 @@ vec4 radial(InteriorVertex vertex, vec3 eye) {
     return vec4(ndotv, kr, num, ndotv);
 }
 
+// The pixel a world point projects to, and its clip w (not positive: behind the eye).
+vec3 project(vec3 p) {
+    vec4 c = frame.proj * (frame.view * vec4(p, 1.0));
+    return vec3((c.xy / c.w * 0.5 + 0.5) * frame.extent, c.w);
+}
+
+// Records segment `s`'s stroke input at `slot`, its ends on the mesh edges of `keys`.
+void stroke_input(uint slot, InteriorSegment s, uvec2 keys) {
+    if (slot >= STROKE_CAPACITY) {
+        return;
+    }
+    uint kind = min(s.info.y, INTERIOR_VALLEY);
+    vec3 a = project(s.a.xyz);
+    vec3 b = project(s.b.xyz);
+    vec3 middle = 0.5 * (s.a.xyz + s.b.xyz);
+    vec3 m = project(middle);
+    bool seen = false;
+    if (a.z > 0.0 && b.z > 0.0 && m.z > 0.0) {
+        ivec2 pixel = ivec2(floor(m.xy));
+        if (all(greaterThanEqual(pixel, ivec2(0))) && all(lessThan(pixel, ivec2(frame.extent)))) {
+            uvec4 t = triangles[s.info.x];
+            vec3 ta = (frame.view * vec4(vertices[t.x].position_kmax.xyz, 1.0)).xyz;
+            vec3 tb = (frame.view * vec4(vertices[t.y].position_kmax.xyz, 1.0)).xyz;
+            vec3 tc = (frame.view * vec4(vertices[t.z].position_kmax.xyz, 1.0)).xyz;
+            float depth = -(frame.view * vec4(middle, 1.0)).z;
+            seen = visible_inside(pixel, depth, ta, tb, tc);
+        }
+    }
+    float threshold = frame.interior_params[kind];
+    float strength = 0.5 * (s.a.w + s.b.w);
+    float inked = clamp((strength / threshold - 1.0) / INTERIOR_FADE, 0.0, 1.0);
+    strokes[slot].ends = vec4(a.xy, b.xy);
+    strokes[slot].info = uvec4(keys, kind | (seen ? STROKE_VISIBLE : 0u), floatBitsToUint(inked));
+}
+
 void main() {
     uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
     uint index = group * INTERIOR_GROUP_SIZE + gl_LocalInvocationID.x;
@@ -107,7 +153,9 @@ void main() {
             && max(s.a.w, s.b.w) >= frame.interior_params[kind]
             && faces_eye(triangles[s.info.x], eye) && !clipped(s.a.xyz, s.b.xyz);
         if (drawn) {
-            segments[atomicAdd(draw.instance_count, 1u)] = s;
+            uint slot = atomicAdd(draw.instance_count, 1u);
+            segments[slot] = s;
+            stroke_input(slot, s, s.info.zw);
         }
     }
     if (index >= triangle_count || suggestive == 0u) {
@@ -126,6 +174,7 @@ void main() {
                        vertices[t.z].position_kmax.xyz);
     vec3 ends[2];
     float strength[2];
+    uint keys[2];
     int crossings = 0;
     for (int i = 0; i < 3; ++i) {
         int j = (i + 1) % 3;
@@ -136,6 +185,7 @@ void main() {
                 float num = mix(r[i].z, r[j].z, w);
                 float den = mix(r[i].w, r[j].w, w);
                 strength[crossings] = den > 0.0 ? num / den : 0.0;
+                keys[crossings] = stroke_edge_key(p[i], p[j]);
             }
             crossings += 1;
         }
@@ -145,7 +195,10 @@ void main() {
         return;
     }
     uint slot = atomicAdd(draw.instance_count, 1u);
-    segments[slot].a = vec4(ends[0], strength[0]);
-    segments[slot].b = vec4(ends[1], strength[1]);
-    segments[slot].info = uvec4(triangle, INTERIOR_SUGGESTIVE, 0u, 0u);
+    InteriorSegment found;
+    found.a = vec4(ends[0], strength[0]);
+    found.b = vec4(ends[1], strength[1]);
+    found.info = uvec4(triangle, INTERIOR_SUGGESTIVE, keys[0], keys[1]);
+    segments[slot] = found;
+    stroke_input(slot, found, uvec2(keys[0], keys[1]));
 }

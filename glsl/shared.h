@@ -158,6 +158,48 @@
 // wavering about its threshold is not drawn as faint dashes.
 #define INTERIOR_FADE 0.5
 
+// Brush strokes (src/passes/strokes.rs, glsl/strokes.comp): the object-space segments a frame
+// draws chained end to end into strokes, each with its arc length, so that a stroke is drawn
+// with a width profile along it and one shorter than lines.min_length not at all. Each
+// segment's stroke input (StrokeInput) carries its ends in pixels and a key per end (0: none);
+// ends of one type with one key and a turn within the style's angle are joined.
+#define STROKE_GROUP_SIZE 64
+// At most this many segments of a frame are chained (more are drawn as they are, even).
+#define STROKE_CAPACITY 131072u
+// Pointer-jumping rounds: chains of up to 2^STROKE_ROUNDS segments are ranked exactly (a longer
+// one is cut, as a closed loop is); even, so that the ranks end where they began.
+#define STROKE_ROUNDS 12u
+// No node (a directed segment end: 2 segment + end).
+#define STROKE_NONE 0xFFFFFFFFu
+// StrokeInput.info.z: the segment's line type in its low byte, STROKE_VISIBLE when it is seen.
+#define STROKE_VISIBLE 256u
+// A chain's end: free (the line ends there) or a break (it meets another line, or turns).
+#define STROKE_LINKED 0u
+#define STROKE_FREE 1u
+#define STROKE_BREAK 2u
+// StrokePlace's flags: the stroke's start / end is a break; dropped (a stroke shorter than
+// lines.min_length).
+#define STROKE_START_BREAK 1u
+#define STROKE_END_BREAK 2u
+#define STROKE_DROPPED 4u
+// Not in a stroke (not seen at its middle: the draw's own test, per pixel, decides where it is
+// seen): drawn as it is, of an even width.
+#define STROKE_UNCHAINED 8u
+// glsl/strokes.comp's kinds of dispatch, in the order a frame records them.
+#define STROKES_ARGS 0u
+#define STROKES_INSERT 1u
+#define STROKES_LINK 2u
+#define STROKES_CLEAR 3u
+#define STROKES_INIT 4u
+#define STROKES_JUMP 5u
+#define STROKES_CUT 6u
+#define STROKES_PARAMS 7u
+// The width profiles (lines.profile): even; iron wire (铁线描: even, a firm start, a short lift
+// at the end); orchid leaf (兰叶描: swelling to its middle, tapering at both ends).
+#define PROFILE_EVEN 0u
+#define PROFILE_IRON 1u
+#define PROFILE_ORCHID 2u
+
 // The speck filter (glsl/specks.comp, src/passes/specks.rs): its kinds of dispatch, where the
 // lines come from (bits), the line types it tells apart (silhouette, crease or convex crease,
 // concave crease, material boundary, suggestive contour, ridge, valley), its workgroup's side.
@@ -246,6 +288,9 @@ struct FrameUniforms {
     float host_cuts;       // 1: a host surface cutting in front of the model draws a silhouette (lines.host_cuts)
     vec4 interior_ink[3];  // suggestive contour, ridge, valley: rgb ink (linear), a: width in px (0: off)
     vec4 interior_params;  // x, y, z: the three types' thresholds (their ink fades in up to twice that)
+    vec4 strokes;          // x: the profiles' taper, px (lines.stroke_taper); y, z, w: unused
+    vec4 profiles;         // x, y, z: the silhouette's, crease's, material boundary's width profile (PROFILE_*); w: unused
+    vec4 interior_profiles; // x, y, z: the suggestive contour's, ridge's, valley's
 };
 
 // Per material, in a uniform buffer bound with the material's textures.

@@ -100,7 +100,12 @@ impl LineType {
             LineType::Suggestive | LineType::Ridge | LineType::Valley => {
                 let k = self as usize - LineType::Suggestive as usize;
                 let line = style.lines.interior()[k];
-                LineStyle { enabled: line.enabled, width: line.width, ink: line.ink }
+                LineStyle {
+                    enabled: line.enabled,
+                    width: line.width,
+                    ink: line.ink,
+                    profile: line.profile,
+                }
             }
         }
     }

@@ -94,9 +94,20 @@ fn cpu_curvature(mesh: &Mesh, style: &Style) -> (Vec<curvature::VertexCurvature>
 /// Renders `mesh` from `camera` with `style` and reads back the interior coverage and the
 /// G-buffer's linear depth.
 fn render(mesh: &Mesh, style: Style, camera: &Camera) -> (Vec<[u8; 4]>, Vec<f32>) {
+    render_at(mesh, style, camera, W, H)
+}
+
+/// [`render`] at `w` × `h`.
+fn render_at(
+    mesh: &Mesh,
+    style: Style,
+    camera: &Camera,
+    w: u32,
+    h: u32,
+) -> (Vec<[u8; 4]>, Vec<f32>) {
     let ctx = common::context();
     let scene = common::one_mesh_scene(mesh.clone(), Material::default(), Lights::default());
-    let mut renderer: Renderer = common::renderer(&ctx, &scene, W, H, style);
+    let mut renderer: Renderer = common::renderer(&ctx, &scene, w, h, style);
     renderer.render(camera).unwrap();
     let coverage = renderer.read_interior().unwrap();
     let depth = renderer.read_gbuffer().unwrap().surface.iter().map(|s| s[0]).collect();
@@ -107,13 +118,18 @@ fn render(mesh: &Mesh, style: Style, camera: &Camera) -> (Vec<[u8; 4]>, Vec<f32>
 
 /// A point of the world on the frame: its pixel (x, y, with y down) and its view depth.
 fn project(camera: &Camera, p: Vec3) -> Option<(f32, f32, f32)> {
+    project_at(camera, p, W, H)
+}
+
+/// [`project`] on a frame of `w` × `h`.
+fn project_at(camera: &Camera, p: Vec3, w: u32, h: u32) -> Option<(f32, f32, f32)> {
     let view = camera.view().transform_point3(p);
-    let clip = camera.proj(W as f32 / H as f32) * view.extend(1.0);
+    let clip = camera.proj(w as f32 / h as f32) * view.extend(1.0);
     if clip.w <= 0.0 {
         return None;
     }
     let ndc = clip.xy() / clip.w;
-    Some(((ndc.x * 0.5 + 0.5) * W as f32, (ndc.y * 0.5 + 0.5) * H as f32, -view.z))
+    Some(((ndc.x * 0.5 + 0.5) * w as f32, (ndc.y * 0.5 + 0.5) * h as f32, -view.z))
 }
 
 /// Points every half pixel or so along each segment, with the segment's smaller strength.
@@ -406,4 +422,98 @@ fn the_svg_draws_the_png_s_interior_lines() {
     assert_eq!(near_ink, suggestive.len(), "SVG points off the PNG's lines");
     let svg = lines.to_svg(&style);
     assert!(svg.contains("<g id=\"suggestive\""), "{svg}");
+}
+
+/// The crest ring's ridge (at ρ = 1) seen from above, its ink's mean width in px in each of
+/// `BINS` arcs of the ring, from `style` (the ridge alone, at a threshold the crest passes), on
+/// a frame of `SIZE` px square: large enough that the line is a few pixels wide.
+fn ring_widths(style_of: impl Fn(&mut Style)) -> Vec<f64> {
+    const BINS: usize = 72;
+    const SIZE: u32 = 720;
+    let mesh = crest_ring();
+    let mut style = interior_only(&[1]);
+    style.lines.ridge.threshold = 6.0;
+    // The widest line (2.7 px at this size), so that its profile is more than a pixel's shade.
+    style.lines.ridge.width = 4.0;
+    style_of(&mut style);
+    let camera = Camera {
+        eye: Vec3::new(0.0, 4.2, 0.4),
+        target: Vec3::new(0.0, 0.25, 0.0),
+        ..common::front_camera(4.0, 45.0)
+    };
+    // The ring on the frame, a point every half degree.
+    let ring: Vec<(f32, f32)> = (0..720)
+        .map(|k| {
+            let a = k as f32 / 720.0 * std::f32::consts::TAU;
+            let p = project_at(&camera, Vec3::new(a.cos(), 0.25, -a.sin()), SIZE, SIZE).unwrap();
+            (p.0, p.1)
+        })
+        .collect();
+    let (coverage, _) = render_at(&mesh, style, &camera, SIZE, SIZE);
+    let mut ink = vec![0.0f64; BINS];
+    for (i, c) in coverage.iter().enumerate() {
+        if c[1] == 0 {
+            continue;
+        }
+        let (x, y) = ((i as u32 % SIZE) as f32 + 0.5, (i as u32 / SIZE) as f32 + 0.5);
+        let (k, d) = ring
+            .iter()
+            .enumerate()
+            .map(|(k, &(rx, ry))| (k, (rx - x).hypot(ry - y)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        assert!(d < 10.0, "ridge ink {d:.1} px off the ring at ({x}, {y})");
+        ink[k * BINS / ring.len()] += f64::from(c[1]) / 255.0;
+    }
+    // Ink per px of the ring's length: the line's mean width there.
+    (0..BINS)
+        .map(|b| {
+            let per = ring.len() / BINS;
+            let length: f32 = (b * per..(b + 1) * per)
+                .map(|k| {
+                    let (p, q) = (ring[k], ring[(k + 1) % ring.len()]);
+                    (q.0 - p.0).hypot(q.1 - p.1)
+                })
+                .sum();
+            ink[b] / f64::from(length)
+        })
+        .collect()
+}
+
+#[test]
+fn a_crest_is_one_stroke_drawn_with_its_profile_along_it() {
+    // The ring's ridge is one closed line of ~240 segments of 1 to 2 px. Chained, it is one
+    // stroke, opened at one place (a loop has to start somewhere): `even` draws it one width
+    // all round; `orchid` swells to the middle of the stroke, opposite the opening, and thins
+    // towards the opening. Unchained, each segment would be a stroke of its own: drawn at a
+    // point's width everywhere by `orchid`, and dropped by a minimum length of a few pixels.
+    let even = ring_widths(|s| s.lines.ridge.profile = gongbi::style::StrokeProfile::Even);
+    let orchid = ring_widths(|s| {
+        s.lines.ridge.profile = gongbi::style::StrokeProfile::Orchid;
+        s.lines.stroke_taper = 40.0;
+    });
+    let mut sorted = even.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    eprintln!("even: {even:.2?}\norchid: {orchid:.2?}");
+    assert!(median > 2.0, "the ridge is hardly drawn: {median:.2} px");
+    assert!(sorted[0] > 0.75 * median && sorted[sorted.len() - 1] < 1.3 * median, "{even:.2?}");
+    let (widest, &most) = orchid.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap();
+    let (thinnest, &least) = orchid.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).unwrap();
+    assert!(most > 1.1 * median, "orchid's middle {most:.2} px, even {median:.2}");
+    assert!(least < 0.8 * median, "orchid's ends {least:.2} px, even {median:.2}");
+    let apart = (widest as i64 - thinnest as i64).rem_euclid(orchid.len() as i64);
+    let apart = apart.min(orchid.len() as i64 - apart);
+    assert!(
+        apart >= 24,
+        "the widest arc ({widest}) is {apart} arcs from the thinnest ({thinnest})"
+    );
+    // A minimum length of 24 px at 1080 p (16 px here, several segments) keeps the whole
+    // stroke.
+    let kept = ring_widths(|s| {
+        s.lines.ridge.profile = gongbi::style::StrokeProfile::Even;
+        s.lines.min_length = 24.0;
+    });
+    let (a, b): (f64, f64) = (kept.iter().sum(), even.iter().sum());
+    assert!(a > 0.97 * b, "{a:.1} of {b:.1} px of ink kept under min_length");
 }

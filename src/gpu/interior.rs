@@ -30,7 +30,9 @@ pub struct SegmentRecord {
     /// xyz: the other end; w: the strength there.
     pub b: [f32; 4],
     /// x: the triangle the segment crosses (an index into [`InteriorSet::triangles`]); y: its
-    /// kind (`INTERIOR_SUGGESTIVE`, `INTERIOR_RIDGE`, `INTERIOR_VALLEY`); z, w: 0.
+    /// kind (`INTERIOR_SUGGESTIVE`, `INTERIOR_RIDGE`, `INTERIOR_VALLEY`); z, w: the keys of
+    /// the places its ends lie on (a mesh edge, or the triangle for rtsc's centroid), never 0,
+    /// by which the stroke stage joins segments end to end ([`crate::passes::strokes`]).
     pub info: [u32; 4],
 }
 
@@ -163,7 +165,58 @@ impl InteriorSet {
             }
         }
         set.find_candidates();
+        set.key_crest_ends();
         set
+    }
+
+    /// Gives each crest segment's ends the keys of the places they lie on
+    /// ([`SegmentRecord::info`]): the segments of one crest meet on the same mesh edge, whose
+    /// key is made of its ends' positions (so a uv seam's two vertices, which lie at one place,
+    /// give one key); an end inside its triangle (rtsc's centroid, where three crest segments
+    /// meet) takes the triangle's key.
+    fn key_crest_ends(&mut self) {
+        let point = |p: [f32; 4]| {
+            let bits = [p[0], p[1], p[2]].map(|c| (c + 0.0).to_bits());
+            mix(bits[0] ^ mix(bits[1] ^ mix(bits[2])))
+        };
+        for crest in &mut self.crests {
+            let Some(t) = self.triangles.get(crest.info[0] as usize) else { continue };
+            let Some(corners) = [t[0], t[1], t[2]]
+                .iter()
+                .map(|&i| self.vertices.get(i as usize).map(|v| v.position_kmax))
+                .collect::<Option<Vec<_>>>()
+            else {
+                continue;
+            };
+            let xyz = |p: [f32; 4]| glam::Vec3::new(p[0], p[1], p[2]);
+            let size = (xyz(corners[1]) - xyz(corners[0])).length_squared();
+            let key_of = |end: [f32; 4]| {
+                let p = xyz(end);
+                let mut best = (f32::INFINITY, 0u32);
+                for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+                    let (a, b) = (xyz(corners[i]), xyz(corners[j]));
+                    let ab = b - a;
+                    let s = ((p - a).dot(ab) / ab.length_squared().max(f32::MIN_POSITIVE))
+                        .clamp(0.0, 1.0);
+                    let d = (a + ab * s - p).length_squared();
+                    if d < best.0 {
+                        let (ha, hb) = (point(corners[i]), point(corners[j]));
+                        best =
+                            (d, mix(ha.min(hb).wrapping_mul(0x9E37_79B9).wrapping_add(ha.max(hb))));
+                    }
+                }
+                let key = if best.0 <= 1e-6 * size {
+                    best.1
+                } else {
+                    let mut h = corners.iter().map(|&c| point(c)).collect::<Vec<_>>();
+                    h.sort_unstable();
+                    mix(h[0] ^ mix(h[1] ^ mix(h[2])))
+                };
+                key.max(1)
+            };
+            crest.info[2] = key_of(crest.a);
+            crest.info[3] = key_of(crest.b);
+        }
     }
 
     fn place(&mut self, mesh: &MeshInterior, indices: &[u32], world: DMat4) {
@@ -243,6 +296,16 @@ impl InteriorSet {
         self.candidate_vertices =
             (0..self.vertices.len() as u32).filter(|&i| used[i as usize]).collect();
     }
+}
+
+/// A 32-bit mix (Wellons' lowbias32, as `glsl/strokes.glsl`'s `stroke_hash`).
+fn mix(mut x: u32) -> u32 {
+    x ^= x >> 16;
+    x = x.wrapping_mul(0x7feb_352d);
+    x ^= x >> 15;
+    x = x.wrapping_mul(0x846c_a68b);
+    x ^= x >> 16;
+    x
 }
 
 #[cfg(test)]

@@ -68,6 +68,13 @@ pub struct FrameUniforms {
     pub interior_ink: [[f32; 4]; 3],
     /// x, y, z: the interior line types' thresholds.
     pub interior_params: [f32; 4],
+    /// Brush strokes: x the profiles' taper in pixels (`lines.stroke_taper`); y, z, w unused.
+    pub strokes: [f32; 4],
+    /// x, y, z: the silhouette's, crease's and material boundary's width profiles
+    /// (`PROFILE_*`); w unused.
+    pub profiles: [f32; 4],
+    /// x, y, z: the suggestive contour's, ridge's and valley's width profiles.
+    pub interior_profiles: [f32; 4],
 }
 
 /// `MaterialStyle` of `glsl/shared.h`: how one material is painted (std430).
@@ -141,10 +148,10 @@ mod tests {
     #[test]
     fn layouts_match_std140_sizes_in_shared_h() {
         // std140: 2 mat4 + vec4 + 2 × 4 vec4 (directional) + 2 × 4 vec4 (point) + 12 vec4
-        // + 2 vec2 + 4 float + 4 vec4 (interior lines).
+        // + 2 vec2 + 4 float + 4 vec4 (interior lines) + 3 vec4 (strokes).
         assert_eq!(
             std::mem::size_of::<FrameUniforms>(),
-            128 + 16 + 128 + 128 + 192 + 208 + 16 + 16 + 64
+            128 + 16 + 128 + 128 + 192 + 208 + 16 + 16 + 64 + 48
         );
         // std430: 4 + 4 vec4 (steps) + 3 vec4 (ink) + 2 vec4.
         assert_eq!(std::mem::size_of::<MaterialStyle>(), 64 + 64 + 48 + 32);

@@ -23,6 +23,7 @@ use crate::error::{Error, Result};
 use crate::gpu::contours::EdgeSet;
 use crate::gpu::types::{bytes_of, slice_bytes};
 use crate::passes::gbuffer::GBuffer;
+use crate::passes::strokes::{StrokeBuffers, StrokeRules, StrokeStage};
 use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::{Buffer, Image, ImageDesc};
@@ -47,16 +48,24 @@ const BINDINGS: [descriptors::Binding; 2] = [
                 | vk::ShaderStageFlags::COMPUTE.as_raw(),
         ),
     ),
-    (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (1, vk::DescriptorType::STORAGE_IMAGE, FRAGMENT_AND_COMPUTE),
 ];
 
+/// The fragment and compute stages: the G-buffer's depth is read by the draw and by the cull
+/// stage (each line's visibility for the strokes).
+const FRAGMENT_AND_COMPUTE: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
+    vk::ShaderStageFlags::FRAGMENT.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
+);
+
 /// Set 1, one per [`EdgeRecords`]: the records, the lines the cull stage keeps, the draw, the
-/// welded positions.
-const RECORD_BINDINGS: [descriptors::Binding; 4] = [
+/// welded positions, the stroke inputs and the strokes' params ([`crate::passes::strokes`]).
+const RECORD_BINDINGS: [descriptors::Binding; 6] = [
     (0, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (1, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (2, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (3, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
+    (4, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::VERTEX),
 ];
 
 const CULL_AND_DRAW: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
@@ -167,6 +176,8 @@ pub fn attachment(image: &Image, load: vk::AttachmentLoadOp) -> vk::RenderingAtt
 pub struct EdgeRecords {
     /// By binding: the records, the lines, the draw, the positions.
     buffers: BufferSet,
+    /// The frame's strokes.
+    strokes: StrokeBuffers,
     count: u32,
 }
 
@@ -224,7 +235,22 @@ impl EdgeRecords {
             )?);
             Ok(())
         })?;
-        Ok(Some(EdgeRecords { buffers, count }))
+        let strokes = match StrokeBuffers::new(ctx, count, buffers.buffers[DRAW].raw) {
+            Ok(strokes) => strokes,
+            Err(e) => {
+                buffers.destroy(ctx);
+                return Err(e);
+            }
+        };
+        descriptors::write(
+            ctx.device(),
+            buffers.set.set,
+            &[
+                (4, Resource::StorageBuffer(strokes.inputs().raw)),
+                (5, Resource::StorageBuffer(strokes.params().raw)),
+            ],
+        );
+        Ok(Some(EdgeRecords { buffers, strokes, count }))
     }
 
     /// The indirect draw the cull stage counts into.
@@ -234,6 +260,7 @@ impl EdgeRecords {
 
     /// Destroys the buffers and the set. The GPU must be done with them.
     pub fn destroy(self, ctx: &Context) {
+        self.strokes.destroy(ctx);
         self.buffers.destroy(ctx);
     }
 }
@@ -243,8 +270,9 @@ impl EdgeRecords {
 pub enum Lines<'a> {
     /// Nothing (the screen-space line method).
     Off,
-    /// Clear the coverage and draw the lines of these records (none: an empty coverage).
-    Draw(Option<&'a EdgeRecords>),
+    /// Clear the coverage and draw the lines of these records (none: an empty coverage),
+    /// chained into strokes by these rules.
+    Draw(Option<&'a EdgeRecords>, StrokeRules),
 }
 
 /// The contour pass.
@@ -255,6 +283,7 @@ pub struct ContourPass {
     layout: vk::PipelineLayout,
     cull: vk::Pipeline,
     pipeline: vk::Pipeline,
+    strokes: Option<StrokeStage>,
     /// The per-pixel coverage by each line type, sized to the output.
     pub contours: Image,
     /// 1 where a line's centre crosses the pixel: the distance field's seeds.
@@ -288,6 +317,7 @@ impl ContourPass {
             layout: vk::PipelineLayout::null(),
             cull: vk::Pipeline::null(),
             pipeline: vk::Pipeline::null(),
+            strokes: None,
             contours,
             centres,
         };
@@ -302,6 +332,7 @@ impl ContourPass {
             pass.cull =
                 pipeline::compute_pipeline(device, spirv::CONTOUR_CULL_COMP, pass.layout, 0)?;
             pass.pipeline = create_pipeline(device, pass.layout)?;
+            pass.strokes = Some(StrokeStage::new(ctx)?);
             pass.write_set(device, gbuffer, frame_uniforms);
             Ok(())
         })();
@@ -367,7 +398,7 @@ impl ContourPass {
                 ],
             );
         };
-        let records = match lines {
+        let (records, rules) = match lines {
             Lines::Off => {
                 barriers(
                     [coverage_readers, centre_readers],
@@ -376,12 +407,15 @@ impl ContourPass {
                 );
                 return;
             }
-            Lines::Draw(records) => records,
+            Lines::Draw(records, rules) => (records, rules),
         };
         let sets = records
             .map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.buffers.set.set]);
         if let (Some(records), Some(sets)) = (records, &sets) {
             self.cull(device, cmd, records, sets);
+            if let Some(strokes) = &self.strokes {
+                strokes.record(device, cmd, &records.strokes, rules, SEGMENT_READERS);
+            }
         }
         let write = Access::COLOR_ATTACHMENT_WRITE;
         barriers(
@@ -469,6 +503,9 @@ impl ContourPass {
             device.destroy_pipeline(self.pipeline, None);
             device.destroy_pipeline_layout(self.layout, None);
             device.destroy_descriptor_set_layout(self.record_layout, None);
+        }
+        if let Some(strokes) = &self.strokes {
+            strokes.destroy(ctx);
         }
         if let Some(set) = &self.set {
             set.destroy(device);

@@ -24,6 +24,7 @@ use crate::gpu::interior::{InteriorSet, SegmentRecord};
 use crate::gpu::types::{bytes_of, slice_bytes};
 use crate::passes::contours::{self, reset_draw, BufferSet, CULL, SEGMENT_READERS};
 use crate::passes::gbuffer::GBuffer;
+use crate::passes::strokes::{StrokeBuffers, StrokeRules, StrokeStage};
 use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::{Image, ImageDesc};
@@ -47,15 +48,22 @@ const CULL_AND_DRAW: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
     vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
 );
 
-/// Set 0: the frame uniforms and the G-buffer's view depth.
+/// Set 0: the frame uniforms and the G-buffer's view depth (the cull stage judges each
+/// segment's visibility for the strokes).
 const BINDINGS: [descriptors::Binding; 2] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, STAGES),
-    (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (1, vk::DescriptorType::STORAGE_IMAGE, FRAGMENT_AND_COMPUTE),
 ];
 
+const FRAGMENT_AND_COMPUTE: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
+    vk::ShaderStageFlags::FRAGMENT.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
+);
+
 /// Set 1, one per [`InteriorRecords`]: the vertices, the triangles, the frame's segments, the
-/// draw, the upload's ridges and valleys.
-const RECORD_BINDINGS: [descriptors::Binding; 8] = [
+/// draw, the upload's ridges and valleys, each vertex's view-dependent values, the candidate
+/// triangles and their vertices, the stroke inputs and the strokes' params
+/// ([`crate::passes::strokes`]).
+const RECORD_BINDINGS: [descriptors::Binding; 10] = [
     (0, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (1, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (2, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
@@ -64,6 +72,8 @@ const RECORD_BINDINGS: [descriptors::Binding; 8] = [
     (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (6, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (7, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (8, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (9, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::VERTEX),
 ];
 
 /// The binding (and index in [`InteriorRecords::buffers`]) of the indirect draw.
@@ -78,6 +88,8 @@ pub struct InteriorRecords {
     /// valleys, each vertex's view-dependent values, the candidate triangles and their
     /// vertices.
     buffers: BufferSet,
+    /// The frame's strokes.
+    strokes: StrokeBuffers,
     /// The candidates' vertices and the candidate triangles (InteriorSet::candidates).
     vertices: u32,
     triangles: u32,
@@ -168,7 +180,22 @@ impl InteriorRecords {
         })?;
         let vertices = u32::try_from(set.candidate_vertices.len()).map_err(|_| too_many())?;
         let triangles = room;
-        Ok(Some(InteriorRecords { buffers, vertices, triangles, crests, smoothing }))
+        let strokes = match StrokeBuffers::new(ctx, crests + room, buffers.buffers[DRAW].raw) {
+            Ok(strokes) => strokes,
+            Err(e) => {
+                buffers.destroy(ctx);
+                return Err(e);
+            }
+        };
+        descriptors::write(
+            ctx.device(),
+            buffers.set.set,
+            &[
+                (8, Resource::StorageBuffer(strokes.inputs().raw)),
+                (9, Resource::StorageBuffer(strokes.params().raw)),
+            ],
+        );
+        Ok(Some(InteriorRecords { buffers, strokes, vertices, triangles, crests, smoothing }))
     }
 
     /// The indirect draw.
@@ -178,6 +205,7 @@ impl InteriorRecords {
 
     /// Destroys the buffers and the set. The GPU must be done with them.
     pub fn destroy(self, ctx: &Context) {
+        self.strokes.destroy(ctx);
         self.buffers.destroy(ctx);
     }
 }
@@ -197,6 +225,8 @@ pub enum Lines<'a> {
         over: bool,
         /// Look for suggestive contours (the style draws them).
         suggestive: bool,
+        /// How the segments are chained into strokes.
+        rules: StrokeRules,
     },
 }
 
@@ -208,6 +238,7 @@ pub struct InteriorPass {
     /// The per-vertex and the per-triangle kernel.
     cull: [vk::Pipeline; 2],
     pipeline: vk::Pipeline,
+    strokes: Option<StrokeStage>,
     /// The per-pixel coverage by each interior line type, sized to the output.
     pub coverage: Image,
     /// Where the last frame drew, which this one clears with its own area (None: the whole
@@ -234,6 +265,7 @@ impl InteriorPass {
             layout: vk::PipelineLayout::null(),
             cull: [vk::Pipeline::null(); 2],
             pipeline: vk::Pipeline::null(),
+            strokes: None,
             coverage,
             drawn: std::cell::Cell::new(None),
         };
@@ -251,6 +283,7 @@ impl InteriorPass {
                 pass.cull[k] = pipeline::compute_pipeline(device, spirv, pass.layout, mode)?;
             }
             pass.pipeline = create_pipeline(device, pass.layout)?;
+            pass.strokes = Some(StrokeStage::new(ctx)?);
             pass.write_set(device, gbuffer, frame_uniforms);
             Ok(())
         })();
@@ -314,7 +347,7 @@ impl InteriorPass {
         let info = |image: &Image, before: Access, after: Access, from, to| {
             sync::image_barrier_info(image.raw, image.range(), before, after, from, to)
         };
-        let (records, over, suggestive) = match lines {
+        let (records, over, suggestive, rules) = match lines {
             Lines::Off => {
                 self.drawn.set(None);
                 let general = vk::ImageLayout::GENERAL;
@@ -324,12 +357,15 @@ impl InteriorPass {
                 sync::image_barriers(device, cmd, &[barrier]);
                 return;
             }
-            Lines::Draw { records, over, suggestive } => (records, over, suggestive),
+            Lines::Draw { records, over, suggestive, rules } => (records, over, suggestive, rules),
         };
         let sets = records
             .map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.buffers.set.set]);
         if let (Some(records), Some(sets)) = (records, &sets) {
             self.cull(device, cmd, records, sets, suggestive);
+            if let Some(strokes) = &self.strokes {
+                strokes.record(device, cmd, &records.strokes, rules, SEGMENT_READERS);
+            }
         }
         let write = Access::COLOR_ATTACHMENT_WRITE;
         let attachment = vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL;
@@ -461,6 +497,9 @@ impl InteriorPass {
             device.destroy_pipeline(self.pipeline, None);
             device.destroy_pipeline_layout(self.layout, None);
             device.destroy_descriptor_set_layout(self.record_layout, None);
+        }
+        if let Some(strokes) = &self.strokes {
+            strokes.destroy(ctx);
         }
         if let Some(set) = &self.set {
             set.destroy(device);

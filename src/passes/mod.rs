@@ -20,6 +20,7 @@ pub mod host_depth;
 pub mod interior;
 pub mod shading;
 pub mod specks;
+pub mod strokes;
 
 /// The buffers every frame's passes read besides their images: the frame uniforms
 /// (`FrameUniforms` of `glsl/shared.h`) and the material table (one `MaterialStyle` per

@@ -17,6 +17,19 @@ pub struct LineType {
     /// `#291F1A`, a warm brown-black; the `gongbi` preset `#14100E`, near-black.
     #[serde(with = "crate::style::file::hex_color")]
     pub ink: [f32; 3],
+    /// How its width runs along a stroke, where its lines are strokes (the object-space
+    /// method's, chained on the GPU: [`crate::passes::strokes`]; screen-space lines are
+    /// per-pixel edges, with no ends). Default (and `paper`) `Even`; the `gongbi` preset
+    /// `Iron`.
+    #[serde(default)]
+    pub profile: StrokeProfile,
+}
+
+impl LineType {
+    /// Drawn, `width` px wide at 1080 p in `ink`, of an even width.
+    pub const fn new(width: f32, ink: [f32; 3]) -> Self {
+        LineType { enabled: true, width, ink, profile: StrokeProfile::Even }
+    }
 }
 
 /// One kind of interior line (SPEC §5, "Interior lines"): the lines a painter draws inside the
@@ -40,12 +53,16 @@ pub struct InteriorLine {
     /// suggestive contours the derivative of the radial curvature along the view, over n·v,
     /// times the diagonal squared ([`crate::scene::curvature::radial`]).
     pub threshold: f32,
+    /// How its width runs along each stroke ([`crate::passes::strokes`]). Default (and
+    /// `paper`) `Even`; the `gongbi` preset `Orchid`.
+    #[serde(default)]
+    pub profile: StrokeProfile,
 }
 
 impl InteriorLine {
-    /// Off, with `ink`, `width` and `threshold` for when it is turned on.
+    /// Off, with `ink`, `width` and `threshold` for when it is turned on, of an even width.
     pub const fn off(width: f32, ink: [f32; 3], threshold: f32) -> Self {
-        InteriorLine { enabled: false, width, ink, threshold }
+        InteriorLine { enabled: false, width, ink, threshold, profile: StrokeProfile::Even }
     }
 }
 
@@ -65,6 +82,34 @@ pub enum LineMethod {
     /// the water line measure their distance to these lines' centres, and the edge-detection
     /// pass does not run.
     Object,
+}
+
+/// How a stroke's width runs along it (SPEC §5, "Brush strokes"): its share of the line
+/// type's width at each point of its length. In style files `"even"`, `"iron"` or `"orchid"`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StrokeProfile {
+    /// The same width all along (the line types' widths as they are).
+    #[default]
+    Even,
+    /// 铁线描, iron wire: even, pressed firmly at the start, lifted to a third over the last
+    /// `lines.stroke_taper` at the end.
+    Iron,
+    /// 兰叶描, orchid leaf: from a fine point, swelling to a quarter over the width at its
+    /// middle, back to a point, over `lines.stroke_taper` at each end.
+    Orchid,
+}
+
+impl StrokeProfile {
+    /// The shaders' `PROFILE_*` for it.
+    pub fn code(self) -> u32 {
+        use crate::vk::shaders::shared::{PROFILE_EVEN, PROFILE_IRON, PROFILE_ORCHID};
+        match self {
+            StrokeProfile::Even => PROFILE_EVEN,
+            StrokeProfile::Iron => PROFILE_IRON,
+            StrokeProfile::Orchid => PROFILE_ORCHID,
+        }
+    }
 }
 
 /// The widest a line may be on the output, in pixels, after scaling with the output height.
@@ -105,12 +150,23 @@ pub struct Lines {
     /// τ_z: neighbours whose linear depths differ by more than τ_z times the nearer one are a
     /// silhouette (scaled up at grazing angles). Range (0, 1], default 0.02.
     pub depth_threshold: f32,
-    /// Tapered strokes (工笔's 兰叶描, the way a brush lifts): over this length, in pixels at a
-    /// 1080-pixel-high output, a line thins to nothing towards its free ends. Range [0, 200],
-    /// default 0 (off). Only the vector ink ([`crate::vector`]) tapers yet; the raster lines
-    /// do not.
+    /// Tapered strokes in the vector ink ([`crate::vector`], 工笔's 兰叶描, the way a brush
+    /// lifts): over this length, in pixels at a 1080-pixel-high output, every open line thins
+    /// to nothing towards its ends. Range [0, 200], default 0 (off). (The raster strokes thin
+    /// as their line type's `profile` says, over `stroke_taper`; the SVG does not take the
+    /// profiles yet.)
     #[serde(default)]
     pub taper: f32,
+    /// How far from a stroke's end its profile thins it, in pixels at a 1080-pixel-high output
+    /// (at most 0.4 of the stroke's length): `Iron`'s lift, `Orchid`'s points. Range [0, 200];
+    /// 0 draws every profile even. Default 16.
+    #[serde(default = "Lines::default_stroke_taper")]
+    pub stroke_taper: f32,
+    /// A stroke runs on through a turn of at most this many degrees between one segment and
+    /// the next; a sharper turn, or three lines meeting, ends it there (a painter lifts the
+    /// brush at a corner). Range [0, 180]. Default 60.
+    #[serde(default = "Lines::default_stroke_turn")]
+    pub stroke_turn_deg: f32,
     /// Where a surface of the host's depth buffer ([`crate::frame::renderer::HostDepth`]) cuts in
     /// front of the model, draw a silhouette along the cut. Default false: the host's surface
     /// hides the model there, and the cut is the host's edge, not the model's.
@@ -130,9 +186,9 @@ impl Default for Lines {
     fn default() -> Self {
         let ink = srgb_hex(0x291F1A);
         Lines {
-            silhouette: LineType { enabled: true, width: 1.6, ink },
-            crease: LineType { enabled: true, width: 1.1, ink },
-            material: LineType { enabled: true, width: 1.1, ink },
+            silhouette: LineType::new(1.6, ink),
+            crease: LineType::new(1.1, ink),
+            material: LineType::new(1.1, ink),
             suggestive: Lines::default_suggestive(),
             ridge: Lines::default_ridge(),
             valley: Lines::default_valley(),
@@ -141,6 +197,8 @@ impl Default for Lines {
             concave_crease_deg: 75.0,
             depth_threshold: 0.02,
             taper: 0.0,
+            stroke_taper: Lines::default_stroke_taper(),
+            stroke_turn_deg: Lines::default_stroke_turn(),
             host_cuts: false,
             min_length: 0.0,
         }
@@ -148,6 +206,16 @@ impl Default for Lines {
 }
 
 impl Lines {
+    /// The default taper of the strokes' profiles, px at 1080 p.
+    pub fn default_stroke_taper() -> f32 {
+        16.0
+    }
+
+    /// The default largest turn within a stroke, degrees.
+    pub fn default_stroke_turn() -> f32 {
+        60.0
+    }
+
     /// The default (and `paper`) suggestive contours: off.
     pub fn default_suggestive() -> InteriorLine {
         InteriorLine::off(1.1, srgb_hex(0x291F1A), 8.0)
@@ -227,6 +295,18 @@ impl Lines {
             return Err(Error::invalid(
                 "lines.min_length",
                 format!("{} (allowed: 0 to 96 px at 1080 p)", self.min_length),
+            ));
+        }
+        if !(0.0..=180.0).contains(&self.stroke_turn_deg) {
+            return Err(Error::invalid(
+                "lines.stroke_turn_deg",
+                format!("{} (allowed: 0 to 180 degrees)", self.stroke_turn_deg),
+            ));
+        }
+        if !(0.0..=200.0).contains(&self.stroke_taper) {
+            return Err(Error::invalid(
+                "lines.stroke_taper",
+                format!("{} (allowed: 0 to 200 px at 1080 p)", self.stroke_taper),
             ));
         }
         if !(0.0..=200.0).contains(&self.taper) {

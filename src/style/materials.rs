@@ -27,6 +27,7 @@ impl LineOverride {
             enabled: self.enabled.unwrap_or(line.enabled),
             width: self.width.unwrap_or(line.width),
             ink: self.ink.unwrap_or(line.ink),
+            profile: line.profile,
         }
     }
 }

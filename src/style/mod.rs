@@ -105,6 +105,7 @@ impl Style {
         // bands secondary and soft; near-black iron-wire ink of a steady weight; a narrow,
         // uneven water line; aged silk; the subject off centre with empty silk beside it.
         let ink = srgb_hex(0x14100E);
+        let profile = StrokeProfile::Orchid;
         let paper = Lines::default();
         Style {
             step_input: StepInput::Lit,
@@ -121,15 +122,24 @@ impl Style {
             water_line: WaterLine { enabled: true, width: 0.8, variation: 0.6 },
             ambient_overrides: Vec::new(),
             lines: Lines {
-                silhouette: LineType { enabled: true, width: 2.6, ink },
-                crease: LineType { enabled: true, width: 1.6, ink },
-                material: LineType { enabled: true, width: 1.6, ink },
+                // Iron wire (铁线描) where the lines are strokes (the object-space method): even,
+                // firm at the start, a short lift at the end.
+                silhouette: LineType { profile: StrokeProfile::Iron, ..LineType::new(2.6, ink) },
+                crease: LineType { profile: StrokeProfile::Iron, ..LineType::new(1.6, ink) },
+                material: LineType { profile: StrokeProfile::Iron, ..LineType::new(1.6, ink) },
                 // The form's interior drawing (白描), finer than the outline as a painter's
                 // inner lines are; thresholds chosen on the bunny, spot and the vase so that
                 // only the form's strong folds and turns draw (assets/styles/gongbi.toml).
-                suggestive: InteriorLine { enabled: true, width: 1.5, ink, threshold: 64.0 },
-                ridge: InteriorLine { enabled: true, width: 1.3, ink, threshold: 20.0 },
-                valley: InteriorLine { enabled: true, width: 1.5, ink, threshold: 20.0 },
+                // Laid as orchid-leaf strokes (兰叶描), out of the silk and back into it.
+                suggestive: InteriorLine {
+                    enabled: true,
+                    width: 1.5,
+                    ink,
+                    threshold: 64.0,
+                    profile,
+                },
+                ridge: InteriorLine { enabled: true, width: 1.3, ink, threshold: 20.0, profile },
+                valley: InteriorLine { enabled: true, width: 1.5, ink, threshold: 20.0, profile },
                 convex_crease_deg: 120.0,
                 // A painter draws strokes, not ticks: the bunny's ear ticks are under 20 px.
                 min_length: 24.0,

@@ -250,15 +250,23 @@ impl Renderer {
         edges.record(device, cmd, run.edges, camera.is_orthographic(), model_area);
         timestamp(3);
         let records = self.scene.as_ref().and_then(|s| s.contours.as_ref());
+        let lines_style = &self.style.lines;
+        let rules = crate::passes::strokes::StrokeRules {
+            min_length_px: lines_style.min_length * self.extent.height as f32 / 1080.0,
+            turn_cos: lines_style.stroke_turn_deg.to_radians().cos(),
+            alone_only: true,
+        };
         let (lines, seeds) = match run.contours {
-            true => (contours::Lines::Draw(records), Seeds::Centres),
+            true => (contours::Lines::Draw(records, rules), Seeds::Centres),
             false => (contours::Lines::Off, Seeds::Flags),
         };
         contours.record(device, cmd, lines);
         timestamp(4);
         let interior_records = self.scene.as_ref().and_then(|s| s.interior.as_ref());
         let suggestive = self.style.lines.suggestive.enabled;
-        let draw = |over| interior::Lines::Draw { records: interior_records, over, suggestive };
+        let rules = crate::passes::strokes::StrokeRules { alone_only: false, ..rules };
+        let draw =
+            |over| interior::Lines::Draw { records: interior_records, over, suggestive, rules };
         let (interior_lines, seeds) = match (run.interior, seeds) {
             (false, seeds) => (interior::Lines::Off, seeds),
             (true, Seeds::Flags) => (draw(false), Seeds::Both),

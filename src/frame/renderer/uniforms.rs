@@ -136,6 +136,11 @@ impl Renderer {
             u.interior_ink[k] = [ink[0], ink[1], ink[2], if line.enabled { width } else { 0.0 }];
             u.interior_params[k] = line.threshold;
         }
+        u.strokes = [lines.stroke_taper * scale, 0.0, 0.0, 0.0];
+        let profiles = [lines.silhouette, lines.crease, lines.material].map(|l| l.profile.code());
+        u.profiles = [profiles[0] as f32, profiles[1] as f32, profiles[2] as f32, 0.0];
+        let interior = lines.interior().map(|l| l.profile.code() as f32);
+        u.interior_profiles = [interior[0], interior[1], interior[2], 0.0];
         let edges = self.edge_params(camera);
         u.edge_params =
             [edges.convex_limit, edges.concave_limit, edges.depth_threshold, edges.pixel_angle];

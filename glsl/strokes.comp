@@ -1,0 +1,283 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// The stroke stage (src/passes/strokes.rs): a frame's object-space segments, as their cull
+// stage appended them, chained end to end into strokes and each given its place along its
+// stroke, in kinds of dispatch (the specialization constant MODE, STROKES_*) that a frame
+// records in order:
+// - ARGS: the group counts of the dispatches that follow, from the draw's instance count;
+// - INSERT: each seen segment's two ends into a hash table by their keys (an end is a node,
+//   2 segment + end; the ends that meet on one mesh edge or vertex share a key);
+// - LINK: each node's successor: the node it leads to through the end it meets, when exactly
+//   one other end of its type meets it there as its best continuation and it is that end's best
+//   (the turn between them within the style's angle); else the chain ends there, free or at a
+//   break;
+// - CLEAR: the table emptied for the next frame;
+// - INIT, JUMP (STROKE_ROUNDS times): pointer jumping (Wyllie's list ranking) over the nodes:
+//   each node's arc length to the end of its chain, the chain's last node, the least segment on
+//   the way;
+// - CUT: a closed loop (its nodes still have a successor) opened at its least segment, then
+//   INIT and JUMP again;
+// - PARAMS: each segment's arc length from its stroke's start (the end higher on the page) and
+//   the stroke's length, or dropped when its stroke is a speck: its inked length under
+//   lines.min_length (and, for a producer that asks, free at both ends: an outline's stroke
+//   between two junctions is a piece of the outline, not a speck).
+#include "shared.h"
+#include "strokes.glsl"
+
+layout(local_size_x = STROKE_GROUP_SIZE) in;
+layout(constant_id = 0) const uint MODE = STROKES_ARGS;
+
+// A node's ranks: its successor after the rounds so far, the last node reached, the least
+// segment on the way, and the arc length (x) and the inked length (y) beyond its segment.
+struct StrokeNode {
+    uint succ;
+    uint term;
+    uint least;
+    uint pad;
+    vec2 beyond;
+    vec2 pad2;
+};
+
+layout(set = 0, binding = 0, std430) readonly buffer Inputs { StrokeInput inputs[]; };
+// The producer's indirect draw (VkDrawIndirectCommand): its instance count is the segments'.
+layout(set = 0, binding = 8, std430) readonly buffer Draw { uint draw[]; };
+// Slots of 8: the key (0: empty), the count of ends, up to 4 of them, 2 unused.
+layout(set = 0, binding = 1, std430) buffer Table { uint table[]; };
+layout(set = 0, binding = 2, std430) buffer NodesA { StrokeNode nodes_a[]; };
+layout(set = 0, binding = 3, std430) buffer NodesB { StrokeNode nodes_b[]; };
+// Per node: its successor (STROKE_NONE: none) and how its chain ends there (STROKE_LINKED,
+// STROKE_FREE, STROKE_BREAK).
+layout(set = 0, binding = 4, std430) buffer Links { uvec2 links[]; };
+// Per node: its slot in the table (STROKE_NONE: none).
+layout(set = 0, binding = 5, std430) buffer SlotOf { uint slot_of[]; };
+layout(set = 0, binding = 6, std430) writeonly buffer Params { StrokePlace params[]; };
+// Two VkDispatchIndirectCommands (per segment, per node), then the segment count.
+layout(set = 0, binding = 7, std430) buffer Args { uint args[]; };
+
+layout(push_constant) uniform Push {
+    uint capacity;    // of the buffers, segments
+    uint table_mask;  // slots - 1 (a power of two)
+    uint parity;      // JUMP: 0 reads A and writes B, 1 the other way
+    float min_length; // px (lines.min_length)
+    float turn_cos;   // the cosine of the largest turn a stroke runs through
+    uint alone_only;  // 1: only a stroke free at both ends (meeting no other line) is a speck
+};
+
+const uint PROBES = 64u;
+const float TURN_SPAN = 4.0;
+
+uint segment_count() {
+    return args[6];
+}
+
+bool seen(uint s) {
+    return (inputs[s].info.z & STROKE_VISIBLE) != 0u;
+}
+
+uint kind_of(uint s) {
+    return inputs[s].info.z & 255u;
+}
+
+// End e of segment s, pixels.
+vec2 end_of(uint s, uint e) {
+    vec4 ends = inputs[s].ends;
+    return e == 0u ? ends.xy : ends.zw;
+}
+
+// The segment's length and its inked length, px.
+vec2 lengths(uint s) {
+    vec4 ends = inputs[s].ends;
+    float l = distance(ends.xy, ends.zw);
+    return vec2(l, l * clamp(uintBitsToFloat(inputs[s].info.w), 0.0, 1.0));
+}
+
+// How straight the way is from node `from` (leaving its segment through its end) into node
+// `into` (entering its segment through its end): the cosine of the turn; 1 where either segment
+// is shorter on screen than TURN_SPAN px (a line's direction at the mesh's scale is noise: a
+// corner is a turn between segments long enough to see).
+float straightness(uint from, uint into) {
+    uint s = from >> 1u;
+    uint t = into >> 1u;
+    vec2 out_dir = end_of(s, from & 1u) - end_of(s, (from & 1u) ^ 1u);
+    vec2 in_dir = end_of(t, (into & 1u) ^ 1u) - end_of(t, into & 1u);
+    float lo = length(out_dir);
+    float li = length(in_dir);
+    if (lo < TURN_SPAN || li < TURN_SPAN) {
+        return 1.0;
+    }
+    return dot(out_dir, in_dir) / (lo * li);
+}
+
+// The best continuation of node `n` among the `count` ends of its slot `h`: the straightest
+// end of its type at its place, other than its own segment's, within the turn allowed.
+uint best_of(uint n, uint h, uint count) {
+    uint s = n >> 1u;
+    uint best = STROKE_NONE;
+    float best_cos = turn_cos;
+    for (uint k = 0u; k < count; ++k) {
+        uint o = table[h * 8u + 2u + k];
+        uint t = o >> 1u;
+        if (t == s || kind_of(t) != kind_of(s)
+            || distance(end_of(s, n & 1u), end_of(t, o & 1u)) > 0.5) {
+            continue;
+        }
+        float c = straightness(n, o);
+        if (c >= best_cos) {
+            best_cos = c;
+            best = o;
+        }
+    }
+    return best;
+}
+
+StrokeNode jumped(StrokeNode node, StrokeNode next) {
+    node.beyond += next.beyond;
+    node.term = next.term;
+    node.least = min(node.least, next.least);
+    node.succ = next.succ;
+    return node;
+}
+
+void main() {
+    uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    uint index = group * STROKE_GROUP_SIZE + gl_LocalInvocationID.x;
+    if (MODE == STROKES_ARGS) {
+        if (index == 0u) {
+            uint n = min(draw[1], capacity);
+            args[0] = (n + STROKE_GROUP_SIZE - 1u) / STROKE_GROUP_SIZE;
+            args[1] = 1u;
+            args[2] = 1u;
+            args[3] = (2u * n + STROKE_GROUP_SIZE - 1u) / STROKE_GROUP_SIZE;
+            args[4] = 1u;
+            args[5] = 1u;
+            args[6] = n;
+        }
+        return;
+    }
+    uint n = segment_count();
+    bool per_node = MODE == STROKES_LINK || MODE == STROKES_CLEAR || MODE == STROKES_INIT
+        || MODE == STROKES_JUMP;
+    if (index >= (per_node ? 2u * n : n)) {
+        return;
+    }
+    if (MODE == STROKES_INSERT) {
+        uint s = index;
+        for (uint e = 0u; e < 2u; ++e) {
+            uint key = e == 0u ? inputs[s].info.x : inputs[s].info.y;
+            uint slot = STROKE_NONE;
+            if (seen(s) && key != 0u) {
+                uint h = stroke_hash(key) & table_mask;
+                for (uint probe = 0u; probe < PROBES; ++probe) {
+                    uint held = atomicCompSwap(table[h * 8u], 0u, key);
+                    if (held == 0u || held == key) {
+                        slot = h;
+                        break;
+                    }
+                    h = (h + 1u) & table_mask;
+                }
+            }
+            if (slot != STROKE_NONE) {
+                uint k = atomicAdd(table[slot * 8u + 1u], 1u);
+                if (k < 4u) {
+                    table[slot * 8u + 2u + k] = 2u * s + e;
+                }
+            }
+            slot_of[2u * s + e] = slot;
+        }
+        return;
+    }
+    if (MODE == STROKES_LINK) {
+        uint node = index;
+        uint h = slot_of[node];
+        uvec2 link = uvec2(STROKE_NONE, STROKE_FREE);
+        if (h != STROKE_NONE) {
+            uint count = table[h * 8u + 1u];
+            if (count > 4u) {
+                link.y = STROKE_BREAK;
+            } else if (count >= 2u) {
+                uint best = best_of(node, h, count);
+                if (best != STROKE_NONE && best_of(best, h, count) == node) {
+                    // Leaving through the end it meets, the way goes on out of best's other end.
+                    link = uvec2(best ^ 1u, STROKE_LINKED);
+                } else {
+                    link.y = STROKE_BREAK;
+                }
+            }
+        }
+        links[node] = link;
+        return;
+    }
+    if (MODE == STROKES_CLEAR) {
+        uint h = slot_of[index];
+        if (h != STROKE_NONE) {
+            table[h * 8u] = 0u;
+            table[h * 8u + 1u] = 0u;
+        }
+        return;
+    }
+    if (MODE == STROKES_INIT) {
+        uint node = index;
+        uint succ = links[node].x;
+        StrokeNode r;
+        r.succ = succ;
+        r.term = succ == STROKE_NONE ? node : succ;
+        r.least = node >> 1u;
+        r.pad = 0u;
+        r.beyond = succ == STROKE_NONE ? vec2(0.0) : lengths(succ >> 1u);
+        r.pad2 = vec2(0.0);
+        nodes_a[node] = r;
+        return;
+    }
+    if (MODE == STROKES_JUMP) {
+        uint node = index;
+        if (parity == 0u) {
+            StrokeNode r = nodes_a[node];
+            nodes_b[node] = r.succ == STROKE_NONE ? r : jumped(r, nodes_a[r.succ]);
+        } else {
+            StrokeNode r = nodes_b[node];
+            nodes_a[node] = r.succ == STROKE_NONE ? r : jumped(r, nodes_b[r.succ]);
+        }
+        return;
+    }
+    uint s = index;
+    if (MODE == STROKES_CUT) {
+        // Still a successor after every round: a closed loop (or a chain too long to rank);
+        // opened at its least segment's end 0, on both sides of the join.
+        StrokeNode r = nodes_a[2u * s];
+        if (r.succ != STROKE_NONE && r.least == s) {
+            uint next = links[2u * s].x;
+            links[2u * s] = uvec2(STROKE_NONE, STROKE_BREAK);
+            if (next != STROKE_NONE) {
+                links[next ^ 1u] = uvec2(STROKE_NONE, STROKE_BREAK);
+            }
+        }
+        return;
+    }
+    // STROKES_PARAMS.
+    if (!seen(s)) {
+        params[s] = StrokePlace(vec4(0.0), uvec4(STROKE_UNCHAINED, 0u, 0u, 0u));
+        return;
+    }
+    StrokeNode r0 = nodes_a[2u * s];
+    StrokeNode r1 = nodes_a[2u * s + 1u];
+    vec2 own = lengths(s);
+    vec2 total = r0.beyond + r1.beyond + own;
+    // The chain's two ends: its last node either way, leaving through its free end.
+    vec2 p0 = end_of(r0.term >> 1u, r0.term & 1u);
+    vec2 p1 = end_of(r1.term >> 1u, r1.term & 1u);
+    uint end0 = links[r0.term].y;
+    uint end1 = links[r1.term].y;
+    // The stroke starts at its end higher on the page (then the one to the left), as a
+    // painter draws.
+    bool from0 = p0.y < p1.y - 0.5 || (abs(p0.y - p1.y) <= 0.5 && p0.x <= p1.x);
+    vec2 u = from0 ? vec2(r0.beyond.x, r0.beyond.x + own.x) : vec2(r1.beyond.x + own.x, r1.beyond.x);
+    uint start = from0 ? end0 : end1;
+    uint finish = from0 ? end1 : end0;
+    uint flags = (start == STROKE_BREAK ? STROKE_START_BREAK : 0u)
+        | (finish == STROKE_BREAK ? STROKE_END_BREAK : 0u)
+        | (total.y < min_length && (alone_only == 0u || (start == STROKE_FREE && finish == STROKE_FREE))
+               ? STROKE_DROPPED
+               : 0u);
+    float load = total.x > 0.0 ? total.y / total.x : 0.0;
+    params[s] = StrokePlace(vec4(u, total.x, load), uvec4(flags, 0u, 0u, 0u));
+}

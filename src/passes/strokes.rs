@@ -1,0 +1,304 @@
+//! The stroke stage (SPEC §5, "Brush strokes"): a frame's object-space segments chained end to
+//! end into strokes on the GPU, between a line pass's cull stage and its draw, so that each
+//! segment is drawn with its stroke's width profile (`lines.profile`) at its arc length and a
+//! stroke shorter than `lines.min_length` is not drawn at all. The interior-line pass uses it
+//! ([`crate::passes::interior`]).
+//!
+//! The cull stage writes a stroke input per segment it appends (`glsl/strokes.glsl`): the
+//! ends in pixels, a key per end (the mesh edge or vertex it lies on), its type, whether it is
+//! seen and how much of it is inked. `glsl/strokes.comp` then, in dispatches sized on the GPU
+//! from the draw's instance count:
+//! 1. puts every seen segment's ends into a hash table by key;
+//! 2. joins each end to the one other end of its type that meets it there and is its
+//!    straightest continuation, when that end chooses it too and the turn is within the style's
+//!    angle (a junction of three or more lines, or a sharp turn, ends the strokes there);
+//! 3. ranks the chains by pointer jumping (Wyllie): each directed end learns its chain's
+//!    length beyond it, its chain's last end and the least segment on the way, in
+//!    [`STROKE_ROUNDS`] rounds; a closed loop is opened at its least segment and ranked again;
+//! 4. writes each segment's arc length from its stroke's start (the end higher on the page),
+//!    its stroke's length and how the stroke ends (free or at a break), or drops it.
+//!
+//! Everything stays on the GPU: no readback, no CPU work per frame but the recording.
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use crate::error::Result;
+use crate::gpu::types::bytes_of;
+use crate::passes::contours::BufferSet;
+use crate::vk::context::Context;
+use crate::vk::descriptors::{self, Resource};
+use crate::vk::memory::Buffer;
+use crate::vk::pipeline;
+use crate::vk::shaders::shared::{
+    STROKES_ARGS, STROKES_CLEAR, STROKES_CUT, STROKES_INIT, STROKES_INSERT, STROKES_JUMP,
+    STROKES_LINK, STROKES_PARAMS, STROKE_CAPACITY, STROKE_ROUNDS,
+};
+use crate::vk::shaders::spirv;
+use crate::vk::sync::{self, Access};
+
+/// The bytes of one stroke input (`StrokeInput`).
+const INPUT_BYTES: u64 = 32;
+/// The bytes of one node's ranks (`StrokeNode`).
+const NODE_BYTES: u64 = 32;
+/// The bytes of one hash-table slot.
+const SLOT_BYTES: u64 = 32;
+
+/// The set: the inputs, the table, the two rank buffers, the links, the slots, the params, the
+/// dispatch arguments, the producer's draw.
+const BINDINGS: [descriptors::Binding; 9] = [
+    (0, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (1, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (2, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (3, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (4, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (6, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (7, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (8, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+];
+
+/// Indices into [`StrokeBuffers::buffers`], their bindings (the producer's draw, binding 8,
+/// is not one).
+const INPUTS: usize = 0;
+const TABLE: usize = 1;
+const PARAMS: usize = 6;
+const ARGS: usize = 7;
+
+/// The dispatch kinds in pipeline order.
+const MODES: [u32; 8] = [
+    STROKES_ARGS,
+    STROKES_INSERT,
+    STROKES_LINK,
+    STROKES_CLEAR,
+    STROKES_INIT,
+    STROKES_JUMP,
+    STROKES_CUT,
+    STROKES_PARAMS,
+];
+
+/// The push constants of `glsl/strokes.comp`.
+#[repr(C)]
+#[derive(Clone, Copy, Default)]
+struct Push {
+    capacity: u32,
+    table_mask: u32,
+    parity: u32,
+    min_length: f32,
+    turn_cos: f32,
+    alone_only: u32,
+}
+
+/// What a frame's strokes are made with: the shortest stroke drawn and the sharpest turn a
+/// stroke runs through.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StrokeRules {
+    /// Strokes whose inked length is shorter, in pixels, are dropped.
+    pub min_length_px: f32,
+    /// The cosine of the largest turn, between one segment and the next, within a stroke.
+    pub turn_cos: f32,
+    /// Only a short stroke free at both ends is dropped, not one that meets another line (the
+    /// outlines': a mesh's contour breaks at its junctions into pieces that are still the
+    /// outline); else every short stroke is (the interior lines', drawn alone).
+    pub alone_only: bool,
+}
+
+/// One producer's stroke buffers: the inputs its cull stage writes and the params its draw
+/// reads (both bound in the producer's own set too), with the stage's working buffers and
+/// their set. Made with the producer's records, never per frame.
+pub struct StrokeBuffers {
+    /// By binding, without the producer's draw: the inputs, the table, the ranks A and B, the
+    /// links, the slots, the params, the arguments.
+    buffers: BufferSet,
+    capacity: u32,
+    table_mask: u32,
+}
+
+impl StrokeBuffers {
+    /// The buffers for up to `segments` segments of a producer (at most [`STROKE_CAPACITY`]
+    /// are chained) whose indirect draw is `draw`, the table zeroed.
+    pub fn new(ctx: &Context, segments: u32, draw: vk::Buffer) -> Result<StrokeBuffers> {
+        let capacity = segments.clamp(1, STROKE_CAPACITY);
+        // Two ends a segment, the table at most half full.
+        let slots = (4 * u64::from(capacity)).next_power_of_two();
+        let nodes = 2 * u64::from(capacity);
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let located = |name: &str, bytes: u64, usage| {
+            ctx.create_buffer(name, bytes, usage, MemoryLocation::GpuOnly)
+        };
+        let made = BufferSet::new(ctx, &BINDINGS, |buffers| {
+            let table_usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
+            let args_usage = storage | vk::BufferUsageFlags::INDIRECT_BUFFER;
+            let capacity = u64::from(capacity);
+            buffers.push(located("stroke inputs", capacity * INPUT_BYTES, storage)?);
+            buffers.push(located("stroke table", slots * SLOT_BYTES, table_usage)?);
+            buffers.push(located("stroke ranks", nodes * NODE_BYTES, storage)?);
+            buffers.push(located("stroke ranks (swap)", nodes * NODE_BYTES, storage)?);
+            buffers.push(located("stroke links", nodes * 8, storage)?);
+            buffers.push(located("stroke slots", nodes * 4, storage)?);
+            buffers.push(located("stroke params", capacity * 32, storage)?);
+            buffers.push(located("stroke arguments", 32, args_usage)?);
+            Ok(())
+        });
+        let buffers = made?;
+        // The producer's draw, which the stage only reads.
+        descriptors::write(ctx.device(), buffers.set.set, &[(8, Resource::StorageBuffer(draw))]);
+        let table = buffers.buffers[TABLE].raw;
+        let zeroed = ctx.submit_once(|cmd| {
+            // SAFETY: a command buffer in the recording state; the buffer is ours.
+            unsafe { ctx.device().cmd_fill_buffer(cmd, table, 0, vk::WHOLE_SIZE, 0) };
+            sync::memory_barrier(ctx.device(), cmd, Access::TRANSFER_WRITE, STAGE);
+        });
+        let strokes = StrokeBuffers { buffers, capacity, table_mask: (slots - 1) as u32 };
+        match zeroed {
+            Ok(()) => Ok(strokes),
+            Err(e) => {
+                strokes.destroy(ctx);
+                Err(e)
+            }
+        }
+    }
+
+    /// The stroke inputs, which the producer's cull stage writes.
+    pub fn inputs(&self) -> &Buffer {
+        &self.buffers.buffers[INPUTS]
+    }
+
+    /// Each segment's place along its stroke, which the producer's draw reads.
+    pub fn params(&self) -> &Buffer {
+        &self.buffers.buffers[PARAMS]
+    }
+
+    /// Destroys the buffers and the set. The GPU must be done with them.
+    pub fn destroy(self, ctx: &Context) {
+        self.buffers.destroy(ctx);
+    }
+}
+
+/// The stage's accesses: compute reads and writes of storage buffers.
+const STAGE: Access = Access::COMPUTE_READ.and(Access::COMPUTE_WRITE);
+
+/// The stroke stage's pipelines.
+pub struct StrokeStage {
+    set_layout: vk::DescriptorSetLayout,
+    layout: vk::PipelineLayout,
+    /// One per [`MODES`].
+    pipelines: Vec<vk::Pipeline>,
+}
+
+impl StrokeStage {
+    /// Creates the layouts and pipelines.
+    pub fn new(ctx: &Context) -> Result<StrokeStage> {
+        let device = ctx.device();
+        let mut stage = StrokeStage {
+            set_layout: vk::DescriptorSetLayout::null(),
+            layout: vk::PipelineLayout::null(),
+            pipelines: Vec::new(),
+        };
+        let built = (|| {
+            stage.set_layout = descriptors::set_layout(device, &BINDINGS)?;
+            let push = vk::PushConstantRange::default()
+                .stage_flags(vk::ShaderStageFlags::COMPUTE)
+                .size(std::mem::size_of::<Push>() as u32);
+            stage.layout = pipeline::pipeline_layout(device, &[stage.set_layout], &[push])?;
+            for mode in MODES {
+                let spirv = spirv::STROKES_COMP;
+                stage.pipelines.push(pipeline::compute_pipeline(
+                    device,
+                    spirv,
+                    stage.layout,
+                    mode,
+                )?);
+            }
+            Ok(())
+        })();
+        match built {
+            Ok(()) => Ok(stage),
+            Err(e) => {
+                stage.destroy(ctx);
+                Err(e)
+            }
+        }
+    }
+
+    /// Records the stage over `strokes`, after the producer's cull stage (its writes of the
+    /// inputs and the draw visible to compute reads) and before its draw, which may read the
+    /// params once the barrier to `readers` this records is passed.
+    pub fn record(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        strokes: &StrokeBuffers,
+        rules: StrokeRules,
+        readers: Access,
+    ) {
+        let mut push = Push {
+            capacity: strokes.capacity,
+            table_mask: strokes.table_mask,
+            parity: 0,
+            min_length: rules.min_length_px,
+            turn_cos: rules.turn_cos,
+            alone_only: u32::from(rules.alone_only),
+        };
+        let args = strokes.buffers.buffers[ARGS].raw;
+        let point = vk::PipelineBindPoint::COMPUTE;
+        let mode = |m: u32| MODES.iter().position(|&k| k == m).unwrap_or(0);
+        // SAFETY: a command buffer in the recording state; the handles are this stage's and
+        // the buffers', which outlive the frame.
+        unsafe {
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                point,
+                self.layout,
+                0,
+                &[strokes.buffers.set.set],
+                &[],
+            );
+        }
+        let dispatch = |m: u32, push: &Push, per_node: bool| {
+            // SAFETY: as above; the arguments were written before a barrier to indirect reads.
+            unsafe {
+                device.cmd_bind_pipeline(cmd, point, self.pipelines[mode(m)]);
+                let stage = vk::ShaderStageFlags::COMPUTE;
+                device.cmd_push_constants(cmd, self.layout, stage, 0, bytes_of(push));
+                if m == STROKES_ARGS {
+                    device.cmd_dispatch(cmd, 1, 1, 1);
+                } else {
+                    device.cmd_dispatch_indirect(cmd, args, if per_node { 12 } else { 0 });
+                }
+            }
+            sync::memory_barrier(device, cmd, STAGE, STAGE.and(Access::INDIRECT_READ));
+        };
+        // The last frame's indirect reads of the arguments are done before they are written.
+        sync::memory_barrier(device, cmd, Access::INDIRECT_READ.and(STAGE), STAGE);
+        dispatch(STROKES_ARGS, &push, false);
+        dispatch(STROKES_INSERT, &push, false);
+        dispatch(STROKES_LINK, &push, true);
+        dispatch(STROKES_CLEAR, &push, true);
+        for pass in 0..2 {
+            dispatch(STROKES_INIT, &push, true);
+            for round in 0..STROKE_ROUNDS {
+                push.parity = round % 2;
+                dispatch(STROKES_JUMP, &push, true);
+            }
+            if pass == 0 {
+                dispatch(STROKES_CUT, &push, false);
+            }
+        }
+        dispatch(STROKES_PARAMS, &push, false);
+        sync::memory_barrier(device, cmd, STAGE, readers);
+    }
+
+    /// Destroys the pipelines and layouts. The GPU must be done with them.
+    pub fn destroy(&self, ctx: &Context) {
+        let device = ctx.device();
+        // SAFETY: created by `new` on this device; null handles are ignored.
+        unsafe {
+            for &pipeline in &self.pipelines {
+                device.destroy_pipeline(pipeline, None);
+            }
+            device.destroy_pipeline_layout(self.layout, None);
+            device.destroy_descriptor_set_layout(self.set_layout, None);
+        }
+    }
+}
