@@ -37,12 +37,12 @@ void main() {
         discard;
     }
     float threshold = frame.interior_params[in_kind];
-    // A stroke is drawn with one load of ink: full where its mean fade is half or more, and
+    // A stroke is drawn with one load of ink: full where its mean fade is a quarter or more, and
     // fading in as a whole below that (DeCarlo et al.'s fade, per stroke), so that a pale
-    // stretch does not break it into dashes nor its weak ends into dots (where it is weak it
-    // is thinner: glsl/interior.vert). A segment beyond the strokes' capacity fades alone.
+    // stretch does not break it into dashes nor its weak ends into dots. A segment beyond the
+    // strokes' capacity fades alone.
     float fade = in_load > 0.0
-        ? min(1.0, 2.0 * in_load)
+        ? min(1.0, 4.0 * in_load)
         : clamp((mix(in_strength.x, in_strength.y, t) / threshold - 1.0) / INTERIOR_FADE, 0.0,
                 1.0);
     if (fade <= 0.0) {

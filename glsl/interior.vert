@@ -41,11 +41,6 @@ void main() {
         vec2 profile = vec2(frame.interior_profiles[kind], frame.strokes.x);
         widths = width * vec2(stroke_width(place.x, place.z, flags, profile),
                               stroke_width(place.y, place.z, flags, profile));
-        // Where the line is weak it is thinner, not paler (a stroke has one load of ink: the
-        // fragment stage's): down to half its width at its threshold.
-        float threshold = frame.interior_params[kind];
-        vec2 fade = clamp((vec2(s.a.w, s.b.w) / threshold - 1.0) / INTERIOR_FADE, 0.0, 1.0);
-        widths *= mix(vec2(0.5), vec2(1.0), fade);
         // No thinner than a pixel where the line is wider: a thinner point falls apart on the
         // pixel grid into dots (its ink split between two pixels' rows).
         widths = clamp(widths, vec2(min(width, 1.25)), vec2(MAX_INK_RADIUS * 2 + 1));

@@ -166,8 +166,9 @@
 #define STROKE_GROUP_SIZE 64
 // At most this many segments of a frame are chained (more are drawn as they are, even).
 #define STROKE_CAPACITY 131072u
-// Pointer-jumping rounds: chains of up to 2^STROKE_ROUNDS segments are ranked exactly (a longer
-// one is cut, as a closed loop is); even, so that the ranks end where they began.
+// Pointer-jumping rounds: chains and loops of up to 2^STROKE_ROUNDS segments are ranked exactly
+// (a longer chain, whose two ways round find different least segments, is drawn unchained, of
+// an even width); even, so that the ranks end where they began.
 #define STROKE_ROUNDS 12u
 // No node (a directed segment end: 2 segment + end).
 #define STROKE_NONE 0xFFFFFFFFu
@@ -189,11 +190,9 @@
 #define STROKES_ARGS 0u
 #define STROKES_INSERT 1u
 #define STROKES_LINK 2u
-#define STROKES_CLEAR 3u
-#define STROKES_INIT 4u
-#define STROKES_JUMP 5u
-#define STROKES_CUT 6u
-#define STROKES_PARAMS 7u
+#define STROKES_INIT 3u
+#define STROKES_JUMP 4u
+#define STROKES_PARAMS 5u
 // The width profiles (lines.profile): even; iron wire (铁线描: even, a firm start, a short lift
 // at the end); orchid leaf (兰叶描: swelling to its middle, tapering at both ends).
 #define PROFILE_EVEN 0u

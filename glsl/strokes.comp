@@ -11,12 +11,10 @@
 //   one other end of its type meets it there as its best continuation and it is that end's best
 //   (the turn between them within the style's angle); else the chain ends there, free or at a
 //   break;
-// - CLEAR: the table emptied for the next frame;
-// - INIT, JUMP (STROKE_ROUNDS times): pointer jumping (Wyllie's list ranking) over the nodes:
-//   each node's arc length to the end of its chain, the chain's last node, the least segment on
-//   the way;
-// - CUT: a closed loop (its nodes still have a successor) opened at its least segment, then
-//   INIT and JUMP again;
+// - INIT (which also empties the table for the next frame), JUMP (STROKE_ROUNDS times):
+//   pointer jumping (Wyllie's list ranking) over the nodes: each node's arc length to the end
+//   of its chain, the chain's last node, the least segment on the way and the arc to it (a
+//   closed loop, whose nodes never run out of successors, is opened at its least segment);
 // - PARAMS: each segment's arc length from its stroke's start (the end higher on the page) and
 //   the stroke's length, or dropped when its stroke is a speck: its inked length under
 //   lines.min_length (and, for a producer that asks, free at both ends: an outline's stroke
@@ -27,15 +25,17 @@
 layout(local_size_x = STROKE_GROUP_SIZE) in;
 layout(constant_id = 0) const uint MODE = STROKES_ARGS;
 
-// A node's ranks: its successor after the rounds so far, the last node reached, the least
-// segment on the way, and the arc length (x) and the inked length (y) beyond its segment.
+// A node's ranks after the rounds so far: its successor, the last node reached, the node of
+// the least segment on the way (its own to start with; of equals, the nearest), the arc length
+// (x) and the inked length (y) beyond its segment up to and with the successor's, and to the
+// least segment (the segments strictly between).
 struct StrokeNode {
     uint succ;
     uint term;
     uint least;
     uint pad;
     vec2 beyond;
-    vec2 pad2;
+    vec2 to_least;
 };
 
 layout(set = 0, binding = 0, std430) readonly buffer Inputs { StrokeInput inputs[]; };
@@ -131,9 +131,15 @@ uint best_of(uint n, uint h, uint count) {
 }
 
 StrokeNode jumped(StrokeNode node, StrokeNode next) {
+    if ((next.least >> 1u) < (node.least >> 1u)) {
+        // Strictly between: up to the successor's segment, then on from it (without it when it
+        // is the least itself).
+        vec2 at_next = next.least == node.succ ? lengths(node.succ >> 1u) : vec2(0.0);
+        node.to_least = node.beyond + next.to_least - at_next;
+        node.least = next.least;
+    }
     node.beyond += next.beyond;
     node.term = next.term;
-    node.least = min(node.least, next.least);
     node.succ = next.succ;
     return node;
 }
@@ -155,8 +161,7 @@ void main() {
         return;
     }
     uint n = segment_count();
-    bool per_node = MODE == STROKES_LINK || MODE == STROKES_CLEAR || MODE == STROKES_INIT
-        || MODE == STROKES_JUMP;
+    bool per_node = MODE == STROKES_LINK || MODE == STROKES_INIT || MODE == STROKES_JUMP;
     if (index >= (per_node ? 2u * n : n)) {
         return;
     }
@@ -207,24 +212,22 @@ void main() {
         links[node] = link;
         return;
     }
-    if (MODE == STROKES_CLEAR) {
-        uint h = slot_of[index];
+    if (MODE == STROKES_INIT) {
+        uint node = index;
+        // The table emptied for the next frame (LINK, which reads it, is done).
+        uint h = slot_of[node];
         if (h != STROKE_NONE) {
             table[h * 8u] = 0u;
             table[h * 8u + 1u] = 0u;
         }
-        return;
-    }
-    if (MODE == STROKES_INIT) {
-        uint node = index;
         uint succ = links[node].x;
         StrokeNode r;
         r.succ = succ;
         r.term = succ == STROKE_NONE ? node : succ;
-        r.least = node >> 1u;
+        r.least = node;
         r.pad = 0u;
         r.beyond = succ == STROKE_NONE ? vec2(0.0) : lengths(succ >> 1u);
-        r.pad2 = vec2(0.0);
+        r.to_least = vec2(0.0);
         nodes_a[node] = r;
         return;
     }
@@ -240,19 +243,6 @@ void main() {
         return;
     }
     uint s = index;
-    if (MODE == STROKES_CUT) {
-        // Still a successor after every round: a closed loop (or a chain too long to rank);
-        // opened at its least segment's end 0, on both sides of the join.
-        StrokeNode r = nodes_a[2u * s];
-        if (r.succ != STROKE_NONE && r.least == s) {
-            uint next = links[2u * s].x;
-            links[2u * s] = uvec2(STROKE_NONE, STROKE_BREAK);
-            if (next != STROKE_NONE) {
-                links[next ^ 1u] = uvec2(STROKE_NONE, STROKE_BREAK);
-            }
-        }
-        return;
-    }
     // STROKES_PARAMS.
     if (!seen(s)) {
         params[s] = StrokePlace(vec4(0.0), uvec4(STROKE_UNCHAINED, 0u, 0u, 0u));
@@ -261,6 +251,37 @@ void main() {
     StrokeNode r0 = nodes_a[2u * s];
     StrokeNode r1 = nodes_a[2u * s + 1u];
     vec2 own = lengths(s);
+    if (r0.succ != STROKE_NONE || r1.succ != STROKE_NONE) {
+        // A closed loop (still a successor after every round): one stroke, opened at its
+        // least segment m's end 0 and running out of m's end 1 round to it. Each way round,
+        // a node knows the arc to m; the way that meets m at its end 0 (its least node leaves
+        // m through end 1) is forward.
+        uint m = r0.least >> 1u;
+        if ((r1.least >> 1u) != m) {
+            // Each way round a different least: no loop but a chain too long to rank.
+            params[s] = StrokePlace(vec4(0.0), uvec4(STROKE_UNCHAINED, 0u, 0u, 0u));
+            return;
+        }
+        vec2 total;
+        vec2 u;
+        if (s == m) {
+            uint next = links[2u * m + 1u].x;
+            total = own + (next == STROKE_NONE ? vec2(0.0) : lengths(next >> 1u) + nodes_a[next].to_least);
+            u = vec2(0.0, own.x);
+        } else {
+            bool forward0 = (r0.least & 1u) == 1u;
+            StrokeNode f = forward0 ? r0 : r1;
+            StrokeNode b = forward0 ? r1 : r0;
+            total = f.to_least + own + b.to_least + lengths(m);
+            float out_at = total.x - f.to_least.x;
+            u = forward0 ? vec2(out_at, out_at - own.x) : vec2(out_at - own.x, out_at);
+        }
+        uint flags = STROKE_START_BREAK | STROKE_END_BREAK
+            | (total.y < min_length && alone_only == 0u ? STROKE_DROPPED : 0u);
+        float load = total.x > 0.0 ? total.y / total.x : 0.0;
+        params[s] = StrokePlace(vec4(u, total.x, load), uvec4(flags, 0u, 0u, 0u));
+        return;
+    }
     vec2 total = r0.beyond + r1.beyond + own;
     // The chain's two ends: its last node either way, leaving through its free end.
     vec2 p0 = end_of(r0.term >> 1u, r0.term & 1u);

@@ -23,7 +23,7 @@ use crate::error::{Error, Result};
 use crate::gpu::contours::EdgeSet;
 use crate::gpu::types::{bytes_of, slice_bytes};
 use crate::passes::gbuffer::GBuffer;
-use crate::passes::strokes::{StrokeBuffers, StrokeRules, StrokeStage};
+use crate::passes::strokes::{StrokeBuffers, Strokes};
 use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::{Buffer, Image, ImageDesc};
@@ -271,8 +271,8 @@ pub enum Lines<'a> {
     /// Nothing (the screen-space line method).
     Off,
     /// Clear the coverage and draw the lines of these records (none: an empty coverage),
-    /// chained into strokes by these rules.
-    Draw(Option<&'a EdgeRecords>, StrokeRules),
+    /// chained into strokes.
+    Draw(Option<&'a EdgeRecords>, Strokes<'a>),
 }
 
 /// The contour pass.
@@ -283,7 +283,6 @@ pub struct ContourPass {
     layout: vk::PipelineLayout,
     cull: vk::Pipeline,
     pipeline: vk::Pipeline,
-    strokes: Option<StrokeStage>,
     /// The per-pixel coverage by each line type, sized to the output.
     pub contours: Image,
     /// 1 where a line's centre crosses the pixel: the distance field's seeds.
@@ -317,7 +316,6 @@ impl ContourPass {
             layout: vk::PipelineLayout::null(),
             cull: vk::Pipeline::null(),
             pipeline: vk::Pipeline::null(),
-            strokes: None,
             contours,
             centres,
         };
@@ -332,7 +330,6 @@ impl ContourPass {
             pass.cull =
                 pipeline::compute_pipeline(device, spirv::CONTOUR_CULL_COMP, pass.layout, 0)?;
             pass.pipeline = create_pipeline(device, pass.layout)?;
-            pass.strokes = Some(StrokeStage::new(ctx)?);
             pass.write_set(device, gbuffer, frame_uniforms);
             Ok(())
         })();
@@ -398,7 +395,7 @@ impl ContourPass {
                 ],
             );
         };
-        let (records, rules) = match lines {
+        let (records, strokes) = match lines {
             Lines::Off => {
                 barriers(
                     [coverage_readers, centre_readers],
@@ -407,15 +404,13 @@ impl ContourPass {
                 );
                 return;
             }
-            Lines::Draw(records, rules) => (records, rules),
+            Lines::Draw(records, strokes) => (records, strokes),
         };
         let sets = records
             .map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.buffers.set.set]);
         if let (Some(records), Some(sets)) = (records, &sets) {
             self.cull(device, cmd, records, sets);
-            if let Some(strokes) = &self.strokes {
-                strokes.record(device, cmd, &records.strokes, rules, SEGMENT_READERS);
-            }
+            strokes.record(device, cmd, &records.strokes, SEGMENT_READERS);
         }
         let write = Access::COLOR_ATTACHMENT_WRITE;
         barriers(
@@ -503,9 +498,6 @@ impl ContourPass {
             device.destroy_pipeline(self.pipeline, None);
             device.destroy_pipeline_layout(self.layout, None);
             device.destroy_descriptor_set_layout(self.record_layout, None);
-        }
-        if let Some(strokes) = &self.strokes {
-            strokes.destroy(ctx);
         }
         if let Some(set) = &self.set {
             set.destroy(device);

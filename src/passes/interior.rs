@@ -24,7 +24,7 @@ use crate::gpu::interior::{InteriorSet, SegmentRecord};
 use crate::gpu::types::{bytes_of, slice_bytes};
 use crate::passes::contours::{self, reset_draw, BufferSet, CULL, SEGMENT_READERS};
 use crate::passes::gbuffer::GBuffer;
-use crate::passes::strokes::{StrokeBuffers, StrokeRules, StrokeStage};
+use crate::passes::strokes::{StrokeBuffers, Strokes};
 use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::{Image, ImageDesc};
@@ -226,7 +226,7 @@ pub enum Lines<'a> {
         /// Look for suggestive contours (the style draws them).
         suggestive: bool,
         /// How the segments are chained into strokes.
-        rules: StrokeRules,
+        strokes: Strokes<'a>,
     },
 }
 
@@ -238,7 +238,6 @@ pub struct InteriorPass {
     /// The per-vertex and the per-triangle kernel.
     cull: [vk::Pipeline; 2],
     pipeline: vk::Pipeline,
-    strokes: Option<StrokeStage>,
     /// The per-pixel coverage by each interior line type, sized to the output.
     pub coverage: Image,
     /// Where the last frame drew, which this one clears with its own area (None: the whole
@@ -265,7 +264,6 @@ impl InteriorPass {
             layout: vk::PipelineLayout::null(),
             cull: [vk::Pipeline::null(); 2],
             pipeline: vk::Pipeline::null(),
-            strokes: None,
             coverage,
             drawn: std::cell::Cell::new(None),
         };
@@ -283,7 +281,6 @@ impl InteriorPass {
                 pass.cull[k] = pipeline::compute_pipeline(device, spirv, pass.layout, mode)?;
             }
             pass.pipeline = create_pipeline(device, pass.layout)?;
-            pass.strokes = Some(StrokeStage::new(ctx)?);
             pass.write_set(device, gbuffer, frame_uniforms);
             Ok(())
         })();
@@ -347,7 +344,7 @@ impl InteriorPass {
         let info = |image: &Image, before: Access, after: Access, from, to| {
             sync::image_barrier_info(image.raw, image.range(), before, after, from, to)
         };
-        let (records, over, suggestive, rules) = match lines {
+        let (records, over, suggestive, strokes) = match lines {
             Lines::Off => {
                 self.drawn.set(None);
                 let general = vk::ImageLayout::GENERAL;
@@ -357,15 +354,15 @@ impl InteriorPass {
                 sync::image_barriers(device, cmd, &[barrier]);
                 return;
             }
-            Lines::Draw { records, over, suggestive, rules } => (records, over, suggestive, rules),
+            Lines::Draw { records, over, suggestive, strokes } => {
+                (records, over, suggestive, strokes)
+            }
         };
         let sets = records
             .map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.buffers.set.set]);
         if let (Some(records), Some(sets)) = (records, &sets) {
             self.cull(device, cmd, records, sets, suggestive);
-            if let Some(strokes) = &self.strokes {
-                strokes.record(device, cmd, &records.strokes, rules, SEGMENT_READERS);
-            }
+            strokes.record(device, cmd, &records.strokes, SEGMENT_READERS);
         }
         let write = Access::COLOR_ATTACHMENT_WRITE;
         let attachment = vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL;
@@ -497,9 +494,6 @@ impl InteriorPass {
             device.destroy_pipeline(self.pipeline, None);
             device.destroy_pipeline_layout(self.layout, None);
             device.destroy_descriptor_set_layout(self.record_layout, None);
-        }
-        if let Some(strokes) = &self.strokes {
-            strokes.destroy(ctx);
         }
         if let Some(set) = &self.set {
             set.destroy(device);

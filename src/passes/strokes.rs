@@ -13,8 +13,10 @@
 //!    straightest continuation, when that end chooses it too and the turn is within the style's
 //!    angle (a junction of three or more lines, or a sharp turn, ends the strokes there);
 //! 3. ranks the chains by pointer jumping (Wyllie): each directed end learns its chain's
-//!    length beyond it, its chain's last end and the least segment on the way, in
-//!    [`STROKE_ROUNDS`] rounds; a closed loop is opened at its least segment and ranked again;
+//!    length beyond it, its chain's last end, and the least segment on the way with the arc
+//!    to it, in [`STROKE_ROUNDS`] rounds; a closed loop (its ends never run out of
+//!    successors) is one stroke opened at its least segment, each segment placed by its arcs
+//!    to that segment either way round;
 //! 4. writes each segment's arc length from its stroke's start (the end higher on the page),
 //!    its stroke's length and how the stroke ends (free or at a break), or drops it.
 //!
@@ -31,8 +33,8 @@ use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::Buffer;
 use crate::vk::pipeline;
 use crate::vk::shaders::shared::{
-    STROKES_ARGS, STROKES_CLEAR, STROKES_CUT, STROKES_INIT, STROKES_INSERT, STROKES_JUMP,
-    STROKES_LINK, STROKES_PARAMS, STROKE_CAPACITY, STROKE_ROUNDS,
+    STROKES_ARGS, STROKES_INIT, STROKES_INSERT, STROKES_JUMP, STROKES_LINK, STROKES_PARAMS,
+    STROKE_CAPACITY, STROKE_ROUNDS,
 };
 use crate::vk::shaders::spirv;
 use crate::vk::sync::{self, Access};
@@ -66,16 +68,8 @@ const PARAMS: usize = 6;
 const ARGS: usize = 7;
 
 /// The dispatch kinds in pipeline order.
-const MODES: [u32; 8] = [
-    STROKES_ARGS,
-    STROKES_INSERT,
-    STROKES_LINK,
-    STROKES_CLEAR,
-    STROKES_INIT,
-    STROKES_JUMP,
-    STROKES_CUT,
-    STROKES_PARAMS,
-];
+const MODES: [u32; 6] =
+    [STROKES_ARGS, STROKES_INSERT, STROKES_LINK, STROKES_INIT, STROKES_JUMP, STROKES_PARAMS];
 
 /// The push constants of `glsl/strokes.comp`.
 #[repr(C)]
@@ -101,6 +95,29 @@ pub struct StrokeRules {
     /// outlines': a mesh's contour breaks at its junctions into pieces that are still the
     /// outline); else every short stroke is (the interior lines', drawn alone).
     pub alone_only: bool,
+}
+
+/// What a frame's line pass chains its segments with: the renderer's stroke stage and the
+/// rules.
+#[derive(Clone, Copy)]
+pub struct Strokes<'a> {
+    /// The stage (one per renderer, for both line passes).
+    pub stage: &'a StrokeStage,
+    /// The rules.
+    pub rules: StrokeRules,
+}
+
+impl Strokes<'_> {
+    /// Records the stage over `buffers` with these rules (see [`StrokeStage::record`]).
+    pub fn record(
+        &self,
+        device: &ash::Device,
+        cmd: vk::CommandBuffer,
+        buffers: &StrokeBuffers,
+        readers: Access,
+    ) {
+        self.stage.record(device, cmd, buffers, self.rules, readers);
+    }
 }
 
 /// One producer's stroke buffers: the inputs its cull stage writes and the params its draw
@@ -274,16 +291,10 @@ impl StrokeStage {
         dispatch(STROKES_ARGS, &push, false);
         dispatch(STROKES_INSERT, &push, false);
         dispatch(STROKES_LINK, &push, true);
-        dispatch(STROKES_CLEAR, &push, true);
-        for pass in 0..2 {
-            dispatch(STROKES_INIT, &push, true);
-            for round in 0..STROKE_ROUNDS {
-                push.parity = round % 2;
-                dispatch(STROKES_JUMP, &push, true);
-            }
-            if pass == 0 {
-                dispatch(STROKES_CUT, &push, false);
-            }
+        dispatch(STROKES_INIT, &push, true);
+        for round in 0..STROKE_ROUNDS {
+            push.parity = round % 2;
+            dispatch(STROKES_JUMP, &push, true);
         }
         dispatch(STROKES_PARAMS, &push, false);
         sync::memory_barrier(device, cmd, STAGE, readers);

@@ -73,6 +73,7 @@ use crate::passes::host_depth::{HostDepthMap, HostDepthPass};
 use crate::passes::interior::{self, InteriorPass, InteriorRecords};
 use crate::passes::shading::{self, ShadingPass};
 use crate::passes::specks::{self, SpeckPass};
+use crate::passes::strokes::StrokeStage;
 use crate::passes::FrameBuffers;
 use crate::scene::camera::Camera;
 use crate::scene::{Bounds, Lights, Material, Mesh, Scene};
@@ -231,6 +232,8 @@ pub struct Renderer {
     classes: Option<ClassesPass>,
     contours: Option<ContourPass>,
     interior: Option<InteriorPass>,
+    /// The stroke stage both object-space line passes run (one set of pipelines).
+    strokes: Option<StrokeStage>,
     specks: Option<SpeckPass>,
     silk: Option<SilkImage>,
     composite: Option<CompositePass>,
@@ -277,6 +280,7 @@ impl Renderer {
             classes: None,
             contours: None,
             interior: None,
+            strokes: None,
             specks: None,
             silk: None,
             composite: None,
@@ -321,6 +325,7 @@ impl Renderer {
         )?);
         let interior =
             renderer.interior.insert(InteriorPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
+        renderer.strokes = Some(StrokeStage::new(&ctx)?);
         let lines = specks::Lines {
             edges: edges.edges(),
             tiles: edges.tiles(),
@@ -426,6 +431,9 @@ impl Drop for Renderer {
         }
         if let Some(pass) = self.interior.take() {
             pass.destroy(&ctx);
+        }
+        if let Some(stage) = self.strokes.take() {
+            stage.destroy(&ctx);
         }
         if let Some(pass) = self.specks.take() {
             pass.destroy(&ctx);

@@ -132,6 +132,7 @@ impl Renderer {
             Some(distance),
             Some(contours),
             Some(interior_pass),
+            Some(stroke_stage),
             Some(specks),
             Some(ground),
             Some(composite),
@@ -145,6 +146,7 @@ impl Renderer {
             &self.distance,
             &self.contours,
             &self.interior,
+            &self.strokes,
             &self.specks,
             &self.ground,
             &self.composite,
@@ -251,13 +253,14 @@ impl Renderer {
         timestamp(3);
         let records = self.scene.as_ref().and_then(|s| s.contours.as_ref());
         let lines_style = &self.style.lines;
+        let strokes = |rules| crate::passes::strokes::Strokes { stage: stroke_stage, rules };
         let rules = crate::passes::strokes::StrokeRules {
             min_length_px: lines_style.min_length * self.extent.height as f32 / 1080.0,
             turn_cos: lines_style.stroke_turn_deg.to_radians().cos(),
             alone_only: true,
         };
         let (lines, seeds) = match run.contours {
-            true => (contours::Lines::Draw(records, rules), Seeds::Centres),
+            true => (contours::Lines::Draw(records, strokes(rules)), Seeds::Centres),
             false => (contours::Lines::Off, Seeds::Flags),
         };
         contours.record(device, cmd, lines);
@@ -265,8 +268,12 @@ impl Renderer {
         let interior_records = self.scene.as_ref().and_then(|s| s.interior.as_ref());
         let suggestive = self.style.lines.suggestive.enabled;
         let rules = crate::passes::strokes::StrokeRules { alone_only: false, ..rules };
-        let draw =
-            |over| interior::Lines::Draw { records: interior_records, over, suggestive, rules };
+        let draw = |over| interior::Lines::Draw {
+            records: interior_records,
+            over,
+            suggestive,
+            strokes: strokes(rules),
+        };
         let (interior_lines, seeds) = match (run.interior, seeds) {
             (false, seeds) => (interior::Lines::Off, seeds),
             (true, Seeds::Flags) => (draw(false), Seeds::Both),
