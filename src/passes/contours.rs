@@ -235,21 +235,7 @@ impl EdgeRecords {
             )?);
             Ok(())
         })?;
-        let strokes = match StrokeBuffers::new(ctx, count, buffers.buffers[DRAW].raw) {
-            Ok(strokes) => strokes,
-            Err(e) => {
-                buffers.destroy(ctx);
-                return Err(e);
-            }
-        };
-        descriptors::write(
-            ctx.device(),
-            buffers.set.set,
-            &[
-                (4, Resource::StorageBuffer(strokes.inputs().raw)),
-                (5, Resource::StorageBuffer(strokes.params().raw)),
-            ],
-        );
+        let (buffers, strokes) = StrokeBuffers::attach(ctx, count, buffers, DRAW, [4, 5])?;
         Ok(Some(EdgeRecords { buffers, strokes, count }))
     }
 

@@ -180,21 +180,7 @@ impl InteriorRecords {
         })?;
         let vertices = u32::try_from(set.candidate_vertices.len()).map_err(|_| too_many())?;
         let triangles = room;
-        let strokes = match StrokeBuffers::new(ctx, crests + room, buffers.buffers[DRAW].raw) {
-            Ok(strokes) => strokes,
-            Err(e) => {
-                buffers.destroy(ctx);
-                return Err(e);
-            }
-        };
-        descriptors::write(
-            ctx.device(),
-            buffers.set.set,
-            &[
-                (8, Resource::StorageBuffer(strokes.inputs().raw)),
-                (9, Resource::StorageBuffer(strokes.params().raw)),
-            ],
-        );
+        let (buffers, strokes) = StrokeBuffers::attach(ctx, crests + room, buffers, DRAW, [8, 9])?;
         Ok(Some(InteriorRecords { buffers, strokes, vertices, triangles, crests, smoothing }))
     }
 

@@ -176,6 +176,31 @@ impl StrokeBuffers {
         }
     }
 
+    /// The stroke buffers of a producer whose buffers and set are `producer`, its indirect
+    /// draw at index `draw`, for up to `segments` segments; the inputs and the params are
+    /// bound in the producer's set at `bindings`. On a failure `producer` is destroyed too.
+    pub fn attach(
+        ctx: &Context,
+        segments: u32,
+        producer: BufferSet,
+        draw: usize,
+        bindings: [u32; 2],
+    ) -> Result<(BufferSet, StrokeBuffers)> {
+        let strokes = match StrokeBuffers::new(ctx, segments, producer.buffers[draw].raw) {
+            Ok(strokes) => strokes,
+            Err(e) => {
+                producer.destroy(ctx);
+                return Err(e);
+            }
+        };
+        let resources = [
+            (bindings[0], Resource::StorageBuffer(strokes.inputs().raw)),
+            (bindings[1], Resource::StorageBuffer(strokes.params().raw)),
+        ];
+        descriptors::write(ctx.device(), producer.set.set, &resources);
+        Ok((producer, strokes))
+    }
+
     /// The stroke inputs, which the producer's cull stage writes.
     pub fn inputs(&self) -> &Buffer {
         &self.buffers.buffers[INPUTS]
