@@ -34,7 +34,7 @@ use crate::vk::memory::Buffer;
 use crate::vk::pipeline;
 use crate::vk::shaders::shared::{
     STROKES_ARGS, STROKES_INIT, STROKES_INSERT, STROKES_JUMP, STROKES_LINK, STROKES_PARAMS,
-    STROKE_CAPACITY, STROKE_ROUNDS,
+    STROKE_CAPACITY, STROKE_ROUNDS, STROKE_UNCHAINED,
 };
 use crate::vk::shaders::spirv;
 use crate::vk::sync::{self, Access};
@@ -101,8 +101,9 @@ pub struct StrokeRules {
 /// rules.
 #[derive(Clone, Copy)]
 pub struct Strokes<'a> {
-    /// The stage (one per renderer, for both line passes).
-    pub stage: &'a StrokeStage,
+    /// The stage (one per renderer, for both line passes; made when a style first draws
+    /// object-space lines). None: the segments are drawn unchained, of even widths.
+    pub stage: Option<&'a StrokeStage>,
     /// The rules.
     pub rules: StrokeRules,
 }
@@ -116,7 +117,9 @@ impl Strokes<'_> {
         buffers: &StrokeBuffers,
         readers: Access,
     ) {
-        self.stage.record(device, cmd, buffers, self.rules, readers);
+        if let Some(stage) = self.stage {
+            stage.record(device, cmd, buffers, self.rules, readers);
+        }
     }
 }
 
@@ -153,7 +156,8 @@ impl StrokeBuffers {
             buffers.push(located("stroke ranks (swap)", nodes * NODE_BYTES, storage)?);
             buffers.push(located("stroke links", nodes * 8, storage)?);
             buffers.push(located("stroke slots", nodes * 4, storage)?);
-            buffers.push(located("stroke params", capacity * 32, storage)?);
+            let params_usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
+            buffers.push(located("stroke params", capacity * 32, params_usage)?);
             buffers.push(located("stroke arguments", 32, args_usage)?);
             Ok(())
         });
@@ -161,9 +165,15 @@ impl StrokeBuffers {
         // The producer's draw, which the stage only reads.
         descriptors::write(ctx.device(), buffers.set.set, &[(8, Resource::StorageBuffer(draw))]);
         let table = buffers.buffers[TABLE].raw;
+        let params = buffers.buffers[PARAMS].raw;
         let zeroed = ctx.submit_once(|cmd| {
-            // SAFETY: a command buffer in the recording state; the buffer is ours.
-            unsafe { ctx.device().cmd_fill_buffer(cmd, table, 0, vk::WHOLE_SIZE, 0) };
+            // SAFETY: a command buffer in the recording state; the buffers are ours. The table
+            // empty; every segment unchained until a stroke stage places it (its flags, and
+            // its place's bits, STROKE_UNCHAINED).
+            unsafe {
+                ctx.device().cmd_fill_buffer(cmd, table, 0, vk::WHOLE_SIZE, 0);
+                ctx.device().cmd_fill_buffer(cmd, params, 0, vk::WHOLE_SIZE, STROKE_UNCHAINED);
+            }
             sync::memory_barrier(ctx.device(), cmd, Access::TRANSFER_WRITE, STAGE);
         });
         let strokes = StrokeBuffers { buffers, capacity, table_mask: (slots - 1) as u32 };
@@ -219,6 +229,12 @@ impl StrokeBuffers {
 
 /// The stage's accesses: compute reads and writes of storage buffers.
 const STAGE: Access = Access::COMPUTE_READ.and(Access::COMPUTE_WRITE);
+
+/// Whether frames of `style` chain strokes: it draws object-space lines (the outlines with
+/// the object-space method, or any interior line).
+pub fn needed(style: &crate::style::Style) -> bool {
+    style.lines.method == crate::style::LineMethod::Object || style.lines.any_interior()
+}
 
 /// The stroke stage's pipelines.
 pub struct StrokeStage {

@@ -325,7 +325,10 @@ impl Renderer {
         )?);
         let interior =
             renderer.interior.insert(InteriorPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
-        renderer.strokes = Some(StrokeStage::new(&ctx)?);
+        // Its pipelines only for a style that chains strokes (set_style makes them later).
+        if crate::passes::strokes::needed(&desc.style) {
+            renderer.strokes = Some(StrokeStage::new(&ctx)?);
+        }
         let lines = specks::Lines {
             edges: edges.edges(),
             tiles: edges.tiles(),

@@ -132,7 +132,6 @@ impl Renderer {
             Some(distance),
             Some(contours),
             Some(interior_pass),
-            Some(stroke_stage),
             Some(specks),
             Some(ground),
             Some(composite),
@@ -146,7 +145,6 @@ impl Renderer {
             &self.distance,
             &self.contours,
             &self.interior,
-            &self.strokes,
             &self.specks,
             &self.ground,
             &self.composite,
@@ -253,7 +251,8 @@ impl Renderer {
         timestamp(3);
         let records = self.scene.as_ref().and_then(|s| s.contours.as_ref());
         let lines_style = &self.style.lines;
-        let strokes = |rules| crate::passes::strokes::Strokes { stage: stroke_stage, rules };
+        let stage = self.strokes.as_ref();
+        let strokes = |rules| crate::passes::strokes::Strokes { stage, rules };
         let rules = crate::passes::strokes::StrokeRules {
             min_length_px: lines_style.min_length * self.extent.height as f32 / 1080.0,
             turn_cos: lines_style.stroke_turn_deg.to_radians().cos(),

@@ -214,6 +214,10 @@ impl Renderer {
     /// in use is kept), and then the device is waited for while the composite is pointed at it.
     pub fn set_style(&mut self, style: Style) -> Result<()> {
         style.validate()?;
+        // The stroke stage's pipelines, the first time a style chains strokes (kept after).
+        if self.strokes.is_none() && crate::passes::strokes::needed(&style) {
+            self.strokes = Some(crate::passes::strokes::StrokeStage::new(&self.ctx)?);
+        }
         self.prepare_composite(self.view, &style, self.extent)?;
         let lights = self.scene.as_ref().map(|s| s.lights.clone());
         let materials = self.materials().to_vec();
