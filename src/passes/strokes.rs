@@ -48,17 +48,8 @@ const SLOT_BYTES: u64 = 32;
 
 /// The set: the inputs, the table, the two rank buffers, the links, the slots, the params, the
 /// dispatch arguments, the producer's draw.
-const BINDINGS: [descriptors::Binding; 9] = [
-    (0, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (1, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (2, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (3, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (4, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (6, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (7, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (8, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-];
+const BINDINGS: [descriptors::Binding; 9] =
+    descriptors::storage_buffers(vk::ShaderStageFlags::COMPUTE);
 
 /// Indices into [`StrokeBuffers::buffers`], their bindings (the producer's draw, binding 8,
 /// is not one).

@@ -7,6 +7,17 @@ use crate::error::{Result, VkContext};
 /// One binding of a set layout: its number, type and the stages that read it.
 pub type Binding = (u32, vk::DescriptorType, vk::ShaderStageFlags);
 
+/// `N` storage buffers at bindings 0 to N − 1, all read by `stages`.
+pub const fn storage_buffers<const N: usize>(stages: vk::ShaderStageFlags) -> [Binding; N] {
+    let mut bindings = [(0, vk::DescriptorType::STORAGE_BUFFER, stages); N];
+    let mut i = 0;
+    while i < N {
+        bindings[i].0 = i as u32;
+        i += 1;
+    }
+    bindings
+}
+
 /// Creates a descriptor set layout.
 pub fn set_layout(device: &ash::Device, bindings: &[Binding]) -> Result<vk::DescriptorSetLayout> {
     let bindings: Vec<_> = bindings
