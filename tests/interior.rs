@@ -20,20 +20,12 @@ const H: u32 = 320;
 /// and `noise` times the seeded small bumps of tests/washes.rs (a scan's noise), its normals
 /// made by the loader.
 fn bumped_sphere(noise: f32) -> Mesh {
-    let smooth = shapes::uv_sphere(Vec3::ZERO, 1.0, 160, 80);
     let bumps = common::scan_bumps();
-    let positions: Vec<Vec3> = smooth
-        .positions
-        .iter()
-        .map(|&p| {
-            let d = p.normalize();
-            let theta = d.y.clamp(-1.0, 1.0).acos();
-            let bump = 0.4 * (-(theta * theta) / (0.3 * 0.3)).exp();
-            d * (1.0 + bump + noise * common::scan_noise(&bumps, d))
-        })
-        .collect();
-    let triangles: Vec<[u32; 3]> = smooth.triangles.iter().map(|t| t.map(|c| c.position)).collect();
-    shapes::mesh("bumped sphere", &IndexedMesh::from_triangles(positions, &triangles), 0).unwrap()
+    common::displaced_sphere("bumped sphere", 160, 80, |d| {
+        let theta = d.y.clamp(-1.0, 1.0).acos();
+        let bump = 0.4 * (-(theta * theta) / (0.3 * 0.3)).exp();
+        1.0 + bump + noise * common::scan_noise(&bumps, d)
+    })
 }
 
 /// A disc of radius 2 in the xz plane (a polar grid) lifted into a ring-shaped crest,

@@ -4,29 +4,16 @@
 
 mod common;
 
-use glam::Vec3;
-use gongbi::geometry::IndexedMesh;
 use gongbi::scene::{Lights, Material};
 use gongbi::style::Shading;
-use gongbi::{bands, shapes, Style};
+use gongbi::{bands, Style};
 
 /// A unit sphere (an icosphere-like UV sphere of 96 × 48 segments, without normals: the loader
 /// makes them, as for a scan), its radius displaced by `amplitude` times a sum of 400 small
 /// bumps at seeded directions, each about 4° across: a scan's noise.
 fn sphere(amplitude: f32) -> gongbi::scene::Mesh {
-    let smooth = shapes::uv_sphere(Vec3::ZERO, 1.0, 96, 48);
     let bumps = common::scan_bumps();
-    let positions: Vec<Vec3> = smooth
-        .positions
-        .iter()
-        .map(|&p| {
-            let d = p.normalize();
-            d * (1.0 + amplitude * common::scan_noise(&bumps, d))
-        })
-        .collect();
-    let triangles: Vec<[u32; 3]> = smooth.triangles.iter().map(|t| t.map(|c| c.position)).collect();
-    let indexed = IndexedMesh::from_triangles(positions, &triangles);
-    shapes::mesh("sphere", &indexed, 0).unwrap()
+    common::displaced_sphere("sphere", 96, 48, |d| 1.0 + amplitude * common::scan_noise(&bumps, d))
 }
 
 fn band_regions(mesh: gongbi::scene::Mesh, style: Style) -> bands::BandQuality {

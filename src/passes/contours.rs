@@ -38,6 +38,7 @@ pub const CONTOURS_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 /// The format of the centre-line mask.
 pub const CENTRES_FORMAT: vk::Format = vk::Format::R8_UNORM;
 
+/// Set 0 of both object-space line passes: the frame uniforms and the G-buffer's view depth.
 const BINDINGS: [descriptors::Binding; 2] = [
     (
         0,
@@ -170,6 +171,102 @@ pub fn attachment(image: &Image, load: vk::AttachmentLoadOp) -> vk::RenderingAtt
         .clear_value(vk::ClearValue::default())
 }
 
+/// What an object-space line pass (this one, [`crate::passes::interior`]) is made of besides
+/// its images and its scenes' records: set 0 (the frame uniforms, the G-buffer's view depth),
+/// the layout of its records' set 1, the pipeline layout over both with a compute push-constant
+/// block, a cull pipeline per kind of dispatch and the draw pipeline.
+pub struct LineKernels {
+    set: Option<descriptors::OwnedSet>,
+    record_layout: vk::DescriptorSetLayout,
+    /// The pipeline layout: set 0, then a records set.
+    pub layout: vk::PipelineLayout,
+    /// One cull pipeline per specialization constant given to [`LineKernels::new`].
+    pub cull: Vec<vk::Pipeline>,
+    /// The draw.
+    pub pipeline: vk::Pipeline,
+}
+
+impl LineKernels {
+    /// Set 0 pointing at `gbuffer`'s depth and the frame uniforms, the records' set layout of
+    /// `record_bindings`, a push block of `push_bytes`, a pipeline of `cull` for each of
+    /// `modes` and the draw `draw` makes; on a failure, nothing is left behind.
+    pub fn new(
+        ctx: &Context,
+        gbuffer: &GBuffer,
+        frame_uniforms: vk::Buffer,
+        record_bindings: &[descriptors::Binding],
+        push_bytes: u32,
+        (cull, modes): (&[u8], &[u32]),
+        draw: impl FnOnce(&ash::Device, vk::PipelineLayout) -> Result<vk::Pipeline>,
+    ) -> Result<LineKernels> {
+        let device = ctx.device();
+        let mut kernels = LineKernels {
+            set: None,
+            record_layout: vk::DescriptorSetLayout::null(),
+            layout: vk::PipelineLayout::null(),
+            cull: Vec::new(),
+            pipeline: vk::Pipeline::null(),
+        };
+        let built = (|| {
+            let set_layout =
+                kernels.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?).layout;
+            kernels.record_layout = descriptors::set_layout(device, record_bindings)?;
+            let push = vk::PushConstantRange::default()
+                .stage_flags(vk::ShaderStageFlags::COMPUTE)
+                .size(push_bytes);
+            let layouts = [set_layout, kernels.record_layout];
+            kernels.layout = pipeline::pipeline_layout(device, &layouts, &[push])?;
+            for &mode in modes {
+                kernels.cull.push(pipeline::compute_pipeline(device, cull, kernels.layout, mode)?);
+            }
+            kernels.pipeline = draw(device, kernels.layout)?;
+            kernels.write_set(device, gbuffer, frame_uniforms);
+            Ok(())
+        })();
+        match built {
+            Ok(()) => Ok(kernels),
+            Err(e) => {
+                kernels.destroy(device);
+                Err(e)
+            }
+        }
+    }
+
+    /// Points set 0 at `gbuffer`'s depth and the frame uniforms.
+    pub fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) {
+        let Some(set) = &self.set else { return };
+        descriptors::write(
+            device,
+            set.set,
+            &[
+                (0, Resource::UniformBuffer(frame_uniforms)),
+                (1, Resource::StorageImage(gbuffer.view_depth.view)),
+            ],
+        );
+    }
+
+    /// The sets to bind: set 0, then `records`.
+    pub fn sets(&self, records: vk::DescriptorSet) -> [vk::DescriptorSet; 2] {
+        [self.set.as_ref().map(|s| s.set).unwrap_or_default(), records]
+    }
+
+    /// Destroys everything it made. The GPU must be done with it; null handles are ignored.
+    pub fn destroy(&self, device: &ash::Device) {
+        // SAFETY: created by `new` on this device.
+        unsafe {
+            for &pipeline in &self.cull {
+                device.destroy_pipeline(pipeline, None);
+            }
+            device.destroy_pipeline(self.pipeline, None);
+            device.destroy_pipeline_layout(self.layout, None);
+            device.destroy_descriptor_set_layout(self.record_layout, None);
+        }
+        if let Some(set) = &self.set {
+            set.destroy(device);
+        }
+    }
+}
+
 /// A scene's edge records on the GPU with what the pass needs to draw them: the welded
 /// positions, the lines buffer the cull stage fills, the indirect draw it counts into, and
 /// their descriptor set. Made when the scene or the line method changes, never per frame.
@@ -263,12 +360,7 @@ pub enum Lines<'a> {
 
 /// The contour pass.
 pub struct ContourPass {
-    set: Option<descriptors::OwnedSet>,
-    /// Set 1's layout, for the pipeline layout (each [`EdgeRecords`] has an identical one).
-    record_layout: vk::DescriptorSetLayout,
-    layout: vk::PipelineLayout,
-    cull: vk::Pipeline,
-    pipeline: vk::Pipeline,
+    kernels: LineKernels,
     /// The per-pixel coverage by each line type, sized to the output.
     pub contours: Image,
     /// 1 where a line's centre crosses the pixel: the distance field's seeds.
@@ -293,51 +385,26 @@ impl ContourPass {
                 | vk::FormatFeatureFlags::COLOR_ATTACHMENT_BLEND,
             "the contour centre lines",
         )?;
-        let device = ctx.device();
         let ContourImages { contours, centres } =
             create_images(ctx, gbuffer.view_depth.desc.extent)?;
-        let mut pass = ContourPass {
-            set: None,
-            record_layout: vk::DescriptorSetLayout::null(),
-            layout: vk::PipelineLayout::null(),
-            cull: vk::Pipeline::null(),
-            pipeline: vk::Pipeline::null(),
-            contours,
-            centres,
-        };
-        let built = (|| {
-            let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
-            let set_layout = set.layout;
-            pass.record_layout = descriptors::set_layout(device, &RECORD_BINDINGS)?;
-            let push =
-                vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).size(4);
-            pass.layout =
-                pipeline::pipeline_layout(device, &[set_layout, pass.record_layout], &[push])?;
-            pass.cull =
-                pipeline::compute_pipeline(device, spirv::CONTOUR_CULL_COMP, pass.layout, 0)?;
-            pass.pipeline = create_pipeline(device, pass.layout)?;
-            pass.write_set(device, gbuffer, frame_uniforms);
-            Ok(())
-        })();
-        match built {
-            Ok(()) => Ok(pass),
+        let cull = (spirv::CONTOUR_CULL_COMP, &[0][..]);
+        let kernels = LineKernels::new(
+            ctx,
+            gbuffer,
+            frame_uniforms,
+            &RECORD_BINDINGS,
+            4,
+            cull,
+            create_pipeline,
+        );
+        match kernels {
+            Ok(kernels) => Ok(ContourPass { kernels, contours, centres }),
             Err(e) => {
-                pass.destroy(ctx);
+                ctx.destroy_image(contours);
+                ctx.destroy_image(centres);
                 Err(e)
             }
         }
-    }
-
-    fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) {
-        let Some(set) = &self.set else { return };
-        descriptors::write(
-            device,
-            set.set,
-            &[
-                (0, Resource::UniformBuffer(frame_uniforms)),
-                (1, Resource::StorageImage(gbuffer.view_depth.view)),
-            ],
-        );
     }
 
     /// Replaces the images with `images` (from [`create_images`], of the new G-buffer's size),
@@ -352,7 +419,7 @@ impl ContourPass {
     ) {
         ctx.destroy_image(std::mem::replace(&mut self.contours, images.contours));
         ctx.destroy_image(std::mem::replace(&mut self.centres, images.centres));
-        self.write_set(ctx.device(), gbuffer, frame_uniforms);
+        self.kernels.write_set(ctx.device(), gbuffer, frame_uniforms);
     }
 
     /// Records the pass. [`Lines::Off`] only moves the images to `GENERAL` (no data: the
@@ -392,8 +459,7 @@ impl ContourPass {
             }
             Lines::Draw(records, strokes) => (records, strokes),
         };
-        let sets = records
-            .map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.buffers.set.set]);
+        let sets = records.map(|r| self.kernels.sets(r.buffers.set.set));
         if let (Some(records), Some(sets)) = (records, &sets) {
             self.cull(device, cmd, records, sets);
             strokes.record(device, cmd, &records.strokes, SEGMENT_READERS);
@@ -415,12 +481,13 @@ impl ContourPass {
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
             if let (Some(records), Some(sets)) = (records, sets) {
-                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
+                let draw = self.kernels.pipeline;
+                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, draw);
                 pipeline::set_viewport(device, cmd, extent);
                 device.cmd_bind_descriptor_sets(
                     cmd,
                     vk::PipelineBindPoint::GRAPHICS,
-                    self.layout,
+                    self.kernels.layout,
                     0,
                     &sets,
                     &[],
@@ -453,11 +520,11 @@ impl ContourPass {
         // records', which outlive the frame (the renderer retires them, never destroys them
         // under a pending frame).
         unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull);
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.kernels.cull[0]);
             device.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::COMPUTE,
-                self.layout,
+                self.kernels.layout,
                 0,
                 sets,
                 &[],
@@ -465,7 +532,7 @@ impl ContourPass {
             let push = records.count;
             device.cmd_push_constants(
                 cmd,
-                self.layout,
+                self.kernels.layout,
                 vk::ShaderStageFlags::COMPUTE,
                 0,
                 bytes_of(&push),
@@ -477,17 +544,7 @@ impl ContourPass {
 
     /// Destroys everything the pass created. The GPU must be done with it.
     pub fn destroy(self, ctx: &Context) {
-        let device = ctx.device();
-        // SAFETY: created by this pass; null handles are ignored.
-        unsafe {
-            device.destroy_pipeline(self.cull, None);
-            device.destroy_pipeline(self.pipeline, None);
-            device.destroy_pipeline_layout(self.layout, None);
-            device.destroy_descriptor_set_layout(self.record_layout, None);
-        }
-        if let Some(set) = &self.set {
-            set.destroy(device);
-        }
+        self.kernels.destroy(ctx.device());
         ctx.destroy_image(self.contours);
         ctx.destroy_image(self.centres);
     }

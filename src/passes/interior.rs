@@ -22,11 +22,11 @@ use gpu_allocator::MemoryLocation;
 use crate::error::{Error, Result};
 use crate::gpu::interior::{InteriorSet, SegmentRecord};
 use crate::gpu::types::{bytes_of, slice_bytes};
-use crate::passes::contours::{self, reset_draw, BufferSet, CULL, SEGMENT_READERS};
+use crate::passes::contours::{self, reset_draw, BufferSet, LineKernels, CULL, SEGMENT_READERS};
 use crate::passes::gbuffer::GBuffer;
 use crate::passes::strokes::{StrokeBuffers, Strokes};
 use crate::vk::context::Context;
-use crate::vk::descriptors::{self, Resource};
+use crate::vk::descriptors;
 use crate::vk::memory::{Image, ImageDesc};
 use crate::vk::pipeline;
 use crate::vk::shaders::shared::{
@@ -38,25 +38,8 @@ use crate::vk::sync::{self, Access};
 /// The format of the interior lines' coverage.
 pub const INTERIOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
-const STAGES: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
-    vk::ShaderStageFlags::VERTEX.as_raw()
-        | vk::ShaderStageFlags::FRAGMENT.as_raw()
-        | vk::ShaderStageFlags::COMPUTE.as_raw(),
-);
-
 const CULL_AND_DRAW: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
     vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
-);
-
-/// Set 0: the frame uniforms and the G-buffer's view depth (the cull stage judges each
-/// segment's visibility for the strokes).
-const BINDINGS: [descriptors::Binding; 2] = [
-    (0, vk::DescriptorType::UNIFORM_BUFFER, STAGES),
-    (1, vk::DescriptorType::STORAGE_IMAGE, FRAGMENT_AND_COMPUTE),
-];
-
-const FRAGMENT_AND_COMPUTE: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
-    vk::ShaderStageFlags::FRAGMENT.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
 );
 
 /// Set 1, one per [`InteriorRecords`]: the vertices, the triangles, the frame's segments, the
@@ -218,12 +201,8 @@ pub enum Lines<'a> {
 
 /// The interior-line pass.
 pub struct InteriorPass {
-    set: Option<descriptors::OwnedSet>,
-    record_layout: vk::DescriptorSetLayout,
-    layout: vk::PipelineLayout,
-    /// The per-vertex and the per-triangle kernel.
-    cull: [vk::Pipeline; 2],
-    pipeline: vk::Pipeline,
+    /// Set 0 and the pipelines: the cull's per-vertex and per-triangle kernels, the draw.
+    kernels: LineKernels,
     /// The per-pixel coverage by each interior line type, sized to the output.
     pub coverage: Image,
     /// Where the last frame drew, which this one clears with its own area (None: the whole
@@ -242,53 +221,26 @@ impl InteriorPass {
                 | vk::FormatFeatureFlags::TRANSFER_SRC,
             "the interior lines' coverage",
         )?;
-        let device = ctx.device();
         let coverage = create_image(ctx, gbuffer.view_depth.desc.extent)?;
-        let mut pass = InteriorPass {
-            set: None,
-            record_layout: vk::DescriptorSetLayout::null(),
-            layout: vk::PipelineLayout::null(),
-            cull: [vk::Pipeline::null(); 2],
-            pipeline: vk::Pipeline::null(),
-            coverage,
-            drawn: std::cell::Cell::new(None),
-        };
-        let built = (|| {
-            let set = pass.set.insert(descriptors::OwnedSet::new(device, &BINDINGS)?);
-            let set_layout = set.layout;
-            pass.record_layout = descriptors::set_layout(device, &RECORD_BINDINGS)?;
-            let push = vk::PushConstantRange::default()
-                .stage_flags(vk::ShaderStageFlags::COMPUTE)
-                .size(16);
-            pass.layout =
-                pipeline::pipeline_layout(device, &[set_layout, pass.record_layout], &[push])?;
-            for (k, mode) in [INTERIOR_RADIAL, INTERIOR_SEGMENTS].into_iter().enumerate() {
-                let spirv = spirv::INTERIOR_CULL_COMP;
-                pass.cull[k] = pipeline::compute_pipeline(device, spirv, pass.layout, mode)?;
+        let cull = (spirv::INTERIOR_CULL_COMP, &[INTERIOR_RADIAL, INTERIOR_SEGMENTS][..]);
+        let kernels = LineKernels::new(
+            ctx,
+            gbuffer,
+            frame_uniforms,
+            &RECORD_BINDINGS,
+            16,
+            cull,
+            create_pipeline,
+        );
+        match kernels {
+            Ok(kernels) => {
+                Ok(InteriorPass { kernels, coverage, drawn: std::cell::Cell::new(None) })
             }
-            pass.pipeline = create_pipeline(device, pass.layout)?;
-            pass.write_set(device, gbuffer, frame_uniforms);
-            Ok(())
-        })();
-        match built {
-            Ok(()) => Ok(pass),
             Err(e) => {
-                pass.destroy(ctx);
+                ctx.destroy_image(coverage);
                 Err(e)
             }
         }
-    }
-
-    fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) {
-        let Some(set) = &self.set else { return };
-        descriptors::write(
-            device,
-            set.set,
-            &[
-                (0, Resource::UniformBuffer(frame_uniforms)),
-                (1, Resource::StorageImage(gbuffer.view_depth.view)),
-            ],
-        );
     }
 
     /// Replaces the coverage with `coverage` (from [`create_image`], of the new G-buffer's
@@ -303,7 +255,7 @@ impl InteriorPass {
     ) {
         ctx.destroy_image(std::mem::replace(&mut self.coverage, coverage));
         self.drawn.set(None);
-        self.write_set(ctx.device(), gbuffer, frame_uniforms);
+        self.kernels.write_set(ctx.device(), gbuffer, frame_uniforms);
     }
 
     /// Records the pass. [`Lines::Off`] only moves the coverage to `GENERAL` (no data: nothing
@@ -344,8 +296,7 @@ impl InteriorPass {
                 (records, over, suggestive, strokes)
             }
         };
-        let sets = records
-            .map(|r| [self.set.as_ref().map(|s| s.set).unwrap_or_default(), r.buffers.set.set]);
+        let sets = records.map(|r| self.kernels.sets(r.buffers.set.set));
         if let (Some(records), Some(sets)) = (records, &sets) {
             self.cull(device, cmd, records, sets, suggestive);
             strokes.record(device, cmd, &records.strokes, SEGMENT_READERS);
@@ -389,13 +340,14 @@ impl InteriorPass {
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
             if let (Some(records), Some(sets)) = (records, sets) {
-                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
+                let draw = self.kernels.pipeline;
+                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, draw);
                 pipeline::set_viewport(device, cmd, extent);
                 device.cmd_set_scissor(cmd, 0, &[render_area]);
                 device.cmd_bind_descriptor_sets(
                     cmd,
                     vk::PipelineBindPoint::GRAPHICS,
-                    self.layout,
+                    self.kernels.layout,
                     0,
                     &sets,
                     &[],
@@ -444,14 +396,14 @@ impl InteriorPass {
             device.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::COMPUTE,
-                self.layout,
+                self.kernels.layout,
                 0,
                 sets,
                 &[],
             );
             device.cmd_push_constants(
                 cmd,
-                self.layout,
+                self.kernels.layout,
                 vk::ShaderStageFlags::COMPUTE,
                 0,
                 bytes_of(&push),
@@ -459,11 +411,11 @@ impl InteriorPass {
             // Each vertex's view-dependent values once, then each triangle's crossings.
             if suggestive {
                 let (x, y) = grid(records.vertices);
-                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull[0]);
+                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.kernels.cull[0]);
                 device.cmd_dispatch(cmd, x, y, 1);
                 sync::memory_barrier(device, cmd, CULL, CULL);
             }
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.cull[1]);
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.kernels.cull[1]);
             device.cmd_dispatch(cmd, segments.0, segments.1, 1);
             sync::memory_barrier(device, cmd, CULL, SEGMENT_READERS);
         }
@@ -471,19 +423,7 @@ impl InteriorPass {
 
     /// Destroys everything the pass created. The GPU must be done with it.
     pub fn destroy(self, ctx: &Context) {
-        let device = ctx.device();
-        // SAFETY: created by this pass; null handles are ignored.
-        unsafe {
-            for pipeline in self.cull {
-                device.destroy_pipeline(pipeline, None);
-            }
-            device.destroy_pipeline(self.pipeline, None);
-            device.destroy_pipeline_layout(self.layout, None);
-            device.destroy_descriptor_set_layout(self.record_layout, None);
-        }
-        if let Some(set) = &self.set {
-            set.destroy(device);
-        }
+        self.kernels.destroy(ctx.device());
         ctx.destroy_image(self.coverage);
     }
 }

@@ -138,13 +138,7 @@ pub fn curvatures(
 
     // The valid triangles over nodes, each with its corners' mixed areas.
     let mut faces: Vec<([u32; 3], [f64; 3])> = Vec::with_capacity(indices.len() / 3);
-    for tri in indices.chunks_exact(3) {
-        let node = |k: usize| node_of.get(tri[k] as usize).copied();
-        let (Some(a), Some(b), Some(c)) = (node(0), node(1), node(2)) else { continue };
-        if a == b || b == c || c == a {
-            continue;
-        }
-        let ids = [a, b, c];
+    for ids in crate::scene::geometry::node_triangles(indices, &node_of) {
         let x = ids.map(|i| point[i as usize]);
         if let Some(areas) = corner_areas(x) {
             faces.push((ids, areas));

@@ -100,6 +100,19 @@ impl Hasher for FxHasher {
 
 pub(crate) type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
 
+/// The triangles of `indices` over nodes (`node_of`, from [`position_normal_nodes`]): those
+/// whose three corners are in range and on three different nodes.
+pub fn node_triangles<'a>(
+    indices: &'a [u32],
+    node_of: &'a [u32],
+) -> impl Iterator<Item = [u32; 3]> + 'a {
+    indices.chunks_exact(3).filter_map(move |tri| {
+        let node = |k: usize| node_of.get(tri[k] as usize).copied();
+        let (a, b, c) = (node(0)?, node(1)?, node(2)?);
+        (a != b && b != c && c != a).then_some([a, b, c])
+    })
+}
+
 /// The nodes of a mesh's render vertices: vertices that share their position *and* their
 /// normal, bit for bit (−0 as +0), are one node, so a uv or colour seam does not part the
 /// surface while the two sides of a hard edge (one position, two normals) stay apart (the

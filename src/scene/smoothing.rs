@@ -135,13 +135,7 @@ pub fn smooth_field(
     let mut mass = vec![0.0f64; n];
     let mut triangles: Vec<([u32; 3], [f32; 3])> = Vec::with_capacity(indices.len() / 3);
     let mut corners = vec![0u32; n + 1];
-    for tri in indices.chunks_exact(3) {
-        let node = |k: usize| node_of.get(tri[k] as usize).copied();
-        let (Some(a), Some(b), Some(c)) = (node(0), node(1), node(2)) else { continue };
-        if a == b || b == c || c == a {
-            continue;
-        }
-        let ids = [a, b, c];
+    for ids in crate::scene::geometry::node_triangles(indices, &node_of) {
         let x = ids.map(|i| scaled[i as usize]);
         let doubled_area = (x[1] - x[0]).cross(x[2] - x[0]).length();
         if !(doubled_area > 0.0 && doubled_area.is_finite()) {

@@ -136,3 +136,25 @@ pub fn scan_bumps() -> Vec<(Vec3, f32)> {
 pub fn scan_noise(bumps: &[(Vec3, f32)], d: Vec3) -> f32 {
     bumps.iter().map(|&(c, sign)| sign * (-(1.0 - d.dot(c)) / 0.0012).exp()).sum()
 }
+
+/// A unit UV sphere of `segments` × `rings` named `name`, each point moved to `radius(d)` along
+/// its direction `d`, without normals (the loader makes them, as for a scan).
+pub fn displaced_sphere(
+    name: &str,
+    segments: u32,
+    rings: u32,
+    radius: impl Fn(Vec3) -> f32,
+) -> gongbi::scene::Mesh {
+    let smooth = gongbi::shapes::uv_sphere(Vec3::ZERO, 1.0, segments, rings);
+    let positions: Vec<Vec3> = smooth
+        .positions
+        .iter()
+        .map(|&p| {
+            let d = p.normalize();
+            d * radius(d)
+        })
+        .collect();
+    let triangles: Vec<[u32; 3]> = smooth.triangles.iter().map(|t| t.map(|c| c.position)).collect();
+    let indexed = gongbi::geometry::IndexedMesh::from_triangles(positions, &triangles);
+    gongbi::shapes::mesh(name, &indexed, 0).unwrap()
+}
