@@ -74,8 +74,9 @@ bool seen(uint s) {
     return (inputs[s].info.z & STROKE_VISIBLE) != 0u;
 }
 
+// What a segment joins only its like by: its line type, material and weight.
 uint kind_of(uint s) {
-    return inputs[s].info.z & 255u;
+    return inputs[s].info.z & ~STROKE_VISIBLE;
 }
 
 // End e of segment s, pixels.
@@ -108,8 +109,24 @@ float straightness(uint from, uint into) {
     return dot(out_dir, in_dir) / (lo * li);
 }
 
+// A segment's place in an order that does not depend on where the cull stage put it (its slot
+// is the order of atomics, which changes from run to run and frame to frame): a mix of its
+// ends' keys, which are its mesh's (welded vertices, mesh edges).
+uint stable_of(uint s) {
+    uvec4 info = inputs[s].info;
+    return stroke_hash(min(info.x, info.y) * 0x9E3779B9u + max(info.x, info.y));
+}
+
+// Whether node `a` comes before node `b` in that order (by slot only where the mixes collide).
+bool node_before(uint a, uint b) {
+    uint ka = stable_of(a >> 1u);
+    uint kb = stable_of(b >> 1u);
+    return ka != kb ? ka < kb : a < b;
+}
+
 // The best continuation of node `n` among the `count` ends of its slot `h`: the straightest
-// end of its type at its place, other than its own segment's, within the turn allowed.
+// end of its type at its place, other than its own segment's, within the turn allowed; of
+// equals, the first in the stable order, so that the choice is the same every run.
 uint best_of(uint n, uint h, uint count) {
     uint s = n >> 1u;
     uint best = STROKE_NONE;
@@ -122,7 +139,7 @@ uint best_of(uint n, uint h, uint count) {
             continue;
         }
         float c = straightness(n, o);
-        if (c >= best_cos) {
+        if (c > best_cos || (c == best_cos && (best == STROKE_NONE || node_before(o, best)))) {
             best_cos = c;
             best = o;
         }
@@ -131,7 +148,7 @@ uint best_of(uint n, uint h, uint count) {
 }
 
 StrokeNode jumped(StrokeNode node, StrokeNode next) {
-    if ((next.least >> 1u) < (node.least >> 1u)) {
+    if ((next.least >> 1u) != (node.least >> 1u) && node_before(next.least, node.least)) {
         // Strictly between: up to the successor's segment, then on from it (without it when it
         // is the least itself).
         vec2 at_next = next.least == node.succ ? lengths(node.succ >> 1u) : vec2(0.0);
