@@ -6,6 +6,9 @@
 // CLASSES_MASK: the ink mask, one R32_UINT texel per 8 x 4 block of pixels, bit ry * 8 + rx set
 //   where pixel (8 bx + rx, 4 by + ry) carries a line of any type (EDGE_LINES): of the tiles the
 //   edge pass listed (the others' flags are 0, and the pass clears the mask first).
+// CLASSES_MASK_INTERIOR: the same, the interior lines' coverage counted as ink too.
+// CLASSES_MASK_OBJECT: every texel, from the object-space lines' coverage: the contour pass's
+//   and the interior lines'.
 // CLASSES_RUNS: one invocation per row of the mask: the runs of consecutive blocks with an
 //   inked pixel at most `radius` pixels away in x and in y (radius <= LINE_MASK_HEIGHT, so the
 //   3 x 3 blocks around a block hold every such pixel), appended to the runs buffer and counted
@@ -22,6 +25,8 @@ layout(set = 0, binding = 1, r32ui) uniform uimage2D mask;
 // texels, x1 past the last), and the row.
 // The interior lines' coverage (glsl/interior.frag), read by CLASSES_MASK_INTERIOR.
 layout(set = 0, binding = 4, rgba8) uniform readonly image2D interior;
+// The contour pass's coverage (glsl/contour.frag), read by CLASSES_MASK_OBJECT.
+layout(set = 0, binding = 5, rgba8) uniform readonly image2D contours;
 layout(set = 0, binding = 2, std430) buffer Runs {
     uint vertices;
     uint instances;
@@ -46,8 +51,9 @@ uint column(int x, int row, ivec2 size, uint above, uint below) {
 }
 
 void main() {
-    if (MODE == CLASSES_MASK || MODE == CLASSES_MASK_INTERIOR) {
-        ivec2 texel = listed_mask_texel();
+    if (MODE == CLASSES_MASK || MODE == CLASSES_MASK_INTERIOR || MODE == CLASSES_MASK_OBJECT) {
+        bool object = MODE == CLASSES_MASK_OBJECT;
+        ivec2 texel = object ? ivec2(gl_GlobalInvocationID.xy) : listed_mask_texel();
         ivec2 size = imageSize(mask);
         if (texel.x < 0 || any(greaterThanEqual(texel, size))) {
             return;
@@ -58,7 +64,14 @@ void main() {
             for (int rx = 0; rx < LINE_MASK_WIDTH; ++rx) {
                 ivec2 q = texel * ivec2(LINE_MASK_WIDTH, LINE_MASK_HEIGHT) + ivec2(rx, ry);
                 bool inside = all(lessThan(q, extent));
-                bool line = inside && (imageLoad(edges, min(q, extent - 1)).r & EDGE_LINES) != 0u;
+                bool line = false;
+                if (object) {
+                    ivec2 p = min(q, extent - 1);
+                    line = inside && (any(greaterThan(imageLoad(contours, p), vec4(0.0)))
+                                      || any(greaterThan(imageLoad(interior, p).rgb, vec3(0.0))));
+                } else {
+                    line = inside && (imageLoad(edges, min(q, extent - 1)).r & EDGE_LINES) != 0u;
+                }
                 if (MODE == CLASSES_MASK_INTERIOR && inside && !line) {
                     line = any(greaterThan(imageLoad(interior, min(q, extent - 1)).rgb, vec3(0.0)));
                 }

@@ -65,6 +65,9 @@ layout(set = 0, binding = 11, r32ui) uniform readonly uimage2D line_mask;
 layout(set = 0, binding = 12, r32ui) uniform readonly uimage2D ground;
 // The interior lines' coverage: suggestive contour, ridge, valley (glsl/interior.frag).
 layout(set = 0, binding = 14, rgba8) uniform readonly image2D interior;
+// The contour pass's inks where the materials differ: rgb the sRGB ink times the coverage, a the
+// coverage (glsl/contour.frag).
+layout(set = 0, binding = 15, rgba8) uniform readonly image2D contour_inks;
 
 #include "common.glsl"
 
@@ -112,6 +115,16 @@ Ink ink_at(ivec2 pixel, float host) {
         ink.silhouette = frame.ink[0].rgb;
         ink.crease = frame.ink[1].rgb;
         ink.material = frame.ink[2].rgb;
+        if (PER_MATERIAL) {
+            // Each line in its material's ink.
+            vec4 inked = imageLoad(contour_inks, pixel);
+            if (inked.a > 0.0) {
+                vec3 color = srgb_to_linear(clamp(inked.rgb / inked.a, 0.0, 1.0));
+                ink.silhouette = color;
+                ink.crease = color;
+                ink.material = color;
+            }
+        }
         return ink;
     }
     ivec2 last = ivec2(frame.extent) - 1;

@@ -11,7 +11,7 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 1, binding = 1, std430) readonly buffer Lines { uint lines[]; };
 #include "strokes.glsl"
 // Each line's place along its stroke (glsl/strokes.comp), the first STROKE_CAPACITY.
-layout(set = 1, binding = 5, std430) readonly buffer StrokeParams { StrokePlace stroke_params[]; };
+layout(set = 1, binding = 6, std430) readonly buffer StrokeParams { StrokePlace stroke_params[]; };
 
 layout(location = 0) flat out vec4 out_segment;  // the projected ends, pixels
 layout(location = 1) flat out vec4 out_line;     // x, y: 1 / view depth at the ends (the depth in parallel), z, w: the widths there, px
@@ -20,6 +20,7 @@ layout(location = 3) flat out vec3 out_a;        // the two seen triangles (a, b
 layout(location = 4) flat out vec3 out_b;        // view space
 layout(location = 5) flat out vec3 out_c0;
 layout(location = 6) flat out vec3 out_c1;
+layout(location = 7) flat out vec3 out_ink;      // the line's ink, linear (its material's)
 
 #include "line_quad.glsl"
 
@@ -30,8 +31,11 @@ void main() {
     bool swapped = (line & CONTOUR_SWAPPED) != 0u;
     vec3 c0 = swapped ? r.c1.xyz : r.c0.xyz;
     vec3 c1 = swapped ? r.c0.xyz : r.c1.xyz;
-    uint ink = kind == 0u ? 0u : (kind == 3u ? 2u : 1u);
-    float width = frame.ink[ink].a;
+    uint ink = ink_of(kind);
+    MaterialStyle material = materials[line_material(line)];
+    // The outer contour is heavier (lines.outer_weight).
+    float width = material.ink[ink].a * ((line & CONTOUR_OUTER) != 0u ? frame.strokes.y : 1.0);
+    width = min(width, float(MAX_INK_RADIUS * 2 + 1));
     vec2 widths = vec2(width);
     uint stroke_flags = uint(gl_InstanceIndex) < STROKE_CAPACITY
         ? stroke_params[gl_InstanceIndex].flags.x
@@ -40,7 +44,7 @@ void main() {
         // Along its stroke, in the style's profile; nothing of a stroke too short or hidden.
         vec4 place = stroke_params[gl_InstanceIndex].place;
         uint flags = stroke_flags;
-        vec2 profile = vec2(frame.profiles[ink], frame.strokes.x);
+        vec2 profile = vec2(material.factors[1 + ink], frame.strokes.x);
         widths = width * vec2(stroke_width(place.x, place.z, flags, profile),
                            stroke_width(place.y, place.z, flags, profile));
         // No thinner than a pixel where the line is wider: a thinner point falls apart on the
@@ -61,6 +65,7 @@ void main() {
     out_segment = segment;
     out_line = vec4(depths, widths);
     out_kind = kind;
+    out_ink = material.ink[ink].rgb;
     out_a = (frame.view * vec4(r.a.xyz, 1.0)).xyz;
     out_b = (frame.view * vec4(r.b.xyz, 1.0)).xyz;
     out_c0 = (frame.view * vec4(c0, 1.0)).xyz;

@@ -29,11 +29,13 @@ layout(set = 1, binding = 2, std430) buffer Draw {
 } draw;
 
 // Each kept line's stroke input (the first STROKE_CAPACITY of them).
-layout(set = 1, binding = 4, std430) writeonly buffer Strokes { StrokeInput strokes[]; };
+layout(set = 1, binding = 5, std430) writeonly buffer Strokes { StrokeInput strokes[]; };
 
 layout(push_constant) uniform Push { uint record_count; };
 
 const uint MATERIAL = 3u;
+// How far beyond a silhouette, px, the outer-contour test looks for the model.
+const float OUTER_REACH = 4.0;
 const uint NO_LINE = 4u;
 
 // Whether `e` lies in the wedge that runs counter-clockwise about `d` from `u` to `w` (all
@@ -45,11 +47,13 @@ bool in_wedge(vec3 d, vec3 u, vec3 w, vec3 e) {
 }
 
 // The line the record is for an eye at `eye` (world space): 0 silhouette, 1 convex crease,
-// 2 concave crease, MATERIAL, or NO_LINE; `swapped` when its
-// faces run the other way round (c1 to c0 counter-clockwise) the eye's wedge.
-uint classify(Record r, vec3 eye, out bool swapped) {
+// 2 concave crease, MATERIAL, or NO_LINE; `swapped` when its faces run the other way round
+// (c1 to c0 counter-clockwise) the eye's wedge; `second_seen` when a silhouette's seen face is
+// the record's second (c1).
+uint classify(Record r, vec3 eye, out bool swapped, out bool second_seen) {
     // In parallel the eye is at infinity behind the view: `eye` is the direction to it.
     swapped = false;
+    second_seen = false;
     uint kind = uint(r.a.w);
     if (kind == CONTOUR_BOUNDARY) {
         return 0u;
@@ -80,6 +84,8 @@ uint classify(Record r, vec3 eye, out bool swapped) {
     bool sees_start = dot(d, cross(u, e)) > 0.0;
     bool sees_end = dot(d, cross(e, w)) > 0.0;
     if (sees_start != sees_end) {
+        // The wedge's start is the record's first face unless swapped.
+        second_seen = sees_start == swapped;
         return 0u;
     }
     // The angle between the faces is the angle between u and w, whichever way round the
@@ -106,9 +112,19 @@ void main() {
     vec3 eye = frame.orthographic > 0.5 ? transpose(mat3(frame.view)) * vec3(0.0, 0.0, 1.0)
                                         : -(transpose(mat3(frame.view)) * frame.view[3].xyz);
     bool swapped;
-    uint kind = classify(r, eye, swapped);
-    uint ink = kind == 0u ? 0u : (kind == MATERIAL ? 2u : 1u);
-    if (kind == NO_LINE || frame.ink[ink].a <= 0.0) {
+    bool second_seen;
+    uint kind = classify(r, eye, swapped, second_seen);
+    if (kind == NO_LINE) {
+        return;
+    }
+    // The line's material: a silhouette's seen face's; a crease's or a boundary's, the lower id
+    // of its two (either way round the same).
+    uint faces = record_materials[index];
+    bool second = kind == 0u ? second_seen : (faces >> 16) < (faces & 0xFFFFu);
+    uint line = index | (second ? CONTOUR_SECOND_FACE : 0u) | (swapped ? CONTOUR_SWAPPED : 0u)
+        | (kind << CONTOUR_KIND_SHIFT);
+    uint material = line_material(line);
+    if (materials[material].ink[ink_of(kind)].a <= 0.0) {
         return;
     }
     vec4 pa = frame.proj * (frame.view * vec4(r.a.xyz, 1.0));
@@ -116,15 +132,34 @@ void main() {
     if ((pa.z < 0.0 && pb.z < 0.0) || (pa.z > pa.w && pb.z > pb.w)) {
         return;
     }
+    vec2 sa = (pa.xy / pa.w * 0.5 + 0.5) * frame.extent;
+    vec2 sb = (pb.xy / pb.w * 0.5 + 0.5) * frame.extent;
+    // The outer contour: a silhouette with no surface of the model OUTER_REACH px beyond it,
+    // away from its seen face.
+    bool outer = false;
+    if (kind == 0u && frame.strokes.y > 1.0 && pa.w > 0.0 && pb.w > 0.0 && sa != sb) {
+        vec3 corner = second_seen ? r.c1.xyz : r.c0.xyz;
+        vec4 pc = frame.proj * (frame.view * vec4(corner, 1.0));
+        vec2 middle = 0.5 * (sa + sb);
+        vec2 across = normalize(vec2(sb.y - sa.y, sa.x - sb.x));
+        if (pc.w > 0.0 && dot((pc.xy / pc.w * 0.5 + 0.5) * frame.extent - middle, across) > 0.0) {
+            across = -across;
+        }
+        ivec2 q = ivec2(floor(middle + OUTER_REACH * across));
+        float d = 0.0;
+        if (all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, ivec2(frame.extent)))) {
+            d = imageLoad(gbuffer_view_depth, q).x;
+        }
+        outer = !(d > 0.0) || isinf(d);
+    }
+    line |= outer ? CONTOUR_OUTER : 0u;
     uint slot = atomicAdd(draw.instance_count, 1u);
-    lines[slot] = index | (swapped ? CONTOUR_SWAPPED : 0u) | (kind << CONTOUR_KIND_SHIFT);
+    lines[slot] = line;
     if (slot >= STROKE_CAPACITY) {
         return;
     }
     // Its stroke input: the ends keyed by their welded vertices (+ 1: 0 is no key).
     bool seen = false;
-    vec2 sa = (pa.xy / pa.w * 0.5 + 0.5) * frame.extent;
-    vec2 sb = (pb.xy / pb.w * 0.5 + 0.5) * frame.extent;
     if (pa.w > 0.0 && pb.w > 0.0) {
         vec3 middle = 0.5 * (r.a.xyz + r.b.xyz);
         vec4 pm = frame.proj * (frame.view * vec4(middle, 1.0));
@@ -141,5 +176,6 @@ void main() {
     uvec4 raw = records[index];
     uvec2 keys = uvec2((raw.x & CONTOUR_VERTEX_MASK) + 1u, (raw.y & CONTOUR_VERTEX_MASK) + 1u);
     strokes[slot].ends = vec4(sa, sb);
-    strokes[slot].info = uvec4(keys, kind | (seen ? STROKE_VISIBLE : 0u), floatBitsToUint(1.0));
+    uint like = kind | (outer ? STROKE_OUTER : 0u) | (material << STROKE_MATERIAL_SHIFT);
+    strokes[slot].info = uvec4(keys, like | (seen ? STROKE_VISIBLE : 0u), floatBitsToUint(1.0));
 }

@@ -9,6 +9,21 @@ struct Record {
 };
 layout(set = 1, binding = 0, std430) readonly buffer Records { uvec4 records[]; };
 layout(set = 1, binding = 3, std430) readonly buffer Positions { vec4 positions[]; };
+// Per record, its two faces' materials: the first's | the second's << 16.
+layout(set = 1, binding = 4, std430) readonly buffer RecordMaterials { uint record_materials[]; };
+// How each material is painted: its lines' widths, profiles and inks.
+layout(set = 0, binding = 2, std430) readonly buffer Materials { MaterialStyle materials[]; };
+
+// The material of line `line` (the cull stage's entry: the record's index and CONTOUR_* bits).
+uint line_material(uint line) {
+    uint m = record_materials[line & CONTOUR_INDEX_MASK];
+    return (line & CONTOUR_SECOND_FACE) != 0u ? m >> 16 : m & 0xFFFFu;
+}
+
+// Which of the table's inks (silhouette, crease, material boundary) line type `kind` takes.
+uint ink_of(uint kind) {
+    return kind == 0u ? 0u : (kind == 3u ? 2u : 1u);
+}
 
 // Record i with its positions (src/gpu/contours.rs: ContourRecord).
 Record load_record(uint i) {

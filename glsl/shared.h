@@ -126,6 +126,9 @@
 #define CLASSES_RUNS 1u
 // CLASSES_MASK that also counts the interior lines' coverage (src/passes/interior.rs) as ink.
 #define CLASSES_MASK_INTERIOR 2u
+// The mask of every texel from the object-space lines' coverage (the contour pass's and the
+// interior lines'): the edge pass does not run then, and lists no tiles.
+#define CLASSES_MASK_OBJECT 3u
 #define CLASSES_GROUP_SIZE 8
 // A runs dispatch's workgroup scans this many rows of the mask, one an invocation.
 #define CLASSES_ROWS_PER_GROUP 64
@@ -174,6 +177,10 @@
 #define STROKE_NONE 0xFFFFFFFFu
 // StrokeInput.info.z: the segment's line type in its low byte, STROKE_VISIBLE when it is seen.
 #define STROKE_VISIBLE 256u
+// Above the flags, what else keeps segments apart: the line's material << STROKE_MATERIAL_SHIFT and
+// STROKE_OUTER (the outer contour), so that a stroke is of one ink and one weight.
+#define STROKE_OUTER 512u
+#define STROKE_MATERIAL_SHIFT 16
 // A chain's end: free (the line ends there) or a break (it meets another line, or turns).
 #define STROKE_LINKED 0u
 #define STROKE_FREE 1u
@@ -220,10 +227,14 @@
 // when the faces' materials differ, c0, c1.
 #define CONTOUR_VERTEX_MASK 0x3FFFFFFFu
 #define CONTOUR_MATERIAL_BIT 0x80000000u
-// The cull stage's lines: the record's index | CONTOUR_SWAPPED (its faces run the other way
-// round the eye's wedge) | the line type << CONTOUR_KIND_SHIFT (0 silhouette, 1 convex crease,
-// 2 concave crease, 3 material boundary); at most CONTOUR_INDEX_MASK + 1 records.
-#define CONTOUR_INDEX_MASK 0x1FFFFFFFu
+// The cull stage's lines: the record's index | CONTOUR_OUTER (a silhouette with none of the
+// model behind it) | CONTOUR_SECOND_FACE (the line is its second face's material's) |
+// CONTOUR_SWAPPED (its faces run the other way round the eye's wedge) | the line type <<
+// CONTOUR_KIND_SHIFT (0 silhouette, 1 convex crease, 2 concave crease, 3 material boundary); at
+// most CONTOUR_INDEX_MASK + 1 records.
+#define CONTOUR_INDEX_MASK 0x07FFFFFFu
+#define CONTOUR_OUTER 0x08000000u
+#define CONTOUR_SECOND_FACE 0x10000000u
 #define CONTOUR_SWAPPED 0x20000000u
 #define CONTOUR_KIND_SHIFT 30
 #define CONTOUR_GROUP_SIZE 64
@@ -256,7 +267,8 @@ struct MaterialStyle {
     vec4 levels[MAX_STEP_LEVELS / 4];      // step levels k_s, 4 per vec4
     vec4 ink[3];        // silhouette, crease, material: rgb ink (linear), a: width in px (0: off)
     vec4 wash;          // x: wash distance in px (0: off), y: strength, z: curve, w: steps.feather
-    vec4 factors;       // x: m.k_a (the style's override applied), the G-buffer's t(uv) times it
+    vec4 factors;       // x: m.k_a (the style's override applied), the G-buffer's t(uv) times it;
+                        // y, z, w: the silhouette's, crease's, material boundary's profile (PROFILE_*)
 };
 
 // One frame's inputs, updated inside the command buffer (vkCmdUpdateBuffer), std140.

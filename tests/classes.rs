@@ -30,8 +30,9 @@ fn same_with_and_without_classes(style: Style, view: View, width: u32, height: u
     let differing = classed.pixels().zip(whole.pixels()).filter(|(a, b)| a != b).count();
     assert_eq!(differing, 0, "{what}: {differing} pixels differ with the classes");
     assert!(again == classed, "{what}: the classes again draw another frame");
-    // The frame has ink: dark pixels (the presets' inks are near black), or in the lines view
-    // pixels off the paper (the top-left corner's colour).
+    // The frame has ink: near-black pixels (the presets' ink; in the gongbi preset the built-in
+    // scene's vase alone, its bud, leaf and stand being inked in rouge, indigo and ochre), or in
+    // the lines view pixels off the paper (the top-left corner's colour).
     let paper = classed.get_pixel(0, 0).0;
     let inked = classed
         .pixels()
@@ -40,7 +41,7 @@ fn same_with_and_without_classes(style: Style, view: View, width: u32, height: u
             _ => p.0[..3].iter().all(|&c| c < 80),
         })
         .count();
-    assert!(inked > 100, "{what}: only {inked} inked pixels");
+    assert!(inked > 50, "{what}: only {inked} inked pixels");
     common::assert_silent(&ctx.validation());
 }
 
@@ -55,6 +56,23 @@ fn the_gongbi_preset_draws_the_same_frame_with_classes() {
 fn the_paper_preset_and_the_lines_view_draw_the_same_frame_with_classes() {
     same_with_and_without_classes(Style::paper(), View::Final, 320, 180, "paper");
     same_with_and_without_classes(Style::gongbi(), View::Lines, 257, 143, "lines view");
+}
+
+#[test]
+fn object_space_lines_draw_the_same_frame_with_classes() {
+    // With object-space lines the ink mask comes from the contour and interior coverage, every
+    // texel (the edge pass does not run): the built-in scene's per-material inks, its heavier
+    // outer contour and the water line along them, in the painting and in the lines view.
+    let object = || {
+        Style::load(Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/assets/styles/object-lines.toml"
+        )))
+        .expect("the shipped style reads")
+    };
+    same_with_and_without_classes(object(), View::Final, 320, 180, "object lines");
+    same_with_and_without_classes(object(), View::Final, 203, 97, "object lines 203x97");
+    same_with_and_without_classes(object(), View::Lines, 257, 143, "object lines, lines view");
 }
 
 #[test]

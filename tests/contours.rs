@@ -271,3 +271,131 @@ fn a_scene_without_edges_draws_no_object_lines() {
     assert!(renderer.read_contours().unwrap().iter().all(|c| *c == [0; 4]));
     common::assert_silent(&ctx.validation());
 }
+
+/// Two spheres side by side, the left of material "rouge", the right of "indigo", and with
+/// `backdrop` a quad of material "silk" behind them both, larger than any view of them.
+fn two_spheres(backdrop: bool) -> Scene {
+    let sphere = |x: f32| gongbi::shapes::uv_sphere(Vec3::new(x, 0.0, 0.0), 0.45, 48, 24);
+    let material = |name: &str, diffuse| gongbi::scene::Material {
+        name: name.into(),
+        diffuse,
+        ..Default::default()
+    };
+    let mut meshes = vec![
+        gongbi::shapes::mesh("left", &sphere(-0.5), 0).unwrap(),
+        gongbi::shapes::mesh("right", &sphere(0.5), 1).unwrap(),
+    ];
+    if backdrop {
+        let quad = gongbi::shapes::quad(
+            Vec3::new(-20.0, -20.0, -1.0),
+            Vec3::new(40.0, 0.0, 0.0),
+            Vec3::new(0.0, 40.0, 0.0),
+        );
+        meshes.push(gongbi::shapes::mesh("backdrop", &quad, 2).unwrap());
+    }
+    Scene {
+        meshes,
+        materials: vec![
+            material("rouge", [0.8, 0.6, 0.6]),
+            material("indigo", [0.6, 0.6, 0.8]),
+            material("silk", [0.9, 0.9, 0.8]),
+        ],
+        textures: Vec::new(),
+        lights: gongbi::scene::Lights::default(),
+    }
+}
+
+fn front(distance: f32) -> Camera {
+    Camera {
+        eye: Vec3::new(0.0, 0.0, distance),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 40.0,
+        near: 0.1,
+        far: 20.0,
+        projection: Default::default(),
+    }
+}
+
+/// The silhouettes' coverage summed over the left and the right half of the frame.
+fn silhouette_halves(renderer: &Renderer, width: u32) -> [f64; 2] {
+    let mut sums = [0.0; 2];
+    for (i, c) in renderer.read_contours().unwrap().iter().enumerate() {
+        sums[usize::from(i as u32 % width >= width / 2)] += f64::from(c[0]) / 255.0;
+    }
+    sums
+}
+
+#[test]
+fn each_material_draws_its_object_lines_in_its_own_ink_width_and_profile() {
+    // [materials."NAME"].lines with the object-space method: the left sphere's silhouette in
+    // rouge at 4 px, the right's in indigo at 2 px. Every fully covered silhouette pixel shows
+    // its own material's ink; the left outline carries twice the right's coverage (the same
+    // sphere, the same length), and less than twice once the right's profile is orchid, which
+    // swells to its middle (by 2/pi x 1/4 on average along the stroke).
+    let ctx = common::context();
+    let scene = two_spheres(false);
+    // 720 px high: 4 px at 1080 p is 2.7 px here, 2 px 1.3.
+    let (w, h) = (960, 720);
+    let text = |profile: &str| {
+        let text = format!(
+            "[lines]\nmethod = \"object\"\nmin_length = 0\n\
+             [lines.silhouette]\nprofile = \"even\"\n\
+             [materials.rouge.lines.silhouette]\nwidth = 4.0\nink = \"#B02030\"\n\
+             [materials.indigo.lines.silhouette]\nwidth = 2.0\nink = \"#203070\"\n\
+             profile = \"{profile}\"\n"
+        );
+        Style::from_toml(&text, std::path::Path::new("test.toml")).unwrap()
+    };
+    let mut renderer = common::renderer(&ctx, &scene, w, h, text("even"));
+    let image = renderer.render(&front(3.0)).unwrap();
+    let contours = renderer.read_contours().unwrap();
+    let mut seen = [0; 2];
+    for (i, c) in contours.iter().enumerate() {
+        if c[0] < 255 || c[1] > 0 || c[2] > 0 || c[3] > 0 {
+            continue;
+        }
+        let right = usize::from(i as u32 % w >= w / 2);
+        let ink = [[0xB0, 0x20, 0x30], [0x20, 0x30, 0x70]][right];
+        let p = image.get_pixel(i as u32 % w, i as u32 / w).0;
+        let off = (0..3).map(|k| (p[k] as i32 - ink[k]).abs()).max().unwrap();
+        assert!(off <= 2, "pixel {i}: {p:?} against {ink:?}");
+        seen[right] += 1;
+    }
+    assert!(seen[0] > 100 && seen[1] > 20, "fully covered pixels: {seen:?}");
+    let [left, right] = silhouette_halves(&renderer, w);
+    let even = left / right;
+    renderer.set_style(text("orchid")).unwrap();
+    renderer.render(&front(3.0)).unwrap();
+    let [left, right] = silhouette_halves(&renderer, w);
+    let orchid = left / right;
+    eprintln!("silhouette coverage left / right: even {even:.3}, orchid {orchid:.3}");
+    assert!((1.9..2.1).contains(&even), "left / right coverage, even: {even:.3}");
+    assert!((1.6..1.85).contains(&orchid), "left / right coverage, orchid: {orchid:.3}");
+    common::assert_silent(&ctx.validation());
+}
+
+#[test]
+fn the_outer_contour_is_heavier_by_its_weight_and_inner_silhouettes_are_not() {
+    // lines.outer_weight: a silhouette with none of the model behind it is drawn that many
+    // times its width. Alone, the spheres' outlines are all outer: twice the coverage at 2.
+    // Before a backdrop that fills the view, none of their silhouette is outer: unchanged.
+    let ctx = common::context();
+    let (w, h) = (480, 240);
+    let mut style = object_style();
+    style.lines.silhouette.profile = gongbi::style::StrokeProfile::Even;
+    let coverage = |backdrop: bool, weight: f32| {
+        let mut style = style.clone();
+        style.lines.outer_weight = weight;
+        let mut renderer = common::renderer(&ctx, &two_spheres(backdrop), w, h, style);
+        renderer.render(&front(3.0)).unwrap();
+        let [left, right] = silhouette_halves(&renderer, w);
+        left + right
+    };
+    let alone = coverage(false, 2.0) / coverage(false, 1.0);
+    let before = coverage(true, 2.0) / coverage(true, 1.0);
+    eprintln!("outer weight 2: alone x{alone:.3}, before a backdrop x{before:.3}");
+    assert!((1.85..2.15).contains(&alone), "alone: x{alone:.3}");
+    assert!((0.97..1.03).contains(&before), "before a backdrop: x{before:.3}");
+    common::assert_silent(&ctx.validation());
+}

@@ -61,6 +61,10 @@ pub struct EdgeSet {
     pub positions: Vec<[f32; 4]>,
     /// The records.
     pub records: Vec<ContourRecord>,
+    /// Per record, the materials of its two faces (the wedge's start and end, as `0[2]` and
+    /// `0[3]`): the first's id | the second's << 16. A line takes the style of its material
+    /// (`[materials."NAME"].lines`).
+    pub materials: Vec<u32>,
 }
 
 /// The edges of meshes given as (positions, triangle indices, material), welded together; `None`
@@ -78,18 +82,19 @@ where
         welded.positions.iter().map(|p| [p.x as f32, p.y as f32, p.z as f32, 1.0]).collect();
     // About 1.5 edges a face on a closed mesh.
     let mut records = Vec::with_capacity(welded.faces.len() * 3 / 2);
+    let mut record_materials = Vec::with_capacity(records.capacity());
     let mut sorted = Vec::new();
     welded.edges(|a, b, far, materials| {
-        let record = |kind: u32, c0: u32, c1: u32, boundary: bool| {
-            let material = if boundary { CONTOUR_MATERIAL_BIT } else { 0 };
-            ContourRecord([a | kind << KIND_SHIFT, b | material, c0, c1])
+        let mut record = |kind: u32, (c0, m0): (u32, usize), (c1, m1): (u32, usize)| {
+            let material = if m0 != m1 { CONTOUR_MATERIAL_BIT } else { 0 };
+            records.push(ContourRecord([a | kind << KIND_SHIFT, b | material, c0, c1]));
+            // Material ids fit 16 bits (MAX_MATERIALS).
+            record_materials.push(m0 as u32 & 0xFFFF | (m1 as u32 & 0xFFFF) << 16);
         };
         match far {
             [] => {}
-            [c] => records.push(record(CONTOUR_BOUNDARY, *c, *c, false)),
-            [c0, c1] => {
-                records.push(record(CONTOUR_TWO_FACES, *c0, *c1, materials[0] != materials[1]))
-            }
+            [c] => record(CONTOUR_BOUNDARY, (*c, materials[0]), (*c, materials[0])),
+            [c0, c1] => record(CONTOUR_TWO_FACES, (*c0, materials[0]), (*c1, materials[1])),
             _ => {
                 let at = |v: u32| welded.positions[v as usize];
                 let d = (at(b) - at(a)).normalize_or_zero();
@@ -107,12 +112,12 @@ where
                 sorted.sort_unstable_by(|p, q| p.0.total_cmp(&q.0));
                 for k in 0..sorted.len() {
                     let (this, next) = (sorted[k], sorted[(k + 1) % sorted.len()]);
-                    records.push(record(CONTOUR_WEDGE, this.1, next.1, this.2 != next.2));
+                    record(CONTOUR_WEDGE, (this.1, this.2), (next.1, next.2));
                 }
             }
         }
     });
-    Some(EdgeSet { positions, records })
+    Some(EdgeSet { positions, records, materials: record_materials })
 }
 
 #[cfg(test)]

@@ -68,7 +68,8 @@ pub struct FrameUniforms {
     pub interior_ink: [[f32; 4]; 3],
     /// x, y, z: the interior line types' thresholds.
     pub interior_params: [f32; 4],
-    /// Brush strokes: x the profiles' taper in pixels (`lines.stroke_taper`); y, z, w unused.
+    /// Brush strokes: x the profiles' taper in pixels (`lines.stroke_taper`); y the outer
+    /// contour's weight (`lines.outer_weight`); z, w unused.
     pub strokes: [f32; 4],
     /// x, y, z: the silhouette's, crease's and material boundary's width profiles
     /// (`PROFILE_*`); w unused.
@@ -91,7 +92,8 @@ pub struct MaterialStyle {
     /// steps' feather.
     pub wash: [f32; 4],
     /// x: the ambient factor `m.k_a` (the style's override applied), in [0, 1]: `k_a` is it
-    /// times the G-buffer's texture factor `t(uv)`.
+    /// times the G-buffer's texture factor `t(uv)`; y, z, w: the silhouette's, crease's and
+    /// material boundary's width profiles (`PROFILE_*`) for object-space lines.
     pub factors: [f32; 4],
 }
 

@@ -33,8 +33,8 @@ use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::{Buffer, Image, ImageDesc};
 use crate::vk::pipeline::ComputeKernel;
 use crate::vk::shaders::shared::{
-    CLASSES_GROUP_SIZE, CLASSES_MASK, CLASSES_MASK_INTERIOR, CLASSES_ROWS_PER_GROUP, CLASSES_RUNS,
-    STENCIL_GEOMETRY, STENCIL_NEAR,
+    CLASSES_GROUP_SIZE, CLASSES_MASK, CLASSES_MASK_INTERIOR, CLASSES_MASK_OBJECT,
+    CLASSES_ROWS_PER_GROUP, CLASSES_RUNS, STENCIL_GEOMETRY, STENCIL_NEAR,
 };
 use crate::vk::shaders::spirv;
 use crate::vk::sync::{self, Access};
@@ -45,9 +45,10 @@ pub const MASK_FORMAT: vk::Format = vk::Format::R32_UINT;
 /// The bytes before the runs: a `VkDrawIndirectCommand`.
 const HEADER_BYTES: u64 = 16;
 
-const BINDINGS: [descriptors::Binding; 5] = [
+const BINDINGS: [descriptors::Binding; 6] = [
     (0, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (4, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+    (5, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (2, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (3, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
@@ -118,16 +119,16 @@ pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<ClassImages>
 }
 
 impl ClassesPass {
-    /// Creates the pass reading the edge pass's flags and tiles and the interior lines'
-    /// coverage `interior`.
-    pub fn new(ctx: &Context, edges: &EdgePass, interior: &Image) -> Result<Self> {
+    /// Creates the pass reading the edge pass's flags and tiles and the lines' coverage: the
+    /// interior lines' and the contour pass's (`lines`).
+    pub fn new(ctx: &Context, edges: &EdgePass, lines: Coverage<'_>) -> Result<Self> {
         ctx.require_format(MASK_FORMAT, vk::FormatFeatureFlags::STORAGE_IMAGE, "the ink mask")?;
         let images = create_images(ctx, edges.edges().desc.extent)?;
-        let constants = [CLASSES_MASK, CLASSES_RUNS, CLASSES_MASK_INTERIOR];
+        let constants = [CLASSES_MASK, CLASSES_RUNS, CLASSES_MASK_INTERIOR, CLASSES_MASK_OBJECT];
         match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 4, spirv::CLASSES_COMP, &constants) {
             Ok(kernel) => {
                 let pass = ClassesPass { kernel, images };
-                pass.write_set(ctx.device(), edges, interior);
+                pass.write_set(ctx.device(), edges, lines);
                 Ok(pass)
             }
             Err(e) => {
@@ -137,7 +138,7 @@ impl ClassesPass {
         }
     }
 
-    fn write_set(&self, device: &ash::Device, edges: &EdgePass, interior: &Image) {
+    fn write_set(&self, device: &ash::Device, edges: &EdgePass, lines: Coverage<'_>) {
         descriptors::write(
             device,
             self.kernel.sets[0],
@@ -146,7 +147,8 @@ impl ClassesPass {
                 (1, Resource::StorageImage(self.images.mask.view)),
                 (2, Resource::StorageBuffer(self.images.runs.raw)),
                 (3, Resource::StorageBuffer(edges.tiles())),
-                (4, Resource::StorageImage(interior.view)),
+                (4, Resource::StorageImage(lines.interior.view)),
+                (5, Resource::StorageImage(lines.contours.view)),
             ],
         );
     }
@@ -157,31 +159,32 @@ impl ClassesPass {
     }
 
     /// Replaces the images with `images` (from [`create_images`], of the new edge flags'
-    /// size), destroys the old ones and reads `edges` and `interior` from now on. The GPU
-    /// must be done with the old ones.
+    /// size), destroys the old ones and reads `edges` and `lines` from now on. The GPU must be
+    /// done with the old ones.
     pub fn replace_images(
         &mut self,
         ctx: &Context,
         images: ClassImages,
         edges: &EdgePass,
-        interior: &Image,
+        lines: Coverage<'_>,
     ) {
         std::mem::replace(&mut self.images, images).destroy(ctx);
-        self.write_set(ctx.device(), edges, interior);
+        self.write_set(ctx.device(), edges, lines);
     }
 
-    /// Records the mask (of the tiles the edge pass listed) and the runs of blocks with a line
-    /// at most `reach` pixels away (1 to `LINE_MASK_HEIGHT`), from the flags of `edges` (whose
-    /// pass ran this frame) and, with `interior`, the interior lines' coverage (whose pass
-    /// drew this frame). Leaves the runs ready for the composite's indirect draw and vertex
-    /// reads.
+    /// Records the mask and the runs of blocks with a line at most `reach` pixels away (1 to
+    /// `LINE_MASK_HEIGHT`): from the flags of `edges` in the tiles it listed (its pass ran this
+    /// frame) and, with `source` [`MaskSource::FlagsAndInterior`], the interior lines'
+    /// coverage; with [`MaskSource::Object`], from the object-space lines' coverage alone, every
+    /// texel (the edge pass did not run). The coverage's pass drew this frame. Leaves the runs
+    /// ready for the composite's indirect draw and vertex reads.
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
         edges: &EdgePass,
         reach: u32,
-        interior: bool,
+        source: MaskSource,
     ) {
         let ClassImages { mask, runs } = &self.images;
         let (tiles, edges) = (edges.tiles(), edges.edges());
@@ -221,9 +224,17 @@ impl ClassesPass {
             Access::COMPUTE_READ.and(Access::COMPUTE_WRITE),
         );
         let group = CLASSES_GROUP_SIZE;
-        let listed = (tiles, MASK_DISPATCH);
-        let mask_pipeline = if interior { 2 } else { 0 };
-        self.kernel.dispatch_indirect(device, cmd, (mask_pipeline, 0), listed);
+        match source {
+            MaskSource::Flags | MaskSource::FlagsAndInterior => {
+                let listed = (tiles, MASK_DISPATCH);
+                let mask_pipeline = if source == MaskSource::Flags { 0 } else { 2 };
+                self.kernel.dispatch_indirect(device, cmd, (mask_pipeline, 0), listed);
+            }
+            MaskSource::Object => {
+                let texels = mask_extent(extent);
+                self.kernel.dispatch(device, cmd, (3, 0), &reach.to_ne_bytes(), texels, group);
+            }
+        }
         sync::image_barriers(
             device,
             cmd,
@@ -243,6 +254,26 @@ impl ClassesPass {
         self.kernel.destroy(ctx.device());
         self.images.destroy(ctx);
     }
+}
+
+/// The lines' coverage images the mask may read.
+#[derive(Clone, Copy)]
+pub struct Coverage<'a> {
+    /// The interior lines' (`crate::passes::interior`).
+    pub interior: &'a Image,
+    /// The contour pass's (`crate::passes::contours`).
+    pub contours: &'a Image,
+}
+
+/// Where a frame's ink mask comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MaskSource {
+    /// The edge pass's flags.
+    Flags,
+    /// The edge pass's flags and the interior lines' coverage.
+    FlagsAndInterior,
+    /// The object-space lines' coverage: the contour pass's and the interior lines'.
+    Object,
 }
 
 /// The stencil bits of the pixels each class draws: `(compare_mask, reference)`.

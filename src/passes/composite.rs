@@ -263,10 +263,14 @@ impl Variant {
         Variant { interior: interior && inked, ..self }
     }
 
-    /// Whether the composite draws this variant in classes: the ink from the edge flags
-    /// (the final and lines views with screen-space lines).
+    /// Whether the composite draws this variant in classes: the final and lines views.
     pub fn classified(self) -> bool {
-        self.classes && matches!(self.view, View::Final | View::Lines) && !self.object_lines
+        self.classes && matches!(self.view, View::Final | View::Lines)
+    }
+
+    /// Whether its lines are the object-space ones (the contour pass's coverage).
+    pub fn object_lines(self) -> bool {
+        self.object_lines
     }
 
     /// The same, drawn in classes where it can be (`true`, the default) or in one draw.
@@ -331,7 +335,7 @@ pub fn water_radius(style: &crate::style::Style, height: u32) -> u32 {
     ((outer + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_WATER_RADIUS)
 }
 
-const BINDINGS: [descriptors::Binding; 15] = [
+const BINDINGS: [descriptors::Binding; 16] = [
     (
         0,
         vk::DescriptorType::UNIFORM_BUFFER,
@@ -353,6 +357,7 @@ const BINDINGS: [descriptors::Binding; 15] = [
     (12, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (13, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::VERTEX),
     (14, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (15, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
 ];
 
 /// An image of the target's format and size that the composite paints the ground into (the
@@ -617,6 +622,7 @@ impl CompositePass {
                 (12, Resource::StorageImage(inputs.ground.ground.view)),
                 (13, Resource::StorageBuffer(inputs.classes.runs())),
                 (14, Resource::StorageImage(inputs.interior.coverage.view)),
+                (15, Resource::StorageImage(inputs.contours.inks.view)),
             ],
         );
         self.silk_view.set(inputs.silk.0);

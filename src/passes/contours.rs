@@ -24,6 +24,7 @@ use crate::gpu::contours::EdgeSet;
 use crate::gpu::types::{bytes_of, slice_bytes};
 use crate::passes::gbuffer::GBuffer;
 use crate::passes::strokes::{StrokeBuffers, Strokes};
+use crate::passes::FrameBuffers;
 use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::{Buffer, Image, ImageDesc};
@@ -38,8 +39,9 @@ pub const CONTOURS_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 /// The format of the centre-line mask.
 pub const CENTRES_FORMAT: vk::Format = vk::Format::R8_UNORM;
 
-/// Set 0 of both object-space line passes: the frame uniforms and the G-buffer's view depth.
-const BINDINGS: [descriptors::Binding; 2] = [
+/// Set 0 of both object-space line passes: the frame uniforms, the G-buffer's view depth and
+/// the material table (each line's width, profile and ink are its material's).
+const BINDINGS: [descriptors::Binding; 3] = [
     (
         0,
         vk::DescriptorType::UNIFORM_BUFFER,
@@ -50,6 +52,7 @@ const BINDINGS: [descriptors::Binding; 2] = [
         ),
     ),
     (1, vk::DescriptorType::STORAGE_IMAGE, FRAGMENT_AND_COMPUTE),
+    (2, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
 ];
 
 /// The fragment and compute stages: the G-buffer's depth is read by the draw and by the cull
@@ -59,14 +62,16 @@ const FRAGMENT_AND_COMPUTE: vk::ShaderStageFlags = vk::ShaderStageFlags::from_ra
 );
 
 /// Set 1, one per [`EdgeRecords`]: the records, the lines the cull stage keeps, the draw, the
-/// welded positions, the stroke inputs and the strokes' params ([`crate::passes::strokes`]).
-const RECORD_BINDINGS: [descriptors::Binding; 6] = [
+/// welded positions, the records' face materials, the stroke inputs and the strokes' params
+/// ([`crate::passes::strokes`]).
+const RECORD_BINDINGS: [descriptors::Binding; 7] = [
     (0, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (1, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (2, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (3, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
-    (4, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::VERTEX),
+    (4, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
+    (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (6, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::VERTEX),
 ];
 
 const CULL_AND_DRAW: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
@@ -193,7 +198,7 @@ impl LineKernels {
     pub fn new(
         ctx: &Context,
         gbuffer: &GBuffer,
-        frame_uniforms: vk::Buffer,
+        buffers: FrameBuffers,
         record_bindings: &[descriptors::Binding],
         push_bytes: u32,
         (cull, modes): (&[u8], &[u32]),
@@ -220,7 +225,7 @@ impl LineKernels {
                 kernels.cull.push(pipeline::compute_pipeline(device, cull, kernels.layout, mode)?);
             }
             kernels.pipeline = draw(device, kernels.layout)?;
-            kernels.write_set(device, gbuffer, frame_uniforms);
+            kernels.write_set(device, gbuffer, buffers);
             Ok(())
         })();
         match built {
@@ -232,15 +237,16 @@ impl LineKernels {
         }
     }
 
-    /// Points set 0 at `gbuffer`'s depth and the frame uniforms.
-    pub fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) {
+    /// Points set 0 at `gbuffer`'s depth, the frame uniforms and the material table.
+    pub fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, buffers: FrameBuffers) {
         let Some(set) = &self.set else { return };
         descriptors::write(
             device,
             set.set,
             &[
-                (0, Resource::UniformBuffer(frame_uniforms)),
+                (0, Resource::UniformBuffer(buffers.frame_uniforms)),
                 (1, Resource::StorageImage(gbuffer.view_depth.view)),
+                (2, Resource::StorageBuffer(buffers.materials)),
             ],
         );
     }
@@ -330,9 +336,14 @@ impl EdgeRecords {
                 slice_bytes(&edges.positions),
                 storage,
             )?);
+            buffers.push(ctx.upload_buffer(
+                "contour materials",
+                slice_bytes(&edges.materials),
+                storage,
+            )?);
             Ok(())
         })?;
-        let (buffers, strokes) = StrokeBuffers::attach(ctx, count, buffers, DRAW, [4, 5])?;
+        let (buffers, strokes) = StrokeBuffers::attach(ctx, count, buffers, DRAW, [5, 6])?;
         Ok(Some(EdgeRecords { buffers, strokes, count }))
     }
 
@@ -354,8 +365,8 @@ pub enum Lines<'a> {
     /// Nothing (the screen-space line method).
     Off,
     /// Clear the coverage and draw the lines of these records (none: an empty coverage),
-    /// chained into strokes.
-    Draw(Option<&'a EdgeRecords>, Strokes<'a>),
+    /// chained into strokes; with `true`, their inks too (the materials' inks differ).
+    Draw(Option<&'a EdgeRecords>, Strokes<'a>, bool),
 }
 
 /// The contour pass.
@@ -365,11 +376,14 @@ pub struct ContourPass {
     pub contours: Image,
     /// 1 where a line's centre crosses the pixel: the distance field's seeds.
     pub centres: Image,
+    /// The lines' inks where they differ by material: rgb the sRGB-encoded ink times the
+    /// coverage, a the coverage (written only by frames that ask for it).
+    pub inks: Image,
 }
 
 impl ContourPass {
     /// Creates the pass reading `gbuffer`'s depth and the frame uniforms.
-    pub fn new(ctx: &Context, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) -> Result<Self> {
+    pub fn new(ctx: &Context, gbuffer: &GBuffer, buffers: FrameBuffers) -> Result<Self> {
         ctx.require_format(
             CONTOURS_FORMAT,
             vk::FormatFeatureFlags::STORAGE_IMAGE
@@ -385,23 +399,17 @@ impl ContourPass {
                 | vk::FormatFeatureFlags::COLOR_ATTACHMENT_BLEND,
             "the contour centre lines",
         )?;
-        let ContourImages { contours, centres } =
-            create_images(ctx, gbuffer.view_depth.desc.extent)?;
+        let images = create_images(ctx, gbuffer.view_depth.desc.extent)?;
         let cull = (spirv::CONTOUR_CULL_COMP, &[0][..]);
-        let kernels = LineKernels::new(
-            ctx,
-            gbuffer,
-            frame_uniforms,
-            &RECORD_BINDINGS,
-            4,
-            cull,
-            create_pipeline,
-        );
+        let kernels =
+            LineKernels::new(ctx, gbuffer, buffers, &RECORD_BINDINGS, 4, cull, create_pipeline);
         match kernels {
-            Ok(kernels) => Ok(ContourPass { kernels, contours, centres }),
+            Ok(kernels) => {
+                let ContourImages { contours, centres, inks } = images;
+                Ok(ContourPass { kernels, contours, centres, inks })
+            }
             Err(e) => {
-                ctx.destroy_image(contours);
-                ctx.destroy_image(centres);
+                images.destroy(ctx);
                 Err(e)
             }
         }
@@ -415,11 +423,12 @@ impl ContourPass {
         ctx: &Context,
         images: ContourImages,
         gbuffer: &GBuffer,
-        frame_uniforms: vk::Buffer,
+        buffers: FrameBuffers,
     ) {
         ctx.destroy_image(std::mem::replace(&mut self.contours, images.contours));
         ctx.destroy_image(std::mem::replace(&mut self.centres, images.centres));
-        self.kernels.write_set(ctx.device(), gbuffer, frame_uniforms);
+        ctx.destroy_image(std::mem::replace(&mut self.inks, images.inks));
+        self.kernels.write_set(ctx.device(), gbuffer, buffers);
     }
 
     /// Records the pass. [`Lines::Off`] only moves the images to `GENERAL` (no data: the
@@ -430,11 +439,13 @@ impl ContourPass {
     /// distance field's first flood).
     pub fn record(&self, device: &ash::Device, cmd: vk::CommandBuffer, lines: Lines<'_>) {
         let extent = self.contours.desc.extent;
-        // The coverage is read by the composite (and readbacks), the centres by the distance
-        // field's first flood.
-        let coverage_readers = Access::FRAGMENT_READ.and(Access::TRANSFER_READ);
+        // The coverage is read by the composite, its classes' mask (and readbacks), the centres
+        // by the distance field's first flood.
+        let coverage_readers =
+            Access::FRAGMENT_READ.and(Access::COMPUTE_READ).and(Access::TRANSFER_READ);
         let centre_readers = Access::COMPUTE_READ.and(Access::TRANSFER_READ);
         let barriers = |before: [Access; 2], after: [Access; 2], layouts: [vk::ImageLayout; 2]| {
+            // The inks are read and written as the coverage is.
             let [from, to] = layouts;
             let info = |image: &Image, before: Access, after: Access| {
                 sync::image_barrier_info(image.raw, image.range(), before, after, from, to)
@@ -445,10 +456,11 @@ impl ContourPass {
                 &[
                     info(&self.contours, before[0], after[0]),
                     info(&self.centres, before[1], after[1]),
+                    info(&self.inks, before[0], after[0]),
                 ],
             );
         };
-        let (records, strokes) = match lines {
+        let (records, strokes, inked) = match lines {
             Lines::Off => {
                 barriers(
                     [coverage_readers, centre_readers],
@@ -457,7 +469,7 @@ impl ContourPass {
                 );
                 return;
             }
-            Lines::Draw(records, strokes) => (records, strokes),
+            Lines::Draw(records, strokes, inked) => (records, strokes, inked),
         };
         let sets = records.map(|r| self.kernels.sets(r.buffers.set.set));
         if let (Some(records), Some(sets)) = (records, &sets) {
@@ -471,7 +483,13 @@ impl ContourPass {
             [vk::ImageLayout::UNDEFINED, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL],
         );
         let clear = vk::AttachmentLoadOp::CLEAR;
-        let attachments = [attachment(&self.contours, clear), attachment(&self.centres, clear)];
+        let mut inks = attachment(&self.inks, clear);
+        if !inked {
+            // No view: the draw's writes to it are discarded.
+            inks = inks.image_view(vk::ImageView::null());
+        }
+        let attachments =
+            [attachment(&self.contours, clear), attachment(&self.centres, clear), inks];
         let rendering = vk::RenderingInfo::default()
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
             .layer_count(1)
@@ -547,39 +565,52 @@ impl ContourPass {
         self.kernels.destroy(ctx.device());
         ctx.destroy_image(self.contours);
         ctx.destroy_image(self.centres);
+        ctx.destroy_image(self.inks);
     }
 }
 
-/// The pass's images: the coverage and the centre-line mask.
+/// The pass's images: the coverage, the centre-line mask and the inks.
 pub struct ContourImages {
     /// The coverage.
     pub contours: Image,
     /// The centre-line mask.
     pub centres: Image,
+    /// The inks.
+    pub inks: Image,
 }
 
 impl ContourImages {
-    /// Destroys both.
+    /// Destroys all three.
     pub fn destroy(self, ctx: &Context) {
         ctx.destroy_image(self.contours);
         ctx.destroy_image(self.centres);
+        ctx.destroy_image(self.inks);
     }
 }
 
-/// Creates the coverage and centre-line images for outputs of `extent`; on failure, none is
-/// left behind.
+/// Creates the coverage, centre-line and ink images for outputs of `extent`; on failure, none
+/// is left behind.
 pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<ContourImages> {
     let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
         | vk::ImageUsageFlags::STORAGE
         | vk::ImageUsageFlags::TRANSFER_SRC;
     let contours =
         ctx.create_image("contours", ImageDesc::new_2d(CONTOURS_FORMAT, extent).usage(usage))?;
-    match ctx
-        .create_image("contour centres", ImageDesc::new_2d(CENTRES_FORMAT, extent).usage(usage))
-    {
-        Ok(centres) => Ok(ContourImages { contours, centres }),
+    let centres =
+        ctx.create_image("contour centres", ImageDesc::new_2d(CENTRES_FORMAT, extent).usage(usage));
+    let centres = match centres {
+        Ok(centres) => centres,
         Err(e) => {
             ctx.destroy_image(contours);
+            return Err(e);
+        }
+    };
+    match ctx.create_image("contour inks", ImageDesc::new_2d(CONTOURS_FORMAT, extent).usage(usage))
+    {
+        Ok(inks) => Ok(ContourImages { contours, centres, inks }),
+        Err(e) => {
+            ctx.destroy_image(contours);
+            ctx.destroy_image(centres);
             Err(e)
         }
     }
@@ -594,7 +625,7 @@ fn create_pipeline(device: &ash::Device, layout: vk::PipelineLayout) -> Result<v
             fragment_specialization: None,
             vertex_bindings: &[],
             vertex_attributes: &[],
-            color_formats: &[CONTOURS_FORMAT, CENTRES_FORMAT],
+            color_formats: &[CONTOURS_FORMAT, CENTRES_FORMAT, CONTOURS_FORMAT],
             depth: None,
             write_color: true,
             blend_max: true,

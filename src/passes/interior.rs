@@ -25,6 +25,7 @@ use crate::gpu::types::{bytes_of, slice_bytes};
 use crate::passes::contours::{self, reset_draw, BufferSet, LineKernels, CULL, SEGMENT_READERS};
 use crate::passes::gbuffer::GBuffer;
 use crate::passes::strokes::{StrokeBuffers, Strokes};
+use crate::passes::FrameBuffers;
 use crate::vk::context::Context;
 use crate::vk::descriptors;
 use crate::vk::memory::{Image, ImageDesc};
@@ -212,7 +213,7 @@ pub struct InteriorPass {
 
 impl InteriorPass {
     /// Creates the pass reading `gbuffer`'s depth and the frame uniforms.
-    pub fn new(ctx: &Context, gbuffer: &GBuffer, frame_uniforms: vk::Buffer) -> Result<Self> {
+    pub fn new(ctx: &Context, gbuffer: &GBuffer, buffers: FrameBuffers) -> Result<Self> {
         ctx.require_format(
             INTERIOR_FORMAT,
             vk::FormatFeatureFlags::STORAGE_IMAGE
@@ -223,15 +224,8 @@ impl InteriorPass {
         )?;
         let coverage = create_image(ctx, gbuffer.view_depth.desc.extent)?;
         let cull = (spirv::INTERIOR_CULL_COMP, &[INTERIOR_RADIAL, INTERIOR_SEGMENTS][..]);
-        let kernels = LineKernels::new(
-            ctx,
-            gbuffer,
-            frame_uniforms,
-            &RECORD_BINDINGS,
-            16,
-            cull,
-            create_pipeline,
-        );
+        let kernels =
+            LineKernels::new(ctx, gbuffer, buffers, &RECORD_BINDINGS, 16, cull, create_pipeline);
         match kernels {
             Ok(kernels) => {
                 Ok(InteriorPass { kernels, coverage, drawn: std::cell::Cell::new(None) })
@@ -251,11 +245,11 @@ impl InteriorPass {
         ctx: &Context,
         coverage: Image,
         gbuffer: &GBuffer,
-        frame_uniforms: vk::Buffer,
+        buffers: FrameBuffers,
     ) {
         ctx.destroy_image(std::mem::replace(&mut self.coverage, coverage));
         self.drawn.set(None);
-        self.kernels.write_set(ctx.device(), gbuffer, frame_uniforms);
+        self.kernels.write_set(ctx.device(), gbuffer, buffers);
     }
 
     /// Records the pass. [`Lines::Off`] only moves the coverage to `GENERAL` (no data: nothing

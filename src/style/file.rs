@@ -59,7 +59,7 @@ impl Style {
             Error::invalid("style", format!("the {preset} preset's TOML: {}", e.message()))
         })?;
         let user = user.into_inner();
-        merge(merged.get_mut(), user.clone());
+        merge(merged.get_mut(), user.clone(), &["materials"]);
 
         let style = Style::deserialize(toml::de::Deserializer::from(merged)).map_err(|e| {
             // The span is the user's wherever the error is (the preset's own values are
@@ -115,14 +115,17 @@ impl Style {
     }
 }
 
-/// Merges `user` into `base`: tables key by key, anything else replacing the base's value.
-fn merge<'a>(base: &mut DeTable<'a>, user: DeTable<'a>) {
+/// Merges `user` into `base`: tables key by key, anything else replacing the base's value, and
+/// so do the tables named in `whole` (a file's `[materials]` are for its model: they replace
+/// the preset's, which are for the built-in scene).
+fn merge<'a>(base: &mut DeTable<'a>, user: DeTable<'a>, whole: &[&str]) {
     for (key, value) in user {
-        if matches!(value.get_ref(), DeValue::Table(_)) {
+        let replaced = whole.contains(&key.get_ref().as_ref());
+        if !replaced && matches!(value.get_ref(), DeValue::Table(_)) {
             if let Some(existing) = base.get_mut(key.get_ref().as_ref()) {
                 if let DeValue::Table(base_table) = existing.get_mut() {
                     if let DeValue::Table(user_table) = value.into_inner() {
-                        merge(base_table, user_table);
+                        merge(base_table, user_table, &[]);
                     }
                     continue;
                 }

@@ -178,6 +178,13 @@ pub struct Lines {
     /// the `gongbi` preset 24.
     #[serde(default)]
     pub min_length: f32,
+    /// How much heavier the outer contour is: a silhouette with none of the model behind it
+    /// (the model against its ground, as a painter weights the outline over the lines inside
+    /// it) is drawn this many times its type's width. Object-space lines only (screen-space
+    /// silhouettes are drawn at their width). Range [1, 3]; default (and `paper`) 1; the
+    /// `gongbi` preset 1.25.
+    #[serde(default = "Lines::default_outer_weight")]
+    pub outer_weight: f32,
 }
 
 impl Default for Lines {
@@ -201,11 +208,17 @@ impl Default for Lines {
             stroke_turn_deg: Lines::default_stroke_turn(),
             host_cuts: false,
             min_length: 0.0,
+            outer_weight: Lines::default_outer_weight(),
         }
     }
 }
 
 impl Lines {
+    /// The default weight of the outer contour: as any silhouette.
+    pub fn default_outer_weight() -> f32 {
+        1.0
+    }
+
     /// The default taper of the strokes' profiles, px at 1080 p.
     pub fn default_stroke_taper() -> f32 {
         16.0
@@ -295,6 +308,12 @@ impl Lines {
             return Err(Error::invalid(
                 "lines.min_length",
                 format!("{} (allowed: 0 to 96 px at 1080 p)", self.min_length),
+            ));
+        }
+        if !(1.0..=3.0).contains(&self.outer_weight) {
+            return Err(Error::invalid(
+                "lines.outer_weight",
+                format!("{} (allowed: 1 to 3)", self.outer_weight),
             ));
         }
         if !(0.0..=180.0).contains(&self.stroke_turn_deg) {

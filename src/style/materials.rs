@@ -19,6 +19,9 @@ pub struct LineOverride {
         with = "crate::style::file::hex_color_option"
     )]
     pub ink: Option<[f32; 3]>,
+    /// The width profile along a stroke (object-space lines: [`LineType::profile`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<StrokeProfile>,
 }
 
 impl LineOverride {
@@ -27,7 +30,7 @@ impl LineOverride {
             enabled: self.enabled.unwrap_or(line.enabled),
             width: self.width.unwrap_or(line.width),
             ink: self.ink.unwrap_or(line.ink),
-            profile: line.profile,
+            profile: self.profile.unwrap_or(line.profile),
         }
     }
 }

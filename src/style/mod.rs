@@ -70,12 +70,9 @@ pub struct Style {
     pub framing: crate::scene::camera::Framing,
     /// Per-material overrides (`[materials."NAME"]` tables), by material name, sorted by
     /// name. A name that no material of the scene has is a warning when the style meets the
-    /// scene, not an error. Default none.
-    #[serde(
-        default,
-        skip_serializing_if = "Vec::is_empty",
-        with = "crate::style::file::sorted_table"
-    )]
+    /// scene, not an error. A style file's tables replace its preset's whole. Default none;
+    /// the `gongbi` preset has the built-in scene's inks ([`Style::built_in_scene_inks`]).
+    #[serde(default, with = "crate::style::file::sorted_table")]
     pub materials: Vec<(String, MaterialStyle)>,
     /// A light rig in place of the scene's lights; default none (the scene's). Neither preset
     /// has one.
@@ -143,13 +140,37 @@ impl Style {
                 convex_crease_deg: 120.0,
                 // A painter draws strokes, not ticks: the bunny's ear ticks are under 20 px.
                 min_length: 24.0,
+                // The outline over the lines inside it (object-space lines).
+                outer_weight: 1.25,
                 ..paper
             },
             background: Background::Silk,
             framing: crate::scene::camera::Framing { fill: 0.8, offset: [-0.15, -0.06] },
-            materials: Vec::new(),
+            materials: Style::built_in_scene_inks(),
             lights: None,
         }
+    }
+
+    /// The `gongbi` preset's inks for the built-in scene's materials (`assets/default_scene.mtl`),
+    /// as a painter matches the ink to the subject: rouge (胭脂) for the lotus bud, indigo ink
+    /// (花青 with ink) for the leaf and stems, drawn as orchid-leaf strokes, ochre ink (赭石 with
+    /// ink) for the rosewood stand. The celadon vase keeps the near-black ink. A model without
+    /// these material names is not touched by them, and they are not warned of.
+    pub fn built_in_scene_inks() -> Vec<(String, MaterialStyle)> {
+        let lines = |ink: u32, profile: Option<StrokeProfile>| {
+            let line =
+                Some(LineOverride { ink: Some(srgb_hex(ink)), profile, ..Default::default() });
+            MaterialLines { silhouette: line, crease: line, material: line }
+        };
+        let orchid = Some(StrokeProfile::Orchid);
+        [
+            ("lotus_green", lines(0x1E2A40, orchid)),
+            ("lotus_pink", lines(0x7A1F2B, None)),
+            ("rosewood", lines(0x4F3219, None)),
+        ]
+        .into_iter()
+        .map(|(name, lines)| (name.to_string(), MaterialStyle { lines, ..Default::default() }))
+        .collect()
     }
 
     /// Formula 15 literally: `Reflectance` steps with the paper's thresholds and levels on a
@@ -291,15 +312,19 @@ impl Style {
     }
 
     /// The widest enabled line of the style and its materials on an output `height` pixels
-    /// high, in pixels.
+    /// high, in pixels (an outer contour with its weight, where the lines take it).
     pub fn widest_line(&self, height: u32) -> f32 {
         let scale = height as f32 / 1080.0;
-        let materials = self.materials.iter().flat_map(|(name, _)| self.resolve(name).lines);
-        let widest = materials
-            .filter(|l| l.enabled)
-            .map(|l| (l.width * scale).min(MAX_LINE_WIDTH_PX))
-            .fold(0.0, f32::max);
-        widest.max(self.lines.widest(height))
+        let outer =
+            if self.lines.method == LineMethod::Object { self.lines.outer_weight } else { 1.0 };
+        let own = [self.lines.silhouette, self.lines.crease, self.lines.material];
+        let materials = self.materials.iter().map(|(name, _)| self.resolve(name).lines);
+        std::iter::once(own)
+            .chain(materials)
+            .flat_map(|lines| lines.into_iter().zip([outer, 1.0, 1.0]))
+            .filter(|(l, _)| l.enabled)
+            .map(|(l, weight)| (l.width * scale * weight).min(MAX_LINE_WIDTH_PX))
+            .fold(0.0, f32::max)
     }
 
     /// The ambient factor for a material: its `[materials."NAME"]` table's `k_a`, else its

@@ -217,9 +217,9 @@ impl Renderer {
             g.replace_images(ctx, images.gbuffer);
             s.replace_image(ctx, images.shaded, &g.images, buffers);
             e.replace_images(ctx, images.edges, &g.images, buffers);
-            k.replace_images(ctx, images.contours, &g.images, uniforms);
+            k.replace_images(ctx, images.contours, &g.images, buffers);
             d.replace_images(ctx, images.distance, e, &k.centres, uniforms);
-            i.replace_image(ctx, images.interior, &g.images, uniforms);
+            i.replace_image(ctx, images.interior, &g.images, buffers);
             if let Some(specks) = &mut self.specks {
                 let lines = specks::Lines {
                     edges: e.edges(),
@@ -232,7 +232,9 @@ impl Renderer {
             } else {
                 ctx.destroy_image(images.specks);
             }
-            classes.replace_images(ctx, images.classes, e, &i.coverage);
+            let coverage =
+                crate::passes::classes::Coverage { interior: &i.coverage, contours: &k.contours };
+            classes.replace_images(ctx, images.classes, e, coverage);
             ground.replace_image(ctx, images.ground, uniforms);
             self.write_composite_set();
         } else {

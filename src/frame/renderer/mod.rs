@@ -315,16 +315,14 @@ impl Renderer {
         let shading =
             renderer.shading.insert(ShadingPass::new(&ctx, &gbuffer.images, buffers, step_input)?);
         let edges = renderer.edges.insert(EdgePass::new(&ctx, &gbuffer.images, buffers)?);
-        let contours =
-            renderer.contours.insert(ContourPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
+        let contours = renderer.contours.insert(ContourPass::new(&ctx, &gbuffer.images, buffers)?);
         let distance = renderer.distance.insert(DistancePass::new(
             &ctx,
             edges,
             &contours.centres,
             uniforms_raw,
         )?);
-        let interior =
-            renderer.interior.insert(InteriorPass::new(&ctx, &gbuffer.images, uniforms_raw)?);
+        let interior = renderer.interior.insert(InteriorPass::new(&ctx, &gbuffer.images, buffers)?);
         // Its pipelines only for a style that chains strokes (set_style makes them later).
         if crate::passes::strokes::needed(&desc.style) {
             renderer.strokes = Some(StrokeStage::new(&ctx)?);
@@ -337,7 +335,11 @@ impl Renderer {
             centres: &contours.centres,
         };
         renderer.specks = Some(SpeckPass::new(&ctx, desc.extent, lines)?);
-        let classes = renderer.classes.insert(ClassesPass::new(&ctx, edges, &interior.coverage)?);
+        let coverage = crate::passes::classes::Coverage {
+            interior: &interior.coverage,
+            contours: &contours.contours,
+        };
+        let classes = renderer.classes.insert(ClassesPass::new(&ctx, edges, coverage)?);
         let silk = renderer.silk.insert(SilkImage::load(&ctx, desc.style.silk.image.as_deref())?);
         let ground = renderer.ground.insert(GroundPass::new(&ctx, desc.extent, uniforms_raw)?);
         let inputs = CompositeInputs {

@@ -259,7 +259,7 @@ impl Renderer {
             alone_only: true,
         };
         let (lines, seeds) = match run.contours {
-            true => (contours::Lines::Draw(records, strokes(rules)), Seeds::Centres),
+            true => (contours::Lines::Draw(records, strokes(rules), per_material), Seeds::Centres),
             false => (contours::Lines::Off, Seeds::Flags),
         };
         contours.record(device, cmd, lines);
@@ -328,7 +328,13 @@ impl Renderer {
             .host_depth(target.depth.is_some());
         // The composite's classes are part of its time.
         if variant.classified() {
-            classes.record(device, cmd, edges, variant.reach(), run.interior);
+            use crate::passes::classes::MaskSource;
+            let source = match (variant.object_lines(), run.interior) {
+                (true, _) => MaskSource::Object,
+                (false, true) => MaskSource::FlagsAndInterior,
+                (false, false) => MaskSource::Flags,
+            };
+            classes.record(device, cmd, edges, variant.reach(), source);
         }
         let depth = &gbuffer.images.depth;
         let runs = classes.runs();

@@ -101,10 +101,15 @@ pub(super) fn interior_records(
 }
 
 /// Warns (the `log` crate) of each `[materials."NAME"]` table of `style` that names none of
-/// `materials`: a typo, or a style meant for another model.
+/// `materials`: a typo, or a style meant for another model. The `gongbi` preset's tables for
+/// the built-in scene ([`Style::built_in_scene_inks`]), as the preset has them, are not warned
+/// of: every model rendered in the preset would be.
 pub(super) fn warn_unknown_materials(style: &Style, materials: &[Material]) {
     let names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
-    for name in style.unknown_materials(&names) {
+    let preset = Style::built_in_scene_inks();
+    let from_preset =
+        |name: &str| preset.iter().any(|(n, m)| n == name && style.material_style(name) == Some(m));
+    for name in style.unknown_materials(&names).into_iter().filter(|n| !from_preset(n)) {
         log::warn!(
             "the style's [materials.{}] names no material of the scene",
             crate::style::file::quote_key(name)

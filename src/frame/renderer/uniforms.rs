@@ -30,6 +30,8 @@ pub(super) fn material_style(
     height: u32,
 ) -> MaterialStyle {
     let mut m = MaterialStyle { ink: inks(&resolved.lines, height), ..Default::default() };
+    let profiles = resolved.lines.map(|l| l.profile.code() as f32);
+    m.factors = [0.0, profiles[0], profiles[1], profiles[2]];
     // Unused thresholds are +inf: the shader compares against all of them.
     m.thresholds = [[f32::INFINITY; 4]; shared::MAX_STEP_LEVELS as usize / 4];
     for (i, t) in resolved.steps.thresholds.iter().enumerate() {
@@ -136,7 +138,7 @@ impl Renderer {
             u.interior_ink[k] = [ink[0], ink[1], ink[2], if line.enabled { width } else { 0.0 }];
             u.interior_params[k] = line.threshold;
         }
-        u.strokes = [lines.stroke_taper * scale, 0.0, 0.0, 0.0];
+        u.strokes = [lines.stroke_taper * scale, lines.outer_weight, 0.0, 0.0];
         let profiles = [lines.silhouette, lines.crease, lines.material].map(|l| l.profile.code());
         u.profiles = [profiles[0] as f32, profiles[1] as f32, profiles[2] as f32, 0.0];
         let interior = lines.interior().map(|l| l.profile.code() as f32);
