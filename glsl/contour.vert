@@ -37,6 +37,7 @@ void main() {
     float width = material.ink[ink].a * ((line & CONTOUR_OUTER) != 0u ? frame.strokes.y : 1.0);
     width = min(width, float(MAX_INK_RADIUS * 2 + 1));
     vec2 widths = vec2(width);
+    vec4 offsets = vec4(0.0);
     uint stroke_flags = uint(gl_InstanceIndex) < STROKE_CAPACITY
         ? stroke_params[gl_InstanceIndex].flags.x
         : STROKE_UNCHAINED;
@@ -53,11 +54,14 @@ void main() {
         if ((flags & STROKE_DROPPED) != 0u) {
             widths = vec2(0.0);
         }
+        // Its ends where the stroke's smoothed path has them.
+        uvec4 placed = stroke_params[gl_InstanceIndex].flags;
+        offsets = vec4(unpackHalf2x16(placed.y), unpackHalf2x16(placed.z));
     }
     vec4 segment;
     vec2 depths;
     if (max(widths.x, widths.y) <= 0.0
-        || !line_quad(r.a.xyz, r.b.xyz, max(widths.x, widths.y), segment, depths)) {
+        || !line_quad(r.a.xyz, r.b.xyz, max(widths.x, widths.y), offsets, segment, depths)) {
         gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
         out_kind = 0u;
         return;

@@ -29,6 +29,7 @@ void main() {
     uint kind = min(s.info.y, INTERIOR_VALLEY);
     float width = frame.interior_ink[kind].a;
     vec2 widths = vec2(width);
+    vec4 offsets = vec4(0.0);
     out_load = 0.0;
     uint stroke_flags = uint(gl_InstanceIndex) < STROKE_CAPACITY
         ? stroke_params[gl_InstanceIndex].flags.x
@@ -47,12 +48,15 @@ void main() {
         if ((flags & STROKE_DROPPED) != 0u) {
             widths = vec2(0.0);
         }
+        // Its ends where the stroke's smoothed path has them.
+        uvec4 placed = stroke_params[gl_InstanceIndex].flags;
+        offsets = vec4(unpackHalf2x16(placed.y), unpackHalf2x16(placed.z));
     }
     vec4 segment;
     vec2 depths;
     out_kind = kind;
     if (width <= 0.0 || max(widths.x, widths.y) <= 0.0
-        || !line_quad(s.a.xyz, s.b.xyz, max(widths.x, widths.y), segment, depths)) {
+        || !line_quad(s.a.xyz, s.b.xyz, max(widths.x, widths.y), offsets, segment, depths)) {
         gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
         return;
     }

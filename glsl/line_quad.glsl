@@ -27,11 +27,12 @@ bool clip(inout vec4 p, inout vec4 q) {
 }
 
 // Sets gl_Position to this vertex's corner of the quad around the world-space segment a–b,
-// `width` pixels wide; `segment` gets the projected ends in pixels and `depths` what the
+// `width` pixels wide, its projected ends moved by `offsets` pixels (xy: a's, zw: b's; a
+// stroke's smoothed path); `segment` gets the projected ends in pixels and `depths` what the
 // fragment stage interpolates the line's depth from (1 / view depth at the ends; in parallel
 // the view depths). False, with the vertex outside the clip volume, when nothing of the
 // segment is in front of the eye.
-bool line_quad(vec3 a, vec3 b, float width, out vec4 segment, out vec2 depths) {
+bool line_quad(vec3 a, vec3 b, float width, vec4 offsets, out vec4 segment, out vec2 depths) {
     vec4 pa = frame.proj * (frame.view * vec4(a, 1.0));
     vec4 pb = frame.proj * (frame.view * vec4(b, 1.0));
     segment = vec4(0.0);
@@ -41,8 +42,8 @@ bool line_quad(vec3 a, vec3 b, float width, out vec4 segment, out vec2 depths) {
         gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
         return false;
     }
-    vec2 sa = (pa.xy / pa.w * 0.5 + 0.5) * frame.extent;
-    vec2 sb = (pb.xy / pb.w * 0.5 + 0.5) * frame.extent;
+    vec2 sa = (pa.xy / pa.w * 0.5 + 0.5) * frame.extent + offsets.xy;
+    vec2 sb = (pb.xy / pb.w * 0.5 + 0.5) * frame.extent + offsets.zw;
     vec2 along = sb - sa;
     float length_px = length(along);
     along = length_px > 1e-6 ? along / length_px : vec2(1.0, 0.0);

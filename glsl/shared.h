@@ -200,6 +200,10 @@
 #define STROKES_INIT 3u
 #define STROKES_JUMP 4u
 #define STROKES_PARAMS 5u
+#define STROKES_SMOOTH 6u
+// The rounds of smoothing a stroke's path takes (lines.stroke_smoothing): the box mean of the
+// joints along it, then the box mean of that, from which each joint's place is made.
+#define STROKE_SMOOTH_ROUNDS 2u
 // The width profiles (lines.profile): even; iron wire (铁线描: even, a firm start, a short lift
 // at the end); orchid leaf (兰叶描: swelling to its middle, tapering at both ends).
 #define PROFILE_EVEN 0u

@@ -18,7 +18,12 @@
 // - PARAMS: each segment's arc length from its stroke's start (the end higher on the page) and
 //   the stroke's length, or dropped when its stroke is a speck: its inked length under
 //   lines.min_length (and, for a producer that asks, free at both ends: an outline's stroke
-//   between two junctions is a piece of the outline, not a speck).
+//   between two junctions is a piece of the outline, not a speck);
+// - SMOOTH (twice, with lines.stroke_smoothing): the stroke's path smoothed on screen: each
+//   joint between two segments of a stroke moved to 2 B - B B of the joints around it along the
+//   stroke (B the mean of seven), which smooths a ripple and does not pull a bend in, never
+//   further than the tolerance from where it lies (a free end or a break stays put); the last
+//   round writes each segment end's offset into its params.
 #include "shared.h"
 #include "strokes.glsl"
 
@@ -53,6 +58,9 @@ layout(set = 0, binding = 5, std430) buffer SlotOf { uint slot_of[]; };
 layout(set = 0, binding = 6, std430) writeonly buffer Params { StrokePlace params[]; };
 // Two VkDispatchIndirectCommands (per segment, per node), then the segment count.
 layout(set = 0, binding = 7, std430) buffer Args { uint args[]; };
+// The smoothed path: per node, where its end lies (pixels), in two halves the SMOOTH rounds
+// read and write in turn (parity 0 reads the first); INIT writes the first.
+layout(set = 0, binding = 9, std430) buffer Path { vec2 path[]; };
 
 layout(push_constant) uniform Push {
     uint capacity;    // of the buffers, segments
@@ -61,9 +69,13 @@ layout(push_constant) uniform Push {
     float min_length; // px (lines.min_length)
     float turn_cos;   // the cosine of the largest turn a stroke runs through
     uint alone_only;  // 1: only a stroke free at both ends (meeting no other line) is a speck
+    float tolerance;  // SMOOTH: the farthest a joint moves, px
+    uint last;        // SMOOTH: 1 in the last round, which writes the offsets
 };
 
 const uint PROBES = 64u;
+// How many joints either way a SMOOTH round averages over.
+const uint SMOOTH_REACH = 3u;
 const float TURN_SPAN = 4.0;
 
 uint segment_count() {
@@ -161,6 +173,81 @@ StrokeNode jumped(StrokeNode node, StrokeNode next) {
     return node;
 }
 
+// Where node `n`'s end lies: at a joint of two segments of a stroke, midway between the two
+// ends that meet there (they lie within half a pixel of each other), else the end itself.
+vec2 joint(uint n) {
+    vec2 p = end_of(n >> 1u, n & 1u);
+    uvec2 link = links[n];
+    if (link.y == STROKE_LINKED && link.x != STROKE_NONE) {
+        uint partner = link.x ^ 1u;
+        p = 0.5 * (p + end_of(partner >> 1u, partner & 1u));
+    }
+    return p;
+}
+
+// The node `steps` joints on from node `n` along its stroke, leaving each segment through the
+// end away from the last (0 steps: `n`'s own segment's other end); STROKE_NONE past the
+// stroke's end.
+uint along(uint n, uint steps) {
+    uint node = n ^ 1u;
+    for (uint k = 0u; k < steps && node != STROKE_NONE; ++k) {
+        uvec2 link = links[node];
+        node = link.y == STROKE_LINKED ? link.x : STROKE_NONE;
+    }
+    return node;
+}
+
+// The mean of node `n`'s joint and the joints around it along its stroke in `path`'s half
+// from `from`: itself and up to SMOOTH_REACH either way, as many on each side (the partner's
+// own segment's other end is n's first joint ahead). The two nodes of a joint see the same
+// joints, so they stay together.
+vec2 box_mean(uint n, uint partner, uint from) {
+    vec2 sum = path[from + n];
+    float count = 1.0;
+    for (uint k = 0u; k < SMOOTH_REACH; ++k) {
+        uint back = along(n, k);
+        uint ahead = along(partner, k);
+        if (back == STROKE_NONE || ahead == STROKE_NONE) {
+            break;
+        }
+        sum += path[from + back] + path[from + ahead];
+        count += 2.0;
+    }
+    return sum / count;
+}
+
+// One SMOOTH round for node `n`. The first writes the box mean B(p) of the joints' places p;
+// the second (the last) moves each joint to 2 B(p) - B(B(p)): smooth where the line ripples
+// from joint to joint, and, unlike B alone, not pulled in where it curves (a box's mean lies
+// inside a bend; twice it, twice as far), so an outline is not drawn inside the model. Never
+// further than `tolerance` from the joint; a free end or a break stays where it is.
+void smooth_round(uint n) {
+    uint half_size = 2u * capacity;
+    uvec2 link = links[n];
+    bool joins = seen(n >> 1u) && link.y == STROKE_LINKED && link.x != STROKE_NONE;
+    if (last == 0u) {
+        path[half_size + n] = joins ? box_mean(n, link.x ^ 1u, 0u) : path[n];
+        return;
+    }
+    vec2 origin = joint(n);
+    vec2 p = origin;
+    if (joins) {
+        vec2 once = path[half_size + n];
+        vec2 twice = box_mean(n, link.x ^ 1u, half_size);
+        vec2 moved = 2.0 * once - twice - origin;
+        float far = length(moved);
+        p = origin + (far > tolerance ? moved * (tolerance / far) : moved);
+    }
+    if (n / 2u < capacity) {
+        vec2 offset = p - end_of(n >> 1u, n & 1u);
+        if ((n & 1u) == 0u) {
+            params[n >> 1u].flags.y = packHalf2x16(offset);
+        } else {
+            params[n >> 1u].flags.z = packHalf2x16(offset);
+        }
+    }
+}
+
 void main() {
     uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
     uint index = group * STROKE_GROUP_SIZE + gl_LocalInvocationID.x;
@@ -178,7 +265,8 @@ void main() {
         return;
     }
     uint n = segment_count();
-    bool per_node = MODE == STROKES_LINK || MODE == STROKES_INIT || MODE == STROKES_JUMP;
+    bool per_node = MODE == STROKES_LINK || MODE == STROKES_INIT || MODE == STROKES_JUMP
+        || MODE == STROKES_SMOOTH;
     if (index >= (per_node ? 2u * n : n)) {
         return;
     }
@@ -246,6 +334,11 @@ void main() {
         r.beyond = succ == STROKE_NONE ? vec2(0.0) : lengths(succ >> 1u);
         r.to_least = vec2(0.0);
         nodes_a[node] = r;
+        path[node] = joint(node);
+        return;
+    }
+    if (MODE == STROKES_SMOOTH) {
+        smooth_round(index);
         return;
     }
     if (MODE == STROKES_JUMP) {

@@ -399,3 +399,88 @@ fn the_outer_contour_is_heavier_by_its_weight_and_inner_silhouettes_are_not() {
     assert!((0.97..1.03).contains(&before), "before a backdrop: x{before:.3}");
     common::assert_silent(&ctx.validation());
 }
+
+/// The silhouette's centre line around the frame's centre: per bin of angle (`bins` around),
+/// the coverage-weighted mean distance of its ink from the centre, pixels (NaN where a bin has
+/// no ink).
+fn outline_radii(renderer: &Renderer, width: u32, height: u32, bins: usize) -> Vec<f64> {
+    let mut sums = vec![(0.0f64, 0.0f64); bins];
+    let centre = (width as f64 / 2.0, height as f64 / 2.0);
+    for (i, c) in renderer.read_contours().unwrap().iter().enumerate() {
+        if c[0] == 0 {
+            continue;
+        }
+        let (x, y) = ((i as u32 % width) as f64 + 0.5, (i as u32 / width) as f64 + 0.5);
+        let (dx, dy) = (x - centre.0, y - centre.1);
+        let angle = dy.atan2(dx).rem_euclid(std::f64::consts::TAU);
+        let bin = ((angle / std::f64::consts::TAU * bins as f64) as usize).min(bins - 1);
+        let w = f64::from(c[0]) / 255.0;
+        sums[bin].0 += w * (dx * dx + dy * dy).sqrt();
+        sums[bin].1 += w;
+    }
+    sums.iter().map(|&(r, w)| if w > 0.0 { r / w } else { f64::NAN }).collect()
+}
+
+/// The amplitude, pixels, of the ripple of `waves` waves around a closed curve's radii (their
+/// Fourier component at that frequency).
+fn ripple(radii: &[f64], waves: f64) -> f64 {
+    let n = radii.len() as f64;
+    let (mut c, mut s) = (0.0, 0.0);
+    for (i, r) in radii.iter().enumerate() {
+        let angle = (i as f64 + 0.5) / n * std::f64::consts::TAU * waves;
+        c += r * angle.cos();
+        s += r * angle.sin();
+    }
+    2.0 * (c * c + s * s).sqrt() / n
+}
+
+#[test]
+fn a_rippled_outline_is_smoothed_within_its_tolerance_and_does_not_shrink() {
+    // lines.stroke_smoothing: a sphere with a mesh-scale ripple around its outline (120 waves,
+    // four of its joints each, a third of a pixel high at 1080 p), drawn with object-space
+    // lines. Smoothed (0.5 px), the outline's centre (per half degree, its ink's mean distance
+    // from the centre) moves no further than the tolerance from the true line (and a quarter
+    // pixel for the measure), keeps its mean radius (within 0.1 px: Taubin's smoothing does not
+    // shrink it into the model), and keeps less than 60 % of the ripple. Without the
+    // smoothing the last fails.
+    let ctx = common::context();
+    let waves = 120.0;
+    let sphere = common::displaced_sphere("rippled sphere", 480, 240, |d| {
+        1.0 + 0.0007 * (waves as f32 * d.z.atan2(d.x)).cos()
+    });
+    let scene = common::one_mesh_scene(sphere, Default::default(), Default::default());
+    let (w, h) = (1080, 1080);
+    // From above the pole: the outline runs along the mesh's rings, one loop of 480 joints.
+    let camera = Camera { eye: Vec3::new(0.0, 3.2, 0.0), up: Vec3::Z, ..front(3.2) };
+    let radii = |smoothing: f32| {
+        let mut style = object_style();
+        style.lines.silhouette.profile = gongbi::style::StrokeProfile::Even;
+        style.lines.silhouette.width = 2.0;
+        style.lines.outer_weight = 1.0;
+        style.lines.stroke_smoothing = smoothing;
+        for line in [&mut style.lines.suggestive, &mut style.lines.ridge, &mut style.lines.valley] {
+            line.enabled = false;
+        }
+        let mut renderer = common::renderer(&ctx, &scene, w, h, style);
+        renderer.render(&camera).unwrap();
+        outline_radii(&renderer, w, h, 720)
+    };
+    let traced = radii(0.0);
+    let smoothed = radii(0.5);
+    assert!(traced.iter().chain(&smoothed).all(|r| r.is_finite()), "every bin has ink");
+    let moved = traced.iter().zip(&smoothed).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let mean = |r: &[f64]| r.iter().sum::<f64>() / r.len() as f64;
+    let (before, after) = (ripple(&traced, waves), ripple(&smoothed, waves));
+    eprintln!(
+        "outline: moved at most {moved:.3} px; mean radius {:.3} -> {:.3} px; \
+         ripple {before:.3} -> {after:.3} px",
+        mean(&traced),
+        mean(&smoothed)
+    );
+    assert!(before > 0.15, "the ripple is drawn: {before:.3} px");
+    assert!(moved <= 0.75, "the smoothed outline moved {moved:.3} px from the true line");
+    let shrunk = mean(&traced) - mean(&smoothed);
+    assert!(shrunk.abs() < 0.1, "the smoothed outline's radius changed by {shrunk:.3} px");
+    assert!(after < 0.6 * before, "ripple {before:.3} -> {after:.3} px");
+    common::assert_silent(&ctx.validation());
+}

@@ -18,7 +18,13 @@
 //!    successors) is one stroke opened at its least segment, each segment placed by its arcs
 //!    to that segment either way round;
 //! 4. writes each segment's arc length from its stroke's start (the end higher on the page),
-//!    its stroke's length and how the stroke ends (free or at a break), or drops it.
+//!    its stroke's length and how the stroke ends (free or at a break), or drops it;
+//! 5. with `lines.stroke_smoothing`, smooths each stroke's path on screen in
+//!    [`STROKE_SMOOTH_ROUNDS`] rounds: each joint moved to 2 B − B B of the joints along the
+//!    stroke, B the mean of the seven around it (a ripple from joint to joint smoothed, a bend
+//!    not pulled in as B alone would), never further than the tolerance from the true line
+//!    (free ends and breaks stay), and writes each segment end's offset for the draw: the ink
+//!    does not trace a scan's ripples.
 //!
 //! Everything stays on the GPU: no readback, no CPU work per frame but the recording.
 
@@ -34,7 +40,7 @@ use crate::vk::memory::Buffer;
 use crate::vk::pipeline;
 use crate::vk::shaders::shared::{
     STROKES_ARGS, STROKES_INIT, STROKES_INSERT, STROKES_JUMP, STROKES_LINK, STROKES_PARAMS,
-    STROKE_CAPACITY, STROKE_ROUNDS, STROKE_UNCHAINED,
+    STROKES_SMOOTH, STROKE_CAPACITY, STROKE_ROUNDS, STROKE_SMOOTH_ROUNDS, STROKE_UNCHAINED,
 };
 use crate::vk::shaders::spirv;
 use crate::vk::sync::{self, Access};
@@ -47,8 +53,8 @@ const NODE_BYTES: u64 = 32;
 const SLOT_BYTES: u64 = 32;
 
 /// The set: the inputs, the table, the two rank buffers, the links, the slots, the params, the
-/// dispatch arguments, the producer's draw.
-const BINDINGS: [descriptors::Binding; 9] =
+/// dispatch arguments, the producer's draw, the smoothed path.
+const BINDINGS: [descriptors::Binding; 10] =
     descriptors::storage_buffers(vk::ShaderStageFlags::COMPUTE);
 
 /// Indices into [`StrokeBuffers::buffers`], their bindings (the producer's draw, binding 8,
@@ -59,8 +65,15 @@ const PARAMS: usize = 6;
 const ARGS: usize = 7;
 
 /// The dispatch kinds in pipeline order.
-const MODES: [u32; 6] =
-    [STROKES_ARGS, STROKES_INSERT, STROKES_LINK, STROKES_INIT, STROKES_JUMP, STROKES_PARAMS];
+const MODES: [u32; 7] = [
+    STROKES_ARGS,
+    STROKES_INSERT,
+    STROKES_LINK,
+    STROKES_INIT,
+    STROKES_JUMP,
+    STROKES_PARAMS,
+    STROKES_SMOOTH,
+];
 
 /// The push constants of `glsl/strokes.comp`.
 #[repr(C)]
@@ -72,6 +85,8 @@ struct Push {
     min_length: f32,
     turn_cos: f32,
     alone_only: u32,
+    tolerance: f32,
+    last: u32,
 }
 
 /// What a frame's strokes are made with: the shortest stroke drawn and the sharpest turn a
@@ -86,6 +101,9 @@ pub struct StrokeRules {
     /// outlines': a mesh's contour breaks at its junctions into pieces that are still the
     /// outline); else every short stroke is (the interior lines', drawn alone).
     pub alone_only: bool,
+    /// How far the smoothing may move a stroke's path from the true line, in pixels; 0 does
+    /// not smooth.
+    pub smoothing_px: f32,
 }
 
 /// What a frame's line pass chains its segments with: the renderer's stroke stage and the
@@ -118,8 +136,9 @@ impl Strokes<'_> {
 /// reads (both bound in the producer's own set too), with the stage's working buffers and
 /// their set. Made with the producer's records, never per frame.
 pub struct StrokeBuffers {
-    /// By binding, without the producer's draw: the inputs, the table, the ranks A and B, the
-    /// links, the slots, the params, the arguments.
+    /// The inputs, the table, the ranks A and B, the links, the slots, the params, the
+    /// arguments (bindings 0 to 7), then the smoothed path (binding 9; the producer's draw is
+    /// binding 8, not one of these).
     buffers: BufferSet,
     capacity: u32,
     table_mask: u32,
@@ -152,6 +171,21 @@ impl StrokeBuffers {
             buffers.push(located("stroke arguments", 32, args_usage)?);
             Ok(())
         });
+        let mut buffers = made?;
+        // The smoothed path, two halves of a position per node; binding 9 (the producer's
+        // draw, binding 8, is not the stage's).
+        match located("stroke path", 2 * nodes * 8, storage) {
+            Ok(path) => {
+                let resource = Resource::StorageBuffer(path.raw);
+                descriptors::write(ctx.device(), buffers.set.set, &[(9, resource)]);
+                buffers.buffers.push(path);
+            }
+            Err(e) => {
+                buffers.destroy(ctx);
+                return Err(e);
+            }
+        }
+        let made: Result<BufferSet> = Ok(buffers);
         let buffers = made?;
         // The producer's draw, which the stage only reads.
         descriptors::write(ctx.device(), buffers.set.set, &[(8, Resource::StorageBuffer(draw))]);
@@ -288,6 +322,8 @@ impl StrokeStage {
             min_length: rules.min_length_px,
             turn_cos: rules.turn_cos,
             alone_only: u32::from(rules.alone_only),
+            tolerance: rules.smoothing_px,
+            last: 0,
         };
         let args = strokes.buffers.buffers[ARGS].raw;
         let point = vk::PipelineBindPoint::COMPUTE;
@@ -329,6 +365,13 @@ impl StrokeStage {
             dispatch(STROKES_JUMP, &push, true);
         }
         dispatch(STROKES_PARAMS, &push, false);
+        if rules.smoothing_px > 0.0 {
+            for round in 0..STROKE_SMOOTH_ROUNDS {
+                push.parity = round % 2;
+                push.last = u32::from(round + 1 == STROKE_SMOOTH_ROUNDS);
+                dispatch(STROKES_SMOOTH, &push, true);
+            }
+        }
         sync::memory_barrier(device, cmd, STAGE, readers);
     }
 

@@ -167,6 +167,14 @@ pub struct Lines {
     /// brush at a corner). Range [0, 180]. Default 60.
     #[serde(default = "Lines::default_stroke_turn")]
     pub stroke_turn_deg: f32,
+    /// Steady strokes: each object-space stroke's path is smoothed on screen, its joints moved
+    /// by the joints around them along it ([`crate::passes::strokes`]), never further than
+    /// this from the true line, in pixels at a 1080-pixel-high output (scaled with the output
+    /// height), so that the ink does not trace a scan's ripples. Free ends and breaks stay
+    /// where they are. Range [0, 1] (further, a joint moved into the model could be judged
+    /// hidden); 0 is off. Default 0.5; the `paper` preset 0.
+    #[serde(default = "Lines::default_stroke_smoothing")]
+    pub stroke_smoothing: f32,
     /// Where a surface of the host's depth buffer ([`crate::frame::renderer::HostDepth`]) cuts in
     /// front of the model, draw a silhouette along the cut. Default false: the host's surface
     /// hides the model there, and the cut is the host's edge, not the model's.
@@ -206,6 +214,7 @@ impl Default for Lines {
             taper: 0.0,
             stroke_taper: Lines::default_stroke_taper(),
             stroke_turn_deg: Lines::default_stroke_turn(),
+            stroke_smoothing: Lines::default_stroke_smoothing(),
             host_cuts: false,
             min_length: 0.0,
             outer_weight: Lines::default_outer_weight(),
@@ -214,6 +223,11 @@ impl Default for Lines {
 }
 
 impl Lines {
+    /// The default tolerance of a stroke's smoothing, px at 1080 p.
+    pub fn default_stroke_smoothing() -> f32 {
+        0.5
+    }
+
     /// The default weight of the outer contour: as any silhouette.
     pub fn default_outer_weight() -> f32 {
         1.0
@@ -308,6 +322,12 @@ impl Lines {
             return Err(Error::invalid(
                 "lines.min_length",
                 format!("{} (allowed: 0 to 96 px at 1080 p)", self.min_length),
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.stroke_smoothing) {
+            return Err(Error::invalid(
+                "lines.stroke_smoothing",
+                format!("{} (allowed: 0 to 1 px at 1080 p)", self.stroke_smoothing),
             ));
         }
         if !(1.0..=3.0).contains(&self.outer_weight) {

@@ -187,7 +187,8 @@ impl Style {
             wash: Wash { enabled: false, ..Wash::default() },
             water_line: WaterLine { enabled: false, ..WaterLine::default() },
             ambient_overrides: Vec::new(),
-            lines: Lines::default(),
+            // The paper's lines as they are found: no smoothing of a stroke's path.
+            lines: Lines { stroke_smoothing: 0.0, ..Lines::default() },
             background: Background::Silk,
             framing: crate::scene::camera::Framing::default(),
             materials: Vec::new(),

@@ -257,6 +257,7 @@ impl Renderer {
             min_length_px: lines_style.min_length * self.extent.height as f32 / 1080.0,
             turn_cos: lines_style.stroke_turn_deg.to_radians().cos(),
             alone_only: true,
+            smoothing_px: lines_style.stroke_smoothing * self.extent.height as f32 / 1080.0,
         };
         let (lines, seeds) = match run.contours {
             true => (contours::Lines::Draw(records, strokes(rules), per_material), Seeds::Centres),
