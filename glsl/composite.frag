@@ -37,6 +37,9 @@ layout(constant_id = 10) const uint CLASS = CLASS_ALL;
 layout(constant_id = 11) const bool HOST_DEPTH = false;
 // The style draws interior lines (src/passes/interior.rs): their coverage is inked too.
 layout(constant_id = 12) const bool INTERIOR_LINES = false;
+// The materials' lines differ (ink, width, profile): a line's ink and width are its material's
+// entry of the material table (read only near lines), whether or not their painting differs.
+layout(constant_id = 13) const bool PER_MATERIAL_LINES = false;
 
 // The stencil test that picks the class runs before the shader: a CPU driver skips the
 // shader for a block of pixels that all fail it.
@@ -80,6 +83,14 @@ MaterialStyle material_of(uint m) {
     return frame.material;
 }
 
+// Line type k's ink (rgb, linear) and width (a) on material m's pixels.
+vec4 ink_of(uint m, int k) {
+    if (PER_MATERIAL || PER_MATERIAL_LINES) {
+        return materials[m].ink[k];
+    }
+    return frame.material.ink[k];
+}
+
 const uint STEP_COLORS[16] = uint[](STEP_COLOR_0, STEP_COLOR_1, STEP_COLOR_2, STEP_COLOR_3,
     STEP_COLOR_4, STEP_COLOR_5, STEP_COLOR_6, STEP_COLOR_7, STEP_COLOR_8, STEP_COLOR_9,
     STEP_COLOR_10, STEP_COLOR_11, STEP_COLOR_12, STEP_COLOR_13, STEP_COLOR_14, STEP_COLOR_15);
@@ -115,7 +126,7 @@ Ink ink_at(ivec2 pixel, float host) {
         ink.silhouette = frame.ink[0].rgb;
         ink.crease = frame.ink[1].rgb;
         ink.material = frame.ink[2].rgb;
-        if (PER_MATERIAL) {
+        if (PER_MATERIAL_LINES) {
             // Each line in its material's ink.
             vec4 inked = imageLoad(contour_inks, pixel);
             if (inked.a > 0.0) {
@@ -150,9 +161,9 @@ Ink ink_at(ivec2 pixel, float host) {
         }
     }
     ink.concave = concave_distance <= nearest.y;
-    vec4 silhouette = material_of(owner.x).ink[0];
-    vec4 crease = material_of(owner.y).ink[1];
-    vec4 boundary = material_of(owner.z).ink[2];
+    vec4 silhouette = ink_of(owner.x, 0);
+    vec4 crease = ink_of(owner.y, 1);
+    vec4 boundary = ink_of(owner.z, 2);
     vec3 width = vec3(silhouette.a, crease.a, boundary.a);
     // The overlap of the pixel [-0.5, 0.5] with the line's cross-section [d - w/2, d + w/2]:
     // w for a thin line through the pixel centre, 1 inside a wide one. (A type with no pixel

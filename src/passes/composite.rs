@@ -223,6 +223,7 @@ pub struct Variant {
     layers: Layers,
     object_lines: bool,
     per_material: bool,
+    per_material_lines: bool,
     water_radius: u32,
     class: Class,
     /// Drawn in classes where it can be.
@@ -248,6 +249,7 @@ impl Variant {
             layers: if view == View::Final { layers } else { Layers::default() },
             object_lines: inked && object_lines,
             per_material: false,
+            per_material_lines: false,
             water_radius: 1,
             class: Class::All,
             classes: true,
@@ -305,10 +307,11 @@ impl Variant {
         Variant { host_depth: host_depth && inked, ..self }
     }
 
-    /// The same, reading each pixel's material's entry of the material table (the materials
-    /// differ) instead of the frame's one entry.
-    pub fn per_material(self, per_material: bool) -> Variant {
-        Variant { per_material, ..self }
+    /// The same, reading each pixel's material's entry of the material table instead of the
+    /// frame's one entry where the materials' painting differs (`paint`: steps, wash, `k_a`),
+    /// and their inks where their lines differ (`lines`).
+    pub fn per_material(self, paint: bool, lines: bool) -> Variant {
+        Variant { per_material: paint, per_material_lines: lines, ..self }
     }
 }
 
@@ -559,6 +562,7 @@ impl CompositePass {
             variant.class.shader_value(),
             vk::Bool32::from(variant.host_depth),
             vk::Bool32::from(variant.interior),
+            vk::Bool32::from(variant.per_material_lines),
         ];
         let entries: Vec<_> = (0..constants.len() as u32)
             .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })

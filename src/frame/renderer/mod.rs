@@ -354,7 +354,7 @@ impl Renderer {
             classes,
             buffers,
         };
-        let variant = composite_variant(View::Final, &desc.style, desc.extent, false);
+        let variant = composite_variant(View::Final, &desc.style, desc.extent, Default::default());
         renderer.composite = Some(CompositePass::new(&ctx, desc.target_format, &inputs, variant)?);
         let query_info = vk::QueryPoolCreateInfo::default()
             .query_type(vk::QueryType::TIMESTAMP)

@@ -25,10 +25,9 @@ impl Renderer {
         if let Some(pass) = self.host_depth.as_mut() {
             pass.prepare(&self.ctx, host)?;
         }
-        let per_material = materials_differ(&self.style, self.materials());
-        let variant = self
-            .composite_variant(self.view, &self.style, self.extent, per_material)
-            .host_depth(true);
+        let differ = materials_differ(&self.style, self.materials());
+        let variant =
+            self.composite_variant(self.view, &self.style, self.extent, differ).host_depth(true);
         if let Some(composite) = self.composite.as_mut() {
             composite.prepare(self.ctx.device(), variant)?;
         }
@@ -228,13 +227,13 @@ impl Renderer {
         // past the frame's) adds nothing.
         // As the pipelines were prepared (the table at 1080 p: capped widths may meet at
         // other heights).
-        let per_material = materials_differ(&self.style, self.materials());
+        let differ = materials_differ(&self.style, self.materials());
         let variant = shading::Variant {
             step_input: self.style.step_input,
             points: point_slots(&frame),
             directional: directional_slots(&frame),
             levels: step_levels(&self.style, self.materials()),
-            per_material,
+            per_material: differ.paint,
         };
         // The model's pixels lie within its bounds' projection: a CPU driver bins and
         // stencil-tests no tile outside it.
@@ -260,7 +259,7 @@ impl Renderer {
             smoothing_px: lines_style.stroke_smoothing * self.extent.height as f32 / 1080.0,
         };
         let (lines, seeds) = match run.contours {
-            true => (contours::Lines::Draw(records, strokes(rules), per_material), Seeds::Centres),
+            true => (contours::Lines::Draw(records, strokes(rules), differ.lines), Seeds::Centres),
             false => (contours::Lines::Off, Seeds::Flags),
         };
         contours.record(device, cmd, lines);
@@ -325,7 +324,7 @@ impl Renderer {
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
         let variant = self
-            .composite_variant(self.view, &self.style, self.extent, per_material)
+            .composite_variant(self.view, &self.style, self.extent, differ)
             .host_depth(target.depth.is_some());
         // The composite's classes are part of its time.
         if variant.classified() {

@@ -71,19 +71,19 @@ impl SilkImage {
     }
 }
 
-/// The composite pipeline a frame of `view` with `style` at `extent` needs, `per_material`
-/// when the materials differ ([`materials_differ`]).
+/// The composite pipeline a frame of `view` with `style` at `extent` needs, for materials that
+/// differ as `differ` says ([`materials_differ`]).
 pub(super) fn composite_variant(
     view: View,
     style: &Style,
     extent: vk::Extent2D,
-    per_material: bool,
+    differ: Differ,
 ) -> Variant {
     let radius = ink_radius([style.widest_line(extent.height), 0.0, 0.0]);
     let object_lines = style.lines.method == LineMethod::Object;
     Variant::new(view, radius, Layers::of(style), object_lines)
         .interior(style.lines.any_interior())
-        .per_material(per_material)
+        .per_material(differ.paint, differ.lines)
         .water_radius(water_radius(style, extent.height))
 }
 
@@ -94,9 +94,9 @@ impl Renderer {
         view: View,
         style: &Style,
         extent: vk::Extent2D,
-        per_material: bool,
+        differ: Differ,
     ) -> Variant {
-        composite_variant(view, style, extent, per_material).classes(self.composite_classes)
+        composite_variant(view, style, extent, differ).classes(self.composite_classes)
     }
 
     /// Whether the composite draws in classes (the default: see [`crate::passes::classes`]),
@@ -143,12 +143,33 @@ pub(super) fn material_table_of(
         .collect()
 }
 
-/// Whether `materials` are painted differently by `style` (their entries of the material
-/// table differ, compared at 1080 p): the passes then read each pixel's entry, a gather per
-/// vec4 on a CPU driver, instead of the frame's one entry.
-pub(super) fn materials_differ(style: &Style, materials: &[Material]) -> bool {
+/// How `materials` differ as `style` paints them (their entries of the material table,
+/// compared at 1080 p): in their painting (steps, wash, `k_a`), and in their lines (ink, width,
+/// profile). Where they differ, the passes read each pixel's or line's entry, a gather per
+/// vec4 on a CPU driver, instead of the frame's one entry; lines alone cost only the ink's
+/// reads, near the lines.
+pub(super) fn materials_differ(style: &Style, materials: &[Material]) -> Differ {
     let table = material_table_of(style, materials, 1080);
-    table.first().is_some_and(|first| table.iter().any(|e| e != first))
+    let paint = |e: &MaterialStyle| MaterialStyle {
+        ink: [[0.0; 4]; 3],
+        factors: [e.factors[0], 0.0, 0.0, 0.0],
+        ..*e
+    };
+    let lines = |e: &MaterialStyle| (e.ink, [e.factors[1], e.factors[2], e.factors[3]]);
+    let Some(first) = table.first() else { return Differ::default() };
+    Differ {
+        paint: table.iter().any(|e| paint(e) != paint(first)),
+        lines: table.iter().any(|e| lines(e) != lines(first)),
+    }
+}
+
+/// How the materials of a frame differ ([`materials_differ`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(super) struct Differ {
+    /// In their steps, wash or ambient factor.
+    pub paint: bool,
+    /// In their lines' ink, width or profile.
+    pub lines: bool,
 }
 
 /// The most levels of the step function of `style` and of any of `materials`' overrides.
@@ -187,7 +208,7 @@ impl Renderer {
             points: used(points, shared::MAX_POINT_LIGHTS),
             directional: used(directional, shared::MAX_DIRECTIONAL_LIGHTS),
             levels: step_levels(style, materials),
-            per_material: materials_differ(style, materials),
+            per_material: materials_differ(style, materials).paint,
         }
     }
 
@@ -381,8 +402,8 @@ impl Renderer {
         extent: vk::Extent2D,
         materials: &[Material],
     ) -> Result<()> {
-        let per_material = materials_differ(style, materials);
-        let variant = self.composite_variant(view, style, extent, per_material);
+        let differ = materials_differ(style, materials);
+        let variant = self.composite_variant(view, style, extent, differ);
         match &mut self.composite {
             Some(composite) => composite.prepare(self.ctx.device(), variant),
             None => Ok(()),
