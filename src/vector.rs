@@ -22,8 +22,10 @@
 //! The interior lines the style draws (SPEC §5, "Interior lines": `suggestive`, `ridge`,
 //! `valley` groups) are found as the renderer finds them, from the same curvature, at least as
 //! strong as their thresholds, and drawn whole (the PNG fades a line in over 1.5 times its
-//! threshold). Not yet: `lines.min_length` in the SVG (a scan's silhouettes chain into short
-//! polylines, so dropping the short ones cut gaps into the outline).
+//! threshold). `lines.min_length` takes specks out as the PNG does: an interior polyline
+//! shorter than it, and outline polylines that, with the outline polylines they touch, are
+//! shorter together (a scan's silhouettes chain into short polylines that are still the
+//! outline).
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -123,6 +125,100 @@ impl LineType {
     }
 }
 
+/// No specks (`lines.min_length`, as the PNG's strokes): an interior line's polyline shorter than
+/// `min_length` pixels is dropped; an outline's (silhouettes, creases, material boundaries) only
+/// when it and the outline polylines it touches (within a pixel, end to line) are together
+/// shorter: a scan's contour breaks into short polylines that are still the outline.
+fn drop_specks(groups: &mut Vec<(LineType, Vec<Polyline>)>, min_length: f64) {
+    if min_length <= 1.0 {
+        return;
+    }
+    let length = |points: &[[f32; 2]]| -> f64 {
+        points.windows(2).map(|w| f64::from((w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))).sum()
+    };
+    let interior = |kind: LineType| kind >= LineType::Suggestive;
+    // The outline polylines, their segments in a grid of 8 px cells.
+    let outlines: Vec<(usize, usize)> = groups
+        .iter()
+        .enumerate()
+        .filter(|(_, (kind, _))| !interior(*kind))
+        .flat_map(|(g, (_, lines))| (0..lines.len()).map(move |i| (g, i)))
+        .collect();
+    const CELL: f32 = 8.0;
+    let cell = |p: [f32; 2]| ((p[0] / CELL).floor() as i32, (p[1] / CELL).floor() as i32);
+    let mut grid: HashMap<(i32, i32), Vec<(usize, usize)>> = HashMap::new();
+    for (k, &(g, i)) in outlines.iter().enumerate() {
+        let points = &groups[g].1[i].1;
+        for (s, w) in points.windows(2).enumerate() {
+            let (a, b) = (cell(w[0]), cell(w[1]));
+            for x in a.0.min(b.0)..=a.0.max(b.0) {
+                for y in a.1.min(b.1)..=a.1.max(b.1) {
+                    grid.entry((x, y)).or_default().push((k, s));
+                }
+            }
+        }
+    }
+    // Union-find over the outline polylines that touch.
+    let mut parent: Vec<usize> = (0..outlines.len()).collect();
+    fn root(parent: &mut [usize], mut k: usize) -> usize {
+        while parent[k] != k {
+            parent[k] = parent[parent[k]];
+            k = parent[k];
+        }
+        k
+    }
+    for (k, &(g, i)) in outlines.iter().enumerate() {
+        let points = &groups[g].1[i].1;
+        for end in [points[0], points[points.len() - 1]] {
+            let (cx, cy) = cell(end);
+            let p = DVec2::new(end[0].into(), end[1].into());
+            for x in cx - 1..=cx + 1 {
+                for y in cy - 1..=cy + 1 {
+                    for &(other, s) in grid.get(&(x, y)).map_or(&[][..], Vec::as_slice) {
+                        if other == k {
+                            continue;
+                        }
+                        let (og, oi) = outlines[other];
+                        let q = &groups[og].1[oi].1;
+                        let a = DVec2::new(q[s][0].into(), q[s][1].into());
+                        let b = DVec2::new(q[s + 1][0].into(), q[s + 1][1].into());
+                        let t = ((p - a).dot(b - a) / (b - a).length_squared().max(1e-12))
+                            .clamp(0.0, 1.0);
+                        if p.distance(a + t * (b - a)) <= 1.0 {
+                            let (r, o) = (root(&mut parent, k), root(&mut parent, other));
+                            parent[r] = o;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut component = vec![0.0; outlines.len()];
+    for (k, &(g, i)) in outlines.iter().enumerate() {
+        let r = root(&mut parent, k);
+        component[r] += length(&groups[g].1[i].1);
+    }
+    let mut keep: HashMap<(usize, usize), bool> = HashMap::new();
+    for (k, &line) in outlines.iter().enumerate() {
+        let r = root(&mut parent, k);
+        keep.insert(line, component[r] >= min_length);
+    }
+    for (g, (kind, lines)) in groups.iter_mut().enumerate() {
+        let kind = *kind;
+        let mut i = 0;
+        lines.retain(|(_, points)| {
+            let kept = if interior(kind) {
+                length(points) >= min_length
+            } else {
+                keep.get(&(g, i)).copied().unwrap_or(true)
+            };
+            i += 1;
+            kept
+        });
+    }
+    groups.retain(|(_, lines)| !lines.is_empty());
+}
+
 /// One polyline of the vector ink: its material (an index into [`VectorLines::materials`])
 /// and its points, in pixels.
 pub type Polyline = (usize, Vec<[f32; 2]>);
@@ -204,6 +300,7 @@ impl VectorLines {
                 _ => groups.push((key.0, polylines.collect())),
             }
         }
+        drop_specks(&mut groups, f64::from(style.lines.min_length_px(height)));
         VectorLines { width, height, groups, materials, visible_edges }
     }
 

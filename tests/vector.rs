@@ -212,3 +212,52 @@ fn a_materials_line_style_is_its_own_group() {
     resvg::usvg::Tree::from_str(&svg, &resvg::usvg::Options::default(), &Default::default())
         .unwrap();
 }
+
+#[test]
+fn strokes_under_the_minimum_length_are_not_in_the_svg_and_an_outline_in_pieces_stays() {
+    // lines.min_length in the SVG as in the PNG: a tiny sphere's outline (a loop about 16 px
+    // around at 320 px high) goes at 64 px at 1080 p (19 px here); the big sphere's outline,
+    // however the chaining breaks it, stays whole.
+    let big = gongbi::shapes::uv_sphere(Vec3::new(-0.3, 0.0, 0.0), 0.8, 64, 32);
+    let speck = gongbi::shapes::uv_sphere(Vec3::new(0.85, 0.6, 0.0), 0.02, 12, 6);
+    let scene = Scene {
+        meshes: vec![
+            gongbi::shapes::mesh("big", &big, 0).unwrap(),
+            gongbi::shapes::mesh("speck", &speck, 0).unwrap(),
+        ],
+        materials: vec![Default::default()],
+        textures: Vec::new(),
+        lights: Default::default(),
+    };
+    let (w, h) = (320, 320);
+    let camera = common::front_camera(3.0, 45.0);
+    let clip = camera.proj(1.0) * camera.view() * Vec3::new(0.85, 0.6, 0.0).extend(1.0);
+    let centre =
+        [(clip.x / clip.w * 0.5 + 0.5) * w as f32, (clip.y / clip.w * 0.5 + 0.5) * h as f32];
+    let near_speck = |p: &[f32; 2]| (p[0] - centre[0]).hypot(p[1] - centre[1]) < 8.0;
+    let measure = |min_length: f32| {
+        let mut style = Style::gongbi();
+        style.lines.min_length = min_length;
+        let (lines, _) = lines_of(&scene, &camera, (w, h), &style);
+        let points = || lines.groups.iter().flat_map(|(_, l)| l.iter()).flat_map(|(_, p)| p.iter());
+        let speck = points().filter(|p| near_speck(p)).count();
+        let length: f64 = lines
+            .groups
+            .iter()
+            .flat_map(|(_, l)| l.iter())
+            .filter(|(_, p)| !p.iter().any(near_speck))
+            .map(|(_, p)| {
+                p.windows(2)
+                    .map(|w| f64::from((w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])))
+                    .sum::<f64>()
+            })
+            .sum();
+        (speck, length)
+    };
+    let (speck_kept, length_kept) = measure(0.0);
+    let (speck_cut, length_cut) = measure(64.0);
+    eprintln!("svg: speck points {speck_kept} -> {speck_cut}, other lines {length_kept:.0} -> {length_cut:.0} px");
+    assert!(speck_kept > 0, "the speck is in the SVG without the filter");
+    assert_eq!(speck_cut, 0, "the speck stays in the SVG");
+    assert!(length_cut >= 0.98 * length_kept, "{length_cut:.0} of {length_kept:.0} px kept");
+}

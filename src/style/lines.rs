@@ -182,8 +182,9 @@ pub struct Lines {
     pub host_cuts: bool,
     /// No specks: a visible stroke shorter than this, in pixels at a 1080-pixel-high output
     /// (scaled with the output height), is not drawn, whatever its type and the line method
-    /// ([`crate::passes::specks`]). Range [0, 96]; 0 and 1 are off. Default (and `paper`) 0;
-    /// the `gongbi` preset 24.
+    /// ([`crate::passes::specks`], [`crate::passes::strokes`]), nor written to the SVG
+    /// ([`crate::vector`]). Range [0, 96]; 0 and 1 are off. Default (and `paper`) 0; the
+    /// `gongbi` preset 24.
     #[serde(default)]
     pub min_length: f32,
     /// How much heavier the outer contour is: a silhouette with none of the model behind it
