@@ -115,10 +115,14 @@ pub struct Strokes<'a> {
     pub stage: Option<&'a StrokeStage>,
     /// The rules.
     pub rules: StrokeRules,
+    /// Called where the stage's recording starts (`false`) and ends (`true`), whether or not
+    /// there is a stage: the frame's timestamps of the strokes.
+    pub clock: Option<&'a dyn Fn(bool)>,
 }
 
 impl Strokes<'_> {
-    /// Records the stage over `buffers` with these rules (see [`StrokeStage::record`]).
+    /// Records the stage over `buffers` with these rules (see [`StrokeStage::record`]),
+    /// between the clock's two calls.
     pub fn record(
         &self,
         device: &ash::Device,
@@ -126,8 +130,14 @@ impl Strokes<'_> {
         buffers: &StrokeBuffers,
         readers: Access,
     ) {
+        if let Some(clock) = self.clock {
+            clock(false);
+        }
         if let Some(stage) = self.stage {
             stage.record(device, cmd, buffers, self.rules, readers);
+        }
+        if let Some(clock) = self.clock {
+            clock(true);
         }
     }
 }

@@ -113,6 +113,8 @@ pub fn run(
             ("edges", of(|t| t.edges_ms)),
             ("contours", of(|t| t.contours_ms)),
             ("interior", of(|t| t.interior_ms)),
+            // Within the contours' and the interior lines' times.
+            ("strokes", of(|t| t.strokes_ms)),
             ("specks", of(|t| t.specks_ms)),
             ("distance", of(|t| t.distance_ms)),
             ("composite", of(|t| t.composite_ms)),

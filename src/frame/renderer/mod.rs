@@ -174,6 +174,9 @@ pub struct PassTimings {
     pub interior_ms: f64,
     /// The speck filter (`lines.min_length`; near 0 when off).
     pub specks_ms: f64,
+    /// The stroke stages (`crate::passes::strokes`) of the contours and the interior lines,
+    /// within their passes' times.
+    pub strokes_ms: f64,
     /// The composite.
     pub composite_ms: f64,
     /// The whole frame, from the first pass's start to the composite's end.
@@ -208,7 +211,7 @@ pub struct GBufferReadback {
 }
 
 /// Timestamps per frame: before the G-buffer pass, after each of the eight passes.
-const TIMESTAMPS: u32 = 9;
+const TIMESTAMPS: u32 = 13;
 
 /// Renders scenes in the gongbi style: G-buffer → stepped shading → edge detection → composite.
 pub struct Renderer {

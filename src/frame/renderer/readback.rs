@@ -90,6 +90,7 @@ impl Renderer {
             contours_ms: ms(3, 4),
             interior_ms: ms(4, 5),
             specks_ms: ms(5, 6),
+            strokes_ms: ms(9, 10) + ms(11, 12),
             distance_ms: ms(6, 7),
             composite_ms: ms(7, 8),
             frame_ms: ms(0, 8),

@@ -251,7 +251,24 @@ impl Renderer {
         let records = self.scene.as_ref().and_then(|s| s.contours.as_ref());
         let lines_style = &self.style.lines;
         let stage = self.strokes.as_ref();
-        let strokes = |rules| crate::passes::strokes::Strokes { stage, rules };
+        // The stroke stages' own timestamps (TIMESTAMPS 9 and 10 the contours', 11 and 12 the
+        // interior lines'), written by the stage where a pass runs it, else here after the pass.
+        let stamped = [std::cell::Cell::new(false), std::cell::Cell::new(false)];
+        let clock = |pass: usize| {
+            let stamped = &stamped[pass];
+            move |end: bool| {
+                stamped.set(true);
+                timestamp(9 + 2 * pass as u32 + u32::from(end));
+            }
+        };
+        let (contour_clock, interior_clock) = (clock(0), clock(1));
+        let unstamped = |pass: usize| {
+            if !stamped[pass].get() {
+                timestamp(9 + 2 * pass as u32);
+                timestamp(10 + 2 * pass as u32);
+            }
+        };
+        use crate::passes::strokes::Strokes;
         let rules = crate::passes::strokes::StrokeRules {
             min_length_px: lines_style.min_length * self.extent.height as f32 / 1080.0,
             turn_cos: lines_style.stroke_turn_deg.to_radians().cos(),
@@ -259,10 +276,14 @@ impl Renderer {
             smoothing_px: lines_style.stroke_smoothing * self.extent.height as f32 / 1080.0,
         };
         let (lines, seeds) = match run.contours {
-            true => (contours::Lines::Draw(records, strokes(rules), differ.lines), Seeds::Centres),
+            true => {
+                let strokes = Strokes { stage, rules, clock: Some(&contour_clock) };
+                (contours::Lines::Draw(records, strokes, differ.lines), Seeds::Centres)
+            }
             false => (contours::Lines::Off, Seeds::Flags),
         };
         contours.record(device, cmd, lines);
+        unstamped(0);
         timestamp(4);
         let interior_records = self.scene.as_ref().and_then(|s| s.interior.as_ref());
         let suggestive = self.style.lines.suggestive.enabled;
@@ -271,7 +292,7 @@ impl Renderer {
             records: interior_records,
             over,
             suggestive,
-            strokes: strokes(rules),
+            strokes: Strokes { stage, rules, clock: Some(&interior_clock) },
         };
         let (interior_lines, seeds) = match (run.interior, seeds) {
             (false, seeds) => (interior::Lines::Off, seeds),
@@ -279,6 +300,7 @@ impl Renderer {
             (true, seeds) => (draw(true), seeds),
         };
         interior_pass.record(device, cmd, interior_lines, &contours.centres, model_area);
+        unstamped(1);
         timestamp(5);
         if let Some(area) = model_area {
             let lines = specks::Lines {
