@@ -123,9 +123,11 @@ Ink ink_at(ivec2 pixel, float host) {
         vec4 lines = imageLoad(contours, pixel);
         ink.concave = lines.b > lines.g;
         ink.coverage = vec3(lines.r, max(lines.g, lines.b), lines.a);
-        ink.silhouette = frame.ink[0].rgb;
-        ink.crease = frame.ink[1].rgb;
-        ink.material = frame.ink[2].rgb;
+        // The materials' one ink where they are alike (a scene of one material may still have
+        // its own), each line's where they differ.
+        ink.silhouette = frame.material.ink[0].rgb;
+        ink.crease = frame.material.ink[1].rgb;
+        ink.material = frame.material.ink[2].rgb;
         if (PER_MATERIAL_LINES) {
             // Each line in its material's ink.
             vec4 inked = imageLoad(contour_inks, pixel);
@@ -306,8 +308,17 @@ void main() {
             ink.concave = false;
         }
         vec3 coverage = ink.coverage;
-        vec3 interior_inks[3] = vec3[](frame.interior_ink[0].rgb, frame.interior_ink[1].rgb,
-                                       frame.interior_ink[2].rgb);
+        vec3 interior_inks[3] = vec3[](frame.material.interior_ink[0].rgb,
+                                       frame.material.interior_ink[1].rgb,
+                                       frame.material.interior_ink[2].rgb);
+        if ((PER_MATERIAL || PER_MATERIAL_LINES) && INTERIOR_LINES && geometry
+            && any(greaterThan(ink.interior, vec3(0.0)))) {
+            // An interior line lies on its surface: its ink is the material's under it.
+            uint under = material_id(imageLoad(gbuffer_lines, pixel).x);
+            for (int k = 0; k < 3; ++k) {
+                interior_inks[k] = materials[under].interior_ink[k].rgb;
+            }
+        }
         if (VIEW == VIEW_FINAL) {
             // The pigment is glazed over the silk: the weave shows through it.
             vec3 weave = vec3(1.0);

@@ -11,6 +11,8 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 #include "interior_records.glsl"
 #include "strokes.glsl"
 // Each segment's place along its stroke (glsl/strokes.comp), the first STROKE_CAPACITY.
+// How each material draws its interior lines (width, profile).
+layout(set = 0, binding = 2, std430) readonly buffer Materials { MaterialStyle materials[]; };
 layout(set = 1, binding = 9, std430) readonly buffer StrokeParams { StrokePlace stroke_params[]; };
 
 layout(location = 0) flat out vec4 out_segment;  // the projected ends, pixels
@@ -26,8 +28,10 @@ layout(location = 7) flat out float out_load;    // the stroke's mean ink (0: no
 
 void main() {
     InteriorSegment s = segments[gl_InstanceIndex];
-    uint kind = min(s.info.y, INTERIOR_VALLEY);
-    float width = frame.interior_ink[kind].a;
+    // The cull stage's copy: the kind, and the material under the line.
+    uint kind = min(s.info.y & INTERIOR_KIND_MASK, INTERIOR_VALLEY);
+    uint material = s.info.y >> INTERIOR_MATERIAL_SHIFT;
+    float width = materials[material].interior_ink[kind].a;
     vec2 widths = vec2(width);
     vec4 offsets = vec4(0.0);
     out_load = 0.0;
@@ -39,7 +43,7 @@ void main() {
         vec4 place = stroke_params[gl_InstanceIndex].place;
         uint flags = stroke_flags;
         out_load = place.w;
-        vec2 profile = vec2(frame.interior_profiles[kind], frame.strokes.x);
+        vec2 profile = vec2(materials[material].interior_profiles[kind], frame.strokes.x);
         widths = width * vec2(stroke_width(place.x, place.z, flags, profile),
                               stroke_width(place.y, place.z, flags, profile));
         // No thinner than a pixel where the line is wider: a thinner point falls apart on the

@@ -23,6 +23,9 @@ layout(constant_id = 0) const uint MODE = INTERIOR_SEGMENTS;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, r32f) uniform readonly image2D gbuffer_view_depth;
+// How each material draws its interior lines (enabled, width); which material is under a line.
+layout(set = 0, binding = 2, std430) readonly buffer Materials { MaterialStyle materials[]; };
+layout(set = 0, binding = 3, r32ui) uniform readonly uimage2D gbuffer_lines;
 
 #include "common.glsl"
 #include "line_visibility.glsl"
@@ -105,12 +108,26 @@ vec3 project(vec3 p) {
     return vec3((c.xy / c.w * 0.5 + 0.5) * frame.extent, c.w);
 }
 
+// The material of the surface under the world point p: the G-buffer's at its pixel (the first
+// material off the model, or behind the eye). An interior line lies on its surface, so where it
+// is seen this is its own; where it is hidden, the nearer surface's.
+uint material_under(vec3 p) {
+    vec3 q = project(p);
+    ivec2 pixel = ivec2(floor(q.xy));
+    if (!(q.z > 0.0) || any(lessThan(pixel, ivec2(0)))
+        || any(greaterThanEqual(pixel, ivec2(frame.extent)))) {
+        return 0u;
+    }
+    return material_id(imageLoad(gbuffer_lines, pixel).x);
+}
+
 // Records segment `s`'s stroke input at `slot`, its ends on the mesh edges of `keys`.
 void stroke_input(uint slot, InteriorSegment s, uvec2 keys) {
     if (slot >= STROKE_CAPACITY) {
         return;
     }
-    uint kind = min(s.info.y, INTERIOR_VALLEY);
+    uint kind = s.info.y & INTERIOR_KIND_MASK;
+    uint material = s.info.y >> INTERIOR_MATERIAL_SHIFT;
     vec3 a = project(s.a.xyz);
     vec3 b = project(s.b.xyz);
     vec3 middle = 0.5 * (s.a.xyz + s.b.xyz);
@@ -131,7 +148,8 @@ void stroke_input(uint slot, InteriorSegment s, uvec2 keys) {
     float strength = 0.5 * (s.a.w + s.b.w);
     float inked = clamp((strength / threshold - 1.0) / INTERIOR_FADE, 0.0, 1.0);
     strokes[slot].ends = vec4(a.xy, b.xy);
-    strokes[slot].info = uvec4(keys, kind | (seen ? STROKE_VISIBLE : 0u), floatBitsToUint(inked));
+    uint like = kind | (material << STROKE_MATERIAL_SHIFT);
+    strokes[slot].info = uvec4(keys, like | (seen ? STROKE_VISIBLE : 0u), floatBitsToUint(inked));
 }
 
 void main() {
@@ -149,10 +167,12 @@ void main() {
     if (index < crest_count) {
         InteriorSegment s = crests[index];
         uint kind = min(s.info.y, INTERIOR_VALLEY);
+        // The style's type on (a material may turn it off, or restyle it, not turn it on).
         bool drawn = frame.interior_ink[kind].a > 0.0
-            && max(s.a.w, s.b.w) >= frame.interior_params[kind]
-            && faces_eye(triangles[s.info.x], eye) && !clipped(s.a.xyz, s.b.xyz);
-        if (drawn) {
+            && max(s.a.w, s.b.w) >= frame.interior_params[kind] && faces_eye(triangles[s.info.x], eye) && !clipped(s.a.xyz, s.b.xyz);
+        uint material = drawn ? material_under(0.5 * (s.a.xyz + s.b.xyz)) : 0u;
+        s.info.y = kind | (material << INTERIOR_MATERIAL_SHIFT);
+        if (drawn && materials[material].interior_ink[kind].a > 0.0) {
             uint slot = atomicAdd(draw.instance_count, 1u);
             segments[slot] = s;
             stroke_input(slot, s, s.info.zw);
@@ -194,11 +214,16 @@ void main() {
         || clipped(ends[0], ends[1])) {
         return;
     }
+    uint material = material_under(0.5 * (ends[0] + ends[1]));
+    if (materials[material].interior_ink[INTERIOR_SUGGESTIVE].a <= 0.0) {
+        return;
+    }
     uint slot = atomicAdd(draw.instance_count, 1u);
     InteriorSegment found;
     found.a = vec4(ends[0], strength[0]);
     found.b = vec4(ends[1], strength[1]);
-    found.info = uvec4(triangle, INTERIOR_SUGGESTIVE, keys[0], keys[1]);
+    found.info = uvec4(triangle, INTERIOR_SUGGESTIVE | (material << INTERIOR_MATERIAL_SHIFT),
+                       keys[0], keys[1]);
     segments[slot] = found;
     stroke_input(slot, found, uvec2(keys[0], keys[1]));
 }

@@ -152,6 +152,10 @@
 #define INTERIOR_SUGGESTIVE 0u
 #define INTERIOR_RIDGE 1u
 #define INTERIOR_VALLEY 2u
+// A drawn segment's info.y (the cull stage's copy, glsl/interior_cull.comp): its kind in the
+// low byte, the material under it from INTERIOR_MATERIAL_SHIFT up.
+#define INTERIOR_KIND_MASK 255u
+#define INTERIOR_MATERIAL_SHIFT 8
 #define INTERIOR_GROUP_SIZE 64
 // glsl/interior_cull.comp's kinds of dispatch: per vertex, then per triangle and crest.
 #define INTERIOR_RADIAL 0u
@@ -273,6 +277,8 @@ struct MaterialStyle {
     vec4 wash;          // x: wash distance in px (0: off), y: strength, z: curve, w: steps.feather
     vec4 factors;       // x: m.k_a (the style's override applied), the G-buffer's t(uv) times it;
                         // y, z, w: the silhouette's, crease's, material boundary's profile (PROFILE_*)
+    vec4 interior_ink[3];  // suggestive contour, ridge, valley: rgb ink (linear), a: width in px (0: off)
+    vec4 interior_profiles; // x, y, z: their profiles (PROFILE_*)
 };
 
 // One frame's inputs, updated inside the command buffer (vkCmdUpdateBuffer), std140.

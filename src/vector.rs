@@ -21,7 +21,8 @@
 //!
 //! The interior lines the style draws (SPEC §5, "Interior lines": `suggestive`, `ridge`,
 //! `valley` groups) are found as the renderer finds them, from the same curvature, at least as
-//! strong as their thresholds, and drawn whole (the PNG fades a line in over 1.5 times its
+//! strong as their thresholds, in their material's style (`[materials."NAME"].lines.ridge`…),
+//! and drawn whole (the PNG fades a line in over 1.5 times its
 //! threshold). `lines.min_length` takes specks out as the PNG does: an interior polyline
 //! shorter than it, and outline polylines that, with the outline polylines they touch, are
 //! shorter together (a scan's silhouettes chain into short polylines that are still the
@@ -119,8 +120,9 @@ impl LineType {
             LineType::Silhouette => lines[0],
             LineType::ConvexCrease | LineType::ConcaveCrease => lines[1],
             LineType::Material => lines[2],
-            // Interior lines take the style's, whatever the material.
-            LineType::Suggestive | LineType::Ridge | LineType::Valley => self.style(style),
+            LineType::Suggestive | LineType::Ridge | LineType::Valley => {
+                style.resolve(name).interior[self as usize - LineType::Suggestive as usize]
+            }
         }
     }
 }
@@ -431,10 +433,12 @@ fn interior_segments(
             (if ridge { LineType::Ridge } else { LineType::Valley }, *s)
         });
         let all = suggestive.into_iter().map(|s| (LineType::Suggestive, s)).chain(crests);
+        let name = scene.materials.get(mesh.material).map_or("", |m| m.name.as_str());
         for (kind, s) in all {
-            let line = kind.style(style);
+            // The style's type on, and the mesh's material's (which may turn it off).
+            let on = kind.style(style).enabled && kind.style_of(style, name).enabled;
             let threshold = lines[kind as usize - LineType::Suggestive as usize].threshold;
-            if !line.enabled || s.strength[0].max(s.strength[1]) < threshold {
+            if !on || s.strength[0].max(s.strength[1]) < threshold {
                 continue;
             }
             let t = s.triangle as usize * 3;

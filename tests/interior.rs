@@ -509,3 +509,60 @@ fn a_crest_is_one_stroke_drawn_with_its_profile_along_it() {
     let (a, b): (f64, f64) = (kept.iter().sum(), even.iter().sum());
     assert!(a > 0.97 * b, "{a:.1} of {b:.1} px of ink kept under min_length");
 }
+
+#[test]
+fn a_materials_interior_lines_take_its_width_ink_and_switch() {
+    // [materials."NAME"].lines.ridge: the ring's ridge on a material whose ridge is half the
+    // style's width carries half the ink all round; in its own ink on the painting where it
+    // covers a pixel whole; and a material with its ridges off draws none.
+    let half = ring_widths(|s| {
+        s.materials = vec![("default".into(), material_ridge(Some(2.0), None, None))];
+    });
+    let full = ring_widths(|_| {});
+    let (h, f) = (half.iter().sum::<f64>(), full.iter().sum::<f64>());
+    eprintln!("ridge ink: the material's 2 px {h:.1}, the style's 4 px {f:.1}");
+    assert!((0.4..0.6).contains(&(h / f)), "half the width: {:.3} of the ink", h / f);
+    let off = ring_widths(|s| {
+        s.materials = vec![("default".into(), material_ridge(None, None, Some(false)))];
+    });
+    assert!(off.iter().all(|&w| w == 0.0), "a material with its ridges off draws none");
+
+    // The ink: a rouge ridge on the painting, where the ridge covers a pixel whole.
+    let ctx = common::context();
+    let mut style = interior_only(&[1]);
+    style.lines.ridge.threshold = 6.0;
+    style.lines.ridge.width = 4.0;
+    style.materials = vec![("default".into(), material_ridge(None, Some([0.7, 0.1, 0.15]), None))];
+    let scene = common::one_mesh_scene(crest_ring(), Material::default(), Lights::default());
+    let camera = Camera {
+        eye: Vec3::new(0.0, 4.2, 0.4),
+        target: Vec3::new(0.0, 0.25, 0.0),
+        ..common::front_camera(4.0, 45.0)
+    };
+    let mut renderer: Renderer = common::renderer(&ctx, &scene, 720, 720, style);
+    let image = renderer.render(&camera).unwrap();
+    let coverage = renderer.read_interior().unwrap();
+    let rouge = [0.7f32, 0.1, 0.15].map(|c| (c * 255.0).round() as i32);
+    let full: Vec<usize> = (0..coverage.len()).filter(|&i| coverage[i][1] == 255).collect();
+    assert!(full.len() > 50, "{} fully covered ridge pixels", full.len());
+    for &i in &full {
+        let p = image.get_pixel(i as u32 % 720, i as u32 / 720).0;
+        let off = (0..3).map(|k| (p[k] as i32 - rouge[k]).abs()).max().unwrap();
+        assert!(off <= 2, "pixel {i}: {p:?} against the material's ink {rouge:?}");
+    }
+    drop(renderer);
+    common::assert_silent(&ctx.validation());
+}
+
+/// A material's style with only its ridge's width, ink or switch set.
+fn material_ridge(
+    width: Option<f32>,
+    ink: Option<[f32; 3]>,
+    enabled: Option<bool>,
+) -> gongbi::style::MaterialStyle {
+    let ridge = gongbi::style::LineOverride { width, ink, enabled, profile: None };
+    gongbi::style::MaterialStyle {
+        lines: gongbi::style::MaterialLines { ridge: Some(ridge), ..Default::default() },
+        ..Default::default()
+    }
+}

@@ -95,6 +95,10 @@ pub struct MaterialStyle {
     /// times the G-buffer's texture factor `t(uv)`; y, z, w: the silhouette's, crease's and
     /// material boundary's width profiles (`PROFILE_*`) for object-space lines.
     pub factors: [f32; 4],
+    /// Suggestive contour, ridge, valley: rgb ink (linear), a: width in pixels (0: off).
+    pub interior_ink: [[f32; 4]; 3],
+    /// x, y, z: the suggestive contour's, ridge's and valley's width profiles; w unused.
+    pub interior_profiles: [f32; 4],
 }
 
 /// One instance of an instanced mesh, as the G-buffer's instanced vertex shader reads it
@@ -153,10 +157,10 @@ mod tests {
         // + 2 vec2 + 4 float + 4 vec4 (interior lines) + 3 vec4 (strokes).
         assert_eq!(
             std::mem::size_of::<FrameUniforms>(),
-            128 + 16 + 128 + 128 + 192 + 208 + 16 + 16 + 64 + 48
+            128 + 16 + 128 + 128 + 192 + 272 + 16 + 16 + 64 + 48
         );
-        // std430: 4 + 4 vec4 (steps) + 3 vec4 (ink) + 2 vec4.
-        assert_eq!(std::mem::size_of::<MaterialStyle>(), 64 + 64 + 48 + 32);
+        // std430: 4 + 4 vec4 (steps) + 3 vec4 (ink) + 2 vec4 + 4 vec4 (interior lines).
+        assert_eq!(std::mem::size_of::<MaterialStyle>(), 64 + 64 + 48 + 32 + 64);
         assert_eq!(std::mem::size_of::<MaterialUniforms>(), 32);
         assert_eq!(std::mem::size_of::<crate::scene::Vertex>(), 40);
         assert_eq!(MAX_STEP_LEVELS % 4, 0);

@@ -39,9 +39,10 @@ pub const CONTOURS_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 /// The format of the centre-line mask.
 pub const CENTRES_FORMAT: vk::Format = vk::Format::R8_UNORM;
 
-/// Set 0 of both object-space line passes: the frame uniforms, the G-buffer's view depth and
-/// the material table (each line's width, profile and ink are its material's).
-const BINDINGS: [descriptors::Binding; 3] = [
+/// Set 0 of both object-space line passes: the frame uniforms, the G-buffer's view depth, the
+/// material table (each line's width, profile and ink are its material's) and the G-buffer's
+/// lines (an interior line's material is the surface's under it).
+const BINDINGS: [descriptors::Binding; 4] = [
     (
         0,
         vk::DescriptorType::UNIFORM_BUFFER,
@@ -53,6 +54,7 @@ const BINDINGS: [descriptors::Binding; 3] = [
     ),
     (1, vk::DescriptorType::STORAGE_IMAGE, FRAGMENT_AND_COMPUTE),
     (2, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
+    (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
 ];
 
 /// The fragment and compute stages: the G-buffer's depth is read by the draw and by the cull
@@ -237,7 +239,7 @@ impl LineKernels {
         }
     }
 
-    /// Points set 0 at `gbuffer`'s depth, the frame uniforms and the material table.
+    /// Points set 0 at `gbuffer`'s depth and lines, the frame uniforms and the material table.
     pub fn write_set(&self, device: &ash::Device, gbuffer: &GBuffer, buffers: FrameBuffers) {
         let Some(set) = &self.set else { return };
         descriptors::write(
@@ -247,6 +249,7 @@ impl LineKernels {
                 (0, Resource::UniformBuffer(buffers.frame_uniforms)),
                 (1, Resource::StorageImage(gbuffer.view_depth.view)),
                 (2, Resource::StorageBuffer(buffers.materials)),
+                (3, Resource::StorageImage(gbuffer.lines.view)),
             ],
         );
     }

@@ -34,8 +34,9 @@ impl LineType {
 
 /// One kind of interior line (SPEC §5, "Interior lines"): the lines a painter draws inside the
 /// form, found on the surface smoothed at the model's scale ([`crate::scene::curvature`]).
-/// Drawn by the interior-line pass ([`crate::passes::interior`]) whatever `lines.method`, with
-/// the style's ink and width (a material's own line style does not reach them yet).
+/// Drawn by the interior-line pass ([`crate::passes::interior`]) whatever `lines.method`, in
+/// the ink, width and profile of the material under the line (`[materials."NAME"].lines`,
+/// which may restyle a type or turn it off, not turn on one the style has off).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InteriorLine {

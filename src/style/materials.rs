@@ -48,6 +48,15 @@ pub struct MaterialLines {
     /// Material boundaries on the material's side.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<LineOverride>,
+    /// Suggestive contours on the material (their threshold is the style's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub suggestive: Option<LineOverride>,
+    /// Ridges on the material.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ridge: Option<LineOverride>,
+    /// Valleys on the material.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub valley: Option<LineOverride>,
 }
 
 /// A material's step-function overrides.
@@ -89,10 +98,13 @@ pub struct WashOverride {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialStyle {
-    /// Its lines: each type's `enabled`, `width` and `ink`. A line belongs to the material of
-    /// the pixel that carries it: the nearer side of a silhouette or crease, either side of a
-    /// material boundary (each side draws its half). Screen-space lines only: object-space
-    /// lines ([`LineMethod::Object`]) take the style's.
+    /// Its lines: each type's `enabled`, `width`, `ink` and `profile`. With screen-space lines
+    /// a line belongs to the material of the pixel that carries it: the nearer side of a
+    /// silhouette or crease, either side of a material boundary (each side draws its half).
+    /// With object-space lines ([`LineMethod::Object`]) a silhouette is its seen face's, a
+    /// crease or boundary the lower-numbered of its two faces' materials'. An interior line is
+    /// the material's under it (the G-buffer's at its middle); a material may restyle an
+    /// interior line type or turn it off, not turn on one the style has off.
     #[serde(default, skip_serializing_if = "is_default")]
     pub lines: MaterialLines,
     /// Its step function.
@@ -117,6 +129,9 @@ pub(super) fn is_default<T: Default + PartialEq>(value: &T) -> bool {
 pub struct ResolvedMaterial {
     /// Silhouette, crease and material-boundary lines.
     pub lines: [LineType; 3],
+    /// Suggestive contours, ridges and valleys: enabled, width, ink and profile (their
+    /// thresholds are the style's).
+    pub interior: [LineType; 3],
     /// The step function.
     pub steps: StepFunction,
     /// The wash.

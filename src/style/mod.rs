@@ -160,7 +160,7 @@ impl Style {
         let lines = |ink: u32, profile: Option<StrokeProfile>| {
             let line =
                 Some(LineOverride { ink: Some(srgb_hex(ink)), profile, ..Default::default() });
-            MaterialLines { silhouette: line, crease: line, material: line }
+            MaterialLines { silhouette: line, crease: line, material: line, ..Default::default() }
         };
         let orchid = Some(StrokeProfile::Orchid);
         [
@@ -349,9 +349,16 @@ impl Style {
     /// the material's overrides applied.
     pub fn resolve(&self, name: &str) -> ResolvedMaterial {
         let lines = [self.lines.silhouette, self.lines.crease, self.lines.material];
+        let interior = self.lines.interior().map(|l| LineType {
+            enabled: l.enabled,
+            width: l.width,
+            ink: l.ink,
+            profile: l.profile,
+        });
         let Some(m) = self.material_style(name) else {
             return ResolvedMaterial {
                 lines,
+                interior,
                 steps: self.steps.clone(),
                 wash: self.wash,
                 k_a: None,
@@ -359,6 +366,9 @@ impl Style {
         };
         let overrides = [m.lines.silhouette, m.lines.crease, m.lines.material];
         let lines = std::array::from_fn(|t| overrides[t].map_or(lines[t], |o| o.apply(&lines[t])));
+        let overrides = [m.lines.suggestive, m.lines.ridge, m.lines.valley];
+        let interior =
+            std::array::from_fn(|t| overrides[t].map_or(interior[t], |o| o.apply(&interior[t])));
         let mut steps = self.steps.clone();
         if let Some(o) = &m.steps {
             steps.thresholds = o.thresholds.clone().unwrap_or(steps.thresholds);
@@ -374,7 +384,7 @@ impl Style {
                 curve: o.curve.unwrap_or(wash.curve),
             };
         }
-        ResolvedMaterial { lines, steps, wash, k_a: m.k_a }
+        ResolvedMaterial { lines, interior, steps, wash, k_a: m.k_a }
     }
 
     /// The names of the style's `[materials."NAME"]` tables that none of `names` is.

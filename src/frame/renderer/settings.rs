@@ -153,9 +153,13 @@ pub(super) fn materials_differ(style: &Style, materials: &[Material]) -> Differ 
     let paint = |e: &MaterialStyle| MaterialStyle {
         ink: [[0.0; 4]; 3],
         factors: [e.factors[0], 0.0, 0.0, 0.0],
+        interior_ink: [[0.0; 4]; 3],
+        interior_profiles: [0.0; 4],
         ..*e
     };
-    let lines = |e: &MaterialStyle| (e.ink, [e.factors[1], e.factors[2], e.factors[3]]);
+    let lines = |e: &MaterialStyle| {
+        (e.ink, [e.factors[1], e.factors[2], e.factors[3]], e.interior_ink, e.interior_profiles)
+    };
     let Some(first) = table.first() else { return Differ::default() };
     Differ {
         paint: table.iter().any(|e| paint(e) != paint(first)),

@@ -32,6 +32,9 @@ pub(super) fn material_style(
     let mut m = MaterialStyle { ink: inks(&resolved.lines, height), ..Default::default() };
     let profiles = resolved.lines.map(|l| l.profile.code() as f32);
     m.factors = [0.0, profiles[0], profiles[1], profiles[2]];
+    m.interior_ink = inks(&resolved.interior, height);
+    let profiles = resolved.interior.map(|l| l.profile.code() as f32);
+    m.interior_profiles = [profiles[0], profiles[1], profiles[2], 0.0];
     // Unused thresholds are +inf: the shader compares against all of them.
     m.thresholds = [[f32::INFINITY; 4]; shared::MAX_STEP_LEVELS as usize / 4];
     for (i, t) in resolved.steps.thresholds.iter().enumerate() {
