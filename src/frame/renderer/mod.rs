@@ -175,7 +175,7 @@ pub struct PassTimings {
     /// The speck filter (`lines.min_length`; near 0 when off).
     pub specks_ms: f64,
     /// The stroke stages (`crate::passes::strokes`) of the contours and the interior lines,
-    /// within their passes' times.
+    /// within their passes' times; 0 unless [`Renderer::set_stroke_timings`] is on.
     pub strokes_ms: f64,
     /// The composite.
     pub composite_ms: f64,
@@ -223,6 +223,8 @@ pub struct Renderer {
     composite_classes: bool,
     /// Whether the G-buffer culls the back faces a view cannot see ([`Renderer::set_cull_hidden_backs`]).
     cull_hidden_backs: bool,
+    /// Timestamps around the stroke stages ([`Renderer::set_stroke_timings`]).
+    stroke_timings: bool,
     frame_uniforms: Option<Buffer>,
     /// The material table: one `MaterialStyle` per material id, updated in each frame's
     /// commands.
@@ -273,6 +275,7 @@ impl Renderer {
             view: View::Final,
             composite_classes: true,
             cull_hidden_backs: true,
+            stroke_timings: false,
             frame_uniforms: None,
             materials: None,
             gbuffer: None,

@@ -252,7 +252,8 @@ impl Renderer {
         let lines_style = &self.style.lines;
         let stage = self.strokes.as_ref();
         // The stroke stages' own timestamps (TIMESTAMPS 9 and 10 the contours', 11 and 12 the
-        // interior lines'), written by the stage where a pass runs it, else here after the pass.
+        // interior lines'), written by the stage where a pass runs it with stroke timings on,
+        // else here after the pass (a zero time).
         let stamped = [std::cell::Cell::new(false), std::cell::Cell::new(false)];
         let clock = |pass: usize| {
             let stamped = &stamped[pass];
@@ -277,7 +278,8 @@ impl Renderer {
         };
         let (lines, seeds) = match run.contours {
             true => {
-                let strokes = Strokes { stage, rules, clock: Some(&contour_clock) };
+                let clock = self.stroke_timings.then_some(&contour_clock as &dyn Fn(bool));
+                let strokes = Strokes { stage, rules, clock };
                 (contours::Lines::Draw(records, strokes, differ.lines), Seeds::Centres)
             }
             false => (contours::Lines::Off, Seeds::Flags),
@@ -292,7 +294,11 @@ impl Renderer {
             records: interior_records,
             over,
             suggestive,
-            strokes: Strokes { stage, rules, clock: Some(&interior_clock) },
+            strokes: Strokes {
+                stage,
+                rules,
+                clock: self.stroke_timings.then_some(&interior_clock as &dyn Fn(bool)),
+            },
         };
         let (interior_lines, seeds) = match (run.interior, seeds) {
             (false, seeds) => (interior::Lines::Off, seeds),

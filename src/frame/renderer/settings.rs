@@ -123,6 +123,14 @@ impl Renderer {
     pub fn set_cull_hidden_backs(&mut self, cull: bool) {
         self.cull_hidden_backs = cull;
     }
+
+    /// Whether frames time the stroke stages on their own ([`PassTimings::strokes_ms`];
+    /// default off, `gongbi bench` on): two timestamps inside each object-space line pass,
+    /// which on a CPU driver wait for the work before them (about 1–2 ms a frame on the
+    /// bunny with lavapipe). Off, `strokes_ms` is 0 and the strokes are in their passes' times.
+    pub fn set_stroke_timings(&mut self, on: bool) {
+        self.stroke_timings = on;
+    }
 }
 
 /// The entries of the material table for `materials` as `style` paints them on an output
