@@ -45,7 +45,7 @@ struct StrokeNode {
 
 layout(set = 0, binding = 0, std430) readonly buffer Inputs { StrokeInput inputs[]; };
 // The producer's indirect draw (VkDrawIndirectCommand): its instance count is the segments'.
-layout(set = 0, binding = 8, std430) readonly buffer Draw { uint draw[]; };
+layout(set = 0, binding = 9, std430) readonly buffer Draw { uint draw[]; };
 // Slots of 8: the key (0: empty), the count of ends, up to 4 of them, 2 unused.
 layout(set = 0, binding = 1, std430) buffer Table { uint table[]; };
 layout(set = 0, binding = 2, std430) buffer NodesA { StrokeNode nodes_a[]; };
@@ -60,7 +60,7 @@ layout(set = 0, binding = 6, std430) writeonly buffer Params { StrokePlace param
 layout(set = 0, binding = 7, std430) buffer Args { uint args[]; };
 // The smoothed path: per node, where its end lies (pixels), in two halves the SMOOTH rounds
 // read and write in turn (parity 0 reads the first); INIT writes the first.
-layout(set = 0, binding = 9, std430) buffer Path { vec2 path[]; };
+layout(set = 0, binding = 8, std430) buffer Path { vec2 path[]; };
 
 layout(push_constant) uniform Push {
     uint capacity;    // of the buffers, segments

@@ -53,11 +53,11 @@ const NODE_BYTES: u64 = 32;
 const SLOT_BYTES: u64 = 32;
 
 /// The set: the inputs, the table, the two rank buffers, the links, the slots, the params, the
-/// dispatch arguments, the producer's draw, the smoothed path.
+/// dispatch arguments, the smoothed path, the producer's draw.
 const BINDINGS: [descriptors::Binding; 10] =
     descriptors::storage_buffers(vk::ShaderStageFlags::COMPUTE);
 
-/// Indices into [`StrokeBuffers::buffers`], their bindings (the producer's draw, binding 8,
+/// Indices into [`StrokeBuffers::buffers`], their bindings (the producer's draw, binding 9,
 /// is not one).
 const INPUTS: usize = 0;
 const TABLE: usize = 1;
@@ -146,9 +146,8 @@ impl Strokes<'_> {
 /// reads (both bound in the producer's own set too), with the stage's working buffers and
 /// their set. Made with the producer's records, never per frame.
 pub struct StrokeBuffers {
-    /// The inputs, the table, the ranks A and B, the links, the slots, the params, the
-    /// arguments (bindings 0 to 7), then the smoothed path (binding 9; the producer's draw is
-    /// binding 8, not one of these).
+    /// By binding, without the producer's draw (binding 9): the inputs, the table, the ranks A
+    /// and B, the links, the slots, the params, the arguments, the smoothed path.
     buffers: BufferSet,
     capacity: u32,
     table_mask: u32,
@@ -179,26 +178,13 @@ impl StrokeBuffers {
             let params_usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
             buffers.push(located("stroke params", capacity * 32, params_usage)?);
             buffers.push(located("stroke arguments", 32, args_usage)?);
+            // The smoothed path: two halves of a position per node.
+            buffers.push(located("stroke path", 2 * nodes * 8, storage)?);
             Ok(())
         });
-        let mut buffers = made?;
-        // The smoothed path, two halves of a position per node; binding 9 (the producer's
-        // draw, binding 8, is not the stage's).
-        match located("stroke path", 2 * nodes * 8, storage) {
-            Ok(path) => {
-                let resource = Resource::StorageBuffer(path.raw);
-                descriptors::write(ctx.device(), buffers.set.set, &[(9, resource)]);
-                buffers.buffers.push(path);
-            }
-            Err(e) => {
-                buffers.destroy(ctx);
-                return Err(e);
-            }
-        }
-        let made: Result<BufferSet> = Ok(buffers);
         let buffers = made?;
         // The producer's draw, which the stage only reads.
-        descriptors::write(ctx.device(), buffers.set.set, &[(8, Resource::StorageBuffer(draw))]);
+        descriptors::write(ctx.device(), buffers.set.set, &[(9, Resource::StorageBuffer(draw))]);
         let table = buffers.buffers[TABLE].raw;
         let params = buffers.buffers[PARAMS].raw;
         let zeroed = ctx.submit_once(|cmd| {

@@ -365,14 +365,24 @@ impl Lines {
         (self.min_length * height as f32 / 1080.0).round() as u32
     }
 
-    /// The widest enabled line on an output `height` pixels high.
+    /// The widest enabled line on an output `height` pixels high (an outer contour with its
+    /// weight, where the lines take it).
     pub fn widest(&self, height: u32) -> f32 {
-        let widths = self.scaled_widths(height);
-        [self.silhouette, self.crease, self.material]
-            .iter()
-            .zip(widths)
+        self.widest_of([self.silhouette, self.crease, self.material], height)
+    }
+
+    /// The widest enabled one of `lines` (silhouette, crease, material boundary: a material's,
+    /// say) as these lines draw them on an output `height` pixels high, capped at
+    /// [`MAX_LINE_WIDTH_PX`]; with object-space lines a silhouette at its outer weight.
+    pub fn widest_of(&self, lines: [LineType; 3], height: u32) -> f32 {
+        let scale = height as f32 / 1080.0;
+        let outer = if self.method == LineMethod::Object { self.outer_weight } else { 1.0 };
+        lines
+            .into_iter()
+            .zip([outer, 1.0, 1.0])
             .filter(|(l, _)| l.enabled)
-            .fold(0.0, |w, (_, lw)| f32::max(w, lw))
+            .map(|(l, weight)| (l.width * scale * weight).min(MAX_LINE_WIDTH_PX))
+            .fold(0.0, f32::max)
     }
 
     /// Each line type's width in pixels on an output `height` pixels high, capped at

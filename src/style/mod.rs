@@ -315,17 +315,10 @@ impl Style {
     /// The widest enabled line of the style and its materials on an output `height` pixels
     /// high, in pixels (an outer contour with its weight, where the lines take it).
     pub fn widest_line(&self, height: u32) -> f32 {
-        let scale = height as f32 / 1080.0;
-        let outer =
-            if self.lines.method == LineMethod::Object { self.lines.outer_weight } else { 1.0 };
-        let own = [self.lines.silhouette, self.lines.crease, self.lines.material];
         let materials = self.materials.iter().map(|(name, _)| self.resolve(name).lines);
-        std::iter::once(own)
-            .chain(materials)
-            .flat_map(|lines| lines.into_iter().zip([outer, 1.0, 1.0]))
-            .filter(|(l, _)| l.enabled)
-            .map(|(l, weight)| (l.width * scale * weight).min(MAX_LINE_WIDTH_PX))
-            .fold(0.0, f32::max)
+        materials
+            .map(|lines| self.lines.widest_of(lines, height))
+            .fold(self.lines.widest(height), f32::max)
     }
 
     /// The ambient factor for a material: its `[materials."NAME"]` table's `k_a`, else its
