@@ -479,14 +479,16 @@ impl GpuScene {
 
     /// Uploads `scene`; `material_layout` is the G-buffer pass's material set layout. The
     /// meshes with triangles get the ids `first_id`, `first_id + 1`, … in scene order (empty
-    /// meshes get none).
+    /// meshes get none). Also returns each drawn mesh's shading field as uploaded (smoothed by
+    /// the style's `shading.smoothing`), in draw order, for the caller's other per-mesh work
+    /// (the interior lines' curvature) so that it is not smoothed twice.
     pub fn new(
         ctx: &Context,
         scene: &Scene,
         style: &Style,
         material_layout: vk::DescriptorSetLayout,
         first_id: MeshId,
-    ) -> Result<Self> {
+    ) -> Result<(Self, Vec<Vec<[f32; 4]>>)> {
         validate(scene)?;
         let mut vertices = Vec::new();
         let mut drawn = Vec::new();
@@ -561,7 +563,7 @@ impl GpuScene {
                 Ok(fields) => fields,
                 Err(panic) => std::panic::resume_unwind(panic),
             };
-            let shading: Vec<[f32; 4]> = fields.into_iter().flatten().collect();
+            let shading: Vec<[f32; 4]> = fields.iter().flatten().copied().collect();
             let (indices, backs) = match ordered.join() {
                 Ok(ordered) => ordered,
                 Err(panic) => std::panic::resume_unwind(panic),
@@ -578,12 +580,12 @@ impl GpuScene {
                 let usage = vk::BufferUsageFlags::VERTEX_BUFFER;
                 partial.caps = Some(ctx.upload_buffer("caps", slice_bytes(&vertices), usage)?);
             }
-            Ok((materials, backs, caps))
+            Ok((materials, backs, caps, fields))
         });
         let buffers = (partial.vertices.take(), partial.shading.take(), partial.indices.take());
         match (result, buffers, partial.white.take()) {
             (
-                Ok((materials, backs, caps)),
+                Ok((materials, backs, caps, fields)),
                 (Some(vertices), Some(shading), Some(indices)),
                 Some(white),
             ) => {
@@ -591,7 +593,7 @@ impl GpuScene {
                 let instance_buffer = instances.as_ref().map_or(vk::Buffer::null(), |b| b.raw);
                 let cap_buffer = partial.caps.take();
                 let cap_raw = cap_buffer.as_ref().map_or(vk::Buffer::null(), |b| b.raw);
-                Ok(GpuScene {
+                let scene = GpuScene {
                     draws: draws
                         .into_iter()
                         .zip(backs.into_iter().zip(caps))
@@ -619,7 +621,8 @@ impl GpuScene {
                     white,
                     samplers: [partial.samplers[0], partial.samplers[1]],
                     pool: partial.pool,
-                })
+                };
+                Ok((scene, fields))
             }
             (result, (vertices, shading, indices), white) => {
                 partial.vertices = vertices;

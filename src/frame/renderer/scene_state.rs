@@ -77,21 +77,37 @@ pub(super) fn edge_records(
 
 /// The interior-line data of `geometry` for `style` on the GPU: none when the style draws no
 /// interior line (or there is nothing to draw). Each mesh's curvature is estimated on its
-/// shading field smoothed as `style` shades ([`crate::scene::smoothing`]; the field is
-/// smoothed again here, as the G-buffer's upload did), meshes in parallel.
+/// shading field smoothed as `style` shades ([`crate::scene::smoothing`]), meshes in parallel:
+/// `smoothed`'s fields where given (one per mesh of `geometry`, as the scene's upload smoothed
+/// them), else smoothed here.
 pub(super) fn interior_records(
     ctx: &Context,
     geometry: &[(MeshId, Geometry)],
     style: &Style,
+    smoothed: Option<&[Vec<[f32; 4]>]>,
 ) -> Result<Option<InteriorRecords>> {
     if !style.lines.any_interior() {
         return Ok(None);
     }
     let smoothing = style.shading.smoothing;
-    let meshes = crate::scene::smoothing::parallel_map(geometry, |(_, g)| {
-        let field =
-            crate::scene::smoothing::smooth_field(&g.positions, &g.field, &g.indices, smoothing);
-        let normals: Vec<[f32; 3]> = field.iter().map(|f| [f[0], f[1], f[2]]).collect();
+    let smoothed = smoothed.filter(|fields| fields.len() == geometry.len());
+    let items: Vec<(&Geometry, Option<&Vec<[f32; 4]>>)> = match smoothed {
+        Some(fields) => geometry.iter().zip(fields).map(|((_, g), f)| (g, Some(f))).collect(),
+        None => geometry.iter().map(|(_, g)| (g, None)).collect(),
+    };
+    let meshes = crate::scene::smoothing::parallel_map(&items, |&(g, given)| {
+        let normals: Vec<[f32; 3]> = match given {
+            Some(field) => field.iter().map(|f| [f[0], f[1], f[2]]).collect(),
+            None => {
+                let field = crate::scene::smoothing::smooth_field(
+                    &g.positions,
+                    &g.field,
+                    &g.indices,
+                    smoothing,
+                );
+                field.iter().map(|f| [f[0], f[1], f[2]]).collect()
+            }
+        };
         MeshInterior::new(&g.positions, &normals, &g.indices)
     });
     let placed =
@@ -117,24 +133,22 @@ pub(super) fn warn_unknown_materials(style: &Style, materials: &[Material]) {
     }
 }
 
-/// The shading field of every drawn mesh of `scene` smoothed by `smoothing`, uploaded.
+/// The shading field of every drawn mesh of `scene` smoothed by `smoothing`, uploaded; with the
+/// fields themselves, in `scene.geometry`'s order, for [`Renderer::refresh_interior`].
 pub(super) fn smoothed_fields(
     ctx: &Context,
     scene: &SceneState,
     smoothing: f32,
-) -> Result<crate::gpu::scene::NewShading> {
-    let fields: Vec<(MeshId, Vec<[f32; 4]>)> =
-        crate::scene::smoothing::parallel_map(&scene.geometry, |(id, g)| {
-            let field = crate::scene::smoothing::smooth_field(
-                &g.positions,
-                &g.field,
-                &g.indices,
-                smoothing,
-            );
-            (*id, field)
+) -> Result<(crate::gpu::scene::NewShading, Vec<Vec<[f32; 4]>>)> {
+    let fields: Vec<Vec<[f32; 4]>> =
+        crate::scene::smoothing::parallel_map(&scene.geometry, |(_, g)| {
+            crate::scene::smoothing::smooth_field(&g.positions, &g.field, &g.indices, smoothing)
         });
-    let fields: Vec<(MeshId, &[[f32; 4]])> = fields.iter().map(|(id, f)| (*id, &f[..])).collect();
-    scene.gpu.upload_shading(ctx, &fields, smoothing)
+    let ids = scene.geometry.iter().map(|(id, _)| *id);
+    let uploads: Vec<(MeshId, &[[f32; 4]])> =
+        ids.zip(&fields).map(|(id, f)| (id, &f[..])).collect();
+    let shading = scene.gpu.upload_shading(ctx, &uploads, smoothing)?;
+    Ok((shading, fields))
 }
 
 impl SceneState {
@@ -199,7 +213,8 @@ impl Renderer {
         self.prepare_shading(&self.style.clone(), Some(&scene.lights), &scene.materials)?;
         self.prepare_composite_for(self.view, &self.style.clone(), self.extent, &scene.materials)?;
         let layout = self.gbuffer.as_ref().map(|g| g.material_layout).unwrap_or_default();
-        let gpu = GpuScene::new(&self.ctx, scene, &self.style, layout, MeshId(self.next_mesh))?;
+        let (gpu, fields) =
+            GpuScene::new(&self.ctx, scene, &self.style, layout, MeshId(self.next_mesh))?;
         let features: Vec<_> = gpu.draws.iter().map(|d| gpu.features(d)).collect();
         if let Err(e) = self.prepare_gbuffer(&features) {
             gpu.destroy(&self.ctx);
@@ -219,7 +234,7 @@ impl Renderer {
             },
             LineMethod::Screen => None,
         };
-        let interior = match interior_records(&self.ctx, &geometry, &self.style) {
+        let interior = match interior_records(&self.ctx, &geometry, &self.style, Some(&fields)) {
             Ok(records) => records,
             Err(e) => {
                 if let Some(records) = contours {
@@ -229,6 +244,7 @@ impl Renderer {
                 return Err(e);
             }
         };
+        drop(fields);
         self.next_mesh += gpu.draws.len() as u64;
         if let Some(old) = self.scene.take() {
             self.retire_scene(old);
@@ -273,7 +289,7 @@ impl Renderer {
         let features = scene.gpu.draws.last().map(|d| scene.gpu.features(d));
         let prepared = self.prepare_gbuffer(features.as_slice());
         let refreshed = prepared.and_then(|()| self.refresh_contours());
-        if let Err(e) = refreshed.and_then(|()| self.refresh_interior()) {
+        if let Err(e) = refreshed.and_then(|()| self.refresh_interior(None)) {
             // Back to the scene as it was: the mesh's buffers go once no frame reads them.
             self.remove_mesh(id)?;
             return Err(e);
@@ -313,7 +329,7 @@ impl Renderer {
         // The mesh is gone whatever happens here; without new records the old ones would
         // still draw its lines, so they go too.
         let contours = self.refresh_contours();
-        let interior = self.refresh_interior();
+        let interior = self.refresh_interior(None);
         contours.and(interior)
     }
 
@@ -337,12 +353,14 @@ impl Renderer {
     }
 
     /// Rebuilds the interior lines' data from the scene's meshes when the style draws any
-    /// (and drops it otherwise), retiring the old data. On failure there is none: the frames
-    /// draw no interior lines until the next successful call.
-    pub(super) fn refresh_interior(&mut self) -> Result<()> {
+    /// (and drops it otherwise), retiring the old data; `smoothed` are the meshes' shading
+    /// fields where the caller has them smoothed as the style shades (see [`interior_records`]).
+    /// On failure there is none: the frames draw no interior lines until the next successful
+    /// call.
+    pub(super) fn refresh_interior(&mut self, smoothed: Option<&[Vec<[f32; 4]>]>) -> Result<()> {
         let Some(scene) = self.scene.as_mut() else { return Ok(()) };
         let old = scene.interior.take();
-        let new = interior_records(&self.ctx, &scene.geometry, &self.style);
+        let new = interior_records(&self.ctx, &scene.geometry, &self.style, smoothed);
         if let Some(old) = old {
             self.retire(Retired::Interior(old));
         }

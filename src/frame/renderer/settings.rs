@@ -267,7 +267,7 @@ impl Renderer {
         let shading = match &self.scene {
             Some(scene) if smoothing > 0.0 && smoothing != scene.gpu.smoothing => {
                 match smoothed_fields(&self.ctx, scene, style.shading.smoothing) {
-                    Ok(shading) => Some(shading),
+                    Ok(made) => Some(made),
                     Err(e) => {
                         if let Some(records) = records {
                             records.destroy(&self.ctx);
@@ -296,7 +296,7 @@ impl Renderer {
                     if let Some(records) = records {
                         records.destroy(&self.ctx);
                     }
-                    if let Some(shading) = shading {
+                    if let Some((shading, _)) = shading {
                         shading.destroy(&self.ctx);
                     }
                     return Err(e);
@@ -307,11 +307,13 @@ impl Renderer {
             }
             self.write_composite_set();
         }
+        let mut fields = None;
         if let Some(scene) = &mut self.scene {
             warn_unknown_materials(&style, &scene.materials);
-            if let Some(shading) = shading {
+            if let Some((shading, smoothed)) = shading {
                 let old = scene.gpu.use_shading(shading);
                 self.retire(Retired::Buffers(old));
+                fields = Some(smoothed);
             }
         }
         if method_changed {
@@ -333,7 +335,8 @@ impl Renderer {
         let rebuild = style.lines.any_interior() && stale;
         self.style = style;
         if rebuild {
-            self.refresh_interior()?;
+            // The fields just smoothed for the shading, where the smoothing changed.
+            self.refresh_interior(fields.as_deref())?;
         }
         Ok(())
     }
