@@ -389,7 +389,7 @@ void main() {
         uint flags = STROKE_START_BREAK | STROKE_END_BREAK
             | (total.y < min_length && alone_only == 0u ? STROKE_DROPPED : 0u);
         float load = total.x > 0.0 ? total.y / total.x : 0.0;
-        params[s] = StrokePlace(vec4(u, total.x, load), uvec4(flags, 0u, 0u, 0u));
+        params[s] = StrokePlace(vec4(u, total.x, load), uvec4(flags, 0u, 0u, 2u * m + 1u));
         return;
     }
     vec2 total = r0.beyond + r1.beyond + own;
@@ -410,5 +410,7 @@ void main() {
                ? STROKE_DROPPED
                : 0u);
     float load = total.x > 0.0 ? total.y / total.x : 0.0;
-    params[s] = StrokePlace(vec4(u, total.x, load), uvec4(flags, 0u, 0u, 0u));
+    // The stroke's name: its first node (+ 1), which no other stroke has.
+    uint name = (from0 ? r0.term : r1.term) + 1u;
+    params[s] = StrokePlace(vec4(u, total.x, load), uvec4(flags, 0u, 0u, name));
 }

@@ -17,7 +17,8 @@ struct StrokeInput {
 // flags (STROKE_*).
 struct StrokePlace {
     vec4 place;
-    uvec4 flags;  // x: STROKE_*
+    uvec4 flags;  // x: STROKE_*; y, z: the ends' offsets on the smoothed path (packHalf2x16);
+                  // w: the stroke's name, the same on all its segments (0: none)
 };
 
 // A 32-bit mix (Wellons' lowbias32).

@@ -1,7 +1,16 @@
 //! Vector ink (SPEC §5): the frame's visible lines as SVG, for print, pen plotters and
 //! illustration tools.
 //!
-//! The lines are the mesh's own edges that the paper's tests pick, whatever the style's
+//! [`VectorLines::of_frame`] (what `gongbi render --svg` writes) draws the frame as the
+//! renderer drew it: its brush strokes ([`crate::frame::renderer::Renderer::read_strokes`]: the
+//! interior lines, and the outlines with `lines.method = "object"`) are the stroke stage's own,
+//! read back from the GPU: the same chains and breaks, each stroke's joints on its smoothed
+//! path, its width at each joint the raster frame's in its profile, its specks dropped. Each is
+//! a filled outline (round ends; a closed stroke two rings, even-odd), an interior stroke in
+//! its ink load's opacity. With the screen-space method the outlines are pixels, not strokes,
+//! and the SVG finds them as [`VectorLines::of`] does.
+//!
+//! [`VectorLines::of`] finds every line on the mesh itself, whatever the style's
 //! `lines.method`: silhouettes and open boundaries, convex and concave creases below the
 //! style's angles, and material boundaries (both faces seen, their materials differ), classified
 //! as [`crate::check::ground_truth`] classifies them. Each edge is sampled every half pixel on screen
@@ -15,15 +24,15 @@
 //! widths scaled to the frame's height and capped as the raster lines are), round caps and
 //! joins. A line takes its material's line style (`[materials."NAME"].lines`, the first seen
 //! face's material): a material whose style differs is a `<g>` of its own inside its type's,
-//! with a `class` naming the material. With `lines.taper` an open polyline is a filled outline instead, thinning linearly
-//! to nothing over the taper's length towards both its ends (工笔's 兰叶描; closed ones keep
-//! their width). Not yet: the taper in the raster lines.
+//! with a `class` naming the material. With `lines.taper` an open polyline found on the mesh
+//! is a filled outline instead, thinning linearly to nothing over the taper's length towards
+//! both its ends (closed ones keep their width); brush strokes take their profiles instead.
 //!
 //! The interior lines the style draws (SPEC §5, "Interior lines": `suggestive`, `ridge`,
-//! `valley` groups) are found as the renderer finds them, from the same curvature, at least as
-//! strong as their thresholds, in their material's style (`[materials."NAME"].lines.ridge`…),
-//! and drawn whole (the PNG fades a line in over 1.5 times its
-//! threshold). `lines.min_length` takes specks out as the PNG does: an interior polyline
+//! `valley` groups) are found by [`VectorLines::of`] as the renderer finds them, from the same
+//! curvature, at least as strong as their thresholds, in their material's style
+//! (`[materials."NAME"].lines.ridge`…), and drawn whole (the PNG fades a line in over 1.5 times
+//! its threshold). `lines.min_length` takes specks out as the PNG does: an interior polyline
 //! shorter than it, and outline polylines that, with the outline polylines they touch, are
 //! shorter together (a scan's silhouettes chain into short polylines that are still the
 //! outline).
@@ -150,7 +159,7 @@ fn drop_specks(groups: &mut Vec<(LineType, Vec<Polyline>)>, min_length: f64) {
     let cell = |p: [f32; 2]| ((p[0] / CELL).floor() as i32, (p[1] / CELL).floor() as i32);
     let mut grid: HashMap<(i32, i32), Vec<(usize, usize)>> = HashMap::new();
     for (k, &(g, i)) in outlines.iter().enumerate() {
-        let points = &groups[g].1[i].1;
+        let points = &groups[g].1[i].points;
         for (s, w) in points.windows(2).enumerate() {
             let (a, b) = (cell(w[0]), cell(w[1]));
             for x in a.0.min(b.0)..=a.0.max(b.0) {
@@ -170,7 +179,7 @@ fn drop_specks(groups: &mut Vec<(LineType, Vec<Polyline>)>, min_length: f64) {
         k
     }
     for (k, &(g, i)) in outlines.iter().enumerate() {
-        let points = &groups[g].1[i].1;
+        let points = &groups[g].1[i].points;
         for end in [points[0], points[points.len() - 1]] {
             let (cx, cy) = cell(end);
             let p = DVec2::new(end[0].into(), end[1].into());
@@ -181,7 +190,7 @@ fn drop_specks(groups: &mut Vec<(LineType, Vec<Polyline>)>, min_length: f64) {
                             continue;
                         }
                         let (og, oi) = outlines[other];
-                        let q = &groups[og].1[oi].1;
+                        let q = &groups[og].1[oi].points;
                         let a = DVec2::new(q[s][0].into(), q[s][1].into());
                         let b = DVec2::new(q[s + 1][0].into(), q[s + 1][1].into());
                         let t = ((p - a).dot(b - a) / (b - a).length_squared().max(1e-12))
@@ -198,7 +207,7 @@ fn drop_specks(groups: &mut Vec<(LineType, Vec<Polyline>)>, min_length: f64) {
     let mut component = vec![0.0; outlines.len()];
     for (k, &(g, i)) in outlines.iter().enumerate() {
         let r = root(&mut parent, k);
-        component[r] += length(&groups[g].1[i].1);
+        component[r] += length(&groups[g].1[i].points);
     }
     let mut keep: HashMap<(usize, usize), bool> = HashMap::new();
     for (k, &line) in outlines.iter().enumerate() {
@@ -208,9 +217,9 @@ fn drop_specks(groups: &mut Vec<(LineType, Vec<Polyline>)>, min_length: f64) {
     for (g, (kind, lines)) in groups.iter_mut().enumerate() {
         let kind = *kind;
         let mut i = 0;
-        lines.retain(|(_, points)| {
+        lines.retain(|line| {
             let kept = if interior(kind) {
-                length(points) >= min_length
+                length(&line.points) >= min_length
             } else {
                 keep.get(&(g, i)).copied().unwrap_or(true)
             };
@@ -221,9 +230,19 @@ fn drop_specks(groups: &mut Vec<(LineType, Vec<Polyline>)>, min_length: f64) {
     groups.retain(|(_, lines)| !lines.is_empty());
 }
 
-/// One polyline of the vector ink: its material (an index into [`VectorLines::materials`])
-/// and its points, in pixels.
-pub type Polyline = (usize, Vec<[f32; 2]>);
+/// One polyline of the vector ink.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Polyline {
+    /// Its material, an index into [`VectorLines::materials`].
+    pub material: usize,
+    /// Its points, in pixels.
+    pub points: Vec<[f32; 2]>,
+    /// A brush stroke's full width at each point, pixels (filled as an outline); empty: the
+    /// line type's width all along (stroked).
+    pub widths: Vec<f32>,
+    /// Its ink's opacity (a brush stroke's ink load; 1 for a line).
+    pub opacity: f32,
+}
 
 /// The visible lines of one frame, as polylines in pixels.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -249,9 +268,78 @@ impl VectorLines {
     pub fn of(
         scene: &Scene,
         camera: &Camera,
+        size: (u32, u32),
+        depth: &[f32],
+        style: &Style,
+    ) -> VectorLines {
+        let mut lines = VectorLines::found(scene, camera, size, depth, style, [true, true]);
+        drop_specks(&mut lines.groups, f64::from(style.lines.min_length_px(size.1)));
+        lines
+    }
+
+    /// The lines of the frame a renderer drew of `scene` from `camera` at `width` × `height`,
+    /// as it drew them: its brush strokes (`strokes`, [`crate::frame::renderer::Renderer::read_strokes`]),
+    /// each a filled outline of its widths along it in its profile, on its smoothed path, specks
+    /// dropped as the frame drops them; and, where the style finds its outlines in screen space
+    /// (pixels, not strokes), the outlines [`VectorLines::of`] finds against `depth`, stroked in
+    /// their types' widths. `lines.taper` tapers only those.
+    pub fn of_frame(
+        scene: &Scene,
+        camera: &Camera,
+        size: (u32, u32),
+        depth: &[f32],
+        style: &Style,
+        strokes: &crate::passes::strokes::FrameStrokes,
+    ) -> VectorLines {
+        let screen = style.lines.method == crate::style::LineMethod::Screen;
+        let mut lines = VectorLines::found(scene, camera, size, depth, style, [screen, false]);
+        drop_specks(&mut lines.groups, f64::from(style.lines.min_length_px(size.1)));
+        let outlines = [
+            LineType::Silhouette,
+            LineType::ConvexCrease,
+            LineType::ConcaveCrease,
+            LineType::Material,
+        ];
+        let interior = [LineType::Suggestive, LineType::Ridge, LineType::Valley];
+        let mut brushed: Vec<(LineType, Polyline)> = Vec::new();
+        for (types, list, interior) in
+            [(&outlines[..], &strokes.contours, false), (&interior[..], &strokes.interior, true)]
+        {
+            for stroke in list {
+                let Some(&kind) = types.get(stroke.kind() as usize) else { continue };
+                let opacity = if interior { (4.0 * stroke.load).min(1.0) } else { 1.0 };
+                brushed.push((
+                    kind,
+                    Polyline {
+                        material: stroke.material(),
+                        points: stroke.points.clone(),
+                        widths: stroke.widths.clone(),
+                        opacity,
+                    },
+                ));
+            }
+        }
+        // In the groups' order, by material within a type as the found lines are.
+        brushed.sort_by_key(|(kind, line)| (*kind, line.material));
+        for (kind, line) in brushed {
+            match lines.groups.iter_mut().find(|(k, _)| *k == kind) {
+                Some((_, group)) => group.push(line),
+                None => lines.groups.push((kind, vec![line])),
+            }
+        }
+        lines.groups.sort_by_key(|(kind, _)| *kind);
+        lines
+    }
+
+    /// The lines `of` finds: the outlines (mesh edges) with `types[0]`, the interior lines with
+    /// `types[1]`; no speck dropped.
+    fn found(
+        scene: &Scene,
+        camera: &Camera,
         (width, height): (u32, u32),
         depth: &[f32],
         style: &Style,
+        types: [bool; 2],
     ) -> VectorLines {
         let thresholds = EdgeThresholds::from(&style.lines);
         let view = camera.view().as_dmat4();
@@ -262,47 +350,60 @@ impl VectorLines {
         let materials: Vec<String> = scene.materials.iter().map(|m| m.name.clone()).collect();
         let name = |m: usize| materials.get(m).map_or("", String::as_str);
         if depth.len() == width as usize * height as usize && !depth.is_empty() {
-            each_line(scene, Viewer::of(camera), &thresholds, |a, b, faces, line, seen| {
-                let material = seen[0];
-                let Some(kind) = LineType::of(line) else { return };
-                if !kind.style_of(style, name(material)).enabled {
-                    return;
-                }
-                let [a, b] = [a, b].map(|p| view.transform_point3(p.as_dvec3()));
-                let faces = faces.map(|c| [a, b, view.transform_point3(c.as_dvec3())]);
-                let out = segments.entry((kind, material)).or_default();
-                let before = out.len();
-                visible_runs(&raster, proj * a.extend(1.0), proj * b.extend(1.0), &faces, out);
-                visible_edges += usize::from(out.len() > before);
-            });
-            interior_segments(scene, camera, style, |kind, material, a, b, triangle| {
-                let [a, b] = [a, b].map(|p| view.transform_point3(p.as_dvec3()));
-                let triangle = triangle.map(|c| view.transform_point3(c.as_dvec3()));
-                let out = segments.entry((kind, material)).or_default();
-                visible_runs(
-                    &raster,
-                    proj * a.extend(1.0),
-                    proj * b.extend(1.0),
-                    &[triangle; 2],
-                    out,
-                );
-            });
+            let viewer = Viewer::of(camera);
+            let mut outline =
+                |a: glam::Vec3, b: glam::Vec3, faces: [glam::Vec3; 2], line, seen: [usize; 2]| {
+                    let material = seen[0];
+                    let Some(kind) = LineType::of(line) else { return };
+                    if !kind.style_of(style, name(material)).enabled {
+                        return;
+                    }
+                    let [a, b] = [a, b].map(|p| view.transform_point3(p.as_dvec3()));
+                    let faces = faces.map(|c| [a, b, view.transform_point3(c.as_dvec3())]);
+                    let out = segments.entry((kind, material)).or_default();
+                    let before = out.len();
+                    visible_runs(&raster, proj * a.extend(1.0), proj * b.extend(1.0), &faces, out);
+                    visible_edges += usize::from(out.len() > before);
+                };
+            if types[0] {
+                each_line(scene, viewer, &thresholds, &mut outline);
+            }
+            let mut interior =
+                |kind, material, a: glam::Vec3, b: glam::Vec3, triangle: [glam::Vec3; 3]| {
+                    let [a, b] = [a, b].map(|p| view.transform_point3(p.as_dvec3()));
+                    let triangle = triangle.map(|c| view.transform_point3(c.as_dvec3()));
+                    let out = segments.entry((kind, material)).or_default();
+                    visible_runs(
+                        &raster,
+                        proj * a.extend(1.0),
+                        proj * b.extend(1.0),
+                        &[triangle; 2],
+                        out,
+                    );
+                };
+            if types[1] {
+                interior_segments(scene, camera, style, &mut interior);
+            }
         }
         let mut keys: Vec<(LineType, usize)> = segments.keys().copied().collect();
         keys.sort();
         let mut groups: Vec<(LineType, Vec<Polyline>)> = Vec::new();
         for key in keys {
             let Some(found) = segments.remove(&key) else { continue };
-            let polylines = chain(found)
-                .into_iter()
-                .map(|line| simplify(&line, SIMPLIFY_PX))
-                .map(|line| (key.1, line.iter().map(|p| [p.x as f32, p.y as f32]).collect()));
+            let polylines =
+                chain(found).into_iter().map(|line| simplify(&line, SIMPLIFY_PX)).map(|line| {
+                    Polyline {
+                        material: key.1,
+                        points: line.iter().map(|p| [p.x as f32, p.y as f32]).collect(),
+                        widths: Vec::new(),
+                        opacity: 1.0,
+                    }
+                });
             match groups.last_mut() {
                 Some((kind, lines)) if *kind == key.0 => lines.extend(polylines),
                 _ => groups.push((key.0, polylines.collect())),
             }
         }
-        drop_specks(&mut groups, f64::from(style.lines.min_length_px(height)));
         VectorLines { width, height, groups, materials, visible_edges }
     }
 
@@ -341,7 +442,8 @@ impl VectorLines {
             );
             // Lines of a material whose style differs from the type's: a group of their own.
             let mut open: Option<usize> = None;
-            for (material, points) in lines {
+            for polyline in lines {
+                let material = &polyline.material;
                 let name = self.materials.get(*material).map_or("", String::as_str);
                 let own = kind.style_of(style, name);
                 let differs = own != line;
@@ -364,21 +466,27 @@ impl VectorLines {
                 let line = if differs { own } else { line };
                 let width = f64::from(stroke(&line));
                 let points: Vec<DVec2> =
-                    points.iter().map(|&[x, y]| DVec2::new(x.into(), y.into())).collect();
-                let closed = points.len() > 2 && points.first() == points.last();
-                let (outline, attributes) = if taper > 0.0 && !closed {
-                    let fill = format!(" fill=\"{}\" stroke=\"none\"", hex(&line));
-                    (tapered_outline(&points, width, taper), fill)
+                    polyline.points.iter().map(|&[x, y]| DVec2::new(x.into(), y.into())).collect();
+                let closed =
+                    points.len() > 2 && points[0].distance(points[points.len() - 1]) <= 1e-3;
+                let mut attributes = String::new();
+                let d = if polyline.widths.len() == points.len() && points.len() >= 2 {
+                    // A brush stroke: its outline filled, in its ink's opacity.
+                    let _ = write!(attributes, " fill=\"{}\" stroke=\"none\"", hex(&line));
+                    if polyline.opacity < 1.0 {
+                        let _ = write!(attributes, " fill-opacity=\"{:.3}\"", polyline.opacity);
+                    }
+                    let widths: Vec<f64> = polyline.widths.iter().map(|&w| f64::from(w)).collect();
+                    if closed {
+                        attributes.push_str(" fill-rule=\"evenodd\"");
+                    }
+                    brush_outline(&points, &widths, closed)
+                } else if taper > 0.0 && !closed {
+                    let _ = write!(attributes, " fill=\"{}\" stroke=\"none\"", hex(&line));
+                    path_data(&tapered_outline(&points, width, taper), true)
                 } else {
-                    (points, String::new())
+                    path_data(&points, false)
                 };
-                let mut d = String::new();
-                for (i, p) in outline.iter().enumerate() {
-                    let _ = write!(d, "{}{:.2} {:.2}", if i == 0 { "M" } else { " L" }, p.x, p.y);
-                }
-                if !attributes.is_empty() {
-                    d.push_str(" Z");
-                }
                 let _ = writeln!(svg, "    <path d=\"{d}\"{attributes}/>");
             }
             if open.is_some() {
@@ -452,6 +560,81 @@ fn interior_segments(
             each(kind, mesh.material, s.a.into(), s.b.into(), [p0, p1, p2]);
         }
     }
+}
+
+/// SVG path data for `points`: `M x y L x y …`, closed with `Z` when `close`.
+fn path_data(points: &[DVec2], close: bool) -> String {
+    let mut d = String::new();
+    for (i, p) in points.iter().enumerate() {
+        let _ = write!(d, "{}{:.2} {:.2}", if i == 0 { "M" } else { " L" }, p.x, p.y);
+    }
+    if close && !d.is_empty() {
+        d.push_str(" Z");
+    }
+    d
+}
+
+/// SVG path data for the outline of a brush stroke along `points`, `widths[i]` wide at point
+/// `i`, as the raster frame draws it: each side offset by half the width along the joint's
+/// normal (mitred, at most 3 half-widths), and, for an open stroke, round ends (each segment
+/// of the raster stroke is a capsule). A closed stroke (its last point its first) is two
+/// rings, for the even-odd rule.
+fn brush_outline(points: &[DVec2], widths: &[f64], closed: bool) -> String {
+    let mut line: Vec<(DVec2, f64)> = Vec::with_capacity(points.len());
+    for (&p, &w) in points.iter().zip(widths) {
+        match line.last_mut() {
+            Some((q, v)) if q.distance(p) <= 1e-6 => *v = v.max(w),
+            _ => line.push((p, w)),
+        }
+    }
+    if closed && line.len() > 2 && line[0].0.distance(line[line.len() - 1].0) <= 1e-6 {
+        line.pop();
+    }
+    let n = line.len();
+    if n < 2 {
+        // A dot.
+        let Some(&(p, w)) = line.first() else { return String::new() };
+        let r = 0.5 * w;
+        return format!(
+            "M{:.2} {:.2} A{r:.2} {r:.2} 0 1 0 {:.2} {:.2} A{r:.2} {r:.2} 0 1 0 {:.2} {:.2} Z",
+            p.x - r,
+            p.y,
+            p.x + r,
+            p.y,
+            p.x - r,
+            p.y
+        );
+    }
+    let direction = |i: usize, j: usize| (line[j].0 - line[i].0).normalize_or_zero();
+    let (mut left, mut right) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for (i, &(point, width)) in line.iter().enumerate() {
+        let (before, after) = if closed {
+            (direction((i + n - 1) % n, i), direction(i, (i + 1) % n))
+        } else {
+            let before = if i > 0 { direction(i - 1, i) } else { direction(0, 1) };
+            (before, if i + 1 < n { direction(i, i + 1) } else { before })
+        };
+        let tangent = (before + after).normalize_or(after);
+        let miter = 1.0 / tangent.dot(after).max(1.0 / 3.0);
+        let normal = tangent.perp() * 0.5 * width * miter;
+        left.push(point + normal);
+        right.push(point - normal);
+    }
+    if closed {
+        right.reverse();
+        return format!("{} {}", path_data(&left, true), path_data(&right, true));
+    }
+    let arc = |d: &mut String, r: f64, to: DVec2| {
+        let _ = write!(d, " A{r:.2} {r:.2} 0 0 1 {:.2} {:.2}", to.x, to.y);
+    };
+    let mut d = path_data(&left, false);
+    arc(&mut d, 0.5 * line[n - 1].1, right[n - 1]);
+    for p in right.iter().rev().skip(1) {
+        let _ = write!(d, " L{:.2} {:.2}", p.x, p.y);
+    }
+    arc(&mut d, 0.5 * line[0].1, left[0]);
+    d.push_str(" Z");
+    d
 }
 
 /// `text` with XML's five special characters escaped.

@@ -395,7 +395,7 @@ fn the_svg_draws_the_png_s_interior_lines() {
         .groups
         .iter()
         .filter(|(kind, _)| *kind == gongbi::vector::LineType::Suggestive)
-        .flat_map(|(_, polylines)| polylines.iter().flat_map(|(_, points)| points.clone()))
+        .flat_map(|(_, polylines)| polylines.iter().flat_map(|l| l.points.clone()))
         .collect();
     assert!(lines.groups.iter().all(|(kind, _)| *kind == gongbi::vector::LineType::Suggestive));
     assert!(suggestive.len() >= 10, "{} points", suggestive.len());

@@ -141,14 +141,14 @@ fn a_cube_gives_its_visible_edges_as_a_few_polylines_and_no_hidden_one() {
     };
     let hidden = screen(Vec3::splat(-0.5));
     let near = screen(Vec3::splat(0.5));
-    for (_, points) in silhouette.iter().chain(creases) {
-        for &[x, y] in points {
+    for line in silhouette.iter().chain(creases) {
+        for &[x, y] in &line.points {
             let p = glam::Vec2::new(x, y);
             assert!(p.distance(hidden) > 8.0, "a line through the hidden corner at {p}");
         }
     }
     // The three creases meet at the near corner.
-    let ends = creases.iter().flat_map(|(_, l)| [l[0], l[l.len() - 1]]);
+    let ends = creases.iter().map(|l| &l.points).flat_map(|l| [l[0], l[l.len() - 1]]);
     let at_near = ends.filter(|&[x, y]| glam::Vec2::new(x, y).distance(near) < 1.0).count();
     assert_eq!(at_near, 3, "{creases:?}");
     // The SVG parses, with a group named for each type drawn.
@@ -239,15 +239,17 @@ fn strokes_under_the_minimum_length_are_not_in_the_svg_and_an_outline_in_pieces_
         let mut style = Style::gongbi();
         style.lines.min_length = min_length;
         let (lines, _) = lines_of(&scene, &camera, (w, h), &style);
-        let points = || lines.groups.iter().flat_map(|(_, l)| l.iter()).flat_map(|(_, p)| p.iter());
+        let points =
+            || lines.groups.iter().flat_map(|(_, l)| l.iter()).flat_map(|l| l.points.iter());
         let speck = points().filter(|p| near_speck(p)).count();
         let length: f64 = lines
             .groups
             .iter()
             .flat_map(|(_, l)| l.iter())
-            .filter(|(_, p)| !p.iter().any(near_speck))
-            .map(|(_, p)| {
-                p.windows(2)
+            .filter(|l| !l.points.iter().any(near_speck))
+            .map(|l| {
+                l.points
+                    .windows(2)
                     .map(|w| f64::from((w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])))
                     .sum::<f64>()
             })
@@ -260,4 +262,180 @@ fn strokes_under_the_minimum_length_are_not_in_the_svg_and_an_outline_in_pieces_
     assert!(speck_kept > 0, "the speck is in the SVG without the filter");
     assert_eq!(speck_cut, 0, "the speck stays in the SVG");
     assert!(length_cut >= 0.98 * length_kept, "{length_cut:.0} of {length_kept:.0} px kept");
+}
+
+/// Bilinear sample of `image` (`w` wide, row-major) at `p`, 0 outside.
+fn sample(image: &[f32], (w, h): (u32, u32), p: glam::Vec2) -> f32 {
+    let (x, y) = (p.x - 0.5, p.y - 0.5);
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let at = |i: f32, j: f32| {
+        if i < 0.0 || j < 0.0 || i >= w as f32 || j >= h as f32 {
+            0.0
+        } else {
+            image[j as usize * w as usize + i as usize]
+        }
+    };
+    let top = at(x0, y0) * (1.0 - fx) + at(x0 + 1.0, y0) * fx;
+    let bottom = at(x0, y0 + 1.0) * (1.0 - fx) + at(x0 + 1.0, y0 + 1.0) * fx;
+    top * (1.0 - fy) + bottom * fy
+}
+
+#[test]
+fn the_svg_draws_the_frames_own_strokes() {
+    // SPEC §5, "Brush strokes": the SVG writes the strokes the PNG draws (the same chains,
+    // breaks, profiles and smoothing). On the built-in scene with object-space lines (every
+    // line a stroke), each stroke is cut across every 2 px along it, away from its ends and
+    // from other strokes, in the frame's own line coverage and in the SVG rasterised by resvg:
+    // the ink's centre across the stroke (its centroid) and its width (its integral) agree
+    // within 1 px and within 25 %.
+    let (w, h) = (1920, 1080);
+    let style = Style::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/styles/object-lines.toml"
+    )))
+    .expect("the shipped style reads");
+    let (scene, _) = gongbi::default_scene::load().expect("the built-in scene");
+    let camera = Camera::framing_scene(&scene, w as f32 / h as f32).expect("a camera");
+    let ctx = common::context();
+    let mut renderer = common::renderer(&ctx, &scene, w, h, style.clone());
+    renderer.render(&camera).unwrap();
+    let strokes = renderer.read_strokes().unwrap();
+    let g = renderer.read_gbuffer().unwrap();
+    let depth: Vec<f32> = g.surface.iter().map(|s| s[0]).collect();
+    let coverage = |texels: Vec<[u8; 4]>| -> Vec<f32> {
+        texels.iter().map(|t| f32::from(t[0].max(t[1]).max(t[2])) / 255.0).collect()
+    };
+    let (contours, interior) =
+        (coverage(renderer.read_contours().unwrap()), coverage(renderer.read_interior().unwrap()));
+    common::assert_silent(&ctx.validation());
+    let png: Vec<f32> = contours.iter().zip(&interior).map(|(a, b)| a.max(*b)).collect();
+    assert!(!strokes.contours.is_empty() && !strokes.interior.is_empty(), "{strokes:?}");
+
+    let lines = VectorLines::of_frame(&scene, &camera, (w, h), &depth, &style, &strokes);
+    let svg = lines.to_svg(&style);
+    let tree =
+        resvg::usvg::Tree::from_str(&svg, &resvg::usvg::Options::default(), &Default::default())
+            .unwrap_or_else(|e| panic!("the SVG does not parse: {e}"));
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(w, h).unwrap();
+    resvg::render(&tree, resvg::tiny_skia::Transform::identity(), &mut pixmap.as_mut());
+    if let Ok(dir) = std::env::var("GONGBI_SVG_OUT") {
+        pixmap.save_png(format!("{dir}/strokes-svg.png")).unwrap();
+        std::fs::write(format!("{dir}/strokes.svg"), &svg).unwrap();
+    }
+    let drawn: Vec<f32> = pixmap.pixels().iter().map(|p| f32::from(p.alpha()) / 255.0).collect();
+
+    // Which stroke's centre line crosses each pixel (u32::MAX: more than one).
+    let all: Vec<&gongbi::passes::strokes::Stroke> =
+        strokes.contours.iter().chain(&strokes.interior).collect();
+    let mut owner = vec![u32::MAX - 1; (w * h) as usize];
+    for (k, stroke) in all.iter().enumerate() {
+        for pair in stroke.points.windows(2) {
+            let (a, b) = (glam::Vec2::from(pair[0]), glam::Vec2::from(pair[1]));
+            let steps = (a.distance(b) * 2.0).ceil().max(1.0) as usize;
+            for i in 0..=steps {
+                let p = a.lerp(b, i as f32 / steps as f32);
+                let (x, y) = (p.x.floor() as i64, p.y.floor() as i64);
+                if x < 0 || y < 0 || x >= i64::from(w) || y >= i64::from(h) {
+                    continue;
+                }
+                let cell = &mut owner[(y * i64::from(w) + x) as usize];
+                *cell = match *cell {
+                    c if c == u32::MAX - 1 || c == k as u32 => k as u32,
+                    _ => u32::MAX,
+                };
+            }
+        }
+    }
+    let (mut samples, mut centred, mut wide, mut both) = (0usize, 0usize, 0usize, 0usize);
+    // The cuts where the profile thins the stroke (below 0.8 of its widest), and of them those
+    // that agree: an SVG of one width all along would fail these.
+    let (mut thinned, mut thinned_agree) = (0usize, 0usize);
+    let mut worst = Vec::new();
+    for (k, stroke) in all.iter().enumerate() {
+        let points: Vec<glam::Vec2> = stroke.points.iter().map(|&p| p.into()).collect();
+        let widest = stroke.widths.iter().copied().fold(0.0, f32::max);
+        let length: f32 = points.windows(2).map(|p| p[0].distance(p[1])).sum();
+        let mut along = 0.0;
+        for (i, pair) in points.windows(2).enumerate() {
+            let (a, b) = (pair[0], pair[1]);
+            let d = a.distance(b);
+            let mut u = (2.0 - along % 2.0) % 2.0;
+            while u < d {
+                let s = along + u;
+                let t = u / d;
+                let width = stroke.widths[i] * (1.0 - t) + stroke.widths[i + 1] * t;
+                let reach = 0.5 * width + 2.5;
+                u += 2.0;
+                // Away from the stroke's ends (its caps) and from other strokes.
+                if s < reach + 2.0 || length - s < reach + 2.0 {
+                    continue;
+                }
+                let centre = a.lerp(b, t);
+                let normal = (b - a).normalize().perp();
+                let crowded = (-((reach + 2.0) * 2.0) as i32..=((reach + 2.0) * 2.0) as i32)
+                    .map(|j| centre + normal * (j as f32 * 0.5))
+                    .chain((-6..=6).map(|j| centre + (b - a).normalize() * (j as f32)))
+                    .any(|p| {
+                        let (x, y) = (p.x.floor() as i64, p.y.floor() as i64);
+                        x >= 0
+                            && y >= 0
+                            && x < i64::from(w)
+                            && y < i64::from(h)
+                            && !matches!(owner[(y * i64::from(w) + x) as usize], o if o == k as u32 || o == u32::MAX - 1)
+                    });
+                if crowded {
+                    continue;
+                }
+                // The ink across the stroke, in 0.25 px steps.
+                let profile = |image: &[f32]| {
+                    let (mut mass, mut moment) = (0.0, 0.0);
+                    let n = (reach * 4.0) as i32;
+                    for j in -n..=n {
+                        let off = j as f32 * 0.25;
+                        let c = sample(image, (w, h), centre + normal * off);
+                        mass += c * 0.25;
+                        moment += c * off * 0.25;
+                    }
+                    (mass, if mass > 0.0 { moment / mass } else { f32::NAN })
+                };
+                let (png_mass, png_at) = profile(&png);
+                let (svg_mass, svg_at) = profile(&drawn);
+                if svg_mass < 0.2 {
+                    // A pale stroke (an interior line fading in): nothing to measure.
+                    continue;
+                }
+                samples += 1;
+                let near = (png_at - svg_at).abs() <= 1.0;
+                let like = (png_mass - svg_mass).abs() <= 0.25 * svg_mass;
+                centred += usize::from(near);
+                wide += usize::from(like);
+                both += usize::from(near && like);
+                if width < 0.8 * widest {
+                    thinned += 1;
+                    thinned_agree += usize::from(near && like);
+                }
+                if !(near && like) && worst.len() < 12 {
+                    worst.push((centre, png_mass, svg_mass, png_at - svg_at));
+                }
+            }
+            along += d;
+        }
+    }
+    let share = |n: usize| n as f64 / samples.max(1) as f64;
+    eprintln!(
+        "{samples} cuts across {} strokes: centre within 1 px {:.3}, width within 25 % {:.3}, both {:.3}",
+        all.len(),
+        share(centred),
+        share(wide),
+        share(both)
+    );
+    eprintln!("disagreeing (centre, PNG width, SVG width, centre offset): {worst:?}");
+    eprintln!("{thinned_agree} of the {thinned} cuts where the profile thins the stroke agree");
+    assert!(samples >= 500, "{samples} cuts");
+    assert!(share(both) >= 0.98, "only {:.3} of the cuts agree", share(both));
+    assert!(
+        thinned >= 20 && thinned_agree as f64 >= 0.9 * thinned as f64,
+        "{thinned_agree} of {thinned} thinned cuts agree"
+    );
 }

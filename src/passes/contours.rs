@@ -350,6 +350,11 @@ impl EdgeRecords {
         Ok(Some(EdgeRecords { buffers, strokes, count }))
     }
 
+    /// The frame's strokes (read back for the vector ink).
+    pub fn strokes(&self) -> &StrokeBuffers {
+        &self.strokes
+    }
+
     /// The indirect draw the cull stage counts into.
     fn draw(&self) -> vk::Buffer {
         self.buffers.buffers[DRAW].raw

@@ -168,6 +168,11 @@ impl InteriorRecords {
         Ok(Some(InteriorRecords { buffers, strokes, vertices, triangles, crests, smoothing }))
     }
 
+    /// The frame's strokes (read back for the vector ink).
+    pub fn strokes(&self) -> &StrokeBuffers {
+        &self.strokes
+    }
+
     /// The indirect draw.
     fn draw(&self) -> vk::Buffer {
         self.buffers.buffers[DRAW].raw

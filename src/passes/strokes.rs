@@ -39,8 +39,10 @@ use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::Buffer;
 use crate::vk::pipeline;
 use crate::vk::shaders::shared::{
-    STROKES_ARGS, STROKES_INIT, STROKES_INSERT, STROKES_JUMP, STROKES_LINK, STROKES_PARAMS,
-    STROKES_SMOOTH, STROKE_CAPACITY, STROKE_ROUNDS, STROKE_SMOOTH_ROUNDS, STROKE_UNCHAINED,
+    MAX_INK_RADIUS, PROFILE_EVEN, PROFILE_IRON, STROKES_ARGS, STROKES_INIT, STROKES_INSERT,
+    STROKES_JUMP, STROKES_LINK, STROKES_PARAMS, STROKES_SMOOTH, STROKE_CAPACITY, STROKE_DROPPED,
+    STROKE_END_BREAK, STROKE_MATERIAL_SHIFT, STROKE_ROUNDS, STROKE_SMOOTH_ROUNDS,
+    STROKE_START_BREAK, STROKE_UNCHAINED, STROKE_VISIBLE,
 };
 use crate::vk::shaders::spirv;
 use crate::vk::sync::{self, Access};
@@ -167,15 +169,17 @@ impl StrokeBuffers {
         };
         let made = BufferSet::new(ctx, &BINDINGS, |buffers| {
             let table_usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
-            let args_usage = storage | vk::BufferUsageFlags::INDIRECT_BUFFER;
+            // The inputs, the params and the count are read back for the vector ink.
+            let read = vk::BufferUsageFlags::TRANSFER_SRC;
+            let args_usage = storage | vk::BufferUsageFlags::INDIRECT_BUFFER | read;
             let capacity = u64::from(capacity);
-            buffers.push(located("stroke inputs", capacity * INPUT_BYTES, storage)?);
+            buffers.push(located("stroke inputs", capacity * INPUT_BYTES, storage | read)?);
             buffers.push(located("stroke table", slots * SLOT_BYTES, table_usage)?);
             buffers.push(located("stroke ranks", nodes * NODE_BYTES, storage)?);
             buffers.push(located("stroke ranks (swap)", nodes * NODE_BYTES, storage)?);
             buffers.push(located("stroke links", nodes * 8, storage)?);
             buffers.push(located("stroke slots", nodes * 4, storage)?);
-            let params_usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
+            let params_usage = storage | vk::BufferUsageFlags::TRANSFER_DST | read;
             buffers.push(located("stroke params", capacity * 32, params_usage)?);
             buffers.push(located("stroke arguments", 32, args_usage)?);
             // The smoothed path: two halves of a position per node.
@@ -242,10 +246,178 @@ impl StrokeBuffers {
         &self.buffers.buffers[PARAMS]
     }
 
+    /// The last frame's segments as its stroke stage left them (the frames before must be
+    /// done: read after the frame's fence, as every readback is).
+    pub fn read(&self, ctx: &Context) -> Result<Vec<PlacedSegment>> {
+        let any = Access::ANY;
+        let args = ctx.read_buffer(&self.buffers.buffers[ARGS], 24, 4, any)?;
+        let count = u32::from_le_bytes([args[0], args[1], args[2], args[3]]).min(self.capacity);
+        let bytes = u64::from(count) * INPUT_BYTES;
+        let inputs = ctx.read_buffer(self.inputs(), 0, bytes, any)?;
+        let params = ctx.read_buffer(self.params(), 0, u64::from(count) * 32, any)?;
+        let word = |b: &[u8], i: usize| {
+            u32::from_le_bytes([b[4 * i], b[4 * i + 1], b[4 * i + 2], b[4 * i + 3]])
+        };
+        let half = |h: u32| -> [f32; 2] {
+            [crate::color::f16_to_f32(h as u16), crate::color::f16_to_f32((h >> 16) as u16)]
+        };
+        Ok(inputs
+            .chunks_exact(32)
+            .zip(params.chunks_exact(32))
+            .map(|(input, param)| {
+                let f = |b: &[u8], i: usize| f32::from_bits(word(b, i));
+                let (o0, o1) = (half(word(param, 5)), half(word(param, 6)));
+                PlacedSegment {
+                    ends: [
+                        [f(input, 0) + o0[0], f(input, 1) + o0[1]],
+                        [f(input, 2) + o1[0], f(input, 3) + o1[1]],
+                    ],
+                    like: word(input, 6),
+                    place: [f(param, 0), f(param, 1), f(param, 2), f(param, 3)],
+                    flags: word(param, 4),
+                    name: word(param, 7),
+                }
+            })
+            .collect())
+    }
+
     /// Destroys the buffers and the set. The GPU must be done with them.
     pub fn destroy(self, ctx: &Context) {
         self.buffers.destroy(ctx);
     }
+}
+
+/// One segment of a frame's strokes as the stroke stage left it, read back
+/// ([`StrokeBuffers::read`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlacedSegment {
+    /// Its ends in pixels, where the stroke's smoothed path has them.
+    pub ends: [[f32; 2]; 2],
+    /// The cull stage's `StrokeInput.info.z`: the line type in the low byte, `STROKE_VISIBLE`,
+    /// `STROKE_OUTER`, the material `<< STROKE_MATERIAL_SHIFT`.
+    pub like: u32,
+    /// The arc length from the stroke's start to ends 0 and 1, the stroke's length (px), and
+    /// its ink load.
+    pub place: [f32; 4],
+    /// `STROKE_*` flags.
+    pub flags: u32,
+    /// The stroke's name, the same on all its segments (0: none).
+    pub name: u32,
+}
+
+/// A brush stroke of a frame, as the raster frame draws it: the segments the stroke stage
+/// chained, in order along it ([`strokes_of`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stroke {
+    /// The segments' `like` (type, `STROKE_OUTER`, material; without `STROKE_VISIBLE`).
+    pub like: u32,
+    /// The joints along the stroke from its start, pixels (on the smoothed path).
+    pub points: Vec<[f32; 2]>,
+    /// The stroke's full width at each joint, pixels, as the draw stage widens it.
+    pub widths: Vec<f32>,
+    /// Its ink load (the mean inked share of its length).
+    pub load: f32,
+}
+
+impl Stroke {
+    /// The stroke's line type, as its producer numbers them.
+    pub fn kind(&self) -> u32 {
+        self.like & 0xFF
+    }
+
+    /// The stroke's material.
+    pub fn material(&self) -> usize {
+        (self.like >> STROKE_MATERIAL_SHIFT) as usize
+    }
+}
+
+/// A frame's brush strokes, read back ([`crate::frame::renderer::Renderer::read_strokes`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameStrokes {
+    /// The outlines' (with `lines.method = "object"`; none with the screen-space method, whose
+    /// outlines are pixels, not strokes). [`Stroke::kind`]: 0 silhouette, 1 convex crease,
+    /// 2 concave crease, 3 material boundary.
+    pub contours: Vec<Stroke>,
+    /// The interior lines'. [`Stroke::kind`]: `INTERIOR_SUGGESTIVE`, `INTERIOR_RIDGE`,
+    /// `INTERIOR_VALLEY`.
+    pub interior: Vec<Stroke>,
+}
+
+/// The width profile `glsl/strokes.glsl`'s `stroke_width` gives: the share of a line's width at
+/// arc length `u` px along a stroke of `length` px with `flags` (`STROKE_*`), in profile
+/// `profile` (`PROFILE_*`) with a taper of `taper` px. The same formula, so that the vector ink
+/// draws the raster frame's strokes.
+pub fn stroke_width(u: f32, length: f32, flags: u32, profile: u32, taper: f32) -> f32 {
+    let taper = taper.min(0.4 * length);
+    // (A NaN taper draws even, as the shader's `!(taper > 0.0)`.)
+    if profile == PROFILE_EVEN || taper.is_nan() || taper <= 0.0 {
+        return 1.0;
+    }
+    let smoothstep = |x: f32| {
+        let t = (x / taper).clamp(0.0, 1.0);
+        t * t * (3.0 - 2.0 * t)
+    };
+    let mix = |a: f32, b: f32, t: f32| a + (b - a) * t;
+    let from_start = u.clamp(0.0, length);
+    let to_end = (length - u).clamp(0.0, length);
+    let start_break = flags & STROKE_START_BREAK != 0;
+    let end_break = flags & STROKE_END_BREAK != 0;
+    if profile == PROFILE_IRON {
+        let lift = if end_break { 0.7 } else { 0.3 };
+        return mix(lift, 1.0, smoothstep(to_end));
+    }
+    let a = if start_break { 0.6 } else { 0.15 };
+    let b = if end_break { 0.6 } else { 0.15 };
+    let ends = mix(a, 1.0, smoothstep(from_start)).min(mix(b, 1.0, smoothstep(to_end)));
+    let s = if length > 0.0 { from_start / length } else { 0.5 };
+    ends * (1.0 + 0.25 * (std::f32::consts::PI * s).sin())
+}
+
+/// The strokes `segments` make: the seen segments of each named stroke in order along it,
+/// dropped strokes (specks) left out; `style_of(like)` is a segment's line width (px) and
+/// profile (`PROFILE_*`), `taper` the style's taper in px. A stroke's joints widen as the draw
+/// stage widens them: the profile, but no thinner than 1.25 px where the line is wider, and
+/// no wider than the ink window. Segments beyond the stage's capacity are not in a stroke,
+/// and not here.
+pub fn strokes_of(
+    segments: &[PlacedSegment],
+    style_of: impl Fn(u32) -> (f32, u32),
+    taper: f32,
+) -> Vec<Stroke> {
+    let chained = |s: &&PlacedSegment| {
+        s.name != 0
+            && s.flags & (STROKE_UNCHAINED | STROKE_DROPPED) == 0
+            && s.like & STROKE_VISIBLE != 0
+    };
+    let mut named: Vec<&PlacedSegment> = segments.iter().filter(chained).collect();
+    let at = |s: &PlacedSegment| s.place[0].min(s.place[1]);
+    named.sort_by(|a, b| a.name.cmp(&b.name).then(at(a).total_cmp(&at(b))));
+    let widest = (MAX_INK_RADIUS * 2 + 1) as f32;
+    let mut strokes: Vec<Stroke> = Vec::new();
+    for run in named.chunk_by(|a, b| a.name == b.name) {
+        let first = run[0];
+        let like = first.like & !STROKE_VISIBLE;
+        let (width, profile) = style_of(like);
+        let [_, _, length, load] = first.place;
+        let widen = |u: f32| {
+            (width * stroke_width(u, length, first.flags, profile, taper))
+                .clamp(width.min(1.25), widest)
+        };
+        let mut points: Vec<[f32; 2]> = Vec::with_capacity(run.len() + 1);
+        let mut widths = Vec::with_capacity(run.len() + 1);
+        for s in run {
+            // From its end nearer the stroke's start.
+            let (near, far) = if s.place[0] <= s.place[1] { (0, 1) } else { (1, 0) };
+            if points.is_empty() {
+                points.push(s.ends[near]);
+                widths.push(widen(s.place[near]));
+            }
+            points.push(s.ends[far]);
+            widths.push(widen(s.place[far]));
+        }
+        strokes.push(Stroke { like, points, widths, load });
+    }
+    strokes
 }
 
 /// The stage's accesses: compute reads and writes of storage buffers.

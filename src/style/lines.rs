@@ -151,11 +151,12 @@ pub struct Lines {
     /// τ_z: neighbours whose linear depths differ by more than τ_z times the nearer one are a
     /// silhouette (scaled up at grazing angles). Range (0, 1], default 0.02.
     pub depth_threshold: f32,
-    /// Tapered strokes in the vector ink ([`crate::vector`], 工笔's 兰叶描, the way a brush
-    /// lifts): over this length, in pixels at a 1080-pixel-high output, every open line thins
-    /// to nothing towards its ends. Range [0, 200], default 0 (off). (The raster strokes thin
-    /// as their line type's `profile` says, over `stroke_taper`; the SVG does not take the
-    /// profiles yet.)
+    /// Tapered lines in the vector ink ([`crate::vector`], 工笔's 兰叶描, the way a brush
+    /// lifts): over this length, in pixels at a 1080-pixel-high output, every open line the SVG
+    /// finds on the mesh (the outlines with the screen-space method, which are pixels in the
+    /// PNG, not strokes) thins to nothing towards its ends. Range [0, 200], default 0 (off).
+    /// The brush strokes, in the PNG and the SVG alike, thin as their line type's `profile`
+    /// says, over `stroke_taper`.
     #[serde(default)]
     pub taper: f32,
     /// How far from a stroke's end its profile thins it, in pixels at a 1080-pixel-high output

@@ -455,6 +455,49 @@ impl Context {
         self.destroy_buffer(buffer);
         bytes
     }
+
+    /// Copies `size` bytes of `source` from `offset` into host memory. `access` says how the
+    /// buffer was last used (its writes are made visible to the copy); the buffer needs
+    /// `TRANSFER_SRC` usage.
+    pub fn read_buffer(
+        &self,
+        source: &Buffer,
+        offset: u64,
+        size: u64,
+        access: sync::Access,
+    ) -> Result<Vec<u8>> {
+        if size == 0 {
+            return Ok(Vec::new());
+        }
+        let buffer = self.create_buffer(
+            "readback",
+            size,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+        )?;
+        let copied = self.submit_once(|cmd| {
+            let device = self.device();
+            sync::memory_barrier(device, cmd, access, sync::Access::TRANSFER_READ);
+            let region = vk::BufferCopy { src_offset: offset, dst_offset: 0, size };
+            // SAFETY: both buffers are ours and hold the region; the source's writes are
+            // barriered before the copy.
+            unsafe { device.cmd_copy_buffer(cmd, source.raw, buffer.raw, &[region]) };
+            sync::memory_barrier(
+                device,
+                cmd,
+                sync::Access::TRANSFER_WRITE,
+                sync::Access::HOST_READ,
+            );
+        });
+        let bytes = copied.and_then(|()| {
+            buffer
+                .mapped()
+                .map(|m| m.to_vec())
+                .ok_or_else(|| Error::unsupported("host-visible readback memory"))
+        });
+        self.destroy_buffer(buffer);
+        bytes
+    }
 }
 
 fn copy_into(buffer: &mut Buffer, data: &[u8], name: &str) -> Result<()> {

@@ -88,8 +88,10 @@ pub fn run(args: &GalleryArgs) -> Result<(), String> {
             ..Style::gongbi()
         };
         let g = renderer.read_gbuffer().map_err(|e| e.to_string())?;
+        let strokes = renderer.read_strokes().map_err(|e| e.to_string())?;
         let depth: Vec<f32> = g.surface.iter().map(|s| s[0]).collect();
-        let lines = gongbi::vector::VectorLines::of(&scene, &camera, (w, h), &depth, &ink);
+        let lines =
+            gongbi::vector::VectorLines::of_frame(&scene, &camera, (w, h), &depth, &ink, &strokes);
         crate::output::write_text(&args.dir.join("default-ink.svg"), &lines.to_svg(&ink), "SVG")?;
 
         renderer.set_style(Style::gongbi()).map_err(|e| e.to_string())?;

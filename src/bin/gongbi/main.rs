@@ -588,8 +588,9 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// `--svg`: the visible lines of the frame `renderer` just rendered of `scene` from `camera`,
-/// against its own depth buffer.
+/// `--svg`: the lines of the frame `renderer` just rendered of `scene` from `camera`, as it
+/// drew them: its brush strokes, and its screen-space outlines found on the mesh against its
+/// own depth buffer.
 pub(crate) fn write_svg(
     renderer: &Renderer,
     scene: &Scene,
@@ -597,9 +598,11 @@ pub(crate) fn write_svg(
     path: &Path,
 ) -> Result<(), String> {
     let g = renderer.read_gbuffer().map_err(|e| e.to_string())?;
+    let strokes = renderer.read_strokes().map_err(|e| e.to_string())?;
     let depth: Vec<f32> = g.surface.iter().map(|s| s[0]).collect();
     let style = renderer.style();
-    let lines = gongbi::vector::VectorLines::of(scene, camera, (g.width, g.height), &depth, style);
+    let size = (g.width, g.height);
+    let lines = gongbi::vector::VectorLines::of_frame(scene, camera, size, &depth, style, &strokes);
     output::write_text(path, &lines.to_svg(style), "SVG")
 }
 

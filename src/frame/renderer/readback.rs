@@ -97,6 +97,54 @@ impl Renderer {
         }
     }
 
+    /// Reads back the brush strokes of the last completed frame, as its stroke stages chained
+    /// and its draw stages widened them (SPEC §5, "Brush strokes"): the outlines' with the
+    /// object-space method, the interior lines'. Each is in order along it, on its smoothed
+    /// path, its width at each joint the style's for its type and material in its profile, its
+    /// specks dropped. Read with the style the frame was drawn with. What the vector ink writes
+    /// ([`crate::vector::VectorLines::of_frame`]).
+    pub fn read_strokes(&self) -> Result<crate::passes::strokes::FrameStrokes> {
+        use crate::passes::strokes::{strokes_of, FrameStrokes};
+        let mut strokes = FrameStrokes::default();
+        let (Some(scene), Some(_)) = (&self.scene, &self.strokes) else {
+            return Ok(strokes);
+        };
+        let table = self.material_table();
+        let entry = |like: u32| table.get((like >> shared::STROKE_MATERIAL_SHIFT) as usize);
+        let taper = self.style.lines.stroke_taper * self.extent.height as f32 / 1080.0;
+        let widest = (shared::MAX_INK_RADIUS * 2 + 1) as f32;
+        if let (LineMethod::Object, Some(records)) = (self.style.lines.method, &scene.contours) {
+            let outer = self.style.lines.outer_weight;
+            // As glsl/contour.vert widens a line: its material's width for its type's ink,
+            // the outer contour's weight, in its profile.
+            let style_of = |like: u32| {
+                let kind = like & 0xFF;
+                let ink = match kind {
+                    0 => 0,
+                    3 => 2,
+                    _ => 1,
+                };
+                let Some(m) = entry(like) else { return (0.0, shared::PROFILE_EVEN) };
+                let weight = if like & shared::STROKE_OUTER != 0 { outer } else { 1.0 };
+                ((m.ink[ink][3] * weight).min(widest), m.factors[1 + ink] as u32)
+            };
+            strokes.contours = strokes_of(&records.strokes().read(&self.ctx)?, style_of, taper);
+        }
+        if let (true, Some(records)) = (self.style.lines.any_interior(), &scene.interior) {
+            // As glsl/interior.vert: its material's width and profile for its type.
+            let style_of = |like: u32| {
+                let kind = ((like & 0xFF) as usize).min(2);
+                match entry(like) {
+                    Some(m) => (m.interior_ink[kind][3], m.interior_profiles[kind] as u32),
+                    None => (0.0, shared::PROFILE_EVEN),
+                }
+            };
+            let read = records.strokes().read(&self.ctx)?;
+            strokes.interior = strokes_of(&read, style_of, taper);
+        }
+        Ok(strokes)
+    }
+
     /// Reads back the G-buffer of the last completed frame.
     pub fn read_gbuffer(&self) -> Result<GBufferReadback> {
         let Some(gbuffer) = &self.gbuffer else {
