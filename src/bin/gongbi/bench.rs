@@ -72,7 +72,8 @@ pub fn baseline(
     result.map(|()| stat(times))
 }
 
-/// Renders `frames` frames after a warm-up and collects their timestamps; with `host_depth`,
+/// Renders `frames` frames after a warm-up and collects their timestamps, then half as many
+/// with the strokes' own timestamps for their line alone; with `host_depth`,
 /// each frame in a host's frame with that depth buffer ([`Renderer::render_with_depth`]).
 pub fn run(
     renderer: &mut Renderer,
@@ -83,8 +84,19 @@ pub fn run(
     let frames = frames.max(1);
     let mut timings: Vec<PassTimings> = Vec::with_capacity(frames);
     let mut cpu = Vec::with_capacity(frames);
+    // The strokes' own line comes from frames of its own after the others, half as many: on a
+    // CPU driver a timestamp inside a pass waits for the work before it (1-2 ms a frame on the
+    // bunny), so the frames every other figure is taken from have none.
+    let stroke_frames = frames.div_ceil(2);
+    let mut strokes = Vec::with_capacity(stroke_frames);
+    let total = WARM_UP_FRAMES + frames + stroke_frames;
     let show_progress = std::io::IsTerminal::is_terminal(&std::io::stderr());
-    for i in 0..WARM_UP_FRAMES + frames {
+    renderer.set_stroke_timings(false);
+    for i in 0..total {
+        let timing_strokes = i >= WARM_UP_FRAMES + frames;
+        if i == WARM_UP_FRAMES + frames {
+            renderer.set_stroke_timings(true);
+        }
         let start = std::time::Instant::now();
         match host_depth {
             Some(depth) => renderer.render_with_depth(camera, None, depth).map(|_| ()),
@@ -94,14 +106,17 @@ pub fn run(
         let elapsed = start.elapsed().as_secs_f64() * 1e3;
         let timing = renderer.timings().map_err(|e| e.to_string())?;
         let timing = timing.ok_or("the device's queue has no timestamps")?;
-        if i >= WARM_UP_FRAMES {
+        if timing_strokes {
+            strokes.push(timing.strokes_ms);
+        } else if i >= WARM_UP_FRAMES {
             timings.push(timing);
             cpu.push(elapsed);
         }
         if show_progress {
-            eprint!("\rgongbi: bench frame {}/{}", i + 1, WARM_UP_FRAMES + frames);
+            eprint!("\rgongbi: bench frame {}/{total}", i + 1);
         }
     }
+    renderer.set_stroke_timings(false);
     if show_progress {
         eprintln!();
     }
@@ -113,8 +128,8 @@ pub fn run(
             ("edges", of(|t| t.edges_ms)),
             ("contours", of(|t| t.contours_ms)),
             ("interior", of(|t| t.interior_ms)),
-            // Within the contours' and the interior lines' times.
-            ("strokes", of(|t| t.strokes_ms)),
+            // Within the contours' and the interior lines' times, from frames of its own.
+            ("strokes", stat(strokes)),
             ("specks", of(|t| t.specks_ms)),
             ("distance", of(|t| t.distance_ms)),
             ("composite", of(|t| t.composite_ms)),

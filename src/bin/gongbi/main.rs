@@ -384,8 +384,6 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
         renderer.set_composite_classes(false).map_err(|e| e.to_string())?;
     }
     renderer.set_cull_hidden_backs(!args.no_culling);
-    // The strokes' own line (two timestamps more inside each line pass).
-    renderer.set_stroke_timings(true);
     let aspect = args.width as f32 / args.height as f32;
     let empty = vec![1.0f32; args.width as usize * args.height as usize];
     let host_depth = gongbi::HostDepthValues {
