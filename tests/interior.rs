@@ -566,3 +566,119 @@ fn material_ridge(
         ..Default::default()
     }
 }
+
+/// [`crest_ring`]'s surface sampled irregularly: each vertex moved along the surface (its angle
+/// by up to 0.25 of the spacing, its radius by up to 0.25 of the ring spacing, seeded), so that
+/// the ridge found on it crosses its triangles at zigzagging places, as a coarse model's crests
+/// do.
+fn irregular_crest_ring() -> Mesh {
+    let (rings, around) = (90u32, 240u32);
+    let mut seed = 0x2545_F491u32;
+    let mut jitter = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        seed as f32 / u32::MAX as f32 * 2.0 - 1.0
+    };
+    let height = |rho: f32| 0.25 * (-(rho - 1.0) * (rho - 1.0) / 0.09).exp();
+    let mut positions = vec![Vec3::new(0.0, height(0.0), 0.0)];
+    for i in 1..=rings {
+        for j in 0..around {
+            let rho = (2.0 * (i as f32 + 0.25 * jitter() * f32::from(i < rings)) / rings as f32)
+                .max(0.5 / rings as f32);
+            let a = (j as f32 + 0.25 * jitter()) / around as f32 * std::f32::consts::TAU;
+            positions.push(Vec3::new(rho * a.cos(), height(rho), -rho * a.sin()));
+        }
+    }
+    let at = |i: u32, j: u32| if i == 0 { 0 } else { 1 + (i - 1) * around + j % around };
+    let mut triangles = Vec::new();
+    for j in 0..around {
+        triangles.push([at(0, 0), at(1, j), at(1, j + 1)]);
+    }
+    for i in 1..rings {
+        for j in 0..around {
+            triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+            triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+        }
+    }
+    shapes::mesh("irregular crest ring", &IndexedMesh::from_triangles(positions, &triangles), 0)
+        .unwrap()
+}
+
+#[test]
+fn interior_strokes_are_smoothed_within_their_tolerance() {
+    // lines.interior_smoothing: the ridge of an irregularly sampled crest ring zigzags from
+    // triangle to triangle; its ink's centre across the ring, in 360 arcs of 3.6 px, bends from
+    // arc to arc by a quarter less with the gongbi preset's 2.5 px than unsmoothed (measured:
+    // 0.85 -> 0.55 px), and its mean radius stays where it was.
+    const SIZE: u32 = 720;
+    let mesh = irregular_crest_ring();
+    let camera = Camera {
+        eye: Vec3::new(0.0, 4.2, 0.4),
+        target: Vec3::new(0.0, 0.25, 0.0),
+        ..common::front_camera(4.0, 45.0)
+    };
+    let ring: Vec<(f32, f32)> = (0..720)
+        .map(|k| {
+            let a = k as f32 / 720.0 * std::f32::consts::TAU;
+            let p = project_at(&camera, Vec3::new(a.cos(), 0.25, -a.sin()), SIZE, SIZE).unwrap();
+            (p.0, p.1)
+        })
+        .collect();
+    let centre = project_at(&camera, Vec3::new(0.0, 0.25, 0.0), SIZE, SIZE).unwrap();
+    let course = |smoothing: f32| -> Vec<f64> {
+        let mut style = interior_only(&[1]);
+        style.lines.ridge.threshold = 6.0;
+        style.lines.ridge.width = 2.0;
+        style.lines.interior_smoothing = smoothing;
+        let (coverage, _) = render_at(&mesh, style, &camera, SIZE, SIZE);
+        const BINS: usize = 360;
+        let (mut ink, mut moment) = (vec![0.0f64; BINS], vec![0.0f64; BINS]);
+        for (i, c) in coverage.iter().enumerate() {
+            if c[1] == 0 {
+                continue;
+            }
+            let (x, y) = ((i as u32 % SIZE) as f32 + 0.5, (i as u32 / SIZE) as f32 + 0.5);
+            let (k, _) = ring
+                .iter()
+                .enumerate()
+                .map(|(k, &(rx, ry))| (k, (rx - x).hypot(ry - y)))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap();
+            // Its distance from the ring's centre on the frame, less the ring's there.
+            let (rx, ry) = ring[k];
+            let off = (x - centre.0).hypot(y - centre.1) - (rx - centre.0).hypot(ry - centre.1);
+            let w = f64::from(c[1]) / 255.0;
+            ink[k * BINS / ring.len()] += w;
+            moment[k * BINS / ring.len()] += w * f64::from(off);
+        }
+        let inked = ink.iter().filter(|&&w| w > 0.5).count();
+        assert!(inked >= BINS * 9 / 10, "the ridge is drawn in {inked} of {BINS} arcs: {ink:.1?}");
+        ink.iter().zip(&moment).map(|(&w, m)| if w > 0.5 { m / w } else { f64::NAN }).collect()
+    };
+    // How much the ink's course bends from arc to arc: the median of |c[k-1] - 2 c[k] + c[k+1]|
+    // over three inked arcs in a row (a median, so that where the ridge breaks into pieces
+    // side by side the step between them does not count).
+    let wander = |c: &[f64]| {
+        let n = c.len();
+        let mut bends: Vec<f64> = (0..n)
+            .map(|k| (c[(k + n - 1) % n], c[k], c[(k + 1) % n]))
+            .filter(|(a, b, d)| !(a.is_nan() || b.is_nan() || d.is_nan()))
+            .map(|(a, b, d)| (a - 2.0 * b + d).abs())
+            .collect();
+        bends.sort_by(f64::total_cmp);
+        bends[bends.len() / 2]
+    };
+    let mean = |c: &[f64]| {
+        let inked: Vec<f64> = c.iter().copied().filter(|v| !v.is_nan()).collect();
+        inked.iter().sum::<f64>() / inked.len() as f64
+    };
+    let raw = course(0.0);
+    let smooth = course(2.5);
+    let (w0, w1) = (wander(&raw), wander(&smooth));
+    let (m0, m1) = (mean(&raw), mean(&smooth));
+    eprintln!("the ridge wanders {w0:.3} px unsmoothed, {w1:.3} px smoothed; mean offset {m0:.3} -> {m1:.3} px");
+    assert!(w0 > 0.5, "the irregular ring's ridge should zigzag: {w0:.3} px");
+    assert!(w1 < 0.75 * w0, "smoothed {w1:.3} px against {w0:.3}");
+    assert!((m1 - m0).abs() < 0.3, "the ridge moved {:.3} px", m1 - m0);
+}

@@ -177,6 +177,12 @@ pub struct Lines {
     /// hidden); 0 is off. Default 0.5; the `paper` preset 0.
     #[serde(default = "Lines::default_stroke_smoothing")]
     pub stroke_smoothing: f32,
+    /// The same for the interior lines' strokes (suggestive contours, ridges, valleys), which
+    /// bound no region: a coarse mesh's crests zigzag from triangle to triangle by a few pixels,
+    /// and no silk can show beside them. Range [0, 4] (further, a joint moved off its surface
+    /// could be judged hidden); 0 is off. Default 0.5, as `stroke_smoothing`.
+    #[serde(default = "Lines::default_stroke_smoothing")]
+    pub interior_smoothing: f32,
     /// Where a surface of the host's depth buffer ([`crate::frame::renderer::HostDepth`]) cuts in
     /// front of the model, draw a silhouette along the cut. Default false: the host's surface
     /// hides the model there, and the cut is the host's edge, not the model's.
@@ -218,6 +224,7 @@ impl Default for Lines {
             stroke_taper: Lines::default_stroke_taper(),
             stroke_turn_deg: Lines::default_stroke_turn(),
             stroke_smoothing: Lines::default_stroke_smoothing(),
+            interior_smoothing: Lines::default_stroke_smoothing(),
             host_cuts: false,
             min_length: 0.0,
             outer_weight: Lines::default_outer_weight(),
@@ -331,6 +338,12 @@ impl Lines {
             return Err(Error::invalid(
                 "lines.stroke_smoothing",
                 format!("{} (allowed: 0 to 1 px at 1080 p)", self.stroke_smoothing),
+            ));
+        }
+        if !(0.0..=4.0).contains(&self.interior_smoothing) {
+            return Err(Error::invalid(
+                "lines.interior_smoothing",
+                format!("{} (allowed: 0 to 4 px at 1080 p)", self.interior_smoothing),
             ));
         }
         if !(1.0..=3.0).contains(&self.outer_weight) {

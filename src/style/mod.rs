@@ -142,6 +142,9 @@ impl Style {
                 min_length: 24.0,
                 // The outline over the lines inside it (object-space lines).
                 outer_weight: 1.25,
+                // Inner lines drawn in one movement: spot's crests no longer zigzag with its
+                // triangles; the bunny's folds keep their course.
+                interior_smoothing: 2.5,
                 ..paper
             },
             background: Background::Silk,
@@ -188,7 +191,7 @@ impl Style {
             water_line: WaterLine { enabled: false, ..WaterLine::default() },
             ambient_overrides: Vec::new(),
             // The paper's lines as they are found: no smoothing of a stroke's path.
-            lines: Lines { stroke_smoothing: 0.0, ..Lines::default() },
+            lines: Lines { stroke_smoothing: 0.0, interior_smoothing: 0.0, ..Lines::default() },
             background: Background::Silk,
             framing: crate::scene::camera::Framing::default(),
             materials: Vec::new(),

@@ -289,7 +289,9 @@ impl Renderer {
         timestamp(4);
         let interior_records = self.scene.as_ref().and_then(|s| s.interior.as_ref());
         let suggestive = self.style.lines.suggestive.enabled;
-        let rules = crate::passes::strokes::StrokeRules { alone_only: false, ..rules };
+        let smoothing_px = lines_style.interior_smoothing * self.extent.height as f32 / 1080.0;
+        let rules =
+            crate::passes::strokes::StrokeRules { alone_only: false, smoothing_px, ..rules };
         let draw = |over| interior::Lines::Draw {
             records: interior_records,
             over,
