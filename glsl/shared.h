@@ -312,6 +312,7 @@ struct FrameUniforms {
     vec4 strokes;          // x: the profiles' taper, px (lines.stroke_taper); y, z, w: unused
     vec4 profiles;         // x, y, z: the silhouette's, crease's, material boundary's width profile (PROFILE_*); w: unused
     vec4 interior_profiles; // x, y, z: the suggestive contour's, ridge's, valley's
+    vec4 silk_weave;       // x: the threads' irregularity (silk.irregularity), y: stains (silk.stains)
 };
 
 // Per material, in a uniform buffer bound with the material's textures.

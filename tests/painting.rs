@@ -474,3 +474,87 @@ fn the_host_ground_keeps_the_hosts_pixels_and_blends_the_ink_over_them() {
     assert!(renderer.render_over(&camera(), &wrong).is_err());
     common::assert_silent(&ctx.validation());
 }
+
+/// The mean power spectrum of the silk's luminance along rows (`rows`) or columns of a
+/// `n` × `n / 2` block at (`x0`, `y0`) of `image`, its mean taken out: index k is k cycles
+/// over `n` px (a period of n / k px), k = 0 ..= n / 2.
+fn silk_spectrum(image: &image::RgbaImage, (x0, y0): (u32, u32), n: u32, rows: bool) -> Vec<f64> {
+    let lum = |x: u32, y: u32| {
+        let p = image.get_pixel(x, y).0;
+        0.2126 * f64::from(p[0]) + 0.7152 * f64::from(p[1]) + 0.0722 * f64::from(p[2])
+    };
+    let mut power = vec![0.0f64; n as usize / 2 + 1];
+    let lines = n / 2;
+    for line in 0..lines {
+        let samples: Vec<f64> = (0..n)
+            .map(|i| if rows { lum(x0 + i, y0 + line) } else { lum(x0 + line, y0 + i) })
+            .collect();
+        let mean = samples.iter().sum::<f64>() / f64::from(n);
+        for (k, p) in power.iter_mut().enumerate() {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (i, s) in samples.iter().enumerate() {
+                let a = std::f64::consts::TAU * (k * i) as f64 / f64::from(n);
+                re += (s - mean) * a.cos();
+                im -= (s - mean) * a.sin();
+            }
+            *p += (re * re + im * im) / f64::from(lines);
+        }
+    }
+    power
+}
+
+/// Silk, not graph paper (SPEC §5, "Painted, not lit"): at 1080 p a thread (the strongest
+/// period of the silk's spectrum between 1.5 and 8 px, along the rows and the columns) is at
+/// most 2.5 px; and along the rows (across the warp, the weave's stronger threads) its power is
+/// spread, as the threads' spacing drifts: the three bins around the peak hold under half the
+/// share of the band's power that a regular weave's do. The silk of before (4.5 px a thread,
+/// regular) fails both.
+#[test]
+fn the_silk_is_fine_and_irregular_by_its_spectrum() {
+    let ctx = common::context();
+    let (w, h) = (1920, 1080);
+    let render = |style: Style| {
+        let mut renderer = common::renderer(&ctx, &ground_sphere(), w, h, style);
+        renderer.render(&camera()).unwrap()
+    };
+    let silk = render(Style::gongbi());
+    let mut regular = Style::gongbi();
+    regular.silk.irregularity = 0.0;
+    regular.silk.slub = 0.0;
+    regular.silk.stains = 0.0;
+    let even = render(regular);
+    let mut before = Style::gongbi();
+    before.silk.threads = 240.0;
+    before.silk.irregularity = 0.0;
+    before.silk.stains = 0.0;
+    let old = render(before);
+    common::assert_silent(&ctx.validation());
+    const N: u32 = 512;
+    // The top right corner: silk only (the preset frames the sphere left of centre).
+    let at = (w - N - 40, 40);
+    let band = |p: &[f64]| -> (f64, f64) {
+        // Periods 1.5 to 8 px: k from N / 8 to N / 1.5 (up to N / 2).
+        let ks = (N as usize / 8)..=(N as usize / 2);
+        let peak = ks.clone().max_by(|&a, &b| p[a].total_cmp(&p[b])).unwrap();
+        let total: f64 = p[ks.clone()].iter().sum();
+        let near: f64 = p[peak - 1..=(peak + 1).min(N as usize / 2)].iter().sum();
+        (f64::from(N) / peak as f64, near / total)
+    };
+    for rows in [true, false] {
+        let (period, share) = band(&silk_spectrum(&silk, at, N, rows));
+        let (even_period, even_share) = band(&silk_spectrum(&even, at, N, rows));
+        let (old_period, old_share) = band(&silk_spectrum(&old, at, N, rows));
+        let way = if rows { "along the rows" } else { "along the columns" };
+        eprintln!(
+            "{way}: a thread {period:.2} px, peak {share:.3} of the band; a regular weave's \
+             {even_period:.2} px, {even_share:.3}; the silk before {old_period:.2} px, {old_share:.3}"
+        );
+        assert!(period <= 2.5, "{way}: a thread is {period:.2} px");
+        if rows {
+            assert!(
+                share < 0.5 * even_share,
+                "{way}: {share:.3} of the power at the peak against {even_share:.3}"
+            );
+        }
+    }
+}

@@ -76,6 +76,9 @@ pub struct FrameUniforms {
     pub profiles: [f32; 4],
     /// x, y, z: the suggestive contour's, ridge's and valley's width profiles.
     pub interior_profiles: [f32; 4],
+    /// The silk's weave: x the threads' irregularity (`silk.irregularity`), y its stains
+    /// (`silk.stains`); z, w unused.
+    pub silk_weave: [f32; 4],
 }
 
 /// `MaterialStyle` of `glsl/shared.h`: how one material is painted (std430).
@@ -154,10 +157,10 @@ mod tests {
     #[test]
     fn layouts_match_std140_sizes_in_shared_h() {
         // std140: 2 mat4 + vec4 + 2 × 4 vec4 (directional) + 2 × 4 vec4 (point) + 12 vec4
-        // + 2 vec2 + 4 float + 4 vec4 (interior lines) + 3 vec4 (strokes).
+        // + 2 vec2 + 4 float + 4 vec4 (interior lines) + 3 vec4 (strokes) + vec4 (the weave).
         assert_eq!(
             std::mem::size_of::<FrameUniforms>(),
-            128 + 16 + 128 + 128 + 192 + 272 + 16 + 16 + 64 + 48
+            128 + 16 + 128 + 128 + 192 + 272 + 16 + 16 + 64 + 48 + 16
         );
         // std430: 4 + 4 vec4 (steps) + 3 vec4 (ink) + 2 vec4 + 4 vec4 (interior lines).
         assert_eq!(std::mem::size_of::<MaterialStyle>(), 64 + 64 + 48 + 32 + 64);

@@ -26,13 +26,14 @@ const BINDINGS: [descriptors::Binding; 2] = [
 ];
 
 /// What the ground is made from: the output size and the frame's silk parameters
-/// (`FrameUniforms::silk`, as bits).
-type Made = [u32; 6];
+/// (`FrameUniforms::silk` and `silk_weave`, as bits).
+type Made = [u32; 8];
 
 fn made_from(frame: &FrameUniforms) -> Made {
     let [w, h] = frame.extent.map(f32::to_bits);
     let [a, b, c, d] = frame.silk.map(f32::to_bits);
-    [w, h, a, b, c, d]
+    let [e, f, _, _] = frame.silk_weave.map(f32::to_bits);
+    [w, h, a, b, c, d, e, f]
 }
 
 /// The silk-ground pass.

@@ -11,8 +11,9 @@ pub struct Silk {
     /// Off: a plain ground of [`Style::paper_color`]. On in the `gongbi` preset, off in `paper`.
     pub enabled: bool,
     /// Warp (and weft) threads across the output's height, whatever its size. Range
-    /// [16, 2000], default 240 (4.5 px a thread at 1080 p). Below 2 px a thread the weave
-    /// fades out rather than alias.
+    /// [16, 2000], default 480 (2.25 px a thread at 1080 p, as fine as painting silk reads at
+    /// a picture's size). Each pixel averages four samples of the weave, and below 2 px a
+    /// thread it fades out, to nothing at 1 px, rather than alias.
     pub threads: f32,
     /// How much the weave modulates the brightness, [0, 0.5], default 0.08.
     pub contrast: f32,
@@ -21,6 +22,16 @@ pub struct Silk {
     /// Ageing: the strength of a warm tea-brown tint, mottled over the canvas and deepest at
     /// its margins, [0, 1], default 0.3 (the `gongbi` preset 0.6).
     pub ageing: f32,
+    /// How irregular the weave is, [0, 1], default 0.5: the threads' density drifts over the
+    /// canvas (the spacing by up to about a tenth), they bow a little rather than run ruler
+    /// straight, and a few of them (one in twenty at 0.5) are thicker and of their own tone
+    /// along their whole length, as reeled silk is. 0 is a regular weave.
+    #[serde(default = "Silk::default_irregularity")]
+    pub irregularity: f32,
+    /// Faint stains, [0, 1], default 0.3: a few soft blots of the ageing's tint, each with a
+    /// slightly deeper rim where the water that made it dried (a tide line). 0 is none.
+    #[serde(default = "Silk::default_stains")]
+    pub stains: f32,
     /// An image (PNG or JPEG, sRGB) that replaces the procedural weave and its colour: tiled
     /// over the canvas, one image pixel per output pixel at 1080 p (scaled with the output
     /// height), the pigment glazed over it. Relative paths are taken from the working
@@ -31,11 +42,30 @@ pub struct Silk {
 
 impl Default for Silk {
     fn default() -> Self {
-        Silk { enabled: true, threads: 240.0, contrast: 0.08, slub: 0.4, ageing: 0.3, image: None }
+        Silk {
+            enabled: true,
+            threads: 480.0,
+            contrast: 0.08,
+            slub: 0.4,
+            ageing: 0.3,
+            irregularity: Silk::default_irregularity(),
+            stains: Silk::default_stains(),
+            image: None,
+        }
     }
 }
 
 impl Silk {
+    /// The default irregularity of the weave.
+    pub fn default_irregularity() -> f32 {
+        0.5
+    }
+
+    /// The default strength of the stains.
+    pub fn default_stains() -> f32 {
+        0.3
+    }
+
     /// Checks every value against its range.
     pub fn validate(&self) -> Result<()> {
         let ranges = [
@@ -43,6 +73,8 @@ impl Silk {
             ("silk.contrast", self.contrast, 0.0, 0.5),
             ("silk.slub", self.slub, 0.0, 1.0),
             ("silk.ageing", self.ageing, 0.0, 1.0),
+            ("silk.irregularity", self.irregularity, 0.0, 1.0),
+            ("silk.stains", self.stains, 0.0, 1.0),
         ];
         for (key, value, lo, hi) in ranges {
             if !(lo..=hi).contains(&value) {

@@ -173,6 +173,7 @@ impl Renderer {
         if silk.enabled {
             u.silk =
                 [silk.threads / self.extent.height as f32, silk.contrast, silk.slub, silk.ageing];
+            u.silk_weave = [silk.irregularity, silk.stains, 0.0, 0.0];
         }
         let (near, far) = self.scene.as_ref().map_or((0.0, 1.0), |s| depth_range(&s.bounds, view));
         u.depth_range = [near, far.max(near * (1.0 + 1e-6) + f32::MIN_POSITIVE), 0.0, 0.0];
