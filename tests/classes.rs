@@ -41,7 +41,9 @@ fn same_with_and_without_classes(style: Style, view: View, width: u32, height: u
             _ => p.0[..3].iter().all(|&c| c < 80),
         })
         .count();
-    assert!(inked > 50, "{what}: only {inked} inked pixels");
+    // (At 97 px high a line is a fifth of a pixel wide, and the silk of the water line lies
+    // under its anti-aliased edge: a few dozen near-black pixels.)
+    assert!(inked > 30, "{what}: only {inked} inked pixels");
     common::assert_silent(&ctx.validation());
 }
 

@@ -558,3 +558,65 @@ fn the_silk_is_fine_and_irregular_by_its_spectrum() {
         }
     }
 }
+
+/// The water line lies on the colour's side only (SPEC §5, "Painted, not lit"): with the
+/// `gongbi` preset at 1080 p, no pixel off the model near its outline is lighter than the same
+/// silk with no model on it (the ink only darkens it), and on the model, just inside the ink,
+/// the silk shows: the pixels 1 px beyond the ink's half width (the band is 1.5 to 2.9 px) are
+/// the silk itself. The old 0.8 px gap fails that.
+#[test]
+fn the_water_line_is_on_the_colours_side_only() {
+    let ctx = common::context();
+    let (w, h) = (1920, 1080);
+    let style = Style::gongbi();
+    let mut renderer = common::renderer(&ctx, &ground_sphere(), w, h, style.clone());
+    let painted = renderer.render(&camera()).unwrap();
+    let mask = renderer.read_line_mask().unwrap();
+    let geometry: Vec<bool> =
+        renderer.read_gbuffer().unwrap().surface.iter().map(|s| s[0] > 0.0).collect();
+    // The same silk with the sphere out of the frame.
+    let mut away = camera();
+    away.target = Vec3::new(0.0, 40.0, 0.0);
+    away.eye = Vec3::new(0.0, 40.0, 4.0);
+    let silk = renderer.render(&away).unwrap();
+    drop(renderer);
+    common::assert_silent(&ctx.validation());
+    let lum =
+        |p: [u8; 4]| 0.2126 * f64::from(p[0]) + 0.7152 * f64::from(p[1]) + 0.0722 * f64::from(p[2]);
+    let half_ink = 0.5 * style.widest_line(h);
+    let (mut outside, mut lighter, mut gap, mut silk_like) = (0, 0, 0, 0);
+    for (i, &on_model) in geometry.iter().enumerate() {
+        let (x, y) = (i as u32 % w, i as u32 / w);
+        // The exact distance to the nearest line pixel within 6 px, as the composite measures
+        // the water line's.
+        let mut d = f64::INFINITY;
+        for dy in -6i32..=6 {
+            for dx in -6i32..=6 {
+                let (qx, qy) = (x as i32 + dx, y as i32 + dy);
+                if qx >= 0
+                    && qy >= 0
+                    && (qx as u32) < w
+                    && (qy as u32) < h
+                    && mask[(qy as u32 * w + qx as u32) as usize]
+                {
+                    d = d.min(f64::from(dx).hypot(f64::from(dy)));
+                }
+            }
+        }
+        if !d.is_finite() {
+            continue;
+        }
+        let (p, s) = (painted.get_pixel(x, y).0, silk.get_pixel(x, y).0);
+        if !on_model && d <= 6.0 {
+            outside += 1;
+            lighter += usize::from(lum(p) > lum(s) + 1.0);
+        } else if on_model && (d - (f64::from(half_ink) + 1.0)).abs() < 0.25 {
+            gap += 1;
+            silk_like += usize::from((lum(p) - lum(s)).abs() <= 2.0);
+        }
+    }
+    eprintln!("{lighter} of {outside} pixels beside the outline lighter than the silk; {silk_like} of {gap} in the gap are the silk");
+    assert!(outside > 1000 && gap > 200, "outside {outside}, gap {gap}");
+    assert_eq!(lighter, 0, "the water line (or anything) lighter than the silk off the model");
+    assert!(silk_like as f64 >= 0.9 * gap as f64, "{silk_like} of {gap} gap pixels show the silk");
+}

@@ -116,7 +116,7 @@ impl Style {
             paper_color: srgb_hex(0xECE2CC),
             silk: Silk { ageing: 0.6, ..Silk::default() },
             wash: Wash { enabled: true, distance: 90.0, strength: 0.65, curve: 1.5 },
-            water_line: WaterLine { enabled: true, width: 0.8, variation: 0.6 },
+            water_line: WaterLine { enabled: true, width: 2.2, variation: 0.3 },
             ambient_overrides: Vec::new(),
             lines: Lines {
                 // Iron wire (铁线描) where the lines are strokes (the object-space method): even,

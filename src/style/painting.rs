@@ -137,11 +137,11 @@ pub struct WaterLine {
     /// Off: the colour runs up to the ink. On in the `gongbi` preset, off in `paper`.
     pub enabled: bool,
     /// The gap's width, px at 1080 p (scaled with the output height). Range (0, 4], default 1
-    /// (`gongbi` 0.8).
+    /// (`gongbi` 2.2).
     pub width: f32,
     /// How unevenly the gap runs, as a brush leaves it: its width wanders along the line by up
     /// to this fraction either way (a smooth noise fixed to the canvas, a few tens of pixels
-    /// long). Range [0, 1], default 0 (an even gap; `gongbi` 0.6).
+    /// long). Range [0, 1], default 0 (an even gap; `gongbi` 0.3).
     pub variation: f32,
 }
 
