@@ -31,14 +31,28 @@ fn bumped_sphere(noise: f32) -> Mesh {
 /// A disc of radius 2 in the xz plane (a polar grid) lifted into a ring-shaped crest,
 /// `y = 0.25 exp(−(ρ − 1)² / 0.3²)`.
 fn crest_ring() -> Mesh {
+    sampled_crest_ring(0.0, "crest ring")
+}
+
+/// [`crest_ring`]'s surface, each vertex moved along it by up to `jitter` of the spacing in
+/// angle and of the ring spacing in radius (seeded; 0: the regular grid).
+fn sampled_crest_ring(jitter: f32, name: &str) -> Mesh {
     let (rings, around) = (90u32, 240u32);
-    let mut positions = vec![Vec3::new(0.0, 0.25 * (-1.0f32 / 0.09).exp(), 0.0)];
+    let mut seed = 0x2545_F491u32;
+    let mut random = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        seed as f32 / u32::MAX as f32 * 2.0 - 1.0
+    };
+    let height = |rho: f32| 0.25 * (-(rho - 1.0) * (rho - 1.0) / 0.09).exp();
+    let mut positions = vec![Vec3::new(0.0, height(0.0), 0.0)];
     for i in 1..=rings {
-        let rho = 2.0 * i as f32 / rings as f32;
-        let y = 0.25 * (-(rho - 1.0) * (rho - 1.0) / 0.09).exp();
         for j in 0..around {
-            let a = j as f32 / around as f32 * std::f32::consts::TAU;
-            positions.push(Vec3::new(rho * a.cos(), y, -rho * a.sin()));
+            let moved = jitter * random() * f32::from(i < rings);
+            let rho = (2.0 * (i as f32 + moved) / rings as f32).max(0.5 / rings as f32);
+            let a = (j as f32 + jitter * random()) / around as f32 * std::f32::consts::TAU;
+            positions.push(Vec3::new(rho * a.cos(), height(rho), -rho * a.sin()));
         }
     }
     let at = |i: u32, j: u32| if i == 0 { 0 } else { 1 + (i - 1) * around + j % around };
@@ -52,7 +66,7 @@ fn crest_ring() -> Mesh {
             triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
         }
     }
-    shapes::mesh("crest ring", &IndexedMesh::from_triangles(positions, &triangles), 0).unwrap()
+    shapes::mesh(name, &IndexedMesh::from_triangles(positions, &triangles), 0).unwrap()
 }
 
 /// The gongbi preset with only the interior line types in `on` drawn (0 suggestive, 1 ridge,
@@ -417,6 +431,44 @@ fn the_svg_draws_the_png_s_interior_lines() {
 }
 
 /// The crest ring's ridge (at ρ = 1) seen from above, its ink's mean width in px in each of
+/// The camera the crest rings are seen from: above, a little tilted.
+fn ring_camera() -> Camera {
+    Camera {
+        eye: Vec3::new(0.0, 4.2, 0.4),
+        target: Vec3::new(0.0, 0.25, 0.0),
+        ..common::front_camera(4.0, 45.0)
+    }
+}
+
+/// The crest rings' crest (radius 1 at height 0.25) on a `size` px square frame from `camera`,
+/// a point every half degree.
+fn ring_on_frame(camera: &Camera, size: u32) -> Vec<(f32, f32)> {
+    (0..720)
+        .map(|k| {
+            let a = k as f32 / 720.0 * std::f32::consts::TAU;
+            let p = project_at(camera, Vec3::new(a.cos(), 0.25, -a.sin()), size, size).unwrap();
+            (p.0, p.1)
+        })
+        .collect()
+}
+
+/// The ridge's inked pixels of a `size` px square frame's interior coverage: their centres and
+/// their ink (0 to 1).
+fn ridge_pixels(coverage: &[[u8; 4]], size: u32) -> Vec<(f32, f32, f64)> {
+    let at = |i: usize| ((i as u32 % size) as f32 + 0.5, (i as u32 / size) as f32 + 0.5);
+    let inked = coverage.iter().enumerate().filter(|(_, c)| c[1] > 0);
+    inked.map(|(i, c)| (at(i).0, at(i).1, f64::from(c[1]) / 255.0)).collect()
+}
+
+/// The point of `ring` nearest (`x`, `y`): its index and how far it is.
+fn nearest_on_ring(ring: &[(f32, f32)], x: f32, y: f32) -> (usize, f32) {
+    ring.iter()
+        .enumerate()
+        .map(|(k, &(rx, ry))| (k, (rx - x).hypot(ry - y)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap()
+}
+
 /// `BINS` arcs of the ring, from `style` (the ridge alone, at a threshold the crest passes), on
 /// a frame of `SIZE` px square: large enough that the line is a few pixels wide.
 fn ring_widths(style_of: impl Fn(&mut Style)) -> Vec<f64> {
@@ -428,34 +480,14 @@ fn ring_widths(style_of: impl Fn(&mut Style)) -> Vec<f64> {
     // The widest line (2.7 px at this size), so that its profile is more than a pixel's shade.
     style.lines.ridge.width = 4.0;
     style_of(&mut style);
-    let camera = Camera {
-        eye: Vec3::new(0.0, 4.2, 0.4),
-        target: Vec3::new(0.0, 0.25, 0.0),
-        ..common::front_camera(4.0, 45.0)
-    };
-    // The ring on the frame, a point every half degree.
-    let ring: Vec<(f32, f32)> = (0..720)
-        .map(|k| {
-            let a = k as f32 / 720.0 * std::f32::consts::TAU;
-            let p = project_at(&camera, Vec3::new(a.cos(), 0.25, -a.sin()), SIZE, SIZE).unwrap();
-            (p.0, p.1)
-        })
-        .collect();
+    let camera = ring_camera();
+    let ring = ring_on_frame(&camera, SIZE);
     let (coverage, _) = render_at(&mesh, style, &camera, SIZE, SIZE);
     let mut ink = vec![0.0f64; BINS];
-    for (i, c) in coverage.iter().enumerate() {
-        if c[1] == 0 {
-            continue;
-        }
-        let (x, y) = ((i as u32 % SIZE) as f32 + 0.5, (i as u32 / SIZE) as f32 + 0.5);
-        let (k, d) = ring
-            .iter()
-            .enumerate()
-            .map(|(k, &(rx, ry))| (k, (rx - x).hypot(ry - y)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .unwrap();
+    for (x, y, w) in ridge_pixels(&coverage, SIZE) {
+        let (k, d) = nearest_on_ring(&ring, x, y);
         assert!(d < 10.0, "ridge ink {d:.1} px off the ring at ({x}, {y})");
-        ink[k * BINS / ring.len()] += f64::from(c[1]) / 255.0;
+        ink[k * BINS / ring.len()] += w;
     }
     // Ink per px of the ring's length: the line's mean width there.
     (0..BINS)
@@ -534,11 +566,7 @@ fn a_materials_interior_lines_take_its_width_ink_and_switch() {
     style.lines.ridge.width = 4.0;
     style.materials = vec![("default".into(), material_ridge(None, Some([0.7, 0.1, 0.15]), None))];
     let scene = common::one_mesh_scene(crest_ring(), Material::default(), Lights::default());
-    let camera = Camera {
-        eye: Vec3::new(0.0, 4.2, 0.4),
-        target: Vec3::new(0.0, 0.25, 0.0),
-        ..common::front_camera(4.0, 45.0)
-    };
+    let camera = ring_camera();
     let mut renderer: Renderer = common::renderer(&ctx, &scene, 720, 720, style);
     let image = renderer.render(&camera).unwrap();
     let coverage = renderer.read_interior().unwrap();
@@ -567,42 +595,11 @@ fn material_ridge(
     }
 }
 
-/// [`crest_ring`]'s surface sampled irregularly: each vertex moved along the surface (its angle
-/// by up to 0.25 of the spacing, its radius by up to 0.25 of the ring spacing, seeded), so that
-/// the ridge found on it crosses its triangles at zigzagging places, as a coarse model's crests
-/// do.
+/// [`crest_ring`]'s surface sampled irregularly (each vertex moved along it by up to a
+/// quarter of the spacing), so that the ridge found on it crosses its triangles at zigzagging
+/// places, as a coarse model's crests do.
 fn irregular_crest_ring() -> Mesh {
-    let (rings, around) = (90u32, 240u32);
-    let mut seed = 0x2545_F491u32;
-    let mut jitter = || {
-        seed ^= seed << 13;
-        seed ^= seed >> 17;
-        seed ^= seed << 5;
-        seed as f32 / u32::MAX as f32 * 2.0 - 1.0
-    };
-    let height = |rho: f32| 0.25 * (-(rho - 1.0) * (rho - 1.0) / 0.09).exp();
-    let mut positions = vec![Vec3::new(0.0, height(0.0), 0.0)];
-    for i in 1..=rings {
-        for j in 0..around {
-            let rho = (2.0 * (i as f32 + 0.25 * jitter() * f32::from(i < rings)) / rings as f32)
-                .max(0.5 / rings as f32);
-            let a = (j as f32 + 0.25 * jitter()) / around as f32 * std::f32::consts::TAU;
-            positions.push(Vec3::new(rho * a.cos(), height(rho), -rho * a.sin()));
-        }
-    }
-    let at = |i: u32, j: u32| if i == 0 { 0 } else { 1 + (i - 1) * around + j % around };
-    let mut triangles = Vec::new();
-    for j in 0..around {
-        triangles.push([at(0, 0), at(1, j), at(1, j + 1)]);
-    }
-    for i in 1..rings {
-        for j in 0..around {
-            triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
-            triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
-        }
-    }
-    shapes::mesh("irregular crest ring", &IndexedMesh::from_triangles(positions, &triangles), 0)
-        .unwrap()
+    sampled_crest_ring(0.25, "irregular crest ring")
 }
 
 #[test]
@@ -613,18 +610,8 @@ fn interior_strokes_are_smoothed_within_their_tolerance() {
     // 0.85 -> 0.55 px), and its mean radius stays where it was.
     const SIZE: u32 = 720;
     let mesh = irregular_crest_ring();
-    let camera = Camera {
-        eye: Vec3::new(0.0, 4.2, 0.4),
-        target: Vec3::new(0.0, 0.25, 0.0),
-        ..common::front_camera(4.0, 45.0)
-    };
-    let ring: Vec<(f32, f32)> = (0..720)
-        .map(|k| {
-            let a = k as f32 / 720.0 * std::f32::consts::TAU;
-            let p = project_at(&camera, Vec3::new(a.cos(), 0.25, -a.sin()), SIZE, SIZE).unwrap();
-            (p.0, p.1)
-        })
-        .collect();
+    let camera = ring_camera();
+    let ring = ring_on_frame(&camera, SIZE);
     let centre = project_at(&camera, Vec3::new(0.0, 0.25, 0.0), SIZE, SIZE).unwrap();
     let course = |smoothing: f32| -> Vec<f64> {
         let mut style = interior_only(&[1]);
@@ -634,21 +621,11 @@ fn interior_strokes_are_smoothed_within_their_tolerance() {
         let (coverage, _) = render_at(&mesh, style, &camera, SIZE, SIZE);
         const BINS: usize = 360;
         let (mut ink, mut moment) = (vec![0.0f64; BINS], vec![0.0f64; BINS]);
-        for (i, c) in coverage.iter().enumerate() {
-            if c[1] == 0 {
-                continue;
-            }
-            let (x, y) = ((i as u32 % SIZE) as f32 + 0.5, (i as u32 / SIZE) as f32 + 0.5);
-            let (k, _) = ring
-                .iter()
-                .enumerate()
-                .map(|(k, &(rx, ry))| (k, (rx - x).hypot(ry - y)))
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .unwrap();
+        for (x, y, w) in ridge_pixels(&coverage, SIZE) {
+            let (k, _) = nearest_on_ring(&ring, x, y);
             // Its distance from the ring's centre on the frame, less the ring's there.
             let (rx, ry) = ring[k];
             let off = (x - centre.0).hypot(y - centre.1) - (rx - centre.0).hypot(ry - centre.1);
-            let w = f64::from(c[1]) / 255.0;
             ink[k * BINS / ring.len()] += w;
             moment[k * BINS / ring.len()] += w * f64::from(off);
         }

@@ -394,13 +394,7 @@ impl Context {
     ) -> Result<Vec<u8>> {
         let vk::Extent2D { width, height } = image.desc.extent;
         let size = width as u64 * height as u64 * bytes_per_texel as u64;
-        let buffer = self.create_buffer(
-            "readback",
-            size,
-            vk::BufferUsageFlags::TRANSFER_DST,
-            MemoryLocation::GpuToCpu,
-        )?;
-        let copied = self.submit_once(|cmd| {
+        self.read_back(size, |cmd, buffer| {
             let device = self.device();
             sync::image_barrier(
                 device,
@@ -425,7 +419,7 @@ impl Context {
                     cmd,
                     image.raw,
                     vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    buffer.raw,
+                    buffer,
                     &[region],
                 );
             }
@@ -439,21 +433,7 @@ impl Context {
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
                 layout,
             );
-            sync::memory_barrier(
-                device,
-                cmd,
-                sync::Access::TRANSFER_WRITE,
-                sync::Access::HOST_READ,
-            );
-        });
-        let bytes = copied.and_then(|()| {
-            buffer
-                .mapped()
-                .map(|m| m.to_vec())
-                .ok_or_else(|| Error::unsupported("host-visible readback memory"))
-        });
-        self.destroy_buffer(buffer);
-        bytes
+        })
     }
 
     /// Copies `size` bytes of `source` from `offset` into host memory. `access` says how the
@@ -469,6 +449,23 @@ impl Context {
         if size == 0 {
             return Ok(Vec::new());
         }
+        self.read_back(size, |cmd, buffer| {
+            let device = self.device();
+            sync::memory_barrier(device, cmd, access, sync::Access::TRANSFER_READ);
+            let region = vk::BufferCopy { src_offset: offset, dst_offset: 0, size };
+            // SAFETY: both buffers are ours and hold the region; the source's writes are
+            // barriered before the copy.
+            unsafe { device.cmd_copy_buffer(cmd, source.raw, buffer, &[region]) };
+        })
+    }
+
+    /// `size` bytes that `record` copies into a host-visible buffer it is given (recorded in
+    /// one submission, waited for), read back.
+    fn read_back(
+        &self,
+        size: u64,
+        record: impl FnOnce(vk::CommandBuffer, vk::Buffer),
+    ) -> Result<Vec<u8>> {
         let buffer = self.create_buffer(
             "readback",
             size,
@@ -476,14 +473,9 @@ impl Context {
             MemoryLocation::GpuToCpu,
         )?;
         let copied = self.submit_once(|cmd| {
-            let device = self.device();
-            sync::memory_barrier(device, cmd, access, sync::Access::TRANSFER_READ);
-            let region = vk::BufferCopy { src_offset: offset, dst_offset: 0, size };
-            // SAFETY: both buffers are ours and hold the region; the source's writes are
-            // barriered before the copy.
-            unsafe { device.cmd_copy_buffer(cmd, source.raw, buffer.raw, &[region]) };
+            record(cmd, buffer.raw);
             sync::memory_barrier(
-                device,
+                self.device(),
                 cmd,
                 sync::Access::TRANSFER_WRITE,
                 sync::Access::HOST_READ,
