@@ -585,8 +585,17 @@ fn the_water_line_is_on_the_colours_side_only() {
         |p: [u8; 4]| 0.2126 * f64::from(p[0]) + 0.7152 * f64::from(p[1]) + 0.0722 * f64::from(p[2]);
     let half_ink = 0.5 * style.widest_line(h);
     let (mut outside, mut lighter, mut gap, mut silk_like) = (0, 0, 0, 0);
+    // Only near the model: its box and 8 px around.
+    let on: Vec<usize> = (0..geometry.len()).filter(|&i| geometry[i]).collect();
+    let xs = on.iter().map(|&i| i as u32 % w);
+    let ys = on.iter().map(|&i| i as u32 / w);
+    let (x0, x1) = (xs.clone().min().unwrap().saturating_sub(8), xs.max().unwrap() + 8);
+    let (y0, y1) = (ys.clone().min().unwrap().saturating_sub(8), ys.max().unwrap() + 8);
     for (i, &on_model) in geometry.iter().enumerate() {
         let (x, y) = (i as u32 % w, i as u32 / w);
+        if x < x0 || x > x1 || y < y0 || y > y1 {
+            continue;
+        }
         // The exact distance to the nearest line pixel within 6 px, as the composite measures
         // the water line's.
         let mut d = f64::INFINITY;
