@@ -202,7 +202,7 @@ uint mask_word(ivec2 block) {
 // x and in y (1e9: none), from the 2 x 3 mask texels that cover the window: per row of the
 // window, the row's 16 bits from two texels, and the set bits nearest the pixel's column on
 // either side (findMSB, findLSB) instead of a loop over pixels.
-float near_line_distance(ivec2 pixel) {
+float near_line_distance(ivec2 pixel, out ivec2 nearest) {
     const int R = WATER_RADIUS;
     ivec2 first = ivec2((pixel.x - R) >> 3, (pixel.y - R) >> 2);
     uint left0 = mask_word(first);
@@ -214,6 +214,7 @@ float near_line_distance(ivec2 pixel) {
     // The pixel's column in the two texels' 16 (R to R + 7).
     int column = pixel.x - first.x * 8;
     int best = 1 << 20;
+    nearest = pixel;
     for (int dy = -R; dy <= R; ++dy) {
         int y = pixel.y + dy;
         int r = (y >> 2) - first.y;
@@ -223,9 +224,13 @@ float near_line_distance(ivec2 pixel) {
         uint row = ((left >> shift) & 0xFFu) | (((right >> shift) & 0xFFu) << 8);
         uint at_or_left = row & ((2u << uint(column)) - 1u);
         uint at_or_right = row >> uint(column);
-        int dx = min(at_or_left != 0u ? column - findMSB(at_or_left) : R + 1,
-            at_or_right != 0u ? findLSB(at_or_right) : R + 1);
-        best = dx <= R ? min(best, dx * dx + dy * dy) : best;
+        int to_left = at_or_left != 0u ? column - findMSB(at_or_left) : R + 1;
+        int to_right = at_or_right != 0u ? findLSB(at_or_right) : R + 1;
+        int dx = min(to_left, to_right);
+        if (dx <= R && dx * dx + dy * dy < best) {
+            best = dx * dx + dy * dy;
+            nearest = ivec2(pixel.x + (to_right <= to_left ? dx : -dx), y);
+        }
     }
     return best < (1 << 20) ? sqrt(float(best)) : 1e9;
 }
@@ -241,15 +246,26 @@ float seed_distance(ivec2 pixel) {
 // The distance to the nearest line as the painting uses it: exact up to WATER_RADIUS pixels
 // (the water line; `exact` false: the wash alone, which does not need it), by the block's
 // seed beyond.
-float line_distance(ivec2 pixel, bool exact) {
+float line_distance(ivec2 pixel, bool exact, out bool inner) {
     float d = seed_distance(pixel);
-    return exact ? min(d, near_line_distance(pixel)) : d;
+    inner = false;
+    if (!exact) {
+        return d;
+    }
+    ivec2 nearest;
+    float near = near_line_distance(pixel, nearest);
+    // The nearest line an interior line's: a suggestive contour or a valley inks its centre
+    // pixel (its ink there at least a tenth, however thin the line at this size).
+    vec4 there = INTERIOR_LINES && near < 1e8 ? imageLoad(interior, nearest) : vec4(0.0);
+    inner = max(there.r, there.b) >= 0.1;
+    return min(d, near);
 }
 
-// 分染 and 留水线 on the pigment of a pixel of material m, `d` pixels from the nearest line:
-// the colour deepens towards the line (the material's wash), and a thin gap beyond the widest
-// ink's half width shows the silk.
-vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, uint m, float wander) {
+// 分染 and 留水线 on the pigment of a pixel of material m, `d` pixels from the nearest line
+// (`inner`: an interior line): the colour deepens towards the line (the material's wash), and
+// a thin gap beyond the widest ink's half width shows the silk, narrower by the style's share
+// beside an interior line.
+vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, bool inner, uint m, float wander) {
     vec4 wash = material_of(m).wash;
     if (WASH && wash.x > 0.0) {
         float w = pow(1.0 - clamp(d / wash.x, 0.0, 1.0), wash.z);
@@ -259,7 +275,8 @@ vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, uint m, float wander)
         // The pixel's overlap with the band [h, h + width] beyond the widest ink's half width;
         // the width wanders along the line (the ground's noise, fixed to the canvas).
         float h = frame.water_line.y;
-        float width = frame.water_line.x * max(1.0 + frame.water_line.z * wander, 0.0);
+        float width = frame.water_line.x * max(1.0 + frame.water_line.z * wander, 0.0)
+            * (inner ? frame.water_line.w : 1.0);
         float gap = clamp(min(d + 0.5, h + width) - max(d - 0.5, h), 0.0, 1.0);
         pigment = mix(pigment, silk, gap);
     }
@@ -338,10 +355,10 @@ void main() {
             if (geometry) {
                 vec3 pigment = shaded_radiance(imageLoad(shaded, pixel).r) * weave;
                 uint m = material_id(imageLoad(gbuffer_lines, pixel).x);
+                bool inner;
+                float d = line_distance(pixel, WATER_LINE && CLASS == CLASS_ALL, inner);
                 color = WASH || WATER_LINE
-                    ? wash_and_water_line(pigment, silk,
-                        line_distance(pixel, WATER_LINE && CLASS == CLASS_ALL), m,
-                        ground_wander(ground_texel))
+                    ? wash_and_water_line(pigment, silk, d, inner, m, ground_wander(ground_texel))
                     : pigment;
             }
             if (GROUND == GROUND_TRANSPARENT && !geometry) {
@@ -374,7 +391,8 @@ void main() {
         // Distance to the nearest line, black at the line, white at twice the wash's reach
         // (or 32 px without a wash); the ground too.
         float reach = frame.distance_view.x;
-        out_color = data_output(vec3(clamp(line_distance(pixel, true) / reach, 0.0, 1.0)));
+        bool inner;
+        out_color = data_output(vec3(clamp(line_distance(pixel, true, inner) / reach, 0.0, 1.0)));
         return;
     }
     if (!geometry) {

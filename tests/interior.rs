@@ -659,3 +659,52 @@ fn interior_strokes_are_smoothed_within_their_tolerance() {
     assert!(w1 < 0.75 * w0, "smoothed {w1:.3} px against {w0:.3}");
     assert!((m1 - m0).abs() < 0.3, "the ridge moved {:.3} px", m1 - m0);
 }
+
+#[test]
+fn the_water_line_beside_an_interior_line_takes_its_share() {
+    // water_line.inner: beside the interior lines (the bumped sphere's suggestive contours and
+    // valleys, seen from the side) the water line is that share of its width. The light it adds
+    // to the painting (against the same frame without a water line), more than 8 px inside the
+    // sphere's outline (whose own water line is the outline's), at 0.35 is at most 0.6 of what
+    // it adds at 1, and at least something.
+    let ctx = common::context();
+    let scene = common::one_mesh_scene(bumped_sphere(0.0), Material::default(), Lights::default());
+    let paint = |water: Option<f32>| {
+        let mut style = interior_only(&[0, 2]);
+        style.water_line.enabled = water.is_some();
+        style.water_line.variation = 0.0;
+        style.water_line.inner = water.unwrap_or(1.0);
+        let mut renderer: Renderer = common::renderer(&ctx, &scene, W, H, style);
+        let image = renderer.render(&side_camera()).unwrap();
+        let depth: Vec<f32> =
+            renderer.read_gbuffer().unwrap().surface.iter().map(|s| s[0]).collect();
+        (image, depth)
+    };
+    let ((none, depth), (share, _), (full, _)) = (paint(None), paint(Some(0.35)), paint(Some(1.0)));
+    common::assert_silent(&ctx.validation());
+    // The model's pixels with all of the model 8 px around them.
+    let on = |x: i64, y: i64| {
+        x >= 0
+            && y >= 0
+            && x < i64::from(W)
+            && y < i64::from(H)
+            && depth[(y * i64::from(W) + x) as usize] > 0.0
+    };
+    let inside = |x: i64, y: i64| (-8..=8).all(|dy| (-8..=8).all(|dx| on(x + dx, y + dy)));
+    let lum = |p: &image::Rgba<u8>| {
+        0.2126 * f64::from(p[0]) + 0.7152 * f64::from(p[1]) + 0.0722 * f64::from(p[2])
+    };
+    let light = |image: &image::RgbaImage| -> f64 {
+        let mut sum = 0.0;
+        for (x, y, p) in image.enumerate_pixels() {
+            if inside(i64::from(x), i64::from(y)) {
+                sum += (lum(p) - lum(none.get_pixel(x, y))).max(0.0);
+            }
+        }
+        sum
+    };
+    let (a, b) = (light(&share), light(&full));
+    eprintln!("the water line's light beside the interior lines: {a:.0} at 0.35, {b:.0} at 1");
+    assert!(b > 1000.0, "no water line beside the interior lines: {b:.0}");
+    assert!(a > 0.0 && a <= 0.6 * b, "{a:.0} at 0.35 against {b:.0} at 1");
+}

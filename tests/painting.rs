@@ -213,7 +213,8 @@ fn the_water_line_shows_the_ground_between_colour_and_ink() {
     let mut style = bare();
     style.lines.material.enabled = true;
     style.lines.material.width = 4.0;
-    style.water_line = gongbi::style::WaterLine { enabled: true, width: 4.0, variation: 0.0 };
+    style.water_line =
+        gongbi::style::WaterLine { enabled: true, width: 4.0, variation: 0.0, inner: 1.0 };
     let paper = style.paper_color.map(|c| (c * 255.0).round() as i32);
     let (image, distance, geometry) = paint(style, w, h);
     let (flat, _, _) = paint(bare(), w, h);
@@ -249,7 +250,8 @@ fn an_uneven_water_line_wanders_and_an_even_one_does_not() {
         let mut style = bare();
         style.lines.material.enabled = true;
         style.lines.material.width = 4.0;
-        style.water_line = gongbi::style::WaterLine { enabled: true, width: 4.0, variation };
+        style.water_line =
+            gongbi::style::WaterLine { enabled: true, width: 4.0, variation, inner: 1.0 };
         let paper = style.paper_color.map(|c| (c * 255.0).round() as i32);
         let (image, distance, geometry) = paint(style, w, h);
         (h * 5 / 8..h * 7 / 8)

@@ -116,7 +116,7 @@ impl Style {
             paper_color: srgb_hex(0xECE2CC),
             silk: Silk { ageing: 0.6, ..Silk::default() },
             wash: Wash { enabled: true, distance: 90.0, strength: 0.65, curve: 1.5 },
-            water_line: WaterLine { enabled: true, width: 2.2, variation: 0.3 },
+            water_line: WaterLine { enabled: true, width: 2.2, variation: 0.3, inner: 0.35 },
             ambient_overrides: Vec::new(),
             lines: Lines {
                 // Iron wire (铁线描) where the lines are strokes (the object-space method): even,
@@ -225,6 +225,7 @@ impl Style {
             ("wash.curve", self.wash.curve, 0.25, 4.0),
             ("water_line.width", self.water_line.width, 0.0, 4.0),
             ("water_line.variation", self.water_line.variation, 0.0, 1.0),
+            ("water_line.inner", self.water_line.inner, 0.0, 1.0),
             (
                 "shading.smoothing",
                 self.shading.smoothing,

@@ -143,11 +143,24 @@ pub struct WaterLine {
     /// to this fraction either way (a smooth noise fixed to the canvas, a few tens of pixels
     /// long). Range [0, 1], default 0 (an even gap; `gongbi` 0.3).
     pub variation: f32,
+    /// Beside an interior line (a suggestive contour or a valley, which the wash and the water
+    /// line follow too), the gap's width as a share of `width`: a fine fold inside a colour
+    /// wants a hairline of silk, not the outline's band on both its sides. Range [0, 1],
+    /// default 1 (as along the outlines; `gongbi` 0.35).
+    #[serde(default = "WaterLine::default_inner")]
+    pub inner: f32,
+}
+
+impl WaterLine {
+    /// The default share of the width beside an interior line: the same as along the outlines.
+    pub fn default_inner() -> f32 {
+        1.0
+    }
 }
 
 impl Default for WaterLine {
     fn default() -> Self {
-        WaterLine { enabled: true, width: 1.0, variation: 0.0 }
+        WaterLine { enabled: true, width: 1.0, variation: 0.0, inner: 1.0 }
     }
 }
 

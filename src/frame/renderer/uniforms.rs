@@ -156,7 +156,7 @@ impl Renderer {
             if water.enabled { water.width * scale } else { 0.0 },
             0.5 * self.style.widest_line(self.extent.height),
             water.variation,
-            0.0,
+            water.inner,
         ];
         // The distance view: white at twice the longest wash (32 px without one).
         let reach = self.style.distance_reach(self.extent.height);
