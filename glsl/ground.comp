@@ -48,11 +48,6 @@ float ageing(vec2 pixel) {
     return frame.silk.w * clamp(0.25 + 0.55 * clouds + 0.45 * margin * margin, 0.0, 1.0);
 }
 
-// Smooth value noise of one variable (a hash per integer, blended with a smoothstep).
-float value_noise_1d(float x, float seed) {
-    return value_noise(vec2(x, seed));
-}
-
 // A thread coordinate of the weave at `along_across`: x the position across the threads, in
 // threads (its integer part names the thread), y along them, in threads. The density drifts
 // over the canvas and the threads bow, together with their neighbours (the noise is smooth

@@ -605,21 +605,8 @@ fn brush_outline(points: &[DVec2], widths: &[f64], closed: bool) -> String {
             p.y
         );
     }
-    let direction = |i: usize, j: usize| (line[j].0 - line[i].0).normalize_or_zero();
-    let (mut left, mut right) = (Vec::with_capacity(n), Vec::with_capacity(n));
-    for (i, &(point, width)) in line.iter().enumerate() {
-        let (before, after) = if closed {
-            (direction((i + n - 1) % n, i), direction(i, (i + 1) % n))
-        } else {
-            let before = if i > 0 { direction(i - 1, i) } else { direction(0, 1) };
-            (before, if i + 1 < n { direction(i, i + 1) } else { before })
-        };
-        let tangent = (before + after).normalize_or(after);
-        let miter = 1.0 / tangent.dot(after).max(1.0 / 3.0);
-        let normal = tangent.perp() * 0.5 * width * miter;
-        left.push(point + normal);
-        right.push(point - normal);
-    }
+    let points: Vec<DVec2> = line.iter().map(|&(p, _)| p).collect();
+    let (left, mut right) = sides(&points, |i| 0.5 * line[i].1, closed);
     if closed {
         right.reverse();
         return format!("{} {}", path_data(&left, true), path_data(&right, true));
@@ -677,22 +664,33 @@ fn tapered_outline(points: &[DVec2], width: f64, taper: f64) -> Vec<DVec2> {
         }
     }
     let half = |s: f64| 0.5 * width * (s / taper).min((length - s) / taper).clamp(0.0, 1.0);
-    let direction = |i: usize, j: usize| (line[j] - line[i]).normalize_or_zero();
-    let n = line.len();
-    let mut left = Vec::with_capacity(n);
-    let mut right = Vec::with_capacity(n);
-    for i in 0..n {
-        let before = if i > 0 { direction(i - 1, i) } else { direction(0, 1) };
-        let after = if i + 1 < n { direction(i, i + 1) } else { before };
-        let tangent = (before + after).normalize_or(after);
-        // The miter: the offset grows as the corner closes, capped at 3 half-widths.
-        let miter = 1.0 / tangent.dot(after).max(1.0 / 3.0);
-        let normal = tangent.perp() * half(s[i]) * miter;
-        left.push(line[i] + normal);
-        right.push(line[i] - normal);
-    }
+    let (mut left, right) = sides(&line, |i| half(s[i]), false);
     left.extend(right.into_iter().rev());
     left
+}
+
+/// The two sides of a line through `points` (at least two), `half(i)` from point `i` either way
+/// along the normal of the tangent there (the mean of the directions before and after it),
+/// mitred: the offset grows as the corner closes, capped at 3 half-widths. `closed`: the last
+/// point runs on to the first.
+fn sides(points: &[DVec2], half: impl Fn(usize) -> f64, closed: bool) -> (Vec<DVec2>, Vec<DVec2>) {
+    let n = points.len();
+    let direction = |i: usize, j: usize| (points[j] - points[i]).normalize_or_zero();
+    let (mut left, mut right) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for (i, &point) in points.iter().enumerate() {
+        let (before, after) = if closed {
+            (direction((i + n - 1) % n, i), direction(i, (i + 1) % n))
+        } else {
+            let before = if i > 0 { direction(i - 1, i) } else { direction(0, 1) };
+            (before, if i + 1 < n { direction(i, i + 1) } else { before })
+        };
+        let tangent = (before + after).normalize_or(after);
+        let miter = 1.0 / tangent.dot(after).max(1.0 / 3.0);
+        let normal = tangent.perp() * half(i) * miter;
+        left.push(point + normal);
+        right.push(point - normal);
+    }
+    (left, right)
 }
 
 /// Appends to `out` the runs of visible samples of the clip-space segment `c0`–`c1` (each from

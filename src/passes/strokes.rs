@@ -49,6 +49,8 @@ use crate::vk::sync::{self, Access};
 
 /// The bytes of one stroke input (`StrokeInput`).
 const INPUT_BYTES: u64 = 32;
+/// The bytes of one segment's place along its stroke (`StrokePlace`).
+const PARAM_BYTES: u64 = 32;
 /// The bytes of one node's ranks (`StrokeNode`).
 const NODE_BYTES: u64 = 32;
 /// The bytes of one hash-table slot.
@@ -180,7 +182,7 @@ impl StrokeBuffers {
             buffers.push(located("stroke links", nodes * 8, storage)?);
             buffers.push(located("stroke slots", nodes * 4, storage)?);
             let params_usage = storage | vk::BufferUsageFlags::TRANSFER_DST | read;
-            buffers.push(located("stroke params", capacity * 32, params_usage)?);
+            buffers.push(located("stroke params", capacity * PARAM_BYTES, params_usage)?);
             buffers.push(located("stroke arguments", 32, args_usage)?);
             // The smoothed path: two halves of a position per node.
             buffers.push(located("stroke path", 2 * nodes * 8, storage)?);
@@ -250,11 +252,12 @@ impl StrokeBuffers {
     /// done: read after the frame's fence, as every readback is).
     pub fn read(&self, ctx: &Context) -> Result<Vec<PlacedSegment>> {
         let any = Access::ANY;
+        // The arguments' seventh word: the segment count (glsl/strokes.comp, ARGS).
         let args = ctx.read_buffer(&self.buffers.buffers[ARGS], 24, 4, any)?;
         let count = u32::from_le_bytes([args[0], args[1], args[2], args[3]]).min(self.capacity);
         let bytes = u64::from(count) * INPUT_BYTES;
         let inputs = ctx.read_buffer(self.inputs(), 0, bytes, any)?;
-        let params = ctx.read_buffer(self.params(), 0, u64::from(count) * 32, any)?;
+        let params = ctx.read_buffer(self.params(), 0, u64::from(count) * PARAM_BYTES, any)?;
         let word = |b: &[u8], i: usize| {
             u32::from_le_bytes([b[4 * i], b[4 * i + 1], b[4 * i + 2], b[4 * i + 3]])
         };
@@ -262,8 +265,8 @@ impl StrokeBuffers {
             [crate::color::f16_to_f32(h as u16), crate::color::f16_to_f32((h >> 16) as u16)]
         };
         Ok(inputs
-            .chunks_exact(32)
-            .zip(params.chunks_exact(32))
+            .chunks_exact(INPUT_BYTES as usize)
+            .zip(params.chunks_exact(PARAM_BYTES as usize))
             .map(|(input, param)| {
                 let f = |b: &[u8], i: usize| f32::from_bits(word(b, i));
                 let (o0, o1) = (half(word(param, 5)), half(word(param, 6)));

@@ -328,47 +328,24 @@ impl Lines {
                 format!("{} (allowed: 0 < τ ≤ 1)", self.depth_threshold),
             ));
         }
-        if !(0.0..=96.0).contains(&self.min_length) {
-            return Err(Error::invalid(
-                "lines.min_length",
-                format!("{} (allowed: 0 to 96 px at 1080 p)", self.min_length),
-            ));
-        }
-        if !(0.0..=1.0).contains(&self.stroke_smoothing) {
-            return Err(Error::invalid(
-                "lines.stroke_smoothing",
-                format!("{} (allowed: 0 to 1 px at 1080 p)", self.stroke_smoothing),
-            ));
-        }
-        if !(0.0..=4.0).contains(&self.interior_smoothing) {
-            return Err(Error::invalid(
-                "lines.interior_smoothing",
-                format!("{} (allowed: 0 to 4 px at 1080 p)", self.interior_smoothing),
-            ));
-        }
-        if !(1.0..=3.0).contains(&self.outer_weight) {
-            return Err(Error::invalid(
-                "lines.outer_weight",
-                format!("{} (allowed: 1 to 3)", self.outer_weight),
-            ));
-        }
-        if !(0.0..=180.0).contains(&self.stroke_turn_deg) {
-            return Err(Error::invalid(
-                "lines.stroke_turn_deg",
-                format!("{} (allowed: 0 to 180 degrees)", self.stroke_turn_deg),
-            ));
-        }
-        if !(0.0..=200.0).contains(&self.stroke_taper) {
-            return Err(Error::invalid(
-                "lines.stroke_taper",
-                format!("{} (allowed: 0 to 200 px at 1080 p)", self.stroke_taper),
-            ));
-        }
-        if !(0.0..=200.0).contains(&self.taper) {
-            return Err(Error::invalid(
-                "lines.taper",
-                format!("{} (allowed: 0 to 200 px at 1080 p)", self.taper),
-            ));
+        // Closed ranges: the key, its value, the range and the unit the message gives.
+        let px = " px at 1080 p";
+        let ranges = [
+            ("min_length", self.min_length, 0.0, 96.0, px),
+            ("stroke_smoothing", self.stroke_smoothing, 0.0, 1.0, px),
+            ("interior_smoothing", self.interior_smoothing, 0.0, 4.0, px),
+            ("outer_weight", self.outer_weight, 1.0, 3.0, ""),
+            ("stroke_turn_deg", self.stroke_turn_deg, 0.0, 180.0, " degrees"),
+            ("stroke_taper", self.stroke_taper, 0.0, 200.0, px),
+            ("taper", self.taper, 0.0, 200.0, px),
+        ];
+        for (key, value, lo, hi, unit) in ranges {
+            if !(lo..=hi).contains(&value) {
+                return Err(Error::invalid(
+                    format!("lines.{key}"),
+                    format!("{value} (allowed: {lo} to {hi}{unit})"),
+                ));
+            }
         }
         Ok(())
     }

@@ -91,23 +91,23 @@ pub(super) fn interior_records(
     }
     let smoothing = style.shading.smoothing;
     let smoothed = smoothed.filter(|fields| fields.len() == geometry.len());
-    let items: Vec<(&Geometry, Option<&Vec<[f32; 4]>>)> = match smoothed {
-        Some(fields) => geometry.iter().zip(fields).map(|((_, g), f)| (g, Some(f))).collect(),
-        None => geometry.iter().map(|(_, g)| (g, None)).collect(),
-    };
+    let items: Vec<(&Geometry, Option<&Vec<[f32; 4]>>)> =
+        geometry.iter().enumerate().map(|(i, (_, g))| (g, smoothed.map(|f| &f[i]))).collect();
     let meshes = crate::scene::smoothing::parallel_map(&items, |&(g, given)| {
-        let normals: Vec<[f32; 3]> = match given {
-            Some(field) => field.iter().map(|f| [f[0], f[1], f[2]]).collect(),
+        let smoothed_here;
+        let field = match given {
+            Some(field) => field,
             None => {
-                let field = crate::scene::smoothing::smooth_field(
+                smoothed_here = crate::scene::smoothing::smooth_field(
                     &g.positions,
                     &g.field,
                     &g.indices,
                     smoothing,
                 );
-                field.iter().map(|f| [f[0], f[1], f[2]]).collect()
+                &smoothed_here
             }
         };
+        let normals: Vec<[f32; 3]> = field.iter().map(|f| [f[0], f[1], f[2]]).collect();
         MeshInterior::new(&g.positions, &normals, &g.indices)
     });
     let placed =
