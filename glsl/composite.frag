@@ -40,6 +40,8 @@ layout(constant_id = 12) const bool INTERIOR_LINES = false;
 // The materials' lines differ (ink, width, profile): a line's ink and width are its material's
 // entry of the material table (read only near lines), whether or not their painting differs.
 layout(constant_id = 13) const bool PER_MATERIAL_LINES = false;
+// A wash reaches in proportion to the form (wash.share): the form's widths are read.
+layout(constant_id = 14) const bool WASH_FORM = false;
 
 // The stencil test that picks the class runs before the shader: a CPU driver skips the
 // shader for a block of pixels that all fail it.
@@ -71,6 +73,9 @@ layout(set = 0, binding = 14, rgba8) uniform readonly image2D interior;
 // The contour pass's inks where the materials differ: rgb the sRGB ink times the coverage, a the
 // coverage (glsl/contour.frag).
 layout(set = 0, binding = 15, rgba8) uniform readonly image2D contour_inks;
+// Per 8 x 8 block of pixels, the local form's width in pixels, a float's bits (0: no line
+// within reach; see glsl/distance.comp).
+layout(set = 0, binding = 16, r32ui) uniform readonly uimage2D form_widths;
 
 #include "common.glsl"
 
@@ -265,10 +270,19 @@ float line_distance(ivec2 pixel, bool exact, out bool inner) {
 // (`inner`: an interior line): the colour deepens towards the line (the material's wash), and
 // a thin gap beyond the widest ink's half width shows the silk, narrower by the style's share
 // beside an interior line.
-vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, bool inner, uint m, float wander) {
-    vec4 wash = material_of(m).wash;
+vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, bool inner, uint m, float wander,
+                         ivec2 pixel) {
+    MaterialStyle material = material_of(m);
+    vec4 wash = material.wash;
     if (WASH && wash.x > 0.0) {
-        float w = pow(1.0 - clamp(d / wash.x, 0.0, 1.0), wash.z);
+        // The reach: the wash's distance, or where it washes in proportion, that share of the
+        // form's width through the pixel's block, at most the distance.
+        float reach = wash.x;
+        if (WASH_FORM && material.form.x > 0.0) {
+            float width = uintBitsToFloat(imageLoad(form_widths, pixel / 8).r);
+            reach = width > 0.0 ? min(material.form.x * width, reach) : reach;
+        }
+        float w = pow(1.0 - clamp(d / reach, 0.0, 1.0), wash.z);
         pigment *= 1.0 - wash.y * w;
     }
     if (WATER_LINE && frame.water_line.x > 0.0) {
@@ -358,7 +372,7 @@ void main() {
                 bool inner;
                 float d = line_distance(pixel, WATER_LINE && CLASS == CLASS_ALL, inner);
                 color = WASH || WATER_LINE
-                    ? wash_and_water_line(pigment, silk, d, inner, m, ground_wander(ground_texel))
+                    ? wash_and_water_line(pigment, silk, d, inner, m, ground_wander(ground_texel), pixel)
                     : pigment;
             }
             if (GROUND == GROUND_TRANSPARENT && !geometry) {
@@ -388,7 +402,7 @@ void main() {
         return;
     }
     if (VIEW == VIEW_DISTANCE) {
-        // Distance to the nearest line, black at the line, white at twice the wash's reach
+        // Distance to the nearest line, black at the line, white at twice the field's reach
         // (or 32 px without a wash); the ground too.
         float reach = frame.distance_view.x;
         bool inner;

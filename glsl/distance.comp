@@ -14,6 +14,16 @@
 // DISTANCE_FLOOD: a jump flood of the seeds at quarter resolution: each texel keeps, of the
 //   seeds of the 3 x 3 texels `step` apart, the one nearest its block's centre. The wash, soft
 //   over tens of pixels, takes its distance from the seed of the pixel's block.
+// DISTANCE_WIDTH: the local form's width at the centre of each 8 x 8 block of pixels (a float's
+//   bits; 0: no line within reach), for a wash in proportion to the form (wash.share): the
+//   chord from the nearest line through the centre, on to the line it meets beyond, traced
+//   over the flooded seeds (`step`: the field's reach in pixels). A disc's is its diameter
+//   wherever the block is; a band's its width. Blocks whose centre shows the ground get none.
+//   The form changes slowly: an eighth of the resolution is enough, and costs a quarter of the
+//   seeds' traces.
+// DISTANCE_WIDTH_BLUR: the widths averaged over 5 x 5 of those blocks (a tent, the ground's
+//   left out), so that the wash's reach follows the form smoothly and not the chords' jumps
+//   where a ray just passes the end of a line.
 #include "shared.h"
 
 layout(local_size_x = DISTANCE_GROUP_SIZE, local_size_y = DISTANCE_GROUP_SIZE) in;
@@ -27,6 +37,7 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D source;  // flags, mask or seeds
 layout(set = 0, binding = 2, r32ui) uniform writeonly uimage2D target;
 layout(set = 0, binding = 3, r8) uniform readonly image2D centres;  // glsl/contour.frag
+layout(set = 0, binding = 5, r32f) uniform readonly image2D view_depth;  // the G-buffer's
 layout(push_constant) uniform Push { int step; };
 #define EDGE_TILES_BINDING 4
 #include "edge_tiles.glsl"
@@ -48,6 +59,44 @@ bool wash_line(ivec2 q) {
 
 ivec2 unpack_seed(uint seed) {
     return ivec2(seed & 0xFFFFu, seed >> 16);
+}
+
+// The width of the form at `centre`, `seed` its nearest line pixel (see DISTANCE_WIDTH): sphere
+// tracing away from the seed, each step the distance to the nearest line there (by its block's
+// seed, which may lie up to WIDTH_SLACK px further than the nearest line pixel, so the step is
+// that much shorter), until a line ahead is within WIDTH_HIT px.
+const float WIDTH_SLACK = 4.5;
+const float WIDTH_HIT = 6.0;
+const int WIDTH_STEPS = 16;
+
+float form_width(vec2 centre, uint seed, ivec2 size, float reach) {
+    vec2 offset = centre - vec2(unpack_seed(seed));
+    float d = length(offset);
+    vec2 u = offset / max(d, 1e-6);
+    float t = 0.0;
+    float last = 0.0;
+    for (int i = 0; i < WIDTH_STEPS; ++i) {
+        vec2 x = centre + t * u;
+        ivec2 block = ivec2(floor(x / float(SEED_BLOCK)));
+        if (any(lessThan(block, ivec2(0))) || any(greaterThanEqual(block, size))) {
+            // The frame's edge: the form runs on beyond it.
+            last = 0.0;
+            break;
+        }
+        uint there = imageLoad(source, block).r;
+        if (there == NO_SEED) {
+            // No line within the field's reach: the form is wider than this.
+            last = reach;
+            break;
+        }
+        vec2 to = vec2(unpack_seed(there)) - x;
+        last = length(to);
+        if (last < WIDTH_HIT && dot(to, u) > 0.0) {
+            break;
+        }
+        t += max(last - WIDTH_SLACK, 1.0);
+    }
+    return d + t + last;
 }
 
 void main() {
@@ -81,6 +130,41 @@ void main() {
     }
     // The block's centre, in full-size pixels.
     vec2 centre = vec2(texel * 4) + 1.5;
+    ivec2 eighth = (size + 1) / 2;
+    if (MODE == DISTANCE_WIDTH) {
+        // Over the eighth-resolution grid (the dispatch covers the seeds' size).
+        if (any(greaterThanEqual(texel, eighth))) {
+            return;
+        }
+        vec2 middle = vec2(texel * 8) + 3.5;
+        ivec2 block = min(texel * 2 + 1, size - 1);
+        uint seed = imageLoad(source, block).r;
+        bool model = imageLoad(view_depth, min(texel * 8 + 4, extent - 1)).x > 0.0;
+        float width = seed != NO_SEED && model ? form_width(middle, seed, size, float(step)) : 0.0;
+        imageStore(target, texel, uvec4(floatBitsToUint(width)));
+        return;
+    }
+    if (MODE == DISTANCE_WIDTH_BLUR) {
+        if (any(greaterThanEqual(texel, eighth))) {
+            return;
+        }
+        size = eighth;
+        const int R = 2;
+        float sum = 0.0;
+        float weights = 0.0;
+        for (int dy = -R; dy <= R; ++dy) {
+            for (int dx = -R; dx <= R; ++dx) {
+                ivec2 q = clamp(texel + ivec2(dx, dy), ivec2(0), size - 1);
+                float width = uintBitsToFloat(imageLoad(source, q).r);
+                float weight = width > 0.0 ? float((R + 1 - abs(dx)) * (R + 1 - abs(dy))) : 0.0;
+                sum += weight * width;
+                weights += weight;
+            }
+        }
+        float width = weights > 0.0 ? sum / weights : 0.0;
+        imageStore(target, texel, uvec4(floatBitsToUint(width)));
+        return;
+    }
     uint best = NO_SEED;
     float best_d2 = 3.0e38;
     if (MODE == DISTANCE_SEED) {

@@ -111,7 +111,6 @@ void main() {
     vec3 n = shading_normal(shading);
     float k_v = curvature_weight(shading);
     vec4 paint = imageLoad(gbuffer_paint, pixel);
-    vec3 c_d = paint_diffuse(paint);
     bool background = view_depth <= 0.0;
     uint m = background ? 0u : material_id(imageLoad(gbuffer_lines, pixel).x);
     // k_a = m.k_a t(uv): the material's scalar (the material table) times the G-buffer's
@@ -120,6 +119,8 @@ void main() {
     if (PER_MATERIAL) {
         material = materials[m];
     }
+    // A material the model leaves unpainted takes the style's pigment.
+    vec3 c_d = material.pigment.a > 0.0 ? material.pigment.rgb : paint_diffuse(paint);
     float m_k_a = material.factors.x;
     float t = paint.a;
     float k_a = clamp(m_k_a * t, 0.0, 1.0);

@@ -97,6 +97,8 @@
 #define DISTANCE_MASK 0u
 #define DISTANCE_SEED 1u
 #define DISTANCE_FLOOD 2u
+#define DISTANCE_WIDTH 3u
+#define DISTANCE_WIDTH_BLUR 4u
 #define DISTANCE_SOURCE_SHIFT 4u
 #define SEED_FLAGS 0u
 #define SEED_CENTRES 1u
@@ -279,6 +281,8 @@ struct MaterialStyle {
                         // y, z, w: the silhouette's, crease's, material boundary's profile (PROFILE_*)
     vec4 interior_ink[3];  // suggestive contour, ridge, valley: rgb ink (linear), a: width in px (0: off)
     vec4 interior_profiles; // x, y, z: their profiles (PROFILE_*)
+    vec4 pigment;       // rgb: the style's pigment (linear), a: 1 where it replaces the G-buffer's colour
+    vec4 form;          // x: the wash's reach as a share of the local form's width (0: wash.x alone)
 };
 
 // One frame's inputs, updated inside the command buffer (vkCmdUpdateBuffer), std140.

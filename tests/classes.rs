@@ -19,6 +19,13 @@ fn style(text: &str) -> Style {
 fn same_with_and_without_classes(style: Style, view: View, width: u32, height: u32, what: &str) {
     let ctx = common::context();
     let (scene, _) = gongbi::default_scene::load().expect("the built-in scene");
+    let mut bare = style.clone();
+    for line in [&mut bare.lines.silhouette, &mut bare.lines.crease, &mut bare.lines.material] {
+        line.enabled = false;
+    }
+    for line in [&mut bare.lines.suggestive, &mut bare.lines.ridge, &mut bare.lines.valley] {
+        line.enabled = false;
+    }
     let mut renderer = common::renderer(&ctx, &scene, width, height, style);
     renderer.set_view(view).unwrap();
     let camera = Camera::framing_scene(&scene, width as f32 / height as f32).expect("a camera");
@@ -30,19 +37,20 @@ fn same_with_and_without_classes(style: Style, view: View, width: u32, height: u
     let differing = classed.pixels().zip(whole.pixels()).filter(|(a, b)| a != b).count();
     assert_eq!(differing, 0, "{what}: {differing} pixels differ with the classes");
     assert!(again == classed, "{what}: the classes again draw another frame");
-    // The frame has ink: near-black pixels (the presets' ink; in the gongbi preset the built-in
-    // scene's vase alone, its bud, leaf and stand being inked in rouge, indigo and ochre), or in
-    // the lines view pixels off the paper (the top-left corner's colour).
-    let paper = classed.get_pixel(0, 0).0;
+    // The frame has ink: pixels darker, or in the lines view other, by more than 20/255 in some
+    // channel than in the same frame with every line type off.
+    renderer.set_style(bare).unwrap();
+    let uninked = renderer.render(&camera).unwrap();
     let inked = classed
         .pixels()
-        .filter(|p| match view {
-            View::Lines => (0..3).any(|k| p[k].abs_diff(paper[k]) > 20),
-            _ => p.0[..3].iter().all(|&c| c < 80),
+        .zip(uninked.pixels())
+        .filter(|(p, q)| match view {
+            View::Lines => (0..3).any(|k| p[k].abs_diff(q[k]) > 20),
+            _ => (0..3).any(|k| p[k] + 20 < q[k]),
         })
         .count();
     // (At 97 px high a line is a fifth of a pixel wide, and the silk of the water line lies
-    // under its anti-aliased edge: a few dozen near-black pixels.)
+    // under its anti-aliased edge: a few dozen pixels.)
     assert!(inked > 30, "{what}: only {inked} inked pixels");
     common::assert_silent(&ctx.validation());
 }

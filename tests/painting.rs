@@ -86,7 +86,8 @@ fn the_distance_field_is_exact_near_the_lines_and_close_beyond() {
     let (w, h) = (576, 432);
     let mut style = Style::gongbi();
     style.wash.distance = 64.0; // 25.6 px here
-                                // The widest water line (0.4 · 4 · 2 px past the ink): the widest exact window.
+    style.wash.share = 0.0; // a fixed reach: the field reaches the wash's distance
+                            // The widest water line (0.4 · 4 · 2 px past the ink): the widest exact window.
     style.water_line.width = 4.0;
     style.water_line.variation = 1.0;
     let radius = gongbi::passes::composite::water_radius(&style, h);
@@ -178,7 +179,13 @@ fn bare() -> Style {
 fn the_wash_darkens_monotonically_towards_the_line() {
     let (w, h) = (216, 216);
     let mut style = bare();
-    style.wash = gongbi::style::Wash { enabled: true, distance: 40.0, strength: 0.5, curve: 1.5 };
+    style.wash = gongbi::style::Wash {
+        enabled: true,
+        distance: 40.0,
+        strength: 0.5,
+        curve: 1.5,
+        share: 0.0,
+    };
     let (washed, distance, geometry) = paint(style, w, h);
     let (flat, _, _) = paint(bare(), w, h);
     // Along the row through the lower half (the flat quads only), from the boundary line in

@@ -83,8 +83,8 @@ fn every_view_shows_its_channel() {
                 }
                 View::Depth => depth_pairs.push((g.surface[i][0], pixel[0])),
                 View::Distance => {
-                    // Black at the line, white at twice the wash's reach.
-                    let reach = 2.0 * renderer.style().wash.distance * H as f32 / 1080.0;
+                    // Black at the line, white at twice the distance field's reach.
+                    let reach = 2.0 * renderer.style().distance_reach(H);
                     assert_close(&pixel.0, data([(distances[i] / reach).min(1.0); 3]), &what)
                 }
                 View::Final | View::Lines => {}

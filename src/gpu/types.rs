@@ -102,6 +102,12 @@ pub struct MaterialStyle {
     pub interior_ink: [[f32; 4]; 3],
     /// x, y, z: the suggestive contour's, ridge's and valley's width profiles; w unused.
     pub interior_profiles: [f32; 4],
+    /// rgb: the style's pigment (linear), a: 1 where it paints the material in place of the
+    /// G-buffer's colour (an unpainted material, [`crate::scene::Material::painted`]).
+    pub pigment: [f32; 4],
+    /// x: the wash's reach as a share of the local form's width (`wash.share`; 0: the wash's
+    /// distance alone); y, z, w unused.
+    pub form: [f32; 4],
 }
 
 /// One instance of an instanced mesh, as the G-buffer's instanced vertex shader reads it
@@ -157,13 +163,15 @@ mod tests {
     #[test]
     fn layouts_match_std140_sizes_in_shared_h() {
         // std140: 2 mat4 + vec4 + 2 × 4 vec4 (directional) + 2 × 4 vec4 (point) + 12 vec4
-        // + 2 vec2 + 4 float + 4 vec4 (interior lines) + 3 vec4 (strokes) + vec4 (the weave).
+        // + a material + 2 vec2 + 4 float + 4 vec4 (interior lines) + 3 vec4 (strokes) + vec4
+        // (the weave).
         assert_eq!(
             std::mem::size_of::<FrameUniforms>(),
-            128 + 16 + 128 + 128 + 192 + 272 + 16 + 16 + 64 + 48 + 16
+            128 + 16 + 128 + 128 + 192 + 304 + 16 + 16 + 64 + 48 + 16
         );
-        // std430: 4 + 4 vec4 (steps) + 3 vec4 (ink) + 2 vec4 + 4 vec4 (interior lines).
-        assert_eq!(std::mem::size_of::<MaterialStyle>(), 64 + 64 + 48 + 32 + 64);
+        // std430: 4 + 4 vec4 (steps) + 3 vec4 (ink) + 2 vec4 + 4 vec4 (interior lines)
+        // + 2 vec4 (the pigment, the form).
+        assert_eq!(std::mem::size_of::<MaterialStyle>(), 64 + 64 + 48 + 32 + 64 + 32);
         assert_eq!(std::mem::size_of::<MaterialUniforms>(), 32);
         assert_eq!(std::mem::size_of::<crate::scene::Vertex>(), 40);
         assert_eq!(MAX_STEP_LEVELS % 4, 0);

@@ -40,8 +40,9 @@ pub enum View {
     Steps,
     /// The ink lines alone on the ground, each type in its own colour ([`line_colors`]).
     Lines,
-    /// The distance to the nearest line as grey: black at the line, white at twice the wash's
-    /// reach (32 px without a wash). Shows the field only where the style uses it.
+    /// The distance to the nearest line as grey: black at the line, white at twice the distance
+    /// field's reach ([`crate::Style::distance_reach`]; 32 px without a wash). Shows the field
+    /// only where the style uses it.
     Distance,
 }
 
@@ -141,6 +142,9 @@ pub struct Layers {
     pub silk: SilkLayer,
     /// The 分染 wash.
     pub wash: bool,
+    /// The wash reaches in proportion to the form ([`crate::style::Wash::share`]): the
+    /// composite reads the distance pass's form widths.
+    pub wash_form: bool,
     /// The 留水线 water line.
     pub water_line: bool,
     /// A transparent ground in place of the silk around the model.
@@ -156,6 +160,7 @@ impl Default for Layers {
         Layers {
             silk: SilkLayer::Weave,
             wash: true,
+            wash_form: true,
             water_line: true,
             transparent: false,
             host: false,
@@ -176,6 +181,7 @@ impl Layers {
         Layers {
             silk,
             wash,
+            wash_form: style.washes_by_form(),
             water_line: style.water_line.enabled,
             transparent: style.background != crate::style::Background::Silk,
             host: style.background == crate::style::Background::Host,
@@ -338,7 +344,7 @@ pub fn water_radius(style: &crate::style::Style, height: u32) -> u32 {
     ((outer + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_WATER_RADIUS)
 }
 
-const BINDINGS: [descriptors::Binding; 16] = [
+const BINDINGS: [descriptors::Binding; 17] = [
     (
         0,
         vk::DescriptorType::UNIFORM_BUFFER,
@@ -361,6 +367,7 @@ const BINDINGS: [descriptors::Binding; 16] = [
     (13, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::VERTEX),
     (14, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (15, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
+    (16, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
 ];
 
 /// An image of the target's format and size that the composite paints the ground into (the
@@ -563,6 +570,7 @@ impl CompositePass {
             vk::Bool32::from(variant.host_depth),
             vk::Bool32::from(variant.interior),
             vk::Bool32::from(variant.per_material_lines),
+            vk::Bool32::from(variant.layers.wash && variant.layers.wash_form),
         ];
         let entries: Vec<_> = (0..constants.len() as u32)
             .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
@@ -627,6 +635,7 @@ impl CompositePass {
                 (13, Resource::StorageBuffer(inputs.classes.runs())),
                 (14, Resource::StorageImage(inputs.interior.coverage.view)),
                 (15, Resource::StorageImage(inputs.contours.inks.view)),
+                (16, Resource::StorageImage(inputs.distance.widths().view)),
             ],
         );
         self.silk_view.set(inputs.silk.0);

@@ -15,6 +15,12 @@
 //!   within 1.5√2 px of the pixel), a fraction of a pixel on average (`tests/painting.rs`
 //!   bounds both), which the falloff does not show.
 //!
+//! - **The form's widths** (`widths`, `R32_UINT`, one texel per 8 × 8 pixels in the image's
+//!   first quarter, a float's bits, 0 on the ground or where no line is within reach), for a
+//!   wash in proportion to the form ([`crate::style::Wash::share`]): the chord from each
+//!   block's nearest line through its centre to the line beyond, sphere-traced over the seeds
+//!   (into the scratch image the floods are done with), then averaged over 5 × 5 blocks.
+//!
 //! [`crate::check::reference::line_distances`] is the composite's distance from the two. Runs only
 //! when the style needs it; [`steps`] says how many floods a reach takes.
 
@@ -28,7 +34,8 @@ use crate::vk::memory::{Image, ImageDesc};
 use crate::vk::pipeline::ComputeKernel;
 use crate::vk::shaders::shared::{
     DISTANCE_FLOOD, DISTANCE_GROUP_SIZE, DISTANCE_MASK, DISTANCE_SEED, DISTANCE_SOURCE_SHIFT,
-    LINE_MASK_HEIGHT, LINE_MASK_WIDTH, SEED_BLOCK, SEED_BOTH, SEED_CENTRES, SEED_FLAGS,
+    DISTANCE_WIDTH, DISTANCE_WIDTH_BLUR, LINE_MASK_HEIGHT, LINE_MASK_WIDTH, SEED_BLOCK, SEED_BOTH,
+    SEED_CENTRES, SEED_FLAGS,
 };
 use crate::vk::shaders::spirv;
 use crate::vk::sync::{self, Access};
@@ -39,12 +46,13 @@ pub const SEEDS_FORMAT: vk::Format = vk::Format::R32_UINT;
 /// A texel with no seed within reach.
 pub const NO_SEED: u32 = u32::MAX;
 
-const BINDINGS: [descriptors::Binding; 5] = [
+const BINDINGS: [descriptors::Binding; 6] = [
     (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
     (4, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (5, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
 ];
 
 /// Where the line mask comes from.
@@ -59,19 +67,25 @@ pub enum Seeds {
     Both,
 }
 
-/// The kernel's pipelines, by specialization: the mask from each source, the seeds, a flood.
-const SPECIALIZATIONS: [u32; 5] = [
+/// The kernel's pipelines, by specialization: the mask from each source, the seeds, a flood,
+/// the form's widths and their blur.
+const SPECIALIZATIONS: [u32; 7] = [
     DISTANCE_MASK | SEED_FLAGS << DISTANCE_SOURCE_SHIFT,
     DISTANCE_MASK | SEED_CENTRES << DISTANCE_SOURCE_SHIFT,
     DISTANCE_SEED,
     DISTANCE_FLOOD,
     DISTANCE_MASK | SEED_BOTH << DISTANCE_SOURCE_SHIFT,
+    DISTANCE_WIDTH,
+    DISTANCE_WIDTH_BLUR,
 ];
 const SEED: usize = 2;
 const FLOOD: usize = 3;
+const WIDTH: usize = 5;
+const WIDTH_BLUR: usize = 6;
 
 /// The kernel's sets: flags → mask, mask → seeds, mask → scratch, seeds → scratch,
-/// scratch → seeds (each also binds the centre-line mask).
+/// scratch → seeds, scratch → widths (each also binds the centre-line mask and the view
+/// depth).
 const MASK_SET: usize = 0;
 
 /// The flood steps, in quarter-resolution texels, that find every seed within `reach` pixels:
@@ -117,11 +131,11 @@ pub struct DistancePass {
 
 impl DistancePass {
     /// Creates the pass reading the edge pass's flags and tiles or the centre-line mask
-    /// `centres`, and the frame uniforms.
+    /// `centres`, the G-buffer's `view_depth` and the frame uniforms.
     pub fn new(
         ctx: &Context,
         edges: &EdgePass,
-        centres: &Image,
+        (centres, view_depth): (&Image, &Image),
         frame_uniforms: vk::Buffer,
     ) -> Result<Self> {
         ctx.require_format(
@@ -132,10 +146,10 @@ impl DistancePass {
         let images = create_images(ctx, edges.edges().desc.extent)?;
         // The push constant is the flood's step.
         let spirv = spirv::DISTANCE_COMP;
-        match ComputeKernel::new(ctx.device(), &BINDINGS, 5, 4, spirv, &SPECIALIZATIONS) {
+        match ComputeKernel::new(ctx.device(), &BINDINGS, 6, 4, spirv, &SPECIALIZATIONS) {
             Ok(kernel) => {
                 let pass = DistancePass { kernel, images };
-                pass.write_sets(ctx.device(), edges, centres, frame_uniforms);
+                pass.write_sets(ctx.device(), edges, (centres, view_depth), frame_uniforms);
                 Ok(pass)
             }
             Err(e) => {
@@ -155,21 +169,28 @@ impl DistancePass {
         &self.images.mask
     }
 
+    /// The form's widths at quarter resolution, on frames that measure them (see
+    /// [`DistancePass::record`]).
+    pub fn widths(&self) -> &Image {
+        &self.images.widths
+    }
+
     /// Points the sets at the images.
     fn write_sets(
         &self,
         device: &ash::Device,
         edges: &EdgePass,
-        centres: &Image,
+        (centres, view_depth): (&Image, &Image),
         frame_uniforms: vk::Buffer,
     ) {
-        let DistanceImages { mask, seeds, scratch } = &self.images;
+        let DistanceImages { mask, seeds, scratch, widths } = &self.images;
         let pairs = [
             (edges.edges().view, mask.view),
             (mask.view, seeds.view),
             (mask.view, scratch.view),
             (seeds.view, scratch.view),
             (scratch.view, seeds.view),
+            (scratch.view, widths.view),
         ];
         for (set, (source, target)) in self.kernel.sets.iter().zip(pairs) {
             descriptors::write(
@@ -181,6 +202,7 @@ impl DistancePass {
                     (2, Resource::StorageImage(target)),
                     (3, Resource::StorageImage(centres.view)),
                     (4, Resource::StorageBuffer(edges.tiles())),
+                    (5, Resource::StorageImage(view_depth.view)),
                 ],
             );
         }
@@ -194,30 +216,31 @@ impl DistancePass {
         ctx: &Context,
         images: DistanceImages,
         edges: &EdgePass,
-        centres: &Image,
+        inputs: (&Image, &Image),
         frame_uniforms: vk::Buffer,
     ) {
         std::mem::replace(&mut self.images, images).destroy(ctx);
-        self.write_sets(ctx.device(), edges, centres, frame_uniforms);
+        self.write_sets(ctx.device(), edges, inputs, frame_uniforms);
     }
 
     /// Records the mask, the seeds and the floods of `steps` (see [`steps`]; nothing when
     /// empty), from `from`: the flags of the tiles `edges` listed (its pass ran this frame:
     /// its barriers cover fragment reads of the flags, this pass adds its own) or the centre
-    /// lines (ready for compute reads: the contour pass leaves them so). Leaves the mask and
-    /// the seeds ready for fragment reads.
+    /// lines (ready for compute reads: the contour pass leaves them so). With `widths` (the
+    /// field's reach in pixels) the form's widths too. Leaves the mask, the seeds and the
+    /// widths ready for fragment reads.
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
         edge_pass: &EdgePass,
         from: Seeds,
-        steps: &[i32],
+        (steps, widths): (&[i32], Option<f32>),
     ) {
         if steps.is_empty() {
             return;
         }
-        let DistanceImages { mask, seeds, scratch } = &self.images;
+        let DistanceImages { mask, seeds, scratch, widths: form } = &self.images;
         let edges = edge_pass.edges();
         let extent = edges.desc.extent;
         let image_barrier = |image: &Image, src: Access, dst: Access| {
@@ -298,11 +321,44 @@ impl DistancePass {
         }
         debug_assert!(in_seeds, "the last flood wrote `seeds`");
         let done = Access::FRAGMENT_READ.and(Access::TRANSFER_READ);
+        let Some(reach) = widths else {
+            sync::image_barriers(
+                device,
+                cmd,
+                &[
+                    image_barrier(seeds, Access::COMPUTE_WRITE, done),
+                    image_barrier(mask, Access::COMPUTE_READ, done),
+                ],
+            );
+            return;
+        };
         sync::image_barriers(
             device,
             cmd,
             &[
-                image_barrier(seeds, Access::COMPUTE_WRITE, done),
+                image_barrier(seeds, Access::COMPUTE_WRITE, Access::COMPUTE_READ),
+                image_barrier(scratch, earlier_reads, Access::COMPUTE_WRITE),
+            ],
+        );
+        let reach = (reach.ceil() as i32).max(1);
+        let eighth =
+            vk::Extent2D { width: quarter.width.div_ceil(2), height: quarter.height.div_ceil(2) };
+        self.kernel.dispatch(device, cmd, (WIDTH, 3), &reach.to_ne_bytes(), eighth, group);
+        sync::image_barriers(
+            device,
+            cmd,
+            &[
+                image_barrier(scratch, Access::COMPUTE_WRITE, Access::COMPUTE_READ),
+                image_barrier(form, earlier_reads, Access::COMPUTE_WRITE),
+            ],
+        );
+        self.kernel.dispatch(device, cmd, (WIDTH_BLUR, 5), &reach.to_ne_bytes(), eighth, group);
+        sync::image_barriers(
+            device,
+            cmd,
+            &[
+                image_barrier(seeds, Access::COMPUTE_READ, done),
+                image_barrier(form, Access::COMPUTE_WRITE, done),
                 image_barrier(mask, Access::COMPUTE_READ, done),
             ],
         );
@@ -315,12 +371,13 @@ impl DistancePass {
     }
 }
 
-/// The pass's images: the line mask, the seeds and the scratch image the floods alternate
-/// with.
+/// The pass's images: the line mask, the seeds, the scratch image the floods alternate with
+/// and the form's widths.
 pub struct DistanceImages {
     mask: Image,
     seeds: Image,
     scratch: Image,
+    widths: Image,
 }
 
 impl DistanceImages {
@@ -329,6 +386,7 @@ impl DistanceImages {
         ctx.destroy_image(self.mask);
         ctx.destroy_image(self.seeds);
         ctx.destroy_image(self.scratch);
+        ctx.destroy_image(self.widths);
     }
 }
 
@@ -356,9 +414,19 @@ pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<DistanceImag
             return Err(e);
         }
     };
-    let images = DistanceImages { mask, seeds, scratch };
+    let widths = match create("distance form widths", seeds_extent(extent)) {
+        Ok(widths) => widths,
+        Err(e) => {
+            ctx.destroy_image(mask);
+            ctx.destroy_image(seeds);
+            ctx.destroy_image(scratch);
+            return Err(e);
+        }
+    };
+    let images = DistanceImages { mask, seeds, scratch, widths };
     let transitioned = ctx.submit_once(|cmd| {
-        let barriers = [&images.mask, &images.seeds, &images.scratch].map(|image| {
+        let all = [&images.mask, &images.seeds, &images.scratch, &images.widths];
+        let barriers = all.map(|image| {
             sync::image_barrier_info(
                 image.raw,
                 image.range(),

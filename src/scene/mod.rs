@@ -192,6 +192,20 @@ pub struct Material {
     /// Ambient-factor texture (MTL `map_Ka`), index into [`Scene::textures`]; the luminance of
     /// its texel (linear data, Rec. 709 weights) multiplies `ambient_factor`.
     pub ambient_texture: Option<usize>,
+    /// Whether the model gives the surface a colour (true by default). The loaders make it
+    /// false for what the file leaves without one: an OBJ's faces with no material and no
+    /// vertex colours, a glTF primitive with no material (unless one such primitive has
+    /// vertex colours). A style's default pigment ([`crate::style::Pigment`]) paints such a
+    /// material in place of `diffuse`.
+    pub painted: bool,
+}
+
+impl Material {
+    /// The material a loader gives what the file leaves unpainted: [`Material::default`]'s
+    /// values, `painted` false.
+    pub fn unpainted() -> Self {
+        Material { painted: false, ..Material::default() }
+    }
 }
 
 impl Default for Material {
@@ -202,6 +216,7 @@ impl Default for Material {
             diffuse_texture: None,
             ambient_factor: 1.0,
             ambient_texture: None,
+            painted: true,
         }
     }
 }

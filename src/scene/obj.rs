@@ -254,7 +254,7 @@ fn load(
                         diffuse: [1.0; 3],
                         ..Material::default()
                     },
-                    None => Material::default(),
+                    None => Material::unpainted(),
                 };
                 scene.materials.push(m);
                 material_of.insert(id, scene.materials.len() - 1);
@@ -933,6 +933,7 @@ fn convert_material(
         diffuse_texture: texture(&m.diffuse_texture),
         ambient_factor,
         ambient_texture: texture(&m.ambient_texture),
+        painted: true,
     }
 }
 
@@ -990,6 +991,7 @@ mod tests {
         assert_eq!(scene.meshes[0].name, "test");
         assert_eq!(scene.materials.len(), 1);
         assert_eq!(scene.materials[0].diffuse, [0.8; 3]);
+        assert!(!scene.materials[0].painted, "no material: a style's pigment paints it");
         assert_eq!(scene.lights, Lights::default());
         assert!(scene.meshes[0].vertices.iter().all(|v| v.normal == [0.0, 0.0, 1.0]));
     }
@@ -1017,6 +1019,7 @@ mod tests {
         let [red, blue] = [0, 1].map(|i| &scene.materials[scene.meshes[i].material]);
         assert_eq!(red.name, "red");
         assert_eq!(red.diffuse, [0.9, 0.1, 0.1]);
+        assert!(red.painted && blue.painted);
         assert!((red.ambient_factor - 0.4).abs() < 1e-6);
         assert_eq!(blue.diffuse, [0.1; 3], "Kd with one value is grey");
         assert_eq!(blue.ambient_factor, 1.0, "an all-zero Ka means 1");

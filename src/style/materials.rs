@@ -90,6 +90,9 @@ pub struct WashOverride {
     /// Replaces [`Wash::curve`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub curve: Option<f32>,
+    /// Replaces [`Wash::share`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub share: Option<f32>,
 }
 
 /// The overrides of one material (SPEC §5, "per-material style"): a `[materials."NAME"]`

@@ -52,6 +52,9 @@ pub struct Style {
     pub wash: Wash,
     /// The water line between colour and ink.
     pub water_line: WaterLine,
+    /// The pigment of what a model leaves unpainted.
+    #[serde(default)]
+    pub pigment: Pigment,
     /// Per-material overrides of the ambient factor `m.k_a`: (material name, unitless value in
     /// [0, 1]). In style files a table `[ambient_overrides]` of `name = value`; kept sorted by
     /// name when read from one. Default none.
@@ -106,17 +109,20 @@ impl Style {
         let paper = Lines::default();
         Style {
             step_input: StepInput::Lit,
+            // The light as a gentle secondary modelling under the washes: a tenth of the tone.
             steps: StepFunction {
-                levels: vec![0.6, 0.72, 0.84, 0.93, 1.0],
-                feather: 0.06,
+                levels: vec![0.9, 0.925, 0.95, 0.975, 1.0],
+                feather: 0.1,
                 ..StepFunction::paper()
             },
-            curvature_strength: 0.35,
+            curvature_strength: 0.15,
             shading: Shading::default(),
             paper_color: srgb_hex(0xECE2CC),
             silk: Silk { ageing: 0.6, ..Silk::default() },
-            wash: Wash { enabled: true, distance: 90.0, strength: 0.65, curve: 1.5 },
+            wash: Wash { enabled: true, distance: 90.0, strength: 0.65, curve: 1.5, share: 0.3 },
             water_line: WaterLine { enabled: true, width: 2.2, variation: 0.3, inner: 0.35 },
+            // Shell white (蛤粉) for what the model leaves unpainted, washed pale.
+            pigment: Pigment { enabled: true, ..Pigment::default() },
             ambient_overrides: Vec::new(),
             lines: Lines {
                 // Iron wire (铁线描) where the lines are strokes (the object-space method): even,
@@ -189,6 +195,7 @@ impl Style {
             silk: Silk { enabled: false, ..Silk::default() },
             wash: Wash { enabled: false, ..Wash::default() },
             water_line: WaterLine { enabled: false, ..WaterLine::default() },
+            pigment: Pigment::default(),
             ambient_overrides: Vec::new(),
             // The paper's lines as they are found: no smoothing of a stroke's path.
             lines: Lines { stroke_smoothing: 0.0, interior_smoothing: 0.0, ..Lines::default() },
@@ -223,6 +230,8 @@ impl Style {
             ("wash.distance", self.wash.distance, 1.0, 128.0),
             ("wash.strength", self.wash.strength, 0.0, 1.0),
             ("wash.curve", self.wash.curve, 0.25, 4.0),
+            ("wash.share", self.wash.share, 0.0, 0.45),
+            ("pigment.wash", self.pigment.wash, 0.0, 1.0),
             ("water_line.width", self.water_line.width, 0.0, 4.0),
             ("water_line.variation", self.water_line.variation, 0.0, 1.0),
             ("water_line.inner", self.water_line.inner, 0.0, 1.0),
@@ -245,11 +254,12 @@ impl Style {
                 format!("{} (allowed: 0 to 1)", self.curvature_strength),
             ));
         }
-        if self.paper_color.iter().any(|c| !(0.0..=1.0).contains(c)) {
-            return Err(Error::invalid(
-                "paper_color",
-                format!("{:?} (each channel 0 to 1)", self.paper_color),
-            ));
+        for (key, color) in
+            [("paper_color", self.paper_color), ("pigment.color", self.pigment.color)]
+        {
+            if color.iter().any(|c| !(0.0..=1.0).contains(c)) {
+                return Err(Error::invalid(key, format!("{color:?} (each channel 0 to 1)")));
+            }
         }
         for (name, material) in &self.materials {
             self.validate_material(name, material)?;
@@ -286,6 +296,7 @@ impl Style {
             ("wash.distance", resolved.wash.distance, 1.0, 128.0),
             ("wash.strength", resolved.wash.strength, 0.0, 1.0),
             ("wash.curve", resolved.wash.curve, 0.25, 4.0),
+            ("wash.share", resolved.wash.share, 0.0, 0.45),
         ] {
             if !(lo..=hi).contains(&value) {
                 return Err(Error::invalid(key(k), format!("{value} (allowed: {lo} to {hi})")));
@@ -300,13 +311,16 @@ impl Style {
     }
 
     /// How far the distance field must reach on an output `height` pixels high, in pixels
-    /// (0: nothing needs it): the longest wash of the style and its materials, or the water
-    /// line beyond the widest ink.
+    /// (0: nothing needs it): the longest wash of the style and its materials (a wash in
+    /// proportion to the form, [`Wash::share`], needs the form's half width up to where it
+    /// reaches `distance`), or the water line beyond the widest ink.
     pub fn distance_reach(&self, height: u32) -> f32 {
         let scale = height as f32 / 1080.0;
-        let washes = std::iter::once(self.wash)
-            .chain(self.materials.iter().map(|(name, _)| self.resolve(name).wash));
-        let wash = washes.filter(|w| w.enabled).map(|w| w.distance * scale).fold(0.0, f32::max);
+        let reach = |w: Wash| match w.share > 0.0 {
+            true => w.distance * (0.5 / w.share).max(1.0),
+            false => w.distance,
+        };
+        let wash = self.washes().map(|w| reach(w) * scale).fold(0.0, f32::max);
         let water = if self.water_line.enabled {
             let widest_gap = self.water_line.width * (1.0 + self.water_line.variation);
             self.widest_line(height) * 0.5 + widest_gap * scale + 1.0
@@ -314,6 +328,18 @@ impl Style {
             0.0
         };
         wash.max(water)
+    }
+
+    /// The enabled washes of the style and its materials.
+    fn washes(&self) -> impl Iterator<Item = Wash> + '_ {
+        let materials = self.materials.iter().map(|(name, _)| self.resolve(name).wash);
+        std::iter::once(self.wash).chain(materials).filter(|w| w.enabled)
+    }
+
+    /// Whether a wash of the style or of one of its materials reaches in proportion to the
+    /// form ([`Wash::share`]): the distance field then measures the form's width too.
+    pub fn washes_by_form(&self) -> bool {
+        self.washes().any(|w| w.share > 0.0)
     }
 
     /// The widest enabled line of the style and its materials on an output `height` pixels
@@ -379,6 +405,7 @@ impl Style {
                 distance: o.distance.unwrap_or(wash.distance),
                 strength: o.strength.unwrap_or(wash.strength),
                 curve: o.curve.unwrap_or(wash.curve),
+                share: o.share.unwrap_or(wash.share),
             };
         }
         ResolvedMaterial { lines, interior, steps, wash, k_a: m.k_a }

@@ -121,11 +121,45 @@ pub struct Wash {
     /// The falloff's exponent: 1 linear, above 1 hugging the line. Range [0.25, 4], default
     /// 1.6 (`gongbi` 1.5).
     pub curve: f32,
+    /// The wash's reach as a share of the local form's width, so that a small leaf and a large
+    /// vase are washed in proportion: at a pixel `d` px from its nearest line, the form's width
+    /// is the chord from that line through the pixel to the line it meets beyond (a disc's
+    /// diameter, a band's width), and the wash reaches `share` of it, at most `distance`. 0:
+    /// `distance` everywhere. Range [0, 0.45] (beyond, the chords of the form's two sides
+    /// would meet inside the wash); default 0 (`gongbi` 0.3).
+    #[serde(default)]
+    pub share: f32,
 }
 
 impl Default for Wash {
     fn default() -> Self {
-        Wash { enabled: true, distance: 22.0, strength: 0.3, curve: 1.6 }
+        Wash { enabled: true, distance: 22.0, strength: 0.3, curve: 1.6, share: 0.0 }
+    }
+}
+
+/// The pigment of what a model leaves unpainted (SPEC §5, "painted, not lit"): a material
+/// with no colour of its own (an OBJ without a material library, a glTF primitive without a
+/// material; not one with a colour, a texture or vertex colours, which are kept) is painted in
+/// it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pigment {
+    /// Off: such a material keeps the loader's mid-grey (`Kd` 0.8). On in the `gongbi` preset,
+    /// off in `paper`.
+    pub enabled: bool,
+    /// The pigment, sRGB in [0, 1] (`"#RRGGBB"` in style files). Default `#FBF8F1`, shell
+    /// white (蛤粉): lighter than the silk.
+    #[serde(with = "crate::style::file::hex_color")]
+    pub color: [f32; 3],
+    /// The wash's strength on it, in place of [`Wash::strength`]: a white body is modelled
+    /// with pale ink washes at its contours, not with the depth a colour takes. Range [0, 1],
+    /// default 0.28.
+    pub wash: f32,
+}
+
+impl Default for Pigment {
+    fn default() -> Self {
+        Pigment { enabled: false, color: srgb_hex(0xFBF8F1), wash: 0.28 }
     }
 }
 

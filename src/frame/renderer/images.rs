@@ -218,7 +218,7 @@ impl Renderer {
             s.replace_image(ctx, images.shaded, &g.images, buffers);
             e.replace_images(ctx, images.edges, &g.images, buffers);
             k.replace_images(ctx, images.contours, &g.images, buffers);
-            d.replace_images(ctx, images.distance, e, &k.centres, uniforms);
+            d.replace_images(ctx, images.distance, e, (&k.centres, &g.images.view_depth), uniforms);
             i.replace_image(ctx, images.interior, &g.images, buffers);
             if let Some(specks) = &mut self.specks {
                 let lines = specks::Lines {

@@ -202,7 +202,8 @@ pub struct GBufferReadback {
     /// x linear depth (0 background), y `k_a` as the shading pass makes it (the material
     /// table's `m.k_a` times the stored texture factor, clamped; 0 on the ground).
     pub surface: Vec<[f32; 2]>,
-    /// rgb `c_d` linear (decoded from the stored square roots), a the ambient texture's
+    /// rgb `c_d` linear as the shading pass takes it (decoded from the stored square roots, or
+    /// the style's pigment on a material the model leaves unpainted), a the ambient texture's
     /// factor `t(uv)`.
     pub albedo: Vec<[f32; 4]>,
     /// Each material's `m.k_a` as the frame's material table held it, by material id: `k_a` is
@@ -325,7 +326,7 @@ impl Renderer {
         let distance = renderer.distance.insert(DistancePass::new(
             &ctx,
             edges,
-            &contours.centres,
+            (&contours.centres, &gbuffer.images.view_depth),
             uniforms_raw,
         )?);
         let interior = renderer.interior.insert(InteriorPass::new(&ctx, &gbuffer.images, buffers)?);

@@ -167,7 +167,8 @@ impl Renderer {
         let lines = words(read(&images.lines, 4)?);
         let shading = words(read(&images.shading, 4)?);
         let paint = read(&images.paint, 4)?;
-        let factors = self.ambient_factors();
+        let table = self.material_table();
+        let factors: Vec<f32> = table.iter().map(|m| m.factors[0]).collect();
         let n = depth.len();
         let (mut normal, mut facet, mut facing) =
             (vec![[0.0; 4]; n], vec![[0.0; 4]; n], vec![0.0; n]);
@@ -194,7 +195,11 @@ impl Renderer {
                 0.0
             };
             surface[i] = [depth[i], if geometry { (m_k_a * t).clamp(0.0, 1.0) } else { 0.0 }];
-            albedo[i] = [root[0] * root[0], root[1] * root[1], root[2] * root[2], t];
+            albedo[i] = match table.get(material as usize).map(|m| m.pigment) {
+                // The style's pigment on what the model leaves unpainted, as the shading pass.
+                Some([r, g, b, a]) if geometry && a > 0.0 => [r, g, b, t],
+                _ => [root[0] * root[0], root[1] * root[1], root[2] * root[2], t],
+            };
         }
         Ok(GBufferReadback {
             width: self.extent.width,

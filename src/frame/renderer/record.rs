@@ -339,8 +339,10 @@ impl Renderer {
             specks.record(device, cmd, lines, sources, area, length);
         }
         timestamp(6);
-        let steps = distance::steps(self.style.distance_reach(self.extent.height));
-        distance.record(device, cmd, edges, seeds, &steps);
+        let reach = self.style.distance_reach(self.extent.height);
+        let steps = distance::steps(reach);
+        let widths = self.style.washes_by_form().then_some(reach);
+        distance.record(device, cmd, edges, seeds, (&steps, widths));
         timestamp(7);
         let range = crate::vk::memory::full_range(vk::ImageAspectFlags::COLOR);
         sync::image_barrier(

@@ -146,6 +146,12 @@ pub(super) fn material_table_of(
         .map(|material| {
             let mut entry = material_style(&style.resolve(&material.name), height);
             entry.factors[0] = style.ambient_factor(material).clamp(0.0, 1.0);
+            if style.pigment.enabled && !material.painted {
+                // The style's pigment, washed as it says.
+                let [r, g, b] = style.pigment.color.map(srgb_to_linear);
+                entry.pigment = [r, g, b, 1.0];
+                entry.wash[1] = style.pigment.wash;
+            }
             entry
         })
         .collect()

@@ -51,6 +51,7 @@ pub(super) fn material_style(
         wash.curve,
         resolved.steps.feather,
     ];
+    m.form = [if wash.enabled { wash.share } else { 0.0 }, 0.0, 0.0, 0.0];
     m
 }
 
@@ -158,7 +159,8 @@ impl Renderer {
             water.variation,
             water.inner,
         ];
-        // The distance view: white at twice the longest wash (32 px without one).
+        // The distance view: white at twice the field's reach (a form's wash reaches past its
+        // distance), or 32 px without a wash.
         let reach = self.style.distance_reach(self.extent.height);
         let washes = self.style.wash.enabled
             || self.style.materials.iter().any(|(n, _)| self.style.resolve(n).wash.enabled);

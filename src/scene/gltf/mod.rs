@@ -523,6 +523,11 @@ impl<'a> Loader<'a> {
                 ));
             }
         }
+        if !colors.is_empty() {
+            // Vertex colours are a colour: the material-less primitives' material keeps its
+            // own (mid-grey times the colours) rather than a style's pigment.
+            self.scene.materials[material].painted = true;
+        }
         let triangles = triangles(primitive.mode(), &indices);
         let (has_normals, has_uvs) = (!normals.is_empty(), !uvs.is_empty());
         let corner = |i: u32| Corner {
@@ -687,7 +692,7 @@ impl<'a> Loader<'a> {
             return Ok(known);
         }
         let converted = match key {
-            None => (Material::default(), 0),
+            None => (Material::unpainted(), 0),
             Some(i) => {
                 let name = material.name().map_or(format!("material {i}"), str::to_owned);
                 let pbr = material.pbr_metallic_roughness();
@@ -718,6 +723,7 @@ impl<'a> Loader<'a> {
                     diffuse_texture,
                     ambient_factor: 1.0,
                     ambient_texture,
+                    painted: true,
                 };
                 (material, set.or(occlusion_set).unwrap_or(0))
             }
