@@ -2,8 +2,13 @@
 //! a young lotus leaf, standing on a hexagonal rosewood stand with a recessed waist (束腰) and six
 //! small feet. Writes `assets/default_scene.obj` and `assets/default_scene.mtl`.
 //!
-//! Run with `cargo run --example make_default_scene`. The program uses std only and has no
-//! randomness, so the output is the same on every run and every machine.
+//! Writes `assets/default_scene_bud.png` too, the bud's colour from base to tip. Run with
+//! `cargo run --example make_default_scene`. The program uses std and the `image` crate (for
+//! that PNG) and has no randomness, so the output is the same on every run and every machine.
+//!
+//! Painted as a gongbi painter draws these things: the leaf's veins radiate from its centre
+//! and its rim is slightly wavy, the bud is divided into petals and graded from a rouge tip to
+//! white at its base, the stand is a light ochre that does not outweigh the vase.
 //!
 //! The scene is shaped to exercise the renderer:
 //! - hard creases, written with split normals (one position, one normal per side), so shading
@@ -255,11 +260,42 @@ impl Frame {
 /// A triangle corner: a position index and a normal index, as OBJ's `v//vn` keeps them apart.
 type Corner = (usize, usize);
 
-#[derive(Default)]
+#[derive(Clone, Default)]
 struct Mesh {
     positions: Vec<V3>,
     normals: Vec<V3>,
+    /// Texture coordinates per position (OBJ `v/vt/vn` with the position's index), or none.
+    uvs: Vec<V2>,
     triangles: Vec<[Corner; 3]>,
+}
+
+impl Mesh {
+    /// The triangles `pick` chooses, and the rest: two meshes that keep every position and
+    /// normal, so that the edges they share weld into material boundaries.
+    fn split(self, pick: impl Fn(&Mesh, &[Corner; 3]) -> bool) -> (Mesh, Mesh) {
+        let (chosen, rest): (Vec<_>, Vec<_>) = self.triangles.iter().partition(|t| pick(&self, t));
+        let part = |triangles: Vec<[Corner; 3]>| Mesh { triangles, ..self.clone() };
+        (part(chosen), part(rest))
+    }
+
+    /// The mean of a triangle's corners and of its normals.
+    fn centroid(&self, t: &[Corner; 3]) -> (V3, V3) {
+        let mean = |f: &dyn Fn(Corner) -> V3| {
+            let [a, b, c] = t.map(f);
+            scale(add(add(a, b), c), 1.0 / 3.0)
+        };
+        (mean(&|c| self.positions[c.0]), mean(&|c| self.normals[c.1]))
+    }
+}
+
+impl Frame {
+    /// A point's distance from the axis, its angle around it (from `u` towards `w`, in
+    /// [0, 2π)) and its height along it.
+    fn polar(&self, p: V3) -> (f64, f64, f64) {
+        let d = add(p, scale(self.origin, -1.0));
+        let (x, z) = (dot(d, self.u), dot(d, self.w));
+        ((x * x + z * z).sqrt(), z.atan2(x).rem_euclid(TAU), dot(d, self.axis))
+    }
 }
 
 impl Mesh {
@@ -456,7 +492,7 @@ fn stem_end(path: &Spline<3>) -> (V3, V3) {
 
 /// The lotus bud on its stem, rising from the vase's mouth and leaning right, away from the
 /// leaf: a plump, pointed surface of revolution.
-fn lotus_bud() -> (Mesh, Mesh) {
+fn lotus_bud() -> (Mesh, Mesh, Mesh) {
     let path = Spline {
         points: vec![[0.03, 1.2, 0.0], [0.02, 1.45, 0.0], [0.045, 1.6, 0.01], [0.09, 1.7, 0.03]],
     };
@@ -478,13 +514,38 @@ fn lotus_bud() -> (Mesh, Mesh) {
     // Start the bud a little back along the stem, so the stem's end is buried in it.
     let base = add(end, scale(axis, -0.012));
     let mut bud = Mesh::default();
-    sweep(&mut bud, &rings, Section::Round { segments: 64 }, Frame::straight(base, axis, RIGHT));
-    (bud, stalk)
+    sweep(&mut bud, &rings, Section::Round { segments: 60 }, Frame::straight(base, axis, RIGHT));
+    // The colour grades from the rouge tip to white at the base: a texture along the height.
+    let frame = Frame::new(base, axis, RIGHT);
+    bud.uvs = bud
+        .positions
+        .iter()
+        .map(|&p| [0.5, (frame.polar(p).2 / BUD_HEIGHT).clamp(0.0, 1.0)])
+        .collect();
+    // Six petals, every other one in a material of its own (the same paint): the boundaries
+    // between them are the petals' divisions, drawn in every line method.
+    let (odd, even) = bud.split(|m, t| {
+        let phi = frame.polar(m.centroid(t).0).1;
+        (phi / (TAU / 6.0)) as usize % 2 == 1
+    });
+    (even, odd, stalk)
+}
+
+/// The bud's height along its axis (its profile's top).
+const BUD_HEIGHT: f64 = 0.255;
+
+/// The bud's paint from its base (`t` 0) to its tip (1), 8-bit sRGB: shell white through a
+/// pale pink to rouge (胭脂) in the last third, as a painter grades a lotus bud.
+fn bud_color(t: f64) -> [u8; 3] {
+    let (white, rouge) = ([247.0, 238.0, 232.0], [214.0, 92.0, 122.0]);
+    let s = ((t - 0.2) / 0.8).clamp(0.0, 1.0);
+    let s = s * s * (3.0 - 2.0 * s);
+    std::array::from_fn(|k| (white[k] + (rouge[k] - white[k]) * s).round() as u8)
 }
 
 /// The young lotus leaf on its stalk, rising from the mouth to the upper left and turned toward
 /// the viewer: a thin cupped disc whose top is a shallow bowl (concave) and whose rim is a crease.
-fn lotus_leaf() -> (Mesh, Mesh) {
+fn lotus_leaf() -> (Mesh, Mesh, Mesh) {
     let path = Spline {
         points: vec![
             [-0.03, 1.2, 0.0],
@@ -505,9 +566,36 @@ fn lotus_leaf() -> (Mesh, Mesh) {
     let (end, axis) = stem_end(&path);
     let base = add(end, scale(axis, -0.01));
     let mut leaf = Mesh::default();
-    sweep(&mut leaf, &rings, Section::Round { segments: 64 }, Frame::straight(base, axis, RIGHT));
-    (leaf, stalk)
+    sweep(&mut leaf, &rings, Section::Round { segments: 96 }, Frame::straight(base, axis, RIGHT));
+    let frame = Frame::new(base, axis, RIGHT);
+    // Twelve veins radiating from the centre over the cup's inside, one column of the sweep
+    // each, in a material of their own: their boundaries are the veins' double lines. They
+    // start clear of the centre, where they would meet in a blot, and stop short of the rim.
+    let (veins, leaf) = leaf.split(|m, t| {
+        let (centre, normal) = m.centroid(t);
+        let (r, phi, _) = frame.polar(centre);
+        let column = (phi / (TAU / 96.0)) as usize;
+        dot(normal, frame.axis) > 0.0 && column % 8 == 0 && (0.2..0.9).contains(&(r / LEAF_RIM))
+    });
+    // A slightly wavy rim: nine slow waves, in and out and up and down, growing towards it.
+    let wave = |m: &mut Mesh| {
+        for p in &mut m.positions {
+            let (r, phi, _) = frame.polar(*p);
+            let t = (r / LEAF_RIM).powi(3);
+            let radial = scale(add(*p, scale(frame.origin, -1.0)), 0.02 * t * (9.0 * phi).sin());
+            let along = scale(frame.axis, 0.006 * t * (9.0 * phi).cos());
+            let radial = add(radial, scale(frame.axis, -dot(radial, frame.axis)));
+            *p = add(add(*p, radial), along);
+        }
+    };
+    let (mut leaf, mut veins) = (leaf, veins);
+    wave(&mut leaf);
+    wave(&mut veins);
+    (leaf, veins, stalk)
 }
+
+/// The leaf's radius at its rim.
+const LEAF_RIM: f64 = 0.235;
 
 /// A material: its name, a note for the MTL, and its colour as 8-bit sRGB (how a painter's
 /// swatch is written down); the MTL gets it as linear RGB, which is what the renderer reads.
@@ -515,28 +603,52 @@ struct Material {
     name: &'static str,
     note: &'static str,
     srgb: [u8; 3],
+    /// A diffuse texture (`map_Kd`) the colour multiplies, if any.
+    texture: Option<&'static str>,
 }
 
-const MATERIALS: [Material; 4] = [
+/// The bud's gradient (`bud_color`), one texel wide.
+const BUD_TEXTURE: &str = "default_scene_bud.png";
+
+const MATERIALS: [Material; 6] = [
     Material {
         name: "celadon",
         note: "the vase: a pale blue-green celadon glaze (like the mineral green 石绿 thinned)",
         srgb: [150, 192, 172],
+        texture: None,
     },
     Material {
         name: "rosewood",
-        note: "the stand: deep red-brown rosewood (紫檀), the darkest part of the picture",
-        srgb: [128, 58, 40],
+        note: "the stand: a light, soft ochre (赭石) wood, which carries the vase without \
+               outweighing it",
+        srgb: [158, 112, 82],
+        texture: None,
     },
     Material {
         name: "lotus_pink",
-        note: "the lotus bud: a rouge pink wash (胭脂)",
-        srgb: [232, 158, 170],
+        note: "three of the lotus bud's six petals: white at the base graded to a rouge tip \
+               (胭脂), the texture's colour",
+        srgb: [255, 255, 255],
+        texture: Some(BUD_TEXTURE),
+    },
+    Material {
+        name: "lotus_petal",
+        note: "the bud's other three petals, painted alike: the boundaries are the petals' \
+               divisions",
+        srgb: [255, 255, 255],
+        texture: Some(BUD_TEXTURE),
     },
     Material {
         name: "lotus_green",
         note: "the lotus leaf and both stalks: a grass green with some indigo in it (草绿)",
         srgb: [104, 146, 92],
+        texture: None,
+    },
+    Material {
+        name: "lotus_vein",
+        note: "the leaf's veins: the leaf's green, lighter and yellower",
+        srgb: [136, 170, 104],
+        texture: None,
     },
 ];
 
@@ -558,15 +670,17 @@ struct Part {
 }
 
 fn scene() -> Vec<Part> {
-    let (bud, bud_stalk) = lotus_bud();
-    let (leaf, leaf_stalk) = lotus_leaf();
+    let (bud, petals, bud_stalk) = lotus_bud();
+    let (leaf, veins, leaf_stalk) = lotus_leaf();
     let part = |object, group, material, mesh| Part { object, group, material, mesh };
     vec![
         part("stand", "stand", "rosewood", stand()),
         part("vase", "vase", "celadon", vase()),
         part("lotus", "lotus_bud", "lotus_pink", bud),
+        part("lotus", "lotus_bud_petals", "lotus_petal", petals),
         part("lotus", "lotus_bud_stalk", "lotus_green", bud_stalk),
         part("lotus", "lotus_leaf", "lotus_green", leaf),
+        part("lotus", "lotus_leaf_veins", "lotus_vein", veins),
         part("lotus", "lotus_leaf_stalk", "lotus_green", leaf_stalk),
     ]
 }
@@ -604,7 +718,7 @@ fn write_obj(out: &mut impl Write, parts: &[Part], mtl_name: &str) -> io::Result
     writeln!(out, "# Positions are shared across creases; normals are split there (v//vn).")?;
     writeln!(out, "# {total} triangles")?;
     writeln!(out, "mtllib {mtl_name}")?;
-    let (mut position_base, mut normal_base) = (1, 1);
+    let (mut position_base, mut normal_base, mut uv_base) = (1, 1, 1);
     let mut object = "";
     for part in parts {
         let mesh = &part.mesh;
@@ -621,13 +735,23 @@ fn write_obj(out: &mut impl Write, parts: &[Part], mtl_name: &str) -> io::Result
         for [x, y, z] in &mesh.normals {
             writeln!(out, "vn {x:.6} {y:.6} {z:.6}")?;
         }
+        for [u, v] in &mesh.uvs {
+            writeln!(out, "vt {u:.6} {v:.6}")?;
+        }
         for triangle in &mesh.triangles {
             write!(out, "f")?;
             for (v, n) in triangle {
-                write!(out, " {}//{}", v + position_base, n + normal_base)?;
+                match mesh.uvs.is_empty() {
+                    true => write!(out, " {}//{}", v + position_base, n + normal_base)?,
+                    false => {
+                        let (v, vt) = (v + position_base, v + uv_base);
+                        write!(out, " {v}/{vt}/{}", n + normal_base)?
+                    }
+                }
             }
             writeln!(out)?;
         }
+        uv_base += mesh.uvs.len();
         position_base += mesh.positions.len();
         normal_base += mesh.normals.len();
     }
@@ -639,9 +763,9 @@ fn write_mtl(out: &mut impl Write) -> io::Result<()> {
         out,
         "# gongbi default scene materials. Generated by examples/make_default_scene.rs."
     )?;
-    writeln!(out, "# Kd is linear RGB (the sRGB swatch is in the comment above each). No Ka is")?;
-    writeln!(out, "# written, so every ambient factor k_a is 1: the colours are already the")?;
-    writeln!(out, "# pigments as painted, and the washes come from the lighting steps alone.")?;
+    writeln!(out, "# Kd is linear RGB (the sRGB swatch is in the comment above each; a map_Kd")?;
+    writeln!(out, "# texture multiplies it). No Ka is written, so every ambient factor k_a is")?;
+    writeln!(out, "# 1: the colours are the pigments as painted, the washes the style's.")?;
     writeln!(out, "# illum 1: diffuse only, no highlights (gongbi has none).")?;
     for m in &MATERIALS {
         let [r, g, b] = m.srgb.map(srgb_to_linear);
@@ -650,6 +774,9 @@ fn write_mtl(out: &mut impl Write) -> io::Result<()> {
         writeln!(out, "# {}; sRGB #{sr:02x}{sg:02x}{sb:02x}", m.note)?;
         writeln!(out, "newmtl {}", m.name)?;
         writeln!(out, "Kd {r:.4} {g:.4} {b:.4}")?;
+        if let Some(texture) = m.texture {
+            writeln!(out, "map_Kd {texture}")?;
+        }
         writeln!(out, "illum 1")?;
     }
     Ok(())
@@ -666,6 +793,12 @@ fn main() -> io::Result<()> {
     let mut mtl = BufWriter::new(File::create(assets.join("default_scene.mtl"))?);
     write_mtl(&mut mtl)?;
     mtl.flush()?;
+    // The bud's gradient, tip at the top row (OBJ's v = 1), 64 texels tall.
+    let texels: Vec<u8> = (0..64).flat_map(|row| bud_color(1.0 - row as f64 / 63.0)).collect();
+    image::RgbImage::from_raw(1, 64, texels)
+        .expect("64 texels")
+        .save(assets.join(BUD_TEXTURE))
+        .map_err(io::Error::other)?;
     for part in &parts {
         println!("{:<18} {:>6} triangles", part.group, part.mesh.triangles.len());
     }

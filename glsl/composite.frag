@@ -266,6 +266,26 @@ float line_distance(ivec2 pixel, bool exact, out bool inner) {
     return min(d, near);
 }
 
+// The form's width at a pixel: the widths of the four 8 x 8 blocks around it, interpolated
+// (those with none, the ground's, left out), so that the wash's reach has no steps; 0: none.
+float form_width(ivec2 pixel) {
+    ivec2 size = (imageSize(form_widths) + 1) / 2;
+    vec2 at = (vec2(pixel) + 0.5) / 8.0 - 0.5;
+    ivec2 corner = ivec2(floor(at));
+    vec2 f = at - vec2(corner);
+    float sum = 0.0;
+    float weights = 0.0;
+    for (int k = 0; k < 4; ++k) {
+        ivec2 o = ivec2(k & 1, k >> 1);
+        float width = uintBitsToFloat(imageLoad(form_widths, clamp(corner + o, ivec2(0), size - 1)).r);
+        float weight = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y);
+        weight = width > 0.0 ? weight : 0.0;
+        sum += weight * width;
+        weights += weight;
+    }
+    return weights > 0.0 ? sum / weights : 0.0;
+}
+
 // 分染 and 留水线 on the pigment of a pixel of material m, `d` pixels from the nearest line
 // (`inner`: an interior line): the colour deepens towards the line (the material's wash), and
 // a thin gap beyond the widest ink's half width shows the silk, narrower by the style's share
@@ -279,7 +299,7 @@ vec3 wash_and_water_line(vec3 pigment, vec3 silk, float d, bool inner, uint m, f
         // form's width through the pixel's block, at most the distance.
         float reach = wash.x;
         if (WASH_FORM && material.form.x > 0.0) {
-            float width = uintBitsToFloat(imageLoad(form_widths, pixel / 8).r);
+            float width = form_width(pixel);
             reach = width > 0.0 ? min(material.form.x * width, reach) : reach;
         }
         float w = pow(1.0 - clamp(d / reach, 0.0, 1.0), wash.z);

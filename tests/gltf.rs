@@ -38,8 +38,8 @@ fn refusal(bytes: &[u8], files: &[(&str, Vec<u8>)]) -> String {
 }
 
 /// The built-in scene's OBJ written as glTF: one primitive per OBJ object/material, the same
-/// triangles, positions and normals, a material per MTL material; the meshes under a root node
-/// with two identity levels.
+/// triangles, positions, normals and texture coordinates, a material per MTL material with its
+/// texture; the meshes under a root node with two identity levels.
 fn default_scene_as_gltf() -> Writer {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
     let options = tobj::LoadOptions { single_index: true, ..Default::default() };
@@ -48,11 +48,15 @@ fn default_scene_as_gltf() -> Writer {
     let mut w = Writer::new();
     for m in &materials {
         let kd = m.diffuse.unwrap();
-        w.push(
-            "materials",
-            json!({ "name": m.name, "pbrMetallicRoughness":
-                    { "baseColorFactor": [kd[0], kd[1], kd[2], 1.0] } }),
-        );
+        let mut pbr = json!({ "baseColorFactor": [kd[0], kd[1], kd[2], 1.0] });
+        if let Some(texture) = &m.diffuse_texture {
+            let png = std::fs::read(dir.join(texture)).unwrap();
+            let view = w.view(&png);
+            let image = w.push("images", json!({ "bufferView": view, "mimeType": "image/png" }));
+            let texture = w.push("textures", json!({ "source": image }));
+            pbr["baseColorTexture"] = json!({ "index": texture });
+        }
+        w.push("materials", json!({ "name": m.name, "pbrMetallicRoughness": pbr }));
     }
     let mut children = Vec::new();
     for model in &models {
@@ -60,7 +64,14 @@ fn default_scene_as_gltf() -> Writer {
         let position = w.floats(&mesh.positions, "VEC3");
         let normal = w.floats(&mesh.normals, "VEC3");
         let indices = w.indices(&mesh.indices, 5125);
-        let primitive = json!({ "attributes": { "POSITION": position, "NORMAL": normal },
+        let mut attributes = json!({ "POSITION": position, "NORMAL": normal });
+        if !mesh.texcoords.is_empty() {
+            // OBJ's v runs up the image, glTF's down.
+            let uvs: Vec<f32> =
+                mesh.texcoords.chunks_exact(2).flat_map(|uv| [uv[0], 1.0 - uv[1]]).collect();
+            attributes["TEXCOORD_0"] = json!(w.floats(&uvs, "VEC2"));
+        }
+        let primitive = json!({ "attributes": attributes,
                                 "indices": indices, "material": mesh.material_id.unwrap() });
         let m = w.push("meshes", json!({ "name": model.name, "primitives": [primitive] }));
         children.push(w.push("nodes", json!({ "mesh": m })));

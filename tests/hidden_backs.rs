@@ -103,10 +103,17 @@ fn closed_meshes_cull_their_backs_and_draw_the_same_frame() {
 }
 
 #[test]
-fn the_built_in_scene_culls_every_mesh_and_differs_only_at_ties() {
+fn the_built_in_scene_culls_its_closed_meshes_and_differs_only_at_ties() {
     let (scene, _) = gongbi::default_scene::load().unwrap();
     let camera = Camera::framing_scene(&scene, W as f32 / H as f32).unwrap();
-    assert!(hidden(&scene, &camera).iter().all(|&h| h), "all six meshes are closed");
+    // Every mesh but the bud's two and the leaf's two, which close a volume only in pairs: the
+    // bud's petals alternate between two materials, the leaf's veins are a material of their
+    // own cut out of its cup (their backs are drawn).
+    let open = |name: &str| name.starts_with("lotus") && !name.ends_with("stalk");
+    for (mesh, hidden) in scene.meshes.iter().zip(hidden(&scene, &camera)) {
+        println!("{}: {}", mesh.name, if hidden { "culled" } else { "drawn both ways" });
+        assert_eq!(hidden, !open(&mesh.name), "{}", mesh.name);
+    }
     let frames = both_ways(&scene, &camera);
     let (frame, gbuffer) = differing(&frames);
     assert!(gbuffer <= TIES, "{gbuffer} G-buffer pixels differ");

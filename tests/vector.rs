@@ -303,11 +303,13 @@ fn the_svg_draws_the_frames_own_strokes() {
     let strokes = renderer.read_strokes().unwrap();
     let g = renderer.read_gbuffer().unwrap();
     let depth: Vec<f32> = g.surface.iter().map(|s| s[0]).collect();
-    let coverage = |texels: Vec<[u8; 4]>| -> Vec<f32> {
-        texels.iter().map(|t| f32::from(t[0].max(t[1]).max(t[2])) / 255.0).collect()
+    // The contours' channels: silhouette, convex and concave crease, material boundary (the
+    // leaf's veins, the bud's petals); the interior lines': suggestive contour, ridge, valley.
+    let coverage = |texels: Vec<[u8; 4]>, channels: usize| -> Vec<f32> {
+        texels.iter().map(|t| f32::from(*t[..channels].iter().max().unwrap()) / 255.0).collect()
     };
-    let (contours, interior) =
-        (coverage(renderer.read_contours().unwrap()), coverage(renderer.read_interior().unwrap()));
+    let contours = coverage(renderer.read_contours().unwrap(), 4);
+    let interior = coverage(renderer.read_interior().unwrap(), 3);
     common::assert_silent(&ctx.validation());
     let png: Vec<f32> = contours.iter().zip(&interior).map(|(a, b)| a.max(*b)).collect();
     assert!(!strokes.contours.is_empty() && !strokes.interior.is_empty(), "{strokes:?}");
@@ -373,8 +375,14 @@ fn the_svg_draws_the_frames_own_strokes() {
                 }
                 let centre = a.lerp(b, t);
                 let normal = (b - a).normalize().perp();
-                let crowded = (-((reach + 2.0) * 2.0) as i32..=((reach + 2.0) * 2.0) as i32)
-                    .map(|j| centre + normal * (j as f32 * 0.5))
+                // Another stroke's centre line within the cut's reach (a disc around it), or
+                // along the stroke within 6 px.
+                let r = (reach + 2.0).ceil() as i32;
+                let disc = (-r..=r)
+                    .flat_map(|dy| (-r..=r).map(move |dx| glam::Vec2::new(dx as f32, dy as f32)))
+                    .filter(|d| d.length() <= reach + 2.0)
+                    .map(|d| centre + d);
+                let crowded = disc
                     .chain((-6..=6).map(|j| centre + (b - a).normalize() * (j as f32)))
                     .any(|p| {
                         let (x, y) = (p.x.floor() as i64, p.y.floor() as i64);

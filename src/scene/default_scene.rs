@@ -6,7 +6,8 @@
 //! It has what the passes need to show: smooth convex surfaces facing every way (all five
 //! step levels under the default lights), hard 90° and 120° creases on the stand and the
 //! vase's foot ring, and concave folds (the vase's neck, the inside of its lip, the coves of
-//! the stand's waist, the cupped leaf).
+//! the stand's waist, the cupped leaf); and what a painter draws: the leaf's veins and the
+//! bud's petal divisions (material boundaries), the bud's colour graded by a texture.
 
 use crate::error::Result;
 use crate::scene::obj::{load_obj_from_memory, LoadReport};
@@ -14,11 +15,17 @@ use crate::scene::Scene;
 
 const OBJ: &[u8] = include_bytes!("../../assets/default_scene.obj");
 const MTL: &[u8] = include_bytes!("../../assets/default_scene.mtl");
+/// The bud's colour from its base to its tip.
+const BUD: &[u8] = include_bytes!("../../assets/default_scene_bud.png");
 
 /// The name the built-in scene goes by in messages.
 pub const NAME: &str = "default_scene.obj";
 
 /// Loads the built-in scene.
 pub fn load() -> Result<(Scene, LoadReport)> {
-    load_obj_from_memory(NAME, OBJ, |path| (path == "default_scene.mtl").then(|| MTL.to_vec()))
+    load_obj_from_memory(NAME, OBJ, |path| match path {
+        "default_scene.mtl" => Some(MTL.to_vec()),
+        "default_scene_bud.png" => Some(BUD.to_vec()),
+        _ => None,
+    })
 }

@@ -161,9 +161,9 @@ impl Style {
     }
 
     /// The `gongbi` preset's inks for the built-in scene's materials (`assets/default_scene.mtl`),
-    /// as a painter matches the ink to the subject: rouge (胭脂) for the lotus bud, indigo ink
-    /// (花青 with ink) for the leaf and stems, drawn as orchid-leaf strokes, ochre ink (赭石 with
-    /// ink) for the rosewood stand. The celadon vase keeps the near-black ink. A model without
+    /// as a painter matches the ink to the subject: rouge (胭脂) for the lotus bud's petals,
+    /// indigo ink (花青 with ink) for the leaf, its veins and the stems, drawn as orchid-leaf
+    /// strokes, ochre ink (赭石 with ink) for the wooden stand. The celadon vase keeps the near-black ink. A model without
     /// these material names is not touched by them, and they are not warned of.
     pub fn built_in_scene_inks() -> Vec<(String, MaterialStyle)> {
         let lines = |ink: u32, profile: Option<StrokeProfile>| {
@@ -174,7 +174,9 @@ impl Style {
         let orchid = Some(StrokeProfile::Orchid);
         [
             ("lotus_green", lines(0x1E2A40, orchid)),
+            ("lotus_petal", lines(0x7A1F2B, None)),
             ("lotus_pink", lines(0x7A1F2B, None)),
+            ("lotus_vein", lines(0x1E2A40, orchid)),
             ("rosewood", lines(0x4F3219, None)),
         ]
         .into_iter()
