@@ -46,7 +46,7 @@ fn same_with_and_without_classes(style: Style, view: View, width: u32, height: u
         .zip(uninked.pixels())
         .filter(|(p, q)| match view {
             View::Lines => (0..3).any(|k| p[k].abs_diff(q[k]) > 20),
-            _ => (0..3).any(|k| p[k] + 20 < q[k]),
+            _ => (0..3).any(|k| u16::from(p[k]) + 20 < u16::from(q[k])),
         })
         .count();
     // (At 97 px high a line is a fifth of a pixel wide, and the silk of the water line lies
