@@ -11,9 +11,17 @@
 //! the triangles around each vertex). The time is `t = s² / 2` for a smoothing length `s`: heat
 //! diffusion for that time is a Gaussian blur whose standard deviation along the surface is `s`.
 //! It is taken in [`SUBSTEPS`] backward-Euler steps, `(M + t/K · L) u_{k+1} = M u_k`, each solved
-//! by conjugate gradients with a Jacobi preconditioner: unconditionally stable whatever the
-//! triangle sizes, and at most a few dozen matrix products a step for the smoothing lengths a
-//! style allows (the condition number grows with `s / h`, `h` the edge length).
+//! by conjugate gradients: unconditionally stable whatever the triangle sizes. The condition
+//! number grows with `s / h` (`h` the edge length), so that a Jacobi preconditioner alone took
+//! hundreds of iterations on a million-triangle scan (180, 115 and 100 for its three steps);
+//! the preconditioner is a V-cycle over coarser systems made by plain aggregation (a node and
+//! its neighbours become one node; the coarse matrix is `Pᵀ A P`), with damped Jacobi sweeps,
+//! down to a system of a few thousand nodes solved outright: 26, 16 and 12 iterations there
+//! at the same tolerance. Its residual is measured in another norm (near the energy norm), in
+//! which the same tolerance left a smooth bumped sphere's curvature loose enough to draw seven
+//! times its ridges; it is solved to a tenth of [`TOLERANCE`], and is then as close to the
+//! exact field as the Jacobi solve was (the tests bound both): the solves 7.0 → 3.4 s on the
+//! development VM (1.1M triangles, 573k nodes), the bunny's 61 ms.
 //!
 //! - **The scale.** `s` is [`crate::style::Shading::smoothing`] times the diagonal of the mesh's
 //!   bounding box (each mesh its own, as for the curvature's scale), so a model is smoothed alike
@@ -38,9 +46,24 @@ pub const SUBSTEPS: usize = 3;
 /// right-hand side (in the mass-weighted norm), or after [`MAX_ITERATIONS`].
 pub const TOLERANCE: f64 = 1e-3;
 
+/// The tolerance of the V-cycle-preconditioned solve: its norm is another (see the module
+/// docs).
+pub const VCYCLE_TOLERANCE: f64 = 0.1 * TOLERANCE;
+
 /// The most conjugate-gradient iterations per step (reached only by smoothing lengths far beyond
 /// the mesh's edge length, where the field is all but uniform by then anyway).
 pub const MAX_ITERATIONS: usize = 400;
+
+/// The coarsest system of a V-cycle has at most this many nodes (or the aggregation stalls
+/// above it).
+const COARSEST: usize = 2000;
+
+/// The coarsest system is solved to this tolerance: tight enough that the V-cycle is, to the
+/// outer iterations, a fixed linear operator.
+const COARSEST_TOLERANCE: f64 = 1e-4;
+
+/// The damping of the V-cycle's Jacobi sweeps.
+const JACOBI_DAMPING: f32 = 0.6;
 
 /// The largest smoothing a style may ask for, as a fraction of the bounding-box diagonal.
 pub const MAX_SMOOTHING: f32 = 0.25;
@@ -101,6 +124,31 @@ pub fn smooth_field(
     indices: &[u32],
     smoothing: f32,
 ) -> Vec<[f32; 4]> {
+    smooth_field_by(positions, own, indices, smoothing, (Preconditioner::VCycle, VCYCLE_TOLERANCE))
+}
+
+/// A preconditioner: `z ≈ A⁻¹ r` for a residual `r`, each of the field's four channels alike.
+type Precondition<'a> = dyn Fn(&[[f32; 4]], &mut [[f32; 4]]) + 'a;
+
+/// How each step's conjugate gradients are preconditioned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Preconditioner {
+    /// By the diagonal alone (what the smoothing was first solved with; the tests compare).
+    #[cfg_attr(not(test), allow(dead_code))]
+    Jacobi,
+    /// By a V-cycle over coarser systems ([`System::vcycle`]).
+    VCycle,
+}
+
+/// [`smooth_field`] with each step preconditioned by `preconditioner` and solved to
+/// `tolerance`.
+fn smooth_field_by(
+    positions: &[[f32; 3]],
+    own: &[[f32; 4]],
+    indices: &[u32],
+    smoothing: f32,
+    (preconditioner, tolerance): (Preconditioner, f64),
+) -> Vec<[f32; 4]> {
     assert!(own.len() >= positions.len(), "one field value per vertex");
     let own = &own[..positions.len()];
     if smoothing.is_nan() || smoothing <= 0.0 || indices.len() < 3 {
@@ -158,10 +206,22 @@ pub fn smooth_field(
     let dt = smoothing * smoothing / 2.0 / SUBSTEPS as f64;
     let system = System::new(stiffness, &mass, dt);
     let mut field: Vec<[f32; 4]> = nodes.iter().map(|&v| own[v]).collect();
+    // The coarser systems once, for every step: each step is solved by conjugate gradients
+    // preconditioned by a V-cycle over them (`System::vcycle`).
+    let levels = match preconditioner {
+        Preconditioner::VCycle => system.hierarchy(),
+        Preconditioner::Jacobi => Vec::new(),
+    };
+    let vcycle = |r: &[[f32; 4]], z: &mut [[f32; 4]]| system.vcycle(&levels, r, z);
+    let jacobi = |r: &[[f32; 4]], z: &mut [[f32; 4]]| system.jacobi(r, z);
+    let precondition: &Precondition = match preconditioner {
+        Preconditioner::VCycle => &vcycle,
+        Preconditioner::Jacobi => &jacobi,
+    };
     for _ in 0..SUBSTEPS {
         let rhs: Vec<[f32; 4]> =
             field.iter().zip(&system.rhs_mass).map(|(u, &m)| u.map(|c| c * m)).collect();
-        system.solve(&rhs, &mut field);
+        system.solve_with(&rhs, &mut field, tolerance, precondition);
     }
 
     node_of
@@ -296,10 +356,136 @@ impl System {
         }
     }
 
-    /// Solves `A x = rhs` per channel by Jacobi-preconditioned conjugate gradients, from the
-    /// `x` given; each channel stops once its residual is below [`TOLERANCE`] of its
-    /// right-hand side, in the preconditioned norm.
-    fn solve(&self, rhs: &[[f32; 4]], x: &mut [[f32; 4]]) {
+    /// The coarser systems below this one, finest first: each groups the nodes of the one
+    /// above into aggregates (a node and its neighbours), its matrix `Pᵀ A P` for the
+    /// piecewise-constant `P`, down to [`COARSEST`] nodes or until the grouping stalls.
+    fn hierarchy(&self) -> Vec<(Vec<u32>, System)> {
+        let mut levels: Vec<(Vec<u32>, System)> = Vec::new();
+        loop {
+            let above = levels.last().map_or(self, |(_, s)| s);
+            let n = above.diagonal.len();
+            if n <= COARSEST {
+                break;
+            }
+            let (group, count) = above.aggregates();
+            if count * 2 > n {
+                break;
+            }
+            let coarse = above.galerkin(&group, count);
+            levels.push((group, coarse));
+        }
+        levels
+    }
+
+    /// Plain aggregation: each node whose neighbours are all free starts an aggregate with
+    /// them; a node left over joins the aggregate of a neighbour it is joined to most strongly,
+    /// or is one of its own. The aggregate of each node, and how many there are.
+    fn aggregates(&self) -> (Vec<u32>, usize) {
+        const FREE: u32 = u32::MAX;
+        let n = self.diagonal.len();
+        let mut group = vec![FREE; n];
+        let mut count = 0u32;
+        let slots = |row: usize| self.start[row] as usize..self.start[row + 1] as usize;
+        for row in 0..n {
+            if group[row] != FREE
+                || self.neighbour[slots(row)].iter().any(|&j| group[j as usize] != FREE)
+            {
+                continue;
+            }
+            group[row] = count;
+            for &j in &self.neighbour[slots(row)] {
+                group[j as usize] = count;
+            }
+            count += 1;
+        }
+        for row in 0..n {
+            if group[row] != FREE {
+                continue;
+            }
+            let strongest = self.neighbour[slots(row)]
+                .iter()
+                .zip(&self.off[slots(row)])
+                .filter(|(&j, _)| group[j as usize] != FREE)
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .map(|(&j, _)| group[j as usize]);
+            group[row] = strongest.unwrap_or_else(|| {
+                count += 1;
+                count - 1
+            });
+        }
+        (group, count as usize)
+    }
+
+    /// `Pᵀ A P` for the piecewise-constant `P` of `group`: an aggregate's diagonal is the sum of
+    /// its members' rows over its members, its off-diagonal entries the sums of the edges
+    /// between aggregates.
+    fn galerkin(&self, group: &[u32], count: usize) -> System {
+        // The members of each aggregate, by a counting sort.
+        let mut first = vec![0u32; count + 1];
+        for &g in group {
+            first[g as usize + 1] += 1;
+        }
+        for a in 0..count {
+            first[a + 1] += first[a];
+        }
+        let mut fill = first[..count].to_vec();
+        let mut members = vec![0u32; group.len()];
+        for (i, &g) in group.iter().enumerate() {
+            members[fill[g as usize] as usize] = i as u32;
+            fill[g as usize] += 1;
+        }
+        let (mut start, mut neighbour, mut off) = (vec![0u32], Vec::new(), Vec::new());
+        let mut diagonal = Vec::with_capacity(count);
+        let mut slot_of = vec![u32::MAX; count];
+        for a in 0..count {
+            let row_start = neighbour.len();
+            let mut d = 0.0f32;
+            for &i in &members[first[a] as usize..first[a + 1] as usize] {
+                let i = i as usize;
+                d += self.diagonal[i];
+                let slots = self.start[i] as usize..self.start[i + 1] as usize;
+                for (&j, &w) in self.neighbour[slots.clone()].iter().zip(&self.off[slots]) {
+                    let b = group[j as usize];
+                    if b as usize == a {
+                        d -= w;
+                        continue;
+                    }
+                    let slot = slot_of[b as usize];
+                    if slot != u32::MAX && slot as usize >= row_start {
+                        off[slot as usize] += w;
+                    } else {
+                        slot_of[b as usize] = neighbour.len() as u32;
+                        neighbour.push(b);
+                        off.push(w);
+                    }
+                }
+            }
+            diagonal.push(d);
+            start.push(neighbour.len() as u32);
+        }
+        let inverse_diagonal =
+            diagonal.iter().map(|&d| if d > 0.0 { 1.0 / d } else { 0.0 }).collect();
+        System { start, neighbour, off, diagonal, inverse_diagonal, rhs_mass: vec![1.0; count] }
+    }
+
+    /// The Jacobi preconditioner: `z = D⁻¹ r`.
+    fn jacobi(&self, r: &[[f32; 4]], z: &mut [[f32; 4]]) {
+        for ((z, r), &d) in z.iter_mut().zip(r).zip(&self.inverse_diagonal) {
+            *z = r.map(|v| v * d);
+        }
+    }
+
+    /// Solves `A x = rhs` per channel by conjugate gradients preconditioned by
+    /// `precondition` (`z ≈ A⁻¹ r`, linear and symmetric), from the `x` given; each channel
+    /// stops once its residual is below `tolerance` of its right-hand side, in the
+    /// preconditioned norm.
+    fn solve_with(
+        &self,
+        rhs: &[[f32; 4]],
+        x: &mut [[f32; 4]],
+        tolerance: f64,
+        precondition: &Precondition,
+    ) {
         let n = rhs.len();
         let dot = |a: &[[f32; 4]], b: &[[f32; 4]]| {
             let mut sum = [0.0f64; 4];
@@ -317,13 +503,10 @@ impl System {
                 r[c] = b[c] - r[c];
             }
         }
-        let goal = {
-            let z: Vec<[f32; 4]> =
-                rhs.iter().zip(&self.inverse_diagonal).map(|(b, &d)| b.map(|v| v * d)).collect();
-            dot(&z, rhs).map(|v| v * TOLERANCE * TOLERANCE)
-        };
-        let mut z: Vec<[f32; 4]> =
-            r.iter().zip(&self.inverse_diagonal).map(|(r, &d)| r.map(|v| v * d)).collect();
+        let mut z = vec![[0.0f32; 4]; n];
+        precondition(rhs, &mut z);
+        let goal = dot(&z, rhs).map(|v| v * tolerance * tolerance);
+        precondition(&r, &mut z);
         let mut p = z.clone();
         let mut rz = dot(&r, &z);
         let mut ap = vec![[0.0f32; 4]; n];
@@ -341,16 +524,14 @@ impl System {
                     0.0
                 }
             });
-            let mut rz_next = [0.0f64; 4];
             for i in 0..n {
-                let d = self.inverse_diagonal[i];
                 for c in 0..4 {
                     x[i][c] += alpha[c] * p[i][c];
                     r[i][c] -= alpha[c] * ap[i][c];
-                    z[i][c] = r[i][c] * d;
-                    rz_next[c] += f64::from(r[i][c] * z[i][c]);
                 }
             }
+            precondition(&r, &mut z);
+            let rz_next = dot(&r, &z);
             let beta: [f32; 4] = std::array::from_fn(|c| {
                 if active[c] && rz[c] > 0.0 {
                     (rz_next[c] / rz[c]) as f32
@@ -364,6 +545,45 @@ impl System {
                 }
             }
             rz = rz_next;
+        }
+    }
+
+    /// One V-cycle over this system and the coarser ones of `levels`: `z ≈ A⁻¹ r`, linear and
+    /// symmetric, a preconditioner for conjugate gradients. A damped Jacobi sweep from zero,
+    /// the residual restricted to the next level (summed over each aggregate) and cycled there,
+    /// its correction added back, and the same Jacobi sweep again; the coarsest system is
+    /// solved to a tight tolerance.
+    fn vcycle(&self, levels: &[(Vec<u32>, System)], r: &[[f32; 4]], z: &mut [[f32; 4]]) {
+        let Some(((group, coarse), below)) = levels.split_first() else {
+            z.iter_mut().for_each(|z| *z = [0.0; 4]);
+            self.solve_with(r, z, COARSEST_TOLERANCE, &|r, z| self.jacobi(r, z));
+            return;
+        };
+        let n = r.len();
+        for ((z, r), &d) in z.iter_mut().zip(r).zip(&self.inverse_diagonal) {
+            *z = r.map(|v| v * d * JACOBI_DAMPING);
+        }
+        let mut az = vec![[0.0f32; 4]; n];
+        self.apply(z, &mut az);
+        let count = coarse.diagonal.len();
+        let mut r_c = vec![[0.0f32; 4]; count];
+        for ((r, az), &g) in r.iter().zip(&az).zip(group) {
+            for c in 0..4 {
+                r_c[g as usize][c] += r[c] - az[c];
+            }
+        }
+        let mut z_c = vec![[0.0f32; 4]; count];
+        coarse.vcycle(below, &r_c, &mut z_c);
+        for (z, &g) in z.iter_mut().zip(group) {
+            for c in 0..4 {
+                z[c] += z_c[g as usize][c];
+            }
+        }
+        self.apply(z, &mut az);
+        for (((z, r), az), &d) in z.iter_mut().zip(r).zip(&az).zip(&self.inverse_diagonal) {
+            for c in 0..4 {
+                z[c] += JACOBI_DAMPING * d * (r[c] - az[c]);
+            }
         }
     }
 }
@@ -452,5 +672,69 @@ mod tests {
             let (own, smoothed) = (Vec3::from(v.normal), Vec3::new(s[0], s[1], s[2]));
             assert!(own.distance(smoothed) < 1e-6, "{own} -> {smoothed}");
         }
+    }
+
+    /// The field at the smoothing's tolerance, preconditioned by `by`, against the exact one
+    /// (solved to a ten-thousandth of the tolerance): the largest angle between their normals in
+    /// radians, the mean, and the largest difference of curvature over the mean magnitude of
+    /// the exact one's.
+    fn error(mesh: &Mesh, smoothing: f32, by: Preconditioner) -> (f32, f32, f32) {
+        let positions: Vec<[f32; 3]> = mesh.vertices.iter().map(|v| v.position).collect();
+        let own = own_field(mesh);
+        let field = |p| smooth_field_by(&positions, &own, &mesh.indices, smoothing, p);
+        let exact = (Preconditioner::VCycle, TOLERANCE * 1e-4);
+        let tolerance = match by {
+            Preconditioner::Jacobi => TOLERANCE,
+            Preconditioner::VCycle => VCYCLE_TOLERANCE,
+        };
+        let (a, b) = (field((by, tolerance)), field(exact));
+        let angle = |a: &[f32; 4], b: &[f32; 4]| {
+            let (a, b) = (Vec3::new(a[0], a[1], a[2]), Vec3::new(b[0], b[1], b[2]));
+            a.dot(b).clamp(-1.0, 1.0).acos()
+        };
+        let angles: Vec<f32> = a.iter().zip(&b).map(|(a, b)| angle(a, b)).collect();
+        let range = b.iter().map(|f| f[3].abs()).sum::<f32>() / b.len() as f32;
+        let curvature = a.iter().zip(&b).map(|(a, b)| (a[3] - b[3]).abs()).fold(0.0, f32::max);
+        let max = angles.iter().copied().fold(0.0, f32::max);
+        (max, angles.iter().sum::<f32>() / angles.len() as f32, curvature / range.max(1e-6))
+    }
+
+    /// The V-cycle's field is as close to the exact one as the Jacobi field (the smoothing's
+    /// first solver) is: its mean normal error at most twice the Jacobi's (and under 0.005
+    /// rad), its largest under 0.06 rad (3.4°) and at most the Jacobi's plus 0.02, its
+    /// curvature error at most the Jacobi's plus a tenth of the mean curvature.
+    fn assert_as_close(what: &str, mesh: &Mesh) {
+        let [jacobi, vcycle] =
+            [Preconditioner::Jacobi, Preconditioner::VCycle].map(|by| error(mesh, 0.03, by));
+        println!("{what}: error against the exact field (largest and mean normal angle, rad; curvature over its mean): Jacobi {jacobi:?}, V-cycle {vcycle:?}");
+        assert!(
+            vcycle.1 <= 2.0 * jacobi.1 && vcycle.1 < 0.005,
+            "{what}: mean {vcycle:?} {jacobi:?}"
+        );
+        assert!(
+            vcycle.0 < 0.06 && vcycle.0 <= jacobi.0 + 0.02,
+            "{what}: largest {vcycle:?} {jacobi:?}"
+        );
+        assert!(vcycle.2 <= jacobi.2 + 0.1, "{what}: curvature {vcycle:?} {jacobi:?}");
+    }
+
+    #[test]
+    fn the_v_cycle_gives_the_jacobi_solution_on_a_bumpy_sphere_and_the_bunny() {
+        // A sphere of 33k vertices with a scan's noise along its normals.
+        let sphere = crate::scene::shapes::uv_sphere(Vec3::ZERO, 1.0, 256, 128);
+        let mut mesh = build_mesh("sphere", &sphere, 0, 60.0).unwrap().0;
+        for (i, v) in mesh.vertices.iter_mut().enumerate() {
+            let noise = ((i as f32 * 12.9898).sin() * 43758.547).fract() - 0.5;
+            v.position = (Vec3::from(v.position) * (1.0 + 0.004 * noise)).to_array();
+        }
+        assert_as_close("bumpy sphere", &mesh);
+        let bunny = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../shared/models/bunny/stanford-bunny.obj");
+        if !bunny.exists() {
+            println!("skipped the bunny: {} is not here", bunny.display());
+            return;
+        }
+        let (scene, _) = crate::scene::obj::load_obj(&bunny).unwrap();
+        assert_as_close("bunny", &scene.meshes[0]);
     }
 }
