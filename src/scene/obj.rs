@@ -20,14 +20,17 @@
 //!   (paths relative to the MTL file's folder, `\` read as `/`, spaces allowed, texture options
 //!   such as `-s 1 1 1` skipped). A texture file used twice is loaded once. Only the materials
 //!   that a mesh uses are kept, in order of first use; meshes without one (no `usemtl`, or a name
-//!   no MTL file defines) get [`Material::default`]. `Ks`, `Ke`, `Ns`, `d` and the other maps
+//!   no MTL file defines) get [`Material::unpainted`] (the default's grey, which a style's
+//!   pigment may paint). `Ks`, `Ke`, `Ns`, `d` and the other maps
 //!   are read and ignored.
 //! - **Lights** are [`Lights::default`]; OBJ has none.
 //!
 //! **Fallbacks, each with a warning in the [`LoadReport`]** (and on `log::warn!`): a missing or
 //! unreadable `mtllib` (its meshes get the default material); a missing, unreadable or
 //! undecodable texture (the material is used without it); an unknown `usemtl`; a `usemtl`
-//! without a name (the faces after it get the default material, as other loaders do); an OBJ
+//! without a name (the faces after it get the default material, as other loaders do); a
+//! `newmtl` without a name, as Blender writes an unnamed material (its statements are dropped:
+//! no `usemtl` can name it, and a bare `usemtl` takes the default material); an OBJ
 //! or MTL file in UTF-16 with a byte-order mark (decoded; a UTF-8 byte-order mark is dropped
 //! without a warning); degenerate triangles (dropped); zero or NaN normals (regenerated);
 //! ignored points and lines.
@@ -35,7 +38,7 @@
 //! **Errors** are [`Error::Asset`] naming the file, with its line where it is known: a file that
 //! cannot be read, binary data, a malformed `v`/`vt`/`vn`/`f` line, an index out of range
 //! (including 0 and relative indices before the first element), non-finite coordinates, a
-//! malformed `Ka`/`Kd`/`newmtl` in an MTL file, and a file with no faces. `tobj` reports no line
+//! malformed `Ka`/`Kd` in an MTL file, and a file with no faces. `tobj` reports no line
 //! numbers, so a cheap scan of the text before `tobj` runs finds the offending line for every
 //! error it knows of; the few `tobj` errors outside that scan come without a line. No input makes
 //! the loader panic (`tobj`'s own panics on malformed MTL colours are avoided by that scan).
@@ -735,11 +738,26 @@ fn scan_mtl(
     }
     let source = String::from_utf8_lossy(&bytes);
     let mut text = String::with_capacity(source.len() + 16);
+    // Inside a material without a name: its statements are dropped.
+    let mut unnamed = false;
     for (number, line) in source.lines().enumerate() {
         let number = number + 1;
         let mut words = line.split_whitespace();
         let keyword = words.next().unwrap_or("");
         let rest = line.trim_start().get(keyword.len()..).unwrap_or("").trim();
+        if keyword == "newmtl" {
+            unnamed = rest.is_empty();
+            if unnamed {
+                warnings.push(format!(
+                    "{}:{number}: newmtl without a name; its faces take the default material",
+                    path.display()
+                ));
+            }
+        }
+        if unnamed {
+            text.push('\n');
+            continue;
+        }
         match keyword {
             "Ka" | "Kd" | "Ks" | "Ke" => {
                 let first = words.clone().next().unwrap_or("");
@@ -779,9 +797,6 @@ fn scan_mtl(
                 }
             }
             "newmtl" => {
-                if rest.is_empty() {
-                    return Err((Some(number), "newmtl without a name".into()));
-                }
                 text.push_str("newmtl ");
                 text.push_str(rest);
             }
@@ -1047,6 +1062,30 @@ mod tests {
     }
 
     #[test]
+    fn an_unnamed_newmtl_is_the_default_material_with_a_warning() {
+        // Blender writes `newmtl` with no name for an unnamed material, and `usemtl` bare.
+        let obj = "mtllib b.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n\
+                   usemtl\nf 1 2 3\nusemtl red\nf 2 4 3\n";
+        let mtl = "newmtl\nKd 0 1 0\nmap_Kd missing.png\nnewmtl red\nKd 1 0 0\n";
+        let (scene, report) = load_with(obj, &[("b.mtl", mtl.as_bytes().to_vec())]).unwrap();
+        let names: Vec<&str> =
+            scene.meshes.iter().map(|m| &scene.materials[m.material].name[..]).collect();
+        assert_eq!(names, ["default", "red"]);
+        assert_eq!(scene.materials[scene.meshes[1].material].diffuse, [1.0, 0.0, 0.0]);
+        assert!(!scene.materials[scene.meshes[0].material].painted);
+        let unnamed: Vec<_> =
+            report.warnings.iter().filter(|w| w.contains("newmtl without a name")).collect();
+        assert_eq!(unnamed.len(), 1, "{:?}", report.warnings);
+        assert!(unnamed[0].contains("b.mtl:1"), "{unnamed:?}");
+        // Its texture is not looked for: nothing names the material.
+        assert!(
+            !report.warnings.iter().any(|w| w.contains("missing.png")),
+            "{:?}",
+            report.warnings
+        );
+    }
+
+    #[test]
     fn concave_polygon_is_ear_clipped() {
         // An L shape whose first corner is the reflex one: tobj's fan would put a triangle over
         // the notch and one facing backwards.
@@ -1197,7 +1236,6 @@ mod tests {
         for (mtl, line) in [
             ("newmtl red\nKd 1 2\n", Some(2)),
             ("newmtl red\nKd\n", Some(2)),
-            ("newmtl\n", Some(1)),
         ] {
             let files = [("cube.mtl", mtl.as_bytes().to_vec())];
             let (path, at, _) = asset_line(load_with(CUBE, &files));
