@@ -709,3 +709,24 @@ fn quantised_attributes_load_with_khr_mesh_quantization() {
     assert!(far < 20, "{far} pixels differ");
     common::assert_silent(&ctx.validation());
 }
+
+#[test]
+fn a_position_accessor_without_min_and_max_is_bounded_with_a_warning() {
+    // Common in exported files (three.js and assimp read them): the bounds come from the data.
+    let (corners, triangles) = cube();
+    let mut w = Writer::new();
+    let cube = w.triangle_mesh(&corners, &triangles, None);
+    let position = w.json["meshes"][cube]["primitives"][0]["attributes"]["POSITION"].clone();
+    let accessor = &mut w.json["accessors"][position.as_u64().unwrap() as usize];
+    accessor.as_object_mut().unwrap().remove("min");
+    accessor.as_object_mut().unwrap().remove("max");
+    let node = w.push("nodes", json!({ "mesh": cube }));
+    w.scene(&[node]);
+    let (scene, report) = load("bare.glb", &w.glb(), &[]).expect("loads");
+    assert_eq!(scene.triangle_count(), 12);
+    let bounds = scene.bounds().unwrap();
+    assert!((bounds.diagonal() - 3f32.sqrt()).abs() < 1e-5, "{bounds:?}");
+    let warned: Vec<_> = report.warnings.iter().filter(|w| w.contains("min")).collect();
+    assert_eq!(warned.len(), 1, "{:?}", report.warnings);
+    assert!(warned[0].contains("bare.glb") && warned[0].contains("accessor"), "{warned:?}");
+}

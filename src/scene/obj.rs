@@ -1233,10 +1233,7 @@ mod tests {
 
     #[test]
     fn malformed_mtl_is_an_error_naming_it() {
-        for (mtl, line) in [
-            ("newmtl red\nKd 1 2\n", Some(2)),
-            ("newmtl red\nKd\n", Some(2)),
-        ] {
+        for (mtl, line) in [("newmtl red\nKd 1 2\n", Some(2)), ("newmtl red\nKd\n", Some(2))] {
             let files = [("cube.mtl", mtl.as_bytes().to_vec())];
             let (path, at, _) = asset_line(load_with(CUBE, &files));
             assert_eq!(path, Path::new("cube.mtl"));

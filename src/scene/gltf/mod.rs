@@ -34,7 +34,9 @@
 //! emission, alpha modes, texture transforms, skins (a skinned mesh is drawn in its bind
 //! pose), morph targets and animations, lights (the scene gets [`Lights::default`]), and
 //! extensions a file uses without requiring them (named once in a warning). Orthographic
-//! cameras are skipped with a warning (gongbi's cameras are perspective).
+//! cameras are skipped with a warning (gongbi's cameras are perspective). A `POSITION`
+//! accessor without the `min` and `max` the format requires, as exporters often write, is read
+//! with a warning: gongbi bounds the positions it reads, never by those.
 //!
 //! **Refused**, each an [`Error::Asset`] naming the file, in one line, never a panic: glTF 1.0;
 //! an extension in `extensionsRequired` other than [`IMPLEMENTED_EXTENSIONS`] (Draco, meshopt,
@@ -158,18 +160,36 @@ fn parse(
     root.extensions_required.retain(|e| !IMPLEMENTED_EXTENSIONS.contains(&e.as_str()));
     root.extensions_used.retain(|e| !IMPLEMENTED_EXTENSIONS.contains(&e.as_str()));
     // gltf-json's validation indexes the accessors by POSITION before it checks the index.
+    let mut unbounded = std::collections::BTreeSet::new();
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, primitive) in mesh.primitives.iter().enumerate() {
             let position = ::gltf::json::validation::Checked::Valid(Semantic::Positions);
             if let Some(a) = primitive.attributes.get(&position) {
-                if a.value() >= root.accessors.len() {
+                let Some(accessor) = root.accessors.get(a.value()) else {
                     return Err(format!(
                         "mesh {m} primitive {p}: POSITION names accessor {}, which does not exist",
                         a.value()
                     ));
+                };
+                if accessor.min.is_none() || accessor.max.is_none() {
+                    unbounded.insert(a.value());
                 }
             }
         }
+    }
+    // A POSITION accessor must have its min and max, and often has not (three.js and assimp
+    // read such files): gongbi never reads them (it bounds the positions it reads), so the
+    // validation is given zeros in their place, and the file a warning.
+    for &a in &unbounded {
+        let accessor = &mut root.accessors[a];
+        let zeros = ::gltf::json::Value::from(vec![0.0f32; 3]);
+        accessor.min.get_or_insert_with(|| zeros.clone());
+        accessor.max.get_or_insert(zeros);
+        report.warn(format!(
+            "{}: accessor {a} (POSITION) has no min/max; the bounds are computed from its \
+             positions",
+            path.display()
+        ));
     }
     let document = Document::from_json(root).map_err(|e| match e {
         ::gltf::Error::Validation(errors) => {
