@@ -7,3 +7,4 @@ pub mod contours;
 pub mod interior;
 pub mod scene;
 pub mod types;
+pub mod validate;
