@@ -74,7 +74,6 @@ def main():
     _, alpha = luminance(mask_png)
     model = alpha > 254
     inside = erode(model, 8)
-    outside = ~erode(~model, 0) & ~erode(~(alpha < 1), 12)
     outside = erode(alpha < 1, 12)
     change = np.abs(key - mirrored)[inside]
     print(f"mirrored light: mean {change.mean():.2f}/255, p90 {np.percentile(change, 90):.1f}/255"

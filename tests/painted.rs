@@ -147,8 +147,7 @@ fn an_unpainted_mesh_is_shell_white_and_a_painted_one_keeps_its_colour() {
     let (grey, _) = render(&sphere(Material::unpainted()), &camera, Style::paper(), size);
     let grey = mean(&grey, &inside(&geometry, size.0, size.1, 4));
     assert!(grey < body - 20.0, "paper's unpainted sphere {grey:.1} against gongbi's {body:.1}");
-    let red = Material { diffuse: [0.6, 0.1, 0.05], ..Material::unpainted() };
-    let red = Material { painted: true, ..red };
+    let red = Material { diffuse: [0.6, 0.1, 0.05], ..Material::default() };
     let (coloured, _) = render(&sphere(red), &camera, Style::gongbi(), size);
     let middle = inside(&geometry, size.0, size.1, 40);
     let (n, rgb) = coloured

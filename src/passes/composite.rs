@@ -176,8 +176,7 @@ impl Layers {
             (true, false) => SilkLayer::Weave,
             (true, true) => SilkLayer::Image,
         };
-        let materials = style.materials.iter().map(|(name, _)| style.resolve(name).wash);
-        let wash = std::iter::once(style.wash).chain(materials).any(|w| w.enabled);
+        let wash = style.washes().next().is_some();
         Layers {
             silk,
             wash,

@@ -333,7 +333,7 @@ impl Style {
     }
 
     /// The enabled washes of the style and its materials.
-    fn washes(&self) -> impl Iterator<Item = Wash> + '_ {
+    pub fn washes(&self) -> impl Iterator<Item = Wash> + '_ {
         let materials = self.materials.iter().map(|(name, _)| self.resolve(name).wash);
         std::iter::once(self.wash).chain(materials).filter(|w| w.enabled)
     }

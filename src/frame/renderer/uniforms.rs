@@ -162,8 +162,7 @@ impl Renderer {
         // The distance view: white at twice the field's reach (a form's wash reaches past its
         // distance), or 32 px without a wash.
         let reach = self.style.distance_reach(self.extent.height);
-        let washes = self.style.wash.enabled
-            || self.style.materials.iter().any(|(n, _)| self.style.resolve(n).wash.enabled);
+        let washes = self.style.washes().next().is_some();
         u.distance_view = [if washes { 2.0 * reach } else { 32.0 }, 0.0, 0.0, 0.0];
         let silk = &self.style.silk;
         if let (true, Some(image)) = (silk.enabled, self.silk.as_ref().filter(|s| s.path.is_some()))
