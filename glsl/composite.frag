@@ -62,7 +62,8 @@ layout(set = 0, binding = 7) uniform sampler2D silk_image;
 // (see glsl/contour.frag).
 layout(set = 0, binding = 8, rgba8) uniform readonly image2D contours;
 // How each material is painted: its inks and widths, its wash.
-layout(set = 0, binding = 9, std430) readonly buffer Materials { MaterialStyle materials[]; };
+#define MATERIAL_TABLE_BINDING 9
+#include "material_table.glsl"
 layout(set = 0, binding = 10, rgba8) uniform readonly image2D gbuffer_paint;
 // The line mask: a bit a pixel, a texel per 8 x 4 block (glsl/distance.comp).
 layout(set = 0, binding = 11, r32ui) uniform readonly uimage2D line_mask;
@@ -83,7 +84,7 @@ layout(location = 0) out vec4 out_color;
 
 MaterialStyle material_of(uint m) {
     if (PER_MATERIAL) {
-        return materials[m];
+        return material_at(m);
     }
     return frame.material;
 }
@@ -91,7 +92,7 @@ MaterialStyle material_of(uint m) {
 // Line type k's ink (rgb, linear) and width (a) on material m's pixels.
 vec4 ink_of(uint m, int k) {
     if (PER_MATERIAL || PER_MATERIAL_LINES) {
-        return materials[m].ink[k];
+        return material_texel(m, MATERIAL_INK + k);
     }
     return frame.material.ink[k];
 }
@@ -367,7 +368,7 @@ void main() {
             // An interior line lies on its surface: its ink is the material's under it.
             uint under = material_id(imageLoad(gbuffer_lines, pixel).x);
             for (int k = 0; k < 3; ++k) {
-                interior_inks[k] = materials[under].interior_ink[k].rgb;
+                interior_inks[k] = material_texel(under, MATERIAL_INTERIOR_INK + k).rgb;
             }
         }
         if (VIEW == VIEW_FINAL) {

@@ -11,7 +11,8 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 1, binding = 1, std430) readonly buffer Lines { uint lines[]; };
 #include "strokes.glsl"
 // Each line's place along its stroke (glsl/strokes.comp), the first STROKE_CAPACITY.
-layout(set = 1, binding = 6, std430) readonly buffer StrokeParams { StrokePlace stroke_params[]; };
+// Two texels each (StrokePlace: the place as float bits, the flags).
+layout(set = 1, binding = 6, rgba32ui) uniform readonly uimageBuffer stroke_params;
 
 layout(location = 0) flat out vec4 out_segment;  // the projected ends, pixels
 layout(location = 1) flat out vec4 out_line;     // x, y: 1 / view depth at the ends (the depth in parallel), z, w: the widths there, px
@@ -32,18 +33,18 @@ void main() {
     vec3 c0 = swapped ? r.c1.xyz : r.c0.xyz;
     vec3 c1 = swapped ? r.c0.xyz : r.c1.xyz;
     uint ink = ink_of(kind);
-    MaterialStyle material = materials[line_material(line)];
+    MaterialStyle material = material_at(line_material(line));
     // The outer contour is heavier (lines.outer_weight).
     float width = material.ink[ink].a * ((line & CONTOUR_OUTER) != 0u ? frame.strokes.y : 1.0);
     width = min(width, float(MAX_INK_RADIUS * 2 + 1));
     vec2 widths = vec2(width);
     vec4 offsets = vec4(0.0);
     uint stroke_flags = uint(gl_InstanceIndex) < STROKE_CAPACITY
-        ? stroke_params[gl_InstanceIndex].flags.x
+        ? imageLoad(stroke_params, 2 * gl_InstanceIndex + 1).x
         : STROKE_UNCHAINED;
     if ((stroke_flags & STROKE_UNCHAINED) == 0u) {
         // Along its stroke, in the style's profile; nothing of a stroke too short or hidden.
-        vec4 place = stroke_params[gl_InstanceIndex].place;
+        vec4 place = uintBitsToFloat(imageLoad(stroke_params, 2 * gl_InstanceIndex));
         uint flags = stroke_flags;
         vec2 profile = vec2(material.factors[1 + ink], frame.strokes.x);
         widths = width * vec2(stroke_width(place.x, place.z, flags, profile),
@@ -55,7 +56,7 @@ void main() {
             widths = vec2(0.0);
         }
         // Its ends where the stroke's smoothed path has them.
-        uvec4 placed = stroke_params[gl_InstanceIndex].flags;
+        uvec4 placed = imageLoad(stroke_params, 2 * gl_InstanceIndex + 1);
         offsets = vec4(unpackHalf2x16(placed.y), unpackHalf2x16(placed.z));
     }
     vec4 segment;

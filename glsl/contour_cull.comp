@@ -119,12 +119,12 @@ void main() {
     }
     // The line's material: a silhouette's seen face's; a crease's or a boundary's, the lower id
     // of its two (either way round the same).
-    uint faces = record_materials[index];
+    uint faces = imageLoad(record_materials, int(index)).x;
     bool second = kind == 0u ? second_seen : (faces >> 16) < (faces & 0xFFFFu);
     uint line = index | (second ? CONTOUR_SECOND_FACE : 0u) | (swapped ? CONTOUR_SWAPPED : 0u)
         | (kind << CONTOUR_KIND_SHIFT);
     uint material = line_material(line);
-    if (materials[material].ink[ink_of(kind)].a <= 0.0) {
+    if (material_texel(material, MATERIAL_INK + ink_of(kind)).a <= 0.0) {
         return;
     }
     vec4 pa = frame.proj * (frame.view * vec4(r.a.xyz, 1.0));
@@ -173,7 +173,7 @@ void main() {
             seen = visible(pixel, -(0.5 * (a + b)).z, a, b, c0, c1);
         }
     }
-    uvec4 raw = records[index];
+    uvec4 raw = imageLoad(records, int(index));
     uvec2 keys = uvec2((raw.x & CONTOUR_VERTEX_MASK) + 1u, (raw.y & CONTOUR_VERTEX_MASK) + 1u);
     strokes[slot].ends = vec4(sa, sb);
     uint like = kind | (outer ? STROKE_OUTER : 0u) | (material << STROKE_MATERIAL_SHIFT);

@@ -7,16 +7,19 @@ struct Record {
     vec4 c0;  // far corner of the first face
     vec4 c1;  // far corner of the second
 };
-layout(set = 1, binding = 0, std430) readonly buffer Records { uvec4 records[]; };
-layout(set = 1, binding = 3, std430) readonly buffer Positions { vec4 positions[]; };
+// Texel buffers, not storage buffers: a CPU driver gathers a texel for all lanes at once but
+// reads a storage buffer at a per-invocation index one lane and one component at a time.
+layout(set = 1, binding = 0, rgba32ui) uniform readonly uimageBuffer records;
+layout(set = 1, binding = 3, rgba32f) uniform readonly imageBuffer positions;
 // Per record, its two faces' materials: the first's | the second's << 16.
-layout(set = 1, binding = 4, std430) readonly buffer RecordMaterials { uint record_materials[]; };
+layout(set = 1, binding = 4, r32ui) uniform readonly uimageBuffer record_materials;
 // How each material is painted: its lines' widths, profiles and inks.
-layout(set = 0, binding = 2, std430) readonly buffer Materials { MaterialStyle materials[]; };
+#define MATERIAL_TABLE_BINDING 2
+#include "material_table.glsl"
 
 // The material of line `line` (the cull stage's entry: the record's index and CONTOUR_* bits).
 uint line_material(uint line) {
-    uint m = record_materials[line & CONTOUR_INDEX_MASK];
+    uint m = imageLoad(record_materials, int(line & CONTOUR_INDEX_MASK)).x;
     return (line & CONTOUR_SECOND_FACE) != 0u ? m >> 16 : m & 0xFFFFu;
 }
 
@@ -27,11 +30,12 @@ uint ink_of(uint kind) {
 
 // Record i with its positions (src/gpu/contours.rs: ContourRecord).
 Record load_record(uint i) {
-    uvec4 r = records[i];
+    uvec4 r = imageLoad(records, int(i));
     Record record;
-    record.a = vec4(positions[r.x & CONTOUR_VERTEX_MASK].xyz, float(r.x >> 30));
-    record.b = vec4(positions[r.y & CONTOUR_VERTEX_MASK].xyz, (r.y & CONTOUR_MATERIAL_BIT) != 0u ? 1.0 : 0.0);
-    record.c0 = positions[r.z];
-    record.c1 = positions[r.w];
+    record.a = vec4(imageLoad(positions, int(r.x & CONTOUR_VERTEX_MASK)).xyz, float(r.x >> 30));
+    record.b = vec4(imageLoad(positions, int(r.y & CONTOUR_VERTEX_MASK)).xyz,
+                    (r.y & CONTOUR_MATERIAL_BIT) != 0u ? 1.0 : 0.0);
+    record.c0 = imageLoad(positions, int(r.z));
+    record.c1 = imageLoad(positions, int(r.w));
     return record;
 }

@@ -7,13 +7,14 @@
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 
-#define INTERIOR_SEGMENTS_ACCESS readonly
 #include "interior_records.glsl"
 #include "strokes.glsl"
 // Each segment's place along its stroke (glsl/strokes.comp), the first STROKE_CAPACITY.
 // How each material draws its interior lines (width, profile).
-layout(set = 0, binding = 2, std430) readonly buffer Materials { MaterialStyle materials[]; };
-layout(set = 1, binding = 9, std430) readonly buffer StrokeParams { StrokePlace stroke_params[]; };
+#define MATERIAL_TABLE_BINDING 2
+#include "material_table.glsl"
+// Two texels each (StrokePlace: the place as float bits, the flags).
+layout(set = 1, binding = 9, rgba32ui) uniform readonly uimageBuffer stroke_params;
 
 layout(location = 0) flat out vec4 out_segment;  // the projected ends, pixels
 layout(location = 1) flat out vec4 out_line;     // x, y: 1 / view depth at the ends (the depth in parallel), z, w: the widths there, px
@@ -27,23 +28,23 @@ layout(location = 7) flat out float out_load;    // the stroke's mean ink (0: no
 #include "line_quad.glsl"
 
 void main() {
-    InteriorSegment s = segments[gl_InstanceIndex];
+    InteriorSegment s = segment_at(uint(gl_InstanceIndex));
     // The cull stage's copy: the kind, and the material under the line.
     uint kind = min(s.info.y & INTERIOR_KIND_MASK, INTERIOR_VALLEY);
     uint material = s.info.y >> INTERIOR_MATERIAL_SHIFT;
-    float width = materials[material].interior_ink[kind].a;
+    float width = material_texel(material, MATERIAL_INTERIOR_INK + kind).a;
     vec2 widths = vec2(width);
     vec4 offsets = vec4(0.0);
     out_load = 0.0;
     uint stroke_flags = uint(gl_InstanceIndex) < STROKE_CAPACITY
-        ? stroke_params[gl_InstanceIndex].flags.x
+        ? imageLoad(stroke_params, 2 * gl_InstanceIndex + 1).x
         : STROKE_UNCHAINED;
     if ((stroke_flags & STROKE_UNCHAINED) == 0u) {
         // Along its stroke, in the style's profile; nothing of a stroke too short or hidden.
-        vec4 place = stroke_params[gl_InstanceIndex].place;
+        vec4 place = uintBitsToFloat(imageLoad(stroke_params, 2 * gl_InstanceIndex));
         uint flags = stroke_flags;
         out_load = place.w;
-        vec2 profile = vec2(materials[material].interior_profiles[kind], frame.strokes.x);
+        vec2 profile = vec2(material_texel(material, MATERIAL_INTERIOR_PROFILES)[kind], frame.strokes.x);
         widths = width * vec2(stroke_width(place.x, place.z, flags, profile),
                               stroke_width(place.y, place.z, flags, profile));
         // No thinner than a pixel where the line is wider: a thinner point falls apart on the
@@ -53,7 +54,7 @@ void main() {
             widths = vec2(0.0);
         }
         // Its ends where the stroke's smoothed path has them.
-        uvec4 placed = stroke_params[gl_InstanceIndex].flags;
+        uvec4 placed = imageLoad(stroke_params, 2 * gl_InstanceIndex + 1);
         offsets = vec4(unpackHalf2x16(placed.y), unpackHalf2x16(placed.z));
     }
     vec4 segment;
@@ -66,9 +67,9 @@ void main() {
     }
     out_segment = segment;
     out_line = vec4(depths, widths);
-    uvec4 t = triangles[s.info.x];
-    out_a = (frame.view * vec4(vertices[t.x].position_kmax.xyz, 1.0)).xyz;
-    out_b = (frame.view * vec4(vertices[t.y].position_kmax.xyz, 1.0)).xyz;
-    out_c = (frame.view * vec4(vertices[t.z].position_kmax.xyz, 1.0)).xyz;
+    uvec4 t = triangle_at(s.info.x);
+    out_a = (frame.view * vec4(vertex_position(t.x), 1.0)).xyz;
+    out_b = (frame.view * vec4(vertex_position(t.y), 1.0)).xyz;
+    out_c = (frame.view * vec4(vertex_position(t.z), 1.0)).xyz;
     out_strength = vec2(s.a.w, s.b.w);
 }

@@ -24,14 +24,15 @@ layout(constant_id = 0) const uint MODE = INTERIOR_SEGMENTS;
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, r32f) uniform readonly image2D gbuffer_view_depth;
 // How each material draws its interior lines (enabled, width); which material is under a line.
-layout(set = 0, binding = 2, std430) readonly buffer Materials { MaterialStyle materials[]; };
+#define MATERIAL_TABLE_BINDING 2
+#include "material_table.glsl"
 layout(set = 0, binding = 3, r32ui) uniform readonly uimage2D gbuffer_lines;
 
 #include "common.glsl"
 #include "line_visibility.glsl"
 #include "strokes.glsl"
 
-#define INTERIOR_SEGMENTS_ACCESS writeonly
+#define INTERIOR_SEGMENTS_WRITE
 #include "interior_records.glsl"
 layout(set = 1, binding = 3, std430) buffer Draw {
     uint vertex_count;
@@ -41,13 +42,14 @@ layout(set = 1, binding = 3, std430) buffer Draw {
 } draw;
 
 // The upload's ridges and valleys.
-layout(set = 1, binding = 4, std430) readonly buffer Crests { InteriorSegment crests[]; };
+// Three texels each.
+layout(set = 1, binding = 4, rgba32ui) uniform readonly uimageBuffer crests;
 // Per vertex, radial()'s (n·v, κ_r sin²θ, the test's numerator, its denominator).
-layout(set = 1, binding = 5, std430) buffer View { vec4 view[]; };
+layout(set = 1, binding = 5, rgba32f) uniform restrict imageBuffer view;
 // The triangles a suggestive contour may cross (a corner where k_min < 0: src/gpu/interior.rs),
 // and their vertices.
-layout(set = 1, binding = 6, std430) readonly buffer Candidates { uint candidates[]; };
-layout(set = 1, binding = 7, std430) readonly buffer CandidateVertices { uint candidate_vertices[]; };
+layout(set = 1, binding = 6, r32ui) uniform readonly uimageBuffer candidates;
+layout(set = 1, binding = 7, r32ui) uniform readonly uimageBuffer candidate_vertices;
 // Each appended segment's stroke input (the first STROKE_CAPACITY of them).
 layout(set = 1, binding = 8, std430) writeonly buffer Strokes { StrokeInput strokes[]; };
 
@@ -60,9 +62,9 @@ layout(push_constant) uniform Push {
 
 // Whether triangle t faces the eye (counter-clockwise seen from the front).
 bool faces_eye(uvec4 t, vec3 eye) {
-    vec3 a = vertices[t.x].position_kmax.xyz;
-    vec3 b = vertices[t.y].position_kmax.xyz;
-    vec3 c = vertices[t.z].position_kmax.xyz;
+    vec3 a = vertex_position(t.x);
+    vec3 b = vertex_position(t.y);
+    vec3 c = vertex_position(t.z);
     vec3 to_eye = frame.orthographic > 0.5 ? eye : eye - a;
     return dot(cross(b - a, c - a), to_eye) > 0.0;
 }
@@ -136,10 +138,10 @@ void stroke_input(uint slot, InteriorSegment s, uvec2 keys) {
     if (a.z > 0.0 && b.z > 0.0 && m.z > 0.0) {
         ivec2 pixel = ivec2(floor(m.xy));
         if (all(greaterThanEqual(pixel, ivec2(0))) && all(lessThan(pixel, ivec2(frame.extent)))) {
-            uvec4 t = triangles[s.info.x];
-            vec3 ta = (frame.view * vec4(vertices[t.x].position_kmax.xyz, 1.0)).xyz;
-            vec3 tb = (frame.view * vec4(vertices[t.y].position_kmax.xyz, 1.0)).xyz;
-            vec3 tc = (frame.view * vec4(vertices[t.z].position_kmax.xyz, 1.0)).xyz;
+            uvec4 t = triangle_at(s.info.x);
+            vec3 ta = (frame.view * vec4(vertex_position(t.x), 1.0)).xyz;
+            vec3 tb = (frame.view * vec4(vertex_position(t.y), 1.0)).xyz;
+            vec3 tc = (frame.view * vec4(vertex_position(t.z), 1.0)).xyz;
             float depth = -(frame.view * vec4(middle, 1.0)).z;
             seen = visible_inside(pixel, depth, ta, tb, tc);
         }
@@ -159,20 +161,20 @@ void main() {
                                         : -(transpose(mat3(frame.view)) * frame.view[3].xyz);
     if (MODE == INTERIOR_RADIAL) {
         if (index < vertex_count) {
-            uint v = candidate_vertices[index];
-            view[v] = radial(vertices[v], eye);
+            uint v = imageLoad(candidate_vertices, int(index)).x;
+            imageStore(view, int(v), radial(vertex_at(v), eye));
         }
         return;
     }
     if (index < crest_count) {
-        InteriorSegment s = crests[index];
+        InteriorSegment s = INTERIOR_SEGMENT_AT(crests, 3u * index);
         uint kind = min(s.info.y, INTERIOR_VALLEY);
         // The style's type on (a material may turn it off, or restyle it, not turn it on).
         bool drawn = frame.interior_ink[kind].a > 0.0
-            && max(s.a.w, s.b.w) >= frame.interior_params[kind] && faces_eye(triangles[s.info.x], eye) && !clipped(s.a.xyz, s.b.xyz);
+            && max(s.a.w, s.b.w) >= frame.interior_params[kind] && faces_eye(triangle_at(s.info.x), eye) && !clipped(s.a.xyz, s.b.xyz);
         uint material = drawn ? material_under(0.5 * (s.a.xyz + s.b.xyz)) : 0u;
         s.info.y = kind | (material << INTERIOR_MATERIAL_SHIFT);
-        if (drawn && materials[material].interior_ink[kind].a > 0.0) {
+        if (drawn && material_texel(material, MATERIAL_INTERIOR_INK + kind).a > 0.0) {
             uint slot = atomicAdd(draw.instance_count, 1u);
             segments[slot] = s;
             stroke_input(slot, s, s.info.zw);
@@ -181,17 +183,17 @@ void main() {
     if (index >= triangle_count || suggestive == 0u) {
         return;
     }
-    uint triangle = candidates[index];
-    uvec4 t = triangles[triangle];
-    vec4 r[3] = vec4[](view[t.x], view[t.y], view[t.z]);
+    uint triangle = imageLoad(candidates, int(index)).x;
+    uvec4 t = triangle_at(triangle);
+    vec4 r[3] = vec4[](imageLoad(view, int(t.x)), imageLoad(view, int(t.y)), imageLoad(view, int(t.z)));
     // Most triangles: facing away, or κ_r of one sign on all three corners.
     bool front = min(r[0].x, min(r[1].x, r[2].x)) > 0.0;
     bool crossed = min(r[0].y, min(r[1].y, r[2].y)) < 0.0 && max(r[0].y, max(r[1].y, r[2].y)) > 0.0;
     if (!front || !crossed) {
         return;
     }
-    vec3 p[3] = vec3[](vertices[t.x].position_kmax.xyz, vertices[t.y].position_kmax.xyz,
-                       vertices[t.z].position_kmax.xyz);
+    vec3 p[3] = vec3[](vertex_position(t.x), vertex_position(t.y),
+                       vertex_position(t.z));
     vec3 ends[2];
     float strength[2];
     uint keys[2];
@@ -215,7 +217,7 @@ void main() {
         return;
     }
     uint material = material_under(0.5 * (ends[0] + ends[1]));
-    if (materials[material].interior_ink[INTERIOR_SUGGESTIVE].a <= 0.0) {
+    if (material_texel(material, MATERIAL_INTERIOR_INK + INTERIOR_SUGGESTIVE).a <= 0.0) {
         return;
     }
     uint slot = atomicAdd(draw.instance_count, 1u);

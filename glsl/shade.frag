@@ -12,7 +12,8 @@ layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D gbuffer_shading;
 layout(set = 0, binding = 2, r32f) uniform readonly image2D gbuffer_view_depth;
 layout(set = 0, binding = 3, rgba8) uniform readonly image2D gbuffer_paint;
 layout(set = 0, binding = 4, r32ui) uniform readonly uimage2D gbuffer_lines;
-layout(set = 0, binding = 5, std430) readonly buffer Materials { MaterialStyle materials[]; };
+#define MATERIAL_TABLE_BINDING 5
+#include "material_table.glsl"
 
 // L_o and the step level index (the hard band, for the steps view), packed (pack_shaded of
 // common.glsl: a 32-bit texel costs a CPU driver half the store of a 64-bit one).
@@ -117,7 +118,7 @@ void main() {
     // texture factor.
     MaterialStyle material = frame.material;
     if (PER_MATERIAL) {
-        material = materials[m];
+        material = material_at(m);
     }
     // A material the model leaves unpainted takes the style's pigment.
     vec3 c_d = material.pigment.a > 0.0 ? material.pigment.rgb : paint_diffuse(paint);

@@ -43,24 +43,30 @@ struct StrokeNode {
     vec2 to_least;
 };
 
-layout(set = 0, binding = 0, std430) readonly buffer Inputs { StrokeInput inputs[]; };
+// Texel buffers where a dispatch reads at a per-invocation index (a CPU driver gathers a texel
+// for all lanes at once, but reads a storage buffer one lane and one component at a time); the
+// table stays a storage buffer for its atomics, with a texel view for LINK's reads.
+// Two texels a segment: its ends (float bits), its info.
+layout(set = 0, binding = 0, rgba32ui) uniform readonly uimageBuffer inputs;
 // The producer's indirect draw (VkDrawIndirectCommand): its instance count is the segments'.
 layout(set = 0, binding = 9, std430) readonly buffer Draw { uint draw[]; };
 // Slots of 8: the key (0: empty), the count of ends, up to 4 of them, 2 unused.
 layout(set = 0, binding = 1, std430) buffer Table { uint table[]; };
-layout(set = 0, binding = 2, std430) buffer NodesA { StrokeNode nodes_a[]; };
-layout(set = 0, binding = 3, std430) buffer NodesB { StrokeNode nodes_b[]; };
+layout(set = 0, binding = 10, r32ui) uniform readonly uimageBuffer table_texels;
+// Two texels a node (StrokeNode).
+layout(set = 0, binding = 2, rgba32ui) uniform restrict uimageBuffer nodes_a;
+layout(set = 0, binding = 3, rgba32ui) uniform restrict uimageBuffer nodes_b;
 // Per node: its successor (STROKE_NONE: none) and how its chain ends there (STROKE_LINKED,
 // STROKE_FREE, STROKE_BREAK).
-layout(set = 0, binding = 4, std430) buffer Links { uvec2 links[]; };
+layout(set = 0, binding = 4, rg32ui) uniform restrict uimageBuffer links;
 // Per node: its slot in the table (STROKE_NONE: none).
-layout(set = 0, binding = 5, std430) buffer SlotOf { uint slot_of[]; };
+layout(set = 0, binding = 5, r32ui) uniform restrict uimageBuffer slot_of;
 layout(set = 0, binding = 6, std430) writeonly buffer Params { StrokePlace params[]; };
 // Two VkDispatchIndirectCommands (per segment, per node), then the segment count.
 layout(set = 0, binding = 7, std430) buffer Args { uint args[]; };
 // The smoothed path: per node, where its end lies (pixels), in two halves the SMOOTH rounds
 // read and write in turn (parity 0 reads the first); INIT writes the first.
-layout(set = 0, binding = 8, std430) buffer Path { vec2 path[]; };
+layout(set = 0, binding = 8, rg32f) uniform restrict imageBuffer path;
 
 layout(push_constant) uniform Push {
     uint capacity;    // of the buffers, segments
@@ -78,30 +84,64 @@ const uint PROBES = 64u;
 const uint SMOOTH_REACH = 3u;
 const float TURN_SPAN = 4.0;
 
+vec4 input_ends(uint s) {
+    return uintBitsToFloat(imageLoad(inputs, int(2u * s)));
+}
+
+uvec4 input_info(uint s) {
+    return imageLoad(inputs, int(2u * s + 1u));
+}
+
+StrokeNode node_of(uvec4 p, uvec4 q) {
+    return StrokeNode(p.x, p.y, p.z, p.w, uintBitsToFloat(q.xy), uintBitsToFloat(q.zw));
+}
+
+// Node i of `nodes` (nodes_a or nodes_b), and a store into it.
+#define LOAD_NODE(nodes, i) node_of(imageLoad(nodes, int(2u * (i))), imageLoad(nodes, int(2u * (i) + 1u)))
+#define STORE_NODE(nodes, i, r) \
+    imageStore(nodes, int(2u * (i)), uvec4((r).succ, (r).term, (r).least, (r).pad)); \
+    imageStore(nodes, int(2u * (i) + 1u), floatBitsToUint(vec4((r).beyond, (r).to_least)))
+
+uvec2 link_of(uint n) {
+    return imageLoad(links, int(n)).xy;
+}
+
+vec2 path_at(uint i) {
+    return imageLoad(path, int(i)).xy;
+}
+
+void set_path(uint i, vec2 p) {
+    imageStore(path, int(i), vec4(p, 0.0, 0.0));
+}
+
+uint slot_at(uint n) {
+    return imageLoad(slot_of, int(n)).x;
+}
+
 uint segment_count() {
     return args[6];
 }
 
 bool seen(uint s) {
-    return (inputs[s].info.z & STROKE_VISIBLE) != 0u;
+    return (input_info(s).z & STROKE_VISIBLE) != 0u;
 }
 
 // What a segment joins only its like by: its line type, material and weight.
 uint kind_of(uint s) {
-    return inputs[s].info.z & ~STROKE_VISIBLE;
+    return input_info(s).z & ~STROKE_VISIBLE;
 }
 
 // End e of segment s, pixels.
 vec2 end_of(uint s, uint e) {
-    vec4 ends = inputs[s].ends;
+    vec4 ends = input_ends(s);
     return e == 0u ? ends.xy : ends.zw;
 }
 
 // The segment's length and its inked length, px.
 vec2 lengths(uint s) {
-    vec4 ends = inputs[s].ends;
+    vec4 ends = input_ends(s);
     float l = distance(ends.xy, ends.zw);
-    return vec2(l, l * clamp(uintBitsToFloat(inputs[s].info.w), 0.0, 1.0));
+    return vec2(l, l * clamp(uintBitsToFloat(input_info(s).w), 0.0, 1.0));
 }
 
 // How straight the way is from node `from` (leaving its segment through its end) into node
@@ -125,7 +165,7 @@ float straightness(uint from, uint into) {
 // is the order of atomics, which changes from run to run and frame to frame): a mix of its
 // ends' keys, which are its mesh's (welded vertices, mesh edges).
 uint stable_of(uint s) {
-    uvec4 info = inputs[s].info;
+    uvec4 info = input_info(s);
     return stroke_hash(min(info.x, info.y) * 0x9E3779B9u + max(info.x, info.y));
 }
 
@@ -144,7 +184,7 @@ uint best_of(uint n, uint h, uint count) {
     uint best = STROKE_NONE;
     float best_cos = turn_cos;
     for (uint k = 0u; k < count; ++k) {
-        uint o = table[h * 8u + 2u + k];
+        uint o = imageLoad(table_texels, int(h * 8u + 2u + k)).x;
         uint t = o >> 1u;
         if (t == s || kind_of(t) != kind_of(s)
             || distance(end_of(s, n & 1u), end_of(t, o & 1u)) > 0.5) {
@@ -177,7 +217,7 @@ StrokeNode jumped(StrokeNode node, StrokeNode next) {
 // ends that meet there (they lie within half a pixel of each other), else the end itself.
 vec2 joint(uint n) {
     vec2 p = end_of(n >> 1u, n & 1u);
-    uvec2 link = links[n];
+    uvec2 link = link_of(n);
     if (link.y == STROKE_LINKED && link.x != STROKE_NONE) {
         uint partner = link.x ^ 1u;
         p = 0.5 * (p + end_of(partner >> 1u, partner & 1u));
@@ -191,7 +231,7 @@ vec2 joint(uint n) {
 uint along(uint n, uint steps) {
     uint node = n ^ 1u;
     for (uint k = 0u; k < steps && node != STROKE_NONE; ++k) {
-        uvec2 link = links[node];
+        uvec2 link = link_of(node);
         node = link.y == STROKE_LINKED ? link.x : STROKE_NONE;
     }
     return node;
@@ -202,7 +242,7 @@ uint along(uint n, uint steps) {
 // own segment's other end is n's first joint ahead). The two nodes of a joint see the same
 // joints, so they stay together.
 vec2 box_mean(uint n, uint partner, uint from) {
-    vec2 sum = path[from + n];
+    vec2 sum = path_at(from + n);
     float count = 1.0;
     for (uint k = 0u; k < SMOOTH_REACH; ++k) {
         uint back = along(n, k);
@@ -210,7 +250,7 @@ vec2 box_mean(uint n, uint partner, uint from) {
         if (back == STROKE_NONE || ahead == STROKE_NONE) {
             break;
         }
-        sum += path[from + back] + path[from + ahead];
+        sum += path_at(from + back) + path_at(from + ahead);
         count += 2.0;
     }
     return sum / count;
@@ -223,16 +263,16 @@ vec2 box_mean(uint n, uint partner, uint from) {
 // further than `tolerance` from the joint; a free end or a break stays where it is.
 void smooth_round(uint n) {
     uint half_size = 2u * capacity;
-    uvec2 link = links[n];
+    uvec2 link = link_of(n);
     bool joins = seen(n >> 1u) && link.y == STROKE_LINKED && link.x != STROKE_NONE;
     if (last == 0u) {
-        path[half_size + n] = joins ? box_mean(n, link.x ^ 1u, 0u) : path[n];
+        set_path(half_size + n, joins ? box_mean(n, link.x ^ 1u, 0u) : path_at(n));
         return;
     }
     vec2 origin = joint(n);
     vec2 p = origin;
     if (joins) {
-        vec2 once = path[half_size + n];
+        vec2 once = path_at(half_size + n);
         vec2 twice = box_mean(n, link.x ^ 1u, half_size);
         vec2 moved = 2.0 * once - twice - origin;
         float far = length(moved);
@@ -273,7 +313,8 @@ void main() {
     if (MODE == STROKES_INSERT) {
         uint s = index;
         for (uint e = 0u; e < 2u; ++e) {
-            uint key = e == 0u ? inputs[s].info.x : inputs[s].info.y;
+            uvec4 info = input_info(s);
+            uint key = e == 0u ? info.x : info.y;
             uint slot = STROKE_NONE;
             if (seen(s) && key != 0u) {
                 uint h = stroke_hash(key) & table_mask;
@@ -292,16 +333,16 @@ void main() {
                     table[slot * 8u + 2u + k] = 2u * s + e;
                 }
             }
-            slot_of[2u * s + e] = slot;
+            imageStore(slot_of, int(2u * s + e), uvec4(slot));
         }
         return;
     }
     if (MODE == STROKES_LINK) {
         uint node = index;
-        uint h = slot_of[node];
+        uint h = slot_at(node);
         uvec2 link = uvec2(STROKE_NONE, STROKE_FREE);
         if (h != STROKE_NONE) {
-            uint count = table[h * 8u + 1u];
+            uint count = imageLoad(table_texels, int(h * 8u + 1u)).x;
             if (count > 4u) {
                 link.y = STROKE_BREAK;
             } else if (count >= 2u) {
@@ -314,18 +355,18 @@ void main() {
                 }
             }
         }
-        links[node] = link;
+        imageStore(links, int(node), uvec4(link, 0u, 0u));
         return;
     }
     if (MODE == STROKES_INIT) {
         uint node = index;
         // The table emptied for the next frame (LINK, which reads it, is done).
-        uint h = slot_of[node];
+        uint h = slot_at(node);
         if (h != STROKE_NONE) {
             table[h * 8u] = 0u;
             table[h * 8u + 1u] = 0u;
         }
-        uint succ = links[node].x;
+        uint succ = link_of(node).x;
         StrokeNode r;
         r.succ = succ;
         r.term = succ == STROKE_NONE ? node : succ;
@@ -333,8 +374,8 @@ void main() {
         r.pad = 0u;
         r.beyond = succ == STROKE_NONE ? vec2(0.0) : lengths(succ >> 1u);
         r.to_least = vec2(0.0);
-        nodes_a[node] = r;
-        path[node] = joint(node);
+        STORE_NODE(nodes_a, node, r);
+        set_path(node, joint(node));
         return;
     }
     if (MODE == STROKES_SMOOTH) {
@@ -344,11 +385,13 @@ void main() {
     if (MODE == STROKES_JUMP) {
         uint node = index;
         if (parity == 0u) {
-            StrokeNode r = nodes_a[node];
-            nodes_b[node] = r.succ == STROKE_NONE ? r : jumped(r, nodes_a[r.succ]);
+            StrokeNode r = LOAD_NODE(nodes_a, node);
+            StrokeNode j = r.succ == STROKE_NONE ? r : jumped(r, LOAD_NODE(nodes_a, r.succ));
+            STORE_NODE(nodes_b, node, j);
         } else {
-            StrokeNode r = nodes_b[node];
-            nodes_a[node] = r.succ == STROKE_NONE ? r : jumped(r, nodes_b[r.succ]);
+            StrokeNode r = LOAD_NODE(nodes_b, node);
+            StrokeNode j = r.succ == STROKE_NONE ? r : jumped(r, LOAD_NODE(nodes_b, r.succ));
+            STORE_NODE(nodes_a, node, j);
         }
         return;
     }
@@ -358,8 +401,8 @@ void main() {
         params[s] = StrokePlace(vec4(0.0), uvec4(STROKE_UNCHAINED, 0u, 0u, 0u));
         return;
     }
-    StrokeNode r0 = nodes_a[2u * s];
-    StrokeNode r1 = nodes_a[2u * s + 1u];
+    StrokeNode r0 = LOAD_NODE(nodes_a, 2u * s);
+    StrokeNode r1 = LOAD_NODE(nodes_a, 2u * s + 1u);
     vec2 own = lengths(s);
     if (r0.succ != STROKE_NONE || r1.succ != STROKE_NONE) {
         // A closed loop (still a successor after every round): one stroke, opened at its
@@ -375,8 +418,8 @@ void main() {
         vec2 total;
         vec2 u;
         if (s == m) {
-            uint next = links[2u * m + 1u].x;
-            total = own + (next == STROKE_NONE ? vec2(0.0) : lengths(next >> 1u) + nodes_a[next].to_least);
+            uint next = link_of(2u * m + 1u).x;
+            total = own + (next == STROKE_NONE ? vec2(0.0) : lengths(next >> 1u) + LOAD_NODE(nodes_a, next).to_least);
             u = vec2(0.0, own.x);
         } else {
             bool forward0 = (r0.least & 1u) == 1u;
@@ -396,8 +439,8 @@ void main() {
     // The chain's two ends: its last node either way, leaving through its free end.
     vec2 p0 = end_of(r0.term >> 1u, r0.term & 1u);
     vec2 p1 = end_of(r1.term >> 1u, r1.term & 1u);
-    uint end0 = links[r0.term].y;
-    uint end1 = links[r1.term].y;
+    uint end0 = link_of(r0.term).y;
+    uint end1 = link_of(r1.term).y;
     // The stroke starts at its end higher on the page (then the one to the left), as a
     // painter draws.
     bool from0 = p0.y < p1.y - 0.5 || (abs(p0.y - p1.y) <= 0.5 && p0.x <= p1.x);

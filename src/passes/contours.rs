@@ -53,7 +53,7 @@ const BINDINGS: [descriptors::Binding; 4] = [
         ),
     ),
     (1, vk::DescriptorType::STORAGE_IMAGE, FRAGMENT_AND_COMPUTE),
-    (2, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
+    (2, vk::DescriptorType::STORAGE_TEXEL_BUFFER, CULL_AND_DRAW),
     (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
 ];
 
@@ -67,13 +67,13 @@ const FRAGMENT_AND_COMPUTE: vk::ShaderStageFlags = vk::ShaderStageFlags::from_ra
 /// welded positions, the records' face materials, the stroke inputs and the strokes' params
 /// ([`crate::passes::strokes`]).
 const RECORD_BINDINGS: [descriptors::Binding; 7] = [
-    (0, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
+    (0, vk::DescriptorType::STORAGE_TEXEL_BUFFER, CULL_AND_DRAW),
     (1, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
     (2, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (3, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
-    (4, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
+    (3, vk::DescriptorType::STORAGE_TEXEL_BUFFER, CULL_AND_DRAW),
+    (4, vk::DescriptorType::STORAGE_TEXEL_BUFFER, CULL_AND_DRAW),
     (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (6, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::VERTEX),
+    (6, vk::DescriptorType::STORAGE_TEXEL_BUFFER, vk::ShaderStageFlags::VERTEX),
 ];
 
 const CULL_AND_DRAW: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
@@ -109,10 +109,19 @@ impl BufferSet {
                 return Err(e);
             }
         };
+        // A binding of texels reads the buffer's texel view, the others the buffer.
+        let texels = |binding: u32| {
+            bindings
+                .iter()
+                .any(|&(b, ty, _)| b == binding && ty == vk::DescriptorType::STORAGE_TEXEL_BUFFER)
+        };
         let resources: Vec<_> = buffers
             .iter()
             .enumerate()
-            .map(|(binding, b)| (binding as u32, Resource::StorageBuffer(b.raw)))
+            .map(|(binding, b)| match texels(binding as u32) {
+                true => (binding as u32, Resource::TexelBuffer(b.texels)),
+                false => (binding as u32, Resource::StorageBuffer(b.raw)),
+            })
             .collect();
         descriptors::write(ctx.device(), set.set, &resources);
         Ok(BufferSet { buffers, set })
@@ -248,7 +257,7 @@ impl LineKernels {
             &[
                 (0, Resource::UniformBuffer(buffers.frame_uniforms)),
                 (1, Resource::StorageImage(gbuffer.view_depth.view)),
-                (2, Resource::StorageBuffer(buffers.materials)),
+                (2, Resource::TexelBuffer(buffers.material_texels)),
                 (3, Resource::StorageImage(gbuffer.lines.view)),
             ],
         );
@@ -316,11 +325,11 @@ impl EdgeRecords {
         let indirect =
             storage | vk::BufferUsageFlags::INDIRECT_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
         let buffers = BufferSet::new(ctx, &RECORD_BINDINGS, |buffers| {
-            buffers.push(ctx.upload_buffer(
-                "contour records",
-                slice_bytes(&edges.records),
-                storage,
-            )?);
+            let none = vk::BufferUsageFlags::empty();
+            let upload =
+                |name: &str, data: &[u8], format| ctx.upload_texels(name, data, none, format);
+            let records = slice_bytes(&edges.records);
+            buffers.push(upload("contour records", records, vk::Format::R32G32B32A32_UINT)?);
             let lines = u64::from(count) * 4;
             buffers.push(ctx.create_buffer(
                 "contour lines",
@@ -334,16 +343,10 @@ impl EdgeRecords {
                 indirect,
                 MemoryLocation::GpuOnly,
             )?);
-            buffers.push(ctx.upload_buffer(
-                "contour positions",
-                slice_bytes(&edges.positions),
-                storage,
-            )?);
-            buffers.push(ctx.upload_buffer(
-                "contour materials",
-                slice_bytes(&edges.materials),
-                storage,
-            )?);
+            let positions = slice_bytes(&edges.positions);
+            buffers.push(upload("contour positions", positions, vk::Format::R32G32B32A32_SFLOAT)?);
+            let materials = slice_bytes(&edges.materials);
+            buffers.push(upload("contour materials", materials, vk::Format::R32_UINT)?);
             Ok(())
         })?;
         let (buffers, strokes) = StrokeBuffers::attach(ctx, count, buffers, DRAW, [5, 6])?;

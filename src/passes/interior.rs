@@ -27,7 +27,7 @@ use crate::passes::gbuffer::GBuffer;
 use crate::passes::strokes::{StrokeBuffers, Strokes};
 use crate::passes::FrameBuffers;
 use crate::vk::context::Context;
-use crate::vk::descriptors;
+use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::{Image, ImageDesc};
 use crate::vk::pipeline;
 use crate::vk::shaders::shared::{
@@ -47,18 +47,26 @@ const CULL_AND_DRAW: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
 /// draw, the upload's ridges and valleys, each vertex's view-dependent values, the candidate
 /// triangles and their vertices, the stroke inputs and the strokes' params
 /// ([`crate::passes::strokes`]).
-const RECORD_BINDINGS: [descriptors::Binding; 10] = [
-    (0, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
-    (1, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
-    (2, vk::DescriptorType::STORAGE_BUFFER, CULL_AND_DRAW),
+const RECORD_BINDINGS: [descriptors::Binding; 11] = [
+    (0, vk::DescriptorType::STORAGE_TEXEL_BUFFER, CULL_AND_DRAW),
+    (1, vk::DescriptorType::STORAGE_TEXEL_BUFFER, CULL_AND_DRAW),
+    (2, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (3, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (4, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (6, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (7, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (4, vk::DescriptorType::STORAGE_TEXEL_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (5, vk::DescriptorType::STORAGE_TEXEL_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (6, vk::DescriptorType::STORAGE_TEXEL_BUFFER, vk::ShaderStageFlags::COMPUTE),
+    (7, vk::DescriptorType::STORAGE_TEXEL_BUFFER, vk::ShaderStageFlags::COMPUTE),
     (8, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (9, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::VERTEX),
+    (9, vk::DescriptorType::STORAGE_TEXEL_BUFFER, vk::ShaderStageFlags::VERTEX),
+    // The frame's segments again, as texels, for the draw.
+    (SEGMENT_TEXELS, vk::DescriptorType::STORAGE_TEXEL_BUFFER, vk::ShaderStageFlags::VERTEX),
 ];
+
+/// The binding of the segments' texel view.
+const SEGMENT_TEXELS: u32 = 10;
+
+/// The index in [`InteriorRecords::buffers`] of the frame's segments.
+const SEGMENTS: usize = 2;
 
 /// The binding (and index in [`InteriorRecords::buffers`]) of the indirect draw.
 const DRAW: usize = 3;
@@ -113,22 +121,18 @@ impl InteriorRecords {
         // A buffer may not be empty.
         let none = [SegmentRecord::default()];
         let crest_records = if set.crests.is_empty() { &none[..] } else { &set.crests[..] };
+        let (uint4, float4) = (vk::Format::R32G32B32A32_UINT, vk::Format::R32G32B32A32_SFLOAT);
+        let none = vk::BufferUsageFlags::empty();
         let buffers = BufferSet::new(ctx, &RECORD_BINDINGS, |buffers| {
-            buffers.push(ctx.upload_buffer(
-                "interior vertices",
-                slice_bytes(&set.vertices),
-                storage,
-            )?);
-            buffers.push(ctx.upload_buffer(
-                "interior triangles",
-                slice_bytes(&set.triangles),
-                storage,
-            )?);
-            buffers.push(ctx.create_buffer(
+            let vertices = slice_bytes(&set.vertices);
+            buffers.push(ctx.upload_texels("interior vertices", vertices, none, float4)?);
+            let triangles = slice_bytes(&set.triangles);
+            buffers.push(ctx.upload_texels("interior triangles", triangles, none, uint4)?);
+            buffers.push(ctx.create_texels(
                 "interior segments",
                 segments as u64,
                 storage,
-                MemoryLocation::GpuOnly,
+                uint4,
             )?);
             buffers.push(ctx.create_buffer(
                 "interior draw",
@@ -136,32 +140,26 @@ impl InteriorRecords {
                 indirect,
                 MemoryLocation::GpuOnly,
             )?);
-            buffers.push(ctx.upload_buffer(
-                "interior crests",
-                slice_bytes(crest_records),
-                storage,
-            )?);
-            buffers.push(ctx.create_buffer(
-                "interior view",
-                set.vertices.len().max(1) as u64 * 16,
-                storage,
-                MemoryLocation::GpuOnly,
-            )?);
+            let crests = slice_bytes(crest_records);
+            buffers.push(ctx.upload_texels("interior crests", crests, none, uint4)?);
+            let view = set.vertices.len().max(1) as u64 * 16;
+            buffers.push(ctx.create_texels("interior view", view, none, float4)?);
             let list = |l: &[u32]| if l.is_empty() { vec![0u32] } else { l.to_vec() };
             let candidates = list(&set.candidates);
-            buffers.push(ctx.upload_buffer(
-                "interior candidates",
-                slice_bytes(&candidates),
-                storage,
-            )?);
+            let uint = vk::Format::R32_UINT;
+            let candidates = slice_bytes(&candidates);
+            buffers.push(ctx.upload_texels("interior candidates", candidates, none, uint)?);
             let vertices = list(&set.candidate_vertices);
-            buffers.push(ctx.upload_buffer(
-                "interior candidate vertices",
-                slice_bytes(&vertices),
-                storage,
-            )?);
+            let vertices = slice_bytes(&vertices);
+            buffers.push(ctx.upload_texels("interior candidate vertices", vertices, none, uint)?);
             Ok(())
         })?;
+        let segment_texels = buffers.buffers[SEGMENTS].texels;
+        descriptors::write(
+            ctx.device(),
+            buffers.set.set,
+            &[(SEGMENT_TEXELS, Resource::TexelBuffer(segment_texels))],
+        );
         let vertices = u32::try_from(set.candidate_vertices.len()).map_err(|_| too_many())?;
         let triangles = room;
         let (buffers, strokes) = StrokeBuffers::attach(ctx, crests + room, buffers, DRAW, [8, 9])?;

@@ -31,4 +31,7 @@ pub struct FrameBuffers {
     pub frame_uniforms: ash::vk::Buffer,
     /// The material table.
     pub materials: ash::vk::Buffer,
+    /// Its texel view (`R32G32B32A32_SFLOAT`, a `MaterialStyle` every 19 texels), which the
+    /// shaders read it through (`glsl/material_table.glsl`).
+    pub material_texels: ash::vk::BufferView,
 }

@@ -56,7 +56,7 @@ const BINDINGS: [descriptors::Binding; 6] = [
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (4, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
-    (5, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::FRAGMENT),
+    (5, vk::DescriptorType::STORAGE_TEXEL_BUFFER, vk::ShaderStageFlags::FRAGMENT),
 ];
 
 /// The stepped-shading pass.
@@ -134,7 +134,7 @@ impl ShadingPass {
                 (2, Resource::StorageImage(gbuffer.view_depth.view)),
                 (3, Resource::StorageImage(gbuffer.paint.view)),
                 (4, Resource::StorageImage(gbuffer.lines.view)),
-                (5, Resource::StorageBuffer(inputs.materials)),
+                (5, Resource::TexelBuffer(inputs.material_texels)),
             ],
         );
     }

@@ -57,9 +57,25 @@ const NODE_BYTES: u64 = 32;
 const SLOT_BYTES: u64 = 32;
 
 /// The set: the inputs, the table, the two rank buffers, the links, the slots, the params, the
-/// dispatch arguments, the smoothed path, the producer's draw.
-const BINDINGS: [descriptors::Binding; 10] =
-    descriptors::storage_buffers(vk::ShaderStageFlags::COMPUTE);
+/// dispatch arguments, the smoothed path, the producer's draw, the table's texel view. What a
+/// dispatch reads at a per-invocation index is a texel buffer ([`Context::texel_view`] says why).
+const BINDINGS: [descriptors::Binding; 11] = {
+    let texels = vk::DescriptorType::STORAGE_TEXEL_BUFFER;
+    let mut bindings = descriptors::storage_buffers::<11>(vk::ShaderStageFlags::COMPUTE);
+    let mut i = 0;
+    while i < TEXEL_BINDINGS.len() {
+        bindings[TEXEL_BINDINGS[i]].1 = texels;
+        i += 1;
+    }
+    bindings
+};
+
+/// The bindings of [`BINDINGS`] that are texel buffers: the inputs, the ranks, the links, the
+/// slots, the path and the table's texel view.
+const TEXEL_BINDINGS: [usize; 7] = [0, 2, 3, 4, 5, 8, TABLE_TEXELS as usize];
+
+/// The binding of the table's texel view (LINK reads the table through it).
+const TABLE_TEXELS: u32 = 10;
 
 /// Indices into [`StrokeBuffers::buffers`], their bindings (the producer's draw, binding 9,
 /// is not one).
@@ -166,31 +182,54 @@ impl StrokeBuffers {
         let slots = (4 * u64::from(capacity)).next_power_of_two();
         let nodes = 2 * u64::from(capacity);
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let none = vk::BufferUsageFlags::empty();
         let located = |name: &str, bytes: u64, usage| {
             ctx.create_buffer(name, bytes, usage, MemoryLocation::GpuOnly)
         };
+        let (uint, uint2, uint4) =
+            (vk::Format::R32_UINT, vk::Format::R32G32_UINT, vk::Format::R32G32B32A32_UINT);
         let made = BufferSet::new(ctx, &BINDINGS, |buffers| {
             let table_usage = storage | vk::BufferUsageFlags::TRANSFER_DST;
             // The inputs, the params and the count are read back for the vector ink.
             let read = vk::BufferUsageFlags::TRANSFER_SRC;
             let args_usage = storage | vk::BufferUsageFlags::INDIRECT_BUFFER | read;
             let capacity = u64::from(capacity);
-            buffers.push(located("stroke inputs", capacity * INPUT_BYTES, storage | read)?);
-            buffers.push(located("stroke table", slots * SLOT_BYTES, table_usage)?);
-            buffers.push(located("stroke ranks", nodes * NODE_BYTES, storage)?);
-            buffers.push(located("stroke ranks (swap)", nodes * NODE_BYTES, storage)?);
-            buffers.push(located("stroke links", nodes * 8, storage)?);
-            buffers.push(located("stroke slots", nodes * 4, storage)?);
+            // The producer's cull stage writes the inputs as a storage buffer.
+            let inputs = capacity * INPUT_BYTES;
+            buffers.push(ctx.create_texels("stroke inputs", inputs, storage | read, uint4)?);
+            let table = slots * SLOT_BYTES;
+            buffers.push(ctx.create_texels("stroke table", table, table_usage, uint)?);
+            buffers.push(ctx.create_texels("stroke ranks", nodes * NODE_BYTES, none, uint4)?);
+            let swap = nodes * NODE_BYTES;
+            buffers.push(ctx.create_texels("stroke ranks (swap)", swap, none, uint4)?);
+            buffers.push(ctx.create_texels("stroke links", nodes * 8, none, uint2)?);
+            buffers.push(ctx.create_texels("stroke slots", nodes * 4, none, uint)?);
+            // Written here, read by the producer's draw through its texel view.
             let params_usage = storage | vk::BufferUsageFlags::TRANSFER_DST | read;
-            buffers.push(located("stroke params", capacity * PARAM_BYTES, params_usage)?);
+            let params = capacity * PARAM_BYTES;
+            buffers.push(ctx.create_texels("stroke params", params, params_usage, uint4)?);
             buffers.push(located("stroke arguments", 32, args_usage)?);
             // The smoothed path: two halves of a position per node.
-            buffers.push(located("stroke path", 2 * nodes * 8, storage)?);
+            let path = 2 * nodes * 8;
+            buffers.push(ctx.create_texels(
+                "stroke path",
+                path,
+                none,
+                vk::Format::R32G32_SFLOAT,
+            )?);
             Ok(())
         });
         let buffers = made?;
-        // The producer's draw, which the stage only reads.
-        descriptors::write(ctx.device(), buffers.set.set, &[(9, Resource::StorageBuffer(draw))]);
+        // The producer's draw, which the stage only reads, and the table's texel view.
+        let table_texels = buffers.buffers[TABLE].texels;
+        descriptors::write(
+            ctx.device(),
+            buffers.set.set,
+            &[
+                (9, Resource::StorageBuffer(draw)),
+                (TABLE_TEXELS, Resource::TexelBuffer(table_texels)),
+            ],
+        );
         let table = buffers.buffers[TABLE].raw;
         let params = buffers.buffers[PARAMS].raw;
         let zeroed = ctx.submit_once(|cmd| {
@@ -230,9 +269,11 @@ impl StrokeBuffers {
                 return Err(e);
             }
         };
+        // The producer's cull writes the inputs (a storage buffer); its draw reads the params
+        // through their texel view.
         let resources = [
             (bindings[0], Resource::StorageBuffer(strokes.inputs().raw)),
-            (bindings[1], Resource::StorageBuffer(strokes.params().raw)),
+            (bindings[1], Resource::TexelBuffer(strokes.params().texels)),
         ];
         descriptors::write(ctx.device(), producer.set.set, &resources);
         Ok((producer, strokes))

@@ -70,6 +70,8 @@ pub enum Resource {
     StorageBuffer(vk::Buffer),
     /// A storage image in `GENERAL` layout.
     StorageImage(vk::ImageView),
+    /// A storage texel buffer: a buffer's texel view ([`crate::vk::memory::Buffer::texels`]).
+    TexelBuffer(vk::BufferView),
     /// A sampled image in `SHADER_READ_ONLY_OPTIMAL` layout with its sampler.
     SampledImage(vk::ImageView, vk::Sampler),
     /// A sampled depth view in `DEPTH_STENCIL_READ_ONLY_OPTIMAL` layout with its sampler.
@@ -105,9 +107,16 @@ pub fn write(device: &ash::Device, set: vk::DescriptorSet, resources: &[(u32, Re
                 image_view: *view,
                 image_layout: vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
             }],
-            Resource::UniformBuffer(_) | Resource::StorageBuffer(_) => {
+            Resource::UniformBuffer(_) | Resource::StorageBuffer(_) | Resource::TexelBuffer(_) => {
                 [vk::DescriptorImageInfo::default()]
             }
+        })
+        .collect();
+    let texels: Vec<_> = resources
+        .iter()
+        .map(|(_, r)| match r {
+            Resource::TexelBuffer(view) => [*view],
+            _ => [vk::BufferView::null()],
         })
         .collect();
     let writes: Vec<_> = resources
@@ -125,6 +134,9 @@ pub fn write(device: &ash::Device, set: vk::DescriptorSet, resources: &[(u32, Re
                 Resource::StorageImage(_) => {
                     write.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i])
                 }
+                Resource::TexelBuffer(_) => write
+                    .descriptor_type(vk::DescriptorType::STORAGE_TEXEL_BUFFER)
+                    .texel_buffer_view(&texels[i]),
                 Resource::SampledImage(..) | Resource::SampledDepth(..) => write
                     .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
                     .image_info(&images[i]),

@@ -16,6 +16,9 @@ pub struct Buffer {
     pub raw: vk::Buffer,
     /// Size in bytes.
     pub size: u64,
+    /// A texel view of the whole buffer ([`Context::texel_view`]; null: none), destroyed with
+    /// it.
+    pub texels: vk::BufferView,
     allocation: Option<Allocation>,
 }
 
@@ -170,7 +173,8 @@ impl Context {
                     return Err(e);
                 }
             };
-            let buffer = Buffer { raw, size, allocation: Some(allocation) };
+            let buffer =
+                Buffer { raw, size, texels: vk::BufferView::null(), allocation: Some(allocation) };
             let memory = buffer.allocation.as_ref().map(|a| (a.memory(), a.offset()));
             if let Some((memory, offset)) = memory {
                 if let Err(e) = device.bind_buffer_memory(raw, memory, offset) {
@@ -184,12 +188,95 @@ impl Context {
 
     /// Destroys a buffer and frees its memory. The GPU must be done with it.
     pub fn destroy_buffer(&self, mut buffer: Buffer) {
+        // SAFETY: made by `texel_view` on this device (null is ignored); the GPU is done with it.
+        unsafe { self.device().destroy_buffer_view(buffer.texels, None) };
         if let Some(allocation) = buffer.allocation.take() {
             // Freeing can only fail for an allocation of another allocator.
             let _ = self.allocator().free(allocation);
         }
         // SAFETY: created by this device; the caller guarantees the GPU no longer uses it.
         unsafe { self.device().destroy_buffer(buffer.raw, None) };
+    }
+
+    /// Gives `buffer` (made with `STORAGE_TEXEL_BUFFER` usage) a texel view of `format` over
+    /// its whole size, for shaders that read it through `imageLoad` (`Resource::TexelBuffer`).
+    ///
+    /// Why: a CPU driver reads a storage buffer at a per-invocation index one lane and one
+    /// component at a time (llvmpipe's `emit_load_mem`: a loop over the SIMD lanes with a bounds
+    /// test per component), but an image texel with one gather per channel; on the contour
+    /// pass's records that was 2.5 ms per `vec4` read of 104k records at 1080 p.
+    ///
+    /// Errors: more texels than the device's `maxTexelBufferElements` (one line naming the
+    /// buffer and the limit), or the view's creation.
+    pub fn texel_view(&self, name: &str, buffer: &mut Buffer, format: vk::Format) -> Result<()> {
+        let texel_bytes = texel_bytes(format);
+        let texels = buffer.size / texel_bytes;
+        if texels == 0 {
+            return Err(Error::invalid(name, "a texel view of less than one texel"));
+        }
+        let limit = u64::from(self.info().max_texel_buffer_elements);
+        if texels > limit {
+            return Err(Error::unsupported(format!(
+                "{name}: {texels} elements, more than the device's maxTexelBufferElements ({limit})"
+            )));
+        }
+        let info = vk::BufferViewCreateInfo::default()
+            .buffer(buffer.raw)
+            .format(format)
+            .offset(0)
+            .range(texels * texel_bytes);
+        // SAFETY: a live buffer of this device with the usage (the caller's), a range inside it.
+        buffer.texels =
+            unsafe { self.device().create_buffer_view(&info, None) }.vk("vkCreateBufferView")?;
+        Ok(())
+    }
+
+    /// [`Context::upload_buffer`] with `STORAGE_TEXEL_BUFFER` usage besides `usage`, and a
+    /// texel view of `format` ([`Context::texel_view`]).
+    pub fn upload_texels(
+        &self,
+        name: &str,
+        data: &[u8],
+        usage: vk::BufferUsageFlags,
+        format: vk::Format,
+    ) -> Result<Buffer> {
+        let usage = usage | vk::BufferUsageFlags::STORAGE_TEXEL_BUFFER;
+        // At least one texel (the rest zero).
+        let mut padded = data.to_vec();
+        padded.resize(data.len().max(texel_bytes(format) as usize), 0);
+        let buffer = self.upload_buffer(name, &padded, usage)?;
+        self.with_texel_view(name, buffer, format)
+    }
+
+    /// [`Context::create_buffer`] in device-local memory with `STORAGE_TEXEL_BUFFER` usage
+    /// besides `usage`, and a texel view of `format` ([`Context::texel_view`]).
+    pub fn create_texels(
+        &self,
+        name: &str,
+        size: u64,
+        usage: vk::BufferUsageFlags,
+        format: vk::Format,
+    ) -> Result<Buffer> {
+        let usage = usage | vk::BufferUsageFlags::STORAGE_TEXEL_BUFFER;
+        let size = size.max(texel_bytes(format));
+        let buffer = self.create_buffer(name, size, usage, MemoryLocation::GpuOnly)?;
+        self.with_texel_view(name, buffer, format)
+    }
+
+    /// `buffer` with a texel view, or destroyed on a failure.
+    fn with_texel_view(
+        &self,
+        name: &str,
+        mut buffer: Buffer,
+        format: vk::Format,
+    ) -> Result<Buffer> {
+        match self.texel_view(name, &mut buffer, format) {
+            Ok(()) => Ok(buffer),
+            Err(e) => {
+                self.destroy_buffer(buffer);
+                Err(e)
+            }
+        }
     }
 
     /// Creates a device-local buffer holding `data`, through a staging buffer.
@@ -573,5 +660,15 @@ pub(crate) fn slice_bytes<T: Copy>(values: &[T]) -> &[u8] {
     // SAFETY: as for `bytes_of`.
     unsafe {
         std::slice::from_raw_parts(values.as_ptr().cast::<u8>(), std::mem::size_of_val(values))
+    }
+}
+
+/// The bytes of one texel of the texel views' formats (`R32`, `R32G32`, else four channels of
+/// 32 bits).
+fn texel_bytes(format: vk::Format) -> u64 {
+    match format {
+        vk::Format::R32_UINT | vk::Format::R32_SFLOAT => 4,
+        vk::Format::R32G32_UINT | vk::Format::R32G32_SFLOAT => 8,
+        _ => 16,
     }
 }

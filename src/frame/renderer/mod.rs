@@ -309,13 +309,17 @@ impl Renderer {
         )?;
         let uniforms_raw = uniforms.raw;
         renderer.frame_uniforms = Some(uniforms);
-        let materials = ctx.create_buffer(
+        let materials = ctx.create_texels(
             "material table",
             (MAX_MATERIALS * std::mem::size_of::<MaterialStyle>()) as u64,
-            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
-            MemoryLocation::GpuOnly,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            vk::Format::R32G32B32A32_SFLOAT,
         )?;
-        let buffers = FrameBuffers { frame_uniforms: uniforms_raw, materials: materials.raw };
+        let buffers = FrameBuffers {
+            frame_uniforms: uniforms_raw,
+            materials: materials.raw,
+            material_texels: materials.texels,
+        };
         renderer.materials = Some(materials);
         let gbuffer = renderer.gbuffer.insert(GBufferPass::new(&ctx, desc.extent, uniforms_raw)?);
         let step_input = desc.style.step_input;

@@ -394,6 +394,7 @@ impl Renderer {
         FrameBuffers {
             frame_uniforms: self.frame_uniforms.as_ref().map(|b| b.raw).unwrap_or_default(),
             materials: self.materials.as_ref().map(|b| b.raw).unwrap_or_default(),
+            material_texels: self.materials.as_ref().map(|b| b.texels).unwrap_or_default(),
         }
     }
 

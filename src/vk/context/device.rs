@@ -286,6 +286,7 @@ pub(super) fn device_info(
         api_version: properties.api_version,
         driver: driver.trim().to_string(),
         max_image_dimension_2d: properties.limits.max_image_dimension2_d,
+        max_texel_buffer_elements: properties.limits.max_texel_buffer_elements,
         timestamp_period_ns: properties.limits.timestamp_period,
         timestamps: family.timestamp_valid_bits > 0,
         enabled_extensions: Vec::new(),

@@ -113,6 +113,9 @@ pub struct DeviceInfo {
     pub driver: String,
     /// The largest 2D image side.
     pub max_image_dimension_2d: u32,
+    /// The most texels a buffer view holds (the spec's least is 65,536; the line passes read
+    /// their records through views, [`Context::texel_view`]).
+    pub max_texel_buffer_elements: u32,
     /// Nanoseconds per timestamp tick.
     pub timestamp_period_ns: f32,
     /// Whether the queue supports timestamps.
