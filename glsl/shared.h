@@ -73,12 +73,6 @@
 // (convex creases) stay light; they carry ink only.
 #define EDGE_WASH_LINES 5u  // EDGE_SILHOUETTE | EDGE_MATERIAL
 #define EDGE_GROUP_SIZE 8
-// glsl/edges.comp's kinds of dispatch: the tiles (EDGE_GROUP_SIZE squared pixels) the model
-// covers, listed; then the flags of the listed tiles, one workgroup a tile, for a perspective
-// or (PARALLEL) an orthographic camera.
-#define EDGES_TILES 0u
-#define EDGES_FLAGS 1u
-#define EDGES_FLAGS_PARALLEL 2u
 // The edge pass's tile list (src/passes/edges.rs): the flags' VkDispatchIndirectCommand (its x
 // the tiles listed) and a pad, the line masks' (one workgroup per EDGE_TILES_PER_MASK_GROUP
 // tiles, two mask texels a tile) and a pad, then the tiles, x | y << 16.

@@ -1,14 +1,17 @@
-//! The edge-detection pass (compute): SPEC §4's silhouette, crease and material-boundary tests
-//! between each pixel and its 4-neighbours in the G-buffer, into `edges` (`R32_UINT`, the
-//! `EDGE_*` bits of `glsl/shared.h`, and the pixel's material id). A pair's line goes on its
-//! nearer pixel; the composite turns the bits into anti-aliased ink of that pixel's
-//! material's width and colour (none for a line type the material has off, though the wash
-//! still deepens towards it). [`crate::check::reference::edge_flags`] is its CPU reference.
+//! The edge-detection pass: SPEC §4's silhouette, crease and material-boundary tests between
+//! each pixel and its 4-neighbours in the G-buffer, into `edges` (`R32_UINT`, the `EDGE_*`
+//! bits of `glsl/shared.h`, and the pixel's material id). A pair's line goes on its nearer
+//! pixel; the composite turns the bits into anti-aliased ink of that pixel's material's width
+//! and colour (none for a line type the material has off, though the wash still deepens
+//! towards it). [`crate::check::reference::edge_flags`] is its CPU reference.
 //!
-//! Only the model's pixels carry lines, and a CPU driver pays for every invocation it runs: the
-//! pass lists the 8 × 8 tiles the model covers (one invocation a tile), clears the flags, and
-//! computes the listed tiles only, by an indirect dispatch (a bunny at 1080 p covers 18 % of
-//! the tiles).
+//! Only the model's pixels carry lines, and a CPU driver pays for every pixel it shades: the
+//! flags are a full-screen fragment pass (`glsl/edges.frag`) stencil-tested against the
+//! G-buffer's model and scissored to its area, into the cleared image (a fragment's colour is
+//! stored through the rasteriser's tile, where a compute kernel stores one lane at a time: the
+//! bunny's flags at 1080 p 12.5 → see docs/PERF.md). A compute kernel (`glsl/edges.comp`, one
+//! invocation per 8 × 8 tile) lists the tiles the model covers, for the passes after it that
+//! work tile by tile (the speck filter, the distance field, the composite's classes).
 
 use ash::vk;
 
@@ -17,10 +20,8 @@ use crate::passes::{gbuffer::GBuffer, FrameBuffers};
 use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::{Buffer, Image, ImageDesc};
-use crate::vk::pipeline::ComputeKernel;
-use crate::vk::shaders::shared::{
-    EDGES_FLAGS, EDGES_FLAGS_PARALLEL, EDGES_TILES, EDGE_GROUP_SIZE, EDGE_TILES_HEADER,
-};
+use crate::vk::pipeline::{self, ComputeKernel};
+use crate::vk::shaders::shared::{EDGE_GROUP_SIZE, EDGE_TILES_HEADER, STENCIL_GEOMETRY};
 use crate::vk::shaders::spirv;
 use crate::vk::sync::{self, Access};
 use gpu_allocator::MemoryLocation;
@@ -28,13 +29,18 @@ use gpu_allocator::MemoryLocation;
 /// The format of the edge flags.
 pub const EDGES_FORMAT: vk::Format = vk::Format::R32_UINT;
 
-const BINDINGS: [descriptors::Binding; 5] = [
-    (0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
-    (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
-    (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
-    (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE),
+/// The frame uniforms and the G-buffer's lines and depth (read by the flags and the tile list),
+/// the tile list.
+const BINDINGS: [descriptors::Binding; 4] = [
+    (0, vk::DescriptorType::UNIFORM_BUFFER, FRAGMENT_AND_COMPUTE),
+    (1, vk::DescriptorType::STORAGE_IMAGE, FRAGMENT_AND_COMPUTE),
+    (2, vk::DescriptorType::STORAGE_IMAGE, FRAGMENT_AND_COMPUTE),
     (4, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE),
 ];
+
+const FRAGMENT_AND_COMPUTE: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
+    vk::ShaderStageFlags::FRAGMENT.as_raw() | vk::ShaderStageFlags::COMPUTE.as_raw(),
+);
 
 /// The bytes before the tiles (`EDGE_TILES_HEADER` words): the flags' dispatch and the line
 /// masks' ([`MASK_DISPATCH`]), each a `VkDispatchIndirectCommand` and a pad.
@@ -46,8 +52,10 @@ pub const MASK_DISPATCH: u64 = 16;
 
 /// The edge-detection pass.
 pub struct EdgePass {
-    /// Its set, layout and pipelines (tiles, flags).
+    /// Its set, layout and the tile list's pipeline.
     kernel: ComputeKernel,
+    /// The flags' pipelines: for a perspective camera, for an orthographic one.
+    flags: [vk::Pipeline; 2],
     /// The per-pixel line flags and the tiles, sized to the output.
     images: EdgeImages,
 }
@@ -72,22 +80,33 @@ impl EdgePass {
     pub fn new(ctx: &Context, gbuffer: &GBuffer, buffers: FrameBuffers) -> Result<Self> {
         ctx.require_format(
             EDGES_FORMAT,
-            vk::FormatFeatureFlags::STORAGE_IMAGE | vk::FormatFeatureFlags::TRANSFER_SRC,
+            vk::FormatFeatureFlags::STORAGE_IMAGE
+                | vk::FormatFeatureFlags::COLOR_ATTACHMENT
+                | vk::FormatFeatureFlags::TRANSFER_SRC,
             "the edge flags",
         )?;
         let images = create_images(ctx, gbuffer.lines.desc.extent)?;
-        let constants = [EDGES_TILES, EDGES_FLAGS, EDGES_FLAGS_PARALLEL];
-        match ComputeKernel::new(ctx.device(), &BINDINGS, 1, 8, spirv::EDGES_COMP, &constants) {
-            Ok(kernel) => {
-                let pass = EdgePass { kernel, images };
-                pass.write_set(ctx.device(), gbuffer, buffers);
-                Ok(pass)
-            }
+        let device = ctx.device();
+        let kernel = match ComputeKernel::new(device, &BINDINGS, 1, 8, spirv::EDGES_COMP, &[0]) {
+            Ok(kernel) => kernel,
             Err(e) => {
                 images.destroy(ctx);
-                Err(e)
+                return Err(e);
+            }
+        };
+        let mut pass = EdgePass { kernel, flags: [vk::Pipeline::null(); 2], images };
+        let depth_format = gbuffer.depth.desc.format;
+        for (slot, parallel) in [false, true].into_iter().enumerate() {
+            match create_flags_pipeline(device, pass.kernel.layout(), parallel, depth_format) {
+                Ok(pipeline) => pass.flags[slot] = pipeline,
+                Err(e) => {
+                    pass.destroy(ctx);
+                    return Err(e);
+                }
             }
         }
+        pass.write_set(device, gbuffer, buffers);
+        Ok(pass)
     }
 
     /// The per-pixel line flags.
@@ -110,7 +129,6 @@ impl EdgePass {
                 (0, Resource::UniformBuffer(buffers.frame_uniforms)),
                 (1, Resource::StorageImage(gbuffer.lines.view)),
                 (2, Resource::StorageImage(gbuffer.view_depth.view)),
-                (3, Resource::StorageImage(self.images.edges.view)),
                 (4, Resource::StorageBuffer(self.images.tiles.raw)),
             ],
         );
@@ -133,37 +151,35 @@ impl EdgePass {
     /// Records the pass (`parallel`: for an orthographic camera), or with `needed` false only
     /// moves `edges` to `GENERAL` (no data: with object-space lines nothing reads the flags).
     /// Only the tiles that meet `area` (the model's pixels lie within it; `None`: anywhere)
-    /// are looked at. The G-buffer must be in `GENERAL`, its writes made visible to compute
-    /// reads (the G-buffer pass does that); leaves `edges` in `GENERAL` for fragment reads.
+    /// are listed, and only the pixels `stencil` (the G-buffer's depth-stencil view, in
+    /// `DEPTH_STENCIL_READ_ONLY_OPTIMAL`) marks as the model's within it are shaded. The
+    /// G-buffer must be in `GENERAL`, its writes made visible to compute and fragment reads
+    /// (the G-buffer pass does that); leaves `edges` in `GENERAL` for fragment and compute
+    /// access (the speck filter takes short strokes off it in place).
     pub fn record(
         &self,
         device: &ash::Device,
         cmd: vk::CommandBuffer,
-        needed: bool,
-        parallel: bool,
+        (needed, parallel): (bool, bool),
         area: Option<vk::Rect2D>,
+        stencil: vk::ImageView,
     ) {
         let EdgeImages { edges, tiles } = &self.images;
         let extent = edges.desc.extent;
-        // Unneeded, the flags are still bound: the distance field's sets bind them (its first
-        // flood then reads the centre lines) and so does the composite. Needed, they are
-        // cleared first.
-        let next = if needed {
-            Access::TRANSFER_WRITE
-        } else {
-            Access::FRAGMENT_READ.and(Access::COMPUTE_READ)
-        };
-        sync::image_barrier(
-            device,
-            cmd,
-            edges.raw,
-            edges.range(),
-            Access::FRAGMENT_READ.and(Access::TRANSFER_READ).and(Access::COMPUTE_READ),
-            next,
-            vk::ImageLayout::UNDEFINED,
-            vk::ImageLayout::GENERAL,
-        );
+        let readers = Access::FRAGMENT_READ.and(Access::TRANSFER_READ).and(Access::COMPUTE_READ);
         if !needed {
+            // Unneeded, the flags are still bound: the distance field's sets bind them (its
+            // first flood then reads the centre lines) and so does the composite.
+            sync::image_barrier(
+                device,
+                cmd,
+                edges.raw,
+                edges.range(),
+                readers,
+                Access::FRAGMENT_READ.and(Access::COMPUTE_READ),
+                vk::ImageLayout::UNDEFINED,
+                vk::ImageLayout::GENERAL,
+            );
             return;
         }
         // The list starts again at 0 tiles once the previous frame's dispatch has read it.
@@ -174,7 +190,6 @@ impl EdgePass {
         unsafe {
             device.cmd_update_buffer(cmd, tiles.raw, 0, crate::gpu::types::slice_bytes(&command));
         }
-        crate::vk::memory::clear_to_zero(device, cmd, edges);
         let all = Access::COMPUTE_READ.and(Access::COMPUTE_WRITE);
         sync::memory_barrier(device, cmd, Access::TRANSFER_WRITE, all);
         // The tiles that meet the area: from its first, as many as it spans.
@@ -189,25 +204,50 @@ impl EdgePass {
         };
         let push = crate::gpu::types::slice_bytes(&first);
         self.kernel.dispatch(device, cmd, (0, 0), push, tiles_across, EDGE_GROUP_SIZE);
+        // The list is read by the line masks' dispatches and the classes.
         sync::memory_barrier(device, cmd, Access::COMPUTE_WRITE, list_reads);
-        let flags = if parallel { 2 } else { 1 };
-        self.kernel.dispatch_indirect(device, cmd, (flags, 0), (tiles.raw, 0));
-        // The list is read again by the line masks' dispatches (the flags' binds it writable).
-        sync::memory_barrier(device, cmd, Access::COMPUTE_WRITE, list_reads);
+        // The flags, cleared to 0 everywhere, drawn on the model's pixels in the area.
+        let writers = Access::COMPUTE_WRITE.and(readers);
         sync::image_barrier(
             device,
             cmd,
             edges.raw,
             edges.range(),
-            Access::COMPUTE_WRITE,
-            Access::FRAGMENT_READ,
-            vk::ImageLayout::GENERAL,
+            writers,
+            Access::COLOR_ATTACHMENT_WRITE,
+            vk::ImageLayout::UNDEFINED,
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+        );
+        let pipeline = self.flags[usize::from(parallel)];
+        let zero = vk::ClearColorValue { uint32: [0; 4] };
+        pipeline::draw_fullscreen(
+            device,
+            cmd,
+            (edges.view, extent, pipeline::Contents::Clear(zero), Some(area)),
+            Some((stencil, vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL)),
+            pipeline,
+            (self.kernel.layout(), self.kernel.sets[0]),
+        );
+        sync::image_barrier(
+            device,
+            cmd,
+            edges.raw,
+            edges.range(),
+            Access::COLOR_ATTACHMENT_WRITE,
+            Access::FRAGMENT_READ.and(Access::COMPUTE_READ).and(Access::COMPUTE_WRITE),
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             vk::ImageLayout::GENERAL,
         );
     }
 
     /// Destroys everything the pass created. The GPU must be done with it.
     pub fn destroy(self, ctx: &Context) {
+        // SAFETY: made by this pass; null handles are ignored.
+        unsafe {
+            for pipeline in self.flags {
+                ctx.device().destroy_pipeline(pipeline, None);
+            }
+        }
         self.kernel.destroy(ctx.device());
         self.images.destroy(ctx);
     }
@@ -225,6 +265,7 @@ fn tile_grid(extent: vk::Extent2D) -> vk::Extent2D {
 /// left behind.
 pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<EdgeImages> {
     let usage = vk::ImageUsageFlags::STORAGE
+        | vk::ImageUsageFlags::COLOR_ATTACHMENT
         | vk::ImageUsageFlags::TRANSFER_SRC
         | vk::ImageUsageFlags::TRANSFER_DST;
     let edges = ctx.create_image("edges", ImageDesc::new_2d(EDGES_FORMAT, extent).usage(usage))?;
@@ -255,4 +296,44 @@ pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<EdgeImages> 
             Err(e)
         }
     }
+}
+
+/// The flags' pipeline: a full-screen triangle into the flags, stencil-tested against the
+/// model (`parallel`: for an orthographic camera).
+fn create_flags_pipeline(
+    device: &ash::Device,
+    layout: vk::PipelineLayout,
+    parallel: bool,
+    depth_format: vk::Format,
+) -> Result<vk::Pipeline> {
+    let entries = [vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 }];
+    let data = u32::from(parallel).to_ne_bytes();
+    let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(&data);
+    pipeline::graphics_pipeline(
+        device,
+        &pipeline::GraphicsDesc {
+            vertex: spirv::FULLSCREEN_VERT,
+            fragment: spirv::EDGES_FRAG,
+            fragment_specialization: Some(&specialization),
+            vertex_bindings: &[],
+            vertex_attributes: &[],
+            color_formats: &[EDGES_FORMAT],
+            depth: Some(pipeline::DepthStencil {
+                format: depth_format,
+                depth_test: pipeline::DepthTest::Off,
+                depth_only: false,
+                stencil: Some(pipeline::StencilTest {
+                    compare_mask: STENCIL_GEOMETRY,
+                    write_mask: 0,
+                    reference: STENCIL_GEOMETRY,
+                }),
+            }),
+            write_color: true,
+            blend_max: false,
+            blend_over: false,
+            layout,
+            dynamic_front_face: false,
+            dynamic_cull_mode: false,
+        },
+    )
 }

@@ -443,6 +443,12 @@ impl ComputeKernel {
         }
     }
 
+    /// The pipeline layout (its sets' layout, the push-constant block), for a graphics pipeline
+    /// of the same pass that reads the same set.
+    pub fn layout(&self) -> vk::PipelineLayout {
+        self.layout
+    }
+
     /// Records a dispatch of pipeline `pipeline` with set `set` over `extent` in `group_size`²
     /// workgroups, with `push` as the push constants (empty: none).
     pub fn dispatch(

@@ -246,7 +246,8 @@ impl Renderer {
         shading.record(device, cmd, variant, gbuffer.images.depth.view, model_area);
         timestamp(2);
         let run = self.passes_run();
-        edges.record(device, cmd, run.edges, camera.is_orthographic(), model_area);
+        let stencil = gbuffer.images.depth.view;
+        edges.record(device, cmd, (run.edges, camera.is_orthographic()), model_area, stencil);
         timestamp(3);
         let records = self.scene.as_ref().and_then(|s| s.contours.as_ref());
         let lines_style = &self.style.lines;
