@@ -38,7 +38,16 @@ layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D source;  // flags,
 layout(set = 0, binding = 2, r32ui) uniform writeonly uimage2D target;
 layout(set = 0, binding = 3, r8) uniform readonly image2D centres;  // glsl/contour.frag
 layout(set = 0, binding = 5, r32f) uniform readonly image2D view_depth;  // the G-buffer's
-layout(push_constant) uniform Push { int step; };
+// `step`: the flood's (the field's reach for the widths); [lo, hi): the seeds' texels the field
+// is made in (the model's area and a margin; the seed, flood and width dispatches start at lo):
+// the texels outside are read as no seed (no width), so that a small model's field costs its
+// area, not the frame's.
+layout(push_constant) uniform Push {
+    int step;
+    int pad;
+    ivec2 lo;
+    ivec2 hi;
+};
 #define EDGE_TILES_BINDING 4
 #include "edge_tiles.glsl"
 
@@ -83,7 +92,8 @@ float form_width(vec2 centre, uint seed, ivec2 size, float reach) {
             last = 0.0;
             break;
         }
-        uint there = imageLoad(source, block).r;
+        bool in_area = all(greaterThanEqual(block, lo)) && all(lessThan(block, hi));
+        uint there = in_area ? imageLoad(source, block).r : NO_SEED;
         if (there == NO_SEED) {
             // No line within the field's reach: the form is wider than this.
             last = reach;
@@ -102,6 +112,21 @@ float form_width(vec2 centre, uint seed, ivec2 size, float reach) {
 void main() {
     ivec2 texel = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = imageSize(target);
+    // The seed, flood and width dispatches run over the area only (the widths over its
+    // eighth-resolution blocks).
+    ivec2 lo8 = lo / 2;
+    ivec2 hi8 = (hi + 1) / 2;
+    if (MODE == DISTANCE_SEED || MODE == DISTANCE_FLOOD) {
+        texel += lo;
+        if (any(greaterThanEqual(texel, hi))) {
+            return;
+        }
+    } else if (MODE == DISTANCE_WIDTH || MODE == DISTANCE_WIDTH_BLUR) {
+        texel += lo8;
+        if (any(greaterThanEqual(texel, hi8))) {
+            return;
+        }
+    }
     bool listed = SOURCE == SEED_FLAGS || SOURCE == SEED_BOTH;
     if (any(greaterThanEqual(texel, size)) && !(MODE == DISTANCE_MASK && listed)) {
         return;
@@ -155,7 +180,9 @@ void main() {
         for (int dy = -R; dy <= R; ++dy) {
             for (int dx = -R; dx <= R; ++dx) {
                 ivec2 q = clamp(texel + ivec2(dx, dy), ivec2(0), size - 1);
-                float width = uintBitsToFloat(imageLoad(source, q).r);
+                // Outside the area, the ground (whose blocks have no width).
+                bool in_area = all(greaterThanEqual(q, lo8)) && all(lessThan(q, hi8));
+                float width = in_area ? uintBitsToFloat(imageLoad(source, q).r) : 0.0;
                 float weight = width > 0.0 ? float((R + 1 - abs(dx)) * (R + 1 - abs(dy))) : 0.0;
                 sum += weight * width;
                 weights += weight;
@@ -188,7 +215,7 @@ void main() {
     for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
             ivec2 q = texel + ivec2(dx, dy) * step;
-            bool inside = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
+            bool inside = all(greaterThanEqual(q, lo)) && all(lessThan(q, hi));
             uint seed = inside ? imageLoad(source, clamp(q, ivec2(0), size - 1)).r : NO_SEED;
             vec2 offset = vec2(unpack_seed(seed)) - centre;
             float d2 = seed != NO_SEED ? dot(offset, offset) : 3.0e38;

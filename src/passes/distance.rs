@@ -27,6 +27,7 @@
 use ash::vk;
 
 use crate::error::Result;
+use crate::gpu::types::bytes_of;
 use crate::passes::edges::{EdgePass, MASK_DISPATCH};
 use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
@@ -121,6 +122,68 @@ pub fn seeds_extent(extent: vk::Extent2D) -> vk::Extent2D {
     vk::Extent2D { width: extent.width.div_ceil(block), height: extent.height.div_ceil(block) }
 }
 
+/// The push constants of `glsl/distance.comp`.
+#[repr(C)]
+#[derive(Clone, Copy)]
+struct Push {
+    step: i32,
+    pad: i32,
+    lo: [i32; 2],
+    hi: [i32; 2],
+}
+
+/// How far beyond the model's area and the field's reach the field is made, pixels: the
+/// widths' traces end a few pixels past a line (WIDTH_HIT).
+const FIELD_MARGIN: i32 = 16;
+
+/// The seeds' texels a frame's field is made in: the model's area (its pixels lie within it)
+/// grown by the field's reach and [`FIELD_MARGIN`], at the seeds' resolution; the whole image
+/// without an area. Its lines all lie on the model, and nothing reads a distance beyond the
+/// reach (the wash is the model's; the ground's pixels near a line take the exact distance
+/// from the mask), so a texel farther out only passes on what the flood finds anyway: the
+/// frames are byte for byte the whole image's (bunny and built-in scene at 1080 p; with a
+/// margin of 16 px and no reach 677 and 1,372 pixels differed, by up to 3 and 10 / 255). A
+/// bunny at 1080 p covers 29 % of the frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct FieldArea {
+    lo: [i32; 2],
+    hi: [i32; 2],
+}
+
+impl FieldArea {
+    fn of(area: Option<vk::Rect2D>, quarter: vk::Extent2D, margin: i32) -> FieldArea {
+        let (qw, qh) = (quarter.width as i32, quarter.height as i32);
+        let Some(a) = area else {
+            return FieldArea { lo: [0, 0], hi: [qw, qh] };
+        };
+        let block = SEED_BLOCK as i32;
+        let x0 = (a.offset.x - margin).max(0) / block;
+        let y0 = (a.offset.y - margin).max(0) / block;
+        let x1 = (a.offset.x + a.extent.width as i32 + margin + block - 1) / block;
+        let y1 = (a.offset.y + a.extent.height as i32 + margin + block - 1) / block;
+        // Even, so that the eighth-resolution blocks of the widths lie whole inside it.
+        let even_lo = |v: i32| v & !1;
+        let lo = [even_lo(x0), even_lo(y0)];
+        let hi = [x1.clamp(lo[0], qw), y1.clamp(lo[1], qh)];
+        FieldArea { lo, hi }
+    }
+
+    /// Its size in seeds' texels.
+    fn size(&self) -> vk::Extent2D {
+        vk::Extent2D {
+            width: (self.hi[0] - self.lo[0]) as u32,
+            height: (self.hi[1] - self.lo[1]) as u32,
+        }
+    }
+
+    /// Its size in the widths' blocks (two seeds' texels a side).
+    fn eighth_size(&self) -> vk::Extent2D {
+        let lo8 = [self.lo[0] / 2, self.lo[1] / 2];
+        let hi8 = [(self.hi[0] + 1) / 2, (self.hi[1] + 1) / 2];
+        vk::Extent2D { width: (hi8[0] - lo8[0]) as u32, height: (hi8[1] - lo8[1]) as u32 }
+    }
+}
+
 /// The distance-field pass.
 pub struct DistancePass {
     /// Its sets (see [`MASK_SET`]) and pipelines ([`SPECIALIZATIONS`]).
@@ -144,9 +207,9 @@ impl DistancePass {
             "the distance field",
         )?;
         let images = create_images(ctx, edges.edges().desc.extent)?;
-        // The push constant is the flood's step.
         let spirv = spirv::DISTANCE_COMP;
-        match ComputeKernel::new(ctx.device(), &BINDINGS, 6, 4, spirv, &SPECIALIZATIONS) {
+        let push = std::mem::size_of::<Push>() as u32;
+        match ComputeKernel::new(ctx.device(), &BINDINGS, 6, push, spirv, &SPECIALIZATIONS) {
             Ok(kernel) => {
                 let pass = DistancePass { kernel, images };
                 pass.write_sets(ctx.device(), edges, (centres, view_depth), frame_uniforms);
@@ -227,8 +290,10 @@ impl DistancePass {
     /// empty), from `from`: the flags of the tiles `edges` listed (its pass ran this frame:
     /// its barriers cover fragment reads of the flags, this pass adds its own) or the centre
     /// lines (ready for compute reads: the contour pass leaves them so). With `widths` (the
-    /// field's reach in pixels) the form's widths too. Leaves the mask, the seeds and the
-    /// widths ready for fragment reads.
+    /// field's reach in pixels) the form's widths too. The seeds and the widths are made only
+    /// within `area` (the model's pixels lie within it; None: anywhere) grown by `reach` (the
+    /// field's, pixels; see `FieldArea`). Leaves the mask, the seeds and the widths ready for
+    /// fragment reads.
     pub fn record(
         &self,
         device: &ash::Device,
@@ -236,6 +301,7 @@ impl DistancePass {
         edge_pass: &EdgePass,
         from: Seeds,
         (steps, widths): (&[i32], Option<f32>),
+        (area, reach): (Option<vk::Rect2D>, f32),
     ) {
         if steps.is_empty() {
             return;
@@ -281,6 +347,8 @@ impl DistancePass {
         };
         let group = DISTANCE_GROUP_SIZE;
         let quarter = seeds_extent(extent);
+        let field = FieldArea::of(area, quarter, reach.ceil() as i32 + FIELD_MARGIN);
+        let push = |step: i32| Push { step, pad: 0, lo: field.lo, hi: field.hi };
         match from {
             Seeds::Flags | Seeds::Both => {
                 let listed = (edge_pass.tiles(), MASK_DISPATCH);
@@ -288,7 +356,15 @@ impl DistancePass {
             }
             Seeds::Centres => {
                 let set = (mask_pipeline, MASK_SET);
-                self.kernel.dispatch(device, cmd, set, &[], mask_extent(extent), group);
+                let mask_push = push(0);
+                self.kernel.dispatch(
+                    device,
+                    cmd,
+                    set,
+                    bytes_of(&mask_push),
+                    mask_extent(extent),
+                    group,
+                );
             }
         }
         // The seeds go where the floods' alternation ends in `seeds`.
@@ -302,7 +378,8 @@ impl DistancePass {
                 image_barrier(first, earlier_reads, Access::COMPUTE_WRITE),
             ],
         );
-        self.kernel.dispatch(device, cmd, (SEED, set), &[], quarter, group);
+        let seeds_push = push(0);
+        self.kernel.dispatch(device, cmd, (SEED, set), bytes_of(&seeds_push), field.size(), group);
         for &step in steps {
             let (set, written, next) =
                 if in_seeds { (3, seeds, scratch) } else { (4, scratch, seeds) };
@@ -316,7 +393,8 @@ impl DistancePass {
                     image_barrier(next, earlier_reads, Access::COMPUTE_WRITE),
                 ],
             );
-            self.kernel.dispatch(device, cmd, (FLOOD, set), &step.to_ne_bytes(), quarter, group);
+            let flood = push(step);
+            self.kernel.dispatch(device, cmd, (FLOOD, set), bytes_of(&flood), field.size(), group);
             in_seeds = !in_seeds;
         }
         debug_assert!(in_seeds, "the last flood wrote `seeds`");
@@ -340,10 +418,9 @@ impl DistancePass {
                 image_barrier(scratch, earlier_reads, Access::COMPUTE_WRITE),
             ],
         );
-        let reach = (reach.ceil() as i32).max(1);
-        let eighth =
-            vk::Extent2D { width: quarter.width.div_ceil(2), height: quarter.height.div_ceil(2) };
-        self.kernel.dispatch(device, cmd, (WIDTH, 3), &reach.to_ne_bytes(), eighth, group);
+        let reach = push((reach.ceil() as i32).max(1));
+        let eighth = field.eighth_size();
+        self.kernel.dispatch(device, cmd, (WIDTH, 3), bytes_of(&reach), eighth, group);
         sync::image_barriers(
             device,
             cmd,
@@ -352,7 +429,7 @@ impl DistancePass {
                 image_barrier(form, earlier_reads, Access::COMPUTE_WRITE),
             ],
         );
-        self.kernel.dispatch(device, cmd, (WIDTH_BLUR, 5), &reach.to_ne_bytes(), eighth, group);
+        self.kernel.dispatch(device, cmd, (WIDTH_BLUR, 5), bytes_of(&reach), eighth, group);
         sync::image_barriers(
             device,
             cmd,
@@ -450,6 +527,25 @@ pub fn create_images(ctx: &Context, extent: vk::Extent2D) -> Result<DistanceImag
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_field_area_is_the_model_area_grown_by_the_margin_within_the_seeds() {
+        let quarter = vk::Extent2D { width: 480, height: 270 };
+        let whole = FieldArea::of(None, quarter, 100);
+        assert_eq!(whole, FieldArea { lo: [0, 0], hi: [480, 270] });
+        let rect = |x, y, w, h| vk::Rect2D {
+            offset: vk::Offset2D { x, y },
+            extent: vk::Extent2D { width: w, height: h },
+        };
+        // 400..1200 x 200..1000 px, grown by 40 px: seeds 90..310 x 40..260 (lo even).
+        let a = FieldArea::of(Some(rect(400, 200, 800, 800)), quarter, 40);
+        assert_eq!(a, FieldArea { lo: [90, 40], hi: [310, 260] });
+        assert_eq!(a.size(), vk::Extent2D { width: 220, height: 220 });
+        assert_eq!(a.eighth_size(), vk::Extent2D { width: 110, height: 110 });
+        // Clamped to the image; an odd first texel rounded down to an even one.
+        let b = FieldArea::of(Some(rect(10, 6, 1900, 1074)), quarter, 0);
+        assert_eq!(b, FieldArea { lo: [2, 0], hi: [478, 270] });
+    }
 
     #[test]
     fn steps_cover_the_reach_in_quarter_texels_and_end_with_two_unit_steps() {

@@ -343,7 +343,7 @@ impl Renderer {
         let reach = self.style.distance_reach(self.extent.height);
         let steps = distance::steps(reach);
         let widths = self.style.washes_by_form().then_some(reach);
-        distance.record(device, cmd, edges, seeds, (&steps, widths));
+        distance.record(device, cmd, edges, seeds, (&steps, widths), (model_area, reach));
         timestamp(7);
         let range = crate::vk::memory::full_range(vk::ImageAspectFlags::COLOR);
         sync::image_barrier(
