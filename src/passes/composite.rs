@@ -713,6 +713,7 @@ impl CompositePass {
             .depth_attachment(&stencil)
             .stencil_attachment(&stencil);
         let point = vk::PipelineBindPoint::GRAPHICS;
+        let near_margin = (variant.reach() + shared::MAX_INK_RADIUS + 16) as i32;
         // SAFETY: a command buffer in the recording state; every handle is this pass's or the
         // caller's and lives until the frame completes.
         unsafe {
@@ -727,11 +728,15 @@ impl CompositePass {
                     continue;
                 }
                 device.cmd_bind_pipeline(cmd, point, self.pipeline_of(variant.class(class)));
-                // The model's pixels lie within `area`: a CPU driver bins and stencil-tests no
-                // tile outside it. (Near pixels may lie beyond it, by the ink's reach and a
-                // block.)
+                // The model's pixels lie within `area`, the near pixels within it grown by the
+                // classes' reach and a mask block (and a line's ink beyond the model's edge): a
+                // CPU driver bins and stencil-tests no tile outside.
                 let whole = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-                let scissor = if class == Class::Geometry { area.unwrap_or(whole) } else { whole };
+                let scissor = match class {
+                    Class::Geometry => area.unwrap_or(whole),
+                    Class::Near => area.map_or(whole, |a| grow(a, near_margin, extent)),
+                    _ => whole,
+                };
                 device.cmd_set_scissor(cmd, 0, &[scissor]);
                 device.cmd_draw(cmd, 3, 1, 0, 0);
             }
@@ -868,5 +873,17 @@ impl CompositePass {
         if let Some(set) = &self.set {
             set.destroy(device);
         }
+    }
+}
+
+/// `area` grown by `by` pixels each side, within `extent`.
+fn grow(area: vk::Rect2D, by: i32, extent: vk::Extent2D) -> vk::Rect2D {
+    let x0 = (area.offset.x - by).max(0);
+    let y0 = (area.offset.y - by).max(0);
+    let x1 = (area.offset.x + area.extent.width as i32 + by).min(extent.width as i32);
+    let y1 = (area.offset.y + area.extent.height as i32 + by).min(extent.height as i32);
+    vk::Rect2D {
+        offset: vk::Offset2D { x: x0, y: y0 },
+        extent: vk::Extent2D { width: (x1 - x0).max(0) as u32, height: (y1 - y0).max(0) as u32 },
     }
 }
