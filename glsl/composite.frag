@@ -42,6 +42,12 @@ layout(constant_id = 12) const bool INTERIOR_LINES = false;
 layout(constant_id = 13) const bool PER_MATERIAL_LINES = false;
 // A wash reaches in proportion to the form (wash.share): the form's widths are read.
 layout(constant_id = 14) const bool WASH_FORM = false;
+// The stepped shading's (glsl/stepped_shading.glsl; PER_MATERIAL above is its too), which the
+// final view's model pixels and the steps view compute here: no pass writes it for them.
+layout(constant_id = 15) const uint STEP_INPUT = STEP_INPUT_LIT;
+layout(constant_id = 16) const uint POINT_LIGHTS = 0u;
+layout(constant_id = 17) const uint DIRECTIONAL_LIGHTS = MAX_DIRECTIONAL_LIGHTS;
+layout(constant_id = 18) const uint STEP_LEVELS = MAX_STEP_LEVELS;
 
 // The stencil test that picks the class runs before the shader: a CPU driver skips the
 // shader for a block of pixels that all fail it.
@@ -51,7 +57,6 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1, r32ui) uniform readonly uimage2D gbuffer_shading;
 layout(set = 0, binding = 2, r32ui) uniform readonly uimage2D gbuffer_lines;
 layout(set = 0, binding = 3, r32f) uniform readonly image2D gbuffer_view_depth;
-layout(set = 0, binding = 4, r32ui) uniform readonly uimage2D shaded;  // pack_shaded
 layout(set = 0, binding = 5, r32ui) uniform readonly uimage2D edges;
 // Per 4 x 4 block of pixels, the line pixel nearest its centre, x | y << 16 (NO_SEED: none
 // within reach); see glsl/distance.comp.
@@ -79,6 +84,7 @@ layout(set = 0, binding = 15, rgba8) uniform readonly image2D contour_inks;
 layout(set = 0, binding = 16, r32ui) uniform readonly uimage2D form_widths;
 
 #include "common.glsl"
+#include "stepped_shading.glsl"
 
 layout(location = 0) out vec4 out_color;
 
@@ -342,8 +348,14 @@ vec4 data_output(vec3 value) {
     return vec4(TARGET_IS_SRGB ? srgb_to_linear(value) : clamp(value, 0.0, 1.0), 1.0);
 }
 
+// Which pipelines shade: the final view's that may draw the model, and the steps view.
+const bool SHADES = (VIEW == VIEW_FINAL && CLASS != CLASS_GROUND) || VIEW == VIEW_STEPS;
+
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
+    // The stepped shading (pack_shaded), before any branch on the pixel: its band edges take
+    // the step input's derivative across the pixel's quad.
+    uint shaded = SHADES ? stepped_shading(pixel) : 0u;
     float view_depth = CLASS == CLASS_ALL ? imageLoad(gbuffer_view_depth, pixel).x : 0.0;
     bool geometry = CLASS == CLASS_ALL ? view_depth > 0.0 : CLASS == CLASS_GEOMETRY;
     if (VIEW == VIEW_FINAL || VIEW == VIEW_LINES) {
@@ -388,7 +400,7 @@ void main() {
             }
             vec3 color = silk;
             if (geometry) {
-                vec3 pigment = shaded_radiance(imageLoad(shaded, pixel).r) * weave;
+                vec3 pigment = shaded_radiance(shaded) * weave;
                 uint m = material_id(imageLoad(gbuffer_lines, pixel).x);
                 bool inner;
                 float d = line_distance(pixel, WATER_LINE && CLASS == CLASS_ALL, inner);
@@ -458,7 +470,7 @@ void main() {
         out_color = data_output(vec3(curvature_weight(imageLoad(gbuffer_shading, pixel).x)));
         break;
     case VIEW_STEPS: {
-        uint index = uint(max(shaded_level(imageLoad(shaded, pixel).r), 0));
+        uint index = uint(max(shaded_level(shaded), 0));
         out_color = data_output(unpack_srgb(STEP_COLORS[min(index, 15u)]));
         break;
     }

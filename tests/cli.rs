@@ -299,8 +299,9 @@ fn bench_json_has_the_passes_and_the_forward_baseline() {
     for pass in ["gbuffer", "shading", "edges", "contours", "distance", "composite"] {
         assert!(json["passes"][pass].as_f64().is_some(), "pass {pass}: {json}");
     }
-    // The default style finds its lines in screen space: the contour pass does not run.
-    assert_eq!(json["skipped"], serde_json::json!(["contours"]), "{json}");
+    // The default style finds its lines in screen space: the contour pass does not run; the
+    // composite computes the shading, so no frame runs its pass.
+    assert_eq!(json["skipped"], serde_json::json!(["shading", "contours"]), "{json}");
     assert_eq!((json["width"].as_u64(), json["height"].as_u64()), (Some(64), Some(48)));
     assert!(json["triangles"].as_u64().is_some_and(|t| t > 1000));
 }

@@ -319,8 +319,9 @@ impl Variant {
             && (self.per_material || !other.per_material)
     }
 
-    /// Its specialization constants, in `constant_id` order (`glsl/shade.frag`).
-    fn constants(self) -> [u32; 5] {
+    /// Its specialization constants, in `constant_id` order (`glsl/shade.frag`; the composite
+    /// takes them too).
+    pub(crate) fn constants(self) -> [u32; 5] {
         let input = match self.step_input {
             StepInput::Reflectance => STEP_INPUT_REFLECTANCE,
             StepInput::Lit => STEP_INPUT_LIT,

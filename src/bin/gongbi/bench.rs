@@ -26,16 +26,14 @@ pub const PASS_BYTES_PER_PIXEL: &[(&str, f64)] = &[
     // Written only: shading, lines, view depth and paint 4 each, the depth buffer 4 (the
     // rasterisation itself has no floor here).
     ("gbuffer", 20.0),
-    // The four G-buffer texels in, shaded 4 out.
-    ("shading", 20.0),
     // Lines and view depth in, flags 4 out.
     ("edges", 12.0),
     // Flags 4 in, the line mask (1/8) and the quarter-resolution seeds (1/4) out, then six
     // floods of the seeds in and out (1/2 each) at the default reach.
     ("distance", 7.5),
-    // View depth, lines, flags, ground and shaded 4 each in (the seeds and the mask a
-    // fraction), the target 4 out.
-    ("composite", 24.4),
+    // The four G-buffer texels (the composite computes the shading), flags and ground 4 each
+    // in (the seeds and the mask a fraction), the target 4 out.
+    ("composite", 28.4),
 ];
 
 /// The per-pass statistics of a run.

@@ -402,6 +402,8 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
     // The passes this style does not run (their times are only their barriers).
     let run = renderer.passes_run();
     let skipped = |name: &str| match name {
+        // The composite computes the shading: no frame runs the pass.
+        "shading" => true,
         "edges" => !run.edges,
         "contours" => !run.contours,
         "distance" => !run.distance,

@@ -161,7 +161,9 @@ pub struct PassesRun {
 pub struct PassTimings {
     /// The G-buffer pass.
     pub gbuffer_ms: f64,
-    /// The stepped-shading pass.
+    /// Between the G-buffer and the edge pass: where the stepped-shading pass ran before the
+    /// composite computed the shading; now no pass, about 0 (the field stays for comparisons
+    /// with earlier figures, and a frame's shading is in `composite_ms`).
     pub shading_ms: f64,
     /// The edge-detection pass (0 when the style needs no edge flags).
     pub edges_ms: f64,
@@ -226,6 +228,9 @@ pub struct Renderer {
     cull_hidden_backs: bool,
     /// Timestamps around the stroke stages ([`Renderer::set_stroke_timings`]).
     stroke_timings: bool,
+    /// The shading the last frame's composite computed, and the model's area then: what
+    /// [`Renderer::read_shaded`] has the shading pass write for it.
+    shaded_from: std::cell::Cell<Option<(crate::passes::shading::Variant, Option<vk::Rect2D>)>>,
     frame_uniforms: Option<Buffer>,
     /// The material table: one `MaterialStyle` per material id, updated in each frame's
     /// commands.
@@ -275,6 +280,7 @@ impl Renderer {
             style: desc.style.clone(),
             view: View::Final,
             composite_classes: true,
+            shaded_from: std::cell::Cell::new(None),
             cull_hidden_backs: true,
             stroke_timings: false,
             frame_uniforms: None,
@@ -323,8 +329,7 @@ impl Renderer {
         renderer.materials = Some(materials);
         let gbuffer = renderer.gbuffer.insert(GBufferPass::new(&ctx, desc.extent, uniforms_raw)?);
         let step_input = desc.style.step_input;
-        let shading =
-            renderer.shading.insert(ShadingPass::new(&ctx, &gbuffer.images, buffers, step_input)?);
+        renderer.shading = Some(ShadingPass::new(&ctx, &gbuffer.images, buffers, step_input)?);
         let edges = renderer.edges.insert(EdgePass::new(&ctx, &gbuffer.images, buffers)?);
         let contours = renderer.contours.insert(ContourPass::new(&ctx, &gbuffer.images, buffers)?);
         let distance = renderer.distance.insert(DistancePass::new(
@@ -355,7 +360,6 @@ impl Renderer {
         let ground = renderer.ground.insert(GroundPass::new(&ctx, desc.extent, uniforms_raw)?);
         let inputs = CompositeInputs {
             gbuffer: &gbuffer.images,
-            shading,
             edges,
             distance,
             contours,
@@ -365,7 +369,9 @@ impl Renderer {
             classes,
             buffers,
         };
-        let variant = composite_variant(View::Final, &desc.style, desc.extent, Default::default());
+        let shade = crate::passes::shading::Variant::new(step_input);
+        let variant = composite_variant(View::Final, &desc.style, desc.extent, Default::default())
+            .shading(shade);
         renderer.composite = Some(CompositePass::new(&ctx, desc.target_format, &inputs, variant)?);
         let query_info = vk::QueryPoolCreateInfo::default()
             .query_type(vk::QueryType::TIMESTAMP)

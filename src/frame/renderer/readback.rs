@@ -213,12 +213,19 @@ impl Renderer {
         })
     }
 
-    /// Reads back the shading pass's output of the last completed frame: rgb `L_o` linear,
-    /// a the step level index (−1 background).
+    /// Reads back the stepped shading of the last completed frame: rgb `L_o` linear, a the
+    /// step level index (−1 background). A frame's composite computes it where it paints; this
+    /// has the shading pass write the same from the frame's G-buffer (the same shader code,
+    /// `glsl/stepped_shading.glsl`), and waits for it.
     pub fn read_shaded(&self) -> Result<Vec<[f32; 4]>> {
-        let Some(shading) = &self.shading else {
+        let (Some(shading), Some(gbuffer)) = (&self.shading, &self.gbuffer) else {
             return Err(Error::invalid("renderer", "not fully created"));
         };
+        if let Some((variant, area)) = self.shaded_from.get() {
+            let depth = gbuffer.images.depth.view;
+            let device = self.ctx.device();
+            self.ctx.submit_once(|cmd| shading.record(device, cmd, variant, depth, area))?;
+        }
         let bytes = self.ctx.read_image(
             &shading.shaded,
             4,

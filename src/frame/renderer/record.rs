@@ -1,4 +1,4 @@
-//! A frame's recording, top to bottom: the uniforms' update, the G-buffer (with the host's depth drawn in first and written back after), stepped shading, edges, contours, the interior lines, the distance field, the composite's classes and the composite, each between its timestamps.
+//! A frame's recording, top to bottom: the uniforms' update, the G-buffer (with the host's depth drawn in first and written back after), edges, contours, the interior lines, the distance field, the composite's classes and the composite (which computes the stepped shading), each between its timestamps.
 
 use super::*;
 
@@ -26,8 +26,11 @@ impl Renderer {
             pass.prepare(&self.ctx, host)?;
         }
         let differ = materials_differ(&self.style, self.materials());
-        let variant =
-            self.composite_variant(self.view, &self.style, self.extent, differ).host_depth(true);
+        let lights = self.scene.as_ref().map(|s| &s.lights);
+        let shade = Self::shading_variant(&self.style, lights, self.materials());
+        let variant = self
+            .composite_variant(self.view, &self.style, self.extent, differ, shade)
+            .host_depth(true);
         if let Some(composite) = self.composite.as_mut() {
             composite.prepare(self.ctx.device(), variant)?;
         }
@@ -126,7 +129,6 @@ impl Renderer {
             Some(uniforms),
             Some(materials),
             Some(gbuffer),
-            Some(shading),
             Some(edges),
             Some(distance),
             Some(contours),
@@ -139,7 +141,6 @@ impl Renderer {
             &self.frame_uniforms,
             &self.materials,
             &self.gbuffer,
-            &self.shading,
             &self.edges,
             &self.distance,
             &self.contours,
@@ -228,7 +229,7 @@ impl Renderer {
         // As the pipelines were prepared (the table at 1080 p: capped widths may meet at
         // other heights).
         let differ = materials_differ(&self.style, self.materials());
-        let variant = shading::Variant {
+        let shade = shading::Variant {
             step_input: self.style.step_input,
             points: point_slots(&frame),
             directional: directional_slots(&frame),
@@ -243,7 +244,9 @@ impl Renderer {
             let corners = crate::scene::camera::corners(&s.bounds);
             crate::passes::host_depth::area(clip_from_world, corners, self.extent)
         });
-        shading.record(device, cmd, variant, gbuffer.images.depth.view, model_area);
+        // The composite computes the shading where it paints (no pass writes it for it to
+        // read); read_shaded has the shading pass write it for this frame.
+        self.shaded_from.set(Some((shade, model_area)));
         timestamp(2);
         let run = self.passes_run();
         let stencil = gbuffer.images.depth.view;
@@ -357,7 +360,7 @@ impl Renderer {
             vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         );
         let variant = self
-            .composite_variant(self.view, &self.style, self.extent, differ)
+            .composite_variant(self.view, &self.style, self.extent, differ, shade)
             .host_depth(target.depth.is_some());
         // The composite's classes are part of its time.
         if variant.classified() {

@@ -210,8 +210,8 @@ impl Renderer {
     /// this also builds and uploads the scene's edge records.
     pub fn set_scene(&mut self, scene: &Scene) -> Result<()> {
         let bounds = scene.bounds().ok_or_else(|| Error::invalid("scene", "no vertices"))?;
+        // The shading pipelines, the composite's with them.
         self.prepare_shading(&self.style.clone(), Some(&scene.lights), &scene.materials)?;
-        self.prepare_composite_for(self.view, &self.style.clone(), self.extent, &scene.materials)?;
         let layout = self.gbuffer.as_ref().map(|g| g.material_layout).unwrap_or_default();
         let (gpu, fields) =
             GpuScene::new(&self.ctx, scene, &self.style, layout, MeshId(self.next_mesh))?;
@@ -439,7 +439,6 @@ impl Renderer {
         materials[index] = material.clone();
         let lights = scene.lights.clone();
         self.prepare_shading(&self.style.clone(), Some(&lights), &materials)?;
-        self.prepare_composite_for(self.view, &self.style.clone(), self.extent, &materials)?;
         let scene =
             self.scene.as_mut().ok_or_else(|| Error::invalid("material", "no scene yet"))?;
         scene.gpu.set_material(index, material)?;

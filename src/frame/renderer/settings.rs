@@ -95,8 +95,11 @@ impl Renderer {
         style: &Style,
         extent: vk::Extent2D,
         differ: Differ,
+        shade: shading::Variant,
     ) -> Variant {
-        composite_variant(view, style, extent, differ).classes(self.composite_classes)
+        composite_variant(view, style, extent, differ)
+            .classes(self.composite_classes)
+            .shading(shade)
     }
 
     /// Whether the composite draws in classes (the default: see [`crate::passes::classes`]),
@@ -239,10 +242,11 @@ impl Renderer {
         materials: &[Material],
     ) -> Result<()> {
         let variant = Self::shading_variant(style, scene_lights, materials);
-        match &mut self.shading {
-            Some(shading) => shading.prepare(self.ctx.device(), variant),
-            None => Ok(()),
+        if let Some(shading) = &mut self.shading {
+            shading.prepare(self.ctx.device(), variant)?;
         }
+        // The composite computes the same shading.
+        self.prepare_composite_for(self.view, style, self.extent, materials, scene_lights)
     }
 
     /// Changes the style for the next frame. Only a pipeline not built before is built (once):
@@ -352,7 +356,6 @@ impl Renderer {
         let buffers = self.frame_buffers();
         if let (
             Some(g),
-            Some(s),
             Some(e),
             Some(d),
             Some(k),
@@ -363,7 +366,6 @@ impl Renderer {
             Some(classes),
         ) = (
             &self.gbuffer,
-            &self.shading,
             &self.edges,
             &self.distance,
             &self.contours,
@@ -375,7 +377,6 @@ impl Renderer {
         ) {
             let inputs = CompositeInputs {
                 gbuffer: &g.images,
-                shading: s,
                 edges: e,
                 distance: d,
                 contours: k,
@@ -413,19 +414,22 @@ impl Renderer {
         extent: vk::Extent2D,
     ) -> Result<()> {
         let materials = self.materials().to_vec();
-        self.prepare_composite_for(view, style, extent, &materials)
+        let lights = self.scene.as_ref().map(|s| s.lights.clone());
+        self.prepare_composite_for(view, style, extent, &materials, lights.as_ref())
     }
 
-    /// [`Renderer::prepare_composite`] for a scene of `materials`.
+    /// [`Renderer::prepare_composite`] for a scene of `materials` lit by `scene_lights`.
     pub(super) fn prepare_composite_for(
         &mut self,
         view: View,
         style: &Style,
         extent: vk::Extent2D,
         materials: &[Material],
+        scene_lights: Option<&Lights>,
     ) -> Result<()> {
         let differ = materials_differ(style, materials);
-        let variant = self.composite_variant(view, style, extent, differ);
+        let shade = Self::shading_variant(style, scene_lights, materials);
+        let variant = self.composite_variant(view, style, extent, differ, shade);
         match &mut self.composite {
             Some(composite) => composite.prepare(self.ctx.device(), variant),
             None => Ok(()),

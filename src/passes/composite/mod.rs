@@ -9,8 +9,9 @@ use crate::error::Result;
 use crate::gpu::types::FrameUniforms;
 use crate::passes::{
     classes::ClassesPass, contours::ContourPass, distance::DistancePass, edges::EdgePass,
-    gbuffer::GBuffer, ground::GroundPass, interior::InteriorPass, shading::ShadingPass,
+    gbuffer::GBuffer, ground::GroundPass, interior::InteriorPass, shading,
 };
+use crate::style::StepInput;
 use crate::vk::context::Context;
 use crate::vk::descriptors::{self, Resource};
 use crate::vk::memory::{Image, ImageDesc};
@@ -19,108 +20,8 @@ use crate::vk::shaders::{shared, spirv};
 use crate::vk::sync::{self, Access};
 use std::cell::Cell;
 
-/// What the composite shows: the painting or one channel of a pass (SPEC §2 "debug views").
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum View {
-    /// The painting.
-    #[default]
-    Final,
-    /// Shading normal, view space, as `n · 0.5 + 0.5`.
-    Normal,
-    /// Facet normal, view space, as `n · 0.5 + 0.5`.
-    FacetNormal,
-    /// Linear view depth, black at the nearest point of the scene's bounds, white at the
-    /// farthest.
-    Depth,
-    /// The ambient factor `k_a` as grey.
-    Ambient,
-    /// The curvature weight `k_v` as grey.
-    Curvature,
-    /// The step level of each pixel, each level its own flat colour ([`step_color`]).
-    Steps,
-    /// The ink lines alone on the ground, each type in its own colour ([`line_colors`]).
-    Lines,
-    /// The distance to the nearest line as grey: black at the line, white at twice the distance
-    /// field's reach ([`crate::Style::distance_reach`]; 32 px without a wash). Shows the field
-    /// only where the style uses it.
-    Distance,
-}
-
-impl View {
-    /// Every view, with its command-line name.
-    pub const ALL: [(View, &'static str); 9] = [
-        (View::Final, "final"),
-        (View::Normal, "normal"),
-        (View::FacetNormal, "facet-normal"),
-        (View::Depth, "depth"),
-        (View::Ambient, "ambient"),
-        (View::Curvature, "curvature"),
-        (View::Steps, "steps"),
-        (View::Lines, "lines"),
-        (View::Distance, "distance"),
-    ];
-
-    /// The command-line name.
-    pub fn name(self) -> &'static str {
-        View::ALL.iter().find(|(v, _)| *v == self).map_or("final", |(_, n)| n)
-    }
-
-    /// The view of a command-line name.
-    pub fn from_name(name: &str) -> Option<View> {
-        View::ALL.iter().find(|(_, n)| *n == name).map(|(v, _)| *v)
-    }
-
-    /// The `VIEW_*` constant of `glsl/shared.h`.
-    pub fn shader_value(self) -> u32 {
-        match self {
-            View::Final => shared::VIEW_FINAL,
-            View::Normal => shared::VIEW_NORMAL,
-            View::FacetNormal => shared::VIEW_FACET_NORMAL,
-            View::Depth => shared::VIEW_DEPTH,
-            View::Ambient => shared::VIEW_AMBIENT,
-            View::Curvature => shared::VIEW_CURVATURE,
-            View::Steps => shared::VIEW_STEPS,
-            View::Lines => shared::VIEW_LINES,
-            View::Distance => shared::VIEW_DISTANCE,
-        }
-    }
-}
-
-/// The sRGB colour the steps view paints level `index` with (levels above 15 share the last).
-pub fn step_color(index: usize) -> [u8; 3] {
-    const COLORS: [u32; 16] = [
-        shared::STEP_COLOR_0,
-        shared::STEP_COLOR_1,
-        shared::STEP_COLOR_2,
-        shared::STEP_COLOR_3,
-        shared::STEP_COLOR_4,
-        shared::STEP_COLOR_5,
-        shared::STEP_COLOR_6,
-        shared::STEP_COLOR_7,
-        shared::STEP_COLOR_8,
-        shared::STEP_COLOR_9,
-        shared::STEP_COLOR_10,
-        shared::STEP_COLOR_11,
-        shared::STEP_COLOR_12,
-        shared::STEP_COLOR_13,
-        shared::STEP_COLOR_14,
-        shared::STEP_COLOR_15,
-    ];
-    let rgb = COLORS[index.min(15)];
-    [(rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8]
-}
-
-/// The sRGB colours of the lines view: silhouette, convex crease, concave crease, material
-/// boundary.
-pub fn line_colors() -> [[u8; 3]; 4] {
-    [
-        shared::LINE_COLOR_SILHOUETTE,
-        shared::LINE_COLOR_CONVEX,
-        shared::LINE_COLOR_CONCAVE,
-        shared::LINE_COLOR_MATERIAL,
-    ]
-    .map(|rgb| [(rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8])
-}
+mod view;
+pub use view::{line_colors, step_color, View};
 
 /// The silk ground a composite pipeline draws.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -238,6 +139,9 @@ pub struct Variant {
     host_depth: bool,
     /// The style draws interior lines: the final and lines views ink their coverage.
     interior: bool,
+    /// The stepped shading the final and steps views compute on the model's pixels (its
+    /// `per_material` is this variant's), `None` in the views that show none.
+    shade: Option<shading::Variant>,
 }
 
 impl Variant {
@@ -260,7 +164,29 @@ impl Variant {
             classes: true,
             host_depth: false,
             interior: false,
+            shade: None,
         }
+    }
+
+    /// The same, computing the stepped shading of `shade` where the view shows it (the final
+    /// and steps views): the composite shades the pixels it paints, so that no pass writes a
+    /// texel per model pixel for it to read back (SPEC §2 lets a pass be computed where it is
+    /// used; [`shading::ShadingPass`] still writes them for the readbacks).
+    pub fn shading(self, shade: shading::Variant) -> Variant {
+        let shades = matches!(self.view, View::Final | View::Steps);
+        // The materials' entries are read as the composite's own `per_material` says.
+        let key = shading::Variant { per_material: false, ..shade.key() };
+        Variant { shade: shades.then_some(key), ..self }
+    }
+
+    /// Whether this variant's pipeline draws what `other`'s does: the same but for a shading
+    /// that covers `other`'s ([`shading::Variant::covers`]).
+    fn covers(self, other: Variant) -> bool {
+        let shade = match (self.shade, other.shade) {
+            (Some(a), Some(b)) => a.covers(b),
+            (a, b) => a == b,
+        };
+        shade && Variant { shade: other.shade, ..self } == other
     }
 
     /// The same, inking the interior lines' coverage (`interior`: the style draws some) in
@@ -343,7 +269,7 @@ pub fn water_radius(style: &crate::style::Style, height: u32) -> u32 {
     ((outer + 0.5).ceil() as u32).saturating_sub(1).clamp(1, shared::MAX_WATER_RADIUS)
 }
 
-const BINDINGS: [descriptors::Binding; 17] = [
+const BINDINGS: [descriptors::Binding; 16] = [
     (
         0,
         vk::DescriptorType::UNIFORM_BUFFER,
@@ -354,7 +280,6 @@ const BINDINGS: [descriptors::Binding; 17] = [
     (1, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (2, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (3, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
-    (4, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (5, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (6, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::FRAGMENT),
     (7, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
@@ -424,8 +349,6 @@ pub fn is_srgb(format: vk::Format) -> bool {
 pub struct CompositeInputs<'a> {
     /// The G-buffer.
     pub gbuffer: &'a GBuffer,
-    /// The shaded colour.
-    pub shading: &'a ShadingPass,
     /// The edge flags.
     pub edges: &'a EdgePass,
     /// The distance field.
@@ -550,6 +473,9 @@ impl CompositePass {
             SilkLayer::Weave => shared::SILK_WEAVE,
             SilkLayer::Image => shared::SILK_IMAGE,
         };
+        // The stepped shading's constants (`glsl/stepped_shading.glsl`), in its pass's order;
+        // unused where the variant shades nothing.
+        let shade = variant.shade.unwrap_or(shading::Variant::new(StepInput::Lit)).constants();
         let constants = [
             vk::Bool32::from(is_srgb(self.target_format)),
             variant.view.shader_value(),
@@ -570,6 +496,10 @@ impl CompositePass {
             vk::Bool32::from(variant.interior),
             vk::Bool32::from(variant.per_material_lines),
             vk::Bool32::from(variant.layers.wash && variant.layers.wash_form),
+            shade[0],
+            shade[1],
+            shade[3],
+            shade[4],
         ];
         let entries: Vec<_> = (0..constants.len() as u32)
             .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
@@ -622,7 +552,6 @@ impl CompositePass {
                 (1, Resource::StorageImage(inputs.gbuffer.shading.view)),
                 (2, Resource::StorageImage(inputs.gbuffer.lines.view)),
                 (3, Resource::StorageImage(inputs.gbuffer.view_depth.view)),
-                (4, Resource::StorageImage(inputs.shading.shaded.view)),
                 (5, Resource::StorageImage(inputs.edges.edges().view)),
                 (6, Resource::StorageImage(inputs.distance.seeds().view)),
                 (7, Resource::SampledImage(inputs.silk.0, inputs.silk.1)),
@@ -742,6 +671,18 @@ impl CompositePass {
             }
             device.cmd_end_rendering(cmd);
         }
+        // The stencil is left read-only, as the frame's other passes had it (the shading pass
+        // a readback runs tests it).
+        sync::image_barrier(
+            device,
+            cmd,
+            depth.raw,
+            depth.range(),
+            Access::DEPTH_ATTACHMENT,
+            Access::DEPTH_ATTACHMENT,
+            layout,
+            vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
+        );
     }
 
     /// Paints the ground of `variant` into `ground` if it is not painted from the same inputs
@@ -833,10 +774,12 @@ impl CompositePass {
         );
     }
 
-    /// The pipeline of `variant`, or (unprepared: a caller's mistake) the first prepared.
+    /// The pipeline of `variant`, or (unprepared: a caller's mistake) one that covers it, or
+    /// failing that the first prepared.
     fn pipeline_of(&self, variant: Variant) -> vk::Pipeline {
         let own = self.pipelines.iter().find(|(v, _)| *v == variant);
-        own.or(self.pipelines.first()).map_or(vk::Pipeline::null(), |(_, p)| *p)
+        let covering = || self.pipelines.iter().find(|(v, _)| v.covers(variant));
+        own.or_else(covering).or(self.pipelines.first()).map_or(vk::Pipeline::null(), |(_, p)| *p)
     }
 
     /// Forgets the ground last painted (its image is about to be replaced).
