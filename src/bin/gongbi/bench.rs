@@ -41,6 +41,8 @@ pub struct Report {
     pub passes: Vec<(&'static str, Stat)>,
     pub frame: Stat,
     pub cpu_frame: Stat,
+    /// The CPU time of recording a frame's commands (`Renderer::last_record_ms`).
+    pub cpu_record: Stat,
 }
 
 /// The plain Lambert forward frame of the same scene, camera and size (the baseline):
@@ -82,6 +84,7 @@ pub fn run(
     let frames = frames.max(1);
     let mut timings: Vec<PassTimings> = Vec::with_capacity(frames);
     let mut cpu = Vec::with_capacity(frames);
+    let mut record = Vec::with_capacity(frames);
     // The strokes' own line comes from frames of its own after the others, half as many: on a
     // CPU driver a timestamp inside a pass waits for the work before it (1-2 ms a frame on the
     // bunny), so the frames every other figure is taken from have none.
@@ -102,6 +105,7 @@ pub fn run(
         }
         .map_err(|e| e.to_string())?;
         let elapsed = start.elapsed().as_secs_f64() * 1e3;
+        let record_ms = renderer.last_record_ms();
         let timing = renderer.timings().map_err(|e| e.to_string())?;
         let timing = timing.ok_or("the device's queue has no timestamps")?;
         if timing_strokes {
@@ -109,6 +113,7 @@ pub fn run(
         } else if i >= WARM_UP_FRAMES {
             timings.push(timing);
             cpu.push(elapsed);
+            record.push(record_ms);
         }
         if show_progress {
             eprint!("\rgongbi: bench frame {}/{total}", i + 1);
@@ -134,5 +139,6 @@ pub fn run(
         ],
         frame: of(|t| t.frame_ms),
         cpu_frame: stat(cpu),
+        cpu_record: stat(record),
     })
 }

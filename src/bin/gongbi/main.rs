@@ -443,6 +443,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
             "frames": args.frames,
             "frame_ms": report.frame.median,
             "cpu_frame_ms": report.cpu_frame.median,
+            "cpu_record_ms": report.cpu_record.median,
             "passes": passes,
             "skipped": skipped,
             "copy_bandwidth_gb_s": bandwidth,
@@ -486,6 +487,8 @@ fn run_bench(args: &BenchArgs) -> Result<(), String> {
         );
         let s = &report.cpu_frame;
         println!("{:<12} {:>10.3} {:>10.3} {:>10.3}", "frame (CPU)", s.median, s.min, s.max);
+        let s = &report.cpu_record;
+        println!("{:<12} {:>10.3} {:>10.3} {:>10.3}", "record (CPU)", s.median, s.min, s.max);
         let (b, ratio) = (&baseline, report.frame.median / baseline.median);
         println!(
             "{:<12} {:>10.3} {:>10.3} {:>10.3}   frame / forward {ratio:.2}x",

@@ -231,6 +231,8 @@ pub struct Renderer {
     /// The shading the last frame's composite computed, and the model's area then: what
     /// [`Renderer::read_shaded`] has the shading pass write for it.
     shaded_from: std::cell::Cell<Option<(crate::passes::shading::Variant, Option<vk::Rect2D>)>>,
+    /// The CPU time the last [`Renderer::record`] took, ms.
+    last_record_ms: f64,
     frame_uniforms: Option<Buffer>,
     /// The material table: one `MaterialStyle` per material id, updated in each frame's
     /// commands.
@@ -281,6 +283,7 @@ impl Renderer {
             view: View::Final,
             composite_classes: true,
             shaded_from: std::cell::Cell::new(None),
+            last_record_ms: 0.0,
             cull_hidden_backs: true,
             stroke_timings: false,
             frame_uniforms: None,
@@ -380,6 +383,13 @@ impl Renderer {
         renderer.timestamps =
             unsafe { ctx.device().create_query_pool(&query_info, None) }.vk("vkCreateQueryPool")?;
         Ok(renderer)
+    }
+
+    /// The CPU milliseconds the last frame's [`Renderer::record`] took (its commands recorded
+    /// on the caller's thread; the submit and the wait are the caller's): what a frame costs
+    /// the render thread besides them. 0 before the first frame.
+    pub fn last_record_ms(&self) -> f64 {
+        self.last_record_ms
     }
 
     /// The context the renderer draws with.

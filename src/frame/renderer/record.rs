@@ -90,6 +90,24 @@ impl Renderer {
         camera: &Camera,
         painted_ground: Option<GroundCopy>,
     ) -> Result<FrameId> {
+        let start = std::time::Instant::now();
+        // SAFETY: the caller's contract.
+        let recorded = unsafe { self.record_commands(cmd, target, camera, painted_ground) };
+        self.last_record_ms = start.elapsed().as_secs_f64() * 1e3;
+        recorded
+    }
+
+    /// What [`Renderer::record_into`] records.
+    ///
+    /// # Safety
+    /// As [`Renderer::record`].
+    unsafe fn record_commands(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        target: &Target,
+        camera: &Camera,
+        painted_ground: Option<GroundCopy>,
+    ) -> Result<FrameId> {
         camera.validate()?;
         let host = self.style.background == crate::style::Background::Host;
         if host && target.layout_before == vk::ImageLayout::UNDEFINED {
