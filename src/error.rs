@@ -25,6 +25,10 @@ pub enum Error {
     /// The device was lost (driver crash, GPU reset, or a hang).
     #[error("the Vulkan device was lost")]
     DeviceLost,
+    /// The caller cancelled the work ([`crate::scene::progress::Preparation::cancel_on`]);
+    /// what was in use before it is still in use.
+    #[error("cancelled")]
+    Cancelled,
     /// The device or driver lacks something gongbi needs.
     #[error("unsupported: {what}")]
     Unsupported {

@@ -167,7 +167,7 @@ pub use frame::{inputs, renderer};
 pub use gpu::{contours, scene as gpu_scene, types as gpu_types};
 #[cfg(feature = "gltf")]
 pub use scene::gltf;
-pub use scene::{camera, default_scene, files, geometry, model, obj, shapes, smoothing};
+pub use scene::{camera, default_scene, files, geometry, model, obj, progress, shapes, smoothing};
 pub use style::file as style_file;
 #[cfg(feature = "test-hooks")]
 pub use vk::hooks;
@@ -180,6 +180,7 @@ pub use context::{Context, ContextDesc, HostVulkan};
 pub use error::{Error, Result};
 pub use files::LoadLimits;
 pub use model::load_model;
+pub use progress::{Preparation, Stage};
 pub use renderer::{
     FrameId, HostDepth, HostDepthValues, MeshId, Renderer, RendererDesc, Target, View,
 };

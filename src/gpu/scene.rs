@@ -17,6 +17,7 @@ use crate::gpu::types::{slice_bytes, InstanceData, MaterialUniforms};
 use glam::{DMat4, Vec3};
 
 use crate::scene::closure::{Closure, Eye};
+use crate::scene::progress::{Preparation, Stage};
 use crate::scene::{Bounds, Filter, Mesh, Scene, Vertex};
 use crate::style::Style;
 use crate::vk::context::Context;
@@ -351,13 +352,15 @@ impl GpuScene {
     /// meshes with triangles get the ids `first_id`, `first_id + 1`, … in scene order (empty
     /// meshes get none). Also returns each drawn mesh's shading field as uploaded (smoothed by
     /// the style's `shading.smoothing`), in draw order, for the caller's other per-mesh work
-    /// (the interior lines' curvature) so that it is not smoothed twice.
+    /// (the interior lines' curvature) so that it is not smoothed twice. Reports the
+    /// smoothing, ordering and upload stages to `prep`, and stops with [`Error::Cancelled`]
+    /// once it is cancelled (what was made is destroyed).
     pub fn new(
         ctx: &Context,
         scene: &Scene,
         style: &Style,
-        material_layout: vk::DescriptorSetLayout,
-        first_id: MeshId,
+        (material_layout, first_id): (vk::DescriptorSetLayout, MeshId),
+        prep: &Preparation<'_>,
     ) -> Result<(Self, Vec<Vec<[f32; 4]>>)> {
         validate(scene)?;
         let mut vertices = Vec::new();
@@ -416,29 +419,39 @@ impl GpuScene {
         let mut partial = Partial::default();
         let smoothing = style.shading.smoothing;
         let result = std::thread::scope(|scope| {
-            let fields = scope.spawn(|| crate::scene::smoothing::smooth_meshes(&drawn, smoothing));
+            let fields = scope
+                .spawn(|| crate::scene::smoothing::smooth_meshes_with(&drawn, smoothing, prep));
             let ordered = scope.spawn(|| {
                 let mut indices = Vec::with_capacity(index_count as usize);
                 let mut backs = Vec::with_capacity(drawn.len());
-                for mesh in &drawn {
+                prep.report(Stage::Ordering, 0.0);
+                for (k, mesh) in drawn.iter().enumerate() {
+                    if prep.cancelled() {
+                        return None;
+                    }
                     let mut order = draw_order(mesh);
                     backs.push(Backs::of(mesh, &mut order));
                     indices.extend(order);
+                    prep.report(Stage::Ordering, (k + 1) as f32 / drawn.len() as f32);
                 }
-                (indices, backs)
+                Some((indices, backs))
             });
             let parts = (&vertices[..], &instances[..]);
+            prep.report(Stage::Upload, 0.0);
             let uploaded = upload_parts(ctx, scene, material_layout, parts, &mut partial);
             let fields = match fields.join() {
                 Ok(fields) => fields,
                 Err(panic) => std::panic::resume_unwind(panic),
             };
-            let shading: Vec<[f32; 4]> = fields.iter().flatten().copied().collect();
-            let (indices, backs) = match ordered.join() {
+            let ordered = match ordered.join() {
                 Ok(ordered) => ordered,
                 Err(panic) => std::panic::resume_unwind(panic),
             };
             let materials = uploaded?;
+            let (Some(fields), Some((indices, backs))) = (fields, ordered) else {
+                return Err(Error::Cancelled);
+            };
+            let shading: Vec<[f32; 4]> = fields.iter().flatten().copied().collect();
             partial.shading =
                 Some(ctx.upload_buffer("shading field", slice_bytes(&shading), SHADING_USAGE)?);
             let index_usage = vk::BufferUsageFlags::INDEX_BUFFER;
@@ -450,6 +463,7 @@ impl GpuScene {
                 let usage = vk::BufferUsageFlags::VERTEX_BUFFER;
                 partial.caps = Some(ctx.upload_buffer("caps", slice_bytes(&vertices), usage)?);
             }
+            prep.report(Stage::Upload, 1.0);
             Ok((materials, backs, caps, fields))
         });
         let buffers = (partial.vertices.take(), partial.shading.take(), partial.indices.take());

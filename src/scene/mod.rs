@@ -13,6 +13,7 @@ pub mod geometry;
 pub mod gltf;
 pub mod model;
 pub mod obj;
+pub mod progress;
 pub mod shapes;
 pub mod smoothing;
 

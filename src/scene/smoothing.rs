@@ -36,6 +36,7 @@
 
 use glam::{DVec3, Vec3};
 
+use crate::scene::progress::{Preparation, Stage};
 use crate::scene::{Bounds, Mesh};
 
 /// Backward-Euler steps the diffusion time is split into: one step's kernel has heavy tails
@@ -86,6 +87,48 @@ pub fn smooth_meshes(meshes: &[&Mesh], smoothing: f32) -> Vec<Vec<[f32; 4]>> {
     parallel_map(meshes, |mesh| smooth_shading(mesh, smoothing))
 }
 
+/// [`smooth_meshes`], reporting [`Stage::Smoothing`] to `prep` as each mesh's implicit steps
+/// complete (by their vertices: a step of a big mesh counts for more), and stopping within
+/// a conjugate-gradient iteration once `prep` is cancelled: `None` then.
+pub fn smooth_meshes_with(
+    meshes: &[&Mesh],
+    smoothing: f32,
+    prep: &Preparation<'_>,
+) -> Option<Vec<Vec<[f32; 4]>>> {
+    let total = meshes.iter().map(|m| m.vertices.len()).sum::<usize>().max(1) * SUBSTEPS;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    prep.report(Stage::Smoothing, 0.0);
+    let stop = || prep.cancelled();
+    let fields = parallel_map(meshes, |mesh| {
+        let step = || {
+            let vertices = mesh.vertices.len();
+            let done = done.fetch_add(vertices, std::sync::atomic::Ordering::Relaxed) + vertices;
+            prep.report(Stage::Smoothing, done as f32 / total as f32);
+        };
+        let positions: Vec<[f32; 3]> = mesh.vertices.iter().map(|v| v.position).collect();
+        let by = (Preconditioner::VCycle, VCYCLE_TOLERANCE);
+        let watch = Watch { stop: &stop, step: &step };
+        smooth_field_by(&positions, &own_field(mesh), &mesh.indices, smoothing, by, &watch)
+    });
+    let fields: Option<Vec<_>> = fields.into_iter().collect();
+    if fields.is_some() {
+        prep.report(Stage::Smoothing, 1.0);
+    }
+    fields
+}
+
+/// What a smoothing tells its caller and asks it: whether to stop (polled once a
+/// conjugate-gradient iteration), and that one implicit step is done.
+struct Watch<'a> {
+    stop: &'a dyn Fn() -> bool,
+    step: &'a dyn Fn(),
+}
+
+impl Watch<'_> {
+    /// Never stops, tells nothing.
+    const NONE: Watch<'static> = Watch { stop: &|| false, step: &|| {} };
+}
+
 /// `f` of each item, in order, the items split into contiguous runs of equal length over the
 /// machine's threads.
 pub(crate) fn parallel_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
@@ -124,7 +167,9 @@ pub fn smooth_field(
     indices: &[u32],
     smoothing: f32,
 ) -> Vec<[f32; 4]> {
-    smooth_field_by(positions, own, indices, smoothing, (Preconditioner::VCycle, VCYCLE_TOLERANCE))
+    let by = (Preconditioner::VCycle, VCYCLE_TOLERANCE);
+    // Watch::NONE never stops.
+    smooth_field_by(positions, own, indices, smoothing, by, &Watch::NONE).unwrap_or_default()
 }
 
 /// A preconditioner: `z ≈ A⁻¹ r` for a residual `r`, each of the field's four channels alike.
@@ -141,26 +186,27 @@ enum Preconditioner {
 }
 
 /// [`smooth_field`] with each step preconditioned by `preconditioner` and solved to
-/// `tolerance`.
+/// `tolerance`, watched by `watch`: `None` where it asked to stop.
 fn smooth_field_by(
     positions: &[[f32; 3]],
     own: &[[f32; 4]],
     indices: &[u32],
     smoothing: f32,
     (preconditioner, tolerance): (Preconditioner, f64),
-) -> Vec<[f32; 4]> {
+    watch: &Watch<'_>,
+) -> Option<Vec<[f32; 4]>> {
     assert!(own.len() >= positions.len(), "one field value per vertex");
     let own = &own[..positions.len()];
     if smoothing.is_nan() || smoothing <= 0.0 || indices.len() < 3 {
-        return own.to_vec();
+        return Some(own.to_vec());
     }
     let smoothing = f64::from(smoothing.min(MAX_SMOOTHING));
     let Some(bounds) = Bounds::of_points(positions.iter().map(|&p| p.into())) else {
-        return own.to_vec();
+        return Some(own.to_vec());
     };
     let diagonal = f64::from(bounds.diagonal());
     if !(diagonal > 0.0 && diagonal.is_finite()) {
-        return own.to_vec();
+        return Some(own.to_vec());
     }
 
     // Nodes: render vertices of one position and one normal.
@@ -221,10 +267,15 @@ fn smooth_field_by(
     for _ in 0..SUBSTEPS {
         let rhs: Vec<[f32; 4]> =
             field.iter().zip(&system.rhs_mass).map(|(u, &m)| u.map(|c| c * m)).collect();
-        system.solve_with(&rhs, &mut field, tolerance, precondition);
+        if (watch.stop)()
+            || !system.solve_with(&rhs, &mut field, tolerance, precondition, watch.stop)
+        {
+            return None;
+        }
+        (watch.step)();
     }
 
-    node_of
+    let smoothed = node_of
         .iter()
         .enumerate()
         .map(|(i, &node)| {
@@ -235,7 +286,8 @@ fn smooth_field_by(
             let curvature = if u[3].is_finite() { u[3] } else { own[i][3] };
             [normal[0], normal[1], normal[2], curvature]
         })
-        .collect()
+        .collect();
+    Some(smoothed)
 }
 
 /// The stiffness matrix `L` in compressed rows: per node its neighbours and their weights,
@@ -478,14 +530,16 @@ impl System {
     /// Solves `A x = rhs` per channel by conjugate gradients preconditioned by
     /// `precondition` (`z ≈ A⁻¹ r`, linear and symmetric), from the `x` given; each channel
     /// stops once its residual is below `tolerance` of its right-hand side, in the
-    /// preconditioned norm.
+    /// preconditioned norm. `stop` is asked once an iteration: false when it said to stop
+    /// (`x` then partly solved), else true.
     fn solve_with(
         &self,
         rhs: &[[f32; 4]],
         x: &mut [[f32; 4]],
         tolerance: f64,
         precondition: &Precondition,
-    ) {
+        stop: &dyn Fn() -> bool,
+    ) -> bool {
         let n = rhs.len();
         let dot = |a: &[[f32; 4]], b: &[[f32; 4]]| {
             let mut sum = [0.0f64; 4];
@@ -511,6 +565,9 @@ impl System {
         let mut rz = dot(&r, &z);
         let mut ap = vec![[0.0f32; 4]; n];
         for _ in 0..MAX_ITERATIONS {
+            if stop() {
+                return false;
+            }
             let active: [bool; 4] = std::array::from_fn(|c| rz[c] > goal[c] && rz[c] > 0.0);
             if !active.contains(&true) {
                 break;
@@ -546,6 +603,7 @@ impl System {
             }
             rz = rz_next;
         }
+        true
     }
 
     /// One V-cycle over this system and the coarser ones of `levels`: `z ≈ A⁻¹ r`, linear and
@@ -556,7 +614,7 @@ impl System {
     fn vcycle(&self, levels: &[(Vec<u32>, System)], r: &[[f32; 4]], z: &mut [[f32; 4]]) {
         let Some(((group, coarse), below)) = levels.split_first() else {
             z.iter_mut().for_each(|z| *z = [0.0; 4]);
-            self.solve_with(r, z, COARSEST_TOLERANCE, &|r, z| self.jacobi(r, z));
+            self.solve_with(r, z, COARSEST_TOLERANCE, &|r, z| self.jacobi(r, z), &|| false);
             return;
         };
         let n = r.len();
@@ -681,7 +739,9 @@ mod tests {
     fn error(mesh: &Mesh, smoothing: f32, by: Preconditioner) -> (f32, f32, f32) {
         let positions: Vec<[f32; 3]> = mesh.vertices.iter().map(|v| v.position).collect();
         let own = own_field(mesh);
-        let field = |p| smooth_field_by(&positions, &own, &mesh.indices, smoothing, p);
+        let field = |p| {
+            smooth_field_by(&positions, &own, &mesh.indices, smoothing, p, &Watch::NONE).unwrap()
+        };
         let exact = (Preconditioner::VCycle, TOLERANCE * 1e-4);
         let tolerance = match by {
             Preconditioner::Jacobi => TOLERANCE,

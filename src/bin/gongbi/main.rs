@@ -4,6 +4,7 @@
 mod bench;
 mod gallery;
 mod output;
+mod progress;
 mod turntable;
 
 use std::path::{Path, PathBuf};
@@ -244,6 +245,7 @@ fn main() -> ExitCode {
     static LOGGER: StderrLog = StderrLog;
     let _ = log::set_logger(&LOGGER).map(|()| log::set_max_level(log::LevelFilter::Warn));
     let cli = Cli::parse();
+    progress::install_interrupt();
     let _ = LIMITS.set(gongbi::LoadLimits {
         max_model_bytes: cli.max_file_size,
         max_triangles: cli.max_triangles,
@@ -260,6 +262,11 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // Ctrl-C: whatever stopped, the command wrote no file.
+        Err(_) if progress::cancelled() => {
+            eprintln!("gongbi: {}", progress::CANCELLED);
+            ExitCode::from(130)
+        }
         Err(message) => {
             eprintln!("gongbi: error: {message}");
             ExitCode::FAILURE
@@ -272,11 +279,16 @@ pub(crate) fn context() -> Result<Arc<Context>, String> {
 }
 
 /// The model (OBJ, glTF) or the built-in scene, and the cameras the file holds.
+/// A load that takes longer than a second shows that it is loading, on a terminal.
 pub(crate) fn load_scene(model: Option<&Path>) -> Result<(Scene, Vec<Camera>), String> {
+    let name = model.map_or("the built-in scene".into(), |p| p.display().to_string());
+    let shown = progress::Shown::new(format!("loading {name}"));
     let loaded = match model {
         Some(path) => gongbi::load_model(path, &limits()),
         None => gongbi::default_scene::load(),
     };
+    shown.finish();
+    progress::check()?;
     loaded.map(|(scene, report)| (scene, report.cameras)).map_err(|e| e.to_string())
 }
 
@@ -327,7 +339,8 @@ pub(crate) fn projected(camera: Camera, projection: &str) -> Result<Camera, Stri
     }
 }
 
-/// An offscreen renderer with `scene` uploaded.
+/// An offscreen renderer with `scene` uploaded: a preparation that takes longer than a second
+/// shows its stages on a terminal, and Ctrl-C stops it.
 pub(crate) fn renderer(
     ctx: &Arc<Context>,
     scene: &Scene,
@@ -342,7 +355,14 @@ pub(crate) fn renderer(
         ..RendererDesc::default()
     };
     let mut renderer = Renderer::new(ctx.clone(), &desc).map_err(|e| e.to_string())?;
-    renderer.set_scene(scene).map_err(|e| e.to_string())?;
+    let shown = progress::Shown::new("preparing");
+    let report = |stage, share| shown.report(stage, share);
+    let prep = gongbi::Preparation::new().progress(&report).cancel_on(&progress::CANCEL);
+    renderer.set_scene_with(scene, &prep).map_err(|e| match e {
+        gongbi::Error::Cancelled => progress::CANCELLED.to_owned(),
+        e => e.to_string(),
+    })?;
+    shown.finish();
     Ok(renderer)
 }
 
@@ -578,6 +598,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         image
     };
     drop(ctx);
+    progress::check()?;
     output::write_image(&args.output, &image, format)?;
     write_camera(args, &camera)?;
     check_validation(&validation)?;

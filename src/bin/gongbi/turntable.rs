@@ -65,6 +65,8 @@ pub fn render(
         progress.set_style(style.progress_chars("=> "));
     }
     for (i, path) in paths.iter().enumerate().filter(|(i, _)| part.contains(i)) {
+        // Ctrl-C: the frames written so far stay, each whole; no more.
+        crate::progress::check()?;
         let frame = orbit(camera, pivot, i, paths.len());
         let image = renderer.render(&frame).map_err(|e| e.to_string())?;
         crate::output::write_image(path, &image, format)?;

@@ -76,6 +76,7 @@ use crate::passes::specks::{self, SpeckPass};
 use crate::passes::strokes::StrokeStage;
 use crate::passes::FrameBuffers;
 use crate::scene::camera::Camera;
+use crate::scene::progress::{Preparation, Stage};
 use crate::scene::{Bounds, Lights, Material, Mesh, Scene};
 use crate::style::{LineMethod, Style};
 use crate::vk::context::Context;

@@ -79,21 +79,28 @@ pub(super) fn edge_records(
 /// interior line (or there is nothing to draw). Each mesh's curvature is estimated on its
 /// shading field smoothed as `style` shades ([`crate::scene::smoothing`]), meshes in parallel:
 /// `smoothed`'s fields where given (one per mesh of `geometry`, as the scene's upload smoothed
-/// them), else smoothed here.
+/// them), else smoothed here. Reports [`Stage::Curvature`] to `prep` by meshes done, and
+/// stops with [`Error::Cancelled`] before a mesh once it is cancelled.
 pub(super) fn interior_records(
     ctx: &Context,
     geometry: &[(MeshId, Geometry)],
     style: &Style,
     smoothed: Option<&[Vec<[f32; 4]>]>,
+    prep: &Preparation<'_>,
 ) -> Result<Option<InteriorRecords>> {
     if !style.lines.any_interior() {
         return Ok(None);
     }
+    prep.report(Stage::Curvature, 0.0);
+    let done = std::sync::atomic::AtomicUsize::new(0);
     let smoothing = style.shading.smoothing;
     let smoothed = smoothed.filter(|fields| fields.len() == geometry.len());
     let items: Vec<(&Geometry, Option<&Vec<[f32; 4]>>)> =
         geometry.iter().enumerate().map(|(i, (_, g))| (g, smoothed.map(|f| &f[i]))).collect();
     let meshes = crate::scene::smoothing::parallel_map(&items, |&(g, given)| {
+        if prep.cancelled() {
+            return None;
+        }
         let smoothed_here;
         let field = match given {
             Some(field) => field,
@@ -108,8 +115,12 @@ pub(super) fn interior_records(
             }
         };
         let normals: Vec<[f32; 3]> = field.iter().map(|f| [f[0], f[1], f[2]]).collect();
-        MeshInterior::new(&g.positions, &normals, &g.indices)
+        let mesh = MeshInterior::new(&g.positions, &normals, &g.indices);
+        let done = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        prep.report(Stage::Curvature, done as f32 / items.len().max(1) as f32);
+        Some(mesh)
     });
+    let meshes: Vec<_> = meshes.into_iter().collect::<Option<_>>().ok_or(Error::Cancelled)?;
     let placed =
         meshes.iter().zip(geometry).map(|(m, (_, g))| (m, &g.indices[..], &g.instances[..]));
     let set = InteriorSet::of(placed);
@@ -209,12 +220,20 @@ impl Renderer {
     /// ([`crate::style::LineMethod::Object`]) can be switched on at any time; with them on,
     /// this also builds and uploads the scene's edge records.
     pub fn set_scene(&mut self, scene: &Scene) -> Result<()> {
+        self.set_scene_with(scene, &Preparation::default())
+    }
+
+    /// [`Renderer::set_scene`], reporting each stage of the preparation to `prep` as it goes
+    /// (the smoothing, ordering and upload at once, then the line records and the
+    /// curvature; [`crate::scene::progress`]) and stopping with [`Error::Cancelled`] once it
+    /// is cancelled: the renderer then keeps the scene it had, and draws it as before.
+    pub fn set_scene_with(&mut self, scene: &Scene, prep: &Preparation<'_>) -> Result<()> {
         let bounds = scene.bounds().ok_or_else(|| Error::invalid("scene", "no vertices"))?;
         // The shading pipelines, the composite's with them.
         self.prepare_shading(&self.style.clone(), Some(&scene.lights), &scene.materials)?;
         let layout = self.gbuffer.as_ref().map(|g| g.material_layout).unwrap_or_default();
-        let (gpu, fields) =
-            GpuScene::new(&self.ctx, scene, &self.style, layout, MeshId(self.next_mesh))?;
+        let ids = (layout, MeshId(self.next_mesh));
+        let (gpu, fields) = GpuScene::new(&self.ctx, scene, &self.style, ids, prep)?;
         let features: Vec<_> = gpu.draws.iter().map(|d| gpu.features(d)).collect();
         if let Err(e) = self.prepare_gbuffer(&features) {
             gpu.destroy(&self.ctx);
@@ -225,7 +244,12 @@ impl Renderer {
         let geometry: Vec<_> =
             gpu.draws.iter().zip(drawn).map(|(d, m)| (d.mesh, Geometry::of(m))).collect();
         let contours = match self.style.lines.method {
-            LineMethod::Object => match edge_records(&self.ctx, &geometry) {
+            LineMethod::Object => match prep.check().and_then(|()| {
+                prep.report(Stage::Lines, 0.0);
+                let records = edge_records(&self.ctx, &geometry);
+                prep.report(Stage::Lines, 1.0);
+                records
+            }) {
                 Ok(records) => records,
                 Err(e) => {
                     gpu.destroy(&self.ctx);
@@ -234,7 +258,8 @@ impl Renderer {
             },
             LineMethod::Screen => None,
         };
-        let interior = match interior_records(&self.ctx, &geometry, &self.style, Some(&fields)) {
+        let interior = interior_records(&self.ctx, &geometry, &self.style, Some(&fields), prep);
+        let interior = match interior {
             Ok(records) => records,
             Err(e) => {
                 if let Some(records) = contours {
@@ -360,7 +385,13 @@ impl Renderer {
     pub(super) fn refresh_interior(&mut self, smoothed: Option<&[Vec<[f32; 4]>]>) -> Result<()> {
         let Some(scene) = self.scene.as_mut() else { return Ok(()) };
         let old = scene.interior.take();
-        let new = interior_records(&self.ctx, &scene.geometry, &self.style, smoothed);
+        let new = interior_records(
+            &self.ctx,
+            &scene.geometry,
+            &self.style,
+            smoothed,
+            &Preparation::default(),
+        );
         if let Some(old) = old {
             self.retire(Retired::Interior(old));
         }
