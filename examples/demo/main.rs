@@ -14,6 +14,10 @@
 //! switches between screen-space and object-space lines, S saves a screenshot, Esc quits. The title shows the frame time and each pass's GPU time.
 //! `GONGBI_VALIDATION=1` turns the validation layers on; any message makes the demo exit
 //! non-zero with their count.
+//!
+//! The window opens at once and shows the silk while the model loads (on another thread);
+//! its preparation (smoothing, upload, line records) then shows its stages in the title, and
+//! the first painted frame follows. `--frames N` counts the painted frames only.
 
 mod orbit;
 mod screenshot;
@@ -123,18 +127,27 @@ fn main() -> ExitCode {
 
 fn run(args: Args) -> Result<(), String> {
     let options = options(&args)?;
-    let scene = match &args.model {
-        Some(path) => gongbi::load_model(path, &gongbi::LoadLimits::default()),
-        None => gongbi::default_scene::load(),
-    }
-    .map(|(scene, _report)| scene)
-    .map_err(|e| e.to_string())?;
-    if scene.bounds().is_none() {
-        return Err("the scene has no vertices".into());
-    }
-    let event_loop = EventLoop::new().map_err(|e| format!("cannot open a window: {e}"))?;
+    let event_loop = EventLoop::<Loaded>::with_user_event()
+        .build()
+        .map_err(|e| format!("cannot open a window: {e}"))?;
     event_loop.set_control_flow(ControlFlow::Wait);
-    let mut app = App { options, scene, viewer: None, validation: None, outcome: Ok(()) };
+    // The model loads while the window opens and shows the silk; the event loop hears when.
+    let proxy = event_loop.create_proxy();
+    let model = args.model.clone();
+    std::thread::spawn(move || {
+        let loaded = match &model {
+            Some(path) => gongbi::load_model(path, &gongbi::LoadLimits::default()),
+            None => gongbi::default_scene::load(),
+        };
+        let loaded = loaded.map(|(scene, _report)| scene).map_err(|e| e.to_string());
+        let loaded = loaded.and_then(|scene| match scene.bounds() {
+            Some(_) => Ok(scene),
+            None => Err("the scene has no vertices".into()),
+        });
+        // The event loop may have ended already (the window closed): nothing to tell.
+        let _ = proxy.send_event(Loaded(loaded));
+    });
+    let mut app = App { options, scene: None, viewer: None, validation: None, outcome: Ok(()) };
     event_loop.run_app(&mut app).map_err(|e| format!("the window's event loop failed: {e}"))?;
     // Everything on the GPU is destroyed before the validation log is read: destruction is
     // validated too, and the allocator reports leaks when the context goes.
@@ -202,9 +215,13 @@ fn options(args: &Args) -> Result<Options, String> {
 
 /// winit's side: creates the viewer when the event loop starts, hands it the window's events,
 /// and ends the loop on the first error.
+/// The model, loaded (or why not), sent to the event loop by the loading thread.
+struct Loaded(Result<Scene, String>);
+
 struct App {
     options: Options,
-    scene: Scene,
+    /// The model, once loaded and prepared.
+    scene: Option<Scene>,
     viewer: Option<Viewer>,
     validation: Option<Arc<ValidationLog>>,
     outcome: Result<(), String>,
@@ -219,15 +236,23 @@ impl App {
     }
 }
 
-impl ApplicationHandler for App {
+impl ApplicationHandler<Loaded> for App {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.viewer.is_some() {
             return;
         }
-        match Viewer::new(event_loop, &self.options, &self.scene) {
-            Ok(viewer) => {
+        match Viewer::new(event_loop, &self.options) {
+            Ok(mut viewer) => {
                 self.validation = Some(viewer.validation());
+                // A model that loaded before the window opened.
+                let prepared = match &self.scene {
+                    Some(scene) => viewer.set_scene(scene, &self.options),
+                    None => Ok(()),
+                };
                 self.viewer = Some(viewer);
+                if let Err(message) = prepared {
+                    self.fail(event_loop, message);
+                }
             }
             Err(message) => self.fail(event_loop, message),
         }
@@ -235,9 +260,26 @@ impl ApplicationHandler for App {
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
         let Some(viewer) = &mut self.viewer else { return };
-        match viewer.handle(event, &self.scene) {
+        match viewer.handle(event, self.scene.as_ref()) {
             Ok(viewer::Next::Continue) => {}
             Ok(viewer::Next::Exit) => event_loop.exit(),
+            Err(message) => self.fail(event_loop, message),
+        }
+    }
+
+    fn user_event(&mut self, event_loop: &ActiveEventLoop, Loaded(loaded): Loaded) {
+        let scene = match loaded {
+            Ok(scene) => scene,
+            Err(message) => return self.fail(event_loop, message),
+        };
+        // The window exists: `resumed` comes before any user event's delivery on the
+        // platforms the demo runs on; without one the scene waits for it.
+        let Some(viewer) = &mut self.viewer else {
+            self.scene = Some(scene);
+            return;
+        };
+        match viewer.set_scene(&scene, &self.options) {
+            Ok(()) => self.scene = Some(scene),
             Err(message) => self.fail(event_loop, message),
         }
     }

@@ -103,6 +103,9 @@ pub struct Viewer {
     stats: Stats,
     /// Swapchain recreations after the first creation.
     recreations: u32,
+    /// The model is prepared and painted: until then the window shows the silk, and its title
+    /// what is happening.
+    painted: bool,
     /// The `--style` file, its modification time when last read, and when it was last checked.
     style_watch: Option<StyleWatch>,
 }
@@ -138,12 +141,9 @@ impl StyleWatch {
 }
 
 impl Viewer {
-    /// Opens the window and sets up Vulkan for it, with the scene uploaded.
-    pub fn new(
-        event_loop: &ActiveEventLoop,
-        options: &Options,
-        scene: &Scene,
-    ) -> Result<Viewer, String> {
+    /// Opens the window and sets up Vulkan for it, with no scene yet: its frames are the silk
+    /// alone until [`Viewer::set_scene`].
+    pub fn new(event_loop: &ActiveEventLoop, options: &Options) -> Result<Viewer, String> {
         let (width, height) = options.size;
         let attributes = Window::default_attributes()
             .with_title("gongbi")
@@ -173,13 +173,18 @@ impl Viewer {
             frames_in_flight: gongbi::swapchain::FRAMES_IN_FLIGHT as u32,
         };
         let mut renderer = Renderer::new(ctx.clone(), &desc).map_err(|e| e.to_string())?;
-        renderer.set_scene(scene).map_err(|e| e.to_string())?;
         renderer.set_view(View::ALL[options.view].0).map_err(|e| e.to_string())?;
-        let bounds = scene.bounds().ok_or("the scene has no vertices")?;
-        let camera = match options.camera {
-            Some(camera) => camera,
-            None => framing(scene, extent),
-        };
+        // Until the model is there: a unit box, seen from the front.
+        let bounds = Bounds { min: glam::Vec3::splat(-1.0), max: glam::Vec3::splat(1.0) };
+        let camera = options.camera.unwrap_or(Camera {
+            eye: glam::Vec3::new(0.0, 0.0, 4.0),
+            target: glam::Vec3::ZERO,
+            up: glam::Vec3::Y,
+            fov_y_deg: 40.0,
+            near: 0.1,
+            far: 100.0,
+            projection: Default::default(),
+        });
         let now = Instant::now();
         let viewer = Viewer {
             renderer,
@@ -220,10 +225,39 @@ impl Viewer {
             },
             recreations: 0,
             style_watch: options.style_file.clone().map(StyleWatch::new),
+            painted: false,
         };
-        viewer.update_title();
+        viewer.window.set_title(&format!("gongbi — loading {}", viewer.model_name));
         viewer.window.request_redraw();
         Ok(viewer)
+    }
+
+    /// Prepares and uploads `scene` (the title shows each stage of the preparation), frames
+    /// it unless `--camera` gave a camera, and paints it from the next frame on.
+    pub fn set_scene(&mut self, scene: &Scene, options: &Options) -> Result<(), String> {
+        let window = self.window.clone();
+        let name = self.model_name.clone();
+        let shares = std::sync::Mutex::new(Vec::<(gongbi::Stage, f32)>::new());
+        let report = |stage: gongbi::Stage, share: f32| {
+            let mut shares = shares.lock().unwrap_or_else(|e| e.into_inner());
+            match shares.iter_mut().find(|(s, _)| *s == stage) {
+                Some(entry) => entry.1 = share,
+                None => shares.push((stage, share)),
+            }
+            let parts: Vec<_> =
+                shares.iter().map(|(s, v)| format!("{} {:.0}%", s.name(), v * 100.0)).collect();
+            window.set_title(&format!("gongbi — preparing {name}: {}", parts.join(", ")));
+        };
+        let prep = gongbi::Preparation::new().progress(&report);
+        self.renderer.set_scene_with(scene, &prep).map_err(|e| e.to_string())?;
+        self.bounds = scene.bounds().ok_or("the scene has no vertices")?;
+        if options.camera.is_none() {
+            self.camera = framing(scene, self.renderer.extent());
+        }
+        self.painted = true;
+        self.update_title();
+        self.window.request_redraw();
+        Ok(())
     }
 
     /// The context's validation log, to read after everything is destroyed.
@@ -231,8 +265,25 @@ impl Viewer {
         self.ctx.validation()
     }
 
-    /// Reacts to one window event.
-    pub fn handle(&mut self, event: WindowEvent, scene: &Scene) -> Result<Next, String> {
+    /// Reacts to one window event; before the model is there (`scene` `None`), only to
+    /// closing, resizing, redrawing and Esc.
+    pub fn handle(&mut self, event: WindowEvent, scene: Option<&Scene>) -> Result<Next, String> {
+        let Some(scene) = scene.filter(|_| self.painted) else {
+            return match event {
+                WindowEvent::CloseRequested | WindowEvent::Destroyed => Ok(Next::Exit),
+                WindowEvent::KeyboardInput {
+                    event: KeyEvent { physical_key: PhysicalKey::Code(KeyCode::Escape), .. },
+                    ..
+                } => Ok(Next::Exit),
+                WindowEvent::Resized(_) => {
+                    self.stale = true;
+                    self.window.request_redraw();
+                    Ok(Next::Continue)
+                }
+                WindowEvent::RedrawRequested => self.redraw(),
+                _ => Ok(Next::Continue),
+            };
+        };
         match event {
             WindowEvent::CloseRequested | WindowEvent::Destroyed => return Ok(Next::Exit),
             WindowEvent::Resized(size) => {
@@ -351,8 +402,9 @@ impl Viewer {
             self.window.request_redraw();
             return Ok(Next::Continue);
         };
-        let last =
-            self.frame_limit.is_some_and(|n| self.frames + 1 >= n) && self.resize_pending.is_none();
+        let last = self.painted
+            && self.frame_limit.is_some_and(|n| self.frames + 1 >= n)
+            && self.resize_pending.is_none();
         let save = self.screenshot_wanted || (last && self.screenshot_path.is_some());
         let layout_after = match save {
             true => vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
@@ -381,6 +433,11 @@ impl Viewer {
         };
         let fits = self.swapchain.present(frame).map_err(|e| e.to_string())?;
         self.stale |= !fits;
+        if !self.painted {
+            // The silk, drawn once (and again when the window asks): no frames counted, none
+            // asked for, until the model is there.
+            return Ok(Next::Continue);
+        }
         self.frames += 1;
         self.count_frame();
         if let Some(readback) = readback {
