@@ -226,7 +226,7 @@ fn screenshot_after_a_resize_matches_the_headless_render(style_file: Option<&str
 }
 
 /// A failed run: exit 1, one line on stderr naming the problem, no panic. Needs no X server:
-/// the model is loaded before the window opens.
+/// without one the demo reports the model's own error before the missing window.
 fn assert_one_line_error(output: &Output, needle: &str) {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "stderr: {stderr}");
@@ -366,6 +366,9 @@ fn the_demo_answers_real_mouse_and_keys() {
         window = String::from_utf8_lossy(&found.stdout).lines().next().unwrap_or("").into();
         !window.is_empty()
     });
+    // The window opens before the model is loaded and prepared and answers the mouse and
+    // keys only once the model is painted: the title then names its view, style and lines.
+    until("the model in the window", || xdotool(&["getwindowname", &window]).contains(" · "));
     // The pointer over the window, and the keyboard's focus on it.
     xdotool(&["mousemove", "--window", &window, "40", "60"]);
     xdotool(&["windowfocus", "--sync", &window]);

@@ -32,7 +32,7 @@ use gongbi::context::ValidationLog;
 use gongbi::{Camera, Scene, Style, View};
 use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
-use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::WindowId;
 
 use viewer::Viewer;
@@ -127,14 +127,11 @@ fn main() -> ExitCode {
 
 fn run(args: Args) -> Result<(), String> {
     let options = options(&args)?;
-    let event_loop = EventLoop::<Loaded>::with_user_event()
-        .build()
-        .map_err(|e| format!("cannot open a window: {e}"))?;
-    event_loop.set_control_flow(ControlFlow::Wait);
-    // The model loads while the window opens and shows the silk; the event loop hears when.
-    let proxy = event_loop.create_proxy();
+    // The model loads while the window opens and shows the silk; once the event loop runs,
+    // the loading thread is handed its proxy and tells it when the model is there.
+    let (proxy_to, proxy_from) = std::sync::mpsc::channel::<EventLoopProxy<Loaded>>();
     let model = args.model.clone();
-    std::thread::spawn(move || {
+    let loader = std::thread::spawn(move || {
         let loaded = match &model {
             Some(path) => gongbi::load_model(path, &gongbi::LoadLimits::default()),
             None => gongbi::default_scene::load(),
@@ -144,9 +141,27 @@ fn run(args: Args) -> Result<(), String> {
             Some(_) => Ok(scene),
             None => Err("the scene has no vertices".into()),
         });
-        // The event loop may have ended already (the window closed): nothing to tell.
-        let _ = proxy.send_event(Loaded(loaded));
+        match proxy_from.recv() {
+            // The event loop may have ended already (the window closed): nothing to tell.
+            Ok(proxy) => {
+                let _ = proxy.send_event(Loaded(loaded));
+                Ok(())
+            }
+            // No event loop: the model's own error, if it has one, is the one to report.
+            Err(_) => loaded.map(drop),
+        }
     });
+    let event_loop = match EventLoop::<Loaded>::with_user_event().build() {
+        Ok(event_loop) => event_loop,
+        Err(e) => {
+            drop(proxy_to);
+            let loaded = loader.join().unwrap_or_else(|_| Err("the loading thread failed".into()));
+            return Err(loaded.err().unwrap_or_else(|| format!("cannot open a window: {e}")));
+        }
+    };
+    event_loop.set_control_flow(ControlFlow::Wait);
+    // The loader outlives a send that fails only when it has already stopped.
+    let _ = proxy_to.send(event_loop.create_proxy());
     let mut app = App { options, scene: None, viewer: None, validation: None, outcome: Ok(()) };
     event_loop.run_app(&mut app).map_err(|e| format!("the window's event loop failed: {e}"))?;
     // Everything on the GPU is destroyed before the validation log is read: destruction is

@@ -146,7 +146,7 @@ impl Viewer {
     pub fn new(event_loop: &ActiveEventLoop, options: &Options) -> Result<Viewer, String> {
         let (width, height) = options.size;
         let attributes = Window::default_attributes()
-            .with_title("gongbi")
+            .with_title(format!("gongbi — loading {}", options.model_name))
             .with_inner_size(PhysicalSize::new(width, height));
         let window = event_loop
             .create_window(attributes)
@@ -227,7 +227,6 @@ impl Viewer {
             style_watch: options.style_file.clone().map(StyleWatch::new),
             painted: false,
         };
-        viewer.window.set_title(&format!("gongbi — loading {}", viewer.model_name));
         viewer.window.request_redraw();
         Ok(viewer)
     }
@@ -610,10 +609,9 @@ impl Viewer {
         }
         if let Some(gpu) = self.stats.gpu {
             title += &format!(
-                " · GPU: g-buffer {:.2}, shading {:.2}, edges {:.2}, distance {:.2}, contours \
-                 {:.2}, interior {:.2}, composite {:.2} ms",
+                " · GPU: g-buffer {:.2}, edges {:.2}, distance {:.2}, contours {:.2}, interior \
+                 {:.2}, composite {:.2} ms",
                 gpu.gbuffer_ms,
-                gpu.shading_ms,
                 gpu.edges_ms,
                 gpu.distance_ms,
                 gpu.contours_ms,
