@@ -730,3 +730,145 @@ fn a_position_accessor_without_min_and_max_is_bounded_with_a_warning() {
     assert_eq!(warned.len(), 1, "{:?}", report.warnings);
     assert!(warned[0].contains("bare.glb") && warned[0].contains("accessor"), "{warned:?}");
 }
+
+/// The gltfpack files of `tests/gltfpack/` (see its README): each and the scene it was made from.
+fn gltfpack_file(name: &str) -> Vec<u8> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltfpack").join(name);
+    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn gltfpacks_meshopt_compressed_files_are_the_scene_they_were_made_from() {
+    // EXT_meshopt_compression as gltfpack writes it: the vertex codec with no filter (-c), with
+    // octahedral normals and exponential float positions (-cc -vpf), the index codec; over
+    // KHR_mesh_quantization, with a fallback buffer that has no data.
+    let source = gongbi::shapes::benchmark_scene(3000).unwrap();
+    let source = &source.flattened().meshes[0];
+    let diagonal = {
+        let (min, max) = source
+            .vertices
+            .iter()
+            .map(|v| Vec3::from(v.position))
+            .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| {
+                (lo.min(p), hi.max(p))
+            });
+        (max - min).length()
+    };
+    for name in ["spheres-c.glb", "spheres-cc-vpf.glb"] {
+        let (scene, report) = load(name, &gltfpack_file(name), &[]).expect("the packed file loads");
+        assert!(report.warnings.is_empty(), "{name}: {:?}", report.warnings);
+        assert_eq!(scene.triangle_count(), source.indices.len() / 3, "{name}");
+        let packed = scene.flattened();
+        let (mut far, mut bent) = (0.0f32, 1.0f32);
+        for v in packed.meshes.iter().flat_map(|m| &m.vertices) {
+            let p = Vec3::from(v.position);
+            let nearest = source
+                .vertices
+                .iter()
+                .min_by(|a, b| {
+                    let (a, b) = (Vec3::from(a.position), Vec3::from(b.position));
+                    a.distance_squared(p).total_cmp(&b.distance_squared(p))
+                })
+                .unwrap();
+            far = far.max(Vec3::from(nearest.position).distance(p) / diagonal);
+            bent = bent.min(Vec3::from(nearest.normal).dot(Vec3::from(v.normal)));
+        }
+        // 14-bit positions (-c) and 8-bit normals: a vertex within 1e-4 of the model's size of
+        // its source, its normal within 3° (cos 0.9986).
+        assert!(far < 1e-4, "{name}: a vertex {far} of the model's size from its source");
+        assert!(bent > 0.9986, "{name}: a normal turned by acos({bent})");
+    }
+}
+
+#[test]
+fn a_meshopt_view_that_cannot_be_decoded_is_refused_naming_it() {
+    let (json, bin) = common::gltf::split_glb(&gltfpack_file("spheres-c.glb"));
+    let with = |edit: &dyn Fn(&mut serde_json::Value, &mut Vec<u8>)| {
+        let (mut json, mut bin) = (json.clone(), bin.clone());
+        edit(&mut json, &mut bin);
+        refusal(&common::gltf::join_glb(&json, &bin), &[])
+    };
+    let ext = |json: &mut serde_json::Value, view: usize| -> serde_json::Value {
+        json["bufferViews"][view]["extensions"]["EXT_meshopt_compression"].take()
+    };
+    // A vertex stream whose header is not the codec's.
+    let message = with(&|_, bin| bin[0] = 0);
+    assert!(message.contains("buffer view 0") && message.contains("do not decode"), "{message}");
+    // A stride the vertex codec does not take.
+    let message = with(&|json, _| {
+        let mut e = ext(json, 0);
+        e["byteStride"] = json!(6);
+        json["bufferViews"][0]["extensions"]["EXT_meshopt_compression"] = e;
+    });
+    assert!(message.contains("buffer view 0") && message.contains("byteStride 6"), "{message}");
+    // An octahedral filter on the index stream.
+    let message = with(&|json, _| {
+        let mut e = ext(json, 2);
+        e["filter"] = json!("OCTAHEDRAL");
+        json["bufferViews"][2]["extensions"]["EXT_meshopt_compression"] = e;
+    });
+    assert!(message.contains("buffer view 2") && message.contains("Octahedral"), "{message}");
+    // Compressed bytes past the buffer's end.
+    let message = with(&|json, _| {
+        let mut e = ext(json, 1);
+        e["byteLength"] = json!(1 << 20);
+        json["bufferViews"][1]["extensions"]["EXT_meshopt_compression"] = e;
+    });
+    assert!(message.contains("buffer view 1") && message.contains("beyond"), "{message}");
+    // A count that would decode to more than the model limit.
+    let message = with(&|json, _| {
+        let mut e = ext(json, 0);
+        e["count"] = json!(1u64 << 40);
+        json["bufferViews"][0]["extensions"]["EXT_meshopt_compression"] = e;
+    });
+    assert!(message.contains("buffer view 0") && message.contains("limit"), "{message}");
+    // A view that reads the fallback buffer without being compressed.
+    let message = with(&|json, _| {
+        json["bufferViews"][1]["extensions"].as_object_mut().unwrap().clear();
+    });
+    assert!(message.contains("buffer view 1") && message.contains("fallback"), "{message}");
+}
+
+#[test]
+fn khr_texture_transform_moves_the_base_colour_coordinates() {
+    // As gltfpack writes it to dequantise texture coordinates (offset and scale), with a
+    // rotation too, and a texCoord of its own that overrides the texture's.
+    let (offset, scale, rotation) = ([0.25f32, 0.5], [0.5f32, 0.25], 0.3f32);
+    let mut w = Writer::new();
+    let image = w.view(&png(2, 2, &TEXELS));
+    w.push("images", json!({ "bufferView": image, "mimeType": "image/png" }));
+    w.push("textures", json!({ "source": 0 }));
+    let material = w.push(
+        "materials",
+        json!({ "name": "atlas", "pbrMetallicRoughness": { "baseColorTexture": { "index": 0,
+            "extensions": { "KHR_texture_transform":
+                { "offset": offset, "scale": scale, "rotation": rotation, "texCoord": 1 } } } } }),
+    );
+    let mesh = textured_square(&mut w, material);
+    // TEXCOORD_1, the one the transform names: TEXCOORD_0 mirrored.
+    let uv1 = w.floats(&[1.0, 1.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0], "VEC2");
+    w.json["meshes"][mesh]["primitives"][0]["attributes"]["TEXCOORD_1"] = json!(uv1);
+    w.json["extensionsUsed"] = json!(["KHR_texture_transform"]);
+    let (scene, report) = load("atlas.glb", &w.glb(), &[]).expect("loads");
+    assert!(report.warnings.is_empty(), "{:?}", report.warnings);
+    // The extension's matrix, written out: u' = o.x + cos·s.x·u + sin·s.y·v,
+    // v' = o.y − sin·s.x·u + cos·s.y·v; a vertex's uv is glTF's convention too (the image's
+    // top left at 0, 0).
+    let (c, s) = (rotation.cos(), rotation.sin());
+    let expected = |[u, v]: [f32; 2]| {
+        let (u, v) = (scale[0] * u, scale[1] * v);
+        [offset[0] + c * u + s * v, offset[1] - s * u + c * v]
+    };
+    let corners = [([-1.0, -1.0], [1.0, 1.0]), ([1.0, -1.0], [0.0, 1.0]), ([1.0, 1.0], [0.0, 0.0])];
+    let mesh = &scene.meshes[0];
+    for (position, uv1) in corners {
+        let v = mesh
+            .vertices
+            .iter()
+            .find(|v| v.position[0] == position[0] && v.position[1] == position[1])
+            .expect("the corner is a vertex");
+        let want = expected(uv1);
+        let close = v.uv.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-6);
+        assert!(close, "corner {position:?}: uv {:?}, expected {want:?}", v.uv);
+    }
+}

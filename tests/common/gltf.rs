@@ -189,28 +189,7 @@ impl Writer {
 
     /// The document as a binary `.glb`.
     pub fn glb(&self) -> Vec<u8> {
-        let mut text = serde_json::to_vec(&self.json_with_buffer(None)).unwrap();
-        while text.len() % 4 != 0 {
-            text.push(b' ');
-        }
-        let mut bin = self.bin.clone();
-        while bin.len() % 4 != 0 {
-            bin.push(0);
-        }
-        let chunks = 8 + text.len() + if bin.is_empty() { 0 } else { 8 + bin.len() };
-        let mut out = Vec::new();
-        out.extend_from_slice(b"glTF");
-        out.extend_from_slice(&2u32.to_le_bytes());
-        out.extend_from_slice(&(12 + chunks as u32).to_le_bytes());
-        out.extend_from_slice(&(text.len() as u32).to_le_bytes());
-        out.extend_from_slice(b"JSON");
-        out.extend_from_slice(&text);
-        if !bin.is_empty() {
-            out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-            out.extend_from_slice(b"BIN\0");
-            out.extend_from_slice(&bin);
-        }
-        out
+        join_glb(&self.json_with_buffer(None), &self.bin)
     }
 
     /// The document as `.gltf` JSON with the buffer as a base64 data URI.
@@ -224,6 +203,44 @@ impl Writer {
     pub fn gltf_external(&self, bin_name: &str) -> Vec<u8> {
         serde_json::to_vec_pretty(&self.json_with_buffer(Some(bin_name.to_owned()))).unwrap()
     }
+}
+
+/// A `.glb` of `json` and, unless it is empty, the binary chunk `bin`.
+pub fn join_glb(json: &Value, bin: &[u8]) -> Vec<u8> {
+    let mut text = serde_json::to_vec(json).unwrap();
+    while text.len() % 4 != 0 {
+        text.push(b' ');
+    }
+    let mut bin = bin.to_vec();
+    while bin.len() % 4 != 0 {
+        bin.push(0);
+    }
+    let chunks = 8 + text.len() + if bin.is_empty() { 0 } else { 8 + bin.len() };
+    let mut out = Vec::new();
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(12 + chunks as u32).to_le_bytes());
+    out.extend_from_slice(&(text.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&text);
+    if !bin.is_empty() {
+        out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+        out.extend_from_slice(b"BIN\0");
+        out.extend_from_slice(&bin);
+    }
+    out
+}
+
+/// A well-formed `.glb`'s JSON and binary chunk (empty without one).
+pub fn split_glb(glb: &[u8]) -> (Value, Vec<u8>) {
+    let word = |at: usize| u32::from_le_bytes(glb[at..at + 4].try_into().unwrap()) as usize;
+    let text = word(12);
+    let json = serde_json::from_slice(&glb[20..20 + text]).unwrap();
+    let bin = match glb.len() > 28 + text {
+        true => glb[28 + text..28 + text + word(20 + text)].to_vec(),
+        false => Vec::new(),
+    };
+    (json, bin)
 }
 
 /// Standard base64 with padding.

@@ -39,7 +39,8 @@ impl Files<'_> {
     }
 }
 
-/// Every buffer's bytes, each at least as long as the file says.
+/// Every buffer's bytes, each at least as long as the file says; an EXT_meshopt_compression
+/// fallback buffer is not read, and holds none.
 pub(super) fn load_buffers(
     document: &Document,
     mut blob: Option<Vec<u8>>,
@@ -48,6 +49,11 @@ pub(super) fn load_buffers(
     let mut buffers = Vec::new();
     for buffer in document.buffers() {
         let i = buffer.index();
+        // EXT_meshopt_compression's fallback: decoded views take its place (`meshopt`).
+        if super::meshopt::is_fallback(&buffer) {
+            buffers.push(Vec::new());
+            continue;
+        }
         let data = match buffer.source() {
             ::gltf::buffer::Source::Bin => blob.take().ok_or_else(|| {
                 format!("buffer {i} is the binary chunk, which the file does not have")

@@ -4,25 +4,29 @@
 use super::*;
 
 impl<'a> Loader<'a> {
-    /// The scene material of a glTF material, converted on first use, and the texture
-    /// coordinate set it reads.
+    /// The scene material of a glTF material, converted on first use, the texture coordinate
+    /// set it reads, and the base colour texture's KHR_texture_transform of those coordinates.
     pub(super) fn material(
         &mut self,
         material: ::gltf::Material<'a>,
-    ) -> std::result::Result<(usize, u32), Refusal> {
+    ) -> std::result::Result<(usize, u32, Affine2), Refusal> {
         let key = material.index();
         if let Some(&known) = self.materials.get(&key) {
             return Ok(known);
         }
         let converted = match key {
-            None => (Material::unpainted(), 0),
+            None => (Material::unpainted(), 0, Affine2::IDENTITY),
             Some(i) => {
                 let name = material.name().map_or(format!("material {i}"), str::to_owned);
                 let pbr = material.pbr_metallic_roughness();
                 let [r, g, b, _] = pbr.base_color_factor();
                 let base = pbr.base_color_texture();
                 let occlusion = material.occlusion_texture();
-                let set = base.as_ref().map(|t| t.tex_coord());
+                let transform = base.as_ref().and_then(|t| t.texture_transform());
+                let set = base.as_ref().map(|t| {
+                    transform.as_ref().and_then(|x| x.tex_coord()).unwrap_or(t.tex_coord())
+                });
+                let uv_transform = transform.map_or(Affine2::IDENTITY, |t| uv_transform(&t));
                 let occlusion_set = occlusion.as_ref().map(|t| t.tex_coord());
                 if let (Some(a), Some(b)) = (set, occlusion_set) {
                     if a != b {
@@ -48,11 +52,11 @@ impl<'a> Loader<'a> {
                     ambient_texture,
                     painted: true,
                 };
-                (material, set.or(occlusion_set).unwrap_or(0))
+                (material, set.or(occlusion_set).unwrap_or(0), uv_transform)
             }
         };
         self.scene.materials.push(converted.0);
-        let known = (self.scene.materials.len() - 1, converted.1);
+        let known = (self.scene.materials.len() - 1, converted.1, converted.2);
         self.materials.insert(key, known);
         Ok(known)
     }
@@ -139,4 +143,14 @@ fn grey_occlusion(texture: &mut Texture, strength: f32) {
         let v = ((1.0 + strength * (r - 1.0)) * 255.0).round().clamp(0.0, 255.0) as u8;
         texel.copy_from_slice(&[v, v, v, 255]);
     }
+}
+
+/// KHR_texture_transform's matrix, translation × rotation × scale, as the extension defines it
+/// (a rotation turns the coordinates counter-clockwise; not finite values are the identity's).
+fn uv_transform(t: &::gltf::texture::TextureTransform) -> Affine2 {
+    let finite = |v: [f32; 2], or: f32| Vec2::from(v.map(|x| if x.is_finite() { x } else { or }));
+    let (offset, scale) = (finite(t.offset(), 0.0), finite(t.scale(), 1.0));
+    let r = if t.rotation().is_finite() { t.rotation() } else { 0.0 };
+    let rotation = Mat2::from_cols(Vec2::new(r.cos(), -r.sin()), Vec2::new(r.sin(), r.cos()));
+    Affine2::from_translation(offset) * Affine2::from_mat2(rotation) * Affine2::from_scale(scale)
 }

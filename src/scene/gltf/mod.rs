@@ -15,12 +15,17 @@
 //!   lines are skipped, said once. Index types u8, u16 and u32, or none; sparse accessors;
 //!   KHR_mesh_quantization's integer positions, normals and texture coordinates (normalised or
 //!   not, as gltfpack writes them; a file may require the extension).
+//!   EXT_meshopt_compression's compressed buffer views (`gltfpack -c` and `-cc`: the vertex
+//!   and index codecs, the octahedral, quaternion and exponential filters), decoded before
+//!   anything reads them (`meshopt`), their decoded bytes within [`LoadLimits::max_model_bytes`].
 //!   `NORMAL` where given, else generated at [`DEFAULT_SMOOTH_ANGLE_DEG`] as the OBJ path does
 //!   (glTF asks for flat normals; the angle rule is flat across every sharp edge and smooth
 //!   across a scan's fine facets, which a painting needs). Zero, NaN or infinite normals are
 //!   replaced the same way. `COLOR_0` multiplies the base colour.
 //! - **Materials**: `baseColorFactor` × `baseColorTexture` (sRGB) is `c_d`, with the texture
-//!   coordinate set the material names; `occlusionTexture`'s R channel, weighted by its
+//!   coordinate set the material names and the base colour's KHR_texture_transform (offset,
+//!   rotation, scale, its own `texCoord`; gltfpack dequantises coordinates with it), applied
+//!   to the coordinates at load, so the occlusion texture reads them transformed too; `occlusionTexture`'s R channel, weighted by its
 //!   `strength`, is `k_a` (the paper's ambient factor is an occlusion term; the texture is
 //!   stored grey, which the ambient texture's luminance reads back as R). A material's name
 //!   (else `material N`) is what per-material styles and ambient overrides use. A primitive
@@ -31,7 +36,7 @@
 //!   past the scene. The file's aspect ratio is not used (the output's is).
 //!
 //! **Ignored**, because a toon painting does not use them: metallic, roughness, normal maps,
-//! emission, alpha modes, texture transforms, skins (a skinned mesh is drawn in its bind
+//! emission, alpha modes, skins (a skinned mesh is drawn in its bind
 //! pose), morph targets and animations, lights (the scene gets [`Lights::default`]), and
 //! extensions a file uses without requiring them (named once in a warning). Orthographic
 //! cameras are skipped with a warning (gongbi's cameras are perspective). A `POSITION`
@@ -39,8 +44,9 @@
 //! with a warning: gongbi bounds the positions it reads, never by those.
 //!
 //! **Refused**, each an [`Error::Asset`] naming the file, in one line, never a panic: glTF 1.0;
-//! an extension in `extensionsRequired` other than [`IMPLEMENTED_EXTENSIONS`] (Draco, meshopt,
-//! texture transforms, …, named); JSON that is
+//! an extension in `extensionsRequired` other than [`IMPLEMENTED_EXTENSIONS`] (Draco,
+//! KHR_materials_variants, …, named); a meshopt-compressed view that does not decode, or whose
+//! parameters the extension does not allow (named); JSON that is
 //! not glTF 2.0 (wrong types, out-of-range references, the `gltf` crate's validation); a
 //! missing or short buffer; an accessor or buffer view out of its buffer's range, or of a type
 //! its attribute cannot have; an index past the vertices; a node cycle; NaN or infinite
@@ -51,6 +57,7 @@
 
 mod files;
 mod materials;
+mod meshopt;
 
 use files::*;
 use std::collections::HashMap;
@@ -60,7 +67,7 @@ use ::gltf::accessor::{DataType, Dimensions};
 use ::gltf::mesh::Mode;
 use ::gltf::{Accessor, Document, Semantic};
 use base64::Engine as _;
-use glam::{DMat4, DVec3, Vec2, Vec3};
+use glam::{Affine2, DMat4, DVec3, Mat2, Vec2, Vec3};
 
 use crate::error::{Error, Result};
 use crate::scene::camera::{corners, Camera};
@@ -122,6 +129,7 @@ fn load(
         let dir = path.parent().unwrap_or(Path::new(""));
         let files = Files { dir, read, limits };
         let buffers = load_buffers(&document, blob, &files)?;
+        let (document, buffers) = meshopt::decode(document, buffers, limits.max_model_bytes)?;
         let loader = Loader {
             path,
             files,
@@ -242,7 +250,8 @@ fn parse(
 }
 
 /// The extensions gongbi implements: a file may require them.
-pub const IMPLEMENTED_EXTENSIONS: &[&str] = &["KHR_mesh_quantization"];
+pub const IMPLEMENTED_EXTENSIONS: &[&str] =
+    &["KHR_mesh_quantization", meshopt::EXTENSION, "KHR_texture_transform"];
 
 /// One load's state: the document, its buffers, and what has been converted so far.
 struct Loader<'a> {
@@ -252,9 +261,9 @@ struct Loader<'a> {
     buffers: &'a [Vec<u8>],
     report: LoadReport,
     scene: Scene,
-    /// Scene material of each glTF material (`None`: the default material), and the texture
-    /// coordinate set it reads.
-    materials: HashMap<Option<usize>, (usize, u32)>,
+    /// Scene material of each glTF material (`None`: the default material), the texture
+    /// coordinate set it reads, and its coordinates' KHR_texture_transform.
+    materials: HashMap<Option<usize>, (usize, u32, Affine2)>,
     /// Scene texture of each (glTF image, occlusion strength bits or `None` for colour).
     textures: HashMap<(usize, Option<u32>), Option<usize>>,
     /// The scene mesh of each (mesh, primitive), built on its first use, and its bounds in its
@@ -468,7 +477,7 @@ impl<'a> Loader<'a> {
             self.report.warn(message);
             return Ok(None);
         };
-        let (material, uv_set) = self.material(primitive.material())?;
+        let (material, uv_set, uv_transform) = self.material(primitive.material())?;
 
         let buffers = self.buffers;
         let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| d.as_slice()));
@@ -508,8 +517,13 @@ impl<'a> Loader<'a> {
                     debug_assert!(integers.contains(&a.data_type()));
                     self.read_integers::<2>(&a)?
                 };
-                // glTF's (0, 0) is the image's top left; IndexedMesh takes OBJ's bottom left.
-                uvs.into_iter().map(|[u, v]| Vec2::new(u, 1.0 - v)).collect()
+                // The base colour texture's KHR_texture_transform (gltfpack's dequantisation of
+                // the coordinates), then: glTF's (0, 0) is the image's top left; IndexedMesh
+                // takes OBJ's bottom left.
+                uvs.into_iter()
+                    .map(|uv| uv_transform.transform_point2(Vec2::from(uv)))
+                    .map(|uv| Vec2::new(uv.x, 1.0 - uv.y))
+                    .collect()
             }
             None => Vec::new(),
         };
