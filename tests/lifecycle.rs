@@ -5,7 +5,7 @@ mod common;
 use ash::vk;
 use glam::Vec3;
 use gongbi::scene::{Lights, Material};
-use gongbi::{shapes, Style, View};
+use gongbi::{shapes, Camera, Style, View};
 
 #[test]
 fn resize_restyle_rescene_and_teardown_leave_nothing_behind() {
@@ -79,4 +79,51 @@ fn a_renderer_without_a_scene_paints_the_ground() {
     let spread = luma.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / luma.len() as f64;
     assert!(spread.sqrt() > 1.0, "no weave visible: spread {}", spread.sqrt());
     common::assert_silent(&ctx.validation());
+}
+
+/// The process's resident set in MiB, from `/proc/self/status` (0 where there is none).
+fn resident_mib() -> f64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .find_map(|line| line.strip_prefix("VmRSS:"))
+        .and_then(|rest| rest.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+        .map_or(0.0, |kib| kib / 1024.0)
+}
+
+#[test]
+fn the_same_scene_frame_after_frame_keeps_its_memory() {
+    // A host (or the demo) draws one scene for hours. The line passes' cull kernels, which read
+    // the frame's uniforms in branches, made lavapipe (Mesa 22.3: uniform inlining without a
+    // variant cache) compile and keep a new shader at every dispatch: 0.5-0.9 MB a frame, 18 GB
+    // in half an hour of the demo. Both culls run here: object-space lines and interior lines.
+    let ctx = common::context();
+    let log = ctx.validation();
+    // Spheres in three materials, as `gongbi bench --triangles` draws.
+    let scene = shapes::benchmark_scene(3000).unwrap();
+    let camera = Camera::framing_scene(&scene, 64.0 / 48.0).unwrap();
+    let mut style = Style::gongbi();
+    style.lines.method = gongbi::style::LineMethod::Object;
+    {
+        let mut renderer = common::renderer(&ctx, &scene, 64, 48, style);
+        // The camera turns a little every frame, as an orbiting view does (the frame's uniforms
+        // change with it).
+        let turned = |i: u32| {
+            let turn = glam::Quat::from_rotation_y(i as f32 * 0.002);
+            Camera { eye: camera.target + turn * (camera.eye - camera.target), ..camera }
+        };
+        for i in 0..30 {
+            renderer.render(&turned(i)).unwrap();
+        }
+        let before = resident_mib();
+        for i in 30..330 {
+            renderer.render(&turned(i)).unwrap();
+            renderer.timings().unwrap();
+        }
+        let grown = resident_mib() - before;
+        // The allocators keep a few MiB of freed memory around; a shader a frame is tens.
+        assert!(grown < 8.0, "300 frames of one scene grew the process by {grown:.1} MiB");
+    }
+    drop(ctx);
+    common::assert_silent(&log);
 }
