@@ -81,16 +81,6 @@ fn a_renderer_without_a_scene_paints_the_ground() {
     common::assert_silent(&ctx.validation());
 }
 
-/// The process's resident set in MiB, from `/proc/self/status` (0 where there is none).
-fn resident_mib() -> f64 {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
-    status
-        .lines()
-        .find_map(|line| line.strip_prefix("VmRSS:"))
-        .and_then(|rest| rest.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
-        .map_or(0.0, |kib| kib / 1024.0)
-}
-
 #[test]
 fn the_same_scene_frame_after_frame_keeps_its_memory() {
     // A host (or the demo) draws one scene for hours. The line passes' cull kernels, which read
@@ -115,12 +105,12 @@ fn the_same_scene_frame_after_frame_keeps_its_memory() {
         for i in 0..30 {
             renderer.render(&turned(i)).unwrap();
         }
-        let before = resident_mib();
+        let before = common::resident_mib();
         for i in 30..330 {
             renderer.render(&turned(i)).unwrap();
             renderer.timings().unwrap();
         }
-        let grown = resident_mib() - before;
+        let grown = common::resident_mib() - before;
         // The allocators keep a few MiB of freed memory around; a shader a frame is tens.
         assert!(grown < 8.0, "300 frames of one scene grew the process by {grown:.1} MiB");
     }

@@ -26,16 +26,6 @@ const PERIOD: u64 = 500;
 /// come and go; a leak of one object per frame would be tens of MiB over 10,000 frames.
 const RSS_SLACK_MIB: f64 = 8.0;
 
-/// The process's resident set, from `/proc/self/status`.
-fn resident_mib() -> f64 {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
-    status
-        .lines()
-        .find_map(|line| line.strip_prefix("VmRSS:"))
-        .and_then(|rest| rest.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
-        .map_or(0.0, |kib| kib / 1024.0)
-}
-
 fn scene(segments: u32) -> Scene {
     common::sphere_and_cube(1.0, segments)
 }
@@ -118,7 +108,7 @@ fn ten_thousand_frames_with_changes_stay_flat() {
         }
         if phase == PERIOD - 1 {
             let memory = ctx.memory_in_use();
-            let rss = resident_mib();
+            let rss = common::resident_mib();
             println!(
                 "frame {:>6}: {:>3} GPU allocations, {:>8.2} MiB in {} blocks; resident {rss:.1} MiB; \
                  {:.1} ms a frame",

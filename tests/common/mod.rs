@@ -158,3 +158,13 @@ pub fn displaced_sphere(
     let indexed = gongbi::geometry::IndexedMesh::from_triangles(positions, &triangles);
     gongbi::shapes::mesh(name, &indexed, 0).unwrap()
 }
+
+/// The process's resident set in MiB, from `/proc/self/status` (0 where there is none).
+pub fn resident_mib() -> f64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .find_map(|line| line.strip_prefix("VmRSS:"))
+        .and_then(|rest| rest.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+        .map_or(0.0, |kib| kib / 1024.0)
+}
