@@ -21,13 +21,7 @@
 layout(local_size_x = INTERIOR_GROUP_SIZE) in;
 layout(constant_id = 0) const uint MODE = INTERIOR_SEGMENTS;
 
-// Read at an index the compiler cannot fold (the dispatch's z is always 1). lavapipe before Mesa
-// 23.1 inlines a uniform buffer's values that feed branches into a new compute shader at every
-// dispatch, compiles it and never frees it: with this kernel's branches on the frame's uniforms
-// that was a compile and 0.5-1 MB a frame (tests/lifecycle.rs). A non-constant offset is not
-// inlined; the reads stay uniform loads.
-layout(set = 0, binding = 0) uniform Frame { FrameUniforms frames[1]; };
-#define frame frames[gl_NumWorkGroups.z - 1u]
+#include "frame_at_runtime.glsl"
 layout(set = 0, binding = 1, r32f) uniform readonly image2D gbuffer_view_depth;
 // How each material draws its interior lines (enabled, width); which material is under a line.
 #define MATERIAL_TABLE_BINDING 2

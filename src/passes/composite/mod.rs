@@ -601,16 +601,13 @@ impl CompositePass {
             return;
         }
         let layout = vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-        sync::image_barrier(
-            device,
-            cmd,
-            depth.raw,
-            depth.range(),
-            Access::DEPTH_ATTACHMENT,
-            Access::DEPTH_ATTACHMENT,
-            vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
-            layout,
-        );
+        let read_only = vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL;
+        // The stencil, between the frame's read-only layout and the classes' attachment.
+        let stencil_layout = |from, to| {
+            let access = Access::DEPTH_ATTACHMENT;
+            sync::image_barrier(device, cmd, depth.raw, depth.range(), access, access, from, to);
+        };
+        stencil_layout(read_only, layout);
         let flat = self.flat_ground(variant, paper).filter(|_| !host);
         let copied = match ground {
             Some((ground, target)) if flat.is_none() && !host => {
@@ -673,16 +670,7 @@ impl CompositePass {
         }
         // The stencil is left read-only, as the frame's other passes had it (the shading pass
         // a readback runs tests it).
-        sync::image_barrier(
-            device,
-            cmd,
-            depth.raw,
-            depth.range(),
-            Access::DEPTH_ATTACHMENT,
-            Access::DEPTH_ATTACHMENT,
-            layout,
-            vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
-        );
+        stencil_layout(layout, read_only);
     }
 
     /// Paints the ground of `variant` into `ground` if it is not painted from the same inputs
